@@ -1,0 +1,20 @@
+# Builds the pure-C core on its own and runs its test driver.
+#   make test       build and run tests/test_core with warnings as errors
+#   make valgrind   the same driver under valgrind's memcheck
+CC ?= cc
+CFLAGS ?= -std=c11 -O2 -g -Wall -Wextra -Wconversion -Werror -ffp-contract=off
+CORE = params.c closed_form.c fields.c
+
+tests/test_core: tests/test_core.c $(CORE) wheelset.h
+	$(CC) $(CFLAGS) -I. -o $@ tests/test_core.c $(CORE) -lm
+
+test: tests/test_core
+	./tests/test_core
+
+valgrind: tests/test_core
+	valgrind --error-exitcode=1 --leak-check=full ./tests/test_core
+
+clean:
+	rm -f tests/test_core
+
+.PHONY: test valgrind clean

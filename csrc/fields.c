@@ -1,0 +1,76 @@
+/* fields.c -- the vector fields: eqs (6), (7) and (1)-(4). */
+#include <math.h>
+
+#include "wheelset.h"
+
+void ws_slipping_rhs(const ws_normalized *q, const double z[4], double dz[4])
+{
+    const double ux = z[0], uy = z[1], x = z[2], y = z[3];
+    const double w2 = q->omega * q->omega;
+    const double u = hypot(ux, uy);
+    /* Coulomb force direction; undefined (NaN) on Sigma itself. */
+    const double cx = (u > 0.0) ? ux / u : (double)NAN;
+    const double cy = (u > 0.0) ? uy / u : (double)NAN;
+    const double wl = q->omega / q->lam, lw = q->lam * q->omega;
+    dz[0] = -(q->alpha_x * q->alpha_x - w2) * x + wl * uy - q->eta * q->kappa * cx;
+    dz[1] = -(q->alpha_y * q->alpha_y - w2) * y - lw * ux - q->kappa * cy;
+    dz[2] = ux - wl * y;
+    dz[3] = uy + lw * x;
+}
+
+void ws_rolling_rhs(const ws_normalized *q, const double z[4], double dz[4])
+{
+    dz[0] = 0.0;
+    dz[1] = 0.0;
+    dz[2] = -(q->omega / q->lam) * z[3];
+    dz[3] = q->lam * q->omega * z[2];
+}
+
+/* tanh(s)/s, accurate near s = 0 where the quotient loses digits. */
+static double tanh_over(double s)
+{
+    const double a = fabs(s);
+    if (a < 1e-3) {
+        const double s2 = s * s;
+        return 1.0 - s2 / 3.0 + 2.0 * s2 * s2 / 15.0;
+    }
+    return tanh(a) / a;
+}
+
+void ws_creep_forces(const ws_wheelset *p, ws_creep_model model,
+                     double u_x, double u_y, double *F_x, double *F_y)
+{
+    if (model == WS_CREEP_LINEAR) {
+        *F_x = -p->k_x * u_x / p->v;
+        *F_y = -p->k_y * u_y / p->v;
+        return;
+    }
+    /* F = -C (u_i/u) tanh(k_i u/(C v)) = -(k_i/v) u_i tanhc(k_i u/(C v)). */
+    const double u = hypot(u_x, u_y);
+    const double gx = p->k_x / (p->C * p->v), gy = p->k_y / (p->C * p->v);
+    *F_x = -p->C * gx * u_x * tanh_over(gx * u);
+    *F_y = -p->C * gy * u_y * tanh_over(gy * u);
+}
+
+void ws_creep_rhs(const ws_wheelset *p, ws_creep_model model,
+                  const double s[4], double ds[4])
+{
+    const double y = s[0], psi = s[1], dy = s[2], dpsi = s[3];
+    const double u_x = p->b * dpsi + p->v * p->h / p->r * y;
+    const double u_y = dy - p->v * psi;
+    double F_x, F_y;
+    ws_creep_forces(p, model, u_x, u_y, &F_x, &F_y);
+    ds[0] = dy;
+    ds[1] = dpsi;
+    ds[2] = (-p->s_y * y + 2.0 * F_y) / p->m;
+    ds[3] = (-p->s_psi * psi + 2.0 * p->b * F_x) / p->J;
+}
+
+void ws_to_normalized_state(const ws_wheelset *p, const double s[4], double z[4])
+{
+    const double y = s[0], psi = s[1], dy = s[2], dpsi = s[3];
+    z[0] = p->b * dpsi + p->v * p->h / p->r * y;
+    z[1] = dy - p->v * psi;
+    z[2] = p->b * psi;
+    z[3] = y;
+}

@@ -1,0 +1,378 @@
+/*
+ * module.c -- the CPython binding of the wheelset core: wheelset._core.
+ *
+ * The only file that knows Python and NumPy.  Pointwise functions are
+ * exposed as NumPy generalized ufuncs, so NumPy supplies broadcasting,
+ * casting (any dtype it can turn into float64, strided, Fortran-ordered,
+ * byte-swapped), out= and the release of the GIL around the loops.  The
+ * parameters travel as a core dimension: (6) for the normalised set
+ * (Table 2), (11) for the physical one, in the order of wheelset.h.
+ *
+ * These ufuncs are private: the Python layer (wheelset/_args.py) checks and
+ * names the arguments before calling them.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#define NPY_NO_DEPRECATED_API NPY_1_23_API_VERSION
+#include <numpy/arrayobject.h>
+#include <numpy/ufuncobject.h>
+
+#include <string.h>
+
+#include "wheelset.h"
+
+/* ---- strided element access ------------------------------------------ */
+
+static inline double get_d(const char *p)
+{
+    double v;
+    memcpy(&v, p, sizeof v);
+    return v;
+}
+
+static inline void put_d(char *p, double v) { memcpy(p, &v, sizeof v); }
+
+static inline void get_vec4(const char *p, npy_intp stride, double v[4])
+{
+    for (int k = 0; k < 4; k++) v[k] = get_d(p + k * stride);
+}
+
+static inline void put_vec4(char *p, npy_intp stride, const double v[4])
+{
+    for (int k = 0; k < 4; k++) put_d(p + k * stride, v[k]);
+}
+
+/* ---- loops ------------------------------------------------------------ */
+
+/* (6),(),()->()  slip function (12) */
+static void loop_slip_function(char **args, npy_intp const *dim,
+                               npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[4];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        ws_normalized_load(&q, args[0] + i * steps[0], sq);
+        put_d(args[3] + i * steps[3],
+              ws_slip_function(&q, get_d(args[1] + i * steps[1]),
+                               get_d(args[2] + i * steps[2])));
+    }
+}
+
+/* (6),()->(),(),()  amplitude limits (13) */
+static void loop_amplitude_limits(char **args, npy_intp const *dim,
+                                  npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        double a1, a2, am;
+        ws_normalized_load(&q, args[0] + i * steps[0], sq);
+        ws_amplitude_limits(&q, get_d(args[1] + i * steps[1]), &a1, &a2, &am);
+        put_d(args[2] + i * steps[2], a1);
+        put_d(args[3] + i * steps[3], a2);
+        put_d(args[4] + i * steps[4], am);
+    }
+}
+
+/* (6)->(),()  crossover frequencies (14) */
+static void loop_crossover(char **args, npy_intp const *dim,
+                           npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[3];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        double w1, w2;
+        ws_normalized_load(&q, args[0] + i * steps[0], sq);
+        ws_crossover_frequencies(&q, &w1, &w2);
+        put_d(args[1] + i * steps[1], w1);
+        put_d(args[2] + i * steps[2], w2);
+    }
+}
+
+/* (6)->()  regime of Figure 4, int8 */
+static void loop_regime(char **args, npy_intp const *dim,
+                        npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[2];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        ws_normalized_load(&q, args[0] + i * steps[0], sq);
+        *(npy_int8 *)(args[1] + i * steps[1]) = (npy_int8)ws_regime(&q);
+    }
+}
+
+/* (6),(),(),()->()  a limit on Sigma, eq (10) or (11), chosen by data */
+typedef struct {
+    double (*f)(const ws_normalized *, double, double, double);
+} limit_fn;
+
+static void loop_limit(char **args, npy_intp const *dim,
+                       npy_intp const *steps, void *data)
+{
+    const limit_fn *fn = (const limit_fn *)data;
+    const npy_intp n = dim[0], sq = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        ws_normalized_load(&q, args[0] + i * steps[0], sq);
+        put_d(args[4] + i * steps[4],
+              fn->f(&q, get_d(args[1] + i * steps[1]),
+                    get_d(args[2] + i * steps[2]),
+                    get_d(args[3] + i * steps[3])));
+    }
+}
+
+/* (6),(),()->(),(),()  rolling exit time and point */
+static void loop_rolling_exit(char **args, npy_intp const *dim,
+                              npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[6];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        double t, xe, ye;
+        ws_normalized_load(&q, args[0] + i * steps[0], sq);
+        ws_rolling_exit(&q, get_d(args[1] + i * steps[1]),
+                        get_d(args[2] + i * steps[2]), &t, &xe, &ye);
+        put_d(args[3] + i * steps[3], t);
+        put_d(args[4] + i * steps[4], xe);
+        put_d(args[5] + i * steps[5], ye);
+    }
+}
+
+/* (6),(4)->(4)  a normalised vector field, eq (6) or (7), chosen by data */
+typedef struct {
+    void (*f)(const ws_normalized *, const double[4], double[4]);
+} norm_field_fn;
+
+static void loop_norm_field(char **args, npy_intp const *dim,
+                            npy_intp const *steps, void *data)
+{
+    const norm_field_fn *fn = (const norm_field_fn *)data;
+    const npy_intp n = dim[0], sq = steps[3], sz = steps[4], so = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        double z[4], dz[4];
+        ws_normalized_load(&q, args[0] + i * steps[0], sq);
+        get_vec4(args[1] + i * steps[1], sz, z);
+        fn->f(&q, z, dz);
+        put_vec4(args[2] + i * steps[2], so, dz);
+    }
+}
+
+/* (11),(4)->(4)  a physical map of the state: creep_rhs or to_normalized */
+typedef struct {
+    void (*f)(const ws_wheelset *, ws_creep_model, const double[4], double[4]);
+    ws_creep_model model;
+} phys_field_fn;
+
+static void to_normalized_adapter(const ws_wheelset *p, ws_creep_model model,
+                                  const double s[4], double z[4])
+{
+    (void)model;
+    ws_to_normalized_state(p, s, z);
+}
+
+static void loop_phys_field(char **args, npy_intp const *dim,
+                            npy_intp const *steps, void *data)
+{
+    const phys_field_fn *fn = (const phys_field_fn *)data;
+    const npy_intp n = dim[0], sp = steps[3], ss = steps[4], so = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_wheelset p;
+        double s[4], ds[4];
+        ws_wheelset_load(&p, args[0] + i * steps[0], sp);
+        get_vec4(args[1] + i * steps[1], ss, s);
+        fn->f(&p, fn->model, s, ds);
+        put_vec4(args[2] + i * steps[2], so, ds);
+    }
+}
+
+/* (11)->(6)  Table 2 normalisation; NaN for invalid parameters */
+static void loop_normalize(char **args, npy_intp const *dim,
+                           npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sp = steps[2], so = steps[3];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_wheelset p;
+        ws_normalized q;
+        ws_wheelset_load(&p, args[0] + i * steps[0], sp);
+        char *o = args[1] + i * steps[1];
+        if (ws_normalize(&p, &q) != WS_OK) {
+            for (int k = 0; k < WS_NNORM; k++) put_d(o + k * so, NAN);
+            continue;
+        }
+        const double v[WS_NNORM] = {q.omega, q.lam, q.eta,
+                                    q.alpha_x, q.alpha_y, q.kappa};
+        for (int k = 0; k < WS_NNORM; k++) put_d(o + k * so, v[k]);
+    }
+}
+
+/* ---- ufunc table ------------------------------------------------------- */
+
+/* Read-only after module load: the function pointers each ufunc carries. */
+static limit_fn udot_fn = {ws_udot_limit};
+static limit_fn uphidot_fn = {ws_uphidot_limit};
+static norm_field_fn slipping_fn = {ws_slipping_rhs};
+static norm_field_fn rolling_fn = {ws_rolling_rhs};
+static phys_field_fn creep_linear_fn = {ws_creep_rhs, WS_CREEP_LINEAR};
+static phys_field_fn creep_tanh_fn = {ws_creep_rhs, WS_CREEP_TANH};
+static phys_field_fn to_norm_fn = {to_normalized_adapter, WS_CREEP_LINEAR};
+
+#define D NPY_DOUBLE
+static char types_d2[] = {D, D};
+static char types_d3[] = {D, D, D};
+static char types_d4[] = {D, D, D, D};
+static char types_d5[] = {D, D, D, D, D};
+static char types_d6[] = {D, D, D, D, D, D};
+static char types_regime[] = {D, NPY_INT8};
+#undef D
+
+/* PyUFunc keeps the loop, data and types arrays it is given, so each ufunc's
+ * arrays live here, in static storage that is never written. */
+typedef struct {
+    const char *name;
+    PyUFuncGenericFunction loop[1];
+    void *data[1];
+    char *types;
+    int nin, nout;
+    const char *signature;
+    const char *doc;
+} ufunc_spec;
+
+enum { N_UFUNCS = 13 };
+static ufunc_spec specs[N_UFUNCS] = {
+    {"slip_function", {loop_slip_function}, {NULL}, types_d4, 3, 1,
+     "(6),(),()->()", "slip_function(q, x, y): eq (12), left minus right."},
+    {"amplitude_limits", {loop_amplitude_limits}, {NULL}, types_d5, 2, 3,
+     "(6),()->(),(),()", "amplitude_limits(q, omega) -> A_1, A_2, A_max: eq (13)."},
+    {"crossover_frequencies", {loop_crossover}, {NULL}, types_d3, 1, 2,
+     "(6)->(),()", "crossover_frequencies(q) -> omega_I, omega_II: eq (14)."},
+    {"regime", {loop_regime}, {NULL}, types_regime, 1, 1,
+     "(6)->()", "regime(q) -> 1, 2 or 3: the panel of Figure 4."},
+    {"udot_limit", {loop_limit}, {&udot_fn}, types_d5, 4, 1,
+     "(6),(),(),()->()", "udot_limit(q, phi, x, y): eq (11)."},
+    {"uphidot_limit", {loop_limit}, {&uphidot_fn}, types_d5, 4, 1,
+     "(6),(),(),()->()", "uphidot_limit(q, phi, x, y): eq (10)."},
+    {"rolling_exit", {loop_rolling_exit}, {NULL}, types_d6, 3, 3,
+     "(6),(),()->(),(),()", "rolling_exit(q, x, y) -> t, x_exit, y_exit."},
+    {"slipping_rhs", {loop_norm_field}, {&slipping_fn}, types_d3, 2, 1,
+     "(6),(4)->(4)", "slipping_rhs(q, z): eq (6)."},
+    {"rolling_rhs", {loop_norm_field}, {&rolling_fn}, types_d3, 2, 1,
+     "(6),(4)->(4)", "rolling_rhs(q, z): eq (7)."},
+    {"creep_rhs_linear", {loop_phys_field}, {&creep_linear_fn}, types_d3, 2, 1,
+     "(11),(4)->(4)", "creep_rhs_linear(p, s): eqs (1), (2), (4)."},
+    {"creep_rhs_tanh", {loop_phys_field}, {&creep_tanh_fn}, types_d3, 2, 1,
+     "(11),(4)->(4)", "creep_rhs_tanh(p, s): eqs (1), (2), (3)."},
+    {"to_normalized_state", {loop_phys_field}, {&to_norm_fn}, types_d3, 2, 1,
+     "(11),(4)->(4)", "to_normalized_state(p, s): eq (2) and Table 2."},
+    {"normalize", {loop_normalize}, {NULL}, types_d2, 1, 1,
+     "(11)->(6)", "normalize(p): Table 2; NaN for invalid parameters."},
+};
+
+static int add_ufunc(PyObject *module, ufunc_spec *s)
+{
+    PyObject *uf = PyUFunc_FromFuncAndDataAndSignature(
+        s->loop, s->data, s->types, 1, s->nin, s->nout, PyUFunc_None,
+        s->name, s->doc, 0, s->signature);
+    if (uf == NULL) return -1;
+    /* PyModule_AddObjectRef leaves the reference with us either way. */
+    int rc = PyModule_AddObjectRef(module, s->name, uf);
+    Py_DECREF(uf);
+    return rc;
+}
+
+/* ---- plain functions --------------------------------------------------- */
+
+static const char *const phys_names[WS_NPHYS] = {
+    "m", "J", "b", "r", "h", "s_y", "s_psi", "C", "k_x", "k_y", "v"};
+static const char *const norm_names[WS_NNORM] = {
+    "omega", "lam", "eta", "alpha_x", "alpha_y", "kappa"};
+
+/* Parse exactly `n` floats from a tuple of arguments. */
+static int parse_doubles(PyObject *args, double *out, Py_ssize_t n,
+                         const char *fname)
+{
+    if (!PyTuple_Check(args) || PyTuple_GET_SIZE(args) != n) {
+        PyErr_Format(PyExc_TypeError, "%s() takes %zd float arguments",
+                     fname, n);
+        return -1;
+    }
+    for (Py_ssize_t i = 0; i < n; i++) {
+        out[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(args, i));
+        if (out[i] == -1.0 && PyErr_Occurred()) return -1;
+    }
+    return 0;
+}
+
+static PyObject *py_check_wheelset(PyObject *self, PyObject *args)
+{
+    (void)self;
+    double v[WS_NPHYS];
+    if (parse_doubles(args, v, WS_NPHYS, "check_wheelset") < 0) return NULL;
+    ws_wheelset p;
+    ws_wheelset_load(&p, (const char *)v, (ptrdiff_t)sizeof(double));
+    int bad = -1;
+    if (ws_wheelset_check(&p, &bad) == WS_OK) Py_RETURN_NONE;
+    return PyUnicode_FromString(phys_names[bad]);
+}
+
+static PyObject *py_check_normalized(PyObject *self, PyObject *args)
+{
+    (void)self;
+    double v[WS_NNORM];
+    if (parse_doubles(args, v, WS_NNORM, "check_normalized") < 0) return NULL;
+    ws_normalized q;
+    ws_normalized_load(&q, (const char *)v, (ptrdiff_t)sizeof(double));
+    int bad = -1;
+    if (ws_normalized_check(&q, &bad) == WS_OK) Py_RETURN_NONE;
+    return PyUnicode_FromString(norm_names[bad]);
+}
+
+static PyMethodDef core_methods[] = {
+    {"check_wheelset", py_check_wheelset, METH_VARARGS,
+     "check_wheelset(m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v) -> None or "
+     "the name of the first parameter that is not finite and positive."},
+    {"check_normalized", py_check_normalized, METH_VARARGS,
+     "check_normalized(omega, lam, eta, alpha_x, alpha_y, kappa) -> None or "
+     "the name of the first invalid parameter (omega >= 0, others > 0)."},
+    {NULL, NULL, 0, NULL}};
+
+/* ---- module ------------------------------------------------------------ */
+
+static int core_exec(PyObject *module)
+{
+    if (_import_array() < 0) return -1;
+    if (_import_umath() < 0) return -1;
+    for (int i = 0; i < N_UFUNCS; i++) {
+        if (add_ufunc(module, &specs[i]) < 0) return -1;
+    }
+    if (PyModule_AddIntConstant(module, "NPHYS", WS_NPHYS) < 0) return -1;
+    if (PyModule_AddIntConstant(module, "NNORM", WS_NNORM) < 0) return -1;
+    return 0;
+}
+
+static PyModuleDef_Slot core_slots[] = {
+    {Py_mod_exec, (void *)core_exec},
+#ifdef Py_mod_multiple_interpreters
+    {Py_mod_multiple_interpreters, Py_MOD_MULTIPLE_INTERPRETERS_NOT_SUPPORTED},
+#endif
+#ifdef Py_mod_gil
+    {Py_mod_gil, Py_MOD_GIL_NOT_USED},
+#endif
+    {0, NULL}};
+
+static struct PyModuleDef core_module = {
+    PyModuleDef_HEAD_INIT,
+    .m_name = "wheelset._core",
+    .m_doc = "C core of wheelset: closed forms, vector fields and solvers.",
+    .m_size = 0,
+    .m_methods = core_methods,
+    .m_slots = core_slots,
+};
+
+PyMODINIT_FUNC PyInit__core(void) { return PyModuleDef_Init(&core_module); }

@@ -1,0 +1,156 @@
+/* test_core.c -- the C core's own test driver (no Python involved). */
+#include <math.h>
+#include <stdio.h>
+
+#include "wheelset.h"
+
+static int failures = 0;
+
+#define CHECK(cond, ...)                                                     \
+    do {                                                                     \
+        if (!(cond)) {                                                       \
+            failures++;                                                      \
+            printf("FAIL %s:%d: ", __FILE__, __LINE__);                      \
+            printf(__VA_ARGS__);                                             \
+            printf("\n");                                                    \
+        }                                                                    \
+    } while (0)
+
+static int close_rel(double a, double b, double tol)
+{
+    return fabs(a - b) <= tol * fmax(fabs(a), fabs(b));
+}
+
+static ws_wheelset default_wheelset(void)
+{
+    ws_wheelset p = {1420.0, 751.0, 0.7465, 0.43, 0.1, 1.0e6, 1.0e6,
+                     21e3, 10.0e6, 9.4e6, 30.0};
+    return p;
+}
+
+static void test_params(void)
+{
+    ws_wheelset p = default_wheelset();
+    ws_normalized q;
+    CHECK(ws_normalize(&p, &q) == WS_OK, "normalize default");
+    CHECK(close_rel(q.lam * q.omega, p.v / p.b, 1e-14), "lam omega = v/b");
+    CHECK(close_rel(q.omega / q.lam, p.v * p.h / p.r, 1e-14), "omega/lam = vh/r");
+    CHECK(ws_regime(&q) == 2, "default wheelset in the middle regime");
+    int bad = -1;
+    p.h = -1.0;
+    CHECK(ws_wheelset_check(&p, &bad) == WS_EPARAM && bad == WS_P_H, "bad h");
+    p = default_wheelset();
+    p.v = NAN;
+    CHECK(ws_normalize(&p, &q) == WS_EPARAM, "NaN speed refused");
+    ws_normalized q2 = {0.0, 2.0, 1.5, 3.0, 1.0, 1.0};
+    CHECK(ws_normalized_check(&q2, &bad) == WS_OK, "omega = 0 allowed");
+    q2.kappa = 0.0;
+    CHECK(ws_normalized_check(&q2, &bad) == WS_EPARAM && bad == WS_Q_KAPPA,
+          "kappa = 0 refused");
+}
+
+static void test_closed_forms(void)
+{
+    const ws_normalized regimes[3] = {
+        {1.0, 3.0, 1.5, 3.0, 1.0, 1.0},
+        {1.0, 3.0, 1.5, 1.5, 1.0, 1.0},
+        {1.0, 3.0, 1.5, 1.0, 1.5, 1.0},
+    };
+    for (int k = 0; k < 3; k++) {
+        const ws_normalized *q = &regimes[k];
+        CHECK(ws_regime(q) == k + 1, "regime %d", k + 1);
+        double wI, wII, a1, a2, am;
+        ws_crossover_frequencies(q, &wI, &wII);
+        ws_amplitude_limits(q, wI, &a1, &a2, &am);
+        CHECK(close_rel(a1, a2, 1e-12), "A_1 = A_2 at omega_I (regime %d)", k + 1);
+        if (k == 0) {
+            CHECK(isnan(wII), "omega_II absent in regime 1");
+        } else {
+            ws_amplitude_limits(q, wII, &a1, &a2, &am);
+            CHECK(close_rel(a1, a2, 1e-12), "A_1 = A_2 at omega_II (regime %d)", k + 1);
+        }
+        ws_amplitude_limits(q, q->alpha_x, &a1, &a2, &am);
+        CHECK(isinf(a1) && am == a2, "A_1 infinite at omega = alpha_x");
+    }
+}
+
+static void test_limits(void)
+{
+    const ws_normalized q = {1.0, 3.0, 2.0, 1.5, 1.0, 0.5};
+    const double x = 0.3, y = -0.2;
+    const double P = -(q.alpha_x * q.alpha_x - 1.0) * x;
+    const double Q = -(q.alpha_y * q.alpha_y - 1.0) * y;
+    CHECK(close_rel(ws_udot_limit(&q, 0.0, x, y), P - q.kappa * q.eta, 1e-15),
+          "udot* at phi = 0");
+    CHECK(close_rel(ws_uphidot_limit(&q, 0.0, x, y), Q, 1e-15), "uphidot* at phi = 0");
+    CHECK(close_rel(ws_udot_limit(&q, 1.57079632679489661923, x, y), Q - q.kappa, 1e-14),
+          "udot* at phi = pi/2");
+}
+
+static void test_rolling_exit(void)
+{
+    const ws_normalized q = {1.0, 3.0, 1.5, 1.5, 1.0, 1.0};
+    double a1, a2, am;
+    ws_amplitude_limits(&q, q.omega, &a1, &a2, &am);
+    /* Below A_max the orbit never leaves. */
+    double t, xe, ye;
+    ws_rolling_exit(&q, 0.0, 0.9 * am, &t, &xe, &ye);
+    CHECK(isinf(t), "no exit below A_max");
+    /* Above it the exit point lies on (12), and the exact flow reaches it. */
+    const double x0 = 0.0, y0 = 1.3 * am;
+    ws_rolling_exit(&q, x0, y0, &t, &xe, &ye);
+    CHECK(isfinite(t) && t >= 0.0, "exit time finite");
+    const double K = q.kappa * q.eta;
+    CHECK(fabs(ws_slip_function(&q, xe, ye)) < 1e-12 * K * K, "exit on the ellipse");
+    double x = x0, y = y0;
+    ws_rolling_advance(&q, t, &x, &y);
+    CHECK(fabs(x - xe) < 1e-12 && fabs(y - ye) < 1e-12, "flow reaches exit point");
+    /* A little earlier the point is still inside. */
+    x = x0; y = y0;
+    ws_rolling_advance(&q, t * (1.0 - 1e-6), &x, &y);
+    CHECK(t == 0.0 || ws_slip_function(&q, x, y) < 0.0, "inside before exit");
+}
+
+static void test_fields(void)
+{
+    ws_wheelset p = default_wheelset();
+    ws_normalized q;
+    ws_normalize(&p, &q);
+    double z[4] = {0.0, 0.0, 0.01, 0.02}, dz[4];
+    ws_slipping_rhs(&q, z, dz);
+    CHECK(isnan(dz[0]) && isnan(dz[1]), "slipping field undefined on Sigma");
+    CHECK(isfinite(dz[2]) && isfinite(dz[3]), "kinematics defined on Sigma");
+    /* tanh creep tends to linear creep at small creep velocity. */
+    double fl_x, fl_y, ft_x, ft_y;
+    ws_creep_forces(&p, WS_CREEP_LINEAR, 1e-9, -2e-9, &fl_x, &fl_y);
+    ws_creep_forces(&p, WS_CREEP_TANH, 1e-9, -2e-9, &ft_x, &ft_y);
+    CHECK(close_rel(fl_x, ft_x, 1e-10) && close_rel(fl_y, ft_y, 1e-10),
+          "tanh -> linear at small creep");
+    /* ... and to Coulomb at large creep: |F| -> C. */
+    ws_creep_forces(&p, WS_CREEP_TANH, 3.0, 4.0, &ft_x, &ft_y);
+    CHECK(close_rel(ft_x, -p.C * 0.6, 1e-12) && close_rel(ft_y, -p.C * 0.8, 1e-12),
+          "tanh -> Coulomb at large creep");
+    /* The physical equations map onto eq (6) for Coulomb-saturated creep. */
+    double s[4] = {0.004, 0.001, 0.5, -0.3}, ds[4], zz[4], dzz[4];
+    ws_to_normalized_state(&p, s, zz);
+    ws_creep_rhs(&p, WS_CREEP_TANH, s, ds);
+    ws_slipping_rhs(&q, zz, dzz);
+    /* dz[2] = b dpsi' relation: x' = b psi' must agree exactly. */
+    CHECK(close_rel(p.b * ds[1], dzz[2], 1e-12), "x' agrees");
+    CHECK(close_rel(ds[0], dzz[3], 1e-12), "y' agrees");
+}
+
+int main(void)
+{
+    test_params();
+    test_closed_forms();
+    test_limits();
+    test_rolling_exit();
+    test_fields();
+    if (failures) {
+        printf("%d failed\n", failures);
+        return 1;
+    }
+    printf("test_core: all checks passed\n");
+    return 0;
+}

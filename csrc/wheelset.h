@@ -1,0 +1,158 @@
+/*
+ * wheelset.h -- the public C API of the wheelset core.
+ *
+ * The model is Antali & Stepan's railway wheelset on straight track with
+ * Coulomb friction (see MODEL.md; equation numbers are the poster's).
+ * Everything here is pure C11: no Python, no global state, every function
+ * reentrant.  All exported symbols start with "ws_".
+ *
+ * Conventions
+ *   - Functions that can fail return an int status (WS_OK == 0) and write
+ *     their results through caller-owned pointers.
+ *   - Pointwise functions of valid parameters cannot fail; they return the
+ *     value directly and propagate NaN like the C math library does.
+ *   - Normalised state z = (u_x, u_y, x, y); physical state
+ *     s = (y, psi, dy/dt, dpsi/dt).
+ */
+#ifndef WS_WHEELSET_H
+#define WS_WHEELSET_H
+
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Status codes.  Keep in step with the table in module.c. */
+typedef enum {
+    WS_OK = 0,
+    WS_EPARAM = 1,     /* a parameter is out of its domain */
+    WS_ENOMEM = 2,     /* an allocation failed */
+    WS_EARG = 3        /* an argument (not a parameter) is invalid */
+} ws_status;
+
+/* Indices of the physical parameters, in the order of ws_wheelset and of
+ * the Python dataclass Wheelset(m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v). */
+enum {
+    WS_P_M, WS_P_J, WS_P_B, WS_P_R, WS_P_H, WS_P_SY, WS_P_SPSI,
+    WS_P_C, WS_P_KX, WS_P_KY, WS_P_V, WS_NPHYS
+};
+
+/* Indices of the normalised parameters (Table 2), in the order of
+ * ws_normalized and of Normalized(omega, lam, eta, alpha_x, alpha_y, kappa). */
+enum { WS_Q_OMEGA, WS_Q_LAM, WS_Q_ETA, WS_Q_AX, WS_Q_AY, WS_Q_KAPPA, WS_NNORM };
+
+/* Physical parameters, SI units. */
+typedef struct {
+    double m;      /* mass [kg] */
+    double J;      /* yaw moment of inertia [kg m^2] */
+    double b;      /* half track width [m] */
+    double r;      /* rolling radius [m] */
+    double h;      /* equivalent conicity [-] */
+    double s_y;    /* lateral stiffness [N/m] */
+    double s_psi;  /* yaw stiffness [N m/rad] */
+    double C;      /* Coulomb friction force per wheel [N] */
+    double k_x;    /* longitudinal creep coefficient (Kalker f11) [N] */
+    double k_y;    /* lateral creep coefficient (Kalker f22) [N] */
+    double v;      /* speed [m/s] */
+} ws_wheelset;
+
+/* Normalised parameters, Table 2. */
+typedef struct {
+    double omega;    /* kinematic angular frequency v sqrt(h/(b r)) [rad/s] */
+    double lam;      /* geometric factor sqrt(r/(h b)) [-] */
+    double eta;      /* inertia factor m b^2 / J [-] */
+    double alpha_x;  /* yaw natural frequency sqrt(s_psi/J) [rad/s] */
+    double alpha_y;  /* lateral natural frequency sqrt(s_y/m) [rad/s] */
+    double kappa;    /* normalised friction 2 C / m [m/s^2] */
+} ws_normalized;
+
+/* Creep force models of eqs (3) and (4). */
+typedef enum { WS_CREEP_LINEAR = 0, WS_CREEP_TANH = 1 } ws_creep_model;
+
+/* ---- parameters (params.c) -------------------------------------------- */
+
+/* Load a ws_wheelset from WS_NPHYS doubles spaced `stride` bytes apart. */
+void ws_wheelset_load(ws_wheelset *p, const char *data, ptrdiff_t stride);
+/* Load a ws_normalized from WS_NNORM doubles spaced `stride` bytes apart. */
+void ws_normalized_load(ws_normalized *q, const char *data, ptrdiff_t stride);
+
+/* Check physical parameters: all finite and positive.  On failure returns
+ * WS_EPARAM and, if bad_field is not NULL, stores the WS_P_* index. */
+int ws_wheelset_check(const ws_wheelset *p, int *bad_field);
+/* Check normalised parameters: finite, omega >= 0, the others > 0. */
+int ws_normalized_check(const ws_normalized *q, int *bad_field);
+
+/* Table 2: normalise p into q.  Returns WS_EPARAM (and leaves q untouched)
+ * when p fails ws_wheelset_check. */
+int ws_normalize(const ws_wheelset *p, ws_normalized *q);
+
+/* ---- closed forms (closed_form.c) ------------------------------------- */
+
+/* Slip function, eq (12) left minus right side:
+ *   (alpha_x^2-omega^2)^2 x^2 + eta^2 (alpha_y^2-omega^2)^2 y^2 - kappa^2 eta^2.
+ * Negative strictly inside the slip ellipse, where pure rolling holds. */
+double ws_slip_function(const ws_normalized *q, double x, double y);
+
+/* Amplitude limits, eq (13), at angular frequency omega (which overrides
+ * q->omega):  A_1 = kappa eta lam / |alpha_x^2 - omega^2|,
+ *             A_2 = kappa / |alpha_y^2 - omega^2|,  A_max = min(A_1, A_2).
+ * A resonance (zero denominator) gives +inf without raising FP flags. */
+void ws_amplitude_limits(const ws_normalized *q, double omega,
+                         double *A_1, double *A_2, double *A_max);
+
+/* Crossover frequencies, eq (14), where A_1 = A_2.  NaN where the radicand
+ * is not positive and finite (omega_II is absent when
+ * alpha_x^2 > eta lam alpha_y^2 and eta lam > 1). */
+void ws_crossover_frequencies(const ws_normalized *q,
+                              double *omega_I, double *omega_II);
+
+/* Regime of Figure 4: 1 if alpha_x^2 > eta lam alpha_y^2 (left panel),
+ * 2 if eta lam alpha_y^2 >= alpha_x^2 > alpha_y^2 (middle),
+ * 3 if alpha_y^2 >= alpha_x^2 (right). */
+int ws_regime(const ws_normalized *q);
+
+/* Limits on Sigma approached from direction phi, eqs (11) and (10):
+ *   udot*    = P cos phi + Q sin phi - kappa (eta cos^2 phi + sin^2 phi)
+ *   uphidot* = Q cos phi - P sin phi + kappa (eta - 1) sin phi cos phi
+ * with P = -(alpha_x^2 - omega^2) x, Q = -(alpha_y^2 - omega^2) y. */
+double ws_udot_limit(const ws_normalized *q, double phi, double x, double y);
+double ws_uphidot_limit(const ws_normalized *q, double phi, double x, double y);
+
+/* Rolling exit, eqs (7), (8), (12): a rolling orbit started at (x0, y0)
+ * leaves the slip ellipse (12) after time *t_exit at (*x_exit, *y_exit).
+ * *t_exit = 0 if (x0, y0) is already outside (12) or on it and leaving;
+ * +inf (and the exit point NaN) if the orbit never leaves (A <= A_max, or
+ * omega == 0).  The time is exact: the root of a trigonometric equation. */
+void ws_rolling_exit(const ws_normalized *q, double x0, double y0,
+                     double *t_exit, double *x_exit, double *y_exit);
+
+/* Exact rolling flow, eq (7): advance (x, y) by time t in place. */
+void ws_rolling_advance(const ws_normalized *q, double t, double *x, double *y);
+
+/* ---- vector fields (fields.c) ----------------------------------------- */
+
+/* Slipping dynamics, eq (6).  At u = 0 exactly the field is set-valued;
+ * dz[0] and dz[1] are then NaN. */
+void ws_slipping_rhs(const ws_normalized *q, const double z[4], double dz[4]);
+
+/* Rolling dynamics, eq (7): (0, 0, -(omega/lam) y, lam omega x). */
+void ws_rolling_rhs(const ws_normalized *q, const double z[4], double dz[4]);
+
+/* Creep forces (F_x, F_y) [N] at creep velocities (u_x, u_y) [m/s] for the
+ * linear model (4) or the tanh model (3).  Regular at u = 0. */
+void ws_creep_forces(const ws_wheelset *p, ws_creep_model model,
+                     double u_x, double u_y, double *F_x, double *F_y);
+
+/* Physical equations of motion (1)-(3), s = (y, psi, dy, dpsi). */
+void ws_creep_rhs(const ws_wheelset *p, ws_creep_model model,
+                  const double s[4], double ds[4]);
+
+/* Physical state -> normalised state:
+ * z = (b dpsi + v h/r y, dy - v psi, b psi, y), eq (2) and Table 2. */
+void ws_to_normalized_state(const ws_wheelset *p, const double s[4], double z[4]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif /* WS_WHEELSET_H */

@@ -1,0 +1,19 @@
+"""Build of the compiled core, wheelset._core. Metadata lives in pyproject.toml."""
+import numpy
+from setuptools import Extension, setup
+
+CORE_SOURCES = ["params.c", "closed_form.c", "fields.c"]
+
+setup(
+    ext_modules=[
+        Extension(
+            "wheelset._core",
+            sources=["csrc/module.c"] + [f"csrc/{name}" for name in CORE_SOURCES],
+            depends=["csrc/wheelset.h"],
+            include_dirs=["csrc", numpy.get_include()],
+            define_macros=[("NPY_TARGET_VERSION", "NPY_1_23_API_VERSION")],
+            extra_compile_args=["-std=c11", "-Wall", "-Wextra", "-ffp-contract=off"],
+            libraries=["m"],
+        )
+    ]
+)

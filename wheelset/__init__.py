@@ -1,0 +1,19 @@
+"""wheelset: nonsmooth dynamics of a railway wheelset with Coulomb friction.
+
+The model is Antali & Stepan's poster "Oscillations of railway wheelsets with
+discontinuous model of the contact forces"; equation numbers in docstrings
+are the poster's.  The numerics live in a C core (``wheelset._core``).
+"""
+from .params import Normalized, Wheelset
+from .analysis import (amplitude_limits, crossover_frequencies, regime,
+                       rolling_exit, slip_function, udot_limit, uphidot_limit)
+from .fields import creep_rhs, rolling_rhs, slipping_rhs, to_normalized_state
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Wheelset", "Normalized",
+    "slip_function", "amplitude_limits", "crossover_frequencies", "regime",
+    "udot_limit", "uphidot_limit", "rolling_exit",
+    "slipping_rhs", "rolling_rhs", "creep_rhs", "to_normalized_state",
+]

@@ -1,0 +1,116 @@
+"""Closed-form results of the poster, eqs (10)-(14), as NumPy ufuncs.
+
+Each function broadcasts its array arguments like a NumPy ufunc (scalars in,
+scalars out), accepts anything NumPy can cast safely to float64, and is
+computed by the C core with the GIL released.  ``q`` is a
+:class:`~wheelset.Normalized` (a :class:`~wheelset.Wheelset` is normalised
+first).
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._args import call_ufunc, normalized_vector
+
+ArrayLike = Any
+
+
+def slip_function(q: Any, x: ArrayLike, y: ArrayLike, *, out: Any = None) -> Any:
+    """Slip function, eq (12): left minus right side.
+
+    ``(alpha_x^2 - omega^2)^2 x^2 + eta^2 (alpha_y^2 - omega^2)^2 y^2 - kappa^2 eta^2``
+    in [m^2/s^4 ... units of (kappa eta)^2]; negative strictly inside the slip
+    ellipse, where a rolling state has only attracting directions.
+
+    Parameters
+    ----------
+    q : Normalized
+    x : array_like, normalised yaw ``b psi`` [m]
+    y : array_like, lateral displacement [m]
+    """
+    return call_ufunc(_core.slip_function, normalized_vector(q),
+                      [("x", x, 0), ("y", y, 0)], out)
+
+
+def amplitude_limits(q: Any, omega: ArrayLike = None) -> tuple[Any, Any, Any]:
+    """Largest rolling amplitudes, eq (13): ``(A_1, A_2, A_max)`` [m].
+
+    ``A_1 = kappa eta lam / |alpha_x^2 - omega^2|``,
+    ``A_2 = kappa / |alpha_y^2 - omega^2|``, ``A_max = min(A_1, A_2)``: a
+    rolling orbit (8) of amplitude ``A <= A_max`` never slips.  ``+inf`` at
+    the resonances ``omega = alpha_x`` (A_1) and ``omega = alpha_y`` (A_2).
+
+    Parameters
+    ----------
+    q : Normalized
+    omega : array_like, optional
+        Angular frequencies [rad/s] overriding ``q.omega``, so that one call
+        gives the whole curve of Figure 4.
+    """
+    vec = normalized_vector(q)
+    if omega is None:
+        omega = vec[0]
+    return call_ufunc(_core.amplitude_limits, vec, [("omega", omega, 0)])
+
+
+def crossover_frequencies(q: Any) -> tuple[float, float]:
+    """Crossover frequencies, eq (14): ``(omega_I, omega_II)`` [rad/s].
+
+    Where ``A_1 = A_2``; ``nan`` where one does not exist (``omega_II`` is
+    absent when ``alpha_x^2 > eta lam alpha_y^2``).
+    """
+    w1, w2 = _core.crossover_frequencies(normalized_vector(q))
+    return float(w1), float(w2)
+
+
+def regime(q: Any) -> int:
+    """Panel of the poster's Figure 4 that ``q`` belongs to.
+
+    1: ``alpha_x^2 > eta lam alpha_y^2``; 2: ``eta lam alpha_y^2 >= alpha_x^2 >
+    alpha_y^2``; 3: ``alpha_y^2 >= alpha_x^2``.
+    """
+    return int(_core.regime(normalized_vector(q)))
+
+
+def udot_limit(q: Any, phi: ArrayLike, x: ArrayLike, y: ArrayLike, *,
+               out: Any = None) -> Any:
+    """Limit of the creep acceleration ``du/dt`` on Sigma, eq (11) [m/s^2].
+
+    ``udot*(phi) = P cos phi + Q sin phi - kappa (eta cos^2 phi + sin^2 phi)``
+    with ``P = -(alpha_x^2 - omega^2) x``, ``Q = -(alpha_y^2 - omega^2) y``,
+    approaching the rolling point ``(x, y)`` from direction ``phi`` [rad].
+    Negative: attracting; positive: repelling.
+    """
+    return call_ufunc(_core.udot_limit, normalized_vector(q),
+                      [("phi", phi, 0), ("x", x, 0), ("y", y, 0)], out)
+
+
+def uphidot_limit(q: Any, phi: ArrayLike, x: ArrayLike, y: ArrayLike, *,
+                  out: Any = None) -> Any:
+    """Limit of ``u dphi/dt`` on Sigma, eq (10) [m/s^2].
+
+    ``uphidot*(phi) = Q cos phi - P sin phi + kappa (eta - 1) sin phi cos phi``;
+    its roots are the invariant (limit) directions.
+    """
+    return call_ufunc(_core.uphidot_limit, normalized_vector(q),
+                      [("phi", phi, 0), ("x", x, 0), ("y", y, 0)], out)
+
+
+def rolling_exit(q: Any, x: ArrayLike, y: ArrayLike) -> tuple[Any, Any, Any]:
+    """When and where a rolling orbit (7) started at ``(x, y)`` meets (12).
+
+    Returns ``(t, x_exit, y_exit)``: the exact time [s] (root of a
+    trigonometric equation, not an integration) until the orbit leaves the
+    slip ellipse, and the exit point [m] (the poster's red crosses, Figure 3).
+    ``t = 0`` if the start is already outside; ``t = inf`` and a ``nan`` point
+    if the orbit never leaves (amplitude ``<= A_max``).
+    """
+    return call_ufunc(_core.rolling_exit, normalized_vector(q),
+                      [("x", x, 0), ("y", y, 0)])
+
+
+__all__ = ["slip_function", "amplitude_limits", "crossover_frequencies", "regime",
+           "udot_limit", "uphidot_limit", "rolling_exit"]

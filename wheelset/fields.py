@@ -1,0 +1,56 @@
+"""Vector fields of the model: eqs (6), (7) and (1)-(4).
+
+The state is the last axis of the array (any leading shape); the result has
+the shape of the broadcast input.  Computed by the C core as generalized
+ufuncs with the GIL released.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+from . import _core
+from ._args import call_ufunc, creep_model, normalized_vector, wheelset_vector
+
+
+def slipping_rhs(q: Any, z: Any, *, out: Any = None) -> Any:
+    """Slipping dynamics with Coulomb friction, eq (6).
+
+    ``z = (u_x, u_y, x, y)`` [m/s, m/s, m, m], shape ``(..., 4)``; returns
+    ``dz/dt``.  On Sigma (``u_x = u_y = 0``) the force direction is undefined
+    and the first two components are ``nan``.
+    """
+    return call_ufunc(_core.slipping_rhs, normalized_vector(q), [("z", z, 4)], out)
+
+
+def rolling_rhs(q: Any, z: Any, *, out: Any = None) -> Any:
+    """Pure-rolling dynamics, eq (7): ``(0, 0, -(omega/lam) y, lam omega x)``."""
+    return call_ufunc(_core.rolling_rhs, normalized_vector(q), [("z", z, 4)], out)
+
+
+def creep_rhs(p: Any, s: Any, model: str = "tanh", *, out: Any = None) -> Any:
+    """Physical equations of motion (1)-(2) with a smooth creep model.
+
+    Parameters
+    ----------
+    p : Wheelset
+    s : array_like, shape ``(..., 4)``
+        ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
+    model : ``"linear"`` (eq 4) or ``"tanh"`` (eq 3)
+
+    Returns ``ds/dt`` [m/s, rad/s, m/s^2, rad/s^2].
+    """
+    ufunc = (_core.creep_rhs_linear if creep_model(model) == "linear"
+             else _core.creep_rhs_tanh)
+    return call_ufunc(ufunc, wheelset_vector(p), [("s", s, 4)], out)
+
+
+def to_normalized_state(p: Any, s: Any, *, out: Any = None) -> Any:
+    """Physical state to normalised state, eq (2) and Table 2.
+
+    ``z = (b dpsi + v h/r y, dy - v psi, b psi, y)``; ``s`` has shape
+    ``(..., 4)``.  Time is not rescaled.
+    """
+    return call_ufunc(_core.to_normalized_state, wheelset_vector(p), [("s", s, 4)], out)
+
+
+__all__ = ["slipping_rhs", "rolling_rhs", "creep_rhs", "to_normalized_state"]

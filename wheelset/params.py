@@ -1,0 +1,142 @@
+"""Parameter sets: the physical wheelset and its normalised form (Table 2)."""
+from __future__ import annotations
+
+import numbers
+from dataclasses import dataclass, fields
+from typing import Any
+
+import numpy as np
+
+from . import _core
+
+
+def _coerce_fields(obj: Any) -> None:
+    """Turn every field into a float, refusing what is not a real number."""
+    cls = type(obj).__name__
+    for f in fields(obj):
+        value = getattr(obj, f.name)
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise TypeError(
+                f"{cls}.{f.name} must be a real number, got {type(value).__name__}"
+            )
+        object.__setattr__(obj, f.name, float(value))
+
+
+@dataclass(frozen=True)
+class Wheelset:
+    """Physical parameters of the wheelset, SI units (the poster's Table 1).
+
+    Fields
+    ------
+    m : mass [kg]
+    J : yaw moment of inertia [kg m^2]
+    b : half track width (half the contact-point spacing) [m]
+    r : rolling radius [m]
+    h : equivalent conicity [-]
+    s_y : lateral suspension stiffness [N/m]
+    s_psi : yaw suspension stiffness [N m/rad]
+    C : Coulomb friction force per wheel, ``mu * N`` [N]
+    k_x, k_y : creep coefficients (Kalker's f11, f22) [N]
+    v : speed [m/s]
+
+    All must be finite and positive; a bad value raises ``ValueError`` (or
+    ``TypeError`` for a non-number) naming the field.
+    """
+
+    m: float
+    J: float
+    b: float
+    r: float
+    h: float
+    s_y: float
+    s_psi: float
+    C: float
+    k_x: float
+    k_y: float
+    v: float
+
+    def __post_init__(self) -> None:
+        _coerce_fields(self)
+        bad = _core.check_wheelset(*self.values())
+        if bad is not None:
+            raise ValueError(
+                f"Wheelset.{bad} must be finite and positive, got {getattr(self, bad)!r}"
+            )
+
+    @classmethod
+    def default(cls) -> "Wheelset":
+        """The default wheelset of MODEL.md section 8.
+
+        Sources (figures only):
+
+        - ``m = 1420 kg``, ``J = 751 kg m^2``: a metro trailer-car wheelset,
+          Hindawi Math. Probl. Eng. 2020, art. 1584624, Table 6;
+        - ``r = 0.43 m``: Huo & Dai, Shock and Vibration 2019, 2015465, Table 1;
+        - ``b = 0.7465 m``: half the contact-point spacing of standard gauge
+          (1.493 m);
+        - ``h = 0.1``: a typical equivalent conicity;
+        - ``k_x = 10.0e6 N``, ``k_y = 9.4e6 N``: Kalker's f11, f22 for the
+          Cooperrider / Kaas-Petersen contact ellipse a = 6.578 mm,
+          b = 3.934 mm, G = 8.08e10 Pa;
+        - ``C = 21e3 N``: friction coefficient 0.3 at 70 kN wheel load;
+        - ``v = 30 m/s``;
+        - ``s_y = 1.0e6 N/m``, ``s_psi = 1.0e6 N m/rad``: an assumed
+          effective suspension, which puts the set in the middle regime of
+          the poster's Figure 4.
+        """
+        return cls(m=1420.0, J=751.0, b=0.7465, r=0.43, h=0.1, s_y=1.0e6,
+                   s_psi=1.0e6, C=21e3, k_x=10.0e6, k_y=9.4e6, v=30.0)
+
+    def values(self) -> tuple[float, ...]:
+        """The fields as a tuple, in declaration order."""
+        return (self.m, self.J, self.b, self.r, self.h, self.s_y, self.s_psi,
+                self.C, self.k_x, self.k_y, self.v)
+
+    def normalized(self) -> "Normalized":
+        """The normalised parameters of Table 2 (computed by the C core)."""
+        vec = _core.normalize(np.array(self.values(), dtype=np.float64))
+        return Normalized(*(float(x) for x in vec))
+
+    def omega_per_speed(self) -> float:
+        """``omega / v = sqrt(h/(b r))`` [rad/m]: omega is proportional to v."""
+        return self.normalized().omega / self.v
+
+
+@dataclass(frozen=True)
+class Normalized:
+    """Normalised parameters of the Coulomb model, the poster's Table 2.
+
+    Fields
+    ------
+    omega : kinematic angular frequency ``v sqrt(h/(b r))`` [rad/s], >= 0
+    lam : geometric factor ``sqrt(r/(h b))`` [-]
+    eta : inertia factor ``m b^2 / J`` [-]
+    alpha_x : yaw natural frequency ``sqrt(s_psi/J)`` [rad/s]
+    alpha_y : lateral natural frequency ``sqrt(s_y/m)`` [rad/s]
+    kappa : normalised friction ``2 C / m`` [m/s^2]
+
+    All finite, ``omega >= 0`` and the others positive; a bad value raises
+    ``ValueError`` (or ``TypeError``) naming the field.
+    """
+
+    omega: float
+    lam: float
+    eta: float
+    alpha_x: float
+    alpha_y: float
+    kappa: float
+
+    def __post_init__(self) -> None:
+        _coerce_fields(self)
+        bad = _core.check_normalized(*self.values())
+        if bad is not None:
+            rule = "finite and >= 0" if bad == "omega" else "finite and positive"
+            raise ValueError(f"Normalized.{bad} must be {rule}, got {getattr(self, bad)!r}")
+
+    def values(self) -> tuple[float, ...]:
+        """The fields as a tuple, in declaration order."""
+        return (self.omega, self.lam, self.eta, self.alpha_x, self.alpha_y, self.kappa)
+
+
+__all__ = ["Wheelset", "Normalized"]
+
