@@ -1,0 +1,121 @@
+"""Independent NumPy formulas of the model, written from MODEL.md / the poster.
+
+These are the test oracles: none of them calls the package's numerics.
+"""
+import numpy as np
+
+
+def table2(m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v):
+    """Normalised parameters (omega, lam, eta, alpha_x, alpha_y, kappa)."""
+    return (v * np.sqrt(h / (b * r)), np.sqrt(r / (h * b)), m * b**2 / J,
+            np.sqrt(s_psi / J), np.sqrt(s_y / m), 2 * C / m)
+
+
+def slip(q, x, y):
+    om, lam, eta, ax, ay, ka = q
+    return (ax**2 - om**2) ** 2 * x**2 + eta**2 * (ay**2 - om**2) ** 2 * y**2 - ka**2 * eta**2
+
+
+def amplitudes(q, omega):
+    om, lam, eta, ax, ay, ka = q
+    with np.errstate(divide="ignore"):
+        a1 = ka * eta * lam / np.abs(ax**2 - omega**2)
+        a2 = ka / np.abs(ay**2 - omega**2)
+    return a1, a2, np.minimum(a1, a2)
+
+
+def PQ(q, x, y):
+    om, lam, eta, ax, ay, ka = q
+    return -(ax**2 - om**2) * x, -(ay**2 - om**2) * y
+
+
+def udot(q, phi, x, y):
+    P, Q = PQ(q, x, y)
+    eta, ka = q[2], q[5]
+    return P * np.cos(phi) + Q * np.sin(phi) - ka * (eta * np.cos(phi) ** 2 + np.sin(phi) ** 2)
+
+
+def uphidot(q, phi, x, y):
+    P, Q = PQ(q, x, y)
+    eta, ka = q[2], q[5]
+    return Q * np.cos(phi) - P * np.sin(phi) + ka * (eta - 1) * np.sin(phi) * np.cos(phi)
+
+
+def slipping(q, z):
+    om, lam, eta, ax, ay, ka = q
+    ux, uy, x, y = np.moveaxis(np.asarray(z, dtype=float), -1, 0)
+    u = np.hypot(ux, uy)
+    return np.stack([
+        -(ax**2 - om**2) * x + om / lam * uy - eta * ka * ux / u,
+        -(ay**2 - om**2) * y - lam * om * ux - ka * uy / u,
+        ux - om / lam * y,
+        uy + lam * om * x,
+    ], axis=-1)
+
+
+def rolling(q, z):
+    om, lam = q[0], q[1]
+    ux, uy, x, y = np.moveaxis(np.asarray(z, dtype=float), -1, 0)
+    return np.stack([0 * x, 0 * x, -om / lam * y, lam * om * x], axis=-1)
+
+
+def rolling_solution(q, x0, y0, t):
+    """Exact solution of eq (7) (MODEL.md section 3)."""
+    om, lam = q[0], q[1]
+    c, s = np.cos(om * t), np.sin(om * t)
+    return x0 * c - y0 / lam * s, y0 * c + lam * x0 * s
+
+
+def creep(p, s, model):
+    """Eqs (1)-(4) in physical units; p is the 11-tuple of Wheelset fields."""
+    m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v = p
+    y, psi, dy, dpsi = np.moveaxis(np.asarray(s, dtype=float), -1, 0)
+    ux = b * dpsi + v * h / r * y
+    uy = dy - v * psi
+    if model == "linear":
+        Fx, Fy = -k_x * ux / v, -k_y * uy / v
+    else:
+        u = np.hypot(ux, uy)
+        Fx = -C * ux / u * np.tanh(k_x * u / (C * v))
+        Fy = -C * uy / u * np.tanh(k_y * u / (C * v))
+    return np.stack([dy, dpsi, (-s_y * y + 2 * Fy) / m, (-s_psi * psi + 2 * b * Fx) / J], axis=-1)
+
+
+def to_z(p, s):
+    m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v = p
+    y, psi, dy, dpsi = np.moveaxis(np.asarray(s, dtype=float), -1, 0)
+    return np.stack([b * dpsi + v * h / r * y, dy - v * psi, b * psi, y], axis=-1)
+
+
+def random_normalized(rng, regime=None):
+    """Random Table 2 parameters; regime 1, 2, 3 of Figure 4 or any."""
+    while True:
+        lam = rng.uniform(2, 10)
+        eta = rng.uniform(1, 10)
+        ay = rng.uniform(0.5, 5)
+        ax = rng.uniform(0.5, 5) * np.sqrt(eta * lam)
+        om = rng.uniform(0, 10)
+        ka = rng.uniform(0.1, 5)
+        r = 1 if ax**2 > eta * lam * ay**2 else (2 if ax**2 > ay**2 else 3)
+        if regime is None or r == regime:
+            return (om, lam, eta, ax, ay, ka)
+
+
+def random_wheelset(rng):
+    """Random physical parameters around the default wheelset."""
+    base = np.array([1420.0, 751.0, 0.7465, 0.43, 0.1, 1.0e6, 1.0e6, 21e3, 10.0e6, 9.4e6, 30.0])
+    return tuple(base * rng.uniform(0.3, 3.0, size=base.size))
+
+
+def creep_scale(p, s, model):
+    """Sum of the magnitudes of the terms of eqs (1)-(4): a fair error scale."""
+    m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v = p
+    y, psi, dy, dpsi = np.moveaxis(np.abs(np.asarray(s, dtype=float)), -1, 0)
+    ux = b * dpsi + v * h / r * y
+    uy = dy + v * psi
+    if model == "linear":
+        Fx, Fy = k_x * ux / v, k_y * uy / v
+    else:
+        Fx = np.minimum(C, k_x * ux / v)
+        Fy = np.minimum(C, k_y * uy / v)
+    return np.stack([dy, dpsi, (s_y * y + 2 * Fy) / m, (s_psi * psi + 2 * b * Fx) / J], axis=-1)
