@@ -18,3 +18,14 @@ clean:
 	rm -f tests/test_core
 
 .PHONY: test valgrind clean
+
+# Every exported symbol of the core carries the ws_ prefix.
+check-symbols: $(CORE) wheelset.h
+	@tmp=$$(mktemp -d); \
+	for f in $(CORE); do $(CC) $(CFLAGS) -I. -c $$f -o $$tmp/$${f%.c}.o || exit 1; done; \
+	bad=$$(nm -g --defined-only $$tmp/*.o | awk 'NF==3 {print $$3}' | grep -v '^ws_'); \
+	rm -rf $$tmp; \
+	if [ -n "$$bad" ]; then echo "symbols without ws_ prefix: $$bad"; exit 1; fi; \
+	echo "check-symbols: all exported symbols start with ws_"
+
+.PHONY: check-symbols

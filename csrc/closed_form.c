@@ -1,4 +1,5 @@
 /* closed_form.c -- the poster's closed-form results, eqs (7)-(14). */
+#include <float.h>
 #include <math.h>
 
 #include "wheelset.h"
@@ -123,8 +124,11 @@ void ws_rolling_exit(const ws_normalized *q, double x0, double y0,
         *y_exit = y0;
         return;
     }
-    /* Never leaves: the whole orbit lies inside or on (12), or no motion. */
-    if (A2 * (p > r ? p : r) <= K2 || q->omega == 0.0) return;
+    /* Never leaves: the whole orbit lies inside or on (12), or no motion.
+     * A few ulps of slack so that A = A_max, itself rounded, counts as
+     * touching (12) rather than crossing it. */
+    if (A2 * (p > r ? p : r) <= K2 * (1.0 + 8.0 * DBL_EPSILON) || q->omega == 0.0)
+        return;
 
     double c = (2.0 * K2 / A2 - (p + r)) / (p - r);
     if (c > 1.0) c = 1.0;

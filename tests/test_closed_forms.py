@@ -168,3 +168,14 @@ def test_rolling_exit_below_a_max_never(rng):
         A = a_max * rng.uniform(0, 0.999999, 10)
         t, xe, ye = ws.rolling_exit(q, A * np.cos(th) / qt[1], A * np.sin(th))
         assert np.all(np.isinf(t)) and np.all(np.isnan(xe))
+
+
+def test_rolling_exit_at_exactly_a_max_is_never(rng):
+    """The orbit of amplitude A_max touches (12) and rolls on (MODEL.md 6)."""
+    for _ in range(200):
+        qt = random_normalized(rng)
+        q = ws.Normalized(*qt)
+        a_max = ws.amplitude_limits(q)[2]
+        th = rng.uniform(0, 2 * np.pi)
+        t, _, _ = ws.rolling_exit(q, a_max * np.cos(th) / qt[1], a_max * np.sin(th))
+        assert np.isinf(t)

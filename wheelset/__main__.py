@@ -1,0 +1,30 @@
+"""Command line: ``python -m wheelset report [--out DIR] [--speed V ...]``."""
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import Optional, Sequence
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m wheelset",
+                                     description="Nonsmooth railway wheelset dynamics.")
+    sub = parser.add_subparsers(dest="command", required=True)
+    rep = sub.add_parser("report", help="write the poster's figures and key numbers "
+                                        "for the default wheelset")
+    rep.add_argument("--out", default="report", help="output directory (default: report)")
+    rep.add_argument("--speed", type=float, nargs="+", metavar="V",
+                     help="speeds [m/s] (default: the default wheelset's 30 m/s)")
+    args = parser.parse_args(argv)
+    if args.command == "report":
+        from .report import run
+
+        try:
+            run(out=args.out, speeds=args.speed)
+        except ValueError as exc:
+            parser.error(str(exc))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

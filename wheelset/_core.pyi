@@ -1,0 +1,28 @@
+"""Type stub of the compiled core, wheelset._core (see csrc/module.c)."""
+from typing import Optional
+
+import numpy as np
+
+NPHYS: int
+NNORM: int
+
+# Generalized ufuncs: the parameter vector is a core dimension, (6) for the
+# normalised set of Table 2, (11) for the physical one.
+slip_function: np.ufunc          # (6),(),()->()
+amplitude_limits: np.ufunc       # (6),()->(),(),()
+crossover_frequencies: np.ufunc  # (6)->(),()
+regime: np.ufunc                 # (6)->() int8
+udot_limit: np.ufunc             # (6),(),(),()->()
+uphidot_limit: np.ufunc          # (6),(),(),()->()
+rolling_exit: np.ufunc           # (6),(),()->(),(),()
+slipping_rhs: np.ufunc           # (6),(4)->(4)
+rolling_rhs: np.ufunc            # (6),(4)->(4)
+creep_rhs_linear: np.ufunc       # (11),(4)->(4)
+creep_rhs_tanh: np.ufunc         # (11),(4)->(4)
+to_normalized_state: np.ufunc    # (11),(4)->(4)
+normalize: np.ufunc              # (11)->(6)
+
+def check_wheelset(m: float, J: float, b: float, r: float, h: float, s_y: float,
+                   s_psi: float, C: float, k_x: float, k_y: float, v: float) -> Optional[str]: ...
+def check_normalized(omega: float, lam: float, eta: float, alpha_x: float,
+                     alpha_y: float, kappa: float) -> Optional[str]: ...

@@ -1,0 +1,243 @@
+"""Figures of the poster, one function each.
+
+Every function takes an optional matplotlib ``ax`` (a new figure is made if it
+is ``None``) and returns the axes, so notebooks and scripts can compose them.
+Lengths are drawn in millimetres, frequencies in rad/s, speeds in m/s.
+matplotlib is imported here only, never by ``import wheelset``.
+"""
+from __future__ import annotations
+
+from typing import Any, Iterable, Optional, Sequence
+
+import numpy as np
+
+from . import analysis
+from ._args import normalized_vector
+from .params import Normalized, Wheelset
+
+MM = 1e3  # metres to millimetres
+
+# One palette for every figure of the package.
+COLORS = {
+    "rolling": "#1a1a1a",      # valid rolling trajectories (Figure 3)
+    "virtual": "#a0522d",      # virtual, unrealised trajectories (brown, Figure 3)
+    "ellipse": "#1f5fbf",      # slip boundary (12) (blue)
+    "exit": "#d62728",         # exits from rolling (red crosses)
+    "A_1": "#2ca02c",
+    "A_2": "#9467bd",
+    "A_max": "#1a1a1a",
+    "region": "#9ecae1",       # shaded rolling region (Figure 4)
+    "speed": "#ff7f0e",
+}
+
+
+def _axes(ax: Any) -> Any:
+    if ax is not None:
+        return ax
+    import matplotlib.pyplot as plt
+
+    _, ax = plt.subplots(figsize=(6.0, 4.2), constrained_layout=True)
+    return ax
+
+
+def _as_normalized(q: Any) -> Normalized:
+    if isinstance(q, Wheelset):
+        return q.normalized()
+    normalized_vector(q)  # raises TypeError with the argument named
+    return q
+
+
+def amplitude_limits(
+    q: Any,
+    ax: Any = None,
+    *,
+    omega: Optional[np.ndarray] = None,
+    wheelset: Optional[Wheelset] = None,
+    speeds: Sequence[float] = (),
+    title: Optional[str] = None,
+) -> Any:
+    """The poster's Figure 4: ``A_max(omega)``, eq (13), with the rolling region.
+
+    Draws ``A_1`` and ``A_2`` (thin), ``A_max = min(A_1, A_2)`` (thick) with the
+    region ``A <= A_max`` shaded, the crossover frequencies ``omega_I``,
+    ``omega_II`` (14) and the resonances ``alpha_x``, ``alpha_y``.  With a
+    ``wheelset``, a second x-axis gives the speed [m/s] and ``speeds`` are
+    marked.
+
+    Parameters
+    ----------
+    q : Normalized or Wheelset
+    ax : matplotlib axes, optional
+    omega : array, optional
+        Angular frequencies [rad/s] to draw over; by default
+        ``0 .. 1.6 max(alpha_x, alpha_y)``.
+    wheelset : Wheelset, optional
+        Adds the speed axis (``omega`` is proportional to ``v``).
+    speeds : speeds [m/s] to mark (needs ``wheelset``).
+    """
+    ax = _axes(ax)
+    q = _as_normalized(q)
+    top = 1.6 * max(q.alpha_x, q.alpha_y)
+    w = np.linspace(0.0, top, 4001) if omega is None else np.asarray(omega, dtype=float)
+    a1, a2, am = analysis.amplitude_limits(q, w)
+    finite = am[np.isfinite(am)]
+    ymax = 1.25 * MM * float(finite.max()) if finite.size else 1.0
+    ax.fill_between(w, 0.0, am * MM, color=COLORS["region"], alpha=0.6, lw=0,
+                    label="rolling possible")
+    ax.plot(w, a1 * MM, color=COLORS["A_1"], lw=1.0, ls="--", label=r"$A_1$")
+    ax.plot(w, a2 * MM, color=COLORS["A_2"], lw=1.0, ls="--", label=r"$A_2$")
+    ax.plot(w, am * MM, color=COLORS["A_max"], lw=2.0, label=r"$A_{\max}$")
+    w_I, w_II = analysis.crossover_frequencies(q)
+    for value, name in ((w_I, r"$\omega_I$"), (w_II, r"$\omega_{II}$")):
+        if np.isfinite(value) and value <= w[-1]:
+            ax.axvline(value, color="0.4", lw=0.8, ls=":")
+            ax.annotate(name, (value, 0.97 * ymax), ha="center", va="top", fontsize=9,
+                        backgroundcolor="white")
+    for value, name in ((q.alpha_x, r"$\alpha_x$"), (q.alpha_y, r"$\alpha_y$")):
+        if value <= w[-1]:
+            ax.annotate(name, (value, 0.015 * ymax), ha="center", va="bottom", fontsize=9,
+                        color="0.25")
+    ax.set_xlim(w[0], w[-1])
+    ax.set_ylim(0.0, ymax)
+    ax.set_xlabel(r"angular frequency $\omega$ [rad/s]")
+    ax.set_ylabel(r"amplitude $A$ [mm]")
+    if wheelset is not None:
+        k = wheelset.omega_per_speed()
+        sec = ax.secondary_xaxis("top", functions=(lambda om: om / k, lambda v: v * k))
+        sec.set_xlabel(r"speed $v$ [m/s]")
+        for v in speeds:
+            ax.axvline(v * k, color=COLORS["speed"], lw=1.2)
+            ax.annotate(f"v = {v:g} m/s", (v * k, 0.5 * ymax), rotation=90, ha="right",
+                        va="center", fontsize=8, color=COLORS["speed"])
+    ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
+    if title:
+        ax.set_title(title, fontsize=10)
+    return ax
+
+
+def _ellipse_12(q: Normalized, n: int = 721) -> tuple[np.ndarray, np.ndarray]:
+    """Points of the slip ellipse (12): x = kappa eta cos t / |a_x|, y = kappa sin t / |a_y|."""
+    t = np.linspace(0.0, 2.0 * np.pi, n)
+    ax2 = abs(q.alpha_x**2 - q.omega**2)
+    ay2 = abs(q.alpha_y**2 - q.omega**2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return q.kappa * q.eta * np.cos(t) / ax2, q.kappa * np.sin(t) / ay2
+
+
+def rolling_phase_portrait(
+    q: Any,
+    ax: Any = None,
+    *,
+    amplitudes: Optional[Iterable[float]] = None,
+) -> Any:
+    """The poster's Figure 3: rolling ellipses (8) against the slip ellipse (12).
+
+    Rolling trajectories are solid where they are valid (inside (12)) and
+    dotted brown where they are virtual (outside); red crosses mark where a
+    rolling orbit reaches (12) and slipping begins (from
+    :func:`wheelset.rolling_exit`, exact).
+
+    Parameters
+    ----------
+    q : Normalized or Wheelset
+    amplitudes : amplitudes ``A`` [m] of the rolling ellipses; by default
+        three up to ``A_max`` and three between ``A_max`` and
+        ``max(A_1, A_2)``, the range in which an orbit crosses (12).
+    """
+    ax = _axes(ax)
+    q = _as_normalized(q)
+    a1, a2, a_max = (float(a) for a in analysis.amplitude_limits(q))
+    if amplitudes is None:
+        a_other = min(max(a1, a2), 4.0 * a_max)
+        amplitudes = np.concatenate([a_max * np.array([0.4, 0.7, 1.0]),
+                                     a_max * (a_other / a_max) ** np.array([0.3, 0.6, 0.9])])
+    ex, ey = _ellipse_12(q)
+    ax.plot(ex * MM, ey * MM, color=COLORS["ellipse"], lw=2.0, label="slip boundary (12)")
+    th = np.linspace(0.0, 2.0 * np.pi, 1441)
+    first_virtual = first_rolling = first_exit = True
+    for A in amplitudes:
+        x, y = A * np.cos(th) / q.lam, A * np.sin(th)
+        inside = analysis.slip_function(q, x, y) <= 0.0
+        xr, yr = np.where(inside, x, np.nan), np.where(inside, y, np.nan)
+        xv, yv = np.where(inside, np.nan, x), np.where(inside, np.nan, y)
+        ax.plot(xr * MM, yr * MM, color=COLORS["rolling"], lw=1.2,
+                label="rolling (7)" if first_rolling else None)
+        first_rolling = False
+        if not inside.all():
+            ax.plot(xv * MM, yv * MM, color=COLORS["virtual"], lw=1.0, ls=":",
+                    label="virtual (not realised)" if first_virtual else None)
+            first_virtual = False
+        if inside.any() and not inside.all():
+            # start from the innermost point of the orbit and from its antipode
+            i0 = int(np.argmin(analysis.slip_function(q, x, y)))
+            starts_x = np.array([x[i0], -x[i0]])
+            starts_y = np.array([y[i0], -y[i0]])
+            _, xe, ye = analysis.rolling_exit(q, starts_x, starts_y)
+            ax.plot(xe * MM, ye * MM, "x", color=COLORS["exit"], ms=9, mew=2.2,
+                    label="exit to slipping" if first_exit else None)
+            first_exit = False
+        # direction of motion, eq (7): x' = -(omega/lam) y, y' = lam omega x
+        k = 100
+        ax.annotate("", xy=(x[k + 8] * MM, y[k + 8] * MM), xytext=(x[k] * MM, y[k] * MM),
+                    arrowprops=dict(arrowstyle="->", color=COLORS["rolling"], lw=1.0))
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel(r"normalised yaw $x = b\psi$ [mm]")
+    ax.set_ylabel(r"lateral displacement $y$ [mm]")
+    ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
+    return ax
+
+
+# Example parameter sets for the three panels of Figure 4 (Table 2 values).
+REGIME_EXAMPLES = {
+    1: Normalized(omega=1.0, lam=3.0, eta=1.5, alpha_x=3.0, alpha_y=1.0, kappa=1.0),
+    2: Normalized(omega=1.0, lam=3.0, eta=1.5, alpha_x=1.6, alpha_y=1.0, kappa=1.0),
+    3: Normalized(omega=1.0, lam=3.0, eta=1.5, alpha_x=1.0, alpha_y=1.5, kappa=1.0),
+}
+REGIME_LABELS = {
+    1: r"$\alpha_x^2 > \eta\lambda\alpha_y^2$",
+    2: r"$\eta\lambda\alpha_y^2 > \alpha_x^2 > \alpha_y^2$",
+    3: r"$\alpha_y^2 > \alpha_x^2$",
+}
+
+
+def figure4(wheelset: Optional[Wheelset] = None, speeds: Sequence[float] = ()) -> Any:
+    """Figure 4 in full: the three regimes (examples) and the given wheelset."""
+    import matplotlib.pyplot as plt
+
+    p = Wheelset.default() if wheelset is None else wheelset
+    fig, axes = plt.subplots(2, 2, figsize=(11.0, 8.0), constrained_layout=True)
+    for k, ax in zip((1, 2, 3), axes.flat):
+        amplitude_limits(REGIME_EXAMPLES[k], ax,
+                         title=f"regime {k}: {REGIME_LABELS[k]} (example)")
+    q = p.normalized()
+    r = analysis.regime(q)
+    amplitude_limits(q, axes.flat[3], wheelset=p, speeds=tuple(speeds) or (p.v,),
+                     title=f"the given wheelset (regime {r})")
+    fig.suptitle("Largest amplitude without slip, eq (13)")
+    return fig
+
+
+def figure3(wheelset: Optional[Wheelset] = None, speeds: Sequence[float] = ()) -> Any:
+    """Figure 3 for a wheelset at each of ``speeds`` [m/s] (default: its own).
+
+    One panel per speed; when only one speed is given, a second panel at
+    1.5 times that speed shows the generic picture, since near a crossover
+    frequency (14) the ellipses (8) and (12) are nearly proportional and
+    orbits above ``A_max`` leave (12) almost everywhere at once.
+    """
+    import dataclasses
+
+    import matplotlib.pyplot as plt
+
+    p = Wheelset.default() if wheelset is None else wheelset
+    speeds = list(speeds) or [p.v]
+    if len(speeds) == 1:
+        speeds.append(1.5 * speeds[0])
+    fig, axes = plt.subplots(1, len(speeds), figsize=(5.5 * len(speeds), 5.0),
+                             constrained_layout=True, squeeze=False)
+    for v, ax in zip(speeds, axes.flat):
+        q = dataclasses.replace(p, v=v).normalized()
+        rolling_phase_portrait(q, ax)
+        ax.set_title(f"v = {v:g} m/s ($\\omega$ = {q.omega:.3g} rad/s)", fontsize=10)
+    fig.suptitle("Rolling orbits (8), the slip ellipse (12) and the exits to slipping")
+    return fig

@@ -1,0 +1,118 @@
+"""The main job: ``python -m wheelset report``.
+
+Runs on :meth:`Wheelset.default` (or given speeds) with no other input, and
+writes the poster's figures as PNG, ``summary.json`` with the key numbers and
+a readable table on stdout.
+"""
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import sys
+import time
+from typing import Any, Optional, Sequence, TextIO
+
+from . import analysis
+from .params import Wheelset
+
+REGIME_NAMES = {
+    1: "1: alpha_x^2 > eta lam alpha_y^2",
+    2: "2: eta lam alpha_y^2 > alpha_x^2 > alpha_y^2",
+    3: "3: alpha_y^2 > alpha_x^2",
+}
+
+
+def _finite_or_none(x: float) -> Optional[float]:
+    return float(x) if math.isfinite(x) else None
+
+
+def summary(p: Wheelset, speeds: Sequence[float]) -> dict[str, Any]:
+    """The key numbers of the closed forms for ``p`` at each of ``speeds`` [m/s]."""
+    q = p.normalized()
+    k = p.omega_per_speed()
+    w_I, w_II = analysis.crossover_frequencies(q)
+    at_speed = []
+    for v in speeds:
+        qv = dataclasses.replace(p, v=v).normalized()
+        a1, a2, am = analysis.amplitude_limits(qv)
+        at_speed.append({"v": float(v), "omega": qv.omega, "A_1": _finite_or_none(a1),
+                         "A_2": _finite_or_none(a2), "A_max": _finite_or_none(am)})
+    return {
+        "wheelset": dataclasses.asdict(p),
+        "normalized": dataclasses.asdict(q),
+        "regime": analysis.regime(q),
+        "regime_name": REGIME_NAMES[analysis.regime(q)],
+        "omega_I": _finite_or_none(w_I),
+        "omega_II": _finite_or_none(w_II),
+        "v_I": _finite_or_none(w_I / k),
+        "v_II": _finite_or_none(w_II / k),
+        "at_speed": at_speed,
+    }
+
+
+def _fmt(x: Optional[float], unit: str = "", scale: float = 1.0, digits: int = 5) -> str:
+    return "none" if x is None else f"{x * scale:.{digits}g}{unit}"
+
+
+def print_table(s: dict[str, Any], stream: TextIO = sys.stdout) -> None:
+    """A readable table of :func:`summary` on ``stream``."""
+    w = stream.write
+    w("wheelset report: Antali & Stepan, Coulomb-friction wheelset\n\n")
+    w("normalised parameters (Table 2)\n")
+    units = {"omega": "rad/s", "lam": "-", "eta": "-", "alpha_x": "rad/s",
+             "alpha_y": "rad/s", "kappa": "m/s^2"}
+    for name, value in s["normalized"].items():
+        w(f"  {name:<10} {value:>12.6g} {units[name]}\n")
+    w(f"\nregime of Figure 4    {s['regime_name']}\n")
+    w(f"omega_I  (eq 14)      {_fmt(s['omega_I'], ' rad/s')}   "
+      f"= v {_fmt(s['v_I'], ' m/s')}\n")
+    w(f"omega_II (eq 14)      {_fmt(s['omega_II'], ' rad/s')}   "
+      f"= v {_fmt(s['v_II'], ' m/s')}\n\n")
+    w(f"  {'v [m/s]':>9} {'omega [rad/s]':>14} {'A_1 [mm]':>10} {'A_2 [mm]':>10} "
+      f"{'A_max [mm]':>11}\n")
+    for row in s["at_speed"]:
+        w(f"  {row['v']:>9.4g} {row['omega']:>14.6g} {_fmt(row['A_1'], '', 1e3):>10} "
+          f"{_fmt(row['A_2'], '', 1e3):>10} {_fmt(row['A_max'], '', 1e3):>11}\n")
+    w("\n")
+
+
+def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
+        wheelset: Optional[Wheelset] = None, stream: TextIO = sys.stdout) -> dict[str, Any]:
+    """Write the report into directory ``out`` and return the summary."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from . import plot
+
+    p = Wheelset.default() if wheelset is None else wheelset
+    speeds = [p.v] if not speeds else [float(v) for v in speeds]
+    for v in speeds:
+        if not (math.isfinite(v) and v > 0):
+            raise ValueError(f"speed must be finite and positive, got {v!r}")
+    os.makedirs(out, exist_ok=True)
+    start = time.perf_counter()
+    s = summary(p, speeds)
+    print_table(s, stream)
+
+    files = []
+
+    def save(fig: Any, name: str) -> None:
+        path = os.path.join(out, name)
+        fig.savefig(path, dpi=150)
+        plt.close(fig)
+        files.append(name)
+        stream.write(f"  wrote {path}\n")
+
+    save(plot.figure4(p, speeds), "fig4_amplitude_limits.png")
+    save(plot.figure3(p, speeds), "fig3_rolling_phase_portrait.png")
+
+    s["files"] = files
+    with open(os.path.join(out, "summary.json"), "w") as fh:
+        json.dump(s, fh, indent=2)
+    stream.write(f"  wrote {os.path.join(out, 'summary.json')}\n")
+    stream.write(f"done in {time.perf_counter() - start:.1f} s\n")
+    return s
