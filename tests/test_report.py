@@ -1,0 +1,46 @@
+"""The main job writes its figures, summary and table."""
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import wheelset as ws
+from reference import amplitudes, table2
+
+pytest.importorskip("matplotlib")
+
+
+def test_report_command(tmp_path):
+    out = tmp_path / "rep"
+    res = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out", str(out)],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    for name in ("fig4_amplitude_limits.png", "fig3_rolling_phase_portrait.png"):
+        assert (out / name).stat().st_size > 10_000
+    s = json.loads((out / "summary.json").read_text())
+    p = ws.Wheelset.default()
+    qt = table2(*p.values())
+    np.testing.assert_allclose(list(s["normalized"].values()), qt, rtol=1e-14)
+    a1, a2, am = amplitudes(qt, qt[0])
+    row = s["at_speed"][0]
+    assert row["v"] == 30.0
+    np.testing.assert_allclose([row["A_1"], row["A_2"], row["A_max"]], [a1, a2, am], rtol=1e-12)
+    assert s["regime"] == 2
+    # the speeds of the crossovers map back onto eq (14) frequencies
+    np.testing.assert_allclose(s["v_I"] * qt[0] / p.v, s["omega_I"], rtol=1e-12)
+    for word in ("omega_I", "omega_II", "A_max", "regime"):
+        assert word in res.stdout
+
+
+def test_report_speeds_and_bad_speed(tmp_path):
+    res = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out",
+                          str(tmp_path), "--speed", "20", "45"],
+                         capture_output=True, text=True, timeout=300)
+    assert res.returncode == 0, res.stderr
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert [r["v"] for r in s["at_speed"]] == [20.0, 45.0]
+    bad = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out",
+                          str(tmp_path), "--speed", "-3"], capture_output=True, text=True)
+    assert bad.returncode == 2 and "speed" in bad.stderr
