@@ -2,7 +2,7 @@
 import numpy
 from setuptools import Extension, setup
 
-CORE_SOURCES = ["params.c", "closed_form.c", "fields.c"]
+CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c"]
 
 setup(
     ext_modules=[

@@ -143,6 +143,44 @@ static void loop_rolling_exit(char **args, npy_intp const *dim,
     }
 }
 
+/* (6),(),()->(4),(4),(4),()  invariant directions on Sigma */
+static void loop_limit_directions(char **args, npy_intp const *dim,
+                                  npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[7];
+    const npy_intp sphi = steps[8], sud = steps[9], sdp = steps[10];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        ws_directions d;
+        ws_normalized_load(&q, args[0] + i * steps[0], sq);
+        (void)ws_limit_directions(&q, get_d(args[1] + i * steps[1]),
+                                  get_d(args[2] + i * steps[2]), &d);
+        for (int k = 0; k < 4; k++) {
+            put_d(args[3] + i * steps[3] + k * sphi, d.phi[k]);
+            put_d(args[4] + i * steps[4] + k * sud, d.udot[k]);
+            put_d(args[5] + i * steps[5] + k * sdp, d.dphi[k]);
+        }
+        const npy_intp count = d.count;
+        memcpy(args[6] + i * steps[6], &count, sizeof count);
+    }
+}
+
+/* (6),(),()->()  repelling direction */
+static void loop_repelling(char **args, npy_intp const *dim,
+                           npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[4];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        ws_normalized_load(&q, args[0] + i * steps[0], sq);
+        put_d(args[3] + i * steps[3],
+              ws_repelling_direction(&q, get_d(args[1] + i * steps[1]),
+                                     get_d(args[2] + i * steps[2])));
+    }
+}
+
 /* (6),(4)->(4)  a normalised vector field, eq (6) or (7), chosen by data */
 typedef struct {
     void (*f)(const ws_normalized *, const double[4], double[4]);
@@ -230,6 +268,7 @@ static char types_d4[] = {D, D, D, D};
 static char types_d5[] = {D, D, D, D, D};
 static char types_d6[] = {D, D, D, D, D, D};
 static char types_regime[] = {D, NPY_INT8};
+static char types_directions[] = {D, D, D, D, D, D, NPY_INTP};
 #undef D
 
 /* PyUFunc keeps the loop, data and types arrays it is given, so each ufunc's
@@ -244,7 +283,7 @@ typedef struct {
     const char *doc;
 } ufunc_spec;
 
-enum { N_UFUNCS = 13 };
+enum { N_UFUNCS = 15 };
 static ufunc_spec specs[N_UFUNCS] = {
     {"slip_function", {loop_slip_function}, {NULL}, types_d4, 3, 1,
      "(6),(),()->()", "slip_function(q, x, y): eq (12), left minus right."},
@@ -260,6 +299,11 @@ static ufunc_spec specs[N_UFUNCS] = {
      "(6),(),(),()->()", "uphidot_limit(q, phi, x, y): eq (10)."},
     {"rolling_exit", {loop_rolling_exit}, {NULL}, types_d6, 3, 3,
      "(6),(),()->(),(),()", "rolling_exit(q, x, y) -> t, x_exit, y_exit."},
+    {"limit_directions", {loop_limit_directions}, {NULL}, types_directions, 3, 4,
+     "(6),(),()->(4),(4),(4),()",
+     "limit_directions(q, x, y) -> phi, udot, dphi, count: roots of eq (10)."},
+    {"repelling_direction", {loop_repelling}, {NULL}, types_d4, 3, 1,
+     "(6),(),()->()", "repelling_direction(q, x, y): NaN inside (12)."},
     {"slipping_rhs", {loop_norm_field}, {&slipping_fn}, types_d3, 2, 1,
      "(6),(4)->(4)", "slipping_rhs(q, z): eq (6)."},
     {"rolling_rhs", {loop_norm_field}, {&rolling_fn}, types_d3, 2, 1,

@@ -130,6 +130,27 @@ void ws_rolling_exit(const ws_normalized *q, double x0, double y0,
 /* Exact rolling flow, eq (7): advance (x, y) by time t in place. */
 void ws_rolling_advance(const ws_normalized *q, double t, double *x, double *y);
 
+/* ---- limit directions (directions.c) ---------------------------------- */
+
+/* The invariant directions at a point (x, y) of Sigma: the roots of eq (10)
+ * on [0, 2 pi), MODEL.md section 4. */
+typedef struct {
+    int count;        /* 2 or 4; 0 if every direction is invariant
+                         (P = Q = 0 with eta = 1) or the input is not finite */
+    double phi[4];    /* the directions [rad], ascending, NaN-padded */
+    double udot[4];   /* udot* there, eq (11): < 0 attracting, > 0 repelling */
+    double dphi[4];   /* derivative of uphidot* in phi: < 0 stable for the angle */
+} ws_directions;
+
+/* Fill *out with the invariant directions at (x, y).  Returns WS_OK, or
+ * WS_EARG (with count 0) when the point or the parameters are not finite. */
+int ws_limit_directions(const ws_normalized *q, double x, double y,
+                        ws_directions *out);
+
+/* The unique repelling direction [rad, in [0, 2 pi)] at (x, y) outside or on
+ * the slip ellipse (12) (MODEL.md section 4, fact 3); NaN strictly inside. */
+double ws_repelling_direction(const ws_normalized *q, double x, double y);
+
 /* ---- vector fields (fields.c) ----------------------------------------- */
 
 /* Slipping dynamics, eq (6).  At u = 0 exactly the field is set-valued;

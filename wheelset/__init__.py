@@ -7,6 +7,7 @@ are the poster's.  The numerics live in a C core (``wheelset._core``).
 from .params import Normalized, Wheelset
 from .analysis import (amplitude_limits, crossover_frequencies, regime,
                        rolling_exit, slip_function, udot_limit, uphidot_limit)
+from .directions import LimitDirections, limit_directions, repelling_direction
 from .fields import creep_rhs, rolling_rhs, slipping_rhs, to_normalized_state
 
 __version__ = "0.1.0"
@@ -15,5 +16,6 @@ __all__ = [
     "Wheelset", "Normalized",
     "slip_function", "amplitude_limits", "crossover_frequencies", "regime",
     "udot_limit", "uphidot_limit", "rolling_exit",
+    "LimitDirections", "limit_directions", "repelling_direction",
     "slipping_rhs", "rolling_rhs", "creep_rhs", "to_normalized_state",
 ]
