@@ -5,7 +5,7 @@ CC ?= cc
 CFLAGS ?= -std=c11 -O2 -g -Wall -Wextra -Wconversion -Werror -ffp-contract=off
 CORE = params.c closed_form.c fields.c directions.c
 
-tests/test_core: tests/test_core.c $(CORE) wheelset.h
+tests/test_core: tests/test_core.c $(CORE) wheelset.h ws_internal.h
 	$(CC) $(CFLAGS) -I. -o $@ tests/test_core.c $(CORE) -lm
 
 test: tests/test_core

@@ -3,6 +3,7 @@
 #include <math.h>
 
 #include "wheelset.h"
+#include "ws_internal.h"
 
 #define WS_PI 3.14159265358979323846
 
@@ -64,20 +65,16 @@ int ws_regime(const ws_normalized *q)
 
 double ws_udot_limit(const ws_normalized *q, double phi, double x, double y)
 {
-    const double w2 = q->omega * q->omega;
-    const double P = -(q->alpha_x * q->alpha_x - w2) * x;
-    const double Q = -(q->alpha_y * q->alpha_y - w2) * y;
-    const double c = cos(phi), s = sin(phi);
-    return P * c + Q * s - q->kappa * (q->eta * c * c + s * s);
+    double P, Q;
+    ws__pq(q, x, y, &P, &Q);
+    return ws__udot_cs(q, P, Q, cos(phi), sin(phi));
 }
 
 double ws_uphidot_limit(const ws_normalized *q, double phi, double x, double y)
 {
-    const double w2 = q->omega * q->omega;
-    const double P = -(q->alpha_x * q->alpha_x - w2) * x;
-    const double Q = -(q->alpha_y * q->alpha_y - w2) * y;
-    const double c = cos(phi), s = sin(phi);
-    return Q * c - P * s + q->kappa * (q->eta - 1.0) * s * c;
+    double P, Q;
+    ws__pq(q, x, y, &P, &Q);
+    return ws__uphidot_cs(P, Q, q->kappa * (q->eta - 1.0), cos(phi), sin(phi));
 }
 
 void ws_rolling_advance(const ws_normalized *q, double t, double *x, double *y)

@@ -26,6 +26,7 @@
 #include <math.h>
 
 #include "wheelset.h"
+#include "ws_internal.h"
 
 #define WS_PI 3.14159265358979323846
 #define WS_TWO_PI 6.28318530717958647692
@@ -35,207 +36,239 @@ typedef struct {
     double k;      /* a - b = kappa (eta - 1), the coefficient in eq (10) */
 } sigma_point;
 
+/* A direction as its unit vector (c, s) = (cos phi, sin phi): kept so, not
+ * as an angle, until the end, which saves the trigonometry. */
+typedef struct {
+    double c, s;
+} unit_dir;
+
 static sigma_point make_point(const ws_normalized *q, double x, double y)
 {
-    const double w2 = q->omega * q->omega;
     sigma_point pt;
-    pt.P = -(q->alpha_x * q->alpha_x - w2) * x;
-    pt.Q = -(q->alpha_y * q->alpha_y - w2) * y;
+    ws__pq(q, x, y, &pt.P, &pt.Q);
     pt.k = q->kappa * (q->eta - 1.0);
     return pt;
 }
 
-/* uphidot*, eq (10), and its derivative in phi, from (P, Q, k). */
-static double h_of(const sigma_point *pt, double phi)
+static double h_of(const sigma_point *pt, unit_dir f)
 {
-    const double c = cos(phi), s = sin(phi);
-    return pt->Q * c - pt->P * s + pt->k * s * c;
+    return ws__uphidot_cs(pt->P, pt->Q, pt->k, f.c, f.s);
 }
 
-static double dh_of(const sigma_point *pt, double phi)
-{
-    const double c = cos(phi), s = sin(phi);
-    return -pt->Q * s - pt->P * c + pt->k * (c * c - s * s);
-}
-
+/* An angle from atan2, in (-pi, pi], moved to [0, 2 pi). */
 static double wrap_angle(double phi)
 {
-    double w = fmod(phi, WS_TWO_PI);
-    if (w < 0.0) w += WS_TWO_PI;
-    if (w >= WS_TWO_PI) w = 0.0;
-    return w;
+    double w = (phi < 0.0) ? phi + WS_TWO_PI : phi + 0.0;   /* + 0.0: no -0 */
+    return (w >= WS_TWO_PI) ? 0.0 : w;
 }
 
-/* One Newton step on eq (10), kept only if it makes the residual smaller. */
-static double polish(const sigma_point *pt, double phi)
+/* Newton steps on eq (10) in the angle, applied as rotations of (c, s);
+ * each is kept only if it makes the residual smaller. */
+static unit_dir polish(const sigma_point *pt, unit_dir f)
 {
-    for (int it = 0; it < 2; it++) {
-        const double h = h_of(pt, phi);
-        const double dh = dh_of(pt, phi);
-        if (h == 0.0 || dh == 0.0 || !isfinite(dh)) break;
-        const double cand = phi - h / dh;
-        if (!(fabs(h_of(pt, cand)) < fabs(h))) break;
-        phi = cand;
+    double h = h_of(pt, f);
+    for (int it = 0; it < 3 && h != 0.0; it++) {
+        const double dh = ws__duphidot_cs(pt->P, pt->Q, pt->k, f.c, f.s);
+        const double d = -h / dh;
+        if (!(fabs(d) < 0.5)) break;
+        /* cos d, sin d; the series is exact in double below 1e-4 */
+        const double cd = fabs(d) < 1e-4 ? 1.0 - 0.5 * d * d : cos(d);
+        const double sd = fabs(d) < 1e-4 ? d - d * d * d / 6.0 : sin(d);
+        const unit_dir g = {f.c * cd - f.s * sd, f.s * cd + f.c * sd};
+        const double hg = h_of(pt, g);
+        if (!(fabs(hg) < fabs(h))) break;
+        f = g;
+        h = hg;
     }
-    return phi;
+    return f;
+}
+
+/* The unit vector along (fx, fy), which is a unit vector up to rounding
+ * at a converged root: one Newton step for 1/sqrt then suffices. */
+static unit_dir unit(double fx, double fy)
+{
+    const double n2 = fx * fx + fy * fy;
+    const double inv = fabs(n2 - 1.0) < 1e-6 ? 1.5 - 0.5 * n2 : 1.0 / sqrt(n2);
+    const unit_dir f = {fx * inv, fy * inv};
+    return f;
 }
 
 /*
- * Solve (A/s)^2 + (B/t(s))^2 = 1 for s in [lo, hi], where t = s + K on an
- * outer interval (middle == 0) and t = K - s on the middle one.  The left
- * side falls with s on [lo, hi]; it is >= 1 at lo and <= 1 at hi.  Newton on
- * G^(-1/2) - 1 (nearly linear in s near a pole), safeguarded by bisection
- * (geometric while lo > 0, so tiny roots keep their relative accuracy).
+ * Solve (A/s)^2 + (B/t)^2 = 1, i.e. the quartic g(s) = (s^2 - A^2) t^2 - B^2 s^2 = 0,
+ * for s in [lo, hi], with t = s + K on an outer interval (middle == 0) and
+ * t = K - s on the middle one.  On [lo, hi] the left side falls with s, so
+ * g < 0 below the root and g > 0 above it.  Halley's method on g (one
+ * division a step; s^2 - A^2 is formed as (s - A)(s + A) to keep its
+ * relative accuracy next to the pole), from a first guess s, safeguarded by
+ * bisection (geometric while lo > 0, so tiny roots keep their relative
+ * accuracy).  The arguments are scaled to at most 1 by the caller.
  */
 static double branch_root(double A, double B, double K, int middle,
-                          double lo, double hi)
+                          double lo, double hi, double s)
 {
+    const double a = fabs(A), b2 = B * B, dt = middle ? -1.0 : 1.0;
     if (!(hi > lo)) return lo;
-    /* sqrt(lo) sqrt(hi): lo * hi may underflow */
-    double s = (lo > 0.0) ? sqrt(lo) * sqrt(hi) : 0.5 * (lo + hi);
-    for (int it = 0; it < 200; it++) {
+    if (!(s > lo && s < hi)) s = (lo > 0.0) ? sqrt(lo) * sqrt(hi) : 0.5 * (lo + hi);
+    for (int it = 0; it < 100; it++) {
         const double t = middle ? K - s : s + K;
-        const double ra = A / s, rb = B / t;
-        const double G = ra * ra + rb * rb;
-        const double dG = -2.0 * ra * ra / s + (middle ? 2.0 : -2.0) * rb * rb / t;
-        const double ph = 1.0 / sqrt(G) - 1.0;
-        if (ph < 0.0) lo = s;
-        else if (ph > 0.0) hi = s;
-        else return s;
-        /* Newton on ph = G^(-1/2) - 1: ph/ph' = -2 G (1 - G^(1/2)) / G',
-         * written without G^(3/2), which underflows for tiny G. */
-        double sn = (dG != 0.0) ? s + 2.0 * G * (1.0 - sqrt(G)) / dG : lo;
+        const double e = (s - a) * (s + a);
+        const double et2 = e * t * t, bs2 = b2 * s * s;
+        const double g = et2 - bs2;
+        /* converged: g is at the level of its own rounding */
+        if (fabs(g) <= 4.0 * DBL_EPSILON * (fabs(et2) + bs2)) return s;
+        if (g > 0.0) hi = s;
+        else lo = s;
+        const double g1 = 2.0 * (s * t * t + dt * e * t - b2 * s);
+        const double g2 = 2.0 * (t * t + 4.0 * dt * s * t + e - b2);
+        double sn = s - 2.0 * g * g1 / (2.0 * g1 * g1 - g * g2);
+        if (fabs(sn - s) <= 4.0 * DBL_EPSILON * s) return sn;
         if (!(sn > lo && sn < hi)) sn = (lo > 0.0) ? sqrt(lo) * sqrt(hi) : 0.5 * (lo + hi);
-        if (fabs(sn - s) <= 2.0 * DBL_EPSILON * s || hi - lo <= 4.0 * DBL_EPSILON * hi)
-            return sn;
+        if (hi - lo <= 4.0 * DBL_EPSILON * hi) return sn;
         s = sn;
     }
     return s;
 }
 
 /* Add a root to the list (keeping at most 4). */
-static void push(double *phis, int *n, double phi)
+static void push(unit_dir *dirs, int *n, unit_dir f)
 {
-    if (*n < 4) phis[(*n)++] = wrap_angle(phi);
+    if (*n < 4) dirs[(*n)++] = f;
+}
+
+static void push_cs(unit_dir *dirs, int *n, double c, double s)
+{
+    const unit_dir f = {c, s};
+    push(dirs, n, f);
 }
 
 /* The directions when P == 0 or Q == 0: eq (10) factorises. */
-static int special_roots(const sigma_point *pt, double *phis)
+static int special_roots(const sigma_point *pt, unit_dir *dirs)
 {
     int n = 0;
     if (pt->P == 0.0) {
         /* h = cos(phi) (Q + k sin(phi)) */
-        push(phis, &n, 0.5 * WS_PI);
-        push(phis, &n, 1.5 * WS_PI);
+        push_cs(dirs, &n, 0.0, 1.0);
+        push_cs(dirs, &n, 0.0, -1.0);
         if (pt->k != 0.0 && fabs(pt->Q) < fabs(pt->k)) {
-            const double a = asin(-pt->Q / pt->k);
-            push(phis, &n, a);
-            push(phis, &n, WS_PI - a);
+            const double s = -pt->Q / pt->k, c = sqrt((1.0 - s) * (1.0 + s));
+            push_cs(dirs, &n, c, s);
+            push_cs(dirs, &n, -c, s);
         }
     } else {
         /* Q == 0: h = sin(phi) (k cos(phi) - P) */
-        push(phis, &n, 0.0);
-        push(phis, &n, WS_PI);
+        push_cs(dirs, &n, 1.0, 0.0);
+        push_cs(dirs, &n, -1.0, 0.0);
         if (pt->k != 0.0 && fabs(pt->P) < fabs(pt->k)) {
-            const double a = acos(pt->P / pt->k);
-            push(phis, &n, a);
-            push(phis, &n, -a);
+            const double c = pt->P / pt->k, s = sqrt((1.0 - c) * (1.0 + c));
+            push_cs(dirs, &n, c, s);
+            push_cs(dirs, &n, c, -s);
         }
     }
     return n;
 }
 
 /*
- * The root of one branch as an angle.  near_is_a: the pole nearest the root
- * is -a (P's) rather than -b (Q's).  sA, sB: signs with which
- * f_near = sA A / s and f_far = sB B / t.
+ * The root of one branch as a unit vector, from the scaled point sc.
+ * near_is_a: the pole nearest the root is -a (P's) rather than -b (Q's).
+ * sA, sB: signs with which f_near = sA A / s and f_far = sB B / t.
  */
-static double branch_angle(const sigma_point *pt, int near_is_a, int middle,
-                           double sA, double sB, double K, double lo, double hi)
+static unit_dir branch_dir(const sigma_point *sc, int near_is_a, int middle,
+                           double sA, double sB, double lo, double hi, double s0)
 {
-    const double A = near_is_a ? pt->P : pt->Q;
-    const double B = near_is_a ? pt->Q : pt->P;
-    const double s = branch_root(A, B, K, middle, lo, hi);
+    const double K = fabs(sc->k);
+    const double A = near_is_a ? sc->P : sc->Q;
+    const double B = near_is_a ? sc->Q : sc->P;
+    const double s = branch_root(A, B, K, middle, lo, hi, s0);
     const double t = middle ? K - s : s + K;
     const double fA = sA * A / s, fB = sB * B / t;
-    const double fx = near_is_a ? fA : fB, fy = near_is_a ? fB : fA;
-    return polish(pt, atan2(fy, fx));
+    unit_dir f = near_is_a ? unit(fA, fB) : unit(fB, fA);
+    /* a Newton step in the angle only where the root is not yet exact */
+    if (fabs(h_of(sc, f)) > 16.0 * DBL_EPSILON * (fabs(sc->P) + fabs(sc->Q) + K))
+        f = polish(sc, f);
+    return f;
 }
 
-/* Bracket of the outer root nearest pole with component A: see file top. */
-static void outer_bracket(double A, double B, double K, double *lo, double *hi)
+/* First guess of a root next to a pole: (A/s)^2 + (B/t0)^2 = 1 with the
+ * far offset t0 frozen; exact as s/t0 -> 0 and, for t0 = r + K, as K -> 0. */
+static double pole_guess(double A, double B, double t0)
 {
-    const double r = hypot(A, B);
-    *lo = fmax(fabs(A), r - K);
-    *hi = r;
+    const double bt = B / t0;
+    return fabs(A) / sqrt(fmax((1.0 - bt) * (1.0 + bt), DBL_EPSILON));
+}
+
+/* The outer root nearest the pole whose component is A (see the top). */
+static unit_dir outer_root(const sigma_point *sc, int near_is_a, double sign)
+{
+    const double K = fabs(sc->k);
+    const double A = near_is_a ? sc->P : sc->Q, B = near_is_a ? sc->Q : sc->P;
+    const double r = sqrt(A * A + B * B);
+    const double lo = fmax(fabs(A), r - K), hi = r;
+    /* t = s + K <= r + K gives a guess from below; a second pass with
+     * t = s0 + K is exact as s/K -> 0, where s^2 may underflow */
+    const double s0 = pole_guess(A, B, r + K);
+    return branch_dir(sc, near_is_a, 0, sign, sign, lo, hi, pole_guess(A, B, s0 + K));
+}
+
+/* The point scaled by a power of 2 so that the quartic in branch_root
+ * neither overflows nor underflows (directions do not depend on the scale). */
+static sigma_point scaled(const sigma_point *pt)
+{
+    const double m = fmax(fmax(fabs(pt->P), fabs(pt->Q)), fabs(pt->k));
+    if (m > 1e-60 && m < 1e60) return *pt;   /* s^4 stays in range as it is */
+    int e;
+    (void)frexp(m, &e);
+    const double f = ldexp(1.0, e < -1020 ? 1020 : -e);
+    sigma_point sc = {pt->P * f, pt->Q * f, pt->k * f};
+    return sc;
 }
 
 /* The root of the right interval, mu > -min(a, b): the repelling one when
- * mu > 0.  Requires P != 0, Q != 0. */
-static double right_root(const sigma_point *pt)
+ * mu > 0.  Requires P != 0, Q != 0, k != 0. */
+static unit_dir right_root(const sigma_point *pt)
 {
-    const double K = fabs(pt->k);
-    const int near_is_a = pt->k < 0.0;   /* a < b: the right pole is -a */
-    double lo, hi;
-    outer_bracket(near_is_a ? pt->P : pt->Q, near_is_a ? pt->Q : pt->P, K, &lo, &hi);
-    return branch_angle(pt, near_is_a, 0, 1.0, 1.0, K, lo, hi);
+    const sigma_point sc = scaled(pt);
+    return outer_root(&sc, sc.k < 0.0, 1.0);   /* a < b: the right pole is -a */
 }
 
-static int generic_roots(const sigma_point *pt, double *phis)
+static int generic_roots(const sigma_point *pt, unit_dir *dirs)
 {
     int n = 0;
-    const double K = fabs(pt->k);
-    if (K == 0.0) {
+    if (pt->k == 0.0) {
         /* eta = 1: f = +-(P, Q)/|(P, Q)| */
-        const double phi = atan2(pt->Q, pt->P);
-        push(phis, &n, phi);
-        push(phis, &n, phi + WS_PI);
+        const double r = hypot(pt->P, pt->Q);
+        const unit_dir f = unit(pt->P / r, pt->Q / r), g = {-f.c, -f.s};
+        push(dirs, &n, f);
+        push(dirs, &n, g);
         return n;
     }
-    const int min_is_a = pt->k < 0.0;
-    double lo, hi;
-    /* right interval: nearest pole is the larger one, -min(a, b) */
-    push(phis, &n, right_root(pt));
-    /* left interval: nearest pole is -max(a, b) */
-    {
-        const double A = min_is_a ? pt->Q : pt->P, B = min_is_a ? pt->P : pt->Q;
-        outer_bracket(A, B, K, &lo, &hi);
-        push(phis, &n, branch_angle(pt, !min_is_a, 0, -1.0, -1.0, K, lo, hi));
-    }
-    /* middle interval: two roots inside the astroid */
-    /* (|P|/K)^(2/3) as a square of a cube root: P^2 would underflow */
-    const double rp = cbrt(fabs(pt->P) / K), rq = cbrt(fabs(pt->Q) / K);
-    const double cp = rp * rp, cq = rq * rq;
-    const double S = cp + cq;
-    if (S < 1.0) {
-        /* minimum of F at offset s* = K c_near / S from each pole */
-        const double Amin = min_is_a ? pt->P : pt->Q;
-        const double cmin = min_is_a ? cp : cq, cmax = min_is_a ? cq : cp;
-        const double smin = K * cmin / S, smax = K * cmax / S;
-        const double Amax = min_is_a ? pt->Q : pt->P;
-        push(phis, &n, branch_angle(pt, min_is_a, 1, -1.0, 1.0, K, fabs(Amin), smin));
-        push(phis, &n, branch_angle(pt, !min_is_a, 1, 1.0, -1.0, K, fabs(Amax), smax));
-    }
+    const sigma_point sc = scaled(pt);
+    const double K = fabs(sc.k);
+    const int min_is_a = sc.k < 0.0;
+    push(dirs, &n, outer_root(&sc, min_is_a, 1.0));     /* right interval */
+    push(dirs, &n, outer_root(&sc, !min_is_a, -1.0));   /* left interval */
+    /* middle interval: two roots exactly inside the astroid
+     * u^(2/3) + w^(2/3) < 1, i.e. (u^2 + w^2 - 1)^3 + 27 u^2 w^2 < 0 */
+    const double u = fabs(sc.P) / K, w = fabs(sc.Q) / K;
+    if (u >= 1.0 || w >= 1.0) return n;
+    const double m = u * u + w * w - 1.0;
+    if (!(m * m * m + 27.0 * u * u * w * w < 0.0)) return n;
+    const double Amin = min_is_a ? sc.P : sc.Q, Amax = min_is_a ? sc.Q : sc.P;
+    /* the minimum of F lies K / (1 + rho^2) from the nearer pole,
+     * rho = (|A_max| / |A_min|)^(1/3) */
+    const double rho = cbrt(fabs(Amax) / fabs(Amin)), rho2 = rho * rho;
+    const double smin = K / (1.0 + rho2), smax = K / (1.0 + 1.0 / rho2);
+    push(dirs, &n, branch_dir(&sc, min_is_a, 1, -1.0, 1.0, fabs(Amin), smin,
+                              pole_guess(Amin, Amax, K)));
+    push(dirs, &n, branch_dir(&sc, !min_is_a, 1, 1.0, -1.0, fabs(Amax), smax,
+                              pole_guess(Amax, Amin, K)));
     return n;
-}
-
-static void sort4(double *v, int n)
-{
-    for (int i = 1; i < n; i++) {
-        const double key = v[i];
-        int j = i - 1;
-        while (j >= 0 && v[j] > key) {
-            v[j + 1] = v[j];
-            j--;
-        }
-        v[j + 1] = key;
-    }
 }
 
 int ws_limit_directions(const ws_normalized *q, double x, double y,
                         ws_directions *out)
 {
     const sigma_point pt = make_point(q, x, y);
+    unit_dir dirs[4];
     double phis[4];
     int n = 0;
     for (int i = 0; i < 4; i++) {
@@ -246,13 +279,26 @@ int ws_limit_directions(const ws_normalized *q, double x, double y,
     out->count = 0;
     if (!(isfinite(pt.P) && isfinite(pt.Q) && isfinite(pt.k))) return WS_EARG;
     if (pt.P == 0.0 && pt.Q == 0.0 && pt.k == 0.0) return WS_OK; /* all invariant */
-    if (pt.P == 0.0 || pt.Q == 0.0) n = special_roots(&pt, phis);
-    else n = generic_roots(&pt, phis);
-    sort4(phis, n);
+    if (pt.P == 0.0 || pt.Q == 0.0) n = special_roots(&pt, dirs);
+    else n = generic_roots(&pt, dirs);
+    for (int i = 0; i < n; i++) phis[i] = wrap_angle(atan2(dirs[i].s, dirs[i].c));
+    /* insertion sort by angle, carrying the unit vectors along */
+    for (int i = 1; i < n; i++) {
+        const double key = phis[i];
+        const unit_dir fk = dirs[i];
+        int j = i - 1;
+        while (j >= 0 && phis[j] > key) {
+            phis[j + 1] = phis[j];
+            dirs[j + 1] = dirs[j];
+            j--;
+        }
+        phis[j + 1] = key;
+        dirs[j + 1] = fk;
+    }
     for (int i = 0; i < n; i++) {
         out->phi[i] = phis[i];
-        out->udot[i] = ws_udot_limit(q, phis[i], x, y);
-        out->dphi[i] = dh_of(&pt, phis[i]);
+        out->udot[i] = ws__udot_cs(q, pt.P, pt.Q, dirs[i].c, dirs[i].s);
+        out->dphi[i] = ws__duphidot_cs(pt.P, pt.Q, pt.k, dirs[i].c, dirs[i].s);
     }
     out->count = n;
     return WS_OK;
@@ -263,20 +309,24 @@ double ws_repelling_direction(const ws_normalized *q, double x, double y)
     const sigma_point pt = make_point(q, x, y);
     if (!(isfinite(pt.P) && isfinite(pt.Q))) return NAN;
     if (!(ws_slip_function(q, x, y) >= 0.0)) return NAN;  /* inside (12) */
+    unit_dir f;
     if (pt.P == 0.0 || pt.Q == 0.0) {
         /* the root with the largest udot*: the right interval's */
-        double phis[4];
-        const int n = special_roots(&pt, phis);
-        double best = NAN, best_mu = -INFINITY;
+        unit_dir dirs[4];
+        const int n = special_roots(&pt, dirs);
+        double best_mu = -INFINITY;
+        f = dirs[0];
         for (int i = 0; i < n; i++) {
-            const double mu = ws_udot_limit(q, phis[i], x, y);
+            const double mu = ws__udot_cs(q, pt.P, pt.Q, dirs[i].c, dirs[i].s);
             if (mu > best_mu) {
                 best_mu = mu;
-                best = phis[i];
+                f = dirs[i];
             }
         }
-        return best;
+    } else if (pt.k == 0.0) {
+        f = unit(pt.P / hypot(pt.P, pt.Q), pt.Q / hypot(pt.P, pt.Q));
+    } else {
+        f = right_root(&pt);
     }
-    if (pt.k == 0.0) return wrap_angle(atan2(pt.Q, pt.P));
-    return wrap_angle(right_root(&pt));
+    return wrap_angle(atan2(f.s, f.c));
 }

@@ -241,3 +241,153 @@ def figure3(wheelset: Optional[Wheelset] = None, speeds: Sequence[float] = ()) -
         ax.set_title(f"v = {v:g} m/s ($\\omega$ = {q.omega:.3g} rad/s)", fontsize=10)
     fig.suptitle("Rolling orbits (8), the slip ellipse (12) and the exits to slipping")
     return fig
+
+
+def limit_directions_sketch(
+    q: Any,
+    x: float,
+    y: float,
+    ax: Any = None,
+    *,
+    radius: float = 1e-3,
+) -> Any:
+    """The poster's Figure 2: trajectories projected on the plane normal to Sigma.
+
+    Near the rolling point ``(x, y)`` the creep velocity ``(u_x, u_y)`` obeys
+    the first two rows of eq (6); its stream lines are drawn in a disk of
+    ``radius`` [m/s] around ``u = 0``, with the invariant directions as brown
+    rays: solid with an inward arrow where attracting (``udot* < 0``), dashed
+    with an outward arrow where repelling; thick where stable for the angle.
+
+    Parameters
+    ----------
+    q : Normalized or Wheelset
+    x, y : the rolling point [m]
+    radius : half width of the drawn neighbourhood [m/s]
+    """
+    from . import directions, fields
+
+    ax = _axes(ax)
+    q = _as_normalized(q)
+    n = 121
+    g = np.linspace(-radius, radius, n)
+    ux, uy = np.meshgrid(g, g)
+    z = np.stack([ux, uy, np.full_like(ux, x), np.full_like(ux, y)], axis=-1)
+    z[n // 2, n // 2, :2] = radius * 1e-9     # avoid the set-valued point itself
+    dz = fields.slipping_rhs(q, z)
+    speed = np.hypot(dz[..., 0], dz[..., 1])
+    ax.streamplot(g * MM, g * MM, dz[..., 0], dz[..., 1], density=1.3, color=speed,
+                  cmap="Blues", linewidth=0.8, arrowsize=0.9)
+    d = directions.limit_directions(q, x, y)
+    seen = set()
+    for phi, mu, dphi in zip(d.phi, d.udot, d.dphi):
+        if not np.isfinite(phi):
+            continue
+        rep = mu > 0
+        label = ("repelling" if rep else "attracting") + (
+            ", angle-stable" if dphi < 0 else "")
+        tip = 0.92 * radius * MM * np.array([np.cos(phi), np.sin(phi)])
+        ax.plot([0, tip[0]], [0, tip[1]], color=COLORS["virtual"],
+                lw=3.0 if dphi < 0 else 1.6, ls="--" if rep else "-",
+                label=None if label in seen else label)
+        seen.add(label)
+        start, end = (0.35 * tip, 0.6 * tip) if rep else (0.6 * tip, 0.35 * tip)
+        ax.annotate("", xy=end, xytext=start,
+                    arrowprops=dict(arrowstyle="-|>", color=COLORS["virtual"], lw=1.5))
+    ax.plot(0, 0, "o", color="k", ms=4)
+    ax.set_xlim(-radius * MM, radius * MM)
+    ax.set_ylim(-radius * MM, radius * MM)
+    ax.set_aspect("equal")
+    ax.set_xlabel(r"creep velocity $u_x$ [mm/s]")
+    ax.set_ylabel(r"creep velocity $u_y$ [mm/s]")
+    ax.legend(loc="lower left", fontsize=7, framealpha=0.9)
+    return ax
+
+
+# Classes of the direction map: (count, number repelling) -> (index, label)
+DIRECTION_CLASSES = {
+    (4, 0): (0, "4 attracting"),
+    (2, 0): (1, "2 attracting"),
+    (2, 1): (2, "1 repelling, 1 attracting"),
+    (4, 1): (3, "1 repelling, 3 attracting"),
+}
+
+
+def direction_map(q: Any, ax: Any = None, *, extent: float = 1.6, n: int = 401) -> Any:
+    """Map of the rolling plane ``(x, y)`` by number and kind of limit directions.
+
+    Coloured by the classes of :data:`DIRECTION_CLASSES`, with the slip
+    ellipse (12) on top: a repelling direction appears exactly outside it.
+    ``extent`` is the half width in units of the ellipse's semi-axes.
+    """
+    import matplotlib.colors as mcolors
+
+    from . import directions
+
+    ax = _axes(ax)
+    q = _as_normalized(q)
+    ex, ey = _ellipse_12(q)
+    X, Y = extent * np.nanmax(np.abs(ex)), extent * np.nanmax(np.abs(ey))
+    xs, ys = np.linspace(-X, X, n), np.linspace(-Y, Y, n)
+    d = directions.limit_directions(q, xs[None, :], ys[:, None])
+    nrep = np.sum(d.repelling, axis=-1)
+    cls = np.full(d.count.shape, np.nan)
+    for (count, rep), (index, _) in DIRECTION_CLASSES.items():
+        cls[(d.count == count) & (nrep == rep)] = index
+    colors = ["#4daf4a", "#b8e186", "#fdae61", "#d7191c"]
+    cmap = mcolors.ListedColormap(colors)
+    ax.pcolormesh(xs * MM, ys * MM, cls, cmap=cmap, vmin=-0.5, vmax=3.5, shading="nearest",
+                  rasterized=True)
+    ax.plot(ex * MM, ey * MM, color=COLORS["ellipse"], lw=2.0, label="slip boundary (12)")
+    import matplotlib.patches as mpatches
+
+    handles = [mpatches.Patch(color=colors[i], label=label)
+               for (i, label) in DIRECTION_CLASSES.values()
+               if np.any(cls == i)]
+    handles.append(ax.get_lines()[-1])
+    ax.legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.9)
+    ax.set_xlabel(r"normalised yaw $x = b\psi$ [mm]")
+    ax.set_ylabel(r"lateral displacement $y$ [mm]")
+    return ax
+
+
+# A set with a large eta, where four directions reach outside (12).
+LARGE_ETA_EXAMPLE = Normalized(omega=1.0, lam=3.0, eta=4.0, alpha_x=2.0, alpha_y=1.5, kappa=1.0)
+
+
+def example_points(q: Normalized) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Two rolling points for Figure 2: inside (12) with four attracting
+    directions (inside the astroid) when eta != 1, and outside (12)."""
+    ax2 = q.alpha_x**2 - q.omega**2
+    ay2 = q.alpha_y**2 - q.omega**2
+    K = abs(q.kappa * (q.eta - 1.0))
+    inside = (-0.25 * K / ax2, -0.25 * K / ay2)
+    th = np.deg2rad(50.0)
+    outside = (1.3 * q.kappa * q.eta * np.cos(th) / abs(ax2), 1.3 * q.kappa * np.sin(th) / abs(ay2))
+    return inside, (float(outside[0]), float(outside[1]))
+
+
+def figure2(wheelset: Optional[Wheelset] = None) -> Any:
+    """Figure 2 in full: limit directions at two points, and maps of the plane."""
+    import matplotlib.pyplot as plt
+
+    p = Wheelset.default() if wheelset is None else wheelset
+    q = p.normalized()
+    fig, axes = plt.subplots(2, 2, figsize=(11.0, 10.0), constrained_layout=True)
+    inside, outside = example_points(q)
+    limit_directions_sketch(q, *inside, axes[0, 0])
+    axes[0, 0].set_title(f"inside (12): x = {inside[0] * MM:.3g} mm, y = {inside[1] * MM:.3g} mm",
+                         fontsize=10)
+    limit_directions_sketch(q, *outside, axes[0, 1])
+    axes[0, 1].set_title(f"outside (12): x = {outside[0] * MM:.3g} mm, "
+                         f"y = {outside[1] * MM:.3g} mm", fontsize=10)
+    direction_map(q, axes[1, 0])
+    axes[1, 0].set_title(f"the given wheelset at v = {p.v:g} m/s (eta = {q.eta:.3g})",
+                         fontsize=10)
+    for point, marker in ((inside, "o"), (outside, "s")):
+        axes[1, 0].plot(point[0] * MM, point[1] * MM, marker, color="k", ms=5)
+    direction_map(LARGE_ETA_EXAMPLE, axes[1, 1])
+    axes[1, 1].set_title("example with eta = 4: four directions reach outside (12)",
+                         fontsize=10)
+    fig.suptitle("Limit directions on the rolling set, eqs (10)-(11)")
+    return fig

@@ -107,6 +107,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
         files.append(name)
         stream.write(f"  wrote {path}\n")
 
+    save(plot.figure2(p), "fig2_limit_directions.png")
     save(plot.figure4(p, speeds), "fig4_amplitude_limits.png")
     save(plot.figure3(p, speeds), "fig3_rolling_phase_portrait.png")
 
