@@ -12,7 +12,10 @@ setup(
             depends=["csrc/wheelset.h"],
             include_dirs=["csrc", numpy.get_include()],
             define_macros=[("NPY_TARGET_VERSION", "NPY_1_23_API_VERSION")],
-            extra_compile_args=["-std=c11", "-Wall", "-Wextra", "-ffp-contract=off"],
+            # -ffp-contract=off: no FMA contraction, so event times are reproducible
+            # across machines; -fno-math-errno: the core never reads errno.
+            extra_compile_args=["-std=c11", "-Wall", "-Wextra", "-ffp-contract=off",
+                                "-fno-math-errno"],
             libraries=["m"],
         )
     ]

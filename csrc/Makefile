@@ -2,7 +2,7 @@
 #   make test       build and run tests/test_core with warnings as errors
 #   make valgrind   the same driver under valgrind's memcheck
 CC ?= cc
-CFLAGS ?= -std=c11 -O2 -g -Wall -Wextra -Wconversion -Werror -ffp-contract=off
+CFLAGS ?= -std=c11 -O3 -g -Wall -Wextra -Wconversion -Werror -ffp-contract=off -fno-math-errno
 CORE = params.c closed_form.c fields.c directions.c
 
 tests/test_core: tests/test_core.c $(CORE) wheelset.h ws_internal.h

@@ -114,11 +114,11 @@ static double branch_root(double A, double B, double K, int middle,
         const double e = (s - a) * (s + a);
         const double et2 = e * t * t, bs2 = b2 * s * s;
         const double g = et2 - bs2;
-        /* converged: g is at the level of its own rounding */
-        if (fabs(g) <= 4.0 * DBL_EPSILON * (fabs(et2) + bs2)) return s;
+        const double g1 = 2.0 * (s * t * t + dt * e * t - b2 * s);
+        /* converged: g is at the level of its own rounding and that of s */
+        if (fabs(g) <= 4.0 * DBL_EPSILON * (fabs(et2) + bs2 + fabs(g1) * s)) return s;
         if (g > 0.0) hi = s;
         else lo = s;
-        const double g1 = 2.0 * (s * t * t + dt * e * t - b2 * s);
         const double g2 = 2.0 * (t * t + 4.0 * dt * s * t + e - b2);
         double sn = s - 2.0 * g * g1 / (2.0 * g1 * g1 - g * g2);
         if (fabs(sn - s) <= 4.0 * DBL_EPSILON * s) return sn;
