@@ -2,14 +2,14 @@
 import numpy
 from setuptools import Extension, setup
 
-CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c"]
+CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c", "rk.c", "coulomb.c"]
 
 setup(
     ext_modules=[
         Extension(
             "wheelset._core",
             sources=["csrc/module.c"] + [f"csrc/{name}" for name in CORE_SOURCES],
-            depends=["csrc/wheelset.h"],
+            depends=["csrc/wheelset.h", "csrc/ws_internal.h"],
             include_dirs=["csrc", numpy.get_include()],
             define_macros=[("NPY_TARGET_VERSION", "NPY_1_23_API_VERSION")],
             # -ffp-contract=off: no FMA contraction, so event times are reproducible

@@ -377,7 +377,117 @@ static PyObject *py_check_normalized(PyObject *self, PyObject *args)
     return PyUnicode_FromString(norm_names[bad]);
 }
 
+/* A new 1-D or 2-D float64 array holding a copy of n (x width) doubles. */
+static PyObject *copy_doubles(const double *src, size_t n, npy_intp width)
+{
+    npy_intp dims[2] = {(npy_intp)n, width};
+    PyObject *arr = PyArray_SimpleNew(width > 0 ? 2 : 1, dims, NPY_DOUBLE);
+    if (arr == NULL) return NULL;
+    if (n > 0) memcpy(PyArray_DATA((PyArrayObject *)arr), src,
+                      n * (size_t)(width > 0 ? width : 1) * sizeof(double));
+    return arr;
+}
+
+static PyObject *copy_int8(const signed char *src, size_t n)
+{
+    npy_intp dims[1] = {(npy_intp)n};
+    PyObject *arr = PyArray_SimpleNew(1, dims, NPY_INT8);
+    if (arr == NULL) return NULL;
+    if (n > 0) memcpy(PyArray_DATA((PyArrayObject *)arr), src, n);
+    return arr;
+}
+
+/*
+ * simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer)
+ * -> (t, z, mode, ev_t, ev_kind, ev_x, ev_y, ev_phi, steps, status, fail_t, fail_z)
+ * q: 6 floats (tuple); z0: 4 floats; t_eval: None or a 1-D float array
+ * (checked ascending in [0, t_end] by the caller).
+ */
+static PyObject *py_simulate(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *qobj = NULL, *z0obj = NULL, *tevalobj = NULL;
+    PyArrayObject *teval = NULL;
+    PyObject *out = NULL, *t = NULL, *z = NULL, *mode = NULL;
+    PyObject *et = NULL, *ek = NULL, *ex = NULL, *ey = NULL, *ephi = NULL;
+    double t_end, qv[WS_NNORM], z0[4];
+    unsigned long long max_events, max_steps;
+    ws_sim_options opt;
+    ws_trajectory tr;
+    ws_trajectory_init(&tr);
+    ws_sim_options_default(&opt);
+    if (!PyArg_ParseTuple(args, "OOdOddKKd", &qobj, &z0obj, &t_end, &tevalobj, &opt.rtol,
+                          &opt.atol, &max_events, &max_steps, &opt.layer))
+        return NULL;
+    opt.max_events = (size_t)max_events;
+    opt.max_steps = (size_t)max_steps;
+    {
+        PyObject *qt = PySequence_Tuple(qobj);
+        if (qt == NULL) return NULL;
+        int bad = parse_doubles(qt, qv, WS_NNORM, "simulate: q");
+        Py_DECREF(qt);
+        if (bad) return NULL;
+        PyObject *zt = PySequence_Tuple(z0obj);
+        if (zt == NULL) return NULL;
+        bad = parse_doubles(zt, z0, 4, "simulate: z0");
+        Py_DECREF(zt);
+        if (bad) return NULL;
+    }
+    const double *tev = NULL;
+    size_t nev = 0;
+    if (tevalobj != Py_None) {
+        teval = (PyArrayObject *)PyArray_FROM_OTF(tevalobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+        if (teval == NULL) goto fail;
+        if (PyArray_NDIM(teval) != 1) {
+            PyErr_SetString(PyExc_ValueError, "t_eval must be 1-D");
+            goto fail;
+        }
+        tev = (const double *)PyArray_DATA(teval);
+        nev = (size_t)PyArray_DIM(teval, 0);
+    }
+    ws_normalized q;
+    ws_normalized_load(&q, (const char *)qv, (ptrdiff_t)sizeof(double));
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_simulate(&q, z0, t_end, tev, nev, &opt, &tr);
+    Py_END_ALLOW_THREADS
+    if (status == WS_EPARAM || status == WS_EARG) {
+        PyErr_SetString(PyExc_ValueError, status == WS_EPARAM
+                        ? "simulate: invalid parameters" : "simulate: invalid arguments");
+        goto fail;
+    }
+    if (status == WS_ENOMEM) {
+        PyErr_NoMemory();
+        goto fail;
+    }
+    if (!(t = copy_doubles(tr.t, tr.n, 0)) || !(z = copy_doubles(tr.z, tr.n, 4)) ||
+        !(mode = copy_int8(tr.mode, tr.n)) || !(et = copy_doubles(tr.et, tr.ne, 0)) ||
+        !(ek = copy_int8(tr.ekind, tr.ne)) || !(ex = copy_doubles(tr.ex, tr.ne, 0)) ||
+        !(ey = copy_doubles(tr.ey, tr.ne, 0)) || !(ephi = copy_doubles(tr.ephi, tr.ne, 0)))
+        goto fail;
+    /* "N" steals the references: clear ours so fail: does not drop them again */
+    out = Py_BuildValue("NNNNNNNNKid(dddd)", t, z, mode, et, ek, ex, ey, ephi,
+                        (unsigned long long)tr.steps, tr.status, tr.fail_t, tr.fail_z[0],
+                        tr.fail_z[1], tr.fail_z[2], tr.fail_z[3]);
+    t = z = mode = et = ek = ex = ey = ephi = NULL;
+fail:
+    Py_XDECREF(teval);
+    Py_XDECREF(t);
+    Py_XDECREF(z);
+    Py_XDECREF(mode);
+    Py_XDECREF(et);
+    Py_XDECREF(ek);
+    Py_XDECREF(ex);
+    Py_XDECREF(ey);
+    Py_XDECREF(ephi);
+    ws_trajectory_free(&tr);
+    return out;
+}
+
 static PyMethodDef core_methods[] = {
+    {"simulate", py_simulate, METH_VARARGS,
+     "simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer) -> tuple; "
+     "see wheelset.simulate."},
     {"check_wheelset", py_check_wheelset, METH_VARARGS,
      "check_wheelset(m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v) -> None or "
      "the name of the first parameter that is not finite and positive."},
@@ -397,6 +507,11 @@ static int core_exec(PyObject *module)
     }
     if (PyModule_AddIntConstant(module, "NPHYS", WS_NPHYS) < 0) return -1;
     if (PyModule_AddIntConstant(module, "NNORM", WS_NNORM) < 0) return -1;
+    if (PyModule_AddIntConstant(module, "OK", WS_OK) < 0) return -1;
+    if (PyModule_AddIntConstant(module, "EDOMAIN", WS_EDOMAIN) < 0) return -1;
+    if (PyModule_AddIntConstant(module, "ESTEP", WS_ESTEP) < 0) return -1;
+    if (PyModule_AddIntConstant(module, "EMAXSTEPS", WS_EMAXSTEPS) < 0) return -1;
+    if (PyModule_AddIntConstant(module, "EMAXEVENTS", WS_EMAXEVENTS) < 0) return -1;
     return 0;
 }
 

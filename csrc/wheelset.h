@@ -26,9 +26,13 @@ extern "C" {
 /* Status codes.  Keep in step with the table in module.c. */
 typedef enum {
     WS_OK = 0,
-    WS_EPARAM = 1,     /* a parameter is out of its domain */
-    WS_ENOMEM = 2,     /* an allocation failed */
-    WS_EARG = 3        /* an argument (not a parameter) is invalid */
+    WS_EPARAM = 1,      /* a parameter is out of its domain */
+    WS_ENOMEM = 2,      /* an allocation failed */
+    WS_EARG = 3,        /* an argument (not a parameter) is invalid */
+    WS_EDOMAIN = 4,     /* a vector field could not be evaluated (NaN) */
+    WS_ESTEP = 5,       /* the step size fell below the rounding of t */
+    WS_EMAXSTEPS = 6,   /* more steps than allowed */
+    WS_EMAXEVENTS = 7   /* more events than allowed: Zeno-like chattering */
 } ws_status;
 
 /* Indices of the physical parameters, in the order of ws_wheelset and of
@@ -172,6 +176,60 @@ void ws_creep_rhs(const ws_wheelset *p, ws_creep_model model,
 /* Physical state -> normalised state:
  * z = (b dpsi + v h/r y, dy - v psi, b psi, y), eq (2) and Table 2. */
 void ws_to_normalized_state(const ws_wheelset *p, const double s[4], double z[4]);
+
+/* ---- the Coulomb simulator (coulomb.c) ------------------------------- */
+
+/* Modes and event kinds, as in the Python API (ws.Mode, ws.EventKind). */
+enum { WS_MODE_SLIP = 0, WS_MODE_ROLL = 1 };
+enum { WS_EVENT_STICK = 1, WS_EVENT_SLIP = 2, WS_EVENT_CROSS = 3 };
+
+typedef struct {
+    double rtol, atol;     /* Dormand-Prince 5(4) error control */
+    size_t max_events;     /* stop with WS_EMAXEVENTS beyond this */
+    size_t max_steps;      /* stop with WS_EMAXSTEPS beyond this */
+    double layer;          /* width of the layer next to Sigma in which the
+                              creep angle is slaved to an invariant direction,
+                              relative to the velocity scale kappa / max(omega,
+                              alpha_x, alpha_y) */
+} ws_sim_options;
+
+/* Fill *opt with the defaults: rtol 1e-10, atol 1e-12, 100000 events,
+ * 10^8 steps, layer 1e-6. */
+void ws_sim_options_default(ws_sim_options *opt);
+
+/* A trajectory: samples (t, z, mode) and events, in arrays owned by the
+ * struct (free them with ws_trajectory_free).  On failure `status` holds
+ * the code and fail_t, fail_z where it happened; the samples so far stay. */
+typedef struct {
+    size_t n, cap;
+    double *t, *z;          /* n times, n x 4 states (u_x, u_y, x, y) */
+    signed char *mode;      /* n modes, WS_MODE_* */
+    size_t ne, ecap;
+    double *et, *ex, *ey, *ephi;   /* event time, point, direction */
+    signed char *ekind;            /* WS_EVENT_* */
+    size_t steps;           /* accepted and rejected steps */
+    int status;
+    double fail_t, fail_z[4];
+} ws_trajectory;
+
+void ws_trajectory_init(ws_trajectory *tr);
+void ws_trajectory_free(ws_trajectory *tr);
+
+/*
+ * Simulate the Coulomb model from z0 over [0, t_end] with the semantics of
+ * MODEL.md section 6: SLIP phases integrate eq (6) (Dormand-Prince 5(4)),
+ * ROLL phases follow the exact solution of (7), and the transitions STICK,
+ * SLIP and CROSS are located and logged.  Next to Sigma (u below the layer
+ * width) the creep angle is slaved to the invariant direction it is
+ * travelling along and the regular reduced system in (u, x, y) is
+ * integrated, in which arriving at u = 0 is an ordinary sign change.
+ * t_eval: n_eval ascending times in [0, t_end] at which to sample (dense
+ * output), or NULL to sample at every step and event.  Returns the status,
+ * also stored in tr->status.
+ */
+int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
+                const double *t_eval, size_t n_eval, const ws_sim_options *opt,
+                ws_trajectory *tr);
 
 #ifdef __cplusplus
 }

@@ -32,4 +32,33 @@ static inline double ws__duphidot_cs(double P, double Q, double k, double c, dou
     return -Q * s - P * c + k * (c * c - s * s);
 }
 
+/* ---- Runge-Kutta (rk.c) ---------------------------------------------- */
+
+enum { WS_RK_NMAX = 4 };
+
+/* A vector field: returns 0, or nonzero where it cannot be evaluated. */
+typedef int (*ws__rhs_fn)(double t, const double *y, double *dy, void *ctx);
+
+/* One Dormand-Prince step and its dense output. */
+typedef struct {
+    int n;
+    double t, h;
+    double y0[WS_RK_NMAX], y1[WS_RK_NMAX];
+    double k[7][WS_RK_NMAX];    /* stages; k[6] is f(t + h, y1) (FSAL) */
+    double rc[5][WS_RK_NMAX];   /* dense output coefficients */
+} ws__rk_step;
+
+/* Try a step of size h from (t, y) with k1 = f(t, y); *err is the scaled
+ * error norm (accept when <= 1).  Returns WS_EDOMAIN if f failed. */
+int ws__dopri5_try(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
+                   const double *k1, double h, double rtol, double atol,
+                   ws__rk_step *st, double *err);
+/* The dense output of step st at time t in [st->t, st->t + st->h]. */
+void ws__dopri5_dense(const ws__rk_step *st, double t, double *y);
+/* The next step size after an error norm err. */
+double ws__rk_next_h(double h, double err);
+/* A first step size for (t, y) with y' = dy. */
+double ws__rk_initial_h(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
+                        const double *dy, double rtol, double atol, double hmax);
+
 #endif /* WS_INTERNAL_H */

@@ -1,0 +1,564 @@
+/*
+ * coulomb.c -- the event-driven simulator of the Coulomb model.
+ *
+ * Three phases (MODEL.md section 6):
+ *   FULL   slipping, eq (6) in z = (u_x, u_y, x, y), Dormand-Prince 5(4);
+ *   LAYER  slipping next to Sigma (u below the layer width): the creep angle
+ *          phi is slaved to the invariant direction it travels along (a root
+ *          of eq (10), tracked by Newton's method) and the regular reduced
+ *          system in (u, x, y) is integrated,
+ *              u' = udot*(phi) + u cos(phi) sin(phi) (omega/lam - lam omega),
+ *              x' = u cos(phi) - (omega/lam) y,  y' = u sin(phi) + lam omega x,
+ *          so that arriving at u = 0 is an ordinary sign change;
+ *   ROLL   pure rolling, the exact solution of (7) up to the exact time its
+ *          ellipse (8) meets (12).
+ * Transitions: FULL -> LAYER when u falls to the layer width; LAYER -> FULL
+ * when u grows past twice the width; LAYER -> ROLL (STICK) or LAYER -> LAYER
+ * leaving along the repelling direction (CROSS) when u reaches 0 inside or
+ * outside (12); ROLL -> LAYER (SLIP) at the exit point, leaving along
+ * f_r = (P/(kappa eta), Q/kappa).
+ *
+ * The slaving error in phi is O(u), so the error it brings into the arrival
+ * time is O(width^2): with the default width 1e-6 it is far below the
+ * integrator's tolerance, while the explicit steps in the FULL phase never
+ * have to resolve the angular time scale u/kappa below the width.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ws_internal.h"
+
+#define WS_TWO_PI 6.28318530717958647692
+
+void ws_sim_options_default(ws_sim_options *opt)
+{
+    opt->rtol = 1e-10;
+    opt->atol = 1e-12;
+    opt->max_events = 100000;
+    opt->max_steps = 100000000;
+    opt->layer = 1e-6;
+}
+
+void ws_trajectory_init(ws_trajectory *tr) { memset(tr, 0, sizeof *tr); }
+
+void ws_trajectory_free(ws_trajectory *tr)
+{
+    free(tr->t);
+    free(tr->z);
+    free(tr->mode);
+    free(tr->et);
+    free(tr->ex);
+    free(tr->ey);
+    free(tr->ephi);
+    free(tr->ekind);
+    ws_trajectory_init(tr);
+}
+
+/* ---- growing the output ------------------------------------------------ */
+
+static int grow(void **p, size_t *cap_unused, size_t newcap, size_t elem)
+{
+    (void)cap_unused;
+    void *np = realloc(*p, newcap * elem);
+    if (np == NULL) return WS_ENOMEM;
+    *p = np;
+    return WS_OK;
+}
+
+static int push_sample(ws_trajectory *tr, double t, const double z[4], int mode)
+{
+    if (tr->n == tr->cap) {
+        const size_t nc = tr->cap ? 2 * tr->cap : 256;
+        if (grow((void **)&tr->t, NULL, nc, sizeof(double)) ||
+            grow((void **)&tr->z, NULL, 4 * nc, sizeof(double)) ||
+            grow((void **)&tr->mode, NULL, nc, sizeof(signed char)))
+            return WS_ENOMEM;
+        tr->cap = nc;
+    }
+    tr->t[tr->n] = t;
+    memcpy(tr->z + 4 * tr->n, z, 4 * sizeof(double));
+    tr->mode[tr->n] = (signed char)mode;
+    tr->n++;
+    return WS_OK;
+}
+
+static int push_event(ws_trajectory *tr, double t, int kind, double x, double y, double phi)
+{
+    if (tr->ne == tr->ecap) {
+        const size_t nc = tr->ecap ? 2 * tr->ecap : 64;
+        if (grow((void **)&tr->et, NULL, nc, sizeof(double)) ||
+            grow((void **)&tr->ex, NULL, nc, sizeof(double)) ||
+            grow((void **)&tr->ey, NULL, nc, sizeof(double)) ||
+            grow((void **)&tr->ephi, NULL, nc, sizeof(double)) ||
+            grow((void **)&tr->ekind, NULL, nc, sizeof(signed char)))
+            return WS_ENOMEM;
+        tr->ecap = nc;
+    }
+    tr->et[tr->ne] = t;
+    tr->ekind[tr->ne] = (signed char)kind;
+    tr->ex[tr->ne] = x;
+    tr->ey[tr->ne] = y;
+    tr->ephi[tr->ne] = (phi < 0.0) ? phi + WS_TWO_PI : phi;
+    tr->ne++;
+    return WS_OK;
+}
+
+/* ---- vector fields of the phases --------------------------------------- */
+
+static int full_rhs(double t, const double *z, double *dz, void *ctx)
+{
+    (void)t;
+    ws_slipping_rhs((const ws_normalized *)ctx, z, dz);
+    return !(isfinite(dz[0]) && isfinite(dz[1]) && isfinite(dz[2]) && isfinite(dz[3]));
+}
+
+typedef struct {
+    const ws_normalized *q;
+    double phi;   /* the slaved angle at the last accepted point: Newton's start */
+} layer_ctx;
+
+/* The invariant direction next to phi0 at (x, y): Newton on eq (10). */
+static int slaved_angle(const ws_normalized *q, double x, double y, double phi0,
+                        double *phi)
+{
+    double P, Q;
+    ws__pq(q, x, y, &P, &Q);
+    const double k = q->kappa * (q->eta - 1.0);
+    const double scale = fabs(P) + fabs(Q) + fabs(k);
+    double p = phi0;
+    for (int it = 0; it < 30; it++) {
+        const double c = cos(p), s = sin(p);
+        const double h = ws__uphidot_cs(P, Q, k, c, s);
+        const double dh = ws__duphidot_cs(P, Q, k, c, s);
+        if (fabs(h) <= 4.0 * DBL_EPSILON * scale) break;
+        if (dh == 0.0 || !isfinite(dh)) return WS_EDOMAIN;
+        double d = -h / dh;
+        if (d > 0.3) d = 0.3;
+        if (d < -0.3) d = -0.3;
+        p += d;
+        if (fabs(d) <= 1e-15) break;
+        if (it == 29) return WS_EDOMAIN;
+    }
+    *phi = p;
+    return WS_OK;
+}
+
+static int layer_rhs(double t, const double *v, double *dv, void *ctx)
+{
+    (void)t;
+    const layer_ctx *lc = (const layer_ctx *)ctx;
+    const ws_normalized *q = lc->q;
+    double phi;
+    if (slaved_angle(q, v[1], v[2], lc->phi, &phi)) return 1;
+    double P, Q;
+    ws__pq(q, v[1], v[2], &P, &Q);
+    const double c = cos(phi), s = sin(phi);
+    const double wl = q->omega / q->lam, lw = q->lam * q->omega;
+    dv[0] = ws__udot_cs(q, P, Q, c, s) + v[0] * c * s * (wl - lw);
+    dv[1] = v[0] * c - wl * v[2];
+    dv[2] = v[0] * s + lw * v[1];
+    return !(isfinite(dv[0]) && isfinite(dv[1]) && isfinite(dv[2]));
+}
+
+/* z of the layer state v = (u, x, y) with the slaved angle. */
+static void layer_to_z(const layer_ctx *lc, const double *v, double z[4])
+{
+    double phi = lc->phi;
+    (void)slaved_angle(lc->q, v[1], v[2], lc->phi, &phi);
+    z[0] = v[0] * cos(phi);
+    z[1] = v[0] * sin(phi);
+    z[2] = v[1];
+    z[3] = v[2];
+}
+
+/* ---- the simulation ---------------------------------------------------- */
+
+typedef enum { PH_FULL, PH_LAYER, PH_ROLL, PH_DONE } phase;
+
+typedef struct {
+    const ws_normalized *q;
+    const ws_sim_options *opt;
+    ws_trajectory *tr;
+    const double *t_eval;
+    size_t n_eval, next_eval;   /* t_eval[next_eval] is the next to emit */
+    double t_end;
+    double width;               /* the layer width in u */
+} sim;
+
+/* Emit the samples of a stretch [ta, tb] whose state at time t is given by
+ * eval(t): the t_eval points in (ta, tb], or without t_eval the end point. */
+typedef void (*eval_fn)(const void *src, double t, double z[4]);
+
+static int emit(sim *S, eval_fn eval, const void *src, double ta, double tb, int mode)
+{
+    double z[4];
+    if (S->t_eval) {
+        while (S->next_eval < S->n_eval && S->t_eval[S->next_eval] <= tb) {
+            const double te = S->t_eval[S->next_eval];
+            if (te > ta || (te == ta && S->tr->n == 0)) {
+                eval(src, te, z);
+                if (push_sample(S->tr, te, z, mode)) return WS_ENOMEM;
+            }
+            S->next_eval++;
+        }
+        return WS_OK;
+    }
+    eval(src, tb, z);
+    return push_sample(S->tr, tb, z, mode);
+}
+
+typedef struct { const ws__rk_step *st; } full_src;
+static void eval_full(const void *src, double t, double z[4])
+{
+    ws__dopri5_dense(((const full_src *)src)->st, t, z);
+}
+
+typedef struct { const ws__rk_step *st; const layer_ctx *lc; } layer_src;
+static void eval_layer(const void *src, double t, double z[4])
+{
+    const layer_src *ls = (const layer_src *)src;
+    double v[3];
+    ws__dopri5_dense(ls->st, t, v);
+    layer_to_z(ls->lc, v, z);
+}
+
+typedef struct { const ws_normalized *q; double t0, x0, y0; } roll_src;
+static void eval_roll(const void *src, double t, double z[4])
+{
+    const roll_src *rs = (const roll_src *)src;
+    double x = rs->x0, y = rs->y0;
+    ws_rolling_advance(rs->q, t - rs->t0, &x, &y);
+    z[0] = 0.0;
+    z[1] = 0.0;
+    z[2] = x;
+    z[3] = y;
+}
+
+/* The level function on the dense output of a step: u - level. */
+static double level_gap(const ws__rk_step *st, int is_layer, double t, double level)
+{
+    double y[WS_RK_NMAX];
+    ws__dopri5_dense(st, t, y);
+    return (is_layer ? y[0] : hypot(y[0], y[1])) - level;
+}
+
+/* A root of level_gap in [ta, tb], where it changes sign (Illinois). */
+static double locate(const ws__rk_step *st, int is_layer, double level, double ta,
+                     double ga, double tb, double gb)
+{
+    int side = 0;
+    for (int it = 0; it < 200; it++) {
+        const double tm = (ga * tb - gb * ta) / (ga - gb);
+        if (!(tm > ta && tm < tb)) break;
+        const double gm = level_gap(st, is_layer, tm, level);
+        if (gm == 0.0) return tm;
+        if ((gm > 0.0) == (ga > 0.0)) {
+            ta = tm;
+            ga = gm;
+            if (side == -1) gb *= 0.5;
+            side = -1;
+        } else {
+            tb = tm;
+            gb = gm;
+            if (side == 1) ga *= 0.5;
+            side = 1;
+        }
+        if (tb - ta <= 4.0 * DBL_EPSILON * fmax(fabs(ta), fabs(tb))) break;
+    }
+    /* the end at or past the crossing */
+    return (gb <= 0.0) == (level_gap(st, is_layer, tb, level) <= 0.0) ? tb : ta;
+}
+
+/* The first time in the step at which u crosses `level` in direction
+ * `down` (checking the end and three interior points of the dense output),
+ * or a value > the step end if none. */
+static double first_crossing(const ws__rk_step *st, int is_layer, double level, int down)
+{
+    const double ts[4] = {st->t + 0.25 * st->h, st->t + 0.5 * st->h, st->t + 0.75 * st->h,
+                          st->t + st->h};
+    double ta = st->t, ga = level_gap(st, is_layer, ta, level);
+    for (int i = 0; i < 4; i++) {
+        const double g = level_gap(st, is_layer, ts[i], level);
+        const int crossed = down ? (ga > 0.0 && g <= 0.0) : (ga < 0.0 && g >= 0.0);
+        if (crossed) return locate(st, is_layer, level, ta, ga, ts[i], g);
+        ta = ts[i];
+        ga = g;
+    }
+    return INFINITY;
+}
+
+static int fail(sim *S, int status, double t, const double z[4])
+{
+    S->tr->status = status;
+    S->tr->fail_t = t;
+    if (z) memcpy(S->tr->fail_z, z, 4 * sizeof(double));
+    return status;
+}
+
+/* Advance one phase of the ODE kind (FULL or LAYER) from time *t, state y
+ * (4 or 3 components).  Returns the status; *next and y tell what follows. */
+typedef struct {
+    phase next;
+    double t;
+    double y[WS_RK_NMAX];   /* the state at the phase's end */
+    int event;              /* 0, or the WS_EVENT_* that ends the phase */
+} phase_end;
+
+static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
+                         layer_ctx *lc, double enter_level, int departing,
+                         phase_end *pe)
+{
+    const ws_sim_options *opt = S->opt;
+    const int n = is_layer ? 3 : 4;
+    ws__rhs_fn f = is_layer ? layer_rhs : full_rhs;
+    void *ctx = is_layer ? (void *)lc : (void *)S->q;
+    double y[WS_RK_NMAX], k1[WS_RK_NMAX], err;
+    ws__rk_step st;
+    double zf[4];
+    memcpy(y, y0, (size_t)n * sizeof(double));
+    if (f(t, y, k1, ctx)) {
+        if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
+        return fail(S, WS_EDOMAIN, t, zf);
+    }
+    double h = ws__rk_initial_h(f, ctx, n, t, y, k1, opt->rtol, opt->atol, S->t_end - t);
+    int seen_positive = !departing;   /* u > 0 seen at a step end in this phase */
+    for (;;) {
+        if (t >= S->t_end) {
+            pe->next = PH_DONE;
+            pe->t = t;
+            memcpy(pe->y, y, (size_t)n * sizeof(double));
+            pe->event = 0;
+            return WS_OK;
+        }
+        if (h > S->t_end - t) h = S->t_end - t;
+        if (!(h > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
+            if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
+            return fail(S, WS_ESTEP, t, zf);
+        }
+        if (++S->tr->steps > opt->max_steps) {
+            if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
+            return fail(S, WS_EMAXSTEPS, t, zf);
+        }
+        const int rc = ws__dopri5_try(f, ctx, n, t, y, k1, h, opt->rtol, opt->atol, &st, &err);
+        if (rc != WS_OK || err > 1.0) {
+            h = (rc != WS_OK) ? 0.25 * h : ws__rk_next_h(h, err);
+            continue;
+        }
+        /* accepted: look for the events of the phase inside the step */
+        double te = INFINITY, level = 0.0;
+        int kind = 0;
+        if (!is_layer) {
+            te = first_crossing(&st, 0, enter_level, 1);
+            level = enter_level;
+        } else {
+            const double t_exit = first_crossing(&st, 1, 2.0 * S->width, 0);
+            const double t_zero = seen_positive ? first_crossing(&st, 1, 0.0, 1) : INFINITY;
+            if (t_zero <= t_exit) {
+                te = t_zero;
+                kind = -1;   /* reached Sigma: STICK or CROSS, decided below */
+            } else {
+                te = t_exit;
+                level = 2.0 * S->width;
+            }
+        }
+        const layer_src ls = {&st, lc};
+        const full_src fs = {&st};
+        const void *src = is_layer ? (const void *)&ls : (const void *)&fs;
+        eval_fn ev = is_layer ? eval_layer : eval_full;
+        if (te <= t + h) {
+            int e = emit(S, ev, src, t, te, WS_MODE_SLIP);
+            if (e) return fail(S, e, te, NULL);
+            ws__dopri5_dense(&st, te, pe->y);
+            if (is_layer && kind == -1) pe->y[0] = 0.0;
+            if (is_layer && kind != -1) pe->y[0] = level;
+            pe->t = te;
+            pe->next = is_layer ? (kind == -1 ? PH_ROLL : PH_FULL) : PH_LAYER;
+            pe->event = kind;
+            if (is_layer) {
+                double phi;
+                if (slaved_angle(lc->q, pe->y[1], pe->y[2], lc->phi, &phi) == WS_OK)
+                    lc->phi = phi;
+            }
+            return WS_OK;
+        }
+        int e = emit(S, ev, src, t, t + h, WS_MODE_SLIP);
+        if (e) return fail(S, e, t + h, NULL);
+        t += h;
+        memcpy(y, st.y1, (size_t)n * sizeof(double));
+        memcpy(k1, st.k[6], (size_t)n * sizeof(double));
+        if (is_layer) {
+            double phi;
+            if (slaved_angle(lc->q, y[1], y[2], lc->phi, &phi) == WS_OK) lc->phi = phi;
+            if (y[0] > 0.0) seen_positive = 1;
+        }
+        h = ws__rk_next_h(h, err);
+    }
+}
+
+/* The invariant direction nearest to phi at (x, y) (on arrival). */
+static double nearest_direction(const ws_normalized *q, double x, double y, double phi)
+{
+    ws_directions d;
+    (void)ws_limit_directions(q, x, y, &d);
+    double best = phi, dist = INFINITY;
+    for (int i = 0; i < d.count; i++) {
+        double a = fabs(fmod(d.phi[i] - phi, WS_TWO_PI));
+        if (a > 0.5 * WS_TWO_PI) a = WS_TWO_PI - a;
+        if (a < dist) {
+            dist = a;
+            best = d.phi[i];
+        }
+    }
+    return best;
+}
+
+/* The departing direction at a point on or outside (12): the repelling one;
+ * on the ellipse itself f_r = (P/(kappa eta), Q/kappa), MODEL.md 4. */
+static double departure_direction(const ws_normalized *q, double x, double y)
+{
+    const double phi = ws_repelling_direction(q, x, y);
+    if (isfinite(phi)) return phi;
+    double P, Q;
+    ws__pq(q, x, y, &P, &Q);
+    return atan2(Q / q->kappa, P / (q->kappa * q->eta));
+}
+
+int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
+                const double *t_eval, size_t n_eval, const ws_sim_options *opt,
+                ws_trajectory *tr)
+{
+    ws_trajectory_init(tr);
+    if (ws_normalized_check(q, NULL) != WS_OK) return tr->status = WS_EPARAM;
+    if (!(isfinite(t_end) && t_end >= 0.0) || !(opt->rtol > 0.0) || !(opt->atol > 0.0) ||
+        !(opt->layer > 0.0) || !(isfinite(z0[0]) && isfinite(z0[1]) && isfinite(z0[2]) &&
+                                 isfinite(z0[3])))
+        return tr->status = WS_EARG;
+    sim S = {q, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0};
+    const double rate = fmax(fmax(q->omega, q->alpha_x), fmax(q->alpha_y, 1e-300));
+    S.width = opt->layer * q->kappa / rate;
+
+    double t = 0.0, x = z0[2], y = z0[3];
+    const double u0 = hypot(z0[0], z0[1]);
+    phase ph;
+    layer_ctx lc = {q, 0.0};
+    double yv[WS_RK_NMAX] = {0};
+    int departing = 0;
+    double enter_level = S.width;
+    if (u0 > 0.0) {
+        ph = PH_FULL;
+        memcpy(yv, z0, 4 * sizeof(double));
+        if (enter_level > 0.5 * u0) enter_level = 0.5 * u0;
+    } else if (ws_slip_function(q, x, y) < 0.0) {
+        ph = PH_ROLL;
+    } else {
+        ph = PH_LAYER;
+        lc.phi = departure_direction(q, x, y);
+        yv[0] = 0.0; yv[1] = x; yv[2] = y;
+        departing = 1;
+    }
+    {
+        double zs[4] = {z0[0], z0[1], z0[2], z0[3]};
+        const int m = (ph == PH_ROLL) ? WS_MODE_ROLL : WS_MODE_SLIP;
+        if (!t_eval) {
+            if (push_sample(tr, 0.0, zs, m)) return fail(&S, WS_ENOMEM, 0.0, zs);
+        } else {
+            while (S.next_eval < S.n_eval && S.t_eval[S.next_eval] <= 0.0) {
+                if (push_sample(tr, S.t_eval[S.next_eval], zs, m))
+                    return fail(&S, WS_ENOMEM, 0.0, zs);
+                S.next_eval++;
+            }
+        }
+    }
+
+    while (ph != PH_DONE) {
+        if (tr->ne >= opt->max_events) {
+            double zf[4] = {0.0, 0.0, x, y};
+            if (ph == PH_FULL) memcpy(zf, yv, sizeof zf);
+            return fail(&S, WS_EMAXEVENTS, t, zf);
+        }
+        if (ph == PH_ROLL) {
+            double te, xe, ye;
+            ws_rolling_exit(q, x, y, &te, &xe, &ye);
+            const double tb = (t + te < t_end) ? t + te : t_end;
+            roll_src rs = {q, t, x, y};
+            if (S.t_eval) {
+                int e = emit(&S, eval_roll, &rs, t, tb, WS_MODE_ROLL);
+                if (e) return fail(&S, e, t, NULL);
+            } else {
+                /* samples every 1/32 of a period, exact */
+                const double dt = (q->omega > 0.0) ? WS_TWO_PI / (32.0 * q->omega) : INFINITY;
+                for (double ts = t + dt; ts < tb; ts += dt) {
+                    double z[4];
+                    eval_roll(&rs, ts, z);
+                    if (push_sample(tr, ts, z, WS_MODE_ROLL)) return fail(&S, WS_ENOMEM, ts, z);
+                }
+                double z[4];
+                eval_roll(&rs, tb, z);
+                if (push_sample(tr, tb, z, WS_MODE_ROLL)) return fail(&S, WS_ENOMEM, tb, z);
+            }
+            if (tb >= t_end) break;
+            t = tb;
+            x = xe;
+            y = ye;
+            lc.phi = departure_direction(q, x, y);
+            if (push_event(tr, t, WS_EVENT_SLIP, x, y, lc.phi)) return fail(&S, WS_ENOMEM, t, NULL);
+            yv[0] = 0.0; yv[1] = x; yv[2] = y;
+            departing = 1;
+            ph = PH_LAYER;
+            continue;
+        }
+        phase_end pe;
+        int rc;
+        if (ph == PH_FULL) {
+            rc = run_ode_phase(&S, 0, t, yv, &lc, enter_level, 0, &pe);
+        } else {
+            rc = run_ode_phase(&S, 1, t, yv, &lc, 0.0, departing, &pe);
+        }
+        if (rc != WS_OK) return rc;
+        enter_level = S.width;
+        t = pe.t;
+        if (pe.next == PH_DONE) break;
+        if (ph == PH_FULL) {
+            /* into the layer: slave phi to the direction it arrives along */
+            const double u = hypot(pe.y[0], pe.y[1]);
+            x = pe.y[2];
+            y = pe.y[3];
+            lc.phi = nearest_direction(q, x, y, atan2(pe.y[1], pe.y[0]));
+            yv[0] = u; yv[1] = x; yv[2] = y;
+            departing = 0;
+            ph = PH_LAYER;
+            continue;
+        }
+        x = pe.y[1];
+        y = pe.y[2];
+        if (pe.next == PH_FULL) {
+            double z[4];
+            layer_to_z(&lc, pe.y, z);
+            memcpy(yv, z, sizeof z);
+            ph = PH_FULL;
+            continue;
+        }
+        /* u reached 0: STICK inside (12), CROSS outside */
+        if (ws_slip_function(q, x, y) < 0.0) {
+            if (push_event(tr, t, WS_EVENT_STICK, x, y, lc.phi)) return fail(&S, WS_ENOMEM, t, NULL);
+            ph = PH_ROLL;
+        } else {
+            if (push_event(tr, t, WS_EVENT_CROSS, x, y, lc.phi)) return fail(&S, WS_ENOMEM, t, NULL);
+            lc.phi = departure_direction(q, x, y);
+            yv[0] = 0.0; yv[1] = x; yv[2] = y;
+            departing = 1;
+            ph = PH_LAYER;
+        }
+    }
+    /* always end at t_end */
+    if (!t_eval && tr->n > 0 && tr->t[tr->n - 1] < t_end) {
+        double z[4];
+        memcpy(z, tr->z + 4 * (tr->n - 1), sizeof z);
+        /* only reachable when a phase ended exactly at t_end without a sample */
+        if (push_sample(tr, t_end, z, tr->mode[tr->n - 1])) return fail(&S, WS_ENOMEM, t_end, z);
+    }
+    tr->status = WS_OK;
+    return WS_OK;
+}

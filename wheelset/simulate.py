@@ -1,0 +1,203 @@
+"""Simulation of the Coulomb model, event by event (MODEL.md section 6).
+
+:func:`simulate` integrates the slipping dynamics (6) with an explicit
+Dormand-Prince 5(4) method, follows pure rolling (7) exactly, and locates and
+classifies every transition: STICK (slipping reaches Sigma inside (12)), SLIP
+(a rolling orbit reaches (12)) and CROSS (slipping reaches Sigma outside (12)
+and leaves at once along the repelling direction).  All in C, with the GIL
+released.
+"""
+from __future__ import annotations
+
+import enum
+import numbers
+from dataclasses import dataclass
+from typing import Any, Optional
+
+import numpy as np
+
+from . import _core
+from ._args import as_float_array, normalized_vector
+
+
+class Mode(enum.IntEnum):
+    """Mode of a sample: slipping (eq 6) or pure rolling (eq 7)."""
+
+    SLIP = 0
+    ROLL = 1
+
+
+class EventKind(enum.IntEnum):
+    """Kind of a transition, MODEL.md section 6."""
+
+    STICK = 1   #: slipping reaches u = 0 inside (12): rolling from there
+    SLIP = 2    #: a rolling orbit reaches (12): slipping begins
+    CROSS = 3   #: slipping reaches u = 0 outside (12) and leaves at once
+
+
+EVENT_DTYPE = np.dtype([("t", np.float64), ("kind", np.int8), ("x", np.float64),
+                        ("y", np.float64), ("phi", np.float64)])
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A simulated trajectory of the Coulomb model.
+
+    Attributes
+    ----------
+    t : ndarray (n,)
+        Times [s]: ``t_eval`` if given, else the integrator's steps and every
+        event; always ending at ``t_end``.
+    z : ndarray (n, 4)
+        States ``(u_x, u_y, x, y)`` [m/s, m/s, m, m].
+    mode : ndarray (n,) of int8
+        :class:`Mode` of each sample.
+    events : structured ndarray
+        Fields ``t``, ``kind`` (:class:`EventKind`), ``x``, ``y`` and ``phi``
+        [rad]: the arrival direction for STICK and CROSS, the departure
+        direction for SLIP.
+    steps : int
+        Runge-Kutta steps taken (accepted and rejected).
+    """
+
+    t: np.ndarray
+    z: np.ndarray
+    mode: np.ndarray
+    events: np.ndarray
+    steps: int
+
+    @property
+    def u(self) -> np.ndarray:
+        """Creep speed ``hypot(u_x, u_y)`` [m/s]."""
+        return np.hypot(self.z[:, 0], self.z[:, 1])
+
+    def count(self, kind: EventKind) -> int:
+        """Number of events of ``kind``."""
+        return int(np.count_nonzero(self.events["kind"] == kind))
+
+
+class SimulationError(RuntimeError):
+    """A simulation that could not go on: where and when, and what was done.
+
+    Attributes: ``t`` [s] and ``z`` where it stopped, ``status`` (the core's
+    code) and ``trajectory``, the part computed before it stopped.
+    """
+
+    def __init__(self, message: str, t: float, z: np.ndarray, status: int,
+                 trajectory: Trajectory) -> None:
+        super().__init__(message)
+        self.t = t
+        self.z = z
+        self.status = status
+        self.trajectory = trajectory
+
+
+_FAILURES = {
+    _core.EDOMAIN: "the vector field could not be evaluated",
+    _core.ESTEP: "the step size fell below the rounding of t (step-size underflow)",
+    _core.EMAXSTEPS: "the maximum number of steps (max_steps) was reached",
+    _core.EMAXEVENTS: "max_events was reached: Zeno-like chattering between modes?",
+}
+
+
+def _positive_int(value: Any, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
+    if value < 1:
+        raise ValueError(f"{name} must be at least 1, got {value}")
+    return int(value)
+
+
+def _positive_float(value: Any, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    value = float(value)
+    if not (np.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be finite and positive, got {value!r}")
+    return value
+
+
+def _state(z0: Any, name: str = "z0") -> np.ndarray:
+    z = as_float_array(z0, name).astype(np.float64)
+    if z.shape != (4,):
+        raise ValueError(f"{name} must have shape (4,), got {z.shape}")
+    if not np.isfinite(z).all():
+        raise ValueError(f"{name} must be finite, got {z}")
+    return z
+
+
+def _times(t_end: Any, t_eval: Any) -> tuple[float, Optional[np.ndarray]]:
+    if isinstance(t_end, bool) or not isinstance(t_end, numbers.Real):
+        raise TypeError(f"t_end must be a real number, got {type(t_end).__name__}")
+    t_end = float(t_end)
+    if not (np.isfinite(t_end) and t_end >= 0):
+        raise ValueError(f"t_end must be finite and >= 0, got {t_end!r}")
+    if t_eval is None:
+        return t_end, None
+    te = as_float_array(t_eval, "t_eval").astype(np.float64)
+    if te.ndim != 1:
+        raise ValueError(f"t_eval must be 1-D, got shape {te.shape}")
+    if te.size and not (np.isfinite(te).all() and te[0] >= 0 and te[-1] <= t_end
+                        and np.all(np.diff(te) >= 0)):
+        raise ValueError("t_eval must be finite, ascending and within [0, t_end]")
+    return t_end, te
+
+
+def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float = 1e-10,
+             atol: float = 1e-12, max_events: int = 100_000, max_steps: int = 100_000_000,
+             layer: float = 1e-6) -> Trajectory:
+    """Simulate the Coulomb model (6)-(7) from ``z0`` over ``[0, t_end]``.
+
+    Parameters
+    ----------
+    q : Normalized (or Wheelset)
+    z0 : array_like (4,)
+        Initial state ``(u_x, u_y, x, y)`` [m/s, m/s, m, m].  With
+        ``u_x = u_y = 0`` the start is on Sigma: rolling inside (12),
+        slipping outside, leaving along the repelling direction (the start is
+        not an event).
+    t_end : float
+        Final time [s].
+    t_eval : array_like, optional
+        Ascending times in ``[0, t_end]`` at which to sample (dense output).
+    rtol, atol : float
+        Error tolerances of the Dormand-Prince 5(4) steps.
+    max_events, max_steps : int
+        Limits; reaching one raises :class:`SimulationError`.
+    layer : float
+        Width of the layer next to Sigma, relative to the velocity scale
+        ``kappa / max(omega, alpha_x, alpha_y)``, in which the creep angle is
+        slaved to its invariant direction (error O(layer^2)).
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    SimulationError
+        On step-size underflow, ``max_steps`` or ``max_events`` (with the time
+        and state where it stopped and the partial trajectory).
+    """
+    qv = normalized_vector(q)
+    z = _state(z0)
+    t_end, te = _times(t_end, t_eval)
+    rtol = _positive_float(rtol, "rtol")
+    atol = _positive_float(atol, "atol")
+    layer = _positive_float(layer, "layer")
+    max_events = _positive_int(max_events, "max_events")
+    max_steps = _positive_int(max_steps, "max_steps")
+    (t, zs, mode, et, ek, ex, ey, ephi, steps, status, fail_t, fail_z) = _core.simulate(
+        tuple(qv), tuple(z), t_end, te, rtol, atol, max_events, max_steps, layer)
+    events = np.empty(len(et), dtype=EVENT_DTYPE)
+    events["t"], events["kind"], events["x"], events["y"], events["phi"] = et, ek, ex, ey, ephi
+    traj = Trajectory(t=t, z=zs, mode=mode, events=events, steps=int(steps))
+    if status != _core.OK:
+        reason = _FAILURES.get(status, f"status {status}")
+        raise SimulationError(
+            f"simulation stopped at t = {fail_t:.17g} s, z = {list(fail_z)}: {reason}",
+            fail_t, np.array(fail_z), status, traj)
+    return traj
+
+
+__all__ = ["Mode", "EventKind", "Trajectory", "SimulationError", "simulate", "EVENT_DTYPE"]
