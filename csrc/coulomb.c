@@ -145,13 +145,42 @@ static int slaved_angle(const ws_normalized *q, double x, double y, double phi0,
     return WS_OK;
 }
 
+/*
+ * The creep angle on the slow manifold next to Sigma, to first order in u:
+ * with h(phi) = uphidot*(phi) and R(phi) = lam omega cos^2 + (omega/lam) sin^2,
+ * the angular equation u dphi/dt = h(phi) - u R(phi) gives
+ *     phi = phi_s + u (d phi_s / dt + R(phi_s)) / h'(phi_s) + O(u^2),
+ * where phi_s is the invariant direction (h(phi_s) = 0), whose rate follows
+ * from differentiating h(phi_s) = 0 along (dx/dt, dy/dt).  So the slaving
+ * error in du/dt is O(u^2), not O(u).
+ */
+static int layer_angle(const layer_ctx *lc, const double *v, double *phi_star, double *phi)
+{
+    const ws_normalized *q = lc->q;
+    const double u = v[0], x = v[1], y = v[2];
+    if (slaved_angle(q, x, y, lc->phi, phi_star)) return WS_EDOMAIN;
+    double P, Q;
+    ws__pq(q, x, y, &P, &Q);
+    const double k = q->kappa * (q->eta - 1.0);
+    const double c = cos(*phi_star), s = sin(*phi_star);
+    const double dh = ws__duphidot_cs(P, Q, k, c, s);
+    const double w2 = q->omega * q->omega;
+    const double Ax = q->alpha_x * q->alpha_x - w2, Ay = q->alpha_y * q->alpha_y - w2;
+    const double wl = q->omega / q->lam, lw = q->lam * q->omega;
+    const double xd = u * c - wl * y, yd = u * s + lw * x;
+    const double dphi_dt = -(Ax * s * xd - Ay * c * yd) / dh;
+    const double R = lw * c * c + wl * s * s;
+    *phi = *phi_star + u * (dphi_dt + R) / dh;
+    return isfinite(*phi) ? WS_OK : WS_EDOMAIN;
+}
+
 static int layer_rhs(double t, const double *v, double *dv, void *ctx)
 {
     (void)t;
     const layer_ctx *lc = (const layer_ctx *)ctx;
     const ws_normalized *q = lc->q;
-    double phi;
-    if (slaved_angle(q, v[1], v[2], lc->phi, &phi)) return 1;
+    double phi_star, phi;
+    if (layer_angle(lc, v, &phi_star, &phi)) return 1;
     double P, Q;
     ws__pq(q, v[1], v[2], &P, &Q);
     const double c = cos(phi), s = sin(phi);
@@ -165,8 +194,8 @@ static int layer_rhs(double t, const double *v, double *dv, void *ctx)
 /* z of the layer state v = (u, x, y) with the slaved angle. */
 static void layer_to_z(const layer_ctx *lc, const double *v, double z[4])
 {
-    double phi = lc->phi;
-    (void)slaved_angle(lc->q, v[1], v[2], lc->phi, &phi);
+    double phi_star, phi = lc->phi;
+    if (layer_angle(lc, v, &phi_star, &phi)) phi = lc->phi;
     z[0] = v[0] * cos(phi);
     z[1] = v[0] * sin(phi);
     z[2] = v[1];
@@ -234,6 +263,14 @@ static void eval_roll(const void *src, double t, double z[4])
     z[1] = 0.0;
     z[2] = x;
     z[3] = y;
+}
+
+/* A straight stretch z(t) = z0 + (t - t0) dz: the last O(u) of an arrival. */
+typedef struct { double t0, z0[4], dz[4]; } lin_src;
+static void eval_lin(const void *src, double t, double z[4])
+{
+    const lin_src *ls = (const lin_src *)src;
+    for (int i = 0; i < 4; i++) z[i] = ls->z0[i] + (t - ls->t0) * ls->dz[i];
 }
 
 /* The level function on the dense output of a step: u - level. */
@@ -346,6 +383,14 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             h = (rc != WS_OK) ? 0.25 * h : ws__rk_next_h(h, err);
             continue;
         }
+        /* A step whose creep velocity turns by more than 90 degrees close to
+         * Sigma may have passed through it between the samples: retry it
+         * shorter, so that the approach to u = 0 is resolved. */
+        if (!is_layer && y[0] * st.y1[0] + y[1] * st.y1[1] < 0.0 &&
+            fmin(hypot(y[0], y[1]), hypot(st.y1[0], st.y1[1])) < 1e3 * S->width) {
+            h *= 0.25;
+            continue;
+        }
         /* accepted: look for the events of the phase inside the step */
         double te = INFINITY, level = 0.0;
         int kind = 0;
@@ -397,18 +442,22 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
     }
 }
 
-/* The invariant direction nearest to phi at (x, y) (on arrival). */
-static double nearest_direction(const ws_normalized *q, double x, double y, double phi)
+/* The invariant direction nearest to phi at (x, y) (on arrival), and
+ * whether it is stable for the angle. */
+static double nearest_direction(const ws_normalized *q, double x, double y, double phi,
+                                int *stable)
 {
     ws_directions d;
     (void)ws_limit_directions(q, x, y, &d);
     double best = phi, dist = INFINITY;
+    *stable = 0;
     for (int i = 0; i < d.count; i++) {
         double a = fabs(fmod(d.phi[i] - phi, WS_TWO_PI));
         if (a > 0.5 * WS_TWO_PI) a = WS_TWO_PI - a;
         if (a < dist) {
             dist = a;
             best = d.phi[i];
+            *stable = d.dphi[i] < 0.0;
         }
     }
     return best;
@@ -511,6 +560,7 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
         }
         phase_end pe;
         int rc;
+        const double enter_level_now = enter_level;
         if (ph == PH_FULL) {
             rc = run_ode_phase(&S, 0, t, yv, &lc, enter_level, 0, &pe);
         } else {
@@ -521,15 +571,44 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
         t = pe.t;
         if (pe.next == PH_DONE) break;
         if (ph == PH_FULL) {
-            /* into the layer: slave phi to the direction it arrives along */
+            /* Into the layer, slaving phi to the direction it arrives along,
+             * once it has relaxed onto an angle-stable one.  Near the birth
+             * of two directions (the astroid) it may not have: then go on
+             * with eq (6) to a lower level, and below 1e-3 of the width
+             * extrapolate to u = 0 along the current angle (error O(u^2)). */
             const double u = hypot(pe.y[0], pe.y[1]);
+            const double phi = atan2(pe.y[1], pe.y[0]);
             x = pe.y[2];
             y = pe.y[3];
-            lc.phi = nearest_direction(q, x, y, atan2(pe.y[1], pe.y[0]));
-            yv[0] = u; yv[1] = x; yv[2] = y;
-            departing = 0;
-            ph = PH_LAYER;
-            continue;
+            int stable = 0;
+            const double phi_s = nearest_direction(q, x, y, phi, &stable);
+            double gap = fabs(fmod(phi_s - phi, WS_TWO_PI));
+            if (gap > 0.5 * WS_TWO_PI) gap = WS_TWO_PI - gap;
+            if (stable && gap <= 1e-3) {
+                lc.phi = phi_s;
+                yv[0] = u; yv[1] = x; yv[2] = y;
+                departing = 0;
+                ph = PH_LAYER;
+                continue;
+            }
+            if (enter_level_now / 8.0 >= 1e-3 * S.width) {
+                enter_level = enter_level_now / 8.0;
+                memcpy(yv, pe.y, 4 * sizeof(double));
+                continue;
+            }
+            double dz[4];
+            ws_slipping_rhs(q, pe.y, dz);
+            const double udot = (pe.y[0] * dz[0] + pe.y[1] * dz[1]) / u;
+            const double dt = (udot < 0.0) ? -u / udot : 0.0;
+            const lin_src ls = {t, {pe.y[0], pe.y[1], pe.y[2], pe.y[3]},
+                                {dz[0], dz[1], dz[2], dz[3]}};
+            x += dt * dz[2];
+            y += dt * dz[3];
+            if (emit(&S, eval_lin, &ls, t, t + dt, WS_MODE_SLIP)) return fail(&S, WS_ENOMEM, t, NULL);
+            t += dt;
+            lc.phi = phi;
+            pe.next = PH_ROLL;   /* decided as for the layer's arrival below */
+            goto reached_sigma;
         }
         x = pe.y[1];
         y = pe.y[2];
@@ -540,6 +619,7 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
             ph = PH_FULL;
             continue;
         }
+    reached_sigma:
         /* u reached 0: STICK inside (12), CROSS outside */
         if (ws_slip_function(q, x, y) < 0.0) {
             if (push_event(tr, t, WS_EVENT_STICK, x, y, lc.phi)) return fail(&S, WS_ENOMEM, t, NULL);

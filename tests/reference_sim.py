@@ -1,0 +1,158 @@
+"""An independent reference simulation of the Coulomb model (MODEL.md 6).
+
+A Python event loop around SciPy's DOP853 at tight tolerances, written from
+MODEL.md without any of the package's numerics or its method:
+
+- SLIP: the full eq (6) in Cartesian z, down to u = EPS (a terminal event);
+  the rest of the way to u = 0 by a second-order Taylor extrapolation along
+  the arrival direction.
+- ROLL: the exact solution (7); the exit time found by a fine scan of (12)
+  along the orbit and bisection.
+- Departure from u = 0 (SLIP from rolling, or CROSS): a Taylor start along
+  the repelling direction, found by bisection of the secular equation
+  (MODEL.md 4, fact 3), up to u ~ EPS; then the full eq (6).
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from reference import PQ, rolling_solution, slip, slipping
+
+EPS = 1e-6          # relative to the velocity scale, like the package's layer
+RTOL, ATOL = 1e-13, 1e-16
+
+
+def mu_r(qt, x, y):
+    """The repelling root mu_r >= 0 of F(mu) = 1 and its direction (fact 3)."""
+    P, Q = PQ(qt, x, y)
+    a, b = qt[5] * qt[2], qt[5]
+    lo, hi = 0.0, float(np.hypot(P, Q)) + 1.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if (P / (mid + a)) ** 2 + (Q / (mid + b)) ** 2 > 1:
+            lo = mid
+        else:
+            hi = mid
+    mu = 0.5 * (lo + hi)
+    return mu, np.arctan2(Q / (mu + b), P / (mu + a))
+
+
+def roll_exit(qt, x0, y0, t_max):
+    """First time in (0, t_max] at which the rolling orbit leaves (12), or None."""
+    om = qt[0]
+    if slip(qt, x0, y0) > 0:
+        return 0.0
+    n = 4000
+    ts = np.linspace(0, min(t_max, 2 * np.pi / om), n + 1)
+    s = slip(qt, *rolling_solution(qt, x0, y0, ts))
+    idx = np.nonzero(s > 0)[0]
+    if len(idx) == 0:
+        return None
+    lo, hi = ts[idx[0] - 1], ts[idx[0]]
+    for _ in range(100):
+        mid = 0.5 * (lo + hi)
+        if slip(qt, *rolling_solution(qt, x0, y0, mid)) > 0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+def _kin(qt, u, phi, x, y):
+    om, lam = qt[0], qt[1]
+    return u * np.cos(phi) - om / lam * y, u * np.sin(phi) + lam * om * x
+
+
+def depart(qt, x, y, quadratic, eps):
+    """Taylor start from u = 0 along the repelling direction up to u ~ eps.
+
+    Returns (dt, z).  quadratic: u grows like t^2 (leaving from the ellipse,
+    mu_r = 0 at the start) rather than like t (a CROSS, mu_r > 0)."""
+    om, lam = qt[0], qt[1]
+    if quadratic:
+        # mu_r grows linearly along the rolling flow: estimate its rate
+        d0 = 1e-3 / max(om, 1.0)
+        xr, yr = rolling_solution(qt, x, y, d0)
+        rate = mu_r(qt, xr, yr)[0] / d0
+        dt = np.sqrt(2 * eps / rate)
+        xr, yr = rolling_solution(qt, x, y, dt)
+        mu, phi = mu_r(qt, xr, yr)
+        u = 0.5 * mu * dt              # u = int mu_r = mu(dt) dt / 2
+        share = dt / 3                  # int u ds = u(dt) dt / 3
+    else:
+        mu, phi = mu_r(qt, x, y)
+        dt = eps / mu
+        xr, yr = rolling_solution(qt, x, y, dt)
+        mu, phi = mu_r(qt, xr, yr)
+        u = mu * dt
+        share = dt / 2
+    xr = xr + u * np.cos(phi) * share
+    yr = yr + u * np.sin(phi) * share
+    return dt, np.array([u * np.cos(phi), u * np.sin(phi), xr, yr])
+
+
+def simulate(qt, z0, t_end, max_events=1000):
+    """Events [(t, kind, x, y)] (kinds 1 STICK, 2 SLIP, 3 CROSS) and the final z."""
+    om, lam, eta, ax, ay, ka = qt
+    scale = ka / max(om, ax, ay)
+    eps = EPS * scale
+    rhs = lambda t, z: slipping(qt, z)
+    t = 0.0
+    z = np.asarray(z0, dtype=float)
+    events = []
+    if np.hypot(z[0], z[1]) == 0:
+        mode = "roll" if slip(qt, z[2], z[3]) < 0 else "depart_cross"
+    else:
+        mode = "slip"
+    while t < t_end and len(events) < max_events:
+        if mode == "roll":
+            te = roll_exit(qt, z[2], z[3], t_end - t)
+            if te is None or t + te >= t_end:
+                x, y = rolling_solution(qt, z[2], z[3], t_end - t)
+                return events, np.array([0, 0, x, y])
+            x, y = rolling_solution(qt, z[2], z[3], te)
+            t += te
+            events.append((t, 2, x, y))
+            dt, z = depart(qt, x, y, True, eps)
+            t += dt
+            mode = "slip"
+        elif mode == "depart_cross":
+            dt, z = depart(qt, z[2], z[3], False, eps)
+            t += dt
+            mode = "slip"
+        else:
+            def low(t, z):
+                return np.hypot(z[0], z[1]) - eps
+            low.terminal, low.direction = True, -1
+            sol = solve_ivp(rhs, (t, t_end), z, method="DOP853", rtol=RTOL, atol=ATOL * scale,
+                            events=low)
+            if sol.status == 0:
+                return events, sol.y[:, -1]
+            t = sol.t_events[0][0]
+            z = sol.y_events[0][0]
+            # second-order Taylor extrapolation to u = 0 along the arrival direction
+            dz = slipping(qt, z)
+            u = np.hypot(z[0], z[1])
+            phi = np.arctan2(z[1], z[0])
+            udot = (z[0] * dz[0] + z[1] * dz[1]) / u
+            # d(udot)/dt along the way, from the kinematics of (x, y)
+            h = 1e-6 * u / abs(udot)
+            z2 = z + h * dz
+            dz2 = slipping(qt, z2)
+            udot2 = (z2[0] * dz2[0] + z2[1] * dz2[1]) / np.hypot(z2[0], z2[1])
+            uddot = (udot2 - udot) / h
+            dt = -u / udot
+            dt = dt - 0.5 * uddot * dt**2 / udot
+            x = z[2] + dz[2] * dt + 0.5 * dt**2 * (-om / lam * dz[3])
+            y = z[3] + dz[3] * dt + 0.5 * dt**2 * (lam * om * dz[2])
+            t += dt
+            if slip(qt, x, y) < 0:
+                events.append((t, 1, x, y))
+                z = np.array([0, 0, x, y])
+                mode = "roll"
+            else:
+                events.append((t, 3, x, y))
+                z = np.array([0, 0, x, y])
+                mode = "depart_cross"
+    return events, z
