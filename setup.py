@@ -2,7 +2,8 @@
 import numpy
 from setuptools import Extension, setup
 
-CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c", "rk.c", "coulomb.c"]
+CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c", "rk.c", "coulomb.c",
+                "batch.c"]
 
 setup(
     ext_modules=[
@@ -15,7 +16,8 @@ setup(
             # -ffp-contract=off: no FMA contraction, so event times are reproducible
             # across machines; -fno-math-errno: the core never reads errno.
             extra_compile_args=["-std=c11", "-Wall", "-Wextra", "-ffp-contract=off",
-                                "-fno-math-errno"],
+                                "-fno-math-errno", "-pthread"],
+            extra_link_args=["-pthread"],
             libraries=["m"],
         )
     ]

@@ -3,10 +3,10 @@
 #   make valgrind   the same driver under valgrind's memcheck
 CC ?= cc
 CFLAGS ?= -std=c11 -O3 -g -Wall -Wextra -Wconversion -Werror -ffp-contract=off -fno-math-errno
-CORE = params.c closed_form.c fields.c directions.c rk.c coulomb.c
+CORE = params.c closed_form.c fields.c directions.c rk.c coulomb.c batch.c
 
 tests/test_core: tests/test_core.c $(CORE) wheelset.h ws_internal.h
-	$(CC) $(CFLAGS) -I. -o $@ tests/test_core.c $(CORE) -lm
+	$(CC) $(CFLAGS) -pthread -I. -o $@ tests/test_core.c $(CORE) -lm
 
 test: tests/test_core
 	./tests/test_core

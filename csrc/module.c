@@ -484,7 +484,82 @@ fail:
     return out;
 }
 
+/*
+ * simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer,
+ *               threads) -> (z, n_events, final_mode, status)
+ * z0s: (N, 4) floats; t_eval: 1-D floats (checked by the caller).
+ */
+static PyObject *py_simulate_many(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *qobj = NULL, *z0obj = NULL, *tevalobj = NULL, *result = NULL;
+    PyArrayObject *z0s = NULL, *teval = NULL;
+    PyArrayObject *z = NULL, *nev = NULL, *fmode = NULL, *status = NULL;
+    double t_end, qv[WS_NNORM];
+    unsigned long long max_events, max_steps;
+    int threads;
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    if (!PyArg_ParseTuple(args, "OOdOddKKdi", &qobj, &z0obj, &t_end, &tevalobj, &opt.rtol,
+                          &opt.atol, &max_events, &max_steps, &opt.layer, &threads))
+        return NULL;
+    opt.max_events = (size_t)max_events;
+    opt.max_steps = (size_t)max_steps;
+    {
+        PyObject *qt = PySequence_Tuple(qobj);
+        if (qt == NULL) return NULL;
+        int bad = parse_doubles(qt, qv, WS_NNORM, "simulate_many: q");
+        Py_DECREF(qt);
+        if (bad) return NULL;
+    }
+    z0s = (PyArrayObject *)PyArray_FROM_OTF(z0obj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    if (z0s == NULL) goto fail;
+    if (PyArray_NDIM(z0s) != 2 || PyArray_DIM(z0s, 1) != 4) {
+        PyErr_SetString(PyExc_ValueError, "z0s must have shape (N, 4)");
+        goto fail;
+    }
+    teval = (PyArrayObject *)PyArray_FROM_OTF(tevalobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    if (teval == NULL) goto fail;
+    if (PyArray_NDIM(teval) != 1) {
+        PyErr_SetString(PyExc_ValueError, "t_eval must be 1-D");
+        goto fail;
+    }
+    const npy_intp n = PyArray_DIM(z0s, 0), ne = PyArray_DIM(teval, 0);
+    npy_intp dz[3] = {n, ne, 4}, d1[1] = {n};
+    z = (PyArrayObject *)PyArray_SimpleNew(3, dz, NPY_DOUBLE);
+    nev = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_LONGLONG);
+    fmode = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_INT8);
+    status = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_INT);
+    if (!z || !nev || !fmode || !status) goto fail;
+    ws_normalized q;
+    ws_normalized_load(&q, (const char *)qv, (ptrdiff_t)sizeof(double));
+    int rc;
+    Py_BEGIN_ALLOW_THREADS
+    rc = ws_simulate_many(&q, (size_t)n, (const double *)PyArray_DATA(z0s), t_end,
+                          (const double *)PyArray_DATA(teval), (size_t)ne, &opt, threads,
+                          (double *)PyArray_DATA(z), (long long *)PyArray_DATA(nev),
+                          (signed char *)PyArray_DATA(fmode), (int *)PyArray_DATA(status));
+    Py_END_ALLOW_THREADS
+    if (rc == WS_ENOMEM) {
+        PyErr_NoMemory();
+        goto fail;
+    }
+    result = Py_BuildValue("NNNN", z, nev, fmode, status);
+    z = nev = fmode = status = NULL;
+fail:
+    Py_XDECREF(z0s);
+    Py_XDECREF(teval);
+    Py_XDECREF(z);
+    Py_XDECREF(nev);
+    Py_XDECREF(fmode);
+    Py_XDECREF(status);
+    return result;
+}
+
 static PyMethodDef core_methods[] = {
+    {"simulate_many", py_simulate_many, METH_VARARGS,
+     "simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer, "
+     "threads) -> (z, n_events, final_mode, status); see wheelset.simulate_many."},
     {"simulate", py_simulate, METH_VARARGS,
      "simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer) -> tuple; "
      "see wheelset.simulate."},

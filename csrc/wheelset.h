@@ -231,6 +231,21 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
                 const double *t_eval, size_t n_eval, const ws_sim_options *opt,
                 ws_trajectory *tr);
 
+/* ---- many trajectories (batch.c) -------------------------------------- */
+
+/*
+ * ws_simulate for n starts z0s (n x 4), sampled at the n_eval times t_eval,
+ * on `threads` POSIX threads (the caller's included).  Writes out (n x n_eval
+ * x 4; NaN past a failure), n_events, final_mode (the mode of the last
+ * sample) and status (per trajectory: WS_OK or the failure).  Each trajectory
+ * is that of a single ws_simulate call, bit for bit.  Returns WS_ENOMEM if
+ * any trajectory ran out of memory, else WS_OK.
+ */
+int ws_simulate_many(const ws_normalized *q, size_t n, const double *z0s, double t_end,
+                     const double *t_eval, size_t n_eval, const ws_sim_options *opt,
+                     int threads, double *out, long long *n_events,
+                     signed char *final_mode, int *status);
+
 #ifdef __cplusplus
 }
 #endif

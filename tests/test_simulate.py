@@ -232,3 +232,35 @@ def test_inputs_not_modified():
     z0c, tec = z0.copy(), te.copy()
     ws.simulate(ws.Normalized(*CASES[1][1]), z0, 1.0, t_eval=te)
     assert np.array_equal(z0, z0c) and np.array_equal(te, tec)
+
+
+def test_simulate_many_is_simulate_one_by_one():
+    q = ws.Normalized(*CASES[1][1])
+    rng = np.random.default_rng(5)
+    z0s = np.column_stack([rng.normal(size=(24, 2)) * 0.5, rng.normal(size=(24, 2)) * 0.3])
+    z0s[:4, :2] = 0.0                       # starts on Sigma, rolling or not
+    te = np.linspace(0, 6, 121)
+    runs = [ws.simulate_many(q, z0s, 6.0, t_eval=te, threads=k) for k in (1, 2, 3)]
+    for b in runs[1:]:
+        assert np.array_equal(b.z, runs[0].z) and np.array_equal(b.n_events, runs[0].n_events)
+    z, n_events, final_mode, status = runs[0]
+    assert z.shape == (24, 121, 4) and np.all(status == 0)
+    for i, z0 in enumerate(z0s):
+        one = ws.simulate(q, z0, 6.0, t_eval=te)
+        assert np.array_equal(one.z, z[i])
+        assert len(one.events) == n_events[i] and one.mode[-1] == final_mode[i]
+
+
+def test_simulate_many_flags_failures_per_trajectory():
+    q = ws.Normalized(*CASES[0][1])
+    z0s = np.array([start(*CASES[0][1:]), [0.0, 0.0, 0.0, 0.01]])
+    te = np.linspace(0, 15, 31)
+    b = ws.simulate_many(q, z0s, 15.0, t_eval=te, max_events=3)
+    assert b.status[0] != 0 and b.status[1] == 0
+    assert np.isnan(b.z[0, -1]).all() and np.isfinite(b.z[1]).all()
+    with pytest.raises(ValueError, match="z0s"):
+        ws.simulate_many(q, np.zeros((3, 3)), 1.0, t_eval=[0.0, 1.0])
+    with pytest.raises(TypeError, match="t_eval"):
+        ws.simulate_many(q, np.zeros((3, 4)), 1.0, t_eval=None)
+    with pytest.raises(ValueError, match="threads"):
+        ws.simulate_many(q, np.zeros((3, 4)), 1.0, t_eval=[0.0, 1.0], threads=0)

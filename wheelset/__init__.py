@@ -9,7 +9,8 @@ from .analysis import (amplitude_limits, crossover_frequencies, regime,
                        rolling_exit, slip_function, udot_limit, uphidot_limit)
 from .directions import LimitDirections, limit_directions, repelling_direction
 from .fields import creep_rhs, rolling_rhs, slipping_rhs, to_normalized_state
-from .simulate import EventKind, Mode, SimulationError, Trajectory, simulate
+from .simulate import (Batch, EventKind, Mode, SimulationError, Trajectory, simulate,
+                       simulate_many)
 
 __version__ = "0.1.0"
 
@@ -20,4 +21,5 @@ __all__ = [
     "LimitDirections", "limit_directions", "repelling_direction",
     "slipping_rhs", "rolling_rhs", "creep_rhs", "to_normalized_state",
     "Mode", "EventKind", "Trajectory", "SimulationError", "simulate",
+    "Batch", "simulate_many",
 ]

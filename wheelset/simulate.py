@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import enum
 import numbers
+import os
 from dataclasses import dataclass
-from typing import Any, Optional
+from typing import Any, NamedTuple, Optional
 
 import numpy as np
 
@@ -143,6 +144,13 @@ def _times(t_end: Any, t_eval: Any) -> tuple[float, Optional[np.ndarray]]:
     return t_end, te
 
 
+def _options(rtol: Any, atol: Any, max_events: Any, max_steps: Any,
+             layer: Any) -> tuple[float, float, int, int, float]:
+    return (_positive_float(rtol, "rtol"), _positive_float(atol, "atol"),
+            _positive_int(max_events, "max_events"), _positive_int(max_steps, "max_steps"),
+            _positive_float(layer, "layer"))
+
+
 def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float = 1e-10,
              atol: float = 1e-12, max_events: int = 100_000, max_steps: int = 100_000_000,
              layer: float = 1e-6) -> Trajectory:
@@ -182,13 +190,9 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     qv = normalized_vector(q)
     z = _state(z0)
     t_end, te = _times(t_end, t_eval)
-    rtol = _positive_float(rtol, "rtol")
-    atol = _positive_float(atol, "atol")
-    layer = _positive_float(layer, "layer")
-    max_events = _positive_int(max_events, "max_events")
-    max_steps = _positive_int(max_steps, "max_steps")
+    opts = _options(rtol, atol, max_events, max_steps, layer)
     (t, zs, mode, et, ek, ex, ey, ephi, steps, status, fail_t, fail_z) = _core.simulate(
-        tuple(qv), tuple(z), t_end, te, rtol, atol, max_events, max_steps, layer)
+        tuple(qv), tuple(z), t_end, te, *opts)
     events = np.empty(len(et), dtype=EVENT_DTYPE)
     events["t"], events["kind"], events["x"], events["y"], events["phi"] = et, ek, ex, ey, ephi
     traj = Trajectory(t=t, z=zs, mode=mode, events=events, steps=int(steps))
@@ -200,4 +204,61 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     return traj
 
 
-__all__ = ["Mode", "EventKind", "Trajectory", "SimulationError", "simulate", "EVENT_DTYPE"]
+class Batch(NamedTuple):
+    """Result of :func:`simulate_many` (unpacks as a tuple).
+
+    z : ndarray (N, len(t_eval), 4), the states at ``t_eval`` (``nan`` after
+    a failure); n_events : ndarray (N,) of int64; final_mode : ndarray (N,)
+    of int8 (:class:`Mode`); status : ndarray (N,) of int, 0 where the
+    trajectory finished (else the failure code of :class:`SimulationError`).
+    """
+
+    z: np.ndarray
+    n_events: np.ndarray
+    final_mode: np.ndarray
+    status: np.ndarray
+
+
+def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optional[int] = None,
+                  rtol: float = 1e-10, atol: float = 1e-12, max_events: int = 100_000,
+                  max_steps: int = 100_000_000, layer: float = 1e-6) -> Batch:
+    """Many trajectories of :func:`simulate` at once, on C threads.
+
+    The same numbers as ``N`` calls of :func:`simulate` (each trajectory is
+    computed alone; the thread count changes only the speed).  Failures do
+    not raise: they are flagged per trajectory in ``status``, with ``nan``
+    states after them.
+
+    Parameters
+    ----------
+    q : Normalized
+    z0s : array_like (N, 4)
+        Initial states ``(u_x, u_y, x, y)``.
+    t_end : float
+        Final time [s].
+    t_eval : array_like
+        Ascending sample times in ``[0, t_end]`` (required).
+    threads : int, optional
+        Number of threads (default: the machine's CPU count).
+    rtol, atol, max_events, max_steps, layer
+        As for :func:`simulate`.
+    """
+    qv = normalized_vector(q)
+    z = as_float_array(z0s, "z0s").astype(np.float64)
+    if z.ndim != 2 or z.shape[1] != 4:
+        raise ValueError(f"z0s must have shape (N, 4), got {z.shape}")
+    if not np.isfinite(z).all():
+        raise ValueError("z0s must be finite")
+    if t_eval is None:
+        raise TypeError("t_eval is required (the common sample times)")
+    t_end, te = _times(t_end, t_eval)
+    opts = _options(rtol, atol, max_events, max_steps, layer)
+    if threads is None:
+        threads = os.cpu_count() or 1
+    threads = _positive_int(threads, "threads")
+    zs, nev, fmode, status = _core.simulate_many(tuple(qv), z, t_end, te, *opts, threads)
+    return Batch(zs, nev, fmode, status)
+
+
+__all__ = ["Mode", "EventKind", "Trajectory", "SimulationError", "simulate", "EVENT_DTYPE",
+           "Batch", "simulate_many"]

@@ -1,0 +1,79 @@
+/*
+ * batch.c -- many Coulomb trajectories on threads.
+ *
+ * Each trajectory is computed by ws_simulate on its own, so the numbers are
+ * those of one-by-one calls whatever the thread count or scheduling.  Work is
+ * handed out one trajectory at a time through an atomic counter.
+ */
+#include <math.h>
+#include <pthread.h>
+#include <stdatomic.h>
+#include <string.h>
+
+#include "wheelset.h"
+
+typedef struct {
+    const ws_normalized *q;
+    const double *z0s;
+    size_t n;
+    double t_end;
+    const double *t_eval;
+    size_t n_eval;
+    const ws_sim_options *opt;
+    double *out;
+    long long *n_events;
+    signed char *final_mode;
+    int *status;
+    atomic_size_t next;
+    atomic_int nomem;
+} batch_job;
+
+static void run_one(batch_job *job, size_t i)
+{
+    ws_trajectory tr;
+    const int st = ws_simulate(job->q, job->z0s + 4 * i, job->t_end, job->t_eval,
+                               job->n_eval, job->opt, &tr);
+    double *dst = job->out + 4 * job->n_eval * i;
+    const size_t got = tr.n < job->n_eval ? tr.n : job->n_eval;
+    if (got > 0) memcpy(dst, tr.z, 4 * got * sizeof(double));
+    for (size_t k = 4 * got; k < 4 * job->n_eval; k++) dst[k] = NAN;  /* not reached */
+    job->n_events[i] = (long long)tr.ne;
+    job->final_mode[i] = tr.n > 0 ? tr.mode[tr.n - 1] : (signed char)-1;
+    job->status[i] = st;
+    if (st == WS_ENOMEM) atomic_store(&job->nomem, 1);
+    ws_trajectory_free(&tr);
+}
+
+static void *worker(void *arg)
+{
+    batch_job *job = (batch_job *)arg;
+    for (;;) {
+        const size_t i = atomic_fetch_add(&job->next, 1);
+        if (i >= job->n) break;
+        run_one(job, i);
+    }
+    return NULL;
+}
+
+int ws_simulate_many(const ws_normalized *q, size_t n, const double *z0s, double t_end,
+                     const double *t_eval, size_t n_eval, const ws_sim_options *opt,
+                     int threads, double *out, long long *n_events,
+                     signed char *final_mode, int *status)
+{
+    batch_job job = {q, z0s, n, t_end, t_eval, n_eval, opt, out, n_events, final_mode,
+                     status, 0, 0};
+    atomic_init(&job.next, 0);
+    atomic_init(&job.nomem, 0);
+    enum { WS_MAX_THREADS = 256 };
+    pthread_t tid[WS_MAX_THREADS];
+    int nt = threads < 1 ? 1 : (threads > WS_MAX_THREADS ? WS_MAX_THREADS : threads);
+    if ((size_t)nt > n) nt = n > 0 ? (int)n : 1;
+    int started = 0;
+    for (int k = 1; k < nt; k++) {
+        if (pthread_create(&tid[started], NULL, worker, &job) != 0) break;
+        started++;
+    }
+    worker(&job);   /* the calling thread works too */
+    for (int k = 0; k < started; k++) pthread_join(tid[k], NULL);
+    return atomic_load(&job.nomem) ? WS_ENOMEM : WS_OK;
+}
