@@ -278,7 +278,7 @@ static double level_gap(const ws__rk_step *st, int is_layer, double t, double le
 {
     double y[WS_RK_NMAX];
     ws__dopri5_dense(st, t, y);
-    return (is_layer ? y[0] : hypot(y[0], y[1])) - level;
+    return (is_layer ? y[0] : ws__norm2(y[0], y[1])) - level;
 }
 
 /* A root of level_gap in [ta, tb], where it changes sign (Illinois). */
@@ -387,7 +387,7 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
          * Sigma may have passed through it between the samples: retry it
          * shorter, so that the approach to u = 0 is resolved. */
         if (!is_layer && y[0] * st.y1[0] + y[1] * st.y1[1] < 0.0 &&
-            fmin(hypot(y[0], y[1]), hypot(st.y1[0], st.y1[1])) < 1e3 * S->width) {
+            fmin(ws__norm2(y[0], y[1]), ws__norm2(st.y1[0], st.y1[1])) < 1e3 * S->width) {
             h *= 0.25;
             continue;
         }
@@ -489,7 +489,7 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
     S.width = opt->layer * q->kappa / rate;
 
     double t = 0.0, x = z0[2], y = z0[3];
-    const double u0 = hypot(z0[0], z0[1]);
+    const double u0 = ws__norm2(z0[0], z0[1]);
     phase ph;
     layer_ctx lc = {q, 0.0};
     double yv[WS_RK_NMAX] = {0};
@@ -576,7 +576,7 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
              * of two directions (the astroid) it may not have: then go on
              * with eq (6) to a lower level, and below 1e-3 of the width
              * extrapolate to u = 0 along the current angle (error O(u^2)). */
-            const double u = hypot(pe.y[0], pe.y[1]);
+            const double u = ws__norm2(pe.y[0], pe.y[1]);
             const double phi = atan2(pe.y[1], pe.y[0]);
             x = pe.y[2];
             y = pe.y[3];

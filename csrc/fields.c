@@ -2,12 +2,13 @@
 #include <math.h>
 
 #include "wheelset.h"
+#include "ws_internal.h"
 
 void ws_slipping_rhs(const ws_normalized *q, const double z[4], double dz[4])
 {
     const double ux = z[0], uy = z[1], x = z[2], y = z[3];
     const double w2 = q->omega * q->omega;
-    const double u = hypot(ux, uy);
+    const double u = ws__norm2(ux, uy);
     /* Coulomb force direction; undefined (NaN) on Sigma itself. */
     const double cx = (u > 0.0) ? ux / u : (double)NAN;
     const double cy = (u > 0.0) ? uy / u : (double)NAN;
@@ -46,7 +47,7 @@ void ws_creep_forces(const ws_wheelset *p, ws_creep_model model,
         return;
     }
     /* F = -C (u_i/u) tanh(k_i u/(C v)) = -(k_i/v) u_i tanhc(k_i u/(C v)). */
-    const double u = hypot(u_x, u_y);
+    const double u = ws__norm2(u_x, u_y);
     const double gx = p->k_x / (p->C * p->v), gy = p->k_y / (p->C * p->v);
     *F_x = -p->C * gx * u_x * tanh_over(gx * u);
     *F_y = -p->C * gy * u_y * tanh_over(gy * u);

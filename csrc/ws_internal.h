@@ -2,7 +2,18 @@
 #ifndef WS_INTERNAL_H
 #define WS_INTERNAL_H
 
+#include <math.h>
+
 #include "wheelset.h"
+
+/* |(a, b)|: sqrt(a^2 + b^2) where that cannot overflow or underflow, else
+ * hypot (which is exact but several times slower). */
+static inline double ws__norm2(double a, double b)
+{
+    const double m = fabs(a) > fabs(b) ? fabs(a) : fabs(b);
+    if (m > 1e-150 && m < 1e150) return sqrt(a * a + b * b);
+    return hypot(a, b);
+}
 
 /* (P, Q) of MODEL.md section 4 at the rolling point (x, y). */
 static inline void ws__pq(const ws_normalized *q, double x, double y,

@@ -92,11 +92,18 @@ def depart(qt, x, y, quadratic, eps):
     return dt, np.array([u * np.cos(phi), u * np.sin(phi), xr, yr])
 
 
-def simulate(qt, z0, t_end, max_events=1000):
-    """Events [(t, kind, x, y)] (kinds 1 STICK, 2 SLIP, 3 CROSS) and the final z."""
+def simulate(qt, z0, t_end, max_events=1000, method="DOP853", rtol=None, atol=None,
+             eps=None):
+    """Events [(t, kind, x, y)] (kinds 1 STICK, 2 SLIP, 3 CROSS) and the final z.
+
+    method, rtol, atol (relative to the velocity scale) and eps: the SciPy
+    integrator and its tolerances, and the level below which arrivals are
+    extrapolated (defaults: DOP853, RTOL, ATOL, EPS)."""
     om, lam, eta, ax, ay, ka = qt
     scale = ka / max(om, ax, ay)
-    eps = EPS * scale
+    eps = (EPS if eps is None else eps) * scale
+    rtol = RTOL if rtol is None else rtol
+    atol = ATOL if atol is None else atol
     rhs = lambda t, z: slipping(qt, z)
     t = 0.0
     z = np.asarray(z0, dtype=float)
@@ -125,7 +132,7 @@ def simulate(qt, z0, t_end, max_events=1000):
             def low(t, z):
                 return np.hypot(z[0], z[1]) - eps
             low.terminal, low.direction = True, -1
-            sol = solve_ivp(rhs, (t, t_end), z, method="DOP853", rtol=RTOL, atol=ATOL * scale,
+            sol = solve_ivp(rhs, (t, t_end), z, method=method, rtol=rtol, atol=atol * scale,
                             events=low)
             if sol.status == 0:
                 return events, sol.y[:, -1]

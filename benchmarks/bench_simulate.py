@@ -1,0 +1,111 @@
+"""The Coulomb simulator against its peers, side by side in one run.
+
+Peers, on the same starts over 15 time units in three regimes and a CROSS case:
+  1. scipy solve_ivp(method="Radau") on the tanh-regularised model (width 1e-4,
+     rtol 1e-8): the usual way to simulate dry friction, and far less accurate;
+  2. a Python event loop around solve_ivp doing the same job (the semantics of
+     MODEL.md 6) with the same method and tolerances as wheelset (RK45, i.e.
+     Dormand-Prince 5(4), rtol 1e-10) and arrivals extrapolated from u = 1e-7
+     of the velocity scale, which makes it about as accurate as wheelset;
+  3. simulate_many on 1 and 2 threads.
+Accuracy of each is measured against a converged reference (the event loop
+with DOP853 at rtol 1e-13, extrapolating from 1e-8).  Prints times per
+trajectory, errors and ratios.
+
+    python benchmarks/bench_simulate.py [--repeat R]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
+import reference_sim  # noqa: E402  (the tests' independent event loop)
+
+import wheelset as ws  # noqa: E402
+
+CASES = [
+    ("regime 1", (2.0, 3.0, 1.5, 3.0, 1.0, 1.0), (0.0, 0.0, 0.0, 0.5)),
+    ("regime 2", (1.5, 3.0, 1.5, 1.6, 1.0, 1.0), (0.5, 0.3, 0.0, 0.96)),
+    ("regime 3", (1.4, 3.0, 1.5, 1.0, 1.5, 1.0), (0.0, 0.0, 0.0, None)),
+    ("CROSS", (2.0, 3.0, 4.0, 2.0, 1.5, 1.0), (0.5, 0.3, 0.0, 0.686)),
+]
+T = 15.0
+
+
+def tanh_rhs(t, z, qt, width):
+    om, lam, eta, ax, ay, ka = qt
+    ux, uy, x, y = z
+    u = np.hypot(ux, uy)
+    g = np.tanh(u / width) / u if u > 1e-3 * width else 1.0 / width
+    return [-(ax**2 - om**2) * x + om / lam * uy - eta * ka * ux * g,
+            -(ay**2 - om**2) * y - lam * om * ux - ka * uy * g,
+            ux - om / lam * y, uy + lam * om * x]
+
+
+def timed(func, repeat):
+    best, out = np.inf, None
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        out = func()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    args = parser.parse_args()
+    rows = []
+    print(f"{'case':<10} {'wheelset':>10} {'Radau tanh':>11} {'ratio':>7} "
+          f"{'RK45 loop':>10} {'ratio':>7}   max errors vs converged: final state "
+          f"wheelset / Radau tanh / RK45 loop; event times wheelset / RK45 loop")
+    for name, qt, z0 in CASES:
+        q = ws.Normalized(*qt)
+        if z0[3] is None:
+            z0 = (0.0, 0.0, 0.0, 1.1 * ws.amplitude_limits(q)[2])
+        z0 = np.array(z0)
+        ev_ref, z_ref = reference_sim.simulate(qt, z0, T, eps=1e-8)
+        t_ref = np.array([e[0] for e in ev_ref])
+        t_ws, tr = timed(lambda: ws.simulate(q, z0, T), max(args.repeat, 5))
+        t_radau, sol = timed(lambda: solve_ivp(tanh_rhs, (0, T), z0, method="Radau", rtol=1e-8,
+                                               atol=1e-12, args=(qt, 1e-4)), 1)
+        t_loop, (ev_loop, z_loop) = timed(
+            lambda: reference_sim.simulate(qt, z0, T, method="RK45", rtol=1e-10, atol=1e-12,
+                                           eps=1e-7), 1)
+        e_ws = np.max(np.abs(tr.z[-1] - z_ref))
+        e_radau = np.max(np.abs(sol.y[:, -1] - z_ref))
+        e_loop = np.max(np.abs(z_loop - z_ref))
+        ev_ws = np.max(np.abs(tr.events["t"] - t_ref)) if len(t_ref) == len(tr.events) else np.inf
+        t_l = np.array([e[0] for e in ev_loop])
+        ev_l = np.max(np.abs(t_l - t_ref)) if len(t_l) == len(t_ref) else np.inf
+        rows.append((t_radau / t_ws, t_loop / t_ws))
+        print(f"{name:<10} {t_ws * 1e3:8.2f}ms {t_radau:10.2f}s {t_radau / t_ws:7.0f} "
+              f"{t_loop:9.2f}s {t_loop / t_ws:7.0f}   {e_ws:.1e} / {e_radau:.1e} / {e_loop:.1e};"
+              f" {ev_ws:.1e} / {ev_l:.1e}")
+    r = np.array(rows)
+    print(f"\nspeed ratio vs Radau on tanh (width 1e-4): min {r[:, 0].min():.0f}x "
+          f"(target >= 100x)")
+    print(f"speed ratio vs Python event loop (RK45):   min {r[:, 1].min():.0f}x "
+          f"(target >= 1000x)")
+
+    # threads: many starts of the regime-2 case
+    qt = CASES[1][1]
+    q = ws.Normalized(*qt)
+    rng = np.random.default_rng(0)
+    z0s = np.column_stack([rng.normal(size=(400, 2)) * 0.5, rng.normal(size=(400, 2)) * 0.3])
+    te = np.linspace(0, T, 301)
+    t1, b1 = timed(lambda: ws.simulate_many(q, z0s, T, t_eval=te, threads=1), args.repeat)
+    t2, b2 = timed(lambda: ws.simulate_many(q, z0s, T, t_eval=te, threads=2), args.repeat)
+    assert np.array_equal(b1.z, b2.z)
+    print(f"\nsimulate_many, 400 trajectories: 1 thread {t1:.3f} s, 2 threads {t2:.3f} s, "
+          f"speed-up {t1 / t2:.2f}x (target >= 1.6x), {400 / t2:.0f} trajectories/s")
+
+
+if __name__ == "__main__":
+    main()
