@@ -391,3 +391,97 @@ def figure2(wheelset: Optional[Wheelset] = None) -> Any:
                          fontsize=10)
     fig.suptitle("Limit directions on the rolling set, eqs (10)-(11)")
     return fig
+
+
+EVENT_STYLE = {1: ("v", "STICK"), 2: ("^", "SLIP"), 3: ("X", "CROSS")}
+
+
+def _shade_rolling(ax: Any, t: np.ndarray, mode: np.ndarray) -> None:
+    """Shade the time intervals in which the samples roll."""
+    rolling = mode == 1
+    if not rolling.any():
+        return
+    edges = np.flatnonzero(np.diff(np.concatenate([[0], rolling.astype(int), [0]])))
+    first = True
+    for a, b in zip(edges[::2], edges[1::2]):
+        ax.axvspan(t[a], t[min(b, len(t) - 1)], color=COLORS["region"], alpha=0.5, lw=0,
+                   label="rolling" if first else None)
+        first = False
+
+
+def trajectory_timeseries(traj: Any, axes: Any = None) -> Any:
+    """Time series of a :class:`~wheelset.Trajectory`: ``u``, ``x`` and ``y``.
+
+    Rolling phases are shaded; events are marked (STICK down-triangles, SLIP
+    up-triangles, CROSS crosses).  ``axes``: three matplotlib axes (a new
+    figure if None).  Returns the axes.
+    """
+    if axes is None:
+        import matplotlib.pyplot as plt
+
+        _, axes = plt.subplots(3, 1, figsize=(7.0, 6.0), sharex=True, constrained_layout=True)
+    series = [(traj.u, r"creep speed $u$ [mm/s]"), (traj.z[:, 2], r"yaw $x = b\psi$ [mm]"),
+              (traj.z[:, 3], r"lateral $y$ [mm]")]
+    ev = traj.events
+    for ax, (values, label) in zip(axes, series):
+        _shade_rolling(ax, traj.t, traj.mode)
+        ax.plot(traj.t, values * MM, color=COLORS["rolling"], lw=1.0)
+        ax.set_ylabel(label)
+        for kind, (marker, name) in EVENT_STYLE.items():
+            sel = ev["kind"] == kind
+            if sel.any():
+                at = np.interp(ev["t"][sel], traj.t, values) * MM
+                ax.plot(ev["t"][sel], at, marker, ls="none", color=COLORS["exit"], ms=5,
+                        label=name)
+    axes[0].legend(loc="upper right", fontsize=7, ncol=4, framealpha=0.9)
+    axes[-1].set_xlabel("time $t$ [s]")
+    return axes
+
+
+def trajectory_phase_portrait(traj: Any, q: Any, ax: Any = None) -> Any:
+    """A trajectory in the rolling plane ``(x, y)``, as in the poster's Figure 3.
+
+    The slip ellipse (12), the rolling ellipse of amplitude ``A_max``, the
+    trajectory (solid where rolling, thin where slipping) and its transition
+    points.
+    """
+    ax = _axes(ax)
+    q = _as_normalized(q)
+    ex, ey = _ellipse_12(q)
+    ax.plot(ex * MM, ey * MM, color=COLORS["ellipse"], lw=2.0, label="slip boundary (12)")
+    a_max = float(analysis.amplitude_limits(q)[2])
+    th = np.linspace(0, 2 * np.pi, 721)
+    ax.plot(a_max * np.cos(th) / q.lam * MM, a_max * np.sin(th) * MM, color="0.5", lw=1.0,
+            ls="--", label=r"rolling ellipse (8), $A = A_{\max}$")
+    x, y = traj.z[:, 2] * MM, traj.z[:, 3] * MM
+    roll = traj.mode == 1
+    ax.plot(np.where(roll, np.nan, x), np.where(roll, np.nan, y), color=COLORS["virtual"],
+            lw=0.8, label="slipping")
+    ax.plot(np.where(roll, x, np.nan), np.where(roll, y, np.nan), color=COLORS["rolling"],
+            lw=1.6, label="rolling")
+    ev = traj.events
+    for kind, (marker, name) in EVENT_STYLE.items():
+        sel = ev["kind"] == kind
+        if sel.any():
+            ax.plot(ev["x"][sel] * MM, ev["y"][sel] * MM, marker, ls="none",
+                    color=COLORS["exit"], ms=6, label=name)
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel(r"normalised yaw $x = b\psi$ [mm]")
+    ax.set_ylabel(r"lateral displacement $y$ [mm]")
+    ax.legend(loc="upper right", fontsize=7, framealpha=0.9)
+    return ax
+
+
+def figure_trajectory(traj: Any, q: Any, title: str = "") -> Any:
+    """Time series and phase portrait of one simulated trajectory."""
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(12.0, 6.0), constrained_layout=True)
+    grid = fig.add_gridspec(3, 2, width_ratios=[1.4, 1.0])
+    axes = [fig.add_subplot(grid[0, 0])]
+    axes += [fig.add_subplot(grid[i, 0], sharex=axes[0]) for i in (1, 2)]
+    trajectory_timeseries(traj, axes)
+    trajectory_phase_portrait(traj, q, fig.add_subplot(grid[:, 1]))
+    if title:
+        fig.suptitle(title)
+    return fig

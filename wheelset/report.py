@@ -14,8 +14,11 @@ import sys
 import time
 from typing import Any, Optional, Sequence, TextIO
 
+import numpy as np
+
 from . import analysis
 from .params import Wheelset
+from .simulate import EventKind, Mode, simulate
 
 REGIME_NAMES = {
     1: "1: alpha_x^2 > eta lam alpha_y^2",
@@ -110,6 +113,28 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     save(plot.figure2(p), "fig2_limit_directions.png")
     save(plot.figure4(p, speeds), "fig4_amplitude_limits.png")
     save(plot.figure3(p, speeds), "fig3_rolling_phase_portrait.png")
+
+    # simulated trajectories: from rest on Sigma at 1.3 A_max, at each speed
+    # and, for a single speed, also at 1.5 times it (as in Figure 3)
+    sim_speeds = list(speeds) if len(speeds) > 1 else [speeds[0], 1.5 * speeds[0]]
+    s["simulations"] = []
+    for v in sim_speeds:
+        qv = dataclasses.replace(p, v=v).normalized()
+        a_max = float(analysis.amplitude_limits(qv)[2])
+        z0 = [0.0, 0.0, 0.0, 1.3 * a_max]
+        t_end = 1.0
+        traj = simulate(qv, z0, t_end, t_eval=np.linspace(0.0, t_end, 4001))
+        counts = {k.name: traj.count(k) for k in EventKind}
+        amp = float(np.hypot(qv.lam * traj.z[-1, 2], traj.z[-1, 3]))
+        s["simulations"].append({"v": v, "z0": z0, "t_end": t_end, "events": counts,
+                                 "final_mode": Mode(int(traj.mode[-1])).name,
+                                 "final_amplitude": amp, "A_max": a_max})
+        stream.write(f"  simulation at v = {v:g} m/s from y = 1.3 A_max at rest: "
+                     f"{counts}, final mode {Mode(int(traj.mode[-1])).name}, "
+                     f"final amplitude {amp * 1e3:.4g} mm (A_max {a_max * 1e3:.4g} mm)\n")
+        fig = plot.figure_trajectory(traj, qv, f"Coulomb model, v = {v:g} m/s, start at rest "
+                                     f"on Sigma with y = 1.3 A_max")
+        save(fig, f"trajectory_v{v:g}.png")
 
     s["files"] = files
     with open(os.path.join(out, "summary.json"), "w") as fh:
