@@ -109,7 +109,7 @@ void ws_rolling_exit(const ws_normalized *q, double x0, double y0,
     *t_exit = INFINITY;
     *x_exit = NAN;
     *y_exit = NAN;
-    if (!(isfinite(x0) && isfinite(y0))) {
+    if (!(isfinite(x0) && isfinite(y0)) || ws_normalized_check(q, NULL) != WS_OK) {
         *t_exit = NAN;
         return;
     }

@@ -31,13 +31,14 @@
 #include "ws_internal.h"
 
 #define WS_TWO_PI 6.28318530717958647692
+#define WS_ROLL_SAMPLES 1000000.0
 
 void ws_sim_options_default(ws_sim_options *opt)
 {
     opt->rtol = 1e-10;
     opt->atol = 1e-12;
     opt->max_events = 100000;
-    opt->max_steps = 100000000;
+    opt->max_steps = 10000000;
     opt->layer = 1e-6;
 }
 
@@ -484,8 +485,18 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
         !(opt->layer > 0.0) || !(isfinite(z0[0]) && isfinite(z0[1]) && isfinite(z0[2]) &&
                                  isfinite(z0[3])))
         return tr->status = WS_EARG;
+    if (t_eval) {
+        /* the samples must be finite, ascending and within [0, t_end] */
+        for (size_t i = 0; i < n_eval; i++) {
+            if (!(t_eval[i] >= 0.0 && t_eval[i] <= t_end) || (i > 0 && t_eval[i] < t_eval[i - 1]))
+                return tr->status = WS_EARG;
+        }
+    }
     sim S = {q, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0};
-    const double rate = fmax(fmax(q->omega, q->alpha_x), fmax(q->alpha_y, 1e-300));
+    /* the layer's velocity scale kappa / rate; the rate is at least 1/t_end
+     * so that degenerate parameters (all frequencies ~ 0) keep it sane */
+    const double rate = fmax(fmax(q->omega, q->alpha_x),
+                             fmax(q->alpha_y, t_end > 0.0 ? 1.0 / t_end : 1.0));
     S.width = opt->layer * q->kappa / rate;
 
     double t = 0.0, x = z0[2], y = z0[3];
@@ -536,9 +547,16 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
                 int e = emit(&S, eval_roll, &rs, t, tb, WS_MODE_ROLL);
                 if (e) return fail(&S, e, t, NULL);
             } else {
-                /* samples every 1/32 of a period, exact */
-                const double dt = (q->omega > 0.0) ? WS_TWO_PI / (32.0 * q->omega) : INFINITY;
-                for (double ts = t + dt; ts < tb; ts += dt) {
+                /* exact samples every 1/32 of a period, but at most
+                 * WS_ROLL_SAMPLES per phase (evenly spread beyond that), so
+                 * that a long rolling phase cannot exhaust memory */
+                const double period = (q->omega > 0.0) ? WS_TWO_PI / q->omega : INFINITY;
+                double count = floor((tb - t) / (period / 32.0));
+                if (!(count >= 0.0)) count = 0.0;
+                if (count > WS_ROLL_SAMPLES) count = WS_ROLL_SAMPLES;
+                const size_t m = (size_t)count;
+                for (size_t k = 1; k < m; k++) {
+                    const double ts = t + (tb - t) * ((double)k / (double)m);
                     double z[4];
                     eval_roll(&rs, ts, z);
                     if (push_sample(tr, ts, z, WS_MODE_ROLL)) return fail(&S, WS_ENOMEM, ts, z);
@@ -591,15 +609,27 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
                 ph = PH_LAYER;
                 continue;
             }
-            if (enter_level_now / 8.0 >= 1e-3 * S.width) {
+            /* extrapolate to u = 0 where du/dt is constant to 1e-6 over the
+             * stretch, or u is below 1e-3 of the width (error O(u^2)), and
+             * the stretch ends before t_end; else integrate to a lower level */
+            double dz[4], zm[4], dzm[4];
+            ws_slipping_rhs(q, pe.y, dz);
+            const double udot = (pe.y[0] * dz[0] + pe.y[1] * dz[1]) / u;
+            const double dt = (udot < 0.0) ? -u / udot : INFINITY;
+            int straight = 0;
+            if (isfinite(dt) && t + dt <= t_end) {
+                for (int i = 0; i < 4; i++) zm[i] = pe.y[i] + 0.5 * dt * dz[i];
+                ws_slipping_rhs(q, zm, dzm);
+                const double um = ws__norm2(zm[0], zm[1]);
+                const double udot_m = (zm[0] * dzm[0] + zm[1] * dzm[1]) / um;
+                straight = (um > 0.0 && fabs(udot_m - udot) <= 1e-6 * fabs(udot)) ||
+                           u <= 1e-3 * S.width;
+            }
+            if (!straight) {
                 enter_level = enter_level_now / 8.0;
                 memcpy(yv, pe.y, 4 * sizeof(double));
                 continue;
             }
-            double dz[4];
-            ws_slipping_rhs(q, pe.y, dz);
-            const double udot = (pe.y[0] * dz[0] + pe.y[1] * dz[1]) / u;
-            const double dt = (udot < 0.0) ? -u / udot : 0.0;
             const lin_src ls = {t, {pe.y[0], pe.y[1], pe.y[2], pe.y[3]},
                                 {dz[0], dz[1], dz[2], dz[3]}};
             x += dt * dz[2];

@@ -224,10 +224,9 @@ static sigma_point scaled(const sigma_point *pt)
 
 /* The root of the right interval, mu > -min(a, b): the repelling one when
  * mu > 0.  Requires P != 0, Q != 0, k != 0. */
-static unit_dir right_root(const sigma_point *pt)
+static unit_dir right_root(const sigma_point *sc)
 {
-    const sigma_point sc = scaled(pt);
-    return outer_root(&sc, sc.k < 0.0, 1.0);   /* a < b: the right pole is -a */
+    return outer_root(sc, sc->k < 0.0, 1.0);   /* a < b: the right pole is -a */
 }
 
 static int generic_roots(const sigma_point *pt, unit_dir *dirs)
@@ -241,7 +240,7 @@ static int generic_roots(const sigma_point *pt, unit_dir *dirs)
         push(dirs, &n, g);
         return n;
     }
-    const sigma_point sc = scaled(pt);
+    const sigma_point sc = *pt;   /* scaled by the caller */
     const double K = fabs(sc.k);
     const int min_is_a = sc.k < 0.0;
     push(dirs, &n, outer_root(&sc, min_is_a, 1.0));     /* right interval */
@@ -277,10 +276,13 @@ int ws_limit_directions(const ws_normalized *q, double x, double y,
         out->dphi[i] = NAN;
     }
     out->count = 0;
+    if (ws_normalized_check(q, NULL) != WS_OK) return WS_EPARAM;
     if (!(isfinite(pt.P) && isfinite(pt.Q) && isfinite(pt.k))) return WS_EARG;
     if (pt.P == 0.0 && pt.Q == 0.0 && pt.k == 0.0) return WS_OK; /* all invariant */
-    if (pt.P == 0.0 || pt.Q == 0.0) n = special_roots(&pt, dirs);
-    else n = generic_roots(&pt, dirs);
+    /* decided on the scaled point, where a tiny P or Q may have become 0 */
+    const sigma_point sc = scaled(&pt);
+    if (sc.P == 0.0 || sc.Q == 0.0) n = special_roots(&sc, dirs);
+    else n = generic_roots(&sc, dirs);
     for (int i = 0; i < n; i++) phis[i] = wrap_angle(atan2(dirs[i].s, dirs[i].c));
     /* insertion sort by angle, carrying the unit vectors along */
     for (int i = 1; i < n; i++) {
@@ -306,9 +308,11 @@ int ws_limit_directions(const ws_normalized *q, double x, double y,
 
 double ws_repelling_direction(const ws_normalized *q, double x, double y)
 {
-    const sigma_point pt = make_point(q, x, y);
-    if (!(isfinite(pt.P) && isfinite(pt.Q))) return NAN;
+    const sigma_point pt0 = make_point(q, x, y);
+    if (ws_normalized_check(q, NULL) != WS_OK) return NAN;
+    if (!(isfinite(pt0.P) && isfinite(pt0.Q))) return NAN;
     if (!(ws_slip_function(q, x, y) >= 0.0)) return NAN;  /* inside (12) */
+    const sigma_point pt = scaled(&pt0);
     unit_dir f;
     if (pt.P == 0.0 || pt.Q == 0.0) {
         /* the root with the largest udot*: the right interval's */
@@ -317,7 +321,7 @@ double ws_repelling_direction(const ws_normalized *q, double x, double y)
         double best_mu = -INFINITY;
         f = dirs[0];
         for (int i = 0; i < n; i++) {
-            const double mu = ws__udot_cs(q, pt.P, pt.Q, dirs[i].c, dirs[i].s);
+            const double mu = ws__udot_cs(q, pt0.P, pt0.Q, dirs[i].c, dirs[i].s);
             if (mu > best_mu) {
                 best_mu = mu;
                 f = dirs[i];

@@ -127,7 +127,8 @@ double ws_uphidot_limit(const ws_normalized *q, double phi, double x, double y);
  * leaves the slip ellipse (12) after time *t_exit at (*x_exit, *y_exit).
  * *t_exit = 0 if (x0, y0) is already outside (12) or on it and leaving;
  * +inf (and the exit point NaN) if the orbit never leaves (A <= A_max, or
- * omega == 0).  The time is exact: the root of a trigonometric equation. */
+ * omega == 0); NaN for a non-finite point or invalid parameters.  The time
+ * is exact: the root of a trigonometric equation. */
 void ws_rolling_exit(const ws_normalized *q, double x0, double y0,
                      double *t_exit, double *x_exit, double *y_exit);
 
@@ -194,7 +195,7 @@ typedef struct {
 } ws_sim_options;
 
 /* Fill *opt with the defaults: rtol 1e-10, atol 1e-12, 100000 events,
- * 10^8 steps, layer 1e-6. */
+ * 10^7 steps, layer 1e-6. */
 void ws_sim_options_default(ws_sim_options *opt);
 
 /* A trajectory: samples (t, z, mode) and events, in arrays owned by the

@@ -152,7 +152,7 @@ def _options(rtol: Any, atol: Any, max_events: Any, max_steps: Any,
 
 
 def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float = 1e-10,
-             atol: float = 1e-12, max_events: int = 100_000, max_steps: int = 100_000_000,
+             atol: float = 1e-12, max_events: int = 100_000, max_steps: int = 10_000_000,
              layer: float = 1e-6) -> Trajectory:
     """Simulate the Coulomb model (6)-(7) from ``z0`` over ``[0, t_end]``.
 
@@ -221,7 +221,7 @@ class Batch(NamedTuple):
 
 def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optional[int] = None,
                   rtol: float = 1e-10, atol: float = 1e-12, max_events: int = 100_000,
-                  max_steps: int = 100_000_000, layer: float = 1e-6) -> Batch:
+                  max_steps: int = 10_000_000, layer: float = 1e-6) -> Batch:
     """Many trajectories of :func:`simulate` at once, on C threads.
 
     The same numbers as ``N`` calls of :func:`simulate` (each trajectory is

@@ -140,6 +140,33 @@ static void test_fields(void)
     CHECK(close_rel(ds[0], dzz[3], 1e-12), "y' agrees");
 }
 
+/* Regressions found by fuzzing (csrc/fuzz). */
+static void test_fuzz_regressions(void)
+{
+    /* invalid parameters: the rolling exit is NaN, not a negative time */
+    const ws_normalized bad = {-1e-62, 2.4, 1.05, 1e-148, 2.0, 26.5};
+    double t, xe, ye;
+    ws_rolling_exit(&bad, 0.01, 0.05, &t, &xe, &ye);
+    CHECK(isnan(t), "rolling exit with omega < 0");
+    /* huge kappa forces rescaling, under which tiny P and Q become 0 */
+    const ws_normalized huge = {1.0, 3.0, 4.0, 2.0, 1.5, 3e231};
+    ws_directions d;
+    CHECK(ws_limit_directions(&huge, 8e-308, 4.8e-299, &d) == WS_OK, "huge kappa");
+    CHECK(d.count == 4, "huge kappa: four directions, got %d", d.count);
+    for (int i = 0; i < d.count; i++) CHECK(isfinite(d.phi[i]), "huge kappa: finite angles");
+    /* unsorted or out-of-range t_eval is refused by the C API too */
+    const ws_normalized q = {1.0, 3.0, 1.5, 1.6, 1.0, 1.0};
+    const double z0[4] = {0.1, 0.0, 0.0, 0.1}, te[3] = {0.0, 0.5, 0.25};
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    ws_trajectory tr;
+    CHECK(ws_simulate(&q, z0, 1.0, te, 3, &opt, &tr) == WS_EARG, "unsorted t_eval");
+    ws_trajectory_free(&tr);
+    const double te2[2] = {0.0, 1.0 + 1e-15};
+    CHECK(ws_simulate(&q, z0, 1.0, te2, 2, &opt, &tr) == WS_EARG, "t_eval past t_end");
+    ws_trajectory_free(&tr);
+}
+
 int main(void)
 {
     test_params();
@@ -147,6 +174,7 @@ int main(void)
     test_limits();
     test_rolling_exit();
     test_fields();
+    test_fuzz_regressions();
     if (failures) {
         printf("%d failed\n", failures);
         return 1;

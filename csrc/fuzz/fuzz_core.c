@@ -1,0 +1,167 @@
+/*
+ * fuzz_core.c -- libFuzzer target for the C core's entry points.
+ *
+ * The input is read as doubles.  Its first byte picks the entry point and
+ * whether the parameters are taken raw (any bits: NaN, inf, negative, huge)
+ * or folded into a physical range, so that both the refusal paths and the
+ * numerics are exercised.  Every call must return, leave its outputs in
+ * their documented ranges and release what it took; a violated invariant
+ * traps.
+ *
+ *   clang -g -O1 -fsanitize=fuzzer,address,undefined -I.. fuzz_core.c ../[a-z]*.c -lm
+ */
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <string.h>
+
+#include "wheelset.h"
+
+#define CHECK(cond) do { if (!(cond)) __builtin_trap(); } while (0)
+
+typedef struct {
+    const uint8_t *data;
+    size_t size, pos;
+} reader;
+
+static double next_double(reader *r)
+{
+    double v = 0.0;
+    if (r->pos + sizeof v <= r->size) {
+        memcpy(&v, r->data + r->pos, sizeof v);
+        r->pos += sizeof v;
+    }
+    return v;
+}
+
+/* A finite value in [lo, hi] from any bits. */
+static double fold(double v, double lo, double hi)
+{
+    if (!isfinite(v)) v = 0.5;
+    v = fabs(fmod(v, 1.0));
+    return lo + (hi - lo) * v;
+}
+
+static void read_q(reader *r, int raw, ws_normalized *q)
+{
+    double v[WS_NNORM];
+    for (int i = 0; i < WS_NNORM; i++) v[i] = next_double(r);
+    if (!raw) {
+        v[WS_Q_OMEGA] = fold(v[WS_Q_OMEGA], 0.0, 5.0);
+        v[WS_Q_LAM] = fold(v[WS_Q_LAM], 1.0, 10.0);
+        v[WS_Q_ETA] = fold(v[WS_Q_ETA], 0.5, 10.0);
+        v[WS_Q_AX] = fold(v[WS_Q_AX], 0.2, 5.0);
+        v[WS_Q_AY] = fold(v[WS_Q_AY], 0.2, 5.0);
+        v[WS_Q_KAPPA] = fold(v[WS_Q_KAPPA], 0.1, 5.0);
+    }
+    ws_normalized_load(q, (const char *)v, (ptrdiff_t)sizeof(double));
+}
+
+static void fuzz_params(reader *r)
+{
+    double v[WS_NPHYS];
+    for (int i = 0; i < WS_NPHYS; i++) v[i] = next_double(r);
+    ws_wheelset p;
+    ws_wheelset_load(&p, (const char *)v, (ptrdiff_t)sizeof(double));
+    ws_normalized q;
+    int bad = -1;
+    const int ok = ws_wheelset_check(&p, &bad) == WS_OK;
+    CHECK(ok || (bad >= 0 && bad < WS_NPHYS));
+    CHECK((ws_normalize(&p, &q) == WS_OK) == ok);
+    double s[4] = {next_double(r), next_double(r), next_double(r), next_double(r)}, ds[4], z[4];
+    ws_creep_rhs(&p, WS_CREEP_TANH, s, ds);
+    ws_creep_rhs(&p, WS_CREEP_LINEAR, s, ds);
+    ws_to_normalized_state(&p, s, z);
+}
+
+static void fuzz_closed_forms(reader *r, int raw)
+{
+    ws_normalized q;
+    read_q(r, raw, &q);
+    const double x = next_double(r), y = next_double(r), phi = next_double(r);
+    double a1, a2, am, w1, w2;
+    ws_amplitude_limits(&q, next_double(r), &a1, &a2, &am);
+    CHECK(isnan(am) || (am <= a1 && am <= a2));
+    ws_crossover_frequencies(&q, &w1, &w2);
+    CHECK(isnan(w1) || w1 > 0.0);
+    (void)ws_slip_function(&q, x, y);
+    (void)ws_udot_limit(&q, phi, x, y);
+    (void)ws_uphidot_limit(&q, phi, x, y);
+    const int reg = ws_regime(&q);
+    CHECK(reg >= 1 && reg <= 3);
+    double t, xe, ye;
+    ws_rolling_exit(&q, x, y, &t, &xe, &ye);
+    CHECK(isnan(t) || t >= 0.0);
+    double z[4] = {x, y, phi, next_double(r)}, dz[4];
+    ws_slipping_rhs(&q, z, dz);
+    ws_rolling_rhs(&q, z, dz);
+}
+
+static void fuzz_directions(reader *r, int raw)
+{
+    ws_normalized q;
+    read_q(r, raw, &q);
+    const double x = next_double(r), y = next_double(r);
+    ws_directions d;
+    (void)ws_limit_directions(&q, x, y, &d);
+    CHECK(d.count == 0 || d.count == 2 || d.count == 4);
+    for (int i = 0; i < 4; i++) {
+        if (i < d.count) {
+            CHECK(d.phi[i] >= 0.0 && d.phi[i] < 6.283185307179587);
+            if (i > 0) CHECK(d.phi[i] >= d.phi[i - 1]);
+        } else {
+            CHECK(isnan(d.phi[i]) && isnan(d.udot[i]));
+        }
+    }
+    const double rep = ws_repelling_direction(&q, x, y);
+    CHECK(isnan(rep) || (rep >= 0.0 && rep < 6.283185307179587));
+}
+
+static void fuzz_simulate(reader *r, int raw)
+{
+    ws_normalized q;
+    read_q(r, raw, &q);
+    double z0[4];
+    for (int i = 0; i < 4; i++) {
+        z0[i] = next_double(r);
+        if (!raw) z0[i] = fold(z0[i], -2.0, 2.0);
+    }
+    if (!raw && (next_double(r) > 0.0)) z0[0] = z0[1] = 0.0;   /* a start on Sigma */
+    double t_end = next_double(r);
+    if (!raw) t_end = fold(t_end, 0.0, 3.0);
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.max_steps = 20000;
+    opt.max_events = 200;
+    double te[8];
+    const int with_eval = isfinite(t_end) && t_end >= 0.0 && (r->size & 1);
+    for (int i = 0; i < 8; i++) te[i] = with_eval ? (i == 7 ? t_end : t_end * i / 7.0) : 0.0;
+    if (r->size % 3 == 0) te[3] = te[5];   /* unsorted t_eval must be refused */
+    ws_trajectory tr;
+    const int st = ws_simulate(&q, z0, t_end, with_eval ? te : NULL, with_eval ? 8 : 0, &opt, &tr);
+    CHECK(st == tr.status);
+    CHECK(st == WS_OK || st == WS_EPARAM || st == WS_EARG || st == WS_ESTEP ||
+          st == WS_EMAXSTEPS || st == WS_EMAXEVENTS || st == WS_EDOMAIN);
+    if (with_eval && te[3] > te[4]) CHECK(st == WS_EARG || st == WS_EPARAM);
+    if (st == WS_OK) {
+        CHECK(tr.n > 0 && tr.t[tr.n - 1] == (with_eval ? te[7] : t_end));
+        for (size_t i = 1; i < tr.n; i++) CHECK(tr.t[i] >= tr.t[i - 1]);
+        for (size_t i = 0; i < tr.ne; i++)
+            CHECK(tr.ekind[i] >= WS_EVENT_STICK && tr.ekind[i] <= WS_EVENT_CROSS);
+    }
+    ws_trajectory_free(&tr);
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    if (size < 1) return 0;
+    reader r = {data, size, 1};
+    const int raw = data[0] & 0x80;
+    switch (data[0] % 4) {
+    case 0: fuzz_params(&r); break;
+    case 1: fuzz_closed_forms(&r, raw); break;
+    case 2: fuzz_directions(&r, raw); break;
+    default: fuzz_simulate(&r, raw); break;
+    }
+    return 0;
+}
