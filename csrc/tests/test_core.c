@@ -1,6 +1,7 @@
 /* test_core.c -- the C core's own test driver (no Python involved). */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "wheelset.h"
 
@@ -140,6 +141,47 @@ static void test_fields(void)
     CHECK(close_rel(ds[0], dzz[3], 1e-12), "y' agrees");
 }
 
+static void test_simulate(void)
+{
+    /* regime 2 of Figure 4, 15 time units with a dozen stick-slip events */
+    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0};
+    const double z0[4] = {0.5, 0.3, 0.0, 0.96};
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    ws_trajectory tr;
+    CHECK(ws_simulate(&q, z0, 15.0, NULL, 0, &opt, &tr) == WS_OK, "simulate");
+    CHECK(tr.ne >= 10 && tr.t[tr.n - 1] == 15.0, "events %zu", tr.ne);
+    for (size_t i = 0; i + 1 < tr.ne; i++)
+        CHECK(tr.ekind[i] != WS_EVENT_STICK || tr.ekind[i + 1] == WS_EVENT_SLIP,
+              "after STICK comes SLIP");
+    for (size_t i = 0; i < tr.ne; i++) {
+        const double s = ws_slip_function(&q, tr.ex[i], tr.ey[i]);
+        if (tr.ekind[i] == WS_EVENT_STICK) CHECK(s < 0.0, "STICK inside (12)");
+    }
+    /* the same trajectory sampled at t_eval, and by ws_simulate_many */
+    double te[31];
+    for (int i = 0; i < 31; i++) te[i] = 0.5 * i;
+    ws_trajectory tv;
+    CHECK(ws_simulate(&q, z0, 15.0, te, 31, &opt, &tv) == WS_OK && tv.n == 31, "t_eval");
+    CHECK(tv.ne == tr.ne, "same events with t_eval");
+    double z0s[8] = {0.5, 0.3, 0.0, 0.96, 0.0, 0.0, 0.0, 0.2}, out[2 * 31 * 4];
+    long long nev[2];
+    signed char fm[2];
+    int st[2];
+    CHECK(ws_simulate_many(&q, 2, z0s, 15.0, te, 31, &opt, 2, out, nev, fm, st) == WS_OK,
+          "simulate_many");
+    CHECK(st[0] == WS_OK && st[1] == WS_OK && nev[0] == (long long)tr.ne, "many: status");
+    CHECK(memcmp(out, tv.z, sizeof(double) * 31 * 4) == 0, "many: bit-identical");
+    /* failures are reported with where and when */
+    opt.max_events = 3;
+    ws_trajectory tf;
+    CHECK(ws_simulate(&q, z0, 15.0, NULL, 0, &opt, &tf) == WS_EMAXEVENTS, "max_events");
+    CHECK(tf.status == WS_EMAXEVENTS && tf.fail_t > 0.0 && tf.ne == 3, "failure recorded");
+    ws_trajectory_free(&tr);
+    ws_trajectory_free(&tv);
+    ws_trajectory_free(&tf);
+}
+
 /* Regressions found by fuzzing (csrc/fuzz). */
 static void test_fuzz_regressions(void)
 {
@@ -174,6 +216,7 @@ int main(void)
     test_limits();
     test_rolling_exit();
     test_fields();
+    test_simulate();
     test_fuzz_regressions();
     if (failures) {
         printf("%d failed\n", failures);
