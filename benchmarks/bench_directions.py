@@ -11,11 +11,15 @@ process; the script prints points per second and the speed ratio.
 from __future__ import annotations
 
 import argparse
-import time
+import os
+import sys
 
 import numpy as np
 
 import wheelset as ws
+
+sys.path.insert(0, os.path.dirname(__file__))
+from _timing import best_time  # noqa: E402
 
 
 def numpy_directions(q: ws.Normalized, x: np.ndarray, y: np.ndarray):
@@ -35,15 +39,6 @@ def numpy_directions(q: ws.Normalized, x: np.ndarray, y: np.ndarray):
     udot = P[:, None] * np.cos(phi) + Q[:, None] * np.sin(phi) - ka * (
         eta * np.cos(phi) ** 2 + np.sin(phi) ** 2)
     return phi, udot, real.sum(axis=-1)
-
-
-def best_time(func, repeat):
-    best = np.inf
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = func()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
 
 
 def main() -> None:

@@ -19,13 +19,15 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import time
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
+sys.path.insert(0, os.path.dirname(__file__))
 import reference_sim  # noqa: E402  (the tests' independent event loop)
+from _timing import best_time as timed  # noqa: E402
+from reference_sim import tanh_rhs  # noqa: E402
 
 import wheelset as ws  # noqa: E402
 
@@ -36,25 +38,6 @@ CASES = [
     ("CROSS", (2.0, 3.0, 4.0, 2.0, 1.5, 1.0), (0.5, 0.3, 0.0, 0.686)),
 ]
 T = 15.0
-
-
-def tanh_rhs(t, z, qt, width):
-    om, lam, eta, ax, ay, ka = qt
-    ux, uy, x, y = z
-    u = np.hypot(ux, uy)
-    g = np.tanh(u / width) / u if u > 1e-3 * width else 1.0 / width
-    return [-(ax**2 - om**2) * x + om / lam * uy - eta * ka * ux * g,
-            -(ay**2 - om**2) * y - lam * om * ux - ka * uy * g,
-            ux - om / lam * y, uy + lam * om * x]
-
-
-def timed(func, repeat):
-    best, out = np.inf, None
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        out = func()
-        best = min(best, time.perf_counter() - t0)
-    return best, out
 
 
 def main() -> None:

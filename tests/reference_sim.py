@@ -23,6 +23,17 @@ EPS = 1e-6          # relative to the velocity scale, like the package's layer
 RTOL, ATOL = 1e-13, 1e-16
 
 
+def tanh_rhs(t, z, qt, width):
+    """Eq (6) with the Coulomb law regularised: u_i/u -> (u_i/u) tanh(u/width)."""
+    om, lam, eta, ax, ay, ka = qt
+    ux, uy, x, y = z
+    u = np.hypot(ux, uy)
+    g = np.tanh(u / width) / u if u > 1e-3 * width else 1.0 / width
+    return [-(ax**2 - om**2) * x + om / lam * uy - eta * ka * ux * g,
+            -(ay**2 - om**2) * y - lam * om * ux - ka * uy * g,
+            ux - om / lam * y, uy + lam * om * x]
+
+
 def mu_r(qt, x, y):
     """The repelling root mu_r >= 0 of F(mu) = 1 and its direction (fact 3)."""
     P, Q = PQ(qt, x, y)

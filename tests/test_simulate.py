@@ -140,20 +140,11 @@ def test_moreau_time_stepping_converges_to_it_at_first_order():
 
 def test_tanh_regularised_model_converges_to_it():
     qt, z0, T = CASES[1][1], np.array(CASES[1][3]), 2.0
-    om, lam, eta, ax, ay, ka = qt
     tr = ws.simulate(ws.Normalized(*qt), z0, T)
-
-    def rhs(t, z, width):
-        ux, uy, x, y = z
-        u = np.hypot(ux, uy)
-        g = np.tanh(u / width) / u if u > 1e-3 * width else 1 / width
-        return [-(ax**2 - om**2) * x + om / lam * uy - eta * ka * ux * g,
-                -(ay**2 - om**2) * y - lam * om * ux - ka * uy * g,
-                ux - om / lam * y, uy + lam * om * x]
-
     errs = []
     for width in (1e-2, 1e-3, 1e-4):
-        sol = solve_ivp(rhs, (0, T), z0, method="Radau", rtol=1e-10, atol=1e-13, args=(width,))
+        sol = solve_ivp(rs.tanh_rhs, (0, T), z0, method="Radau", rtol=1e-10, atol=1e-13,
+                        args=(qt, width))
         errs.append(np.max(np.abs(sol.y[:, -1] - tr.z[-1])))
     assert errs[0] > errs[1] > errs[2]
     assert errs[2] < 5e-3
