@@ -3,7 +3,7 @@ import numpy
 from setuptools import Extension, setup
 
 CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c", "rk.c", "coulomb.c",
-                "batch.c"]
+                "batch.c", "creep.c"]
 
 setup(
     ext_modules=[

@@ -6,7 +6,7 @@ SHELL := /bin/bash
 #   make fuzz       the libFuzzer target on the corpus (needs clang)
 CC ?= cc
 CFLAGS ?= -std=c11 -O3 -g -Wall -Wextra -Wconversion -Werror -ffp-contract=off -fno-math-errno
-CORE = params.c closed_form.c fields.c directions.c rk.c coulomb.c batch.c
+CORE = params.c closed_form.c fields.c directions.c rk.c coulomb.c batch.c creep.c
 
 tests/test_core: tests/test_core.c $(CORE) wheelset.h ws_internal.h
 	$(CC) $(CFLAGS) -pthread -I. -o $@ tests/test_core.c $(CORE) -lm

@@ -229,6 +229,26 @@ static void loop_phys_field(char **args, npy_intp const *dim,
     }
 }
 
+/* (11),(4)->(4,4)  the Jacobian of a creep model, chosen by data */
+typedef struct { ws_creep_model model; } jac_fn;
+
+static void loop_creep_jacobian(char **args, npy_intp const *dim,
+                                npy_intp const *steps, void *data)
+{
+    const jac_fn *fn = (const jac_fn *)data;
+    const npy_intp n = dim[0], sp = steps[3], ss = steps[4], so0 = steps[5], so1 = steps[6];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_wheelset p;
+        double s[4], jac[16];
+        ws_wheelset_load(&p, args[0] + i * steps[0], sp);
+        get_vec4(args[1] + i * steps[1], ss, s);
+        ws_creep_jacobian(&p, fn->model, s, jac);
+        char *o = args[2] + i * steps[2];
+        for (int r = 0; r < 4; r++)
+            for (int c = 0; c < 4; c++) put_d(o + r * so0 + c * so1, jac[4 * r + c]);
+    }
+}
+
 /* (11)->(6)  Table 2 normalisation; NaN for invalid parameters */
 static void loop_normalize(char **args, npy_intp const *dim,
                            npy_intp const *steps, void *data)
@@ -260,6 +280,8 @@ static norm_field_fn rolling_fn = {ws_rolling_rhs};
 static phys_field_fn creep_linear_fn = {ws_creep_rhs, WS_CREEP_LINEAR};
 static phys_field_fn creep_tanh_fn = {ws_creep_rhs, WS_CREEP_TANH};
 static phys_field_fn to_norm_fn = {to_normalized_adapter, WS_CREEP_LINEAR};
+static jac_fn jac_linear_fn = {WS_CREEP_LINEAR};
+static jac_fn jac_tanh_fn = {WS_CREEP_TANH};
 
 #define D NPY_DOUBLE
 static char types_d2[] = {D, D};
@@ -283,7 +305,7 @@ typedef struct {
     const char *doc;
 } ufunc_spec;
 
-enum { N_UFUNCS = 15 };
+enum { N_UFUNCS = 17 };
 static ufunc_spec specs[N_UFUNCS] = {
     {"slip_function", {loop_slip_function}, {NULL}, types_d4, 3, 1,
      "(6),(),()->()", "slip_function(q, x, y): eq (12), left minus right."},
@@ -314,6 +336,10 @@ static ufunc_spec specs[N_UFUNCS] = {
      "(11),(4)->(4)", "creep_rhs_tanh(p, s): eqs (1), (2), (3)."},
     {"to_normalized_state", {loop_phys_field}, {&to_norm_fn}, types_d3, 2, 1,
      "(11),(4)->(4)", "to_normalized_state(p, s): eq (2) and Table 2."},
+    {"creep_jacobian_linear", {loop_creep_jacobian}, {&jac_linear_fn}, types_d3, 2, 1,
+     "(11),(4)->(4,4)", "creep_jacobian_linear(p, s): d(ds/dt)/ds of eqs (1), (2), (4)."},
+    {"creep_jacobian_tanh", {loop_creep_jacobian}, {&jac_tanh_fn}, types_d3, 2, 1,
+     "(11),(4)->(4,4)", "creep_jacobian_tanh(p, s): d(ds/dt)/ds of eqs (1), (2), (3)."},
     {"normalize", {loop_normalize}, {NULL}, types_d2, 1, 1,
      "(11)->(6)", "normalize(p): Table 2; NaN for invalid parameters."},
 };
@@ -556,7 +582,78 @@ fail:
     return result;
 }
 
+/*
+ * simulate_creep(p, s0, t_end, t_eval, model, rtol, atol, max_steps)
+ * -> (t, s, steps, status, fail_t); p: 11 floats, s0: 4 floats, model: 0 linear, 1 tanh.
+ */
+static PyObject *py_simulate_creep(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj = NULL, *s0obj = NULL, *tevalobj = NULL, *out = NULL, *t = NULL, *sa = NULL;
+    PyArrayObject *teval = NULL;
+    double pv[WS_NPHYS], s0[4], t_end, rtol, atol;
+    int model;
+    unsigned long long max_steps;
+    ws_creep_trajectory tr;
+    memset(&tr, 0, sizeof tr);
+    if (!PyArg_ParseTuple(args, "OOdOiddK", &pobj, &s0obj, &t_end, &tevalobj, &model, &rtol,
+                          &atol, &max_steps))
+        return NULL;
+    {
+        PyObject *pt = PySequence_Tuple(pobj);
+        if (pt == NULL) return NULL;
+        int bad = parse_doubles(pt, pv, WS_NPHYS, "simulate_creep: p");
+        Py_DECREF(pt);
+        if (bad) return NULL;
+        PyObject *st = PySequence_Tuple(s0obj);
+        if (st == NULL) return NULL;
+        bad = parse_doubles(st, s0, 4, "simulate_creep: s0");
+        Py_DECREF(st);
+        if (bad) return NULL;
+    }
+    const double *tev = NULL;
+    size_t nev = 0;
+    if (tevalobj != Py_None) {
+        teval = (PyArrayObject *)PyArray_FROM_OTF(tevalobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+        if (teval == NULL) goto fail;
+        if (PyArray_NDIM(teval) != 1) {
+            PyErr_SetString(PyExc_ValueError, "t_eval must be 1-D");
+            goto fail;
+        }
+        tev = (const double *)PyArray_DATA(teval);
+        nev = (size_t)PyArray_DIM(teval, 0);
+    }
+    ws_wheelset p;
+    ws_wheelset_load(&p, (const char *)pv, (ptrdiff_t)sizeof(double));
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_simulate_creep(&p, model ? WS_CREEP_TANH : WS_CREEP_LINEAR, s0, t_end, tev,
+                               nev, rtol, atol, (size_t)max_steps, &tr);
+    Py_END_ALLOW_THREADS
+    if (status == WS_EPARAM || status == WS_EARG) {
+        PyErr_SetString(PyExc_ValueError, status == WS_EPARAM
+                        ? "simulate_creep: invalid parameters" : "simulate_creep: invalid arguments");
+        goto fail;
+    }
+    if (status == WS_ENOMEM) {
+        PyErr_NoMemory();
+        goto fail;
+    }
+    if (!(t = copy_doubles(tr.t, tr.n, 0)) || !(sa = copy_doubles(tr.s, tr.n, 4))) goto fail;
+    out = Py_BuildValue("NNKid", t, sa, (unsigned long long)tr.steps, tr.status, tr.fail_t);
+    t = sa = NULL;
+fail:
+    Py_XDECREF(teval);
+    Py_XDECREF(t);
+    Py_XDECREF(sa);
+    ws_creep_trajectory_free(&tr);
+    return out;
+}
+
 static PyMethodDef core_methods[] = {
+    {"simulate_creep", py_simulate_creep, METH_VARARGS,
+     "simulate_creep(p, s0, t_end, t_eval, model, rtol, atol, max_steps) -> "
+     "(t, s, steps, status, fail_t); see wheelset.simulate_creep."},
     {"simulate_many", py_simulate_many, METH_VARARGS,
      "simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer, "
      "threads) -> (z, n_events, final_mode, status); see wheelset.simulate_many."},

@@ -232,6 +232,31 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
                 const double *t_eval, size_t n_eval, const ws_sim_options *opt,
                 ws_trajectory *tr);
 
+/* ---- smooth creep models (creep.c) ------------------------------------ */
+
+/* The Jacobian d(ds/dt)/ds of ws_creep_rhs, row-major 4 x 4, analytic. */
+void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double s[4],
+                       double jac[16]);
+
+/* Samples (t, s) of a smooth-creep trajectory; free with ws_creep_trajectory_free. */
+typedef struct {
+    size_t n, cap;
+    double *t, *s;    /* n times, n x 4 states (y, psi, dy, dpsi) */
+    size_t steps;
+    int status;
+    double fail_t;
+} ws_creep_trajectory;
+
+void ws_creep_trajectory_free(ws_creep_trajectory *tr);
+
+/* Integrate eqs (1)-(4) from s0 over [0, t_end] with a stiff method (the
+ * linearly implicit Euler method extrapolated to order 6, analytic
+ * Jacobian), sampling at t_eval (ascending in [0, t_end]; the steps land on
+ * them) or, with t_eval NULL, at every step.  Returns the status. */
+int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s0[4],
+                      double t_end, const double *t_eval, size_t n_eval, double rtol,
+                      double atol, size_t max_steps, ws_creep_trajectory *tr);
+
 /* ---- many trajectories (batch.c) -------------------------------------- */
 
 /*

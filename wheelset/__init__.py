@@ -9,8 +9,9 @@ from .analysis import (amplitude_limits, crossover_frequencies, regime,
                        rolling_exit, slip_function, udot_limit, uphidot_limit)
 from .directions import LimitDirections, limit_directions, repelling_direction
 from .fields import creep_rhs, rolling_rhs, slipping_rhs, to_normalized_state
-from .simulate import (Batch, EventKind, Mode, SimulationError, Trajectory, simulate,
-                       simulate_many)
+from .simulate import (Batch, CreepTrajectory, EventKind, Mode, SimulationError, Trajectory,
+                       simulate, simulate_creep, simulate_many)
+from .stability import creep_jacobian, linear_critical_speed, linear_eigenvalues
 
 __version__ = "0.1.0"
 
@@ -21,5 +22,6 @@ __all__ = [
     "LimitDirections", "limit_directions", "repelling_direction",
     "slipping_rhs", "rolling_rhs", "creep_rhs", "to_normalized_state",
     "Mode", "EventKind", "Trajectory", "SimulationError", "simulate",
-    "Batch", "simulate_many",
+    "Batch", "simulate_many", "CreepTrajectory", "simulate_creep",
+    "creep_jacobian", "linear_eigenvalues", "linear_critical_speed",
 ]

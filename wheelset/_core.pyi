@@ -28,3 +28,19 @@ def check_normalized(omega: float, lam: float, eta: float, alpha_x: float,
                      alpha_y: float, kappa: float) -> Optional[str]: ...
 limit_directions: np.ufunc       # (6),(),()->(4),(4),(4),()  phi, udot, dphi, count
 repelling_direction: np.ufunc    # (6),(),()->()
+creep_jacobian_linear: np.ufunc  # (11),(4)->(4,4)
+creep_jacobian_tanh: np.ufunc    # (11),(4)->(4,4)
+
+OK: int
+EDOMAIN: int
+ESTEP: int
+EMAXSTEPS: int
+EMAXEVENTS: int
+
+def simulate(q: tuple, z0: tuple, t_end: float, t_eval: Optional[np.ndarray], rtol: float,
+             atol: float, max_events: int, max_steps: int, layer: float) -> tuple: ...
+def simulate_many(q: tuple, z0s: np.ndarray, t_end: float, t_eval: np.ndarray, rtol: float,
+                  atol: float, max_events: int, max_steps: int, layer: float,
+                  threads: int) -> tuple: ...
+def simulate_creep(p: tuple, s0: tuple, t_end: float, t_eval: Optional[np.ndarray], model: int,
+                   rtol: float, atol: float, max_steps: int) -> tuple: ...

@@ -204,6 +204,63 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     return traj
 
 
+@dataclass(frozen=True)
+class CreepTrajectory:
+    """A trajectory of a smooth creep model, physical units.
+
+    Attributes: ``t`` (n,) [s]; ``s`` (n, 4), the states ``(y, psi, dy/dt,
+    dpsi/dt)`` [m, rad, m/s, rad/s]; ``steps``, the steps taken.
+    """
+
+    t: np.ndarray
+    s: np.ndarray
+    steps: int
+
+
+def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval: Any = None,
+                   rtol: float = 1e-8, atol: float = 1e-12,
+                   max_steps: int = 1_000_000) -> CreepTrajectory:
+    """Simulate eqs (1)-(3) (tanh creep) or (1), (2), (4) (linear creep) in SI units.
+
+    Realistic creep coefficients make the system stiff, so the integrator is
+    implicit: the linearly implicit Euler method with the analytic Jacobian,
+    extrapolated to order 6 (SEULEX-type), in C with the GIL released.
+
+    Parameters
+    ----------
+    p : Wheelset
+    s0 : array_like (4,)
+        Initial state ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
+    t_end : float
+        Final time [s].
+    model : ``"tanh"`` (eq 3) or ``"linear"`` (eq 4)
+    t_eval : array_like, optional
+        Ascending sample times in ``[0, t_end]``; the steps land on them.
+        Without it, every step is a sample.
+    rtol, atol : float
+        Error tolerances (atol in the units of each component).
+    max_steps : int
+        Limit; reaching it raises :class:`SimulationError`.
+    """
+    from ._args import creep_model, wheelset_vector
+
+    pv = wheelset_vector(p)
+    which = creep_model(model)
+    s = _state(s0, "s0")
+    t_end, te = _times(t_end, t_eval)
+    rtol = _positive_float(rtol, "rtol")
+    atol = _positive_float(atol, "atol")
+    max_steps = _positive_int(max_steps, "max_steps")
+    t, ss, steps, status, fail_t = _core.simulate_creep(
+        tuple(pv), tuple(s), t_end, te, 1 if which == "tanh" else 0, rtol, atol, max_steps)
+    traj = CreepTrajectory(t=t, s=ss, steps=int(steps))
+    if status != _core.OK:
+        reason = _FAILURES.get(status, f"status {status}")
+        raise SimulationError(f"simulate_creep stopped at t = {fail_t:.17g} s: {reason}",
+                              fail_t, ss[-1] if len(ss) else np.array(s), status, traj)
+    return traj
+
+
 class Batch(NamedTuple):
     """Result of :func:`simulate_many` (unpacks as a tuple).
 
@@ -261,4 +318,4 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
 
 
 __all__ = ["Mode", "EventKind", "Trajectory", "SimulationError", "simulate", "EVENT_DTYPE",
-           "Batch", "simulate_many"]
+           "Batch", "simulate_many", "CreepTrajectory", "simulate_creep"]

@@ -1,0 +1,79 @@
+"""Linear stability of the linear creep model: eigenvalues and the critical speed.
+
+With the linear creep law (4) the wheelset is the linear 4-D system
+``ds/dt = A(v) s`` (MODEL.md section 7); its eigenvalues against the speed
+``v`` give the linear critical (hunting) speed where the largest real part
+crosses 0.  ``A(v)`` is the analytic Jacobian computed by the C core.
+"""
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from ._args import as_float_array, creep_model, wheelset_vector
+from .params import Wheelset
+
+
+def creep_jacobian(p: Any, s: Any, model: str = "tanh") -> np.ndarray:
+    """The Jacobian ``d(ds/dt)/ds`` of eqs (1)-(4) at states ``s`` (..., 4) -> (..., 4, 4)."""
+    from ._args import call_ufunc
+
+    ufunc = (_core.creep_jacobian_linear if creep_model(model) == "linear"
+             else _core.creep_jacobian_tanh)
+    return call_ufunc(ufunc, wheelset_vector(p), [("s", s, 4)])
+
+
+def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
+    """Eigenvalues [1/s] of the linear creep model at each speed [m/s].
+
+    Returns a complex array of shape ``(len(speeds), 4)``, each row sorted by
+    real part, largest first.
+    """
+    wheelset_vector(p)
+    v = as_float_array(speeds, "speeds").astype(np.float64)
+    if v.ndim != 1:
+        raise ValueError(f"speeds must be 1-D, got shape {v.shape}")
+    if not (np.isfinite(v).all() and np.all(v > 0)):
+        raise ValueError("speeds must be finite and positive")
+    vecs = np.tile(np.array(p.values()), (len(v), 1))
+    vecs[:, 10] = v
+    jac = _core.creep_jacobian_linear(vecs, np.zeros(4))
+    lam = np.linalg.eigvals(jac) if len(v) else np.zeros((0, 4), complex)
+    order = np.argsort(-lam.real, axis=-1, kind="stable")
+    return np.take_along_axis(lam, order, axis=-1)
+
+
+def _growth(p: Wheelset, v: float) -> float:
+    return float(linear_eigenvalues(p, [v])[0, 0].real)
+
+
+def linear_critical_speed(p: Any, *, v_max: float = 1e4, rtol: float = 1e-12) -> float:
+    """The lowest speed [m/s] at which the linear creep model loses stability.
+
+    The largest real part of the eigenvalues crosses 0 there (the hunting
+    speed).  Found on a logarithmic grid from 0.01 m/s to ``v_max`` and
+    refined by bisection to ``rtol``; ``inf`` if it is stable up to ``v_max``.
+    """
+    wheelset_vector(p)
+    grid = np.geomspace(0.01, float(v_max), 2001)
+    growth = linear_eigenvalues(p, grid)[:, 0].real
+    unstable = np.nonzero(growth > 0)[0]
+    if len(unstable) == 0:
+        return float("inf")
+    i = unstable[0]
+    if i == 0:
+        return float(grid[0])
+    lo, hi = float(grid[i - 1]), float(grid[i])
+    while hi - lo > rtol * hi:
+        mid = 0.5 * (lo + hi)
+        if _growth(p, mid) > 0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+__all__ = ["creep_jacobian", "linear_eigenvalues", "linear_critical_speed"]
+
