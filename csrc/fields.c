@@ -46,8 +46,13 @@ void ws_creep_forces(const ws_wheelset *p, ws_creep_model model,
         *F_y = -p->k_y * u_y / p->v;
         return;
     }
-    /* F = -C (u_i/u) tanh(k_i u/(C v)) = -(k_i/v) u_i tanhc(k_i u/(C v)). */
     const double u = ws__norm2(u_x, u_y);
+    if (model == WS_CREEP_COULOMB) {
+        *F_x = (u > 0.0) ? -p->C * u_x / u : (double)NAN;
+        *F_y = (u > 0.0) ? -p->C * u_y / u : (double)NAN;
+        return;
+    }
+    /* F = -C (u_i/u) tanh(k_i u/(C v)) = -(k_i/v) u_i tanhc(k_i u/(C v)). */
     const double gx = p->k_x / (p->C * p->v), gy = p->k_y / (p->C * p->v);
     *F_x = -p->C * gx * u_x * tanh_over(gx * u);
     *F_y = -p->C * gy * u_y * tanh_over(gy * u);

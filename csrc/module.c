@@ -249,6 +249,23 @@ static void loop_creep_jacobian(char **args, npy_intp const *dim,
     }
 }
 
+/* (11),(),()->(),()  creep forces of a model, chosen by data */
+static void loop_creep_forces(char **args, npy_intp const *dim,
+                              npy_intp const *steps, void *data)
+{
+    const jac_fn *fn = (const jac_fn *)data;
+    const npy_intp n = dim[0], sp = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_wheelset p;
+        double fx, fy;
+        ws_wheelset_load(&p, args[0] + i * steps[0], sp);
+        ws_creep_forces(&p, fn->model, get_d(args[1] + i * steps[1]),
+                        get_d(args[2] + i * steps[2]), &fx, &fy);
+        put_d(args[3] + i * steps[3], fx);
+        put_d(args[4] + i * steps[4], fy);
+    }
+}
+
 /* (11)->(6)  Table 2 normalisation; NaN for invalid parameters */
 static void loop_normalize(char **args, npy_intp const *dim,
                            npy_intp const *steps, void *data)
@@ -282,6 +299,7 @@ static phys_field_fn creep_tanh_fn = {ws_creep_rhs, WS_CREEP_TANH};
 static phys_field_fn to_norm_fn = {to_normalized_adapter, WS_CREEP_LINEAR};
 static jac_fn jac_linear_fn = {WS_CREEP_LINEAR};
 static jac_fn jac_tanh_fn = {WS_CREEP_TANH};
+static jac_fn coulomb_fn = {WS_CREEP_COULOMB};
 
 #define D NPY_DOUBLE
 static char types_d2[] = {D, D};
@@ -305,7 +323,7 @@ typedef struct {
     const char *doc;
 } ufunc_spec;
 
-enum { N_UFUNCS = 17 };
+enum { N_UFUNCS = 20 };
 static ufunc_spec specs[N_UFUNCS] = {
     {"slip_function", {loop_slip_function}, {NULL}, types_d4, 3, 1,
      "(6),(),()->()", "slip_function(q, x, y): eq (12), left minus right."},
@@ -340,6 +358,12 @@ static ufunc_spec specs[N_UFUNCS] = {
      "(11),(4)->(4,4)", "creep_jacobian_linear(p, s): d(ds/dt)/ds of eqs (1), (2), (4)."},
     {"creep_jacobian_tanh", {loop_creep_jacobian}, {&jac_tanh_fn}, types_d3, 2, 1,
      "(11),(4)->(4,4)", "creep_jacobian_tanh(p, s): d(ds/dt)/ds of eqs (1), (2), (3)."},
+    {"creep_forces_linear", {loop_creep_forces}, {&jac_linear_fn}, types_d5, 3, 2,
+     "(11),(),()->(),()", "creep_forces_linear(p, u_x, u_y) -> F_x, F_y: eq (4)."},
+    {"creep_forces_tanh", {loop_creep_forces}, {&jac_tanh_fn}, types_d5, 3, 2,
+     "(11),(),()->(),()", "creep_forces_tanh(p, u_x, u_y) -> F_x, F_y: eq (3)."},
+    {"creep_forces_coulomb", {loop_creep_forces}, {&coulomb_fn}, types_d5, 3, 2,
+     "(11),(),()->(),()", "creep_forces_coulomb(p, u_x, u_y) -> F_x, F_y: eq (5)."},
     {"normalize", {loop_normalize}, {NULL}, types_d2, 1, 1,
      "(11)->(6)", "normalize(p): Table 2; NaN for invalid parameters."},
 };

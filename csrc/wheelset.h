@@ -71,8 +71,9 @@ typedef struct {
     double kappa;    /* normalised friction 2 C / m [m/s^2] */
 } ws_normalized;
 
-/* Creep force models of eqs (3) and (4). */
-typedef enum { WS_CREEP_LINEAR = 0, WS_CREEP_TANH = 1 } ws_creep_model;
+/* Creep force models of eqs (3), (4) and (5).  The Coulomb law (5) is
+ * set-valued at zero creep; only ws_creep_forces accepts it (NaN there). */
+typedef enum { WS_CREEP_LINEAR = 0, WS_CREEP_TANH = 1, WS_CREEP_COULOMB = 2 } ws_creep_model;
 
 /* ---- parameters (params.c) -------------------------------------------- */
 
@@ -166,7 +167,8 @@ void ws_slipping_rhs(const ws_normalized *q, const double z[4], double dz[4]);
 void ws_rolling_rhs(const ws_normalized *q, const double z[4], double dz[4]);
 
 /* Creep forces (F_x, F_y) [N] at creep velocities (u_x, u_y) [m/s] for the
- * linear model (4) or the tanh model (3).  Regular at u = 0. */
+ * linear model (4), the tanh model (3) (both regular at u = 0) or the
+ * Coulomb law (5) (NaN at u = 0, where it is set-valued). */
 void ws_creep_forces(const ws_wheelset *p, ws_creep_model model,
                      double u_x, double u_y, double *F_x, double *F_y);
 

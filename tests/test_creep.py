@@ -148,3 +148,21 @@ def test_eigenvalue_bad_arguments():
         ws.linear_eigenvalues(P, [[10.0]])
     with pytest.raises(TypeError, match=r"\bp\b"):
         ws.linear_critical_speed(P.normalized())
+
+
+def test_creep_forces_match_eqs_3_to_5(rng):
+    p = P
+    C, kx, ky, v = p.C, p.k_x, p.k_y, p.v
+    ux = rng.normal(size=50) * 10.0 ** rng.uniform(-6, 0, 50)
+    uy = rng.normal(size=50) * 10.0 ** rng.uniform(-6, 0, 50)
+    u = np.hypot(ux, uy)
+    fx, fy = ws.creep_forces(p, ux, uy, "linear")
+    np.testing.assert_allclose(fx, -kx * ux / v, rtol=1e-14)
+    fx, fy = ws.creep_forces(p, ux, uy, "tanh")
+    np.testing.assert_allclose(fx, -C * ux / u * np.tanh(kx * u / (C * v)), rtol=1e-12)
+    np.testing.assert_allclose(fy, -C * uy / u * np.tanh(ky * u / (C * v)), rtol=1e-12)
+    fx, fy = ws.creep_forces(p, ux, uy, "coulomb")
+    np.testing.assert_allclose(np.hypot(fx, fy), C, rtol=1e-14)
+    assert np.isnan(ws.creep_forces(p, 0.0, 0.0, "coulomb")).all()
+    with pytest.raises(ValueError, match="model"):
+        ws.creep_forces(p, 0.0, 0.0, "cubic")

@@ -8,9 +8,9 @@ from .params import Normalized, Wheelset
 from .analysis import (amplitude_limits, crossover_frequencies, regime,
                        rolling_exit, slip_function, udot_limit, uphidot_limit)
 from .directions import LimitDirections, limit_directions, repelling_direction
-from .fields import creep_rhs, rolling_rhs, slipping_rhs, to_normalized_state
+from .fields import creep_forces, creep_rhs, rolling_rhs, slipping_rhs, to_normalized_state
 from .simulate import (Batch, CreepTrajectory, EventKind, Mode, SimulationError, Trajectory,
-                       simulate, simulate_creep, simulate_many)
+                       coulomb_limit, simulate, simulate_creep, simulate_many)
 from .stability import creep_jacobian, linear_critical_speed, linear_eigenvalues
 
 __version__ = "0.1.0"
@@ -20,8 +20,8 @@ __all__ = [
     "slip_function", "amplitude_limits", "crossover_frequencies", "regime",
     "udot_limit", "uphidot_limit", "rolling_exit",
     "LimitDirections", "limit_directions", "repelling_direction",
-    "slipping_rhs", "rolling_rhs", "creep_rhs", "to_normalized_state",
+    "slipping_rhs", "rolling_rhs", "creep_rhs", "creep_forces", "to_normalized_state",
     "Mode", "EventKind", "Trajectory", "SimulationError", "simulate",
-    "Batch", "simulate_many", "CreepTrajectory", "simulate_creep",
+    "Batch", "simulate_many", "CreepTrajectory", "simulate_creep", "coulomb_limit",
     "creep_jacobian", "linear_eigenvalues", "linear_critical_speed",
 ]

@@ -29,6 +29,9 @@ def check_normalized(omega: float, lam: float, eta: float, alpha_x: float,
 limit_directions: np.ufunc       # (6),(),()->(4),(4),(4),()  phi, udot, dphi, count
 repelling_direction: np.ufunc    # (6),(),()->()
 creep_jacobian_linear: np.ufunc  # (11),(4)->(4,4)
+creep_forces_linear: np.ufunc    # (11),(),()->(),()
+creep_forces_tanh: np.ufunc      # (11),(),()->(),()
+creep_forces_coulomb: np.ufunc   # (11),(),()->(),()
 creep_jacobian_tanh: np.ufunc    # (11),(4)->(4,4)
 
 OK: int

@@ -44,6 +44,19 @@ def creep_rhs(p: Any, s: Any, model: str = "tanh", *, out: Any = None) -> Any:
     return call_ufunc(ufunc, wheelset_vector(p), [("s", s, 4)], out)
 
 
+def creep_forces(p: Any, u_x: Any, u_y: Any, model: str = "tanh") -> tuple[Any, Any]:
+    """Creep forces ``(F_x, F_y)`` [N] per wheel at creep velocities [m/s].
+
+    ``model``: ``"linear"`` (eq 4, ``-k u/v``), ``"tanh"`` (eq 3) or
+    ``"coulomb"`` (eq 5, ``-C u_i/u``; ``nan`` at ``u = 0``, where the law is
+    set-valued).  Broadcasts like a ufunc.
+    """
+    name = creep_model(model, ("linear", "tanh", "coulomb"))
+    ufunc = {"linear": _core.creep_forces_linear, "tanh": _core.creep_forces_tanh,
+             "coulomb": _core.creep_forces_coulomb}[name]
+    return call_ufunc(ufunc, wheelset_vector(p), [("u_x", u_x, 0), ("u_y", u_y, 0)])
+
+
 def to_normalized_state(p: Any, s: Any, *, out: Any = None) -> Any:
     """Physical state to normalised state, eq (2) and Table 2.
 
@@ -53,4 +66,4 @@ def to_normalized_state(p: Any, s: Any, *, out: Any = None) -> Any:
     return call_ufunc(_core.to_normalized_state, wheelset_vector(p), [("s", s, 4)], out)
 
 
-__all__ = ["slipping_rhs", "rolling_rhs", "creep_rhs", "to_normalized_state"]
+__all__ = ["slipping_rhs", "rolling_rhs", "creep_rhs", "creep_forces", "to_normalized_state"]

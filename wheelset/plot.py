@@ -485,3 +485,83 @@ def figure_trajectory(traj: Any, q: Any, title: str = "") -> Any:
     if title:
         fig.suptitle(title)
     return fig
+
+
+def creep_force_curves(p: Optional[Wheelset] = None, ax: Any = None) -> Any:
+    """Longitudinal creep force against creep velocity for eqs (3), (4), (5).
+
+    ``F_x(u_x, u_y = 0)`` per wheel [kN] for the linear, tanh and Coulomb
+    laws; the linear law is the tangent of the tanh law at zero creep, the
+    Coulomb law its limit for large creep.
+    """
+    from . import fields
+
+    ax = _axes(ax)
+    p = Wheelset.default() if p is None else p
+    scale = p.C * p.v / p.k_x          # the creep velocity at which tanh saturates
+    u = np.linspace(-4.0 * scale, 4.0 * scale, 1601)
+    for model, style, label in (("linear", dict(color=COLORS["A_1"], ls="--"), "linear, eq (4)"),
+                                ("tanh", dict(color=COLORS["rolling"], lw=2.0), "tanh, eq (3)"),
+                                ("coulomb", dict(color=COLORS["exit"]), "Coulomb, eq (5)")):
+        fx, _ = fields.creep_forces(p, u, 0.0, model)
+        ax.plot(u * MM, fx / 1e3, label=label, **style)
+    ax.set_ylim(-1.6 * p.C / 1e3, 1.6 * p.C / 1e3)
+    ax.axhline(0, color="0.7", lw=0.6)
+    ax.axvline(0, color="0.7", lw=0.6)
+    ax.set_xlabel(r"creep velocity $u_x$ [mm/s] ($u_y = 0$)")
+    ax.set_ylabel(r"creep force $F_x$ per wheel [kN]")
+    ax.set_title(f"creep forces at v = {p.v:g} m/s (C = {p.C / 1e3:g} kN, "
+                 f"k_x = {p.k_x / 1e6:g} MN)", fontsize=10)
+    ax.legend(loc="upper right", fontsize=8)
+    return ax
+
+
+def stability(p: Optional[Wheelset] = None, ax: Any = None, *,
+              speeds: Optional[np.ndarray] = None) -> Any:
+    """Real parts of the linear creep model's eigenvalues against speed,
+    with the linear critical (hunting) speed marked."""
+    from . import stability as st
+
+    ax = _axes(ax)
+    p = Wheelset.default() if p is None else p
+    v = np.linspace(1.0, 100.0, 500) if speeds is None else np.asarray(speeds, dtype=float)
+    lam = st.linear_eigenvalues(p, v)
+    for k in range(4):
+        ax.plot(v, lam[:, k].real, color=COLORS["rolling"] if k == 0 else "0.6",
+                lw=1.8 if k == 0 else 0.9, label="largest real part" if k == 0 else
+                ("other eigenvalues" if k == 1 else None))
+    vc = st.linear_critical_speed(p)
+    ax.axhline(0, color="0.3", lw=0.8)
+    if np.isfinite(vc) and vc <= v[-1]:
+        ax.axvline(vc, color=COLORS["exit"], lw=1.2, ls="--",
+                   label=f"critical speed {vc:.2f} m/s")
+    ax.set_yscale("symlog", linthresh=10.0)
+    ax.set_xlabel(r"speed $v$ [m/s]")
+    ax.set_ylabel(r"Re $\lambda$ [1/s]")
+    ax.set_title("linear creep model (4): eigenvalues against speed", fontsize=10)
+    ax.legend(loc="lower right", fontsize=8)
+    return ax
+
+
+def coulomb_limit(result: dict, ax: Any = None) -> Any:
+    """Log-log plot of :func:`wheelset.coulomb_limit`: the tanh model's distance
+    to the Coulomb trajectory against the creep-coefficient factor."""
+    ax = _axes(ax)
+    f, e = result["factor"], result["error"]
+    ax.loglog(f, e * MM, "o-", color=COLORS["rolling"], label="max |(x, y) tanh - Coulomb|")
+    ax.loglog(f, e[0] * MM * f[0] / f, ":", color="0.5", label=r"slope $-1$")
+    ax.set_xlabel(r"factor on $k_x$, $k_y$ (C fixed)")
+    ax.set_ylabel("difference [mm]")
+    ax.set_title("tanh creep (3) tends to Coulomb friction (5)", fontsize=10)
+    ax.legend(fontsize=8)
+    return ax
+
+
+def figure_creep(p: Optional[Wheelset] = None) -> Any:
+    """Creep-force curves and the stability diagram side by side."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12.0, 4.6), constrained_layout=True)
+    creep_force_curves(p, axes[0])
+    stability(p, axes[1])
+    return fig

@@ -18,7 +18,8 @@ import numpy as np
 
 from . import analysis
 from .params import Wheelset
-from .simulate import EventKind, Mode, simulate
+from .simulate import EventKind, Mode, coulomb_limit, simulate
+from .stability import linear_critical_speed
 
 REGIME_NAMES = {
     1: "1: alpha_x^2 > eta lam alpha_y^2",
@@ -52,6 +53,7 @@ def summary(p: Wheelset, speeds: Sequence[float]) -> dict[str, Any]:
         "v_I": _finite_or_none(w_I / k),
         "v_II": _finite_or_none(w_II / k),
         "at_speed": at_speed,
+        "linear_critical_speed": _finite_or_none(linear_critical_speed(p)),
     }
 
 
@@ -72,7 +74,9 @@ def print_table(s: dict[str, Any], stream: TextIO = sys.stdout) -> None:
     w(f"omega_I  (eq 14)      {_fmt(s['omega_I'], ' rad/s')}   "
       f"= v {_fmt(s['v_I'], ' m/s')}\n")
     w(f"omega_II (eq 14)      {_fmt(s['omega_II'], ' rad/s')}   "
-      f"= v {_fmt(s['v_II'], ' m/s')}\n\n")
+      f"= v {_fmt(s['v_II'], ' m/s')}\n")
+    w(f"linear critical speed {_fmt(s['linear_critical_speed'], ' m/s')}   "
+      f"(linear creep model (4), hunting)\n\n")
     w(f"  {'v [m/s]':>9} {'omega [rad/s]':>14} {'A_1 [mm]':>10} {'A_2 [mm]':>10} "
       f"{'A_max [mm]':>11}\n")
     for row in s["at_speed"]:
@@ -135,6 +139,15 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
         fig = plot.figure_trajectory(traj, qv, f"Coulomb model, v = {v:g} m/s, start at rest "
                                      f"on Sigma with y = 1.3 A_max")
         save(fig, f"trajectory_v{v:g}.png")
+
+    # smooth creep models: forces, linear stability, the Coulomb limit
+    save(plot.figure_creep(p), "creep_and_stability.png")
+    limit = coulomb_limit(p)
+    s["coulomb_limit"] = {"factor": limit["factor"].tolist(), "error": limit["error"].tolist()}
+    stream.write("  Coulomb limit, max |(x, y)| difference tanh - Coulomb against k factor: " +
+                 ", ".join(f"x{f:g}: {e * 1e3:.3g} mm"
+                           for f, e in zip(limit["factor"], limit["error"])) + "\n")
+    save(plot.coulomb_limit(limit).figure, "coulomb_limit.png")
 
     s["files"] = files
     with open(os.path.join(out, "summary.json"), "w") as fh:

@@ -261,6 +261,40 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
     return traj
 
 
+def coulomb_limit(p: Any, factors: Any = (10, 100, 1000), *, s0: Any = None, t_end: float = 0.5,
+                  samples: int = 201) -> dict[str, np.ndarray]:
+    """The tanh model converging to the Coulomb model as k_x, k_y grow at fixed C.
+
+    Runs :func:`simulate_creep` (tanh) with the creep coefficients multiplied
+    by each of ``factors`` and :func:`simulate` (Coulomb) from the same state
+    (by default at rest with ``y = 1.3 A_max``, which slips at once), and
+    returns ``{"factor": ..., "error": ...}``: the largest difference [m] of
+    ``(x, y)`` over ``samples`` times in ``[0, t_end]``.
+    """
+    import dataclasses as _dc
+
+    from .analysis import amplitude_limits
+    from .fields import to_normalized_state
+
+    f = as_float_array(factors, "factors").astype(np.float64)
+    if f.ndim != 1 or not (np.isfinite(f).all() and np.all(f > 0)):
+        raise ValueError("factors must be a 1-D array of positive numbers")
+    q = p.normalized()
+    if s0 is None:
+        s0 = [1.3 * float(amplitude_limits(q)[2]), 0.0, 0.0, 0.0]
+    te = np.linspace(0.0, float(t_end), int(samples))
+    coul = simulate(q, to_normalized_state(p, np.asarray(s0, dtype=float)), float(t_end),
+                    t_eval=te)
+    errors = []
+    for factor in f:
+        pk = _dc.replace(p, k_x=p.k_x * factor, k_y=p.k_y * factor)
+        tr = simulate_creep(pk, s0, float(t_end), model="tanh", t_eval=te, rtol=1e-10,
+                            atol=1e-14)
+        z = to_normalized_state(pk, tr.s)
+        errors.append(float(np.max(np.abs(z[:, 2:] - coul.z[:, 2:]))))
+    return {"factor": f, "error": np.array(errors)}
+
+
 class Batch(NamedTuple):
     """Result of :func:`simulate_many` (unpacks as a tuple).
 
@@ -318,4 +352,4 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
 
 
 __all__ = ["Mode", "EventKind", "Trajectory", "SimulationError", "simulate", "EVENT_DTYPE",
-           "Batch", "simulate_many", "CreepTrajectory", "simulate_creep"]
+           "Batch", "simulate_many", "CreepTrajectory", "simulate_creep", "coulomb_limit"]
