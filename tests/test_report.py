@@ -36,11 +36,18 @@ def test_report_command(tmp_path):
 
 def test_report_speeds_and_bad_speed(tmp_path):
     res = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out",
-                          str(tmp_path), "--speed", "20", "45"],
+                          str(tmp_path), "--speed", "20", "45", "--format", "svg"],
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
     s = json.loads((tmp_path / "summary.json").read_text())
     assert [r["v"] for r in s["at_speed"]] == [20.0, 45.0]
+    # every figure in PNG and SVG, the poster's figures by name, progress on stderr
+    for stem in ("fig2_limit_directions", "fig3_rolling_phase_portrait", "fig4_amplitude_limits",
+                 "trajectory_v20", "trajectory_v45", "creep_and_stability", "coulomb_limit"):
+        assert (tmp_path / f"{stem}.png").exists() and (tmp_path / f"{stem}.svg").exists()
+    assert "[1/" in res.stderr
+    assert 50 < s["linear_critical_speed"] < 65
+    assert {sim["v"] for sim in s["simulations"]} == {20.0, 45.0}
     bad = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out",
                           str(tmp_path), "--speed", "-3"], capture_output=True, text=True)
     assert bad.returncode == 2 and "speed" in bad.stderr

@@ -15,12 +15,16 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     rep.add_argument("--out", default="report", help="output directory (default: report)")
     rep.add_argument("--speed", type=float, nargs="+", metavar="V",
                      help="speeds [m/s] (default: the default wheelset's 30 m/s)")
+    rep.add_argument("--format", nargs="+", default=["png"], choices=["png", "svg", "pdf"],
+                     help="figure formats besides PNG (default: png)")
+    rep.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     args = parser.parse_args(argv)
     if args.command == "report":
         from .report import run
 
         try:
-            run(out=args.out, speeds=args.speed)
+            run(out=args.out, speeds=args.speed, formats=args.format,
+                progress=None if args.quiet else sys.stderr)
         except ValueError as exc:
             parser.error(str(exc))
     return 0

@@ -85,9 +85,23 @@ def print_table(s: dict[str, Any], stream: TextIO = sys.stdout) -> None:
     w("\n")
 
 
+FORMATS = ("png", "svg", "pdf")
+
+
 def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
-        wheelset: Optional[Wheelset] = None, stream: TextIO = sys.stdout) -> dict[str, Any]:
-    """Write the report into directory ``out`` and return the summary."""
+        wheelset: Optional[Wheelset] = None, stream: TextIO = sys.stdout,
+        formats: Sequence[str] = ("png",), progress: Optional[TextIO] = sys.stderr
+        ) -> dict[str, Any]:
+    """Write the report into directory ``out`` and return the summary.
+
+    ``formats``: file formats of every figure (PNG always, SVG and PDF on
+    request).  ``progress``: where to show a progress line per stage (None
+    for silence).
+    """
+    formats = list(dict.fromkeys(["png", *formats]))
+    for fmt in formats:
+        if fmt not in FORMATS:
+            raise ValueError(f"format must be one of {FORMATS}, got {fmt!r}")
     import matplotlib
 
     matplotlib.use("Agg")
@@ -106,16 +120,29 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     print_table(s, stream)
 
     files = []
+    n_stages = 5 + (len(speeds) if len(speeds) > 1 else 2)
+    stage = [0]
+
+    def step(what: str) -> None:
+        stage[0] += 1
+        if progress is not None:
+            progress.write(f"[{stage[0]}/{n_stages}] {what} ({time.perf_counter() - start:.1f} s)\n")
+            progress.flush()
 
     def save(fig: Any, name: str) -> None:
-        path = os.path.join(out, name)
-        fig.savefig(path, dpi=150)
+        for fmt in formats:
+            fname = name if fmt == "png" else name[:-4] + "." + fmt
+            path = os.path.join(out, fname)
+            fig.savefig(path, dpi=150)
+            files.append(fname)
+            stream.write(f"  wrote {path}\n")
         plt.close(fig)
-        files.append(name)
-        stream.write(f"  wrote {path}\n")
 
+    step("Figure 2: limit directions")
     save(plot.figure2(p), "fig2_limit_directions.png")
+    step("Figure 4: largest amplitude without slip")
     save(plot.figure4(p, speeds), "fig4_amplitude_limits.png")
+    step("Figure 3: rolling orbits and the slip ellipse")
     save(plot.figure3(p, speeds), "fig3_rolling_phase_portrait.png")
 
     # simulated trajectories: from rest on Sigma at 1.3 A_max, at each speed
@@ -123,6 +150,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     sim_speeds = list(speeds) if len(speeds) > 1 else [speeds[0], 1.5 * speeds[0]]
     s["simulations"] = []
     for v in sim_speeds:
+        step(f"simulation at v = {v:g} m/s")
         qv = dataclasses.replace(p, v=v).normalized()
         a_max = float(analysis.amplitude_limits(qv)[2])
         z0 = [0.0, 0.0, 0.0, 1.3 * a_max]
@@ -141,7 +169,9 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
         save(fig, f"trajectory_v{v:g}.png")
 
     # smooth creep models: forces, linear stability, the Coulomb limit
+    step("creep forces and linear stability")
     save(plot.figure_creep(p), "creep_and_stability.png")
+    step("the Coulomb limit of the tanh model")
     limit = coulomb_limit(p)
     s["coulomb_limit"] = {"factor": limit["factor"].tolist(), "error": limit["error"].tolist()}
     stream.write("  Coulomb limit, max |(x, y)| difference tanh - Coulomb against k factor: " +
