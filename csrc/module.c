@@ -427,6 +427,54 @@ static PyObject *py_check_normalized(PyObject *self, PyObject *args)
     return PyUnicode_FromString(norm_names[bad]);
 }
 
+/* Parse a sequence of exactly n floats (a parameter vector or a state). */
+static int parse_vector(PyObject *obj, double *out, Py_ssize_t n, const char *what)
+{
+    PyObject *tup = PySequence_Tuple(obj);
+    if (tup == NULL) return -1;
+    const int bad = parse_doubles(tup, out, n, what);
+    Py_DECREF(tup);
+    return bad;
+}
+
+/* t_eval: None (no samples) or a 1-D float array, held in *arr. */
+static int get_teval(PyObject *obj, PyArrayObject **arr, const double **data, size_t *n)
+{
+    *arr = NULL;
+    *data = NULL;
+    *n = 0;
+    if (obj == Py_None) return 0;
+    *arr = (PyArrayObject *)PyArray_FROM_OTF(obj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    if (*arr == NULL) return -1;
+    if (PyArray_NDIM(*arr) != 1) {
+        PyErr_SetString(PyExc_ValueError, "t_eval must be 1-D");
+        return -1;
+    }
+    *data = (const double *)PyArray_DATA(*arr);
+    *n = (size_t)PyArray_DIM(*arr, 0);
+    return 0;
+}
+
+/* The one table from core status to Python exception, for the statuses that
+ * are errors of the call itself (the numerical failures of a simulation are
+ * returned to the Python layer, which raises SimulationError with context). */
+static int raise_status(int status, const char *fname)
+{
+    switch (status) {
+    case WS_EPARAM:
+        PyErr_Format(PyExc_ValueError, "%s: invalid parameters", fname);
+        return -1;
+    case WS_EARG:
+        PyErr_Format(PyExc_ValueError, "%s: invalid arguments", fname);
+        return -1;
+    case WS_ENOMEM:
+        PyErr_NoMemory();
+        return -1;
+    default:
+        return 0;
+    }
+}
+
 /* A new 1-D or 2-D float64 array holding a copy of n (x width) doubles. */
 static PyObject *copy_doubles(const double *src, size_t n, npy_intp width)
 {
@@ -471,45 +519,19 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
         return NULL;
     opt.max_events = (size_t)max_events;
     opt.max_steps = (size_t)max_steps;
-    {
-        PyObject *qt = PySequence_Tuple(qobj);
-        if (qt == NULL) return NULL;
-        int bad = parse_doubles(qt, qv, WS_NNORM, "simulate: q");
-        Py_DECREF(qt);
-        if (bad) return NULL;
-        PyObject *zt = PySequence_Tuple(z0obj);
-        if (zt == NULL) return NULL;
-        bad = parse_doubles(zt, z0, 4, "simulate: z0");
-        Py_DECREF(zt);
-        if (bad) return NULL;
-    }
-    const double *tev = NULL;
-    size_t nev = 0;
-    if (tevalobj != Py_None) {
-        teval = (PyArrayObject *)PyArray_FROM_OTF(tevalobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
-        if (teval == NULL) goto fail;
-        if (PyArray_NDIM(teval) != 1) {
-            PyErr_SetString(PyExc_ValueError, "t_eval must be 1-D");
-            goto fail;
-        }
-        tev = (const double *)PyArray_DATA(teval);
-        nev = (size_t)PyArray_DIM(teval, 0);
-    }
+    if (parse_vector(qobj, qv, WS_NNORM, "simulate: q") < 0 ||
+        parse_vector(z0obj, z0, 4, "simulate: z0") < 0)
+        return NULL;
+    const double *tev;
+    size_t nev;
+    if (get_teval(tevalobj, &teval, &tev, &nev) < 0) goto fail;
     ws_normalized q;
     ws_normalized_load(&q, (const char *)qv, (ptrdiff_t)sizeof(double));
     int status;
     Py_BEGIN_ALLOW_THREADS
     status = ws_simulate(&q, z0, t_end, tev, nev, &opt, &tr);
     Py_END_ALLOW_THREADS
-    if (status == WS_EPARAM || status == WS_EARG) {
-        PyErr_SetString(PyExc_ValueError, status == WS_EPARAM
-                        ? "simulate: invalid parameters" : "simulate: invalid arguments");
-        goto fail;
-    }
-    if (status == WS_ENOMEM) {
-        PyErr_NoMemory();
-        goto fail;
-    }
+    if (raise_status(status, "simulate") < 0) goto fail;
     if (!(t = copy_doubles(tr.t, tr.n, 0)) || !(z = copy_doubles(tr.z, tr.n, 4)) ||
         !(mode = copy_int8(tr.mode, tr.n)) || !(et = copy_doubles(tr.et, tr.ne, 0)) ||
         !(ek = copy_int8(tr.ekind, tr.ne)) || !(ex = copy_doubles(tr.ex, tr.ne, 0)) ||
@@ -555,13 +577,7 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
         return NULL;
     opt.max_events = (size_t)max_events;
     opt.max_steps = (size_t)max_steps;
-    {
-        PyObject *qt = PySequence_Tuple(qobj);
-        if (qt == NULL) return NULL;
-        int bad = parse_doubles(qt, qv, WS_NNORM, "simulate_many: q");
-        Py_DECREF(qt);
-        if (bad) return NULL;
-    }
+    if (parse_vector(qobj, qv, WS_NNORM, "simulate_many: q") < 0) return NULL;
     z0s = (PyArrayObject *)PyArray_FROM_OTF(z0obj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
     if (z0s == NULL) goto fail;
     if (PyArray_NDIM(z0s) != 2 || PyArray_DIM(z0s, 1) != 4) {
@@ -590,10 +606,7 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
                           (double *)PyArray_DATA(z), (long long *)PyArray_DATA(nev),
                           (signed char *)PyArray_DATA(fmode), (int *)PyArray_DATA(status));
     Py_END_ALLOW_THREADS
-    if (rc == WS_ENOMEM) {
-        PyErr_NoMemory();
-        goto fail;
-    }
+    if (raise_status(rc, "simulate_many") < 0) goto fail;
     result = Py_BuildValue("NNNN", z, nev, fmode, status);
     z = nev = fmode = status = NULL;
 fail:
@@ -623,30 +636,12 @@ static PyObject *py_simulate_creep(PyObject *self, PyObject *args)
     if (!PyArg_ParseTuple(args, "OOdOiddK", &pobj, &s0obj, &t_end, &tevalobj, &model, &rtol,
                           &atol, &max_steps))
         return NULL;
-    {
-        PyObject *pt = PySequence_Tuple(pobj);
-        if (pt == NULL) return NULL;
-        int bad = parse_doubles(pt, pv, WS_NPHYS, "simulate_creep: p");
-        Py_DECREF(pt);
-        if (bad) return NULL;
-        PyObject *st = PySequence_Tuple(s0obj);
-        if (st == NULL) return NULL;
-        bad = parse_doubles(st, s0, 4, "simulate_creep: s0");
-        Py_DECREF(st);
-        if (bad) return NULL;
-    }
-    const double *tev = NULL;
-    size_t nev = 0;
-    if (tevalobj != Py_None) {
-        teval = (PyArrayObject *)PyArray_FROM_OTF(tevalobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
-        if (teval == NULL) goto fail;
-        if (PyArray_NDIM(teval) != 1) {
-            PyErr_SetString(PyExc_ValueError, "t_eval must be 1-D");
-            goto fail;
-        }
-        tev = (const double *)PyArray_DATA(teval);
-        nev = (size_t)PyArray_DIM(teval, 0);
-    }
+    if (parse_vector(pobj, pv, WS_NPHYS, "simulate_creep: p") < 0 ||
+        parse_vector(s0obj, s0, 4, "simulate_creep: s0") < 0)
+        return NULL;
+    const double *tev;
+    size_t nev;
+    if (get_teval(tevalobj, &teval, &tev, &nev) < 0) goto fail;
     ws_wheelset p;
     ws_wheelset_load(&p, (const char *)pv, (ptrdiff_t)sizeof(double));
     int status;
@@ -654,15 +649,7 @@ static PyObject *py_simulate_creep(PyObject *self, PyObject *args)
     status = ws_simulate_creep(&p, model ? WS_CREEP_TANH : WS_CREEP_LINEAR, s0, t_end, tev,
                                nev, rtol, atol, (size_t)max_steps, &tr);
     Py_END_ALLOW_THREADS
-    if (status == WS_EPARAM || status == WS_EARG) {
-        PyErr_SetString(PyExc_ValueError, status == WS_EPARAM
-                        ? "simulate_creep: invalid parameters" : "simulate_creep: invalid arguments");
-        goto fail;
-    }
-    if (status == WS_ENOMEM) {
-        PyErr_NoMemory();
-        goto fail;
-    }
+    if (raise_status(status, "simulate_creep") < 0) goto fail;
     if (!(t = copy_doubles(tr.t, tr.n, 0)) || !(sa = copy_doubles(tr.s, tr.n, 4))) goto fail;
     out = Py_BuildValue("NNKid", t, sa, (unsigned long long)tr.steps, tr.status, tr.fail_t);
     t = sa = NULL;
