@@ -34,14 +34,19 @@ check-symbols: $(CORE) wheelset.h
 	if [ -n "$$mutable" ]; then echo "static mutable state: $$mutable"; exit 1; fi; \
 	echo "check-symbols: all exported symbols start with ws_; no static mutable state"
 
-# libFuzzer target (needs clang): build, then run for FUZZ_SECONDS on a copy
-# of the corpus kept in fuzz/corpus.
-FUZZ_SECONDS ?= 60
+# libFuzzer target (needs clang): build, then run FUZZ_RUNS inputs from seed
+# FUZZ_SEED (reproducible: the same inputs every time) with at most
+# FUZZ_SECONDS, on a copy of the corpus kept in fuzz/corpus.  For open-ended
+# fuzzing: make fuzz FUZZ_SEED=0 FUZZ_RUNS=-1 FUZZ_SECONDS=600
+FUZZ_SECONDS ?= 180
+FUZZ_RUNS ?= 8000
+FUZZ_SEED ?= 1
 fuzz: fuzz/fuzz_core.c $(CORE) wheelset.h
 	clang -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -I. \
 	    -o fuzz/fuzz_core fuzz/fuzz_core.c $(filter-out batch.c,$(CORE)) -lm
 	@work=$$(mktemp -d); cp fuzz/corpus/* $$work/; \
-	cd $$work && $(CURDIR)/fuzz/fuzz_core -max_total_time=$(FUZZ_SECONDS) -rss_limit_mb=1024 \
+	cd $$work && $(CURDIR)/fuzz/fuzz_core -max_total_time=$(FUZZ_SECONDS) -runs=$(FUZZ_RUNS) \
+	    -seed=$(FUZZ_SEED) -rss_limit_mb=1024 \
 	    -timeout=10 -print_final_stats=1 $$work 2>&1 | tail -12; status=$${PIPESTATUS[0]}; \
 	rm -rf $$work; exit $$status
 

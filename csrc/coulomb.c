@@ -429,9 +429,12 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             }
             return WS_OK;
         }
-        int e = emit(S, ev, src, t, t + h, WS_MODE_SLIP);
-        if (e) return fail(S, e, t + h, NULL);
-        t += h;
+        /* the step that reaches t_end ends at t_end exactly: t + (t_end - t)
+         * need not round to t_end (found by fuzzing) */
+        const double tb = (h >= S->t_end - t) ? S->t_end : t + h;
+        int e = emit(S, ev, src, t, tb, WS_MODE_SLIP);
+        if (e) return fail(S, e, tb, NULL);
+        t = tb;
         memcpy(y, st.y1, (size_t)n * sizeof(double));
         memcpy(k1, st.k[6], (size_t)n * sizeof(double));
         if (is_layer) {

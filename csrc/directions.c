@@ -87,7 +87,15 @@ static unit_dir polish(const sigma_point *pt, unit_dir f)
  * at a converged root: one Newton step for 1/sqrt then suffices. */
 static unit_dir unit(double fx, double fy)
 {
-    const double n2 = fx * fx + fy * fy;
+    double n2 = fx * fx + fy * fy;
+    if (!(n2 > 1e-300 && n2 < 1e300)) {
+        /* tiny or huge components: rescale first, or the squares under- or
+         * overflow (found by fuzzing) */
+        const double m = fmax(fabs(fx), fabs(fy));
+        fx /= m;
+        fy /= m;
+        n2 = fx * fx + fy * fy;
+    }
     const double inv = fabs(n2 - 1.0) < 1e-6 ? 1.5 - 0.5 * n2 : 1.0 / sqrt(n2);
     const unit_dir f = {fx * inv, fy * inv};
     return f;
@@ -108,7 +116,8 @@ static double branch_root(double A, double B, double K, int middle,
 {
     const double a = fabs(A), b2 = B * B, dt = middle ? -1.0 : 1.0;
     if (!(hi > lo)) return lo;
-    if (!(s > lo && s < hi)) s = (lo > 0.0) ? sqrt(lo) * sqrt(hi) : 0.5 * (lo + hi);
+    /* the guess may sit on the bracket's end: next to a pole it is exact */
+    if (!(s >= lo && s <= hi)) s = (lo > 0.0) ? sqrt(lo) * sqrt(hi) : 0.5 * (lo + hi);
     for (int it = 0; it < 100; it++) {
         const double t = middle ? K - s : s + K;
         const double e = (s - a) * (s + a);

@@ -243,3 +243,25 @@ def test_memory_flat_over_simulations_including_failures():
     tracemalloc.stop()
     assert grown < 200_000, grown
     assert _rss_bytes() - rss0 < 20_000_000
+
+
+def test_regression_subnormal_point_with_large_k():
+    """Subnormal P, Q against a large kappa (eta - 1): the exact first guess was
+    moved off the bracket's end and the tiny direction vector normalised to
+    0 * inf (found by fuzzing in CI)."""
+    w = 2261634.5098039214
+    q = ws.Normalized(2261634.509803891, w, w, w, w, w)
+    d = ws.limit_directions(q, 1.384706273005e-312, 5.304989477e-315)
+    assert d.count == 4 and np.isfinite(d.phi).all()
+    np.testing.assert_allclose(d.phi, [0, np.pi / 2, np.pi, 3 * np.pi / 2], atol=1e-12)
+
+
+def test_regression_last_sample_is_t_end_exactly():
+    """t + (t_end - t) rounded one ulp past t_end for huge times (found by fuzzing)."""
+    q = ws.Normalized(0.0, 3.000000000007276, 1.5000000000000564, 2.33419537006e-313,
+                      2.78134234385792e-309, 9.07195640553473e-310)
+    z0 = [1.1277556536751618e45, 1.1278055297264741e45, 1.1278055297264741e45,
+          1.1278055297264741e45]
+    t_end = 1.1278055297264741e45
+    tr = ws.simulate(q, z0, t_end, max_steps=20000, max_events=200)
+    assert tr.t[-1] == t_end and np.all(np.diff(tr.t) >= 0)
