@@ -22,6 +22,7 @@ typedef struct {
     const ws_sim_options *opt;
     double *out;
     long long *n_events;
+    long long *counts;      /* n x 3 events by kind, or NULL */
     signed char *final_mode;
     int *status;
     atomic_size_t next;
@@ -38,6 +39,13 @@ static void run_one(batch_job *job, size_t i)
     if (got > 0) memcpy(dst, tr.z, 4 * got * sizeof(double));
     for (size_t k = 4 * got; k < 4 * job->n_eval; k++) dst[k] = NAN;  /* not reached */
     job->n_events[i] = (long long)tr.ne;
+    if (job->counts) {
+        long long *c = job->counts + 3 * i;
+        c[0] = c[1] = c[2] = 0;
+        for (size_t k = 0; k < tr.ne; k++)
+            if (tr.ekind[k] >= WS_EVENT_STICK && tr.ekind[k] <= WS_EVENT_CROSS)
+                c[tr.ekind[k] - WS_EVENT_STICK]++;
+    }
     job->final_mode[i] = tr.n > 0 ? tr.mode[tr.n - 1] : (signed char)-1;
     job->status[i] = st;
     if (st == WS_ENOMEM) atomic_store(&job->nomem, 1);
@@ -57,11 +65,11 @@ static void *worker(void *arg)
 
 int ws_simulate_many(const ws_normalized *q, size_t n, const double *z0s, double t_end,
                      const double *t_eval, size_t n_eval, const ws_sim_options *opt,
-                     int threads, double *out, long long *n_events,
+                     int threads, double *out, long long *n_events, long long *counts,
                      signed char *final_mode, int *status)
 {
-    batch_job job = {q, z0s, n, t_end, t_eval, n_eval, opt, out, n_events, final_mode,
-                     status, 0, 0};
+    batch_job job = {q, z0s, n, t_end, t_eval, n_eval, opt, out, n_events, counts,
+                     final_mode, status, 0, 0};
     atomic_init(&job.next, 0);
     atomic_init(&job.nomem, 0);
     enum { WS_MAX_THREADS = 256 };

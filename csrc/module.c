@@ -558,7 +558,7 @@ fail:
 
 /*
  * simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer,
- *               threads) -> (z, n_events, final_mode, status)
+ *               threads) -> (z, n_events, event_counts, final_mode, status)
  * z0s: (N, 4) floats; t_eval: 1-D floats (checked by the caller).
  */
 static PyObject *py_simulate_many(PyObject *self, PyObject *args)
@@ -566,7 +566,7 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     (void)self;
     PyObject *qobj = NULL, *z0obj = NULL, *tevalobj = NULL, *result = NULL;
     PyArrayObject *z0s = NULL, *teval = NULL;
-    PyArrayObject *z = NULL, *nev = NULL, *fmode = NULL, *status = NULL;
+    PyArrayObject *z = NULL, *nev = NULL, *counts = NULL, *fmode = NULL, *status = NULL;
     double t_end, qv[WS_NNORM];
     unsigned long long max_events, max_steps;
     int threads;
@@ -591,12 +591,13 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
         goto fail;
     }
     const npy_intp n = PyArray_DIM(z0s, 0), ne = PyArray_DIM(teval, 0);
-    npy_intp dz[3] = {n, ne, 4}, d1[1] = {n};
+    npy_intp dz[3] = {n, ne, 4}, d1[1] = {n}, d3[2] = {n, 3};
     z = (PyArrayObject *)PyArray_SimpleNew(3, dz, NPY_DOUBLE);
     nev = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_LONGLONG);
+    counts = (PyArrayObject *)PyArray_SimpleNew(2, d3, NPY_LONGLONG);
     fmode = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_INT8);
     status = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_INT);
-    if (!z || !nev || !fmode || !status) goto fail;
+    if (!z || !nev || !counts || !fmode || !status) goto fail;
     ws_normalized q;
     ws_normalized_load(&q, (const char *)qv, (ptrdiff_t)sizeof(double));
     int rc;
@@ -604,16 +605,18 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     rc = ws_simulate_many(&q, (size_t)n, (const double *)PyArray_DATA(z0s), t_end,
                           (const double *)PyArray_DATA(teval), (size_t)ne, &opt, threads,
                           (double *)PyArray_DATA(z), (long long *)PyArray_DATA(nev),
-                          (signed char *)PyArray_DATA(fmode), (int *)PyArray_DATA(status));
+                          (long long *)PyArray_DATA(counts), (signed char *)PyArray_DATA(fmode),
+                          (int *)PyArray_DATA(status));
     Py_END_ALLOW_THREADS
     if (raise_status(rc, "simulate_many") < 0) goto fail;
-    result = Py_BuildValue("NNNN", z, nev, fmode, status);
-    z = nev = fmode = status = NULL;
+    result = Py_BuildValue("NNNNN", z, nev, counts, fmode, status);
+    z = nev = counts = fmode = status = NULL;
 fail:
     Py_XDECREF(z0s);
     Py_XDECREF(teval);
     Py_XDECREF(z);
     Py_XDECREF(nev);
+    Py_XDECREF(counts);
     Py_XDECREF(fmode);
     Py_XDECREF(status);
     return result;
@@ -667,7 +670,7 @@ static PyMethodDef core_methods[] = {
      "(t, s, steps, status, fail_t); see wheelset.simulate_creep."},
     {"simulate_many", py_simulate_many, METH_VARARGS,
      "simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer, "
-     "threads) -> (z, n_events, final_mode, status); see wheelset.simulate_many."},
+     "threads) -> (z, n_events, event_counts, final_mode, status); see wheelset.simulate_many."},
     {"simulate", py_simulate, METH_VARARGS,
      "simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer) -> tuple; "
      "see wheelset.simulate."},

@@ -264,14 +264,15 @@ int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s
 /*
  * ws_simulate for n starts z0s (n x 4), sampled at the n_eval times t_eval,
  * on `threads` POSIX threads (the caller's included).  Writes out (n x n_eval
- * x 4; NaN past a failure), n_events, final_mode (the mode of the last
- * sample) and status (per trajectory: WS_OK or the failure).  Each trajectory
+ * x 4; NaN past a failure), n_events, counts (n x 3: STICK, SLIP, CROSS;
+ * may be NULL), final_mode (the mode of the last sample) and status (per
+ * trajectory: WS_OK or the failure).  Each trajectory
  * is that of a single ws_simulate call, bit for bit.  Returns WS_ENOMEM if
  * any trajectory ran out of memory, else WS_OK.
  */
 int ws_simulate_many(const ws_normalized *q, size_t n, const double *z0s, double t_end,
                      const double *t_eval, size_t n_eval, const ws_sim_options *opt,
-                     int threads, double *out, long long *n_events,
+                     int threads, double *out, long long *n_events, long long *counts,
                      signed char *final_mode, int *status);
 
 #ifdef __cplusplus

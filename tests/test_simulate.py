@@ -234,12 +234,14 @@ def test_simulate_many_is_simulate_one_by_one():
     runs = [ws.simulate_many(q, z0s, 6.0, t_eval=te, threads=k) for k in (1, 2, 3)]
     for b in runs[1:]:
         assert np.array_equal(b.z, runs[0].z) and np.array_equal(b.n_events, runs[0].n_events)
-    z, n_events, final_mode, status = runs[0]
+    z, n_events, final_mode, status, counts = runs[0]
     assert z.shape == (24, 121, 4) and np.all(status == 0)
+    assert np.array_equal(counts.sum(axis=1), n_events)
     for i, z0 in enumerate(z0s):
         one = ws.simulate(q, z0, 6.0, t_eval=te)
         assert np.array_equal(one.z, z[i])
         assert len(one.events) == n_events[i] and one.mode[-1] == final_mode[i]
+        assert [one.count(k) for k in ws.EventKind] == list(counts[i])
 
 
 def test_simulate_many_flags_failures_per_trajectory():

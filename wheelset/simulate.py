@@ -301,13 +301,16 @@ class Batch(NamedTuple):
     z : ndarray (N, len(t_eval), 4), the states at ``t_eval`` (``nan`` after
     a failure); n_events : ndarray (N,) of int64; final_mode : ndarray (N,)
     of int8 (:class:`Mode`); status : ndarray (N,) of int, 0 where the
-    trajectory finished (else the failure code of :class:`SimulationError`).
+    trajectory finished (else the failure code of :class:`SimulationError`);
+    event_counts : ndarray (N, 3) of int64, the events by kind (STICK, SLIP,
+    CROSS).
     """
 
     z: np.ndarray
     n_events: np.ndarray
     final_mode: np.ndarray
     status: np.ndarray
+    event_counts: np.ndarray
 
 
 def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optional[int] = None,
@@ -347,8 +350,8 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
     if threads is None:
         threads = os.cpu_count() or 1
     threads = _positive_int(threads, "threads")
-    zs, nev, fmode, status = _core.simulate_many(tuple(qv), z, t_end, te, *opts, threads)
-    return Batch(zs, nev, fmode, status)
+    zs, nev, counts, fmode, status = _core.simulate_many(tuple(qv), z, t_end, te, *opts, threads)
+    return Batch(zs, nev, fmode, status, counts)
 
 
 __all__ = ["Mode", "EventKind", "Trajectory", "SimulationError", "simulate", "EVENT_DTYPE",
