@@ -1,0 +1,96 @@
+"""Parameter studies: the same Dataset serially, on processes and on dask."""
+import functools
+from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+xr = pytest.importorskip("xarray")
+
+import wheelset as ws
+from study_funcs import quadratic, several
+
+P = ws.Wheelset.default()
+SPEEDS = np.linspace(20, 60, 5)
+AMPS = np.linspace(0.5, 2.0, 6) * 0.07
+
+
+def test_sweep_scalar_and_dict_results():
+    ds = ws.study.sweep(quadratic, {"a": [1, 2, 3], "b": [0.5, 1.5]}, progress=False)
+    assert ds["result"].dims == ("a", "b") and ds["result"].shape == (3, 2)
+    a, b = np.meshgrid([1, 2, 3], [0.5, 1.5], indexing="ij")
+    np.testing.assert_array_equal(ds["result"].values, a * a + 10 * b)
+    ds = ws.study.sweep(several, {"a": [1.0, 2.0], "b": [3.0, 4.0, 5.0]}, progress=False)
+    assert set(ds.data_vars) == {"sum", "vec"} and ds["vec"].shape == (2, 3, 3)
+    assert float(ds["vec"].sel(a=2.0, b=4.0)[2]) == 8.0
+
+
+def test_sweep_executors_give_identical_datasets():
+    axes = {"a": np.arange(7.0), "b": np.linspace(0, 1, 5)}
+    serial = ws.study.sweep(quadratic, axes, progress=False)
+    with ThreadPoolExecutor(2) as ex:
+        assert ws.study.sweep(quadratic, axes, executor=ex, progress=False,
+                              chunksize=3).identical(serial)
+    with ProcessPoolExecutor(2) as ex:
+        assert ws.study.sweep(quadratic, axes, executor=ex, progress=False).identical(serial)
+
+
+def test_sweep_bad_arguments():
+    with pytest.raises(TypeError, match="func"):
+        ws.study.sweep(3, {"a": [1]})
+    with pytest.raises(TypeError, match="axes"):
+        ws.study.sweep(quadratic, [("a", [1])])
+    with pytest.raises(ValueError, match="axis 'a'"):
+        ws.study.sweep(quadratic, {"a": [[1, 2]], "b": [1]})
+    with pytest.raises(ValueError, match="chunksize"):
+        ws.study.sweep(quadratic, {"a": [1], "b": [1]}, chunksize=0)
+
+
+def test_outcome_map_against_simulate_and_closed_forms():
+    ds = ws.study.outcome_map(P, SPEEDS, AMPS, 1.0, progress=False)
+    assert ds["final_mode"].dims == ("v", "amplitude") and ds.attrs["m"] == P.m
+    for i, v in enumerate(SPEEDS):
+        q = ws.Normalized(*ws.Wheelset(**{**P.__dict__, "v": v}).normalized().values())
+        a_max = ws.amplitude_limits(q)[2]
+        np.testing.assert_allclose(ds["A_max"].values[i], a_max, rtol=1e-15)
+        for j, A in enumerate(AMPS):
+            tr = ws.simulate(q, [0, 0, 0, A], 1.0)
+            assert ds["slip_events"].values[i, j] == tr.count(ws.EventKind.SLIP)
+            assert ds["final_mode"].values[i, j] == tr.mode[-1]
+            amp = np.hypot(q.lam * tr.z[-1, 2], tr.z[-1, 3])
+            np.testing.assert_allclose(ds["final_amplitude"].values[i, j], amp, rtol=1e-9)
+            if A <= a_max:   # below A_max the wheelset rolls for ever (MODEL.md 6)
+                assert ds["slip_fraction"].values[i, j] == 0 and ds["final_mode"].values[i, j] == 1
+
+
+def test_outcome_map_processes_dask_and_saving(tmp_path):
+    serial = ws.study.outcome_map(P, SPEEDS, AMPS, 1.0, progress=False)
+    with ProcessPoolExecutor(2) as ex:
+        assert ws.study.outcome_map(P, SPEEDS, AMPS, 1.0, executor=ex,
+                                    progress=False).identical(serial)
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        on_dask = ws.study.outcome_map(P, SPEEDS, AMPS, 1.0, executor=client.get_executor(),
+                                       progress=False)
+    assert on_dask.identical(serial)
+    path = tmp_path / "map.nc"
+    ws.study.save(serial, str(path))
+    back = ws.study.load(str(path))
+    for name in serial.data_vars:
+        np.testing.assert_array_equal(back[name].values, serial[name].values)
+    assert back.attrs["k_x"] == P.k_x and back.attrs["model"] == "coulomb"
+
+
+def test_outcome_map_tanh_and_bad_arguments():
+    ds = ws.study.outcome_map(P, [30.0], AMPS[:2], 0.2, model="tanh", progress=False)
+    assert np.all(ds["final_mode"] == -1) and np.isfinite(ds["final_amplitude"]).all()
+    with pytest.raises(ValueError, match="model"):
+        ws.study.outcome_map(P, [30.0], AMPS, 1.0, model="cubic")
+    with pytest.raises(ValueError, match="speeds"):
+        ws.study.outcome_map(P, [-1.0], AMPS, 1.0)
+    with pytest.raises(ValueError, match="t_end"):
+        ws.study.outcome_map(P, [30.0], AMPS, 0.0)
+    with pytest.raises(TypeError, match=r"\bp\b"):
+        ws.study.outcome_map(P.normalized(), [30.0], AMPS, 1.0)

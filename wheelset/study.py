@@ -1,0 +1,249 @@
+"""Parameter studies: labelled results, progress, any executor.
+
+:func:`sweep` evaluates a function over the Cartesian grid of named axes and
+returns an :class:`xarray.Dataset` with one dimension per axis.  The work is
+sent in chunks to ``executor`` (any :class:`concurrent.futures.Executor`:
+threads, processes, or dask's ``Client.get_executor()``), or run serially;
+the numbers do not depend on what runs them.  :func:`outcome_map` is the
+study of the wheelset itself: from a rolling start of each amplitude at each
+speed, where does the Coulomb (or tanh) model end up.
+
+xarray (and tqdm for progress bars) are imported here only; ``import
+wheelset`` does not need them.
+"""
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import math
+import numbers
+import os
+from concurrent.futures import Executor
+from typing import Any, Callable, Mapping, Optional, Sequence
+
+import numpy as np
+
+from .params import Wheelset
+
+
+def _axes(axes: Mapping[str, Any]) -> tuple[list[str], list[np.ndarray]]:
+    if not isinstance(axes, Mapping) or not axes:
+        raise TypeError("axes must be a non-empty mapping of name to 1-D values")
+    names, values = [], []
+    for name, vals in axes.items():
+        if not isinstance(name, str):
+            raise TypeError(f"axis names must be strings, got {name!r}")
+        arr = np.asarray(vals)
+        if arr.ndim != 1 or arr.size == 0:
+            raise ValueError(f"axis {name!r} must be 1-D and not empty, got shape {arr.shape}")
+        names.append(name)
+        values.append(arr)
+    return names, values
+
+
+def _run_chunk(func: Callable[..., Any], points: Sequence[dict]) -> list:
+    """Evaluate ``func(**point)`` for each point (module level, so it pickles)."""
+    return [func(**point) for point in points]
+
+
+def _progress_bar(total: int, enabled: bool, desc: str) -> Any:
+    if not enabled:
+        return None
+    try:
+        from tqdm.auto import tqdm
+    except ImportError:  # progress is a nicety
+        return None
+    return tqdm(total=total, desc=desc, unit="point")
+
+
+def _as_record(result: Any) -> dict:
+    if isinstance(result, Mapping):
+        return dict(result)
+    return {"result": result}
+
+
+def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
+          executor: Optional[Executor] = None, progress: bool = True,
+          chunksize: Optional[int] = None, attrs: Optional[Mapping[str, Any]] = None) -> Any:
+    """Evaluate ``func(**point)`` over the Cartesian grid of ``axes``.
+
+    Parameters
+    ----------
+    func : callable
+        Called with one keyword per axis.  Returns a scalar (stored as the
+        variable ``result``), an array, or a dict of name to scalar/array
+        (one variable each; arrays add dimensions ``<name>_dim0, ...``).
+        For a process pool or dask it must be picklable (a module-level
+        function, or a :func:`functools.partial` of one).
+    axes : mapping of name to 1-D array_like
+        The grid; the Dataset has these dimensions, in this order.
+    executor : concurrent.futures.Executor, optional
+        Where to run the chunks; ``None`` runs serially in this process.
+    progress : bool
+        Show a progress bar (tqdm, automatic in Jupyter).
+    chunksize : int, optional
+        Points per task (default: about four tasks per worker).
+    attrs : mapping, optional
+        Attributes of the Dataset (e.g. the parameters of the study).
+
+    Returns
+    -------
+    xarray.Dataset
+    """
+    import xarray as xr
+
+    if not callable(func):
+        raise TypeError(f"func must be callable, got {type(func).__name__}")
+    if executor is not None and not isinstance(executor, Executor) and not hasattr(executor, "submit"):
+        raise TypeError("executor must be a concurrent.futures.Executor (or have submit)")
+    names, values = _axes(axes)
+    shape = tuple(len(v) for v in values)
+    points = [{n: v[i].item() if hasattr(v[i], "item") else v[i]
+               for n, v, i in zip(names, values, idx)}
+              for idx in itertools.product(*(range(s) for s in shape))]
+    n = len(points)
+    if chunksize is None:
+        workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
+        chunksize = n if executor is None else max(1, math.ceil(n / (4 * workers)))
+    if isinstance(chunksize, bool) or not isinstance(chunksize, numbers.Integral) or chunksize < 1:
+        raise ValueError(f"chunksize must be a positive integer, got {chunksize!r}")
+    chunks = [points[i:i + chunksize] for i in range(0, n, chunksize)]
+    bar = _progress_bar(n, progress, "sweep")
+    results: list = [None] * len(chunks)
+    try:
+        if executor is None:
+            for k, chunk in enumerate(chunks):
+                results[k] = _run_chunk(func, chunk)
+                if bar is not None:
+                    bar.update(len(chunk))
+        else:
+            futures = {executor.submit(_run_chunk, func, chunk): k for k, chunk in enumerate(chunks)}
+            from concurrent.futures import as_completed
+
+            for fut in as_completed(futures):
+                k = futures[fut]
+                results[k] = fut.result()
+                if bar is not None:
+                    bar.update(len(chunks[k]))
+    finally:
+        if bar is not None:
+            bar.close()
+    records = [_as_record(r) for chunk in results for r in chunk]
+    keys = list(records[0])
+    data_vars = {}
+    for key in keys:
+        first = np.asarray(records[0][key])
+        arr = np.stack([np.asarray(rec[key]) for rec in records]).reshape(shape + first.shape)
+        extra = [f"{key}_dim{j}" for j in range(first.ndim)]
+        data_vars[key] = (names + extra, arr)
+    return xr.Dataset(data_vars, coords={n: v for n, v in zip(names, values)},
+                      attrs=dict(attrs or {}))
+
+
+def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end: float,
+                      model: str, samples: int) -> dict:
+    """All amplitudes at one speed: one task of :func:`outcome_map`."""
+    from .analysis import amplitude_limits
+    from .fields import to_normalized_state
+    from .simulate import simulate_creep, simulate_many
+
+    pv = dataclasses.replace(p, v=float(v))
+    q = pv.normalized()
+    amps = np.asarray(amplitudes, dtype=float)
+    te = np.linspace(0.0, float(t_end), int(samples))
+    a_max = float(amplitude_limits(q)[2])
+    if model == "coulomb":
+        # at rest on Sigma at (x, y) = (0, A): the rolling orbit of amplitude A
+        z0s = np.column_stack([np.zeros((len(amps), 3)), amps])
+        b = simulate_many(q, z0s, float(t_end), t_eval=te, threads=1)
+        z = b.z
+        mode = b.final_mode.astype(np.int8)
+        slip_events = b.event_counts[:, 1].astype(np.int64)
+        status = b.status.astype(np.int32)
+    else:
+        zs, status = [], []
+        for A in amps:
+            # rolling at rest: u_x = u_y = 0 with psi = 0, y = A
+            s0 = [A, 0.0, 0.0, -pv.v * pv.h / pv.r * A / pv.b]
+            tr = simulate_creep(pv, s0, float(t_end), model=model, t_eval=te)
+            zs.append(to_normalized_state(pv, tr.s))
+            status.append(0)
+        z = np.array(zs)
+        mode = np.full(len(amps), -1, dtype=np.int8)   # no exact rolling in a smooth model
+        slip_events = np.full(len(amps), -1, dtype=np.int64)
+        status = np.array(status, dtype=np.int32)
+    u = np.hypot(z[:, :, 0], z[:, :, 1])
+    final_amp = np.hypot(q.lam * z[:, -1, 2], z[:, -1, 3])
+    creep_scale = pv.C * pv.v / max(pv.k_x, pv.k_y)
+    slipping = u > (0.0 if model == "coulomb" else 1e-3 * creep_scale)
+    return {"final_mode": mode, "final_amplitude": final_amp, "slip_events": slip_events,
+            "slip_fraction": slipping.mean(axis=1), "A_max": np.full(len(amps), a_max),
+            "status": status}
+
+
+def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
+                model: str = "coulomb", executor: Optional[Executor] = None,
+                progress: bool = True, samples: int = 401) -> Any:
+    """Where the wheelset ends up from a rolling start, over ``(v, amplitude)``.
+
+    For each speed ``v`` [m/s] (one task, run by ``executor``) and each
+    amplitude ``A`` [m], the model starts at rest on Sigma on the rolling
+    orbit (8) of amplitude ``A`` (``x = 0, y = A``) and runs to ``t_end`` [s]:
+    the Coulomb model by :func:`~wheelset.simulate_many`, or the smooth
+    ``"tanh"``/``"linear"`` model by :func:`~wheelset.simulate_creep`.
+
+    Returns an ``xarray.Dataset`` over ``(v, amplitude)`` with ``final_mode``
+    (:class:`~wheelset.Mode`; -1 for smooth models), ``final_amplitude``
+    ``sqrt(lam^2 x^2 + y^2)`` [m] at ``t_end``, ``slip_events`` (the SLIP
+    events; -1 for smooth models), ``slip_fraction`` (of the ``samples``
+    times at which ``u > 0``, or above 1e-3 of the creep scale ``C v / k``
+    for smooth models), ``A_max`` (eq 13) and ``status`` (0, or the
+    simulator's failure code); the wheelset's fields are attributes.
+    """
+    from ._args import as_float_array, creep_model
+
+    if not isinstance(p, Wheelset):
+        raise TypeError(f"p must be a wheelset.Wheelset, got {type(p).__name__}")
+    model = creep_model(model, ("coulomb", "tanh", "linear"))
+    v = as_float_array(speeds, "speeds").astype(np.float64)
+    a = as_float_array(amplitudes, "amplitudes").astype(np.float64)
+    for name, arr in (("speeds", v), ("amplitudes", a)):
+        if arr.ndim != 1 or arr.size == 0 or not np.isfinite(arr).all() or np.any(arr <= 0):
+            raise ValueError(f"{name} must be a non-empty 1-D array of positive numbers")
+    if isinstance(t_end, bool) or not isinstance(t_end, numbers.Real) or not (
+            math.isfinite(t_end) and t_end > 0):
+        raise ValueError(f"t_end must be finite and positive, got {t_end!r}")
+    import functools
+
+    import xarray as xr
+
+    task = functools.partial(_outcome_at_speed, p, amplitudes=tuple(a), t_end=float(t_end),
+                             model=model, samples=int(samples))
+    raw = sweep(task, {"v": v}, executor=executor, progress=progress, chunksize=1)
+    return xr.Dataset({k: (("v", "amplitude"), raw[k].values) for k in raw.data_vars},
+                      coords={"v": v, "amplitude": a},
+                      attrs={**dataclasses.asdict(p), "model": model, "t_end": float(t_end)})
+
+
+def save(ds: Any, path: str) -> None:
+    """Write a study's Dataset to netCDF (attributes, the parameters, kept).
+
+    Written as netCDF-3 through SciPy (no extra library needed), so 64-bit
+    integers are stored as 32-bit ones.
+    """
+    out = ds.copy()
+    for name in list(out.variables):
+        if out[name].dtype == np.int64:
+            out[name] = out[name].astype(np.int32)
+    out.to_netcdf(path, engine="scipy")
+
+
+def load(path: str) -> Any:
+    """Read a study's Dataset written by :func:`save`."""
+    import xarray as xr
+
+    with xr.open_dataset(path, engine="scipy") as ds:
+        return ds.load()
+
+
+__all__ = ["sweep", "outcome_map", "save", "load"]
