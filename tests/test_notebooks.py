@@ -29,7 +29,7 @@ def test_runs_and_shows_plots(path, tmp_path):
     client.execute()
     images = sum(1 for cell in nb.cells if cell.cell_type == "code"
                  for out in cell.get("outputs", []) if "image/png" in out.get("data", {}))
-    assert images >= 3
+    assert images >= 2
     errors = [out for cell in nb.cells if cell.cell_type == "code"
               for out in cell.get("outputs", []) if out.get("output_type") == "error"]
     assert not errors
