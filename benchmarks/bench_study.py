@@ -46,7 +46,7 @@ def main() -> None:
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        ex = client.get_executor()
+        ex = client.get_executor(pure=False)   # no reuse of identical tasks
         run(ex)
         t_dask, ds = best_time(lambda: run(ex), 1)
     assert ds.identical(ref)
