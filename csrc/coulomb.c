@@ -59,9 +59,8 @@ void ws_trajectory_free(ws_trajectory *tr)
 
 /* ---- growing the output ------------------------------------------------ */
 
-static int grow(void **p, size_t *cap_unused, size_t newcap, size_t elem)
+static int grow(void **p, size_t newcap, size_t elem)
 {
-    (void)cap_unused;
     void *np = realloc(*p, newcap * elem);
     if (np == NULL) return WS_ENOMEM;
     *p = np;
@@ -72,9 +71,9 @@ static int push_sample(ws_trajectory *tr, double t, const double z[4], int mode)
 {
     if (tr->n == tr->cap) {
         const size_t nc = tr->cap ? 2 * tr->cap : 256;
-        if (grow((void **)&tr->t, NULL, nc, sizeof(double)) ||
-            grow((void **)&tr->z, NULL, 4 * nc, sizeof(double)) ||
-            grow((void **)&tr->mode, NULL, nc, sizeof(signed char)))
+        if (grow((void **)&tr->t, nc, sizeof(double)) ||
+            grow((void **)&tr->z, 4 * nc, sizeof(double)) ||
+            grow((void **)&tr->mode, nc, sizeof(signed char)))
             return WS_ENOMEM;
         tr->cap = nc;
     }
@@ -89,11 +88,11 @@ static int push_event(ws_trajectory *tr, double t, int kind, double x, double y,
 {
     if (tr->ne == tr->ecap) {
         const size_t nc = tr->ecap ? 2 * tr->ecap : 64;
-        if (grow((void **)&tr->et, NULL, nc, sizeof(double)) ||
-            grow((void **)&tr->ex, NULL, nc, sizeof(double)) ||
-            grow((void **)&tr->ey, NULL, nc, sizeof(double)) ||
-            grow((void **)&tr->ephi, NULL, nc, sizeof(double)) ||
-            grow((void **)&tr->ekind, NULL, nc, sizeof(signed char)))
+        if (grow((void **)&tr->et, nc, sizeof(double)) ||
+            grow((void **)&tr->ex, nc, sizeof(double)) ||
+            grow((void **)&tr->ey, nc, sizeof(double)) ||
+            grow((void **)&tr->ephi, nc, sizeof(double)) ||
+            grow((void **)&tr->ekind, nc, sizeof(signed char)))
             return WS_ENOMEM;
         tr->ecap = nc;
     }

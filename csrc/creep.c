@@ -37,9 +37,9 @@ static void tanh_parts(double s, double *tc, double *d)
 void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double s[4],
                        double jac[16])
 {
-    const double y = s[0], dy = s[2], dpsi = s[3];
+    const double dy = s[2], dpsi = s[3];
     const double vhr = p->v * p->h / p->r;
-    const double u_x = p->b * dpsi + vhr * y;
+    const double u_x = p->b * dpsi + vhr * s[0];
     const double u_y = dy - p->v * s[1];
     /* dF/du: F_x = -C g_x u_x tanhc(g_x u), likewise F_y */
     double fxx, fxy, fyx, fyy;
@@ -70,7 +70,6 @@ void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double 
     }
     jac[2 * 4 + 0] -= p->s_y / p->m;
     jac[3 * 4 + 1] -= p->s_psi / p->J;
-    (void)y;
 }
 
 /* ---- a 4 x 4 LU with partial pivoting -------------------------------- */

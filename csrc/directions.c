@@ -28,7 +28,6 @@
 #include "wheelset.h"
 #include "ws_internal.h"
 
-#define WS_PI 3.14159265358979323846
 #define WS_TWO_PI 6.28318530717958647692
 
 typedef struct {

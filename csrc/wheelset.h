@@ -172,7 +172,8 @@ void ws_rolling_rhs(const ws_normalized *q, const double z[4], double dz[4]);
 void ws_creep_forces(const ws_wheelset *p, ws_creep_model model,
                      double u_x, double u_y, double *F_x, double *F_y);
 
-/* Physical equations of motion (1)-(3), s = (y, psi, dy, dpsi). */
+/* Physical equations of motion (1)-(3), s = (y, psi, dy, dpsi); for the
+ * Coulomb law the result is NaN on Sigma, where it is set-valued. */
 void ws_creep_rhs(const ws_wheelset *p, ws_creep_model model,
                   const double s[4], double ds[4]);
 
@@ -236,7 +237,8 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
 
 /* ---- smooth creep models (creep.c) ------------------------------------ */
 
-/* The Jacobian d(ds/dt)/ds of ws_creep_rhs, row-major 4 x 4, analytic. */
+/* The Jacobian d(ds/dt)/ds of ws_creep_rhs, row-major 4 x 4, analytic.
+ * For WS_CREEP_LINEAR and WS_CREEP_TANH only (the Coulomb law has none). */
 void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double s[4],
                        double jac[16]);
 

@@ -148,6 +148,11 @@ def test_eigenvalue_bad_arguments():
         ws.linear_eigenvalues(P, [[10.0]])
     with pytest.raises(TypeError, match=r"\bp\b"):
         ws.linear_critical_speed(P.normalized())
+    for bad in (-1.0, 0.0, np.nan):
+        with pytest.raises(ValueError, match="v_max"):
+            ws.linear_critical_speed(P, v_max=bad)
+    with pytest.raises(TypeError, match="v_max"):
+        ws.linear_critical_speed(P, v_max="a")
 
 
 def test_creep_forces_match_eqs_3_to_5(rng):

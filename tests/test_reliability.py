@@ -141,12 +141,20 @@ def test_simulate_any_start(z0, t_end, on_sigma, q):
     assert np.all(tr.events["t"] <= t_end) and np.isfinite(tr.z).all()
 
 
-@pytest.mark.parametrize("z0", [[np.inf, 0, 0, 0], [0, 0, np.nan, 0], [1e308, 1e308, 0, 0]])
-def test_simulate_extreme_starts(z0):
+@pytest.mark.parametrize("z0", [[np.inf, 0, 0, 0], [0, 0, np.nan, 0]])
+def test_simulate_non_finite_start_is_refused(z0):
+    with pytest.raises(ValueError, match="z0"):
+        ws.simulate(Q, z0, 1.0)
+
+
+def test_simulate_huge_start_ends_or_reports():
+    """1e308 creep velocities overflow the field: a clear SimulationError, no crash."""
     try:
-        ws.simulate(Q, z0, 1.0, max_steps=10_000)
-    except (ValueError, ws.SimulationError):
-        pass
+        tr = ws.simulate(Q, [1e308, 1e308, 0, 0], 1.0, max_steps=10_000)
+    except ws.SimulationError as err:
+        assert err.status in (ws._core.EDOMAIN, ws._core.ESTEP, ws._core.EMAXSTEPS)
+    else:
+        assert tr.t[-1] == 1.0 and np.all(np.diff(tr.t) >= 0)
 
 
 # ---- regressions found by fuzzing the C core (csrc/fuzz) ------------------------

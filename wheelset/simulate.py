@@ -18,7 +18,7 @@ from typing import Any, NamedTuple, Optional
 import numpy as np
 
 from . import _core
-from ._args import as_float_array, normalized_vector
+from ._args import as_float_array, creep_model, normalized_vector, wheelset_vector
 
 
 class Mode(enum.IntEnum):
@@ -242,8 +242,6 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
     max_steps : int
         Limit; reaching it raises :class:`SimulationError`.
     """
-    from ._args import creep_model, wheelset_vector
-
     pv = wheelset_vector(p)
     which = creep_model(model)
     s = _state(s0, "s0")

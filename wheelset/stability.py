@@ -7,6 +7,7 @@ crosses 0.  ``A(v)`` is the analytic Jacobian computed by the C core.
 """
 from __future__ import annotations
 
+import numbers
 from typing import Any
 
 import numpy as np
@@ -57,6 +58,13 @@ def linear_critical_speed(p: Any, *, v_max: float = 1e4, rtol: float = 1e-12) ->
     refined by bisection to ``rtol``; ``inf`` if it is stable up to ``v_max``.
     """
     wheelset_vector(p)
+    for name, value in (("v_max", v_max), ("rtol", rtol)):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+        if not (np.isfinite(value) and value > 0):
+            raise ValueError(f"{name} must be finite and positive, got {value!r}")
+    if not v_max > 0.01:
+        raise ValueError(f"v_max must exceed 0.01 m/s, got {v_max!r}")
     grid = np.geomspace(0.01, float(v_max), 2001)
     growth = linear_eigenvalues(p, grid)[:, 0].real
     unstable = np.nonzero(growth > 0)[0]
