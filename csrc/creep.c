@@ -7,11 +7,12 @@
  * model is stiffer still near zero creep.  The integrator is the linearly
  * implicit Euler method,
  *     (I - (h/n) J) (y_{i+1} - y_i) = (h/n) f(y_i),   i = 0 .. n-1,
- * with the analytic Jacobian J at the start of the step, for n = 1 .. 6,
- * extrapolated to order 6 by the Aitken-Neville scheme in h (Deuflhard's
+ * with the analytic Jacobian J at the start of the step, for n = 1 .. 8,
+ * extrapolated to order 8 by the Aitken-Neville scheme in h (Deuflhard's
  * SEULEX idea; Hairer & Wanner, Solving ODEs II, sec. IV.9).  The error
- * estimate is the difference of the two highest orders.  Steps land exactly
- * on the sample times, so no interpolation is needed.
+ * estimate is the difference of the two highest orders.  The linear systems
+ * reduce to 2 x 2 ones (the Jacobian's block structure).  Samples between
+ * steps come from a dense output built from the internal values.
  */
 #include <float.h>
 #include <math.h>
@@ -72,102 +73,170 @@ void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double 
     jac[3 * 4 + 1] -= p->s_psi / p->J;
 }
 
-/* ---- a 4 x 4 LU with partial pivoting -------------------------------- */
+/* ---- the linear systems (I - hs J) d = b ---------------------------------
+ * J = [[0, I], [A, B]] in 2 x 2 blocks (ws_creep_jacobian), so with the
+ * Schur complement S = I - hs B - hs^2 A:
+ *     S d_23 = b_23 + hs A b_01,   d_01 = b_01 + hs d_23.                  */
 
-static int lu4(double a[16], int piv[4])
+typedef struct {
+    double hs, a[4], s_inv[4];   /* A row-major; the inverse of S */
+} ws__shifted;
+
+static int shifted_init(ws__shifted *m, const double jac[16], double hs)
 {
-    for (int k = 0; k < 4; k++) {
-        int pk = k;
-        for (int i = k + 1; i < 4; i++)
-            if (fabs(a[i * 4 + k]) > fabs(a[pk * 4 + k])) pk = i;
-        piv[k] = pk;
-        if (a[pk * 4 + k] == 0.0 || !isfinite(a[pk * 4 + k])) return WS_EDOMAIN;
-        if (pk != k)
-            for (int j = 0; j < 4; j++) {
-                const double t = a[k * 4 + j];
-                a[k * 4 + j] = a[pk * 4 + j];
-                a[pk * 4 + j] = t;
-            }
-        for (int i = k + 1; i < 4; i++) {
-            const double f = a[i * 4 + k] / a[k * 4 + k];
-            a[i * 4 + k] = f;
-            for (int j = k + 1; j < 4; j++) a[i * 4 + j] -= f * a[k * 4 + j];
-        }
-    }
+    m->hs = hs;
+    m->a[0] = jac[8];
+    m->a[1] = jac[9];
+    m->a[2] = jac[12];
+    m->a[3] = jac[13];
+    const double s00 = 1.0 - hs * jac[10] - hs * hs * jac[8];
+    const double s01 = -hs * jac[11] - hs * hs * jac[9];
+    const double s10 = -hs * jac[14] - hs * hs * jac[12];
+    const double s11 = 1.0 - hs * jac[15] - hs * hs * jac[13];
+    const double det = s00 * s11 - s01 * s10;
+    const double size = fabs(s00 * s11) + fabs(s01 * s10);
+    if (!(fabs(det) > 1e-13 * size) || !isfinite(det)) return WS_EDOMAIN;
+    m->s_inv[0] = s11 / det;
+    m->s_inv[1] = -s01 / det;
+    m->s_inv[2] = -s10 / det;
+    m->s_inv[3] = s00 / det;
     return WS_OK;
 }
 
-/* lu4 swaps whole rows (LAPACK style), so all swaps come before L. */
-static void lu4_solve(const double a[16], const int piv[4], double b[4])
+static void shifted_solve(const ws__shifted *m, double b[4])
 {
-    for (int k = 0; k < 4; k++) {
-        const int pk = piv[k];
-        if (pk != k) {
-            const double t = b[k];
-            b[k] = b[pk];
-            b[pk] = t;
-        }
-    }
-    for (int k = 0; k < 4; k++)
-        for (int i = k + 1; i < 4; i++) b[i] -= a[i * 4 + k] * b[k];
-    for (int k = 3; k >= 0; k--) {
-        for (int j = k + 1; j < 4; j++) b[k] -= a[k * 4 + j] * b[j];
-        b[k] /= a[k * 4 + k];
-    }
+    const double w0 = b[2] + m->hs * (m->a[0] * b[0] + m->a[1] * b[1]);
+    const double w1 = b[3] + m->hs * (m->a[2] * b[0] + m->a[3] * b[1]);
+    b[2] = m->s_inv[0] * w0 + m->s_inv[1] * w1;
+    b[3] = m->s_inv[2] * w0 + m->s_inv[3] * w1;
+    b[0] += m->hs * b[2];
+    b[1] += m->hs * b[3];
 }
 
 /* ---- the extrapolated linearly implicit Euler step -------------------- */
 
-enum { WS_EXTRAP_K = 6 };
-static const int seq[WS_EXTRAP_K] = {1, 2, 3, 4, 5, 6};
+enum { WS_EXTRAP_K = 8 };
+/* The accepted error is the estimate times this factor: the global error of
+ * a growing solution (above the critical speed) runs at several times the
+ * local tolerance, and the target is the tolerance itself. */
+#define WS_CREEP_SAFETY 10.0
 
-/* One step of size h from y: *ynew and the scaled error norm *err. */
-static int seulex_step(const ws_wheelset *p, ws_creep_model model, const double y[4],
-                       double h, double rtol, double atol, double ynew[4], double *err)
+/* Internal values of one step: row j (n = j + 1 substeps) holds n + 1
+ * states at t0 + i h / n, i = 0 .. n. */
+typedef struct {
+    double h;
+    double y[WS_EXTRAP_K][WS_EXTRAP_K + 1][4];
+} ws__stages;
+
+/* Aitken-Neville extrapolation to h -> 0 of v[first..K-1] (row j computed
+ * with n = j + 1 substeps; the error expands in powers of h / n), in place;
+ * the result is returned in out. */
+static void extrapolate(double v[WS_EXTRAP_K][4], int first, double out[4])
 {
-    double jac[16], f0[4], T[WS_EXTRAP_K][WS_EXTRAP_K][4];
-    ws_creep_jacobian(p, model, y, jac);
-    ws_creep_rhs(p, model, y, f0);
+    for (int m = 1; first + m < WS_EXTRAP_K; m++)
+        for (int j = WS_EXTRAP_K - 1; j >= first + m; j--) {
+            const double r = (double)(j + 1) / (double)(j + 1 - m) - 1.0;
+            for (int c = 0; c < 4; c++) v[j][c] += (v[j][c] - v[j - 1][c]) / r;
+        }
+    memcpy(out, v[WS_EXTRAP_K - 1], 4 * sizeof(double));
+}
+
+/* One step of size h from y, given f0 = f(y) and jac = J(y): *ynew, the
+ * scaled error norm *err (the difference of the two highest orders) and the
+ * internal values for the dense output. */
+static int seulex_step(const ws__creep_coef *cf, const double y[4],
+                       const double f0[4], const double jac[16], double h, double rtol,
+                       double atol, ws__stages *st, double ynew[4], double *err)
+{
+    double v[WS_EXTRAP_K][4];
+    st->h = h;
     for (int j = 0; j < WS_EXTRAP_K; j++) {
-        const int n = seq[j];
+        const int n = j + 1;
         const double hs = h / n;
-        double m[16];
-        int piv[4];
-        for (int i = 0; i < 16; i++) m[i] = -hs * jac[i];
-        for (int i = 0; i < 4; i++) m[i * 4 + i] += 1.0;
-        if (lu4(m, piv) != WS_OK) return WS_EDOMAIN;
-        double yj[4], fj[4];
-        memcpy(yj, y, sizeof yj);
+        ws__shifted m;
+        if (shifted_init(&m, jac, hs) != WS_OK) return WS_EDOMAIN;
+        double fj[4];
+        memcpy(st->y[j][0], y, 4 * sizeof(double));
         memcpy(fj, f0, sizeof fj);
         for (int i = 0; i < n; i++) {
-            if (i > 0) ws_creep_rhs(p, model, yj, fj);
+            if (i > 0) ws__creep_rhs(cf, st->y[j][i], fj);
             double d[4] = {hs * fj[0], hs * fj[1], hs * fj[2], hs * fj[3]};
-            lu4_solve(m, piv, d);
-            for (int c = 0; c < 4; c++) yj[c] += d[c];
+            shifted_solve(&m, d);
+            for (int c = 0; c < 4; c++) st->y[j][i + 1][c] = st->y[j][i][c] + d[c];
         }
-        memcpy(T[j][0], yj, sizeof yj);
-        for (int k = 1; k <= j; k++) {
-            const double r = (double)seq[j] / (double)seq[j - k] - 1.0;
-            for (int c = 0; c < 4; c++)
-                T[j][k][c] = T[j][k - 1][c] + (T[j][k - 1][c] - T[j - 1][k - 1][c]) / r;
-        }
+        memcpy(v[j], st->y[j][n], 4 * sizeof(double));
     }
-    const int K = WS_EXTRAP_K - 1;
+    /* the second-best value T[K][K-1], from rows 1 .. K-1 */
+    double w[WS_EXTRAP_K][4], lower[4];
+    memcpy(w, v, sizeof w);
+    extrapolate(w, 1, lower);
+    extrapolate(v, 0, ynew);
     double sum = 0.0;
     for (int c = 0; c < 4; c++) {
-        ynew[c] = T[K][K][c];
         const double sc = atol + rtol * fmax(fabs(y[c]), fabs(ynew[c]));
-        const double e = (T[K][K][c] - T[K][K - 1][c]) / sc;
+        const double e = (ynew[c] - lower[c]) / sc;
         sum += e * e;
     }
-    /* Accept below a tenth of the tolerance: the global error of a growing
-     * solution (above the critical speed) runs at up to ~40 times the
-     * local tolerance, and the target is the tolerance itself. */
-    *err = 10.0 * sqrt(sum / 4.0);
+    *err = WS_CREEP_SAFETY * sqrt(sum / 4.0);
     if (!isfinite(*err) || !(isfinite(ynew[0]) && isfinite(ynew[1]) && isfinite(ynew[2]) &&
                             isfinite(ynew[3])))
         *err = INFINITY;
     return WS_OK;
+}
+
+/* ---- dense output (after Hairer & Ostermann's idea for SEULEX) ---------
+ * The k-th derivative at the step's end, times h^k, from the backward
+ * differences of each row's last k + 1 internal values, n^k nabla^k y_n,
+ * extrapolated over the rows with n >= k + 1 (so the step's first value, in
+ * which a stiff component may not yet be damped, never enters a difference):
+ * error O(h^(K-k)) h^k.  The output polynomial in s = theta - 1,
+ *     u = y1 + sum_{k=1}^{K-1} D_k s^k / k! + c s^K,  u(-1) = y0,
+ * is then accurate to O(h^K) on the whole step, and stiff components enter
+ * only through damped internal values. */
+typedef struct {
+    double t0, h, y0[4], y1[4], d[WS_EXTRAP_K][4], c[4];
+} ws__dense;
+
+static void dense_build(const ws__stages *st, double t0, const double y0[4],
+                        const double y1[4], ws__dense *dn)
+{
+    dn->t0 = t0;
+    dn->h = st->h;
+    memcpy(dn->y0, y0, sizeof dn->y0);
+    memcpy(dn->y1, y1, sizeof dn->y1);
+    double fact = 1.0, sgn = 1.0, acc[4] = {0.0, 0.0, 0.0, 0.0};
+    for (int k = 1; k < WS_EXTRAP_K; k++) {
+        double v[WS_EXTRAP_K][4];
+        for (int j = k; j < WS_EXTRAP_K; j++) {
+            const int n = j + 1;
+            double nk = 1.0, binom = 1.0;
+            for (int i = 0; i < k; i++) nk *= n;
+            for (int c = 0; c < 4; c++) v[j][c] = 0.0;
+            for (int m = 0; m <= k; m++) {   /* nabla^k y_n */
+                const double wgt = ((m & 1) ? -binom : binom) * nk;
+                for (int c = 0; c < 4; c++) v[j][c] += wgt * st->y[j][n - m][c];
+                binom = binom * (k - m) / (m + 1);
+            }
+        }
+        extrapolate(v, k, dn->d[k]);
+        fact *= k;
+        sgn = -sgn;
+        for (int c = 0; c < 4; c++) acc[c] += dn->d[k][c] * sgn / fact;
+    }
+    const double s_k = (WS_EXTRAP_K & 1) ? -1.0 : 1.0;   /* (-1)^K */
+    /* stored times K!, for dense_eval's Horner scheme */
+    for (int c = 0; c < 4; c++) dn->c[c] = s_k * (y0[c] - y1[c] - acc[c]) * fact * WS_EXTRAP_K;
+}
+
+static void dense_eval(const ws__dense *dn, double t, double out[4])
+{
+    const double s = (t - dn->t0) / dn->h - 1.0;
+    for (int c = 0; c < 4; c++) {
+        /* Horner: y1 + s (D1 + s/2 (D2 + ... + s/(K-1) (D_{K-1} + s/K c K!))) */
+        double acc = dn->c[c];
+        for (int k = WS_EXTRAP_K - 1; k >= 1; k--) acc = dn->d[k][c] + s * acc / (k + 1);
+        out[c] = dn->y1[c] + s * acc;
+    }
 }
 
 static int push_creep(ws_creep_trajectory *tr, double t, const double s[4])
@@ -207,7 +276,7 @@ int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s
     for (size_t i = 0; t_eval && i < n_eval; i++)
         if (!(t_eval[i] >= 0.0 && t_eval[i] <= t_end) || (i > 0 && t_eval[i] < t_eval[i - 1]))
             return tr->status = WS_EARG;
-    double t = 0.0, y[4];
+    double t = 0.0, y[4], f[4], jac[16];
     memcpy(y, s0, sizeof y);
     size_t next = 0;
     if (t_eval) {
@@ -218,18 +287,21 @@ int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s
     } else if (push_creep(tr, 0.0, y)) {
         return tr->status = WS_ENOMEM;
     }
-    /* a first step from the fastest time scale of the Jacobian's rows */
-    double jac[16], rate = 0.0;
+    ws__creep_coef cf;
+    ws__creep_coef_init(p, model, &cf);
+    ws__creep_rhs(&cf, y, f);
     ws_creep_jacobian(p, model, y, jac);
+    /* a first step from the fastest time scale of the Jacobian's rows */
+    double rate = 0.0;
     for (int i = 0; i < 16; i++) rate = fmax(rate, fabs(jac[i]));
     double h = fmin(t_end, (rate > 0.0) ? 1.0 / rate : t_end);
+    ws__stages st;
     while (t < t_end && (!t_eval || next < n_eval)) {
-        const double target = t_eval ? t_eval[next] : t_end;
-        double hh = fmin(h, target - t);
-        int landed = hh >= target - t;
+        double hh = fmin(h, t_end - t);
+        int landed = hh >= t_end - t;
         if (!(hh > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
-            if (target - t <= 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0)) {
-                hh = target - t;   /* a sample at the rounding of t: take it */
+            if (t_end - t <= 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0)) {
+                hh = t_end - t;   /* the end at the rounding of t: take it */
                 landed = 1;
             } else {
                 tr->fail_t = t;
@@ -244,26 +316,38 @@ int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s
         if (hh <= 0.0) {
             memcpy(ynew, y, sizeof ynew);
             err = 0.0;
-        } else if (seulex_step(p, model, y, hh, rtol, atol, ynew, &err) != WS_OK) {
+        } else if (seulex_step(&cf, y, f, jac, hh, rtol, atol, &st, ynew, &err) != WS_OK) {
             err = INFINITY;
         }
         if (err > 1.0) {
             h = hh * (isfinite(err) ? fmax(0.1, 0.9 * pow(err, -1.0 / WS_EXTRAP_K)) : 0.1);
             continue;
         }
-        t = landed ? target : t + hh;
-        memcpy(y, ynew, sizeof y);
+        const double t1 = landed ? t_end : t + hh;
         if (t_eval) {
-            while (next < n_eval && t_eval[next] <= t) {
-                if (push_creep(tr, t_eval[next], y)) return tr->status = WS_ENOMEM;
+            int built = 0;
+            ws__dense dn;
+            while (next < n_eval && t_eval[next] <= t1) {
+                double s[4];
+                if (t_eval[next] >= t1 || !(hh > 0.0)) {
+                    memcpy(s, ynew, sizeof s);
+                } else {
+                    if (!built) dense_build(&st, t, y, ynew, &dn);
+                    built = 1;
+                    dense_eval(&dn, t_eval[next], s);
+                }
+                if (push_creep(tr, t_eval[next], s)) return tr->status = WS_ENOMEM;
                 next++;
             }
-        } else if (push_creep(tr, t, y)) {
+        } else if (push_creep(tr, t1, ynew)) {
             return tr->status = WS_ENOMEM;
         }
+        t = t1;
+        memcpy(y, ynew, sizeof y);
+        ws__creep_rhs(&cf, y, f);
+        ws_creep_jacobian(p, model, y, jac);
         const double fac = (err > 0.0) ? 0.9 * pow(err, -1.0 / WS_EXTRAP_K) : 4.0;
-        /* a step shortened to land on a sample does not shrink the next one */
-        h = fmax(h, hh) * fmin(4.0, fmax(0.1, fac));
+        h = hh * fmin(4.0, fmax(0.1, fac));
     }
     return tr->status = WS_OK;
 }

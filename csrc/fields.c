@@ -27,17 +27,6 @@ void ws_rolling_rhs(const ws_normalized *q, const double z[4], double dz[4])
     dz[3] = q->lam * q->omega * z[2];
 }
 
-/* tanh(s)/s, accurate near s = 0 where the quotient loses digits. */
-static double tanh_over(double s)
-{
-    const double a = fabs(s);
-    if (a < 1e-3) {
-        const double s2 = s * s;
-        return 1.0 - s2 / 3.0 + 2.0 * s2 * s2 / 15.0;
-    }
-    return tanh(a) / a;
-}
-
 void ws_creep_forces(const ws_wheelset *p, ws_creep_model model,
                      double u_x, double u_y, double *F_x, double *F_y)
 {
@@ -54,22 +43,16 @@ void ws_creep_forces(const ws_wheelset *p, ws_creep_model model,
     }
     /* F = -C (u_i/u) tanh(k_i u/(C v)) = -(k_i/v) u_i tanhc(k_i u/(C v)). */
     const double gx = p->k_x / (p->C * p->v), gy = p->k_y / (p->C * p->v);
-    *F_x = -p->C * gx * u_x * tanh_over(gx * u);
-    *F_y = -p->C * gy * u_y * tanh_over(gy * u);
+    *F_x = -p->C * gx * u_x * ws__tanhc(gx * u);
+    *F_y = -p->C * gy * u_y * ws__tanhc(gy * u);
 }
 
 void ws_creep_rhs(const ws_wheelset *p, ws_creep_model model,
                   const double s[4], double ds[4])
 {
-    const double y = s[0], psi = s[1], dy = s[2], dpsi = s[3];
-    const double u_x = p->b * dpsi + p->v * p->h / p->r * y;
-    const double u_y = dy - p->v * psi;
-    double F_x, F_y;
-    ws_creep_forces(p, model, u_x, u_y, &F_x, &F_y);
-    ds[0] = dy;
-    ds[1] = dpsi;
-    ds[2] = (-p->s_y * y + 2.0 * F_y) / p->m;
-    ds[3] = (-p->s_psi * psi + 2.0 * p->b * F_x) / p->J;
+    ws__creep_coef c;
+    ws__creep_coef_init(p, model, &c);
+    ws__creep_rhs(&c, s, ds);
 }
 
 void ws_to_normalized_state(const ws_wheelset *p, const double s[4], double z[4])

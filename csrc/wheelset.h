@@ -254,9 +254,9 @@ typedef struct {
 void ws_creep_trajectory_free(ws_creep_trajectory *tr);
 
 /* Integrate eqs (1)-(4) from s0 over [0, t_end] with a stiff method (the
- * linearly implicit Euler method extrapolated to order 6, analytic
- * Jacobian), sampling at t_eval (ascending in [0, t_end]; the steps land on
- * them) or, with t_eval NULL, at every step.  Returns the status. */
+ * linearly implicit Euler method extrapolated to order 8, analytic
+ * Jacobian), sampling at t_eval (ascending in [0, t_end]) by dense output,
+ * or, with t_eval NULL, at every step.  Returns the status. */
 int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s0[4],
                       double t_end, const double *t_eval, size_t n_eval, double rtol,
                       double atol, size_t max_steps, ws_creep_trajectory *tr);

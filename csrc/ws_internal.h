@@ -43,6 +43,75 @@ static inline double ws__duphidot_cs(double P, double Q, double k, double c, dou
     return -Q * s - P * c + k * (c * c - s * s);
 }
 
+/* ---- the smooth creep models (fields.c, creep.c) --------------------- */
+
+/* tanh(s)/s: its Taylor series below |s| = 1/8 (the first omitted term is
+ * below 4e-16), else (1 - e)/(1 + e)/|s| with e = exp(-2|s|), which has no
+ * cancellation there and is cheaper than tanh. */
+static inline double ws__tanhc(double s)
+{
+    const double a = fabs(s);
+    if (a < 0.125) {
+        const double x = s * s;
+        return 1.0 + x * (-1.0 / 3.0 + x * (2.0 / 15.0 + x * (-17.0 / 315.0 +
+               x * (62.0 / 2835.0 + x * (-1382.0 / 155925.0 + x * (21844.0 / 6081075.0))))));
+    }
+    const double e = exp(-2.0 * a);
+    return (1.0 - e) / ((1.0 + e) * a);
+}
+
+/* The constants of eqs (1)-(4), computed once per trajectory. */
+typedef struct {
+    ws_creep_model model;
+    double vhr, v, b;        /* u_x = b dpsi + vhr y, u_y = dy - v psi */
+    double gx, gy;           /* k_i / (C v) [s/m] */
+    double kx_v, ky_v;       /* k_i / v [N s/m] */
+    double C;                /* the friction force [N] */
+    double sy_m, spsi_J;     /* s_y / m, s_psi / J */
+    double two_m, two_b_J;   /* 2 / m, 2 b / J */
+} ws__creep_coef;
+
+static inline void ws__creep_coef_init(const ws_wheelset *p, ws_creep_model model,
+                                       ws__creep_coef *c)
+{
+    c->model = model;
+    c->vhr = p->v * p->h / p->r;
+    c->v = p->v;
+    c->b = p->b;
+    c->gx = p->k_x / (p->C * p->v);
+    c->gy = p->k_y / (p->C * p->v);
+    c->kx_v = p->k_x / p->v;
+    c->ky_v = p->k_y / p->v;
+    c->C = p->C;
+    c->sy_m = p->s_y / p->m;
+    c->spsi_J = p->s_psi / p->J;
+    c->two_m = 2.0 / p->m;
+    c->two_b_J = 2.0 * p->b / p->J;
+}
+
+/* Eqs (1), (2) with the creep forces of eq (3) (tanh), (4) (linear) or (5)
+ * (Coulomb): F_i = -(k_i / v) u_i tanhc(k_i u / (C v)), -(k_i / v) u_i, or
+ * -C u_i / u (NaN on Sigma, where it is set-valued). */
+static inline void ws__creep_rhs(const ws__creep_coef *c, const double s[4], double ds[4])
+{
+    const double u_x = c->b * s[3] + c->vhr * s[0];
+    const double u_y = s[2] - c->v * s[1];
+    double F_x = -c->kx_v * u_x, F_y = -c->ky_v * u_y;
+    if (c->model == WS_CREEP_TANH) {
+        const double u = ws__norm2(u_x, u_y);
+        F_x *= ws__tanhc(c->gx * u);
+        F_y *= ws__tanhc(c->gy * u);
+    } else if (c->model == WS_CREEP_COULOMB) {
+        const double u = ws__norm2(u_x, u_y);
+        F_x = (u > 0.0) ? -c->C * u_x / u : (double)NAN;
+        F_y = (u > 0.0) ? -c->C * u_y / u : (double)NAN;
+    }
+    ds[0] = s[2];
+    ds[1] = s[3];
+    ds[2] = -c->sy_m * s[0] + c->two_m * F_y;
+    ds[3] = -c->spsi_J * s[1] + c->two_b_J * F_x;
+}
+
 /* ---- Runge-Kutta (rk.c) ---------------------------------------------- */
 
 enum { WS_RK_NMAX = 4 };

@@ -58,6 +58,31 @@ def test_tanh_model_against_radau(v):
     assert np.max(np.abs(tr.s - ref.y.T) / scale) < 1e-7
 
 
+@pytest.mark.parametrize("v", [2.0, 30.0, 70.0])
+def test_dense_output_between_steps(v):
+    """Samples between the steps (2001 of them, about 10-100 per step) hold
+    the accuracy of the steps, including the stiff start at 2 m/s, and do not
+    change the steps."""
+    p = at_speed(v)
+    s0 = np.array([4e-3, 1e-3, 0.0, 0.0])
+    T = 1.0
+    te = np.linspace(0, T, 2001)
+    free = ws.simulate_creep(p, s0, T, model="tanh", rtol=1e-10, atol=1e-14)
+    tr = ws.simulate_creep(p, s0, T, model="tanh", t_eval=te, rtol=1e-10, atol=1e-14)
+    assert tr.steps == free.steps and len(free.t) < len(te) / 5
+    ref = solve_ivp(lambda t, s: creep(p.values(), s, "tanh"), (0, T), s0, method="Radau",
+                    rtol=1e-12, atol=1e-15, t_eval=te)
+    scale = np.max(np.abs(ref.y), axis=1)
+    assert np.max(np.abs(tr.s - ref.y.T) / scale) < 1e-7
+    np.testing.assert_array_equal(tr.s[-1], free.s[-1])
+    # linear model: the dense output against the matrix exponential
+    A = linear_matrix(p)
+    lin = ws.simulate_creep(p, s0, T, model="linear", t_eval=te)
+    exact = np.array([expm(A * t) @ s0 for t in te[::20]])
+    scale = np.max(np.abs(exact), axis=0)
+    assert np.max(np.abs(lin.s[::20] - exact) / scale) < 1e-7
+
+
 def test_jacobian_against_finite_differences(rng):
     for model in ("linear", "tanh"):
         for v in SPEEDS:

@@ -10,6 +10,7 @@ released.
 from __future__ import annotations
 
 import enum
+import math
 import numbers
 import os
 from dataclasses import dataclass
@@ -19,6 +20,7 @@ import numpy as np
 
 from . import _core
 from ._args import as_float_array, creep_model, normalized_vector, wheelset_vector
+from .params import Wheelset
 
 
 class Mode(enum.IntEnum):
@@ -113,7 +115,7 @@ def _positive_float(value: Any, name: str) -> float:
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
     value = float(value)
-    if not (np.isfinite(value) and value > 0):
+    if not (math.isfinite(value) and value > 0):
         raise ValueError(f"{name} must be finite and positive, got {value!r}")
     return value
 
@@ -122,7 +124,7 @@ def _state(z0: Any, name: str = "z0") -> np.ndarray:
     z = as_float_array(z0, name).astype(np.float64)
     if z.shape != (4,):
         raise ValueError(f"{name} must have shape (4,), got {z.shape}")
-    if not np.isfinite(z).all():
+    if not math.isfinite(z.sum()) and not np.isfinite(z).all():
         raise ValueError(f"{name} must be finite, got {z}")
     return z
 
@@ -131,15 +133,15 @@ def _times(t_end: Any, t_eval: Any) -> tuple[float, Optional[np.ndarray]]:
     if isinstance(t_end, bool) or not isinstance(t_end, numbers.Real):
         raise TypeError(f"t_end must be a real number, got {type(t_end).__name__}")
     t_end = float(t_end)
-    if not (np.isfinite(t_end) and t_end >= 0):
+    if not (math.isfinite(t_end) and t_end >= 0):
         raise ValueError(f"t_end must be finite and >= 0, got {t_end!r}")
     if t_eval is None:
         return t_end, None
     te = as_float_array(t_eval, "t_eval").astype(np.float64)
     if te.ndim != 1:
         raise ValueError(f"t_eval must be 1-D, got shape {te.shape}")
-    if te.size and not (np.isfinite(te).all() and te[0] >= 0 and te[-1] <= t_end
-                        and np.all(np.diff(te) >= 0)):
+    if te.size and not (te[0] >= 0 and te[-1] <= t_end and math.isfinite(te.sum())
+                        and (te.size == 1 or bool((te[1:] >= te[:-1]).all()))):
         raise ValueError("t_eval must be finite, ascending and within [0, t_end]")
     return t_end, te
 
@@ -224,7 +226,9 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
 
     Realistic creep coefficients make the system stiff, so the integrator is
     implicit: the linearly implicit Euler method with the analytic Jacobian,
-    extrapolated to order 6 (SEULEX-type), in C with the GIL released.
+    extrapolated to order 8 (SEULEX-type), in C with the GIL released;
+    samples between steps come from its dense output (error O(h^8), built from
+    the damped internal stages, so stiff components are not amplified).
 
     Parameters
     ----------
@@ -235,14 +239,16 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
         Final time [s].
     model : ``"tanh"`` (eq 3) or ``"linear"`` (eq 4)
     t_eval : array_like, optional
-        Ascending sample times in ``[0, t_end]``; the steps land on them.
+        Ascending sample times in ``[0, t_end]``, by dense output (they do
+        not change the steps).
         Without it, every step is a sample.
     rtol, atol : float
         Error tolerances (atol in the units of each component).
     max_steps : int
         Limit; reaching it raises :class:`SimulationError`.
     """
-    pv = wheelset_vector(p)
+    if not isinstance(p, Wheelset):
+        wheelset_vector(p)   # raises the TypeError naming p
     which = creep_model(model)
     s = _state(s0, "s0")
     t_end, te = _times(t_end, t_eval)
@@ -250,7 +256,7 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
     atol = _positive_float(atol, "atol")
     max_steps = _positive_int(max_steps, "max_steps")
     t, ss, steps, status, fail_t = _core.simulate_creep(
-        tuple(pv), tuple(s), t_end, te, 1 if which == "tanh" else 0, rtol, atol, max_steps)
+        p.values(), s.tolist(), t_end, te, 1 if which == "tanh" else 0, rtol, atol, max_steps)
     traj = CreepTrajectory(t=t, s=ss, steps=int(steps))
     if status != _core.OK:
         reason = _FAILURES.get(status, f"status {status}")
