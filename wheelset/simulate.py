@@ -124,7 +124,7 @@ def _state(z0: Any, name: str = "z0") -> np.ndarray:
     z = as_float_array(z0, name).astype(np.float64)
     if z.shape != (4,):
         raise ValueError(f"{name} must have shape (4,), got {z.shape}")
-    if not math.isfinite(z.sum()) and not np.isfinite(z).all():
+    if not all(map(math.isfinite, z.tolist())):
         raise ValueError(f"{name} must be finite, got {z}")
     return z
 
@@ -140,7 +140,7 @@ def _times(t_end: Any, t_eval: Any) -> tuple[float, Optional[np.ndarray]]:
     te = as_float_array(t_eval, "t_eval").astype(np.float64)
     if te.ndim != 1:
         raise ValueError(f"t_eval must be 1-D, got shape {te.shape}")
-    if te.size and not (te[0] >= 0 and te[-1] <= t_end and math.isfinite(te.sum())
+    if te.size and not (te[0] >= 0 and te[-1] <= t_end and bool(np.isfinite(te).all())
                         and (te.size == 1 or bool((te[1:] >= te[:-1]).all()))):
         raise ValueError("t_eval must be finite, ascending and within [0, t_end]")
     return t_end, te
