@@ -4,7 +4,8 @@ The NumPy peer solves eq (10) as the quartic in t = tan(phi/2),
     -Q t^4 - 2 (P + k) t^3 + 2 (k - P) t + Q = 0,   k = kappa (eta - 1),
 through stacked companion matrices and np.linalg.eigvals, keeps the real
 roots and evaluates eq (11) there.  Both run on the same 2e5 points in one
-process; the script prints points per second and the speed ratio.
+process; the script prints points per second and the speed ratio, for
+wheelset on all the machine's cores (its default) and on one.
 
     python benchmarks/bench_directions.py [--points N] [--repeat R]
 """
@@ -52,14 +53,19 @@ def main() -> None:
     y = rng.uniform(-1.5, 1.5, args.points)
 
     t_ws, d = best_time(lambda: ws.limit_directions(q, x, y), args.repeat)
+    t_1, d1 = best_time(lambda: ws.limit_directions(q, x, y, threads=1), args.repeat)
+    assert np.array_equal(d.phi, d1.phi, equal_nan=True)
     t_np, (phi_np, udot_np, count_np) = best_time(lambda: numpy_directions(q, x, y),
                                                  args.repeat)
     same = count_np == d.count
     err = np.nanmax(np.abs(phi_np[same] - d.phi[same]))
     print(f"points                      {args.points}")
-    print(f"wheelset.limit_directions   {t_ws * 1e3:9.2f} ms   {args.points / t_ws:12.4g} points/s")
+    print(f"wheelset.limit_directions   {t_ws * 1e3:9.2f} ms   {args.points / t_ws:12.4g} points/s"
+          f"   ({os.cpu_count()} threads)")
+    print(f"  the same, threads=1        {t_1 * 1e3:9.2f} ms   {args.points / t_1:12.4g} points/s")
     print(f"numpy companion + eigvals   {t_np * 1e3:9.2f} ms   {args.points / t_np:12.4g} points/s")
-    print(f"speed ratio (numpy / wheelset)   {t_np / t_ws:.1f}x   (target >= 30x)")
+    print(f"speed ratio (numpy / wheelset)   {t_np / t_ws:.1f}x   (target >= 30x); "
+          f"single-threaded {t_np / t_1:.1f}x")
     print(f"counts agree on {same.mean() * 100:.3f}% of points; "
           f"max angle difference there {err:.2e} rad")
 

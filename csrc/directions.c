@@ -30,6 +30,9 @@
 
 #define WS_TWO_PI 6.28318530717958647692
 
+/* max without fmax's NaN rules, which keep GCC from inlining it */
+#define WS_MAX(a, b) ((a) > (b) ? (a) : (b))
+
 typedef struct {
     double P, Q;   /* (P, Q) of MODEL.md section 4 */
     double k;      /* a - b = kappa (eta - 1), the coefficient in eq (10) */
@@ -90,7 +93,7 @@ static unit_dir unit(double fx, double fy)
     if (!(n2 > 1e-300 && n2 < 1e300)) {
         /* tiny or huge components: rescale first, or the squares under- or
          * overflow (found by fuzzing) */
-        const double m = fmax(fabs(fx), fabs(fy));
+        const double m = WS_MAX(fabs(fx), fabs(fy));
         fx /= m;
         fy /= m;
         n2 = fx * fx + fy * fy;
@@ -109,32 +112,75 @@ static unit_dir unit(double fx, double fy)
  * relative accuracy next to the pole), from a first guess s, safeguarded by
  * bisection (geometric while lo > 0, so tiny roots keep their relative
  * accuracy).  The arguments are scaled to at most 1 by the caller.
+ *
+ * The roots come in pairs (the two outer ones, the two middle ones), which
+ * are iterated side by side: two independent chains of dependent divisions
+ * keep the CPU busy where one would leave it waiting.
  */
-static double branch_root(double A, double B, double K, int middle,
-                          double lo, double hi, double s)
+typedef struct {
+    double a, b2, K, dt, lo, hi, s;
+    int middle, done;
+} root_lane;
+
+static void lane_init(root_lane *L, double A, double B, double K, int middle, double lo,
+                      double hi, double s)
 {
-    const double a = fabs(A), b2 = B * B, dt = middle ? -1.0 : 1.0;
-    if (!(hi > lo)) return lo;
+    L->a = fabs(A);
+    L->b2 = B * B;
+    L->K = K;
+    L->middle = middle;
+    L->dt = middle ? -1.0 : 1.0;
+    L->lo = lo;
+    L->hi = hi;
+    L->done = !(hi > lo);
+    if (L->done) {
+        L->s = lo;
+        return;
+    }
     /* the guess may sit on the bracket's end: next to a pole it is exact */
     if (!(s >= lo && s <= hi)) s = (lo > 0.0) ? sqrt(lo) * sqrt(hi) : 0.5 * (lo + hi);
-    for (int it = 0; it < 100; it++) {
-        const double t = middle ? K - s : s + K;
-        const double e = (s - a) * (s + a);
-        const double et2 = e * t * t, bs2 = b2 * s * s;
-        const double g = et2 - bs2;
-        const double g1 = 2.0 * (s * t * t + dt * e * t - b2 * s);
-        /* converged: g is at the level of its own rounding and that of s */
-        if (fabs(g) <= 4.0 * DBL_EPSILON * (fabs(et2) + bs2 + fabs(g1) * s)) return s;
-        if (g > 0.0) hi = s;
-        else lo = s;
-        const double g2 = 2.0 * (t * t + 4.0 * dt * s * t + e - b2);
-        double sn = s - 2.0 * g * g1 / (2.0 * g1 * g1 - g * g2);
-        if (fabs(sn - s) <= 4.0 * DBL_EPSILON * s) return sn;
-        if (!(sn > lo && sn < hi)) sn = (lo > 0.0) ? sqrt(lo) * sqrt(hi) : 0.5 * (lo + hi);
-        if (hi - lo <= 4.0 * DBL_EPSILON * hi) return sn;
-        s = sn;
+    L->s = s;
+}
+
+/* One safeguarded Halley step; sets L->done when L->s is the root. */
+static void lane_step(root_lane *L)
+{
+    const double s = L->s, a = L->a, b2 = L->b2, dt = L->dt;
+    const double t = L->middle ? L->K - s : s + L->K;
+    const double e = (s - a) * (s + a);
+    const double et2 = e * t * t, bs2 = b2 * s * s;
+    const double g = et2 - bs2;
+    const double g1 = 2.0 * (s * t * t + dt * e * t - b2 * s);
+    /* converged: g is at the level of its own rounding and that of s */
+    if (fabs(g) <= 4.0 * DBL_EPSILON * (fabs(et2) + bs2 + fabs(g1) * s)) {
+        L->done = 1;
+        return;
     }
-    return s;
+    if (g > 0.0) L->hi = s;
+    else L->lo = s;
+    const double g2 = 2.0 * (t * t + 4.0 * dt * s * t + e - b2);
+    double sn = s - 2.0 * g * g1 / (2.0 * g1 * g1 - g * g2);
+    const double lo = L->lo, hi = L->hi;
+    L->done = fabs(sn - s) <= 4.0 * DBL_EPSILON * s ||
+              /* a small step at a simple root (|g g2| << g1^2, far from the
+               * double roots on the astroid): Halley's cubic convergence
+               * leaves an error of the order of the step cubed, far below
+               * rounding, so the check of g at sn is skipped */
+              (fabs(sn - s) <= 1e-7 * s && fabs(g * g2) <= 1e-3 * g1 * g1 && sn > lo &&
+               sn < hi);
+    if (!L->done) {
+        if (!(sn > lo && sn < hi)) sn = (lo > 0.0) ? sqrt(lo) * sqrt(hi) : 0.5 * (lo + hi);
+        L->done = hi - lo <= 4.0 * DBL_EPSILON * hi;
+    }
+    L->s = sn;
+}
+
+static void solve_pair(root_lane *L0, root_lane *L1)
+{
+    for (int it = 0; it < 100 && !(L0->done && L1->done); it++) {
+        if (!L0->done) lane_step(L0);
+        if (!L1->done) lane_step(L1);
+    }
 }
 
 /* Add a root to the list (keeping at most 4). */
@@ -176,20 +222,35 @@ static int special_roots(const sigma_point *pt, unit_dir *dirs)
 }
 
 /*
- * The root of one branch as a unit vector, from the scaled point sc.
- * near_is_a: the pole nearest the root is -a (P's) rather than -b (Q's).
- * sA, sB: signs with which f_near = sA A / s and f_far = sB B / t.
+ * One branch of the secular equation at the scaled point sc: near_is_a: the
+ * pole nearest the root is -a (P's) rather than -b (Q's); sA, sB: signs
+ * with which f_near = sA A / s and f_far = sB B / t.
  */
-static unit_dir branch_dir(const sigma_point *sc, int near_is_a, int middle,
-                           double sA, double sB, double lo, double hi, double s0)
+typedef struct {
+    int near_is_a, middle;
+    double sA, sB;
+    root_lane lane;
+} branch;
+
+static void branch_init(branch *br, const sigma_point *sc, int near_is_a, int middle,
+                        double sA, double sB, double lo, double hi, double s0)
 {
-    const double K = fabs(sc->k);
-    const double A = near_is_a ? sc->P : sc->Q;
-    const double B = near_is_a ? sc->Q : sc->P;
-    const double s = branch_root(A, B, K, middle, lo, hi, s0);
-    const double t = middle ? K - s : s + K;
-    const double fA = sA * A / s, fB = sB * B / t;
-    unit_dir f = near_is_a ? unit(fA, fB) : unit(fB, fA);
+    br->near_is_a = near_is_a;
+    br->middle = middle;
+    br->sA = sA;
+    br->sB = sB;
+    const double A = near_is_a ? sc->P : sc->Q, B = near_is_a ? sc->Q : sc->P;
+    lane_init(&br->lane, A, B, fabs(sc->k), middle, lo, hi, s0);
+}
+
+/* The branch's solved root as a unit vector. */
+static unit_dir branch_dir(const sigma_point *sc, const branch *br)
+{
+    const double K = fabs(sc->k), s = br->lane.s;
+    const double A = br->near_is_a ? sc->P : sc->Q, B = br->near_is_a ? sc->Q : sc->P;
+    const double t = br->middle ? K - s : s + K;
+    const double fA = br->sA * A / s, fB = br->sB * B / t;
+    unit_dir f = br->near_is_a ? unit(fA, fB) : unit(fB, fA);
     /* a Newton step in the angle only where the root is not yet exact */
     if (fabs(h_of(sc, f)) > 16.0 * DBL_EPSILON * (fabs(sc->P) + fabs(sc->Q) + K))
         f = polish(sc, f);
@@ -201,27 +262,27 @@ static unit_dir branch_dir(const sigma_point *sc, int near_is_a, int middle,
 static double pole_guess(double A, double B, double t0)
 {
     const double bt = B / t0;
-    return fabs(A) / sqrt(fmax((1.0 - bt) * (1.0 + bt), DBL_EPSILON));
+    return fabs(A) / sqrt(WS_MAX((1.0 - bt) * (1.0 + bt), DBL_EPSILON));
 }
 
-/* The outer root nearest the pole whose component is A (see the top). */
-static unit_dir outer_root(const sigma_point *sc, int near_is_a, double sign)
+/* The outer branch nearest the pole whose component is A (see the top). */
+static void outer_branch(branch *br, const sigma_point *sc, int near_is_a, double sign)
 {
     const double K = fabs(sc->k);
     const double A = near_is_a ? sc->P : sc->Q, B = near_is_a ? sc->Q : sc->P;
     const double r = sqrt(A * A + B * B);
-    const double lo = fmax(fabs(A), r - K), hi = r;
+    const double lo = WS_MAX(fabs(A), r - K), hi = r;
     /* t = s + K <= r + K gives a guess from below; a second pass with
      * t = s0 + K is exact as s/K -> 0, where s^2 may underflow */
     const double s0 = pole_guess(A, B, r + K);
-    return branch_dir(sc, near_is_a, 0, sign, sign, lo, hi, pole_guess(A, B, s0 + K));
+    branch_init(br, sc, near_is_a, 0, sign, sign, lo, hi, pole_guess(A, B, s0 + K));
 }
 
-/* The point scaled by a power of 2 so that the quartic in branch_root
+/* The point scaled by a power of 2 so that the quartic of lane_step
  * neither overflows nor underflows (directions do not depend on the scale). */
 static sigma_point scaled(const sigma_point *pt)
 {
-    const double m = fmax(fmax(fabs(pt->P), fabs(pt->Q)), fabs(pt->k));
+    const double m = WS_MAX(WS_MAX(fabs(pt->P), fabs(pt->Q)), fabs(pt->k));
     if (m > 1e-60 && m < 1e60) return *pt;   /* s^4 stays in range as it is */
     int e;
     (void)frexp(m, &e);
@@ -234,7 +295,11 @@ static sigma_point scaled(const sigma_point *pt)
  * mu > 0.  Requires P != 0, Q != 0, k != 0. */
 static unit_dir right_root(const sigma_point *sc)
 {
-    return outer_root(sc, sc->k < 0.0, 1.0);   /* a < b: the right pole is -a */
+    branch br, none;
+    outer_branch(&br, sc, sc->k < 0.0, 1.0);   /* a < b: the right pole is -a */
+    none.lane.done = 1;
+    solve_pair(&br.lane, &none.lane);
+    return branch_dir(sc, &br);
 }
 
 static int generic_roots(const sigma_point *pt, unit_dir *dirs)
@@ -251,8 +316,12 @@ static int generic_roots(const sigma_point *pt, unit_dir *dirs)
     const sigma_point sc = *pt;   /* scaled by the caller */
     const double K = fabs(sc.k);
     const int min_is_a = sc.k < 0.0;
-    push(dirs, &n, outer_root(&sc, min_is_a, 1.0));     /* right interval */
-    push(dirs, &n, outer_root(&sc, !min_is_a, -1.0));   /* left interval */
+    branch br[2];
+    outer_branch(&br[0], &sc, min_is_a, 1.0);     /* right interval */
+    outer_branch(&br[1], &sc, !min_is_a, -1.0);   /* left interval */
+    solve_pair(&br[0].lane, &br[1].lane);
+    push(dirs, &n, branch_dir(&sc, &br[0]));
+    push(dirs, &n, branch_dir(&sc, &br[1]));
     /* middle interval: two roots exactly inside the astroid
      * u^(2/3) + w^(2/3) < 1, i.e. (u^2 + w^2 - 1)^3 + 27 u^2 w^2 < 0 */
     const double u = fabs(sc.P) / K, w = fabs(sc.Q) / K;
@@ -264,10 +333,13 @@ static int generic_roots(const sigma_point *pt, unit_dir *dirs)
      * rho = (|A_max| / |A_min|)^(1/3) */
     const double rho = cbrt(fabs(Amax) / fabs(Amin)), rho2 = rho * rho;
     const double smin = K / (1.0 + rho2), smax = K / (1.0 + 1.0 / rho2);
-    push(dirs, &n, branch_dir(&sc, min_is_a, 1, -1.0, 1.0, fabs(Amin), smin,
-                              pole_guess(Amin, Amax, K)));
-    push(dirs, &n, branch_dir(&sc, !min_is_a, 1, 1.0, -1.0, fabs(Amax), smax,
-                              pole_guess(Amax, Amin, K)));
+    branch_init(&br[0], &sc, min_is_a, 1, -1.0, 1.0, fabs(Amin), smin,
+                pole_guess(Amin, Amax, K));
+    branch_init(&br[1], &sc, !min_is_a, 1, 1.0, -1.0, fabs(Amax), smax,
+                pole_guess(Amax, Amin, K));
+    solve_pair(&br[0].lane, &br[1].lane);
+    push(dirs, &n, branch_dir(&sc, &br[0]));
+    push(dirs, &n, branch_dir(&sc, &br[1]));
     return n;
 }
 

@@ -249,3 +249,27 @@ def test_on_the_ellipse_mu_r_is_zero():
             continue
         assert angle_diff(r, f) < 1e-7
         assert abs(ws.udot_limit(q, r, x, y)) < 1e-6
+
+
+def test_threads_give_the_same_numbers(rng):
+    """Large calls are split over threads; the result must not depend on it,
+    for 1-D, 2-D broadcast and mixed-dtype inputs."""
+    q = ws.Normalized(omega=1.0, lam=3.0, eta=4.0, alpha_x=2.0, alpha_y=1.5, kappa=1.0)
+    x = rng.uniform(-1.5, 1.5, 70_000)
+    y = rng.uniform(-1.5, 1.5, 70_000)
+    cases = [(x, y), (x[:, None], y[None, :3].astype(np.float32)), (x.reshape(700, 100), 0.25)]
+    for a, b in cases:
+        one = ws.limit_directions(q, a, b, threads=1)
+        for nt in (2, 3, None):
+            many = ws.limit_directions(q, a, b, threads=nt)
+            for name in ("phi", "udot", "dphi", "count"):
+                np.testing.assert_array_equal(getattr(many, name), getattr(one, name))
+        np.testing.assert_array_equal(ws.repelling_direction(q, a, b, threads=3),
+                                      ws.repelling_direction(q, a, b, threads=1))
+    for bad, exc in [(0, ValueError), (-2, ValueError), (1.5, TypeError), ("2", TypeError),
+                     (True, TypeError)]:
+        with pytest.raises(exc, match="threads"):
+            ws.limit_directions(q, x, y, threads=bad)
+        with pytest.raises(exc, match="threads"):
+            ws.repelling_direction(q, x, y, threads=bad)
+    assert x.flags.writeable and np.isfinite(x).all()   # inputs untouched

@@ -10,12 +10,12 @@ trajectories arrive at (or leave) Sigma along it generically.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Optional
 
 import numpy as np
 
 from . import _core
-from ._args import call_ufunc, normalized_vector
+from ._args import call_ufunc, normalized_vector, thread_count
 
 
 @dataclass(frozen=True)
@@ -63,7 +63,7 @@ class LimitDirections:
         return np.where(self.count == 0, 0, np.where(rep, 2, 1)).astype(np.int8)
 
 
-def limit_directions(q: Any, x: Any, y: Any) -> LimitDirections:
+def limit_directions(q: Any, x: Any, y: Any, *, threads: Optional[int] = None) -> LimitDirections:
     """All invariant directions at the rolling points ``(x, y)`` [m].
 
     The roots of eq (10) on ``[0, 2 pi)``, computed in C through the secular
@@ -78,24 +78,31 @@ def limit_directions(q: Any, x: Any, y: Any) -> LimitDirections:
     q : Normalized
     x, y : array_like
         Normalised yaw ``b psi`` and lateral displacement [m]; broadcast.
+    threads : int, optional
+        Threads for large inputs (default: the CPU count; calls of fewer
+        than 32768 points stay on one).  The numbers do not depend on it.
     """
+    nt = thread_count(threads)
     phi, udot, dphi, count = call_ufunc(_core.limit_directions, normalized_vector(q),
-                                        [("x", x, 0), ("y", y, 0)])
+                                        [("x", x, 0), ("y", y, 0)], threads=nt)
     return LimitDirections(np.asarray(phi), np.asarray(udot), np.asarray(dphi),
                            np.asarray(count))
 
 
-def repelling_direction(q: Any, x: Any, y: Any, *, out: Any = None) -> Any:
+def repelling_direction(q: Any, x: Any, y: Any, *, out: Any = None,
+                        threads: Optional[int] = None) -> Any:
     """The unique repelling direction ``f_r`` [rad, in ``[0, 2 pi)``].
 
     Outside the slip ellipse (12) exactly one invariant direction repels
     (MODEL.md section 4, fact 3): ``f_r = (P/(mu_r + kappa eta),
     Q/(mu_r + kappa))`` with ``mu_r > 0`` the root of the monotone secular
     equation.  On the ellipse ``mu_r = 0``; strictly inside the result is
-    ``nan``.
+    ``nan``.  ``threads`` as in :func:`limit_directions` (not used with
+    ``out``).
     """
+    nt = thread_count(threads)
     return call_ufunc(_core.repelling_direction, normalized_vector(q),
-                      [("x", x, 0), ("y", y, 0)], out)
+                      [("x", x, 0), ("y", y, 0)], out, threads=nt)
 
 
 __all__ = ["LimitDirections", "limit_directions", "repelling_direction"]
