@@ -35,30 +35,37 @@ static void tanh_parts(double s, double *tc, double *d)
     *d = ((1.0 - th * th) - *tc) / s2;
 }
 
+/* dF/du of eqs (3)/(4) at the creep velocity (u_x, u_y): the 2 x 2 matrix
+ * [[fxx, fxy], [fyx, fyy]] for (F_x, F_y) against (u_x, u_y). */
+static void creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, double u_y,
+                       double d[4])
+{
+    if (model == WS_CREEP_LINEAR) {
+        d[0] = -p->k_x / p->v;
+        d[3] = -p->k_y / p->v;
+        d[1] = d[2] = 0.0;
+        return;
+    }
+    /* F_x = -C g_x u_x tanhc(g_x u), likewise F_y */
+    const double u = ws__norm2(u_x, u_y);
+    const double gx = p->k_x / (p->C * p->v), gy = p->k_y / (p->C * p->v);
+    double tcx, dx, tcy, dyy;
+    tanh_parts(gx * u, &tcx, &dx);
+    tanh_parts(gy * u, &tcy, &dyy);
+    d[0] = -p->C * gx * (tcx + gx * gx * u_x * u_x * dx);
+    d[1] = -p->C * gx * gx * gx * u_x * u_y * dx;
+    d[3] = -p->C * gy * (tcy + gy * gy * u_y * u_y * dyy);
+    d[2] = -p->C * gy * gy * gy * u_x * u_y * dyy;
+}
+
 void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double s[4],
                        double jac[16])
 {
-    const double dy = s[2], dpsi = s[3];
     const double vhr = p->v * p->h / p->r;
-    const double u_x = p->b * dpsi + vhr * s[0];
-    const double u_y = dy - p->v * s[1];
-    /* dF/du: F_x = -C g_x u_x tanhc(g_x u), likewise F_y */
-    double fxx, fxy, fyx, fyy;
-    if (model == WS_CREEP_LINEAR) {
-        fxx = -p->k_x / p->v;
-        fyy = -p->k_y / p->v;
-        fxy = fyx = 0.0;
-    } else {
-        const double u = ws__norm2(u_x, u_y);
-        const double gx = p->k_x / (p->C * p->v), gy = p->k_y / (p->C * p->v);
-        double tcx, dx, tcy, dyy;
-        tanh_parts(gx * u, &tcx, &dx);
-        tanh_parts(gy * u, &tcy, &dyy);
-        fxx = -p->C * gx * (tcx + gx * gx * u_x * u_x * dx);
-        fxy = -p->C * gx * gx * gx * u_x * u_y * dx;
-        fyy = -p->C * gy * (tcy + gy * gy * u_y * u_y * dyy);
-        fyx = -p->C * gy * gy * gy * u_x * u_y * dyy;
-    }
+    const double u_x = p->b * s[3] + vhr * s[0];
+    const double u_y = s[2] - p->v * s[1];
+    double d[4];
+    creep_dFdu(p, model, u_x, u_y, d);
     /* du/ds: u_x = b dpsi + (v h/r) y, u_y = dy - v psi */
     const double dux[4] = {vhr, 0.0, 0.0, p->b};
     const double duy[4] = {0.0, -p->v, 1.0, 0.0};
@@ -66,11 +73,39 @@ void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double 
     jac[0 * 4 + 2] = 1.0;
     jac[1 * 4 + 3] = 1.0;
     for (int j = 0; j < 4; j++) {
-        jac[2 * 4 + j] = 2.0 / p->m * (fyx * dux[j] + fyy * duy[j]);
-        jac[3 * 4 + j] = 2.0 * p->b / p->J * (fxx * dux[j] + fxy * duy[j]);
+        jac[2 * 4 + j] = 2.0 / p->m * (d[2] * dux[j] + d[3] * duy[j]);
+        jac[3 * 4 + j] = 2.0 * p->b / p->J * (d[0] * dux[j] + d[1] * duy[j]);
     }
     jac[2 * 4 + 0] -= p->s_y / p->m;
     jac[3 * 4 + 1] -= p->s_psi / p->J;
+}
+
+void ws_creep_dfdv(const ws_wheelset *p, ws_creep_model model, const double s[4],
+                   double out[4])
+{
+    const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
+    const double u_y = s[2] - p->v * s[1];
+    double d[4];
+    creep_dFdu(p, model, u_x, u_y, d);
+    /* through u: du_x/dv = (h/r) y, du_y/dv = -psi */
+    const double dux = p->h / p->r * s[0], duy = -s[1];
+    double dFx = d[0] * dux + d[1] * duy, dFy = d[2] * dux + d[3] * duy;
+    /* and explicitly, at fixed u: d/dv of -(k/v) u_i is (k/v^2) u_i; for the
+     * tanh model, d/dg [g tanhc(g u)] = sech^2(g u) with dg/dv = -g/v */
+    double sx = 1.0, sy = 1.0;
+    if (model == WS_CREEP_TANH) {
+        const double u = ws__norm2(u_x, u_y);
+        const double tx = tanh(p->k_x * u / (p->C * p->v));
+        const double ty = tanh(p->k_y * u / (p->C * p->v));
+        sx = (1.0 - tx) * (1.0 + tx);
+        sy = (1.0 - ty) * (1.0 + ty);
+    }
+    dFx += p->k_x / (p->v * p->v) * u_x * sx;
+    dFy += p->k_y / (p->v * p->v) * u_y * sy;
+    out[0] = 0.0;
+    out[1] = 0.0;
+    out[2] = 2.0 / p->m * dFy;
+    out[3] = 2.0 * p->b / p->J * dFx;
 }
 
 /* ---- the linear systems (I - hs J) d = b ---------------------------------
@@ -113,74 +148,113 @@ static void shifted_solve(const ws__shifted *m, double b[4])
     b[1] += m->hs * b[3];
 }
 
-/* ---- the extrapolated linearly implicit Euler step -------------------- */
+/* ---- the extrapolated linearly implicit Euler step --------------------
+ * The state is nb blocks of 4: the state s, then (for ws_creep_flow) the
+ * columns of the variational matrix dPhi/dt = J(s) Phi and the parameter
+ * sensitivity d psi/dt = J(s) psi + df/dv.  The linear systems use J at the
+ * step's start in every block (the exact Jacobian of the whole system is
+ * block lower triangular with J on the diagonal; a linearly implicit Euler
+ * method with any fixed matrix keeps its asymptotic error expansion, so the
+ * extrapolation keeps its order). */
 
-enum { WS_EXTRAP_K = 8 };
+enum { WS_EXTRAP_K = 8, WS_FLOW_NB = 6, WS_FLOW_N = 4 * WS_FLOW_NB };
 /* The accepted error is the estimate times this factor: the global error of
  * a growing solution (above the critical speed) runs at several times the
  * local tolerance, and the target is the tolerance itself. */
 #define WS_CREEP_SAFETY 10.0
 
-/* Internal values of one step: row j (n = j + 1 substeps) holds n + 1
- * states at t0 + i h / n, i = 0 .. n. */
+typedef struct {
+    const ws__creep_coef *cf;
+    const ws_wheelset *p;
+    ws_creep_model model;
+    int nb;   /* 1: the state only; 5: with Phi; 6: with Phi and psi */
+} creep_sys;
+
+static void sys_rhs(const creep_sys *sys, const double *y, double *f)
+{
+    ws__creep_rhs(sys->cf, y, f);
+    if (sys->nb == 1) return;
+    double jac[16];
+    ws_creep_jacobian(sys->p, sys->model, y, jac);
+    for (int b = 1; b < sys->nb; b++) {
+        const double *x = y + 4 * b;
+        for (int i = 0; i < 4; i++)
+            f[4 * b + i] = jac[4 * i] * x[0] + jac[4 * i + 1] * x[1] + jac[4 * i + 2] * x[2] +
+                           jac[4 * i + 3] * x[3];
+    }
+    if (sys->nb == WS_FLOW_NB) {
+        double dv[4];
+        ws_creep_dfdv(sys->p, sys->model, y, dv);
+        for (int i = 0; i < 4; i++) f[20 + i] += dv[i];
+    }
+}
+
+/* Internal values of one step: row j (j + 1 substeps) holds j + 2 states
+ * at t0 + i h / (j + 1), i = 0 .. j + 1, of n components each, packed
+ * (STAGE gives the start of one). */
 typedef struct {
     double h;
-    double y[WS_EXTRAP_K][WS_EXTRAP_K + 1][4];
+    double y[WS_EXTRAP_K * (WS_EXTRAP_K + 1) * WS_FLOW_N];
 } ws__stages;
+#define STAGE(st, n, j, i) ((st)->y + ((j) * (WS_EXTRAP_K + 1) + (i)) * (n))
 
 /* Aitken-Neville extrapolation to h -> 0 of v[first..K-1] (row j computed
- * with n = j + 1 substeps; the error expands in powers of h / n), in place;
- * the result is returned in out. */
-static void extrapolate(double v[WS_EXTRAP_K][4], int first, double out[4])
+ * with n = j + 1 substeps; the error expands in powers of h / n), in place,
+ * of the first n components; the result is returned in out. */
+static inline void extrapolate(double v[WS_EXTRAP_K][WS_FLOW_N], int n, int first, double *out)
 {
     for (int m = 1; first + m < WS_EXTRAP_K; m++)
         for (int j = WS_EXTRAP_K - 1; j >= first + m; j--) {
             const double r = (double)(j + 1) / (double)(j + 1 - m) - 1.0;
-            for (int c = 0; c < 4; c++) v[j][c] += (v[j][c] - v[j - 1][c]) / r;
+            for (int c = 0; c < n; c++) v[j][c] += (v[j][c] - v[j - 1][c]) / r;
         }
-    memcpy(out, v[WS_EXTRAP_K - 1], 4 * sizeof(double));
+    memcpy(out, v[WS_EXTRAP_K - 1], (size_t)n * sizeof(double));
 }
 
-/* One step of size h from y, given f0 = f(y) and jac = J(y): *ynew, the
- * scaled error norm *err (the difference of the two highest orders) and the
- * internal values for the dense output. */
-static int seulex_step(const ws__creep_coef *cf, const double y[4],
-                       const double f0[4], const double jac[16], double h, double rtol,
-                       double atol, ws__stages *st, double ynew[4], double *err)
+/* One step of size h from y (n = 4 nb components), given f0 = f(y) and the
+ * state's Jacobian jac: *ynew, the scaled error norm *err (the difference
+ * of the two highest orders) and the internal values for the dense output. */
+static inline int extrap_step(const creep_sys *sys, int n, const double *y, const double *f0,
+                              const double jac[16], double h, double rtol, double atol,
+                              ws__stages *st, double *ynew, double *err)
 {
-    double v[WS_EXTRAP_K][4];
+    double v[WS_EXTRAP_K][WS_FLOW_N];
     st->h = h;
     for (int j = 0; j < WS_EXTRAP_K; j++) {
-        const int n = j + 1;
-        const double hs = h / n;
+        const int nsub = j + 1;
+        const double hs = h / nsub;
         ws__shifted m;
         if (shifted_init(&m, jac, hs) != WS_OK) return WS_EDOMAIN;
-        double fj[4];
-        memcpy(st->y[j][0], y, 4 * sizeof(double));
-        memcpy(fj, f0, sizeof fj);
-        for (int i = 0; i < n; i++) {
-            if (i > 0) ws__creep_rhs(cf, st->y[j][i], fj);
-            double d[4] = {hs * fj[0], hs * fj[1], hs * fj[2], hs * fj[3]};
-            shifted_solve(&m, d);
-            for (int c = 0; c < 4; c++) st->y[j][i + 1][c] = st->y[j][i][c] + d[c];
+        double fj[WS_FLOW_N];
+        memcpy(STAGE(st, n, j, 0), y, (size_t)n * sizeof(double));
+        memcpy(fj, f0, (size_t)n * sizeof(double));
+        for (int i = 0; i < nsub; i++) {
+            const double *yi = STAGE(st, n, j, i);
+            double *yn = STAGE(st, n, j, i + 1);
+            if (i > 0) sys_rhs(sys, yi, fj);
+            for (int b = 0; b < n; b += 4) {
+                double d[4] = {hs * fj[b], hs * fj[b + 1], hs * fj[b + 2], hs * fj[b + 3]};
+                shifted_solve(&m, d);
+                for (int c = 0; c < 4; c++) yn[b + c] = yi[b + c] + d[c];
+            }
         }
-        memcpy(v[j], st->y[j][n], 4 * sizeof(double));
+        memcpy(v[j], STAGE(st, n, j, nsub), (size_t)n * sizeof(double));
     }
     /* the second-best value T[K][K-1], from rows 1 .. K-1 */
-    double w[WS_EXTRAP_K][4], lower[4];
+    double w[WS_EXTRAP_K][WS_FLOW_N], lower[WS_FLOW_N];
     memcpy(w, v, sizeof w);
-    extrapolate(w, 1, lower);
-    extrapolate(v, 0, ynew);
+    extrapolate(w, n, 1, lower);
+    extrapolate(v, n, 0, ynew);
     double sum = 0.0;
-    for (int c = 0; c < 4; c++) {
+    int finite = 1;
+    for (int c = 0; c < n; c++) {
         const double sc = atol + rtol * fmax(fabs(y[c]), fabs(ynew[c]));
         const double e = (ynew[c] - lower[c]) / sc;
         sum += e * e;
+        finite &= isfinite(ynew[c]);
     }
-    *err = WS_CREEP_SAFETY * sqrt(sum / 4.0);
-    if (!isfinite(*err) || !(isfinite(ynew[0]) && isfinite(ynew[1]) && isfinite(ynew[2]) &&
-                            isfinite(ynew[3])))
-        *err = INFINITY;
+    *err = WS_CREEP_SAFETY * sqrt(sum / n);
+    if (!isfinite(*err) || !finite) *err = INFINITY;
     return WS_OK;
 }
 
@@ -192,7 +266,7 @@ static int seulex_step(const ws__creep_coef *cf, const double y[4],
  * error O(h^(K-k)) h^k.  The output polynomial in s = theta - 1,
  *     u = y1 + sum_{k=1}^{K-1} D_k s^k / k! + c s^K,  u(-1) = y0,
  * is then accurate to O(h^K) on the whole step, and stiff components enter
- * only through damped internal values. */
+ * only through damped internal values.  (The state block only.) */
 typedef struct {
     double t0, h, y0[4], y1[4], d[WS_EXTRAP_K][4], c[4];
 } ws__dense;
@@ -206,7 +280,7 @@ static void dense_build(const ws__stages *st, double t0, const double y0[4],
     memcpy(dn->y1, y1, sizeof dn->y1);
     double fact = 1.0, sgn = 1.0, acc[4] = {0.0, 0.0, 0.0, 0.0};
     for (int k = 1; k < WS_EXTRAP_K; k++) {
-        double v[WS_EXTRAP_K][4];
+        double v[WS_EXTRAP_K][WS_FLOW_N];
         for (int j = k; j < WS_EXTRAP_K; j++) {
             const int n = j + 1;
             double nk = 1.0, binom = 1.0;
@@ -214,11 +288,12 @@ static void dense_build(const ws__stages *st, double t0, const double y0[4],
             for (int c = 0; c < 4; c++) v[j][c] = 0.0;
             for (int m = 0; m <= k; m++) {   /* nabla^k y_n */
                 const double wgt = ((m & 1) ? -binom : binom) * nk;
-                for (int c = 0; c < 4; c++) v[j][c] += wgt * st->y[j][n - m][c];
+                const double *ym = STAGE(st, 4, j, n - m);
+                for (int c = 0; c < 4; c++) v[j][c] += wgt * ym[c];
                 binom = binom * (k - m) / (m + 1);
             }
         }
-        extrapolate(v, k, dn->d[k]);
+        extrapolate(v, 4, k, dn->d[k]);
         fact *= k;
         sgn = -sgn;
         for (int c = 0; c < 4; c++) acc[c] += dn->d[k][c] * sgn / fact;
@@ -237,6 +312,65 @@ static void dense_eval(const ws__dense *dn, double t, double out[4])
         for (int k = WS_EXTRAP_K - 1; k >= 1; k--) acc = dn->d[k][c] + s * acc / (k + 1);
         out[c] = dn->y1[c] + s * acc;
     }
+}
+
+/* ---- the driver --------------------------------------------------------- */
+
+/* Called after each accepted step [t0, t1] (y0 -> y1, internal values st);
+ * returns WS_OK to go on, 1 to stop early, or an error status. */
+typedef int (*step_hook)(void *ctx, const ws__stages *st, double t0, const double *y0,
+                         double t1, const double *y1);
+
+/* Integrate sys (n = 4 nb components) from (0, y) to t_end; y is updated.
+ * The last step lands on t_end exactly. */
+static inline int drive(const creep_sys *sys, int n, double *y, double t_end, double rtol,
+                        double atol, size_t max_steps, step_hook hook, void *ctx,
+                        size_t *steps, double *fail_t)
+{
+    double t = 0.0, f[WS_FLOW_N], jac[16];
+    sys_rhs(sys, y, f);
+    ws_creep_jacobian(sys->p, sys->model, y, jac);
+    /* a first step from the fastest time scale of the Jacobian's rows */
+    double rate = 0.0;
+    for (int i = 0; i < 16; i++) rate = fmax(rate, fabs(jac[i]));
+    double h = fmin(t_end, (rate > 0.0) ? 1.0 / rate : t_end);
+    ws__stages st;
+    while (t < t_end) {
+        double hh = fmin(h, t_end - t);
+        int landed = hh >= t_end - t;
+        if (!(hh > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
+            if (t_end - t <= 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0)) {
+                hh = t_end - t;   /* the end at the rounding of t: take it */
+                landed = 1;
+            } else {
+                *fail_t = t;
+                return WS_ESTEP;
+            }
+        }
+        if (++*steps > max_steps) {
+            *fail_t = t;
+            return WS_EMAXSTEPS;
+        }
+        double ynew[WS_FLOW_N], err;
+        if (extrap_step(sys, n, y, f, jac, hh, rtol, atol, &st, ynew, &err) != WS_OK)
+            err = INFINITY;
+        if (err > 1.0) {
+            h = hh * (isfinite(err) ? fmax(0.1, 0.9 * pow(err, -1.0 / WS_EXTRAP_K)) : 0.1);
+            continue;
+        }
+        const double t1 = landed ? t_end : t + hh;
+        if (hook) {
+            const int r = hook(ctx, &st, t, y, t1, ynew);
+            if (r != WS_OK) return r == 1 ? WS_OK : r;
+        }
+        t = t1;
+        memcpy(y, ynew, (size_t)n * sizeof(double));
+        sys_rhs(sys, y, f);
+        ws_creep_jacobian(sys->p, sys->model, y, jac);
+        const double fac = (err > 0.0) ? 0.9 * pow(err, -1.0 / WS_EXTRAP_K) : 4.0;
+        h = hh * fmin(4.0, fmax(0.1, fac));
+    }
+    return WS_OK;
 }
 
 static int push_creep(ws_creep_trajectory *tr, double t, const double s[4])
@@ -264,6 +398,35 @@ void ws_creep_trajectory_free(ws_creep_trajectory *tr)
     memset(tr, 0, sizeof *tr);
 }
 
+/* Samples of ws_simulate_creep: at t_eval by dense output, or every step. */
+typedef struct {
+    ws_creep_trajectory *tr;
+    const double *t_eval;
+    size_t n_eval, next;
+} sampler;
+
+static int sample_step(void *ctx, const ws__stages *st, double t0, const double *y0,
+                       double t1, const double *y1)
+{
+    sampler *sm = (sampler *)ctx;
+    if (!sm->t_eval) return push_creep(sm->tr, t1, y1);
+    int built = 0;
+    ws__dense dn;
+    while (sm->next < sm->n_eval && sm->t_eval[sm->next] <= t1) {
+        double s[4];
+        if (sm->t_eval[sm->next] >= t1) {
+            memcpy(s, y1, sizeof s);
+        } else {
+            if (!built) dense_build(st, t0, y0, y1, &dn);
+            built = 1;
+            dense_eval(&dn, sm->t_eval[sm->next], s);
+        }
+        if (push_creep(sm->tr, sm->t_eval[sm->next], s)) return WS_ENOMEM;
+        sm->next++;
+    }
+    return sm->next < sm->n_eval ? WS_OK : 1;   /* all samples taken: stop */
+}
+
 int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s0[4],
                       double t_end, const double *t_eval, size_t n_eval, double rtol,
                       double atol, size_t max_steps, ws_creep_trajectory *tr)
@@ -271,83 +434,60 @@ int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s
     memset(tr, 0, sizeof *tr);
     if (ws_wheelset_check(p, NULL) != WS_OK) return tr->status = WS_EPARAM;
     if (!(isfinite(t_end) && t_end >= 0.0) || !(rtol > 0.0) || !(atol > 0.0) ||
-        !(isfinite(s0[0]) && isfinite(s0[1]) && isfinite(s0[2]) && isfinite(s0[3])))
+        !(isfinite(s0[0]) && isfinite(s0[1]) && isfinite(s0[2]) && isfinite(s0[3])) ||
+        model == WS_CREEP_COULOMB)
         return tr->status = WS_EARG;
     for (size_t i = 0; t_eval && i < n_eval; i++)
         if (!(t_eval[i] >= 0.0 && t_eval[i] <= t_end) || (i > 0 && t_eval[i] < t_eval[i - 1]))
             return tr->status = WS_EARG;
-    double t = 0.0, y[4], f[4], jac[16];
+    double y[4];
     memcpy(y, s0, sizeof y);
-    size_t next = 0;
+    sampler sm = {tr, t_eval, n_eval, 0};
     if (t_eval) {
-        while (next < n_eval && t_eval[next] <= 0.0) {
+        while (sm.next < n_eval && t_eval[sm.next] <= 0.0) {
             if (push_creep(tr, 0.0, y)) return tr->status = WS_ENOMEM;
-            next++;
+            sm.next++;
         }
+        if (sm.next == n_eval) return tr->status = WS_OK;
     } else if (push_creep(tr, 0.0, y)) {
         return tr->status = WS_ENOMEM;
     }
     ws__creep_coef cf;
     ws__creep_coef_init(p, model, &cf);
-    ws__creep_rhs(&cf, y, f);
-    ws_creep_jacobian(p, model, y, jac);
-    /* a first step from the fastest time scale of the Jacobian's rows */
-    double rate = 0.0;
-    for (int i = 0; i < 16; i++) rate = fmax(rate, fabs(jac[i]));
-    double h = fmin(t_end, (rate > 0.0) ? 1.0 / rate : t_end);
-    ws__stages st;
-    while (t < t_end && (!t_eval || next < n_eval)) {
-        double hh = fmin(h, t_end - t);
-        int landed = hh >= t_end - t;
-        if (!(hh > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
-            if (t_end - t <= 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0)) {
-                hh = t_end - t;   /* the end at the rounding of t: take it */
-                landed = 1;
-            } else {
-                tr->fail_t = t;
-                return tr->status = WS_ESTEP;
-            }
-        }
-        if (++tr->steps > max_steps) {
-            tr->fail_t = t;
-            return tr->status = WS_EMAXSTEPS;
-        }
-        double ynew[4], err;
-        if (hh <= 0.0) {
-            memcpy(ynew, y, sizeof ynew);
-            err = 0.0;
-        } else if (seulex_step(&cf, y, f, jac, hh, rtol, atol, &st, ynew, &err) != WS_OK) {
-            err = INFINITY;
-        }
-        if (err > 1.0) {
-            h = hh * (isfinite(err) ? fmax(0.1, 0.9 * pow(err, -1.0 / WS_EXTRAP_K)) : 0.1);
-            continue;
-        }
-        const double t1 = landed ? t_end : t + hh;
-        if (t_eval) {
-            int built = 0;
-            ws__dense dn;
-            while (next < n_eval && t_eval[next] <= t1) {
-                double s[4];
-                if (t_eval[next] >= t1 || !(hh > 0.0)) {
-                    memcpy(s, ynew, sizeof s);
-                } else {
-                    if (!built) dense_build(&st, t, y, ynew, &dn);
-                    built = 1;
-                    dense_eval(&dn, t_eval[next], s);
-                }
-                if (push_creep(tr, t_eval[next], s)) return tr->status = WS_ENOMEM;
-                next++;
-            }
-        } else if (push_creep(tr, t1, ynew)) {
-            return tr->status = WS_ENOMEM;
-        }
-        t = t1;
-        memcpy(y, ynew, sizeof y);
-        ws__creep_rhs(&cf, y, f);
-        ws_creep_jacobian(p, model, y, jac);
-        const double fac = (err > 0.0) ? 0.9 * pow(err, -1.0 / WS_EXTRAP_K) : 4.0;
-        h = hh * fmin(4.0, fmax(0.1, fac));
+    const creep_sys sys = {&cf, p, model, 1};
+    return tr->status = drive(&sys, 4, y, t_end, rtol, atol, max_steps, sample_step, &sm,
+                              &tr->steps, &tr->fail_t);
+}
+
+int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4], double T,
+                  double rtol, double atol, size_t max_steps, double sT[4], double *phi,
+                  double *dsdv, size_t *steps)
+{
+    *steps = 0;
+    if (ws_wheelset_check(p, NULL) != WS_OK) return WS_EPARAM;
+    if (!(isfinite(T) && T >= 0.0) || !(rtol > 0.0) || !(atol > 0.0) ||
+        !(isfinite(s0[0]) && isfinite(s0[1]) && isfinite(s0[2]) && isfinite(s0[3])) ||
+        model == WS_CREEP_COULOMB || (dsdv && !phi))
+        return WS_EARG;
+    double y[WS_FLOW_N] = {0.0};
+    memcpy(y, s0, 4 * sizeof(double));
+    int nb = 1;
+    if (phi) {
+        for (int k = 0; k < 4; k++) y[4 + 4 * k + k] = 1.0;   /* Phi(0) = I, by columns */
+        nb = dsdv ? WS_FLOW_NB : WS_FLOW_NB - 1;
     }
-    return tr->status = WS_OK;
+    ws__creep_coef cf;
+    ws__creep_coef_init(p, model, &cf);
+    const creep_sys sys = {&cf, p, model, nb};
+    double fail_t = 0.0;
+    const int st = nb == 1 ? drive(&sys, 4, y, T, rtol, atol, max_steps, NULL, NULL, steps,
+                                   &fail_t)
+                           : drive(&sys, 4 * nb, y, T, rtol, atol, max_steps, NULL, NULL,
+                                   steps, &fail_t);
+    memcpy(sT, y, 4 * sizeof(double));
+    if (phi)   /* row-major Phi[i][k] = d sT_i / d s0_k, from the columns */
+        for (int i = 0; i < 4; i++)
+            for (int k = 0; k < 4; k++) phi[4 * i + k] = y[4 + 4 * k + i];
+    if (dsdv) memcpy(dsdv, y + 20, 4 * sizeof(double));
+    return st;
 }

@@ -664,7 +664,63 @@ fail:
     return out;
 }
 
+/*
+ * creep_flow(p, s0, T, model, rtol, atol, max_steps, variational)
+ * -> (sT, phi, dsdv, steps, status): variational 0: phi = dsdv = None;
+ * 1: phi (4, 4) only; 2: phi and dsdv (4,).
+ */
+static PyObject *py_creep_flow(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj = NULL, *s0obj = NULL, *sT = NULL, *phi = NULL, *dv = NULL;
+    double pv[WS_NPHYS], s0[4], T, rtol, atol, y[4], m[16], d[4];
+    int model, variational;
+    unsigned long long max_steps;
+    if (!PyArg_ParseTuple(args, "OOdiddKi", &pobj, &s0obj, &T, &model, &rtol, &atol,
+                          &max_steps, &variational))
+        return NULL;
+    if (parse_vector(pobj, pv, WS_NPHYS, "creep_flow: p") < 0 ||
+        parse_vector(s0obj, s0, 4, "creep_flow: s0") < 0)
+        return NULL;
+    if (variational < 0 || variational > 2) {
+        PyErr_SetString(PyExc_ValueError, "creep_flow: variational must be 0, 1 or 2");
+        return NULL;
+    }
+    ws_wheelset p;
+    ws_wheelset_load(&p, (const char *)pv, (ptrdiff_t)sizeof(double));
+    size_t steps = 0;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_creep_flow(&p, model ? WS_CREEP_TANH : WS_CREEP_LINEAR, s0, T, rtol, atol,
+                           (size_t)max_steps, y, variational ? m : NULL,
+                           variational == 2 ? d : NULL, &steps);
+    Py_END_ALLOW_THREADS
+    if (raise_status(status, "creep_flow") < 0) return NULL;
+    if (!(sT = copy_doubles(y, 4, 0))) return NULL;
+    if (variational) {
+        if (!(phi = copy_doubles(m, 4, 4))) goto fail;
+    } else {
+        Py_INCREF(Py_None);
+        phi = Py_None;
+    }
+    if (variational == 2) {
+        if (!(dv = copy_doubles(d, 4, 0))) goto fail;
+    } else {
+        Py_INCREF(Py_None);
+        dv = Py_None;
+    }
+    return Py_BuildValue("NNNKi", sT, phi, dv, (unsigned long long)steps, status);
+fail:
+    Py_XDECREF(sT);
+    Py_XDECREF(phi);
+    Py_XDECREF(dv);
+    return NULL;
+}
+
 static PyMethodDef core_methods[] = {
+    {"creep_flow", py_creep_flow, METH_VARARGS,
+     "creep_flow(p, s0, T, model, rtol, atol, max_steps, variational) -> "
+     "(sT, phi, dsdv, steps, status); the flow map and its derivatives (wheelset.orbits)."},
     {"simulate_creep", py_simulate_creep, METH_VARARGS,
      "simulate_creep(p, s0, t_end, t_eval, model, rtol, atol, max_steps) -> "
      "(t, s, steps, status, fail_t); see wheelset.simulate_creep."},

@@ -242,6 +242,11 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
 void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double s[4],
                        double jac[16]);
 
+/* d(ds/dt)/dv of ws_creep_rhs at fixed state: the parameter derivative in
+ * the speed, analytic (linear and tanh models). */
+void ws_creep_dfdv(const ws_wheelset *p, ws_creep_model model, const double s[4],
+                   double out[4]);
+
 /* Samples (t, s) of a smooth-creep trajectory; free with ws_creep_trajectory_free. */
 typedef struct {
     size_t n, cap;
@@ -260,6 +265,14 @@ void ws_creep_trajectory_free(ws_creep_trajectory *tr);
 int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s0[4],
                       double t_end, const double *t_eval, size_t n_eval, double rtol,
                       double atol, size_t max_steps, ws_creep_trajectory *tr);
+
+/* The flow over [0, T] from s0 by the integrator of ws_simulate_creep:
+ * sT = s(T); with phi (row-major 4 x 4) also the monodromy d sT / d s0 from
+ * the variational equations integrated with the state; with dsdv (needs
+ * phi) also d sT / dv.  *steps counts the steps.  Returns the status. */
+int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4], double T,
+                  double rtol, double atol, size_t max_steps, double sT[4], double *phi,
+                  double *dsdv, size_t *steps);
 
 /* ---- many trajectories (batch.c) -------------------------------------- */
 

@@ -12,6 +12,7 @@ from .fields import creep_forces, creep_rhs, rolling_rhs, slipping_rhs, to_norma
 from .simulate import (Batch, CreepTrajectory, EventKind, Mode, SimulationError, Trajectory,
                        coulomb_limit, simulate, simulate_creep, simulate_many)
 from .stability import creep_jacobian, linear_critical_speed, linear_eigenvalues
+from .orbits import OrbitBranch, OrbitError, PeriodicOrbit, continue_orbits, periodic_orbit
 from . import study
 
 __version__ = "0.1.0"
@@ -25,5 +26,6 @@ __all__ = [
     "Mode", "EventKind", "Trajectory", "SimulationError", "simulate",
     "Batch", "simulate_many", "CreepTrajectory", "simulate_creep", "coulomb_limit",
     "creep_jacobian", "linear_eigenvalues", "linear_critical_speed",
+    "PeriodicOrbit", "OrbitBranch", "OrbitError", "periodic_orbit", "continue_orbits",
     "study",
 ]

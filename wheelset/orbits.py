@@ -1,0 +1,516 @@
+"""Periodic orbits: Newton shooting, Floquet multipliers, continuation in speed.
+
+MODEL.md section 7.  For the smooth creep models (eqs 1-2 with the tanh law
+(3) or the linear law (4)) a periodic orbit is a zero of
+
+    G(s0, T) = (phi_T(s0) - s0,  dy0),
+
+the flow over one period back to its start, with the phase fixed on the
+Poincare section ``dy/dt = 0`` (the start is a turning point of the lateral
+motion).  Newton's method on ``G`` needs the monodromy matrix
+``M = d phi_T / d s0``, which the C core integrates with the orbit as the
+variational equations ``dPhi/dt = J(s) Phi`` (analytic Jacobian, same stiff
+integrator as :func:`wheelset.simulate_creep`); its eigenvalues are the
+Floquet multipliers.  Continuation in the speed ``v`` (pseudo-arclength,
+through folds) adds the sensitivity ``d phi_T / dv`` from
+``dpsi/dt = J psi + df/dv``.
+
+The Coulomb model's slip-roll orbits are in :func:`periodic_orbit` with a
+:class:`~wheelset.Normalized` parameter set (see there).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any, Optional
+
+import numpy as np
+
+from . import _core
+from ._args import as_float_array, creep_model
+from .params import Normalized, Wheelset
+
+_MODEL_CODE = {"linear": 0, "tanh": 1}
+
+
+class OrbitError(RuntimeError):
+    """Shooting or continuation did not converge; the message says why."""
+
+
+@dataclass(frozen=True)
+class PeriodicOrbit:
+    """A periodic orbit and its Floquet stability.
+
+    Attributes
+    ----------
+    state0 : ndarray (4,)
+        A point of the orbit: for the smooth models ``(y, psi, dy/dt, dpsi/dt)``
+        [m, rad, m/s, rad/s] on the section ``dy/dt = 0``; for the Coulomb
+        model the normalised state ``(u_x, u_y, x, y)`` at a SLIP event.
+    period : float
+        [s] (smooth models) or normalised time (Coulomb model).
+    multipliers : ndarray (4,) complex
+        Floquet multipliers, the eigenvalues of :attr:`monodromy`, largest
+        modulus first.  One of them is the trivial 1 (the flow direction).
+    amplitude : float
+        Largest ``|y|`` on the orbit [m].
+    stable : bool
+        All multipliers but the trivial one inside the unit circle.
+    monodromy : ndarray (4, 4)
+        ``d phi_T / d state0`` from the variational equations.
+    closure : float
+        ``max_i |phi_T(state0)_i - state0_i| / scale_i`` at the solution, with
+        ``scale_i`` the largest ``|s_i|`` on the orbit.
+    iterations : int
+        Newton iterations taken.
+    model : str
+        ``"tanh"``, ``"linear"`` or ``"coulomb"``.
+    params : Wheelset or Normalized
+    t, s : ndarray
+        Samples of one period (times, states) for plotting.
+    """
+
+    state0: np.ndarray
+    period: float
+    multipliers: np.ndarray
+    amplitude: float
+    stable: bool
+    monodromy: np.ndarray
+    closure: float
+    iterations: int
+    model: str
+    params: Any
+    t: np.ndarray = field(repr=False)
+    s: np.ndarray = field(repr=False)
+
+    @property
+    def trivial_multiplier(self) -> complex:
+        """The multiplier nearest 1 (exactly 1 for an exact orbit)."""
+        return complex(self.multipliers[np.argmin(np.abs(self.multipliers - 1.0))])
+
+
+# ---- the smooth models ------------------------------------------------------
+
+_RTOL = 1e-11
+_ATOL = 1e-14
+
+
+def _flow(p: Wheelset, model: str, s0: np.ndarray, T: float, variational: int,
+          rtol: float = _RTOL, atol: float = _ATOL, max_steps: int = 10_000_000):
+    sT, phi, dv, steps, status = _core.creep_flow(p.values(), s0.tolist(), float(T),
+                                                 _MODEL_CODE[model], rtol, atol, max_steps,
+                                                 variational)
+    if status != _core.OK:
+        raise OrbitError(f"the flow failed (status {status}) at v = {p.v} m/s over T = {T} s")
+    return sT, phi, dv
+
+
+def _sample(p: Wheelset, model: str, s0: np.ndarray, T: float, n: int = 801):
+    from .simulate import simulate_creep
+
+    te = np.linspace(0.0, T, n)
+    tr = simulate_creep(p, s0, T, model=model, t_eval=te, rtol=_RTOL, atol=_ATOL,
+                        max_steps=10_000_000)
+    return tr.t, tr.s
+
+
+def _amplitude(t: np.ndarray, s: np.ndarray) -> float:
+    """Largest |y| of samples, refined by a parabola through the best three."""
+    a = np.abs(s[:, 0])
+    k = int(np.argmax(a))
+    best = float(a[k])
+    if 0 < k < len(a) - 1:
+        y0, y1, y2 = a[k - 1], a[k], a[k + 1]
+        den = y0 - 2 * y1 + y2
+        if den < 0:
+            best = max(best, float(y1 - 0.125 * (y2 - y0) ** 2 / den))
+    return best
+
+
+def _multipliers(M: np.ndarray) -> tuple[np.ndarray, bool]:
+    mu = np.linalg.eigvals(M)
+    mu = mu[np.argsort(-np.abs(mu), kind="stable")]
+    others = np.delete(mu, np.argmin(np.abs(mu - 1.0)))
+    return mu, bool(np.all(np.abs(others) < 1.0))
+
+
+def _first_section(p: Wheelset, model: str, s: np.ndarray, T_lin: float):
+    """From s, the first two maxima of y (dy/dt from + to -, y > 0) in a
+    simulation of a few linear periods: the state at the first and the time
+    between them, the guess for Newton."""
+    from .simulate import simulate_creep
+
+    per = 200
+    te = np.linspace(0.0, 4.0 * T_lin, 4 * per + 1)
+    tr = simulate_creep(p, s, te[-1], model=model, t_eval=te, rtol=1e-9, atol=1e-13,
+                        max_steps=10_000_000)
+    dy = tr.s[:, 2]
+    idx = np.nonzero((dy[:-1] > 0) & (dy[1:] <= 0) & (tr.s[:-1, 0] > 0))[0]
+    if len(idx) < 2:
+        raise OrbitError("no two lateral maxima within four linear periods of s_guess; "
+                         "give period= and a state on the section dy/dt = 0")
+    times = [te[i] + (te[i + 1] - te[i]) * dy[i] / (dy[i] - dy[i + 1]) for i in idx[:2]]
+    s_sec = _flow(p, model, s, times[0], 0, 1e-10, 1e-14)[0] if times[0] > 0 else s
+    return s_sec, times[1] - times[0]
+
+
+def _check_model_params(p: Any, model: Any) -> str:
+    if not isinstance(p, Wheelset):
+        raise TypeError(f"p must be a wheelset.Wheelset (or a Normalized for the Coulomb "
+                        f"model), got {type(p).__name__}")
+    return creep_model(model)
+
+
+def _state4(value: Any, name: str) -> np.ndarray:
+    s = as_float_array(value, name).astype(np.float64)
+    if s.shape != (4,):
+        raise ValueError(f"{name} must have shape (4,), got {s.shape}")
+    if not np.isfinite(s).all():
+        raise ValueError(f"{name} must be finite, got {s}")
+    return s
+
+
+def _positive(value: Any, name: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    value = float(value)
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be finite and positive, got {value!r}")
+    return value
+
+
+def _count(value: Any, name: str) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
+    if value < 1:
+        raise ValueError(f"{name} must be at least 1, got {value}")
+    return int(value)
+
+
+def _linear_period(p: Wheelset) -> float:
+    from .stability import linear_eigenvalues
+
+    lam = linear_eigenvalues(p, [p.v])[0]
+    w = float(np.max(np.abs(lam.imag)))
+    if not w > 0:
+        raise OrbitError(f"the linear model has no oscillatory mode at v = {p.v} m/s")
+    return 2.0 * math.pi / w
+
+
+def _newton_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, scale: np.ndarray,
+                   tol: float, max_iter: int):
+    """Newton on G(s0, T) = (phi_T(s0) - s0, dy0); returns s0, T, M, iterations."""
+    D = np.concatenate([scale, [T]])
+    for it in range(1, max_iter + 1):
+        sT, M, _ = _flow(p, model, s0, T, 1)
+        f_T = _core.creep_rhs_tanh(np.array(p.values()), sT) if model == "tanh" else \
+            _core.creep_rhs_linear(np.array(p.values()), sT)
+        G = np.concatenate([sT - s0, [s0[2]]])
+        A = np.zeros((5, 5))
+        A[:4, :4] = M - np.eye(4)
+        A[:4, 4] = f_T
+        A[4, 2] = 1.0
+        try:
+            dx = np.linalg.solve(A * D, -G) * D   # in scaled unknowns
+        except np.linalg.LinAlgError:
+            raise OrbitError("singular shooting system (an orbit with a multiplier 1 "
+                             "besides the trivial one, or the equilibrium)") from None
+        # damp steps that would more than halve or double the period
+        lim = 0.5 * T
+        if abs(dx[4]) > lim:
+            dx *= lim / abs(dx[4])
+        s0 = s0 + dx[:4]
+        T = T + dx[4]
+        if np.max(np.abs(s0) / scale) < 1e-8:
+            raise OrbitError("Newton converged to the equilibrium s = 0, not to an orbit")
+        if np.max(np.abs(dx[:4]) / scale) < tol and abs(dx[4]) < tol * T:
+            sT, M, _ = _flow(p, model, s0, T, 1)
+            return s0, T, M, sT, it
+    raise OrbitError(f"Newton did not converge in {max_iter} iterations")
+
+
+def _finish_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, M: np.ndarray,
+                   sT: np.ndarray, it: int) -> PeriodicOrbit:
+    t, s = _sample(p, model, s0, T)
+    scale = np.max(np.abs(s), axis=0)
+    closure = float(np.max(np.abs(sT - s0) / scale))
+    mu, stable = _multipliers(M)
+    return PeriodicOrbit(state0=s0, period=float(T), multipliers=mu,
+                         amplitude=_amplitude(t, s), stable=stable, monodromy=M,
+                         closure=closure, iterations=it, model=model, params=p, t=t, s=s)
+
+
+def periodic_orbit(p: Any, s_guess: Any, *, model: Optional[str] = None,
+                   period: Optional[float] = None, tol: float = 1e-10,
+                   max_iter: int = 30) -> PeriodicOrbit:
+    """A periodic orbit near a guess, by Newton shooting, with its Floquet multipliers.
+
+    Smooth creep models (``p`` a :class:`Wheelset`, ``model`` ``"tanh"``, the
+    default, or ``"linear"``): ``s_guess`` is a physical state ``(y, psi,
+    dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s] near the orbit.  Without
+    ``period`` [s] the guess is run for four periods of the linear model and
+    the first two maxima of ``y`` give the start on the section
+    ``dy/dt = 0`` and the period; with ``period``, ``s_guess`` is used as it
+    is.  Newton's method on eq (1)-(3)'s flow map, with the monodromy matrix
+    from the variational equations, stops when the update is below ``tol``
+    (relative to the orbit's size in each component, and to the period).
+
+    Coulomb model (``p`` a :class:`Normalized`; ``model`` must be omitted or
+    ``"coulomb"``): ``s_guess`` is a normalised state ``(u_x, u_y, x, y)``
+    from which the simulator reaches a slip-roll cycle; see
+    :func:`coulomb_orbit` for the method and ``period`` is not used.
+
+    Raises :class:`OrbitError` where Newton does not converge or ends on the
+    equilibrium.
+    """
+    if isinstance(p, Normalized):
+        if model not in (None, "coulomb"):
+            raise ValueError(f"model must be 'coulomb' (or omitted) with Normalized "
+                             f"parameters, got {model!r}")
+        from .coulomb_orbits import coulomb_orbit
+
+        return coulomb_orbit(p, s_guess, tol=tol, max_iter=max_iter)
+    model = _check_model_params(p, "tanh" if model is None else model)
+    s = _state4(s_guess, "s_guess")
+    tol = _positive(tol, "tol")
+    max_iter = _count(max_iter, "max_iter")
+    if period is None:
+        s0, T = _first_section(p, model, s, _linear_period(p))
+    else:
+        s0, T = s.copy(), _positive(period, "period")
+    t, samples = _sample(p, model, s0, T, 201)
+    scale = np.maximum(np.max(np.abs(samples), axis=0), 1e-12)
+    s0, T, M, sT, it = _newton_smooth(p, model, s0, T, scale, tol, max_iter)
+    return _finish_smooth(p, model, s0, T, M, sT, it)
+
+
+# ---- continuation in the speed ---------------------------------------------
+
+@dataclass(frozen=True)
+class OrbitBranch:
+    """A branch of periodic orbits against the speed, in the order along it.
+
+    Attributes
+    ----------
+    v : ndarray (n,)
+        Speed [m/s].
+    amplitude, period : ndarray (n,)
+        Largest ``|y|`` [m], period [s].
+    multipliers : ndarray (n, 4) complex
+        Floquet multipliers at each point, largest modulus first.
+    stable : ndarray (n,) of bool
+    states : ndarray (n, 4)
+        The start of each orbit on the section ``dy/dt = 0``.
+    fold_v, fold_amplitude : ndarray
+        The folds (turning points in ``v``), located to ``tol``.
+    linear_critical_speed : float
+        Where the linear model loses stability [m/s]
+        (:func:`wheelset.linear_critical_speed`): the Hopf point.
+    nonlinear_critical_speed : float
+        The lowest speed on the branch [m/s]: below it no hunting cycle of
+        this branch exists (the lowest fold, or the branch's end).
+    model : str
+    params : Wheelset
+        The parameters at the start (``v`` varies along the branch).
+    """
+
+    v: np.ndarray
+    amplitude: np.ndarray
+    period: np.ndarray
+    multipliers: np.ndarray
+    stable: np.ndarray
+    states: np.ndarray
+    fold_v: np.ndarray
+    fold_amplitude: np.ndarray
+    linear_critical_speed: float
+    nonlinear_critical_speed: float
+    model: str
+    params: Wheelset
+
+
+class _Continuation:
+    """Pseudo-arclength continuation of G(s0, T, v) = 0 in scaled unknowns."""
+
+    def __init__(self, p: Wheelset, model: str, scale: np.ndarray, tol: float):
+        self.p, self.model, self.tol = p, model, tol
+        self.D = scale   # scales of (s0 (4), T, v)
+
+    def system(self, X: np.ndarray):
+        """G and its Jacobian at the scaled point X."""
+        x = X * self.D
+        p = dataclasses.replace(self.p, v=float(x[5]))
+        s0, T = x[:4], x[4]
+        sT, M, dv = _flow(p, self.model, s0, T, 2)
+        f_T = (_core.creep_rhs_tanh if self.model == "tanh" else _core.creep_rhs_linear)(
+            np.array(p.values()), sT)
+        G = np.concatenate([sT - s0, [s0[2]]])
+        A = np.zeros((5, 6))
+        A[:4, :4] = M - np.eye(4)
+        A[:4, 4] = f_T
+        A[:4, 5] = dv
+        A[4, 2] = 1.0
+        return G, A * self.D, M, sT
+
+    @staticmethod
+    def tangent(A: np.ndarray, prev: Optional[np.ndarray]) -> np.ndarray:
+        if prev is None:
+            tau = np.linalg.svd(A)[2][-1]
+        else:
+            tau = np.linalg.solve(np.vstack([A, prev]), np.r_[np.zeros(5), 1.0])
+        return tau / np.linalg.norm(tau)
+
+    def correct(self, Y: np.ndarray, tau: np.ndarray, max_iter: int = 8):
+        """Newton on (G(X), tau . (X - Y)) = 0 from the predictor Y."""
+        X = Y.copy()
+        try:
+            for it in range(1, max_iter + 1):
+                G, A, M, sT = self.system(X)
+                H = np.concatenate([G, [tau @ (X - Y)]])
+                dX = np.linalg.solve(np.vstack([A, tau]), -H)
+                # a corrector that runs far from the predictor has lost the branch
+                if not np.all(np.isfinite(dX)) or np.max(np.abs(dX)) > 0.5:
+                    return None
+                X = X + dX
+                if np.max(np.abs(dX)) < self.tol:
+                    G, A, M, sT = self.system(X)
+                    return X, A, M, sT, it
+        except (OrbitError, ValueError, np.linalg.LinAlgError):
+            return None   # a speed <= 0 or a failed flow: a shorter step may do
+        return None
+
+
+def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optional[str] = None,
+                    step: float = 0.01, max_points: int = 400,
+                    tol: float = 1e-9) -> OrbitBranch:
+    """Pseudo-arclength continuation of a periodic orbit's branch in the speed.
+
+    From ``orbit`` (from :func:`periodic_orbit` at ``p.v``) the branch of
+    zeros of ``G(s0, T, v) = (phi_T(s0; v) - s0, dy0)`` is followed in both
+    directions through folds, with steps of ``step`` (in unknowns scaled by
+    the start orbit's size, its period and its speed; adapted to the Newton
+    iterations, at most 5 ``step``) until it leaves ``[min(speeds),
+    max(speeds)]`` [m/s], its amplitude falls below 1e-2 of the largest on
+    the branch or it passes through zero (it ends on the equilibrium at a
+    Hopf point), or ``max_points`` points per direction.
+    Each point's Floquet multipliers come from the variational equations.
+    Folds (sign changes of ``dv`` along the branch) are located by bisection
+    on the tangent's ``v`` component.
+
+    ``model`` defaults to the orbit's.  Raises :class:`OrbitError` if the
+    start does not converge.
+    """
+    if not isinstance(orbit, PeriodicOrbit):
+        raise TypeError(f"orbit must be a PeriodicOrbit, got {type(orbit).__name__}")
+    if orbit.model == "coulomb":
+        raise ValueError("continue_orbits follows the smooth models' orbits; for the "
+                         "Coulomb model see coulomb_orbit_family")
+    model = _check_model_params(p, orbit.model if model is None else model)
+    sp = as_float_array(speeds, "speeds").astype(np.float64).ravel()
+    if sp.size < 2 or not np.isfinite(sp).all() or not np.all(sp > 0):
+        raise ValueError("speeds must hold at least two finite positive speeds [m/s]")
+    v_lo, v_hi = float(sp.min()), float(sp.max())
+    if not (v_lo <= p.v <= v_hi):
+        raise ValueError(f"p.v = {p.v} m/s lies outside speeds [{v_lo}, {v_hi}]")
+    step = _positive(step, "step")
+    max_points = _count(max_points, "max_points")
+    tol = _positive(tol, "tol")
+
+    scale = np.concatenate([np.max(np.abs(orbit.s), axis=0), [orbit.period, p.v]])
+    cont = _Continuation(p, model, scale, tol)
+    X0 = np.concatenate([orbit.state0, [orbit.period, p.v]]) / scale
+    got = cont.correct(X0, np.r_[np.zeros(5), 1.0])   # v fixed: polish the start
+    if got is None:
+        raise OrbitError("the start orbit does not converge at fixed v")
+    X0, A0, M0, sT0, _ = got
+    tau0 = cont.tangent(A0, None)
+
+    def record(X, M):
+        x = X * scale
+        pv = dataclasses.replace(p, v=float(x[5]))
+        t, s = _sample(pv, model, x[:4], x[4], 401)
+        mu, stable = _multipliers(M)
+        return dict(v=x[5], amplitude=_amplitude(t, s), period=x[4], mu=mu, stable=stable,
+                    state=x[:4].copy())
+
+    start = record(X0, M0)
+    amp_max = start["amplitude"]
+    arms, folds = [], []
+    for sign in (-1.0, 1.0):
+        tau = sign * tau0 if tau0[5] != 0 else sign * tau0
+        X, A, pts, ds = X0, A0, [], step
+        for _ in range(max_points):
+            got = None
+            while ds >= 1e-6 * step:
+                got = cont.correct(X + ds * tau, tau)
+                if got is not None:
+                    break
+                ds *= 0.5
+            if got is None:
+                break
+            Xn, An, Mn, _, it = got
+            # through the Hopf point the branch comes back as its own mirror
+            # image (the start on the section then has y < 0): the end
+            if Xn[0] <= 0.0:
+                break
+            tau_n = cont.tangent(An, tau)
+            if tau_n[5] * tau[5] < 0:   # a fold between X and Xn
+                folds.append(_locate_fold(cont, X, tau, ds, scale))
+            X, A, tau = Xn, An, tau_n
+            pt = record(X, Mn)
+            if not (v_lo <= pt["v"] <= v_hi):
+                break
+            pts.append(pt)
+            amp_max = max(amp_max, pt["amplitude"])
+            if pt["amplitude"] < 1e-2 * amp_max:
+                break
+            ds = min(ds * (1.5 if it <= 3 else (1.0 if it <= 5 else 0.5)), 5 * step)
+        arms.append(pts)
+    points = arms[0][::-1] + [start] + arms[1]
+    from .stability import linear_critical_speed
+
+    fold_v = np.array([f[0] for f in folds])
+    fold_a = np.array([f[1] for f in folds])
+    v = np.array([q["v"] for q in points])
+    order = np.argsort(fold_v)
+    return OrbitBranch(
+        v=v, amplitude=np.array([q["amplitude"] for q in points]),
+        period=np.array([q["period"] for q in points]),
+        multipliers=np.array([q["mu"] for q in points]),
+        stable=np.array([q["stable"] for q in points]),
+        states=np.array([q["state"] for q in points]),
+        fold_v=fold_v[order], fold_amplitude=fold_a[order],
+        linear_critical_speed=float(linear_critical_speed(p)),
+        nonlinear_critical_speed=float(min(v.min(), fold_v.min() if len(fold_v) else np.inf)),
+        model=model, params=p)
+
+
+def _locate_fold(cont: _Continuation, X: np.ndarray, tau: np.ndarray, ds: float,
+                 scale: np.ndarray) -> tuple[float, float]:
+    """Bisection in the arclength step from X for the point where the
+    tangent's v component vanishes; returns (v, amplitude) there."""
+    lo, hi = 0.0, ds
+    best = None
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        got = cont.correct(X + mid * tau, tau)
+        if got is None:
+            break
+        Xm, Am, Mm, _, _ = got
+        tm = cont.tangent(Am, tau)
+        best = Xm
+        if tm[5] * tau[5] > 0:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo < 1e-6 * ds:
+            break
+    if best is None:
+        best = X
+    x = best * scale
+    pv = dataclasses.replace(cont.p, v=float(x[5]))
+    t, s = _sample(pv, cont.model, x[:4], x[4], 401)
+    return float(x[5]), _amplitude(t, s)
+
+
+__all__ = ["PeriodicOrbit", "OrbitBranch", "OrbitError", "periodic_orbit", "continue_orbits"]
