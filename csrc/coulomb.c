@@ -674,3 +674,84 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
     tr->status = WS_OK;
     return WS_OK;
 }
+
+/* ---- the variational equations of a slip phase ------------------------ */
+
+/* Eq (6) with its variational equations dPhi/dt = J Phi: y[0..3] the state,
+ * y[4 + 4 k + i] = Phi[i][k] (by columns). */
+static int slip_var_rhs(double t, const double *y, double *dy, void *ctx)
+{
+    (void)t;
+    const ws_normalized *q = (const ws_normalized *)ctx;
+    ws_slipping_rhs(q, y, dy);
+    const double r = ws__norm2(y[0], y[1]);
+    if (!(r > 0.0) || !isfinite(dy[0]) || !isfinite(dy[1])) return 1;
+    const double c = y[0] / r, s = y[1] / r, k = q->kappa, eta = q->eta;
+    const double wl = q->omega / q->lam, lw = q->lam * q->omega, w2 = q->omega * q->omega;
+    /* d(u/|u|)/du = (I - u u^T / |u|^2) / |u| */
+    const double jac[16] = {
+        -eta * k * s * s / r, wl + eta * k * c * s / r, -(q->alpha_x * q->alpha_x - w2), 0.0,
+        -lw + k * c * s / r, -k * c * c / r, 0.0, -(q->alpha_y * q->alpha_y - w2),
+        1.0, 0.0, 0.0, -wl,
+        0.0, 1.0, lw, 0.0};
+    for (int col = 0; col < 4; col++) {
+        const double *x = y + 4 + 4 * col;
+        for (int i = 0; i < 4; i++)
+            dy[4 + 4 * col + i] = jac[4 * i] * x[0] + jac[4 * i + 1] * x[1] +
+                                  jac[4 * i + 2] * x[2] + jac[4 * i + 3] * x[3];
+    }
+    return 0;
+}
+
+int ws_slip_variational(const ws_normalized *q, const double z1[4], double t_max,
+                        double u_stop, const ws_sim_options *opt, double z2[4], double phi[16],
+                        double *elapsed, size_t *steps)
+{
+    *elapsed = 0.0;
+    *steps = 0;
+    if (ws_normalized_check(q, NULL) != WS_OK) return WS_EPARAM;
+    if (!(isfinite(z1[0]) && isfinite(z1[1]) && isfinite(z1[2]) && isfinite(z1[3])) ||
+        !(t_max > 0.0) || !isfinite(t_max) || !(u_stop >= 0.0) ||
+        !(ws__norm2(z1[0], z1[1]) > u_stop))
+        return WS_EARG;
+    enum { N = 20 };
+    double y[N] = {0.0}, k1[N], err;
+    memcpy(y, z1, 4 * sizeof(double));
+    for (int i = 0; i < 4; i++) y[4 + 4 * i + i] = 1.0;
+    double t = 0.0;
+    int status = WS_OK;
+    if (slip_var_rhs(t, y, k1, (void *)q)) {
+        status = WS_EDOMAIN;
+    } else {
+        double h = ws__rk_initial_h(slip_var_rhs, (void *)q, N, t, y, k1, opt->rtol, opt->atol,
+                                    t_max);
+        ws__rk_step st;
+        while (t < t_max) {
+            if (h > t_max - t) h = t_max - t;
+            if (!(h > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
+                status = WS_ESTEP;
+                break;
+            }
+            if (++*steps > opt->max_steps) {
+                status = WS_EMAXSTEPS;
+                break;
+            }
+            const int rc = ws__dopri5_try(slip_var_rhs, (void *)q, N, t, y, k1, h, opt->rtol,
+                                          opt->atol, &st, &err);
+            if (rc != WS_OK || err > 1.0) {
+                h = (rc != WS_OK) ? 0.25 * h : ws__rk_next_h(h, err);
+                continue;
+            }
+            t = (h >= t_max - t) ? t_max : t + h;
+            memcpy(y, st.y1, sizeof y);
+            memcpy(k1, st.k[6], sizeof k1);
+            if (ws__norm2(y[0], y[1]) <= u_stop) break;
+            h = ws__rk_next_h(h, err);
+        }
+    }
+    *elapsed = t;
+    memcpy(z2, y, 4 * sizeof(double));
+    for (int i = 0; i < 4; i++)
+        for (int k = 0; k < 4; k++) phi[4 * i + k] = y[4 + 4 * k + i];
+    return status;
+}

@@ -717,10 +717,48 @@ fail:
     return NULL;
 }
 
+/*
+ * slip_variational(q, z1, t_max, u_stop, rtol, atol, max_steps)
+ * -> (z2, phi (4, 4), elapsed, steps, status); see ws_slip_variational.
+ */
+static PyObject *py_slip_variational(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *qobj = NULL, *z1obj = NULL, *z2 = NULL, *phi = NULL;
+    double qv[WS_NNORM], z1[4], t_max, u_stop, zo[4], m[16], elapsed;
+    unsigned long long max_steps;
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    if (!PyArg_ParseTuple(args, "OOddddK", &qobj, &z1obj, &t_max, &u_stop, &opt.rtol, &opt.atol,
+                          &max_steps))
+        return NULL;
+    opt.max_steps = (size_t)max_steps;
+    if (parse_vector(qobj, qv, WS_NNORM, "slip_variational: q") < 0 ||
+        parse_vector(z1obj, z1, 4, "slip_variational: z1") < 0)
+        return NULL;
+    ws_normalized q;
+    ws_normalized_load(&q, (const char *)qv, (ptrdiff_t)sizeof(double));
+    size_t steps = 0;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_slip_variational(&q, z1, t_max, u_stop, &opt, zo, m, &elapsed, &steps);
+    Py_END_ALLOW_THREADS
+    if (raise_status(status, "slip_variational") < 0) return NULL;
+    if (!(z2 = copy_doubles(zo, 4, 0))) return NULL;
+    if (!(phi = copy_doubles(m, 4, 4))) {
+        Py_DECREF(z2);
+        return NULL;
+    }
+    return Py_BuildValue("NNdKi", z2, phi, elapsed, (unsigned long long)steps, status);
+}
+
 static PyMethodDef core_methods[] = {
     {"creep_flow", py_creep_flow, METH_VARARGS,
      "creep_flow(p, s0, T, model, rtol, atol, max_steps, variational) -> "
      "(sT, phi, dsdv, steps, status); the flow map and its derivatives (wheelset.orbits)."},
+    {"slip_variational", py_slip_variational, METH_VARARGS,
+     "slip_variational(q, z1, t_max, u_stop, rtol, atol, max_steps) -> "
+     "(z2, phi, elapsed, steps, status); eq (6) with its variational equations."},
     {"simulate_creep", py_simulate_creep, METH_VARARGS,
      "simulate_creep(p, s0, t_end, t_eval, model, rtol, atol, max_steps) -> "
      "(t, s, steps, status, fail_t); see wheelset.simulate_creep."},

@@ -235,6 +235,16 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
                 const double *t_eval, size_t n_eval, const ws_sim_options *opt,
                 ws_trajectory *tr);
 
+/* Eq (6) and its variational equations from z1 (off Sigma) until the creep
+ * speed falls to u_stop (checked at the step ends; the step that gets there
+ * ends the run) or the time t_max passes, by Dormand-Prince 5(4) with opt's
+ * tolerances: z2, the elapsed time, and phi = d z2 / d z1 (row-major 4 x 4)
+ * at fixed time.  For the monodromy of slip-roll cycles.  Returns the
+ * status. */
+int ws_slip_variational(const ws_normalized *q, const double z1[4], double t_max,
+                        double u_stop, const ws_sim_options *opt, double z2[4], double phi[16],
+                        double *elapsed, size_t *steps);
+
 /* ---- smooth creep models (creep.c) ------------------------------------ */
 
 /* The Jacobian d(ds/dt)/ds of ws_creep_rhs, row-major 4 x 4, analytic.

@@ -114,7 +114,7 @@ static inline void ws__creep_rhs(const ws__creep_coef *c, const double s[4], dou
 
 /* ---- Runge-Kutta (rk.c) ---------------------------------------------- */
 
-enum { WS_RK_NMAX = 4 };
+enum { WS_RK_NMAX = 20 };   /* the state (4) and a variational matrix (16) */
 
 /* A vector field: returns 0, or nonzero where it cannot be evaluated. */
 typedef int (*ws__rhs_fn)(double t, const double *y, double *dy, void *ctx);

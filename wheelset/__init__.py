@@ -13,6 +13,7 @@ from .simulate import (Batch, CreepTrajectory, EventKind, Mode, SimulationError,
                        coulomb_limit, simulate, simulate_creep, simulate_many)
 from .stability import creep_jacobian, linear_critical_speed, linear_eigenvalues
 from .orbits import OrbitBranch, OrbitError, PeriodicOrbit, continue_orbits, periodic_orbit
+from .coulomb_orbits import CoulombFamily, coulomb_orbit_family, stick_level_map
 from . import study
 
 __version__ = "0.1.0"
@@ -27,5 +28,6 @@ __all__ = [
     "Batch", "simulate_many", "CreepTrajectory", "simulate_creep", "coulomb_limit",
     "creep_jacobian", "linear_eigenvalues", "linear_critical_speed",
     "PeriodicOrbit", "OrbitBranch", "OrbitError", "periodic_orbit", "continue_orbits",
+    "CoulombFamily", "coulomb_orbit_family", "stick_level_map",
     "study",
 ]

@@ -47,7 +47,7 @@ class PeriodicOrbit:
     state0 : ndarray (4,)
         A point of the orbit: for the smooth models ``(y, psi, dy/dt, dpsi/dt)``
         [m, rad, m/s, rad/s] on the section ``dy/dt = 0``; for the Coulomb
-        model the normalised state ``(u_x, u_y, x, y)`` at a SLIP event.
+        model the normalised state ``(0, 0, x, y)`` at a STICK event.
     period : float
         [s] (smooth models) or normalised time (Coulomb model).
     multipliers : ndarray (4,) complex
@@ -258,8 +258,10 @@ def periodic_orbit(p: Any, s_guess: Any, *, model: Optional[str] = None,
 
     Coulomb model (``p`` a :class:`Normalized`; ``model`` must be omitted or
     ``"coulomb"``): ``s_guess`` is a normalised state ``(u_x, u_y, x, y)``
-    from which the simulator reaches a slip-roll cycle; see
-    :func:`coulomb_orbit` for the method and ``period`` is not used.
+    near a slip-roll cycle (or inside the rolling set, for a rolling orbit);
+    see :func:`wheelset.coulomb_orbits.coulomb_orbit` for the method (the
+    multipliers from the slipping phases' variational equations and the
+    saltation at STICK and SLIP); ``period`` is not used.
 
     Raises :class:`OrbitError` where Newton does not converge or ends on the
     equilibrium.
