@@ -12,7 +12,8 @@ from .fields import creep_forces, creep_rhs, rolling_rhs, slipping_rhs, to_norma
 from .simulate import (Batch, CreepTrajectory, EventKind, Mode, SimulationError, Trajectory,
                        coulomb_limit, simulate, simulate_creep, simulate_many)
 from .stability import creep_jacobian, linear_critical_speed, linear_eigenvalues
-from .orbits import OrbitBranch, OrbitError, PeriodicOrbit, continue_orbits, periodic_orbit
+from .orbits import (OrbitBranch, OrbitError, PeriodicOrbit, continue_orbits, hunting_branch,
+                     periodic_orbit)
 from .coulomb_orbits import CoulombFamily, coulomb_orbit_family, stick_level_map
 from . import study
 
@@ -28,6 +29,7 @@ __all__ = [
     "Batch", "simulate_many", "CreepTrajectory", "simulate_creep", "coulomb_limit",
     "creep_jacobian", "linear_eigenvalues", "linear_critical_speed",
     "PeriodicOrbit", "OrbitBranch", "OrbitError", "periodic_orbit", "continue_orbits",
+    "hunting_branch",
     "CoulombFamily", "coulomb_orbit_family", "stick_level_map",
     "study",
 ]

@@ -46,6 +46,13 @@ from .simulate import EventKind, Mode, SimulationError, simulate
 
 _RTOL, _ATOL = 1e-11, 1e-13
 
+#: A regime-1 parameter set with stable slip-roll cycles for omega above about
+#: 4.7 rad/s (found by scanning the stick-level map of random parameter sets;
+#: the default wheelset has none, see :func:`stick_level_map`).
+EXAMPLE = Normalized(omega=6.648449201807155, lam=3.47694032254505, eta=1.5314835439222663,
+                     alpha_x=9.793708086673702, alpha_y=1.4913015955221907,
+                     kappa=0.40022546257124236)
+
 
 def _scale(q: Normalized) -> float:
     """The velocity scale of the simulator's layer (kappa / max rate)."""
@@ -207,8 +214,12 @@ def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30
     for it in range(1, max_iter + 1):
         trc, ev = _cycle(q, B, 2, horizon)
         if ev is None:
+            a_max = float(amplitude_limits(q)[2])
+            why = (f" (at or below A_max = {a_max:.6g} m: it rolls for ever; near the "
+                   "grazing orbit at A_max the return map's derivative tends to 1 and the "
+                   "levels creep towards it)") if lev <= a_max * (1 + 1e-9) else ""
             raise OrbitError(f"from the stick level {lev:.6g} m the cycle does not come "
-                             "back to the rolling set twice")
+                             f"back to the rolling set twice{why}")
         sticks = ev[ev["kind"] == EventKind.STICK]
         B2 = np.array([sticks["x"][-1], sticks["y"][-1]])
         lev2 = _level(q, *B2)
@@ -368,4 +379,5 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
     return CoulombFamily(omega=om, stable=stable, found=found, **cols)
 
 
-__all__ = ["coulomb_orbit", "coulomb_orbit_family", "CoulombFamily", "stick_level_map"]
+__all__ = ["EXAMPLE", "coulomb_orbit", "coulomb_orbit_family", "CoulombFamily",
+           "stick_level_map"]

@@ -391,7 +391,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     zeros of ``G(s0, T, v) = (phi_T(s0; v) - s0, dy0)`` is followed in both
     directions through folds, with steps of ``step`` (in unknowns scaled by
     the start orbit's size, its period and its speed; adapted to the Newton
-    iterations, at most 5 ``step``) until it leaves ``[min(speeds),
+    iterations, at most 2 ``step``) until it leaves ``[min(speeds),
     max(speeds)]`` [m/s], its amplitude falls below 1e-2 of the largest on
     the branch or it passes through zero (it ends on the equilibrium at a
     Hopf point), or ``max_points`` points per direction.
@@ -466,7 +466,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
             amp_max = max(amp_max, pt["amplitude"])
             if pt["amplitude"] < 1e-2 * amp_max:
                 break
-            ds = min(ds * (1.5 if it <= 3 else (1.0 if it <= 5 else 0.5)), 5 * step)
+            ds = min(ds * (1.5 if it <= 3 else (1.0 if it <= 5 else 0.5)), 2 * step)
         arms.append(pts)
     points = arms[0][::-1] + [start] + arms[1]
     from .stability import linear_critical_speed
@@ -515,4 +515,34 @@ def _locate_fold(cont: _Continuation, X: np.ndarray, tau: np.ndarray, ds: float,
     return float(x[5]), _amplitude(t, s)
 
 
-__all__ = ["PeriodicOrbit", "OrbitBranch", "OrbitError", "periodic_orbit", "continue_orbits"]
+def hunting_branch(p: Any, speeds: Any = None, *, model: str = "tanh",
+                   step: float = 0.01) -> OrbitBranch:
+    """The hunting branch of a wheelset: the limit cycle found just above the
+    linear critical speed and continued in speed.
+
+    The cycle is found by a simulation at ``1.06 v_crit`` from a 1 mm
+    disturbance, settled for 40 s, then polished by :func:`periodic_orbit`
+    and continued by :func:`continue_orbits` over ``speeds`` (default
+    ``[0.85, 1.25] v_crit``) [m/s].  Raises :class:`OrbitError` if the
+    disturbance dies out there (no cycle above ``v_crit``) or the linear
+    model is stable at all speeds.
+    """
+    from .simulate import simulate_creep
+    from .stability import linear_critical_speed
+
+    model = _check_model_params(p, model)
+    v_crit = linear_critical_speed(p)
+    if not math.isfinite(v_crit):
+        raise OrbitError("the linear model is stable at all speeds: no hunting branch")
+    sp = [0.85 * v_crit, 1.25 * v_crit] if speeds is None else speeds
+    v0 = 1.06 * v_crit
+    p0 = dataclasses.replace(p, v=v0)
+    tr = simulate_creep(p0, [1e-3, 0.0, 0.0, 0.0], 40.0, model=model, max_steps=10_000_000)
+    if not np.max(np.abs(tr.s[-100:, 0])) > 1e-4:
+        raise OrbitError(f"a disturbance dies out at 1.06 v_crit = {v0:.4g} m/s: no cycle")
+    orbit = periodic_orbit(p0, tr.s[-1], model=model)
+    return continue_orbits(p0, orbit, sp, model=model, step=step)
+
+
+__all__ = ["PeriodicOrbit", "OrbitBranch", "OrbitError", "periodic_orbit", "continue_orbits",
+           "hunting_branch"]

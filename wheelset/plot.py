@@ -565,3 +565,103 @@ def figure_creep(p: Optional[Wheelset] = None) -> Any:
     creep_force_curves(p, axes[0])
     stability(p, axes[1])
     return fig
+
+
+def bifurcation(branch: Any, ax: Any = None) -> Any:
+    """The hunting bifurcation diagram: amplitude of the periodic orbits
+    (largest ``|y|`` [mm]) against speed [m/s], stable branches solid,
+    unstable dashed, folds marked, with the equilibrium (stable below the
+    linear critical speed, unstable above) and both critical speeds."""
+    ax = _axes(ax)
+    v, a, st = branch.v, branch.amplitude * MM, branch.stable
+    v_c = branch.linear_critical_speed
+    lo, hi = float(min(v.min(), v_c)), float(max(v.max(), v_c))
+    pad = 0.05 * (hi - lo)
+    # the equilibrium
+    ax.plot([lo - pad, v_c], [0, 0], "-", color=COLORS["rolling"], lw=2)
+    ax.plot([v_c, hi + pad], [0, 0], "--", color=COLORS["rolling"], lw=1.2)
+    # the branch in runs of equal stability, joined at the changes
+    start = 0
+    for k in range(1, len(v) + 1):
+        if k == len(v) or st[k] != st[start]:
+            end = min(k + 1, len(v))
+            ax.plot(v[start:end], a[start:end], "-" if st[start] else "--",
+                    color=COLORS["ellipse"] if st[start] else COLORS["exit"], lw=2)
+            start = k
+    # close the unstable arm onto the Hopf point
+    i_small = int(np.argmin(a))
+    ax.plot([v[i_small], v_c], [a[i_small], 0.0], "--", color=COLORS["exit"], lw=2)
+    ax.plot([], [], "-", color=COLORS["ellipse"], lw=2, label="stable cycles")
+    ax.plot([], [], "--", color=COLORS["exit"], lw=2, label="unstable cycles")
+    ax.plot(v_c, 0.0, "o", color=COLORS["speed"], ms=7, zorder=5,
+            label=f"linear critical speed (Hopf) {v_c:.3f} m/s")
+    for fv, fa in zip(branch.fold_v, branch.fold_amplitude):
+        ax.plot(fv, fa * MM, "s", color=COLORS["A_2"], ms=7, zorder=5,
+                label=f"fold: nonlinear critical speed {fv:.3f} m/s")
+        ax.axvline(fv, color=COLORS["A_2"], lw=0.8, ls=":")
+    ax.axvline(v_c, color=COLORS["speed"], lw=0.8, ls=":")
+    ax.set_xlim(lo - pad, hi + pad)
+    ax.set_xlabel("speed v [m/s]")
+    ax.set_ylabel("amplitude max |y| [mm]")
+    ax.set_title(f"hunting: periodic orbits of the {branch.model} creep model", fontsize=10)
+    ax.legend(fontsize=8, loc="center right")
+    return ax
+
+
+def figure_bifurcation(branch: Any) -> Any:
+    """The bifurcation diagram with an inset-like zoom on the fold and Hopf point."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12.0, 4.6), constrained_layout=True)
+    bifurcation(branch, axes[0])
+    bifurcation(branch, axes[1])
+    v_c = branch.linear_critical_speed
+    lo = min(branch.fold_v.min() if len(branch.fold_v) else v_c, v_c)
+    w = max(v_c - lo, 0.2)
+    axes[1].set_xlim(lo - 0.4 * w, v_c + 0.6 * w)
+    axes[1].get_legend().remove()
+    axes[1].set_title("zoom: the subcritical range, fold to Hopf point", fontsize=10)
+    return fig
+
+
+def coulomb_cycles(family: Any, level_maps: Sequence[tuple[float, np.ndarray, float]],
+                   ) -> Any:
+    """What the Coulomb model has for periodic orbits.
+
+    Left: a family of slip-roll cycles against omega (``family`` from
+    :func:`wheelset.coulomb_orbit_family`): amplitude over ``A_max`` and the
+    nontrivial Floquet multiplier.  Right: the stick-level return map of the
+    default wheelset at several speeds, ``(P(l) - l) / A_max`` against
+    ``l / A_max`` (``level_maps`` holds ``(v, map, A_max)``): no zero above
+    ``A_max``, i.e. no slip-roll cycle there.
+    """
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12.0, 4.6), constrained_layout=True)
+    ax = axes[0]
+    f = family.found
+    ax.plot(family.omega[f], family.amplitude[f] / family.a_max[f], "o-",
+            color=COLORS["ellipse"], label="amplitude / A_max (stable cycles)")
+    ax.set_xlabel(r"$\omega$ [rad/s]")
+    ax.set_ylabel("cycle amplitude max |y| / A_max [-]")
+    ax2 = ax.twinx()
+    ax2.semilogy(family.omega[f], np.abs(family.mu[f]), "s--", color=COLORS["exit"],
+                 label="nontrivial multiplier |mu|")
+    ax2.set_ylabel("|mu| [-]")
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13),
+              ncol=2)
+    ax.set_title("slip-roll cycles of a regime-1 parameter set (not the default)",
+                 fontsize=10)
+    ax = axes[1]
+    for v, m, a_max in level_maps:
+        ok = np.isfinite(m[:, 1])
+        ax.plot(m[ok, 0] / a_max, (m[ok, 1] - m[ok, 0]) / a_max, "o-", ms=3,
+                label=f"v = {v:g} m/s")
+    ax.axhline(0.0, color="0.4", lw=0.8)
+    ax.set_xlabel("stick level l / A_max [-]")
+    ax.set_ylabel("(P(l) - l) / A_max [-]")
+    ax.set_title("default wheelset: return map of the stick levels", fontsize=10)
+    ax.legend(fontsize=8)
+    return fig

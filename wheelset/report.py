@@ -120,7 +120,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     print_table(s, stream)
 
     files = []
-    n_stages = 5 + (len(speeds) if len(speeds) > 1 else 2)
+    n_stages = 7 + (len(speeds) if len(speeds) > 1 else 2)
     stage = [0]
 
     def step(what: str) -> None:
@@ -178,6 +178,62 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
                  ", ".join(f"x{f:g}: {e * 1e3:.3g} mm"
                            for f, e in zip(limit["factor"], limit["error"])) + "\n")
     save(plot.coulomb_limit(limit).figure, "coulomb_limit.png")
+
+    # periodic orbits: the hunting branch of the tanh model, and what the
+    # Coulomb model has
+    step("periodic orbits: the hunting branch (tanh model)")
+    from .orbits import hunting_branch
+
+    br = hunting_branch(p)
+    i60 = int(np.argmax(br.amplitude))
+    s["hunting"] = {
+        "model": br.model,
+        "linear_critical_speed": br.linear_critical_speed,
+        "nonlinear_critical_speed": br.nonlinear_critical_speed,
+        "fold_v": br.fold_v.tolist(), "fold_amplitude": br.fold_amplitude.tolist(),
+        "points": int(len(br.v)),
+        "largest_cycle": {"v": float(br.v[i60]), "amplitude": float(br.amplitude[i60]),
+                          "period": float(br.period[i60]),
+                          "multipliers_abs": np.abs(br.multipliers[i60]).tolist()},
+    }
+    stream.write(f"  hunting (tanh model): Hopf at {br.linear_critical_speed:.5g} m/s, "
+                 f"subcritical; fold at {', '.join(f'{v:.5g}' for v in br.fold_v)} m/s "
+                 f"(amplitude {', '.join(f'{a * 1e3:.4g}' for a in br.fold_amplitude)} mm): "
+                 f"nonlinear critical speed {br.nonlinear_critical_speed:.5g} m/s\n")
+    save(plot.figure_bifurcation(br), "hunting_bifurcation.png")
+
+    step("periodic orbits of the Coulomb model")
+    from .coulomb_orbits import EXAMPLE, coulomb_orbit_family, stick_level_map
+
+    maps = []
+    for v in (40.0, 45.0, 50.0, 60.0, 80.0):
+        qv = dataclasses.replace(p, v=v).normalized()
+        a_max = float(analysis.amplitude_limits(qv)[2])
+        maps.append((v, stick_level_map(qv, a_max * np.linspace(1.002, 1.3, 16)), a_max))
+    a_ex = float(analysis.amplitude_limits(EXAMPLE)[2])
+    fam = coulomb_orbit_family(EXAMPLE, np.linspace(4.0, 9.5, 23), [0.0, 0.0, 0.0, 1.5 * a_ex])
+    crossings = []
+    for v, m, a_max in maps:
+        d = m[:, 1] - m[:, 0]
+        ok = np.isfinite(d)
+        crossings.append(bool(np.any(np.diff(np.sign(d[ok])) != 0)))
+    s["coulomb_orbits"] = {
+        "default_wheelset": [{"v": v, "levels_over_A_max": (m[:, 0] / a).tolist(),
+                              "next_over_A_max": (m[:, 1] / a).tolist(),
+                              "fixed_point_between_samples": c}
+                             for (v, m, a), c in zip(maps, crossings)],
+        "example": {"normalized": dataclasses.asdict(EXAMPLE),
+                    "omega": fam.omega[fam.found].tolist(),
+                    "amplitude_over_A_max": (fam.amplitude / fam.a_max)[fam.found].tolist(),
+                    "mu": fam.mu[fam.found].tolist(), "trivial": fam.trivial[fam.found].tolist(),
+                    "closure": fam.closure[fam.found].tolist()},
+    }
+    stream.write("  Coulomb model, default wheelset: stick-level map sign change (a cycle) "
+                 f"at {[v for (v, _, _), c in zip(maps, crossings) if c] or 'no speed'}; "
+                 f"example set: {int(fam.found.sum())} stable slip-roll cycles for omega in "
+                 f"[{fam.omega[fam.found].min():.3g}, {fam.omega[fam.found].max():.3g}] rad/s, "
+                 f"max closure {np.nanmax(fam.closure):.2g}\n")
+    save(plot.coulomb_cycles(fam, maps), "coulomb_cycles.png")
 
     s["files"] = files
     with open(os.path.join(out, "summary.json"), "w") as fh:
