@@ -1,7 +1,8 @@
 /*
  * fuzz_core.c -- libFuzzer target for the C core's entry points.
  *
- * The input is read as doubles.  Its first byte picks the entry point and
+ * The input is read as doubles.  Its first byte picks the entry point (the
+ * low two bits, and for 0 the bits 0x40 and 0x20) and
  * whether the parameters are taken raw (any bits: NaN, inf, negative, huge)
  * or folded into a physical range, so that both the refusal paths and the
  * numerics are exercised.  Every call must return, leave its outputs in
@@ -152,13 +153,99 @@ static void fuzz_simulate(reader *r, int raw)
     ws_trajectory_free(&tr);
 }
 
+/* Physical parameters: raw bits, or each folded to a factor 0.1 .. 10 of a
+ * typical wheelset's value (speed 1 .. 100 m/s). */
+static void read_p(reader *r, int raw, ws_wheelset *p)
+{
+    static const double typical[WS_NPHYS] = {1420.0, 751.0, 0.7465, 0.43, 0.1, 1e6, 1e6,
+                                             21000.0, 1e7, 9.4e6, 30.0};
+    double v[WS_NPHYS];
+    for (int i = 0; i < WS_NPHYS; i++) {
+        v[i] = next_double(r);
+        if (!raw) v[i] = typical[i] * pow(10.0, fold(v[i], -1.0, 1.0));
+    }
+    if (!raw) v[WS_P_V] = fold(v[WS_P_V], 1.0, 100.0);
+    ws_wheelset_load(p, (const char *)v, (ptrdiff_t)sizeof(double));
+}
+
+static void fuzz_creep(reader *r, int raw)
+{
+    ws_wheelset p;
+    read_p(r, raw, &p);
+    double s0[4];
+    static const double size[4] = {0.01, 0.005, 0.1, 0.05};
+    for (int i = 0; i < 4; i++) {
+        s0[i] = next_double(r);
+        if (!raw) s0[i] = fold(s0[i], -1.0, 1.0) * size[i];
+    }
+    double T = next_double(r);
+    if (!raw) T = fold(T, 0.0, 0.5);
+    const ws_creep_model model = (r->size & 1) ? WS_CREEP_TANH : WS_CREEP_LINEAR;
+    double sT[4], phi[16], dv[4];
+    size_t steps = 0;
+    int st = ws_creep_flow(&p, model, s0, T, 1e-8, 1e-12, 3000, sT, phi, dv, &steps);
+    CHECK(st == WS_OK || st == WS_EPARAM || st == WS_EARG || st == WS_ESTEP ||
+          st == WS_EMAXSTEPS);
+    CHECK(steps <= 3001);
+    if (st == WS_OK)
+        for (int i = 0; i < 4; i++) CHECK(isfinite(sT[i]) && isfinite(dv[i]));
+    double te[5];
+    for (int i = 0; i < 5; i++) te[i] = isfinite(T) && T > 0.0 ? T * i / 4.0 : 0.0;
+    ws_creep_trajectory tr;
+    st = ws_simulate_creep(&p, model, s0, T, te, 5, 1e-8, 1e-12, 3000, &tr);
+    CHECK(st == tr.status);
+    CHECK(st == WS_OK || st == WS_EPARAM || st == WS_EARG || st == WS_ESTEP ||
+          st == WS_EMAXSTEPS || st == WS_ENOMEM);
+    if (st == WS_OK) {
+        CHECK(tr.n == 5);
+        for (size_t i = 0; i < 4 * tr.n; i++) CHECK(isfinite(tr.s[i]));
+    }
+    ws_creep_trajectory_free(&tr);
+}
+
+static void fuzz_slip_variational(reader *r, int raw)
+{
+    ws_normalized q;
+    read_q(r, raw, &q);
+    double z1[4];
+    for (int i = 0; i < 4; i++) {
+        z1[i] = next_double(r);
+        if (!raw) z1[i] = fold(z1[i], -2.0, 2.0);
+    }
+    double t_max = next_double(r), u_stop = next_double(r);
+    if (!raw) {
+        t_max = fold(t_max, 0.0, 3.0);
+        u_stop = fold(u_stop, 0.0, 0.5);
+    }
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.max_steps = 20000;
+    double z2[4], phi[16], elapsed;
+    size_t steps = 0;
+    const int st = ws_slip_variational(&q, z1, t_max, u_stop, &opt, z2, phi, &elapsed, &steps);
+    CHECK(st == WS_OK || st == WS_EPARAM || st == WS_EARG || st == WS_ESTEP ||
+          st == WS_EMAXSTEPS || st == WS_EDOMAIN);
+    CHECK(steps <= opt.max_steps + 1);
+    if (st == WS_OK) {
+        CHECK(elapsed >= 0.0 && elapsed <= t_max);
+        CHECK(elapsed == t_max || hypot(z2[0], z2[1]) <= u_stop);
+        for (int i = 0; i < 16; i++) CHECK(isfinite(phi[i]));
+    }
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size < 1) return 0;
     reader r = {data, size, 1};
     const int raw = data[0] & 0x80;
     switch (data[0] % 4) {
-    case 0: fuzz_params(&r); break;
+    case 0:
+        /* bit 0x40 of a parameter input selects the smooth-creep integrator
+         * or the slip phase's variational equations instead */
+        if (!(data[0] & 0x40)) fuzz_params(&r);
+        else if (data[0] & 0x20) fuzz_creep(&r, raw);
+        else fuzz_slip_variational(&r, raw);
+        break;
     case 1: fuzz_closed_forms(&r, raw); break;
     case 2: fuzz_directions(&r, raw); break;
     default: fuzz_simulate(&r, raw); break;

@@ -183,6 +183,77 @@ static void test_simulate(void)
     ws_trajectory_free(&tf);
 }
 
+/* The flow map's derivatives (ws_creep_flow) against central differences,
+ * d f / d v against a difference in v, and the slip phase's variational
+ * equations against differences of the flow. */
+static void test_variational(void)
+{
+    ws_wheelset p = default_wheelset();
+    p.v = 60.0;
+    const double s0[4] = {0.1, 0.005, 0.0, 0.1}, T = 0.1;
+    double sT[4], phi[16], dv[4];
+    size_t steps;
+    CHECK(ws_creep_flow(&p, WS_CREEP_TANH, s0, T, 1e-10, 1e-14, 100000, sT, phi, dv, &steps) ==
+              WS_OK, "creep_flow");
+    const double size[4] = {0.1, 0.005, 1.0, 0.1};
+    for (int k = 0; k < 4; k++) {
+        double a[4], b[4], sp[4], sm[4];
+        memcpy(sp, s0, sizeof sp);
+        memcpy(sm, s0, sizeof sm);
+        const double h = 1e-5 * size[k];
+        sp[k] += h;
+        sm[k] -= h;
+        CHECK(ws_creep_flow(&p, WS_CREEP_TANH, sp, T, 1e-11, 1e-15, 100000, a, NULL, NULL,
+                            &steps) == WS_OK, "flow +");
+        CHECK(ws_creep_flow(&p, WS_CREEP_TANH, sm, T, 1e-11, 1e-15, 100000, b, NULL, NULL,
+                            &steps) == WS_OK, "flow -");
+        for (int i = 0; i < 4; i++) {
+            const double fd = (a[i] - b[i]) / (2.0 * h);
+            CHECK(fabs(fd - phi[4 * i + k]) <= 1e-5 * (fabs(phi[4 * i + k]) + size[i] / size[k]),
+                  "monodromy [%d][%d]: %g vs %g", i, k, phi[4 * i + k], fd);
+        }
+    }
+    double a[4], b[4];
+    ws_wheelset pp = p, pm = p;
+    pp.v += 1e-4;
+    pm.v -= 1e-4;
+    CHECK(ws_creep_flow(&pp, WS_CREEP_TANH, s0, T, 1e-11, 1e-15, 100000, a, NULL, NULL, &steps) ==
+              WS_OK && ws_creep_flow(&pm, WS_CREEP_TANH, s0, T, 1e-11, 1e-15, 100000, b, NULL,
+                                     NULL, &steps) == WS_OK, "flow in v");
+    for (int i = 0; i < 4; i++)
+        CHECK(fabs((a[i] - b[i]) / 2e-4 - dv[i]) <= 1e-5 * (fabs(dv[i]) + size[i] / 60.0),
+              "d sT / dv [%d]", i);
+    CHECK(ws_creep_flow(&p, WS_CREEP_COULOMB, s0, T, 1e-10, 1e-14, 100, sT, phi, dv, &steps) ==
+              WS_EARG, "no flow for the Coulomb law");
+    CHECK(ws_creep_flow(&p, WS_CREEP_TANH, s0, T, 1e-10, 1e-14, 100, sT, NULL, dv, &steps) ==
+              WS_EARG, "dsdv needs phi");
+
+    /* eq (6) with its variational equations over a short slip */
+    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0};
+    const double z1[4] = {0.5, 0.3, 0.0, 0.96};
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    double z2[4], m[16], elapsed;
+    CHECK(ws_slip_variational(&q, z1, 0.2, 0.0, &opt, z2, m, &elapsed, &steps) == WS_OK &&
+              elapsed == 0.2, "slip_variational");
+    for (int k = 0; k < 4; k++) {
+        double zp[4], zm[4], ap[4], am[4], mm[16], e2;
+        memcpy(zp, z1, sizeof zp);
+        memcpy(zm, z1, sizeof zm);
+        zp[k] += 1e-6;
+        zm[k] -= 1e-6;
+        CHECK(ws_slip_variational(&q, zp, 0.2, 0.0, &opt, ap, mm, &e2, &steps) == WS_OK &&
+                  ws_slip_variational(&q, zm, 0.2, 0.0, &opt, am, mm, &e2, &steps) == WS_OK,
+              "slip_variational +-");
+        for (int i = 0; i < 4; i++)
+            CHECK(fabs((ap[i] - am[i]) / 2e-6 - m[4 * i + k]) <= 1e-6 * (1.0 + fabs(m[4 * i + k])),
+                  "slip monodromy [%d][%d]", i, k);
+    }
+    const double on_sigma[4] = {0.0, 0.0, 0.1, 0.2};
+    CHECK(ws_slip_variational(&q, on_sigma, 1.0, 0.0, &opt, z2, m, &elapsed, &steps) == WS_EARG,
+          "a start on Sigma is refused");
+}
+
 /* Regressions found by fuzzing (csrc/fuzz). */
 static void test_fuzz_regressions(void)
 {
@@ -218,6 +289,7 @@ int main(void)
     test_rolling_exit();
     test_fields();
     test_simulate();
+    test_variational();
     test_fuzz_regressions();
     if (failures) {
         printf("%d failed\n", failures);
