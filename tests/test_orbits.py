@@ -76,6 +76,13 @@ def test_multipliers_against_a_finite_difference_monodromy(orbit60):
     assert np.all(np.abs(others) < 1)
 
 
+def test_rough_guesses():
+    """A state near, not on, the cycle: found after the transient."""
+    for v, guess in ((60.0, [0.1, 0, 0, 0]), (65.0, [0.01, 0, 0, 0])):
+        o = ws.periodic_orbit(at(v), guess)
+        assert o.stable and 0.13 < o.amplitude < 0.14 and o.closure < 1e-9
+
+
 def test_guess_with_period_and_failures(orbit60):
     o = orbit60
     p = o.params
@@ -166,8 +173,10 @@ def test_continuation_arguments(orbit60):
         ws.continue_orbits(p, orbit60, [60])
     with pytest.raises(ValueError, match="speeds"):
         ws.continue_orbits(p, orbit60, [50, np.inf])
-    with pytest.raises(ValueError, match="outside"):
-        ws.continue_orbits(p, orbit60, [61, 70])
+    # speeds that do not hold p.v: the interval is widened to include it
+    part = ws.continue_orbits(p, orbit60, [62, 64], max_points=30)
+    assert part.v.min() <= 60.0 + 1e-9 and part.v.max() <= 64.0
+    assert part.folds.shape == (len(part.fold_v), 2)
     with pytest.raises(ValueError, match="step"):
         ws.continue_orbits(p, orbit60, [50, 70], step=0)
     with pytest.raises(TypeError, match="max_points"):

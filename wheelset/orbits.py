@@ -135,22 +135,24 @@ def _multipliers(M: np.ndarray) -> tuple[np.ndarray, bool]:
     return mu, bool(np.all(np.abs(others) < 1.0))
 
 
-def _first_section(p: Wheelset, model: str, s: np.ndarray, T_lin: float):
-    """From s, the first two maxima of y (dy/dt from + to -, y > 0) in a
-    simulation of a few linear periods: the state at the first and the time
-    between them, the guess for Newton."""
+def _section_guess(p: Wheelset, model: str, s: np.ndarray, T_lin: float, periods: int,
+                   last: bool):
+    """From s, two successive maxima of y (dy/dt from + to -, y > 0) in a
+    simulation of ``periods`` linear periods, the first two or (``last``) the
+    last two: the state at the first of them and the time between them."""
     from .simulate import simulate_creep
 
     per = 200
-    te = np.linspace(0.0, 4.0 * T_lin, 4 * per + 1)
+    te = np.linspace(0.0, periods * T_lin, periods * per + 1)
     tr = simulate_creep(p, s, te[-1], model=model, t_eval=te, rtol=1e-9, atol=1e-13,
                         max_steps=10_000_000)
     dy = tr.s[:, 2]
     idx = np.nonzero((dy[:-1] > 0) & (dy[1:] <= 0) & (tr.s[:-1, 0] > 0))[0]
     if len(idx) < 2:
-        raise OrbitError("no two lateral maxima within four linear periods of s_guess; "
-                         "give period= and a state on the section dy/dt = 0")
-    times = [te[i] + (te[i + 1] - te[i]) * dy[i] / (dy[i] - dy[i + 1]) for i in idx[:2]]
+        raise OrbitError(f"no two lateral maxima within {periods} linear periods of "
+                         "s_guess; give period= and a state on the section dy/dt = 0")
+    pick = idx[-2:] if last else idx[:2]
+    times = [te[i] + (te[i + 1] - te[i]) * dy[i] / (dy[i] - dy[i + 1]) for i in pick]
     s_sec = _flow(p, model, s, times[0], 0, 1e-10, 1e-14)[0] if times[0] > 0 else s
     return s_sec, times[1] - times[0]
 
@@ -251,8 +253,9 @@ def periodic_orbit(p: Any, s_guess: Any, *, model: Optional[str] = None,
     dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s] near the orbit.  Without
     ``period`` [s] the guess is run for four periods of the linear model and
     the first two maxima of ``y`` give the start on the section
-    ``dy/dt = 0`` and the period; with ``period``, ``s_guess`` is used as it
-    is.  Newton's method on eq (1)-(3)'s flow map, with the monodromy matrix
+    ``dy/dt = 0`` and the period (if Newton fails from there, the last two
+    maxima of forty periods, where a transient towards a stable orbit has
+    settled); with ``period``, ``s_guess`` is used as it is.  Newton's method on eq (1)-(3)'s flow map, with the monodromy matrix
     from the variational equations, stops when the update is below ``tol``
     (relative to the orbit's size in each component, and to the period).
 
@@ -277,14 +280,26 @@ def periodic_orbit(p: Any, s_guess: Any, *, model: Optional[str] = None,
     s = _state4(s_guess, "s_guess")
     tol = _positive(tol, "tol")
     max_iter = _count(max_iter, "max_iter")
-    if period is None:
-        s0, T = _first_section(p, model, s, _linear_period(p))
+    if period is not None:
+        starts = [lambda: (s.copy(), _positive(period, "period"))]
     else:
-        s0, T = s.copy(), _positive(period, "period")
-    t, samples = _sample(p, model, s0, T, 201)
-    scale = np.maximum(np.max(np.abs(samples), axis=0), 1e-12)
-    s0, T, M, sT, it = _newton_smooth(p, model, s0, T, scale, tol, max_iter)
-    return _finish_smooth(p, model, s0, T, M, sT, it)
+        T_lin = _linear_period(p)
+        # near the guess first (an unstable orbit drifts away); then, for a
+        # rough guess of a stable orbit, after the transient has settled
+        starts = [lambda: _section_guess(p, model, s, T_lin, 4, last=False),
+                  lambda: _section_guess(p, model, s, T_lin, 40, last=True)]
+    error: Optional[OrbitError] = None
+    for start in starts:
+        try:
+            s0, T = start()
+            t, samples = _sample(p, model, s0, T, 201)
+            scale = np.maximum(np.max(np.abs(samples), axis=0), 1e-12)
+            s0, T, M, sT, it = _newton_smooth(p, model, s0, T, scale, tol, max_iter)
+            return _finish_smooth(p, model, s0, T, M, sT, it)
+        except OrbitError as exc:
+            error = exc
+    assert error is not None
+    raise error
 
 
 # ---- continuation in the speed ---------------------------------------------
@@ -329,6 +344,11 @@ class OrbitBranch:
     nonlinear_critical_speed: float
     model: str
     params: Wheelset
+
+    @property
+    def folds(self) -> np.ndarray:
+        """The folds as an ``(n, 2)`` array of (speed [m/s], amplitude [m])."""
+        return np.column_stack([self.fold_v, self.fold_amplitude])
 
 
 class _Continuation:
@@ -392,7 +412,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     directions through folds, with steps of ``step`` (in unknowns scaled by
     the start orbit's size, its period and its speed; adapted to the Newton
     iterations, at most 2 ``step``) until it leaves ``[min(speeds),
-    max(speeds)]`` [m/s], its amplitude falls below 1e-2 of the largest on
+    max(speeds)]`` [m/s] (widened to include ``p.v``), its amplitude falls below 1e-2 of the largest on
     the branch or it passes through zero (it ends on the equilibrium at a
     Hopf point), or ``max_points`` points per direction.
     Each point's Floquet multipliers come from the variational equations.
@@ -411,9 +431,8 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     sp = as_float_array(speeds, "speeds").astype(np.float64).ravel()
     if sp.size < 2 or not np.isfinite(sp).all() or not np.all(sp > 0):
         raise ValueError("speeds must hold at least two finite positive speeds [m/s]")
-    v_lo, v_hi = float(sp.min()), float(sp.max())
-    if not (v_lo <= p.v <= v_hi):
-        raise ValueError(f"p.v = {p.v} m/s lies outside speeds [{v_lo}, {v_hi}]")
+    # the interval of speeds to cover, taken to include the start's
+    v_lo, v_hi = min(float(sp.min()), p.v), max(float(sp.max()), p.v)
     step = _positive(step, "step")
     max_points = _count(max_points, "max_points")
     tol = _positive(tol, "tol")
