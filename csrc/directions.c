@@ -22,6 +22,7 @@
  * solved in closed form.  The angle is then polished by a Newton step on
  * eq (10) itself.
  */
+#include <fenv.h>
 #include <float.h>
 #include <math.h>
 
@@ -57,12 +58,42 @@ static double h_of(const sigma_point *pt, unit_dir f)
     return ws__uphidot_cs(pt->P, pt->Q, pt->k, f.c, f.s);
 }
 
-/* An angle from atan2, in (-pi, pi], moved to [0, 2 pi). */
-static double wrap_angle(double phi)
+/* atan(i / 8), i = 0 .. 8, correctly rounded (from a 60-digit series). */
+static const double atan_eighths[9] = {
+    0.0, 0.12435499454676144, 0.24497866312686414, 0.35877067027057225,
+    0.4636476090008061, 0.5585993153435624, 0.6435011087932844, 0.7188299996216245,
+    0.7853981633974483};
+
+#define WS_PI 3.14159265358979323846
+#define WS_HALF_PI 1.57079632679489661923
+
+/* atan(w) for |w| <= 1/16 by its Taylor series to w^13 (the next term is
+ * below 4e-18 |w|). */
+#define WS_ATAN_SERIES(w, w2)                                                  \
+    ((w) + (w) * (w2) * (-1.0 / 3.0 + (w2) * (1.0 / 5.0 + (w2) * (-1.0 / 7.0 +  \
+     (w2) * (1.0 / 9.0 + (w2) * (-1.0 / 11.0 + (w2) * (1.0 / 13.0)))))))
+
+/* The angle of the unit vector (c, s) in [0, 2 pi), to about an ulp: the
+ * octant by comparisons, then atan(z), z = min/max in [0, 1], as
+ * atan(i/8) + atan(w) with w = (z - i/8) / (1 + z i/8), |w| <= 1/16.
+ * (ws_limit_directions_block does the same operations on vectors.) */
+static inline double angle_of(double c, double s)
 {
-    double w = (phi < 0.0) ? phi + WS_TWO_PI : phi + 0.0;   /* + 0.0: no -0 */
-    return (w >= WS_TWO_PI) ? 0.0 : w;
+    const double ax = fabs(c), ay = fabs(s);
+    const int swap = ay > ax;
+    const double num = swap ? ax : ay, den = swap ? ay : ax;
+    const double z = num / den;
+    if (!(z <= 1.0)) return NAN;   /* not a direction: NaN or zero components */
+    const int i = (int)(z * 8.0 + 0.5);
+    const double ci = 0.125 * i;
+    const double w = (num - ci * den) / (den + ci * num), w2 = w * w;
+    double th = atan_eighths[i] + WS_ATAN_SERIES(w, w2);
+    th = swap ? WS_HALF_PI - th : th;
+    th = (c < 0.0) ? WS_PI - th : th;
+    th = (s < 0.0) ? WS_TWO_PI - th : th;
+    return (th >= WS_TWO_PI) ? 0.0 : th + 0.0;   /* + 0.0: no -0 */
 }
+
 
 /* Newton steps on eq (10) in the angle, applied as rotations of (c, s);
  * each is kept only if it makes the residual smaller. */
@@ -262,7 +293,10 @@ static unit_dir branch_dir(const sigma_point *sc, const branch *br)
 static double pole_guess(double A, double B, double t0)
 {
     const double bt = B / t0;
-    return fabs(A) / sqrt(WS_MAX((1.0 - bt) * (1.0 + bt), DBL_EPSILON));
+    /* |bt| >= 1 gives the floor anyway; not squaring it avoids an overflow
+     * (and its flag) for a huge bt */
+    const double d = fabs(bt) < 1.0 ? (1.0 - bt) * (1.0 + bt) : 0.0;
+    return fabs(A) / sqrt(WS_MAX(d, DBL_EPSILON));
 }
 
 /* The outer branch nearest the pole whose component is A (see the top). */
@@ -343,27 +377,23 @@ static int generic_roots(const sigma_point *pt, unit_dir *dirs)
     return n;
 }
 
-int ws_limit_directions(const ws_normalized *q, double x, double y,
-                        ws_directions *out)
+/* From the n unit vectors of the roots at pt: the angles, sorted, with
+ * udot* and the derivative of uphidot* at each. */
+static void finish_sorted(const ws_normalized *q, const sigma_point *pt, unit_dir *dirs,
+                          double *phis, int n, ws_directions *out);
+
+static void finish(const ws_normalized *q, const sigma_point *pt, unit_dir *dirs, int n,
+                   ws_directions *out)
 {
-    const sigma_point pt = make_point(q, x, y);
-    unit_dir dirs[4];
     double phis[4];
-    int n = 0;
-    for (int i = 0; i < 4; i++) {
-        out->phi[i] = NAN;
-        out->udot[i] = NAN;
-        out->dphi[i] = NAN;
-    }
-    out->count = 0;
-    if (ws_normalized_check(q, NULL) != WS_OK) return WS_EPARAM;
-    if (!(isfinite(pt.P) && isfinite(pt.Q) && isfinite(pt.k))) return WS_EARG;
-    if (pt.P == 0.0 && pt.Q == 0.0 && pt.k == 0.0) return WS_OK; /* all invariant */
-    /* decided on the scaled point, where a tiny P or Q may have become 0 */
-    const sigma_point sc = scaled(&pt);
-    if (sc.P == 0.0 || sc.Q == 0.0) n = special_roots(&sc, dirs);
-    else n = generic_roots(&sc, dirs);
-    for (int i = 0; i < n; i++) phis[i] = wrap_angle(atan2(dirs[i].s, dirs[i].c));
+    for (int i = 0; i < n; i++) phis[i] = angle_of(dirs[i].c, dirs[i].s);
+    finish_sorted(q, pt, dirs, phis, n, out);
+}
+
+/* finish with the angles phis of dirs given */
+static void finish_sorted(const ws_normalized *q, const sigma_point *pt, unit_dir *dirs,
+                          double *phis, int n, ws_directions *out)
+{
     /* insertion sort by angle, carrying the unit vectors along */
     for (int i = 1; i < n; i++) {
         const double key = phis[i];
@@ -379,11 +409,366 @@ int ws_limit_directions(const ws_normalized *q, double x, double y,
     }
     for (int i = 0; i < n; i++) {
         out->phi[i] = phis[i];
-        out->udot[i] = ws__udot_cs(q, pt.P, pt.Q, dirs[i].c, dirs[i].s);
-        out->dphi[i] = ws__duphidot_cs(pt.P, pt.Q, pt.k, dirs[i].c, dirs[i].s);
+        out->udot[i] = ws__udot_cs(q, pt->P, pt->Q, dirs[i].c, dirs[i].s);
+        out->dphi[i] = ws__duphidot_cs(pt->P, pt->Q, pt->k, dirs[i].c, dirs[i].s);
     }
     out->count = n;
+}
+
+static void clear(ws_directions *out)
+{
+    for (int i = 0; i < 4; i++) {
+        out->phi[i] = NAN;
+        out->udot[i] = NAN;
+        out->dphi[i] = NAN;
+    }
+    out->count = 0;
+}
+
+int ws_limit_directions(const ws_normalized *q, double x, double y,
+                        ws_directions *out)
+{
+    const sigma_point pt = make_point(q, x, y);
+    unit_dir dirs[4];
+    int n = 0;
+    clear(out);
+    if (ws_normalized_check(q, NULL) != WS_OK) return WS_EPARAM;
+    if (!(isfinite(pt.P) && isfinite(pt.Q) && isfinite(pt.k))) return WS_EARG;
+    if (pt.P == 0.0 && pt.Q == 0.0 && pt.k == 0.0) return WS_OK; /* all invariant */
+    /* decided on the scaled point, where a tiny P or Q may have become 0 */
+    const sigma_point sc = scaled(&pt);
+    if (sc.P == 0.0 || sc.Q == 0.0) n = special_roots(&sc, dirs);
+    else n = generic_roots(&sc, dirs);
+    finish(q, &pt, dirs, n, out);
     return WS_OK;
+}
+
+/* ---- four points at a time --------------------------------------------
+ * The same iterations as above, on four points side by side in vectors
+ * (GCC's vector extensions; AVX2 where the CPU has it).  Every lane does
+ * exactly the scalar code's operations in the scalar code's order, so the
+ * results are bit for bit those of ws_limit_directions; points off the
+ * generic path (P or Q zero, eta = 1, magnitudes that need rescaling, a
+ * root that needs the angle polish) are handed to the scalar code. */
+
+#define WS_W WS_DIR_BLOCK   /* lanes */
+typedef double v4d __attribute__((vector_size(8 * WS_W)));
+typedef long long v4l __attribute__((vector_size(8 * WS_W)));
+
+/* Element-wise helpers, as macros: functions taking 32-byte vectors by
+ * value draw GCC's ABI note where AVX is not enabled. */
+#define VSPLAT(a) ((v4d){0.0} + (a))
+#define VSEL(m, a, b) ((v4d)(((v4l)(a) & (m)) | ((v4l)(b) & ~(m))))
+#define VABS(a) ((v4d)((v4l)(a) & ((v4l){0} + 0x7fffffffffffffffLL)))
+#define VMAX(a, b) VSEL((a) > (b), (a), (b))   /* WS_MAX */
+/* whether no lane of the mask is set */
+static inline int vnone(const v4l *m)
+{
+    long long r = 0;
+    for (int i = 0; i < WS_W; i++) r |= (*m)[i];
+    return r == 0;
+}
+
+/* whether every lane of the mask is set */
+static inline int vall(const v4l *m)
+{
+    long long r = -1;
+    for (int i = 0; i < WS_W; i++) r &= (*m)[i];
+    return r != 0;
+}
+
+static inline void vsqrt(v4d *r, const v4d *a)
+{
+    for (int i = 0; i < WS_W; i++) (*r)[i] = sqrt((*a)[i]);
+}
+
+/* (lo > 0) ? sqrt(lo) sqrt(hi) : (lo + hi) / 2, the bisection of lane_step */
+static inline void vbisect(v4d *r, const v4d *lo, const v4d *hi)
+{
+    v4d a, b;
+    vsqrt(&a, lo);
+    vsqrt(&b, hi);
+    *r = VSEL(*lo > VSPLAT(0.0), a * b, VSPLAT(0.5) * (*lo + *hi));
+}
+
+typedef struct {
+    v4d a, b2, lo, hi, s;
+    v4l done;
+} root_lane4;
+
+static inline void lane4_init(root_lane4 *L, const v4d *A, const v4d *B, const v4d *lo,
+                              const v4d *hi, const v4d *s, const v4l *skip)
+{
+    L->a = VABS(*A);
+    L->b2 = *B * *B;
+    L->lo = *lo;
+    L->hi = *hi;
+    const v4l empty = ~(*hi > *lo);
+    L->done = empty | *skip;
+    const v4l out = ~((*s >= *lo) & (*s <= *hi));
+    v4d mid = *s;
+    if (!vnone(&out)) vbisect(&mid, lo, hi);
+    L->s = VSEL(empty, *lo, VSEL(out, mid, *s));
+}
+
+/* lane_step on the lanes not yet done */
+static inline void lane4_step(root_lane4 *L, double K, int middle)
+{
+    const v4l active = ~L->done;
+    const v4d s = L->s, a = L->a, b2 = L->b2, dt = VSPLAT(middle ? -1.0 : 1.0);
+    const v4d t = middle ? VSPLAT(K) - s : s + VSPLAT(K);
+    const v4d e = (s - a) * (s + a);
+    const v4d et2 = e * t * t, bs2 = b2 * s * s;
+    const v4d g = et2 - bs2;
+    const v4d g1 = VSPLAT(2.0) * (s * t * t + dt * e * t - b2 * s);
+    const v4l conv = VABS(g) <= VSPLAT(4.0 * DBL_EPSILON) * (VABS(et2) + bs2 + VABS(g1) * s);
+    const v4l act = active & ~conv;
+    const v4l up = g > VSPLAT(0.0);
+    const v4d hi = VSEL(act & up, s, L->hi), lo = VSEL(act & ~up, s, L->lo);
+    const v4d g2 = VSPLAT(2.0) * (t * t + VSPLAT(4.0) * dt * s * t + e - b2);
+    const v4d sn = s - VSPLAT(2.0) * g * g1 / (VSPLAT(2.0) * g1 * g1 - g * g2);
+    const v4d step = VABS(sn - s);
+    const v4l inside = (sn > lo) & (sn < hi);
+    const v4l done_a = (step <= VSPLAT(4.0 * DBL_EPSILON) * s) |
+                       ((step <= VSPLAT(1e-7) * s) &
+                        (VABS(g * g2) <= VSPLAT(1e-3) * g1 * g1) & inside);
+    /* the bisection only where some lane needs it: it costs two roots */
+    v4d sb = sn;
+    const v4l need = act & ~done_a & ~inside;
+    if (!vnone(&need)) {
+        v4d mid;
+        vbisect(&mid, &lo, &hi);
+        sb = VSEL(inside, sn, mid);
+    }
+    const v4l done_b = hi - lo <= VSPLAT(4.0 * DBL_EPSILON) * hi;
+    L->hi = hi;
+    L->lo = lo;
+    L->s = VSEL(act, VSEL(done_a, sn, sb), s);
+    L->done = L->done | (active & conv) | (act & (done_a | done_b));
+}
+
+static inline void solve_pair4(root_lane4 *L0, root_lane4 *L1, double K, int middle)
+{
+    for (int it = 0; it < 100; it++) {
+        const v4l both = L0->done & L1->done;
+        if (vall(&both)) break;
+        if (!vall(&L0->done)) lane4_step(L0, K, middle);
+        if (!vall(&L1->done)) lane4_step(L1, K, middle);
+    }
+}
+
+/* pole_guess on vectors */
+static inline void vpole_guess(v4d *r, const v4d *A, const v4d *B, const v4d *t0)
+{
+    const v4d bt = *B / *t0;
+    const v4d d = VSEL(VABS(bt) < VSPLAT(1.0), (VSPLAT(1.0) - bt) * (VSPLAT(1.0) + bt),
+                       VSPLAT(0.0));
+    const v4d m = VMAX(d, VSPLAT(DBL_EPSILON));
+    v4d root;
+    vsqrt(&root, &m);
+    *r = VABS(*A) / root;
+}
+
+/* angle_of on four unit vectors, the same operations lane by lane */
+static inline void vangle(v4d *out, const v4d *c, const v4d *s)
+{
+    const v4d ax = VABS(*c), ay = VABS(*s);
+    const v4l swap = ay > ax;
+    const v4d num = VSEL(swap, ax, ay), den = VSEL(swap, ay, ax);
+    const v4d z = num / den;
+    const v4l bad = ~(z <= VSPLAT(1.0));
+    v4d ci, T;
+    for (int l = 0; l < WS_W; l++) {
+        const int i = bad[l] ? 0 : (int)(z[l] * 8.0 + 0.5);
+        ci[l] = 0.125 * i;
+        T[l] = atan_eighths[i];
+    }
+    const v4d w = (num - ci * den) / (den + ci * num), w2 = w * w;
+    v4d th = T + WS_ATAN_SERIES(w, w2);
+    th = VSEL(swap, VSPLAT(WS_HALF_PI) - th, th);
+    th = VSEL(*c < VSPLAT(0.0), VSPLAT(WS_PI) - th, th);
+    th = VSEL(*s < VSPLAT(0.0), VSPLAT(WS_TWO_PI) - th, th);
+    th = VSEL(th >= VSPLAT(WS_TWO_PI), VSPLAT(0.0), th + VSPLAT(0.0));
+    *out = VSEL(bad, VSPLAT(NAN), th);
+}
+
+/* branch_dir on four lanes: the unit vectors (c, s); lanes that need
+ * unit()'s rescaling or the angle polish are flagged in *redo. */
+static inline void vbranch_dir(v4d *c, v4d *sn, v4l *redo, const v4d *P, const v4d *Q,
+                               double k, int near_is_a, int middle, double sA, double sB,
+                               const v4d *s)
+{
+    const double K = fabs(k);
+    const v4d A = near_is_a ? *P : *Q, B = near_is_a ? *Q : *P;
+    const v4d t = middle ? VSPLAT(K) - *s : *s + VSPLAT(K);
+    const v4d fA = VSPLAT(sA) * A / *s, fB = VSPLAT(sB) * B / t;
+    const v4d fx = near_is_a ? fA : fB, fy = near_is_a ? fB : fA;
+    const v4d n2 = fx * fx + fy * fy;
+    const v4l scale = ~((n2 > VSPLAT(1e-300)) & (n2 < VSPLAT(1e300)));
+    v4d root;
+    vsqrt(&root, &n2);
+    const v4d inv = VSEL(VABS(n2 - VSPLAT(1.0)) < VSPLAT(1e-6), VSPLAT(1.5) - VSPLAT(0.5) * n2,
+                         VSPLAT(1.0) / root);
+    *c = fx * inv;
+    *sn = fy * inv;
+    const v4d h = *Q * *c - *P * *sn + VSPLAT(k) * *sn * *c;
+    *redo = scale | (VABS(h) > VSPLAT(16.0 * DBL_EPSILON) * (VABS(*P) + VABS(*Q) + VSPLAT(K)));
+}
+
+/* branch_dir for lane i of a solved vector branch */
+static unit_dir branch4_dir(const sigma_point *sc, int near_is_a, int middle, double sA,
+                            double sB, double s)
+{
+    branch br;
+    br.near_is_a = near_is_a;
+    br.middle = middle;
+    br.sA = sA;
+    br.sB = sB;
+    br.lane.s = s;
+    return branch_dir(sc, &br);
+}
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void ws_limit_directions_block(const ws_normalized *q, const double x[WS_DIR_BLOCK],
+                               const double y[WS_DIR_BLOCK], ws_directions out[WS_DIR_BLOCK])
+{
+    sigma_point pt[WS_W];
+    int generic[WS_W], any_generic = 0;
+    const int q_ok = ws_normalized_check(q, NULL) == WS_OK;
+    for (int i = 0; i < WS_W; i++) {
+        pt[i] = make_point(q, x[i], y[i]);
+        /* the generic path of ws_limit_directions without rescaling; the
+         * finiteness first, so that no comparison meets a NaN (it would
+         * raise the invalid flag, which the scalar code does not) */
+        generic[i] = q_ok && isfinite(pt[i].P) && isfinite(pt[i].Q) && isfinite(pt[i].k);
+        if (generic[i]) {
+            const double m = WS_MAX(WS_MAX(fabs(pt[i].P), fabs(pt[i].Q)), fabs(pt[i].k));
+            generic[i] = m > 1e-60 && m < 1e60 && pt[i].P != 0.0 && pt[i].Q != 0.0 &&
+                         pt[i].k != 0.0;
+        }
+        any_generic |= generic[i];
+    }
+    if (!any_generic) {
+        for (int i = 0; i < WS_W; i++) (void)ws_limit_directions(q, x[i], y[i], &out[i]);
+        return;
+    }
+    /* The lanes compute both sides of every select, and finished or unused
+     * lanes go on computing: the floating-point flags they raise (0/0, say)
+     * are not the scalar code's.  The caller's flags are put back after the
+     * vector part; the scalar calls below raise their own. */
+    fexcept_t flags;
+    (void)fegetexceptflag(&flags, FE_ALL_EXCEPT);
+    const double k = pt[0].k, K = fabs(k);
+    const int min_is_a = k < 0.0;
+    v4d P, Q;
+    v4l skip;
+    for (int i = 0; i < WS_W; i++) {
+        /* non-generic lanes compute on a harmless stand-in and are ignored */
+        P[i] = generic[i] ? pt[i].P : 1.0;
+        Q[i] = generic[i] ? pt[i].Q : 1.0;
+        skip[i] = generic[i] ? 0 : -1;
+    }
+    /* the outer roots: right (near pole -a when a < b) and left */
+    root_lane4 L[2];
+    for (int b = 0; b < 2; b++) {
+        const int near_is_a = b == 0 ? min_is_a : !min_is_a;
+        const v4d A = near_is_a ? P : Q, B = near_is_a ? Q : P;
+        const v4d r2 = A * A + B * B;
+        v4d r, s0, s1;
+        vsqrt(&r, &r2);
+        const v4d lo = VMAX(VABS(A), r - VSPLAT(K)), hi = r;
+        const v4d t0 = r + VSPLAT(K);
+        vpole_guess(&s0, &A, &B, &t0);
+        const v4d t1 = s0 + VSPLAT(K);
+        vpole_guess(&s1, &A, &B, &t1);
+        lane4_init(&L[b], &A, &B, &lo, &hi, &s1, &skip);
+    }
+    solve_pair4(&L[0], &L[1], K, 0);
+    unit_dir dirs[WS_W][4];
+    v4d phi[4];   /* root r of lane i: dirs[i][r], phi[r][i] */
+    int n[WS_W] = {0};
+    static const double signs[4][2] = {{1.0, 1.0}, {-1.0, -1.0}, {-1.0, 1.0}, {1.0, -1.0}};
+    for (int b = 0; b < 2; b++) {
+        const int near_is_a = b == 0 ? min_is_a : !min_is_a;
+        v4d c, sn;
+        v4l redo;
+        vbranch_dir(&c, &sn, &redo, &P, &Q, k, near_is_a, 0, signs[b][0], signs[b][1], &L[b].s);
+        for (int i = 0; i < WS_W; i++) {
+            if (!generic[i]) continue;
+            if (redo[i]) {
+                dirs[i][b] = branch4_dir(&pt[i], near_is_a, 0, signs[b][0], signs[b][1],
+                                         L[b].s[i]);
+                c[i] = dirs[i][b].c;
+                sn[i] = dirs[i][b].s;
+            } else {
+                dirs[i][b].c = c[i];
+                dirs[i][b].s = sn[i];
+            }
+            n[i]++;
+        }
+        vangle(&phi[b], &c, &sn);
+    }
+    /* the middle roots, exactly inside the astroid */
+    v4l mid;
+    int any_mid = 0;
+    v4d lo0, hi0, lo1, hi1;
+    const v4d Amin = min_is_a ? P : Q, Amax = min_is_a ? Q : P;
+    for (int i = 0; i < WS_W; i++) {
+        const double u = fabs(P[i]) / K, w = fabs(Q[i]) / K;
+        const double m = u * u + w * w - 1.0;
+        const int in = generic[i] && !(u >= 1.0 || w >= 1.0) &&
+                       m * m * m + 27.0 * u * u * w * w < 0.0;
+        mid[i] = in ? -1 : 0;
+        any_mid |= in;
+        const double rho = in ? cbrt(fabs(Amax[i]) / fabs(Amin[i])) : 1.0, rho2 = rho * rho;
+        lo0[i] = fabs(Amin[i]);
+        hi0[i] = K / (1.0 + rho2);
+        lo1[i] = fabs(Amax[i]);
+        hi1[i] = K / (1.0 + 1.0 / rho2);
+    }
+    if (any_mid) {
+        const v4d vK = VSPLAT(K);
+        v4d g0, g1;
+        vpole_guess(&g0, &Amin, &Amax, &vK);
+        vpole_guess(&g1, &Amax, &Amin, &vK);
+        const v4l outside = ~mid;
+        lane4_init(&L[0], &Amin, &Amax, &lo0, &hi0, &g0, &outside);
+        lane4_init(&L[1], &Amax, &Amin, &lo1, &hi1, &g1, &outside);
+        solve_pair4(&L[0], &L[1], K, 1);
+        for (int b = 0; b < 2; b++) {
+            const int near_is_a = b == 0 ? min_is_a : !min_is_a;
+            v4d c, sn;
+            v4l redo;
+            vbranch_dir(&c, &sn, &redo, &P, &Q, k, near_is_a, 1, signs[2 + b][0],
+                        signs[2 + b][1], &L[b].s);
+            for (int i = 0; i < WS_W; i++) {
+                if (!mid[i]) continue;
+                if (redo[i]) {
+                    dirs[i][2 + b] = branch4_dir(&pt[i], near_is_a, 1, signs[2 + b][0],
+                                                 signs[2 + b][1], L[b].s[i]);
+                    c[i] = dirs[i][2 + b].c;
+                    sn[i] = dirs[i][2 + b].s;
+                } else {
+                    dirs[i][2 + b].c = c[i];
+                    dirs[i][2 + b].s = sn[i];
+                }
+                n[i]++;
+            }
+            vangle(&phi[2 + b], &c, &sn);
+        }
+    }
+    for (int i = 0; i < WS_W; i++) {
+        if (!generic[i]) continue;
+        double phis[4];
+        for (int r = 0; r < n[i]; r++) phis[r] = phi[r][i];
+        clear(&out[i]);
+        finish_sorted(q, &pt[i], dirs[i], phis, n[i], &out[i]);
+    }
+    (void)fesetexceptflag(&flags, FE_ALL_EXCEPT);
+    for (int i = 0; i < WS_W; i++)
+        if (!generic[i]) (void)ws_limit_directions(q, x[i], y[i], &out[i]);
 }
 
 double ws_repelling_direction(const ws_normalized *q, double x, double y)
@@ -412,5 +797,5 @@ double ws_repelling_direction(const ws_normalized *q, double x, double y)
     } else {
         f = right_root(&pt);
     }
-    return wrap_angle(atan2(f.s, f.c));
+    return angle_of(f.c, f.s);
 }

@@ -150,19 +150,36 @@ static void loop_limit_directions(char **args, npy_intp const *dim,
     (void)data;
     const npy_intp n = dim[0], sq = steps[7];
     const npy_intp sphi = steps[8], sud = steps[9], sdp = steps[10];
-    for (npy_intp i = 0; i < n; i++) {
-        ws_normalized q;
-        ws_directions d;
-        ws_normalized_load(&q, args[0] + i * steps[0], sq);
-        (void)ws_limit_directions(&q, get_d(args[1] + i * steps[1]),
-                                  get_d(args[2] + i * steps[2]), &d);
-        for (int k = 0; k < 4; k++) {
-            put_d(args[3] + i * steps[3] + k * sphi, d.phi[k]);
-            put_d(args[4] + i * steps[4] + k * sud, d.udot[k]);
-            put_d(args[5] + i * steps[5] + k * sdp, d.dphi[k]);
+    npy_intp i = 0;
+    ws_normalized q;
+    ws_directions d[WS_DIR_BLOCK];
+    /* with one parameter set for the whole loop, WS_DIR_BLOCK points at a
+     * time (ws_limit_directions_block: the same numbers, vectorised) */
+    const int same_q = steps[0] == 0;
+    if (same_q) ws_normalized_load(&q, args[0], sq);
+    while (i < n) {
+        const npy_intp m = (same_q && n - i >= WS_DIR_BLOCK) ? WS_DIR_BLOCK : 1;
+        if (m == WS_DIR_BLOCK) {
+            double x[WS_DIR_BLOCK], y[WS_DIR_BLOCK];
+            for (int j = 0; j < WS_DIR_BLOCK; j++) {
+                x[j] = get_d(args[1] + (i + j) * steps[1]);
+                y[j] = get_d(args[2] + (i + j) * steps[2]);
+            }
+            ws_limit_directions_block(&q, x, y, d);
+        } else {
+            ws_normalized_load(&q, args[0] + i * steps[0], sq);
+            (void)ws_limit_directions(&q, get_d(args[1] + i * steps[1]),
+                                      get_d(args[2] + i * steps[2]), &d[0]);
         }
-        const npy_intp count = d.count;
-        memcpy(args[6] + i * steps[6], &count, sizeof count);
+        for (npy_intp j = 0; j < m; j++, i++) {
+            for (int k = 0; k < 4; k++) {
+                put_d(args[3] + i * steps[3] + k * sphi, d[j].phi[k]);
+                put_d(args[4] + i * steps[4] + k * sud, d[j].udot[k]);
+                put_d(args[5] + i * steps[5] + k * sdp, d[j].dphi[k]);
+            }
+            const npy_intp count = d[j].count;
+            memcpy(args[6] + i * steps[6], &count, sizeof count);
+        }
     }
 }
 

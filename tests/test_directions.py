@@ -273,3 +273,23 @@ def test_threads_give_the_same_numbers(rng):
         with pytest.raises(exc, match="threads"):
             ws.repelling_direction(q, x, y, threads=bad)
     assert x.flags.writeable and np.isfinite(x).all()   # inputs untouched
+
+
+def test_vectorised_blocks_match_single_points(rng):
+    """Arrays go through the core four points at a time (vectorised); each
+    point alone goes through the scalar code.  The numbers are the same to
+    the bit, special points mixed in included."""
+    q = ws.Normalized(omega=1.0, lam=3.0, eta=4.0, alpha_x=2.0, alpha_y=1.5, kappa=1.0)
+    x = rng.uniform(-1.5, 1.5, 4001)
+    y = rng.uniform(-1.5, 1.5, 4001)
+    x[::37] = 0.0
+    y[::41] = 0.0
+    x[5::53] = 1e-200
+    y[7::59] = 1e200
+    x[9::61] = np.nan
+    many = ws.limit_directions(q, x, y, threads=1)
+    for i in range(0, len(x), 7):
+        one = ws.limit_directions(q, x[i], y[i])
+        for name in ("phi", "udot", "dphi"):
+            assert np.array_equal(getattr(one, name), getattr(many, name)[i], equal_nan=True)
+        assert one.count == many.count[i]
