@@ -656,10 +656,9 @@ void ws_limit_directions_block(const ws_normalized *q, const double x[WS_DIR_BLO
     }
     /* The lanes compute both sides of every select, and finished or unused
      * lanes go on computing: the floating-point flags they raise (0/0, say)
-     * are not the scalar code's.  The caller's flags are put back after the
-     * vector part; the scalar calls below raise their own. */
-    fexcept_t flags;
-    (void)fegetexceptflag(&flags, FE_ALL_EXCEPT);
+     * are not the scalar code's.  The flags the vector part raised are
+     * cleared (the caller's stay); the scalar calls below raise their own. */
+    const int flags_before = fetestexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
     const double k = pt[0].k, K = fabs(k);
     const int min_is_a = k < 0.0;
     v4d P, Q;
@@ -766,7 +765,9 @@ void ws_limit_directions_block(const ws_normalized *q, const double x[WS_DIR_BLO
         clear(&out[i]);
         finish_sorted(q, &pt[i], dirs[i], phis, n[i], &out[i]);
     }
-    (void)fesetexceptflag(&flags, FE_ALL_EXCEPT);
+    /* inexact and underflow the scalar code raises too; keep them */
+    const int raised = fetestexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW) & ~flags_before;
+    if (raised) (void)feclearexcept(raised);
     for (int i = 0; i < WS_W; i++)
         if (!generic[i]) (void)ws_limit_directions(q, x[i], y[i], &out[i]);
 }
