@@ -458,7 +458,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     amp_max = start["amplitude"]
     arms, folds = [], []
     for sign in (-1.0, 1.0):
-        tau = sign * tau0 if tau0[5] != 0 else sign * tau0
+        tau = sign * tau0
         X, A, pts, ds = X0, A0, [], step
         for _ in range(max_points):
             got = None
