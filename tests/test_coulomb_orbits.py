@@ -129,3 +129,20 @@ def test_bad_input():
         coulomb_orbit_family(Q, [np.nan], [0, 0, 0, A])
     with pytest.raises(TypeError, match="q"):
         stick_level_map("q", [1.0])
+
+
+def test_family_is_born_at_a_grazing_orbit():
+    """Down in omega the cycles shrink onto A_max (a grazing bifurcation from
+    the rolling orbit that touches (12)): at omega = 4.2 a cycle within 3% of
+    A_max, at 4.1 none (the start sticks and rolls for ever)."""
+    q42 = dataclasses.replace(Q, omega=4.2)
+    a42 = float(ws.amplitude_limits(q42)[2])
+    fam = coulomb_orbit_family(Q, [4.2, 4.5, Q.omega], [0.0, 0.0, 0.0, 1.5 * A])
+    assert fam.found.all()
+    assert 1.0 < fam.amplitude[0] / a42 < 1.03 and 0 < fam.mu[0] < 1
+    q41 = dataclasses.replace(Q, omega=4.1)
+    try:
+        o = ws.periodic_orbit(q41, [0.0, 0.0, 0.0, 1.02 * float(ws.amplitude_limits(q41)[2])])
+    except ws.OrbitError:
+        return
+    assert o.iterations == 0          # a rolling orbit, not a slip-roll cycle

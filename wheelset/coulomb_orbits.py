@@ -33,7 +33,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Optional
 
 import numpy as np
 
@@ -339,8 +339,9 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
 
     ``omegas`` [rad/s] are visited from the one nearest ``q.omega`` outwards
     in both directions, each cycle started from its neighbour's stick point
-    (the first from ``z_guess``); where Newton fails the rest of that side
-    is left ``nan``.
+    (the first from ``z_guess``; where Newton fails the step is halved, up
+    to five times); where it still fails the rest of that side is left
+    ``nan``.
     """
     if not isinstance(q, Normalized):
         normalized_vector(q)
@@ -354,17 +355,45 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
     stable = np.zeros(n, bool)
     order = np.argsort(om)
     start = int(np.argmin(np.abs(om[order] - q.omega)))
+    def reach(target: float, guess: np.ndarray, prev: Optional[float]) -> PeriodicOrbit:
+        """The cycle at omega = target from the one at prev (state guess),
+        halving the step up to 5 times where Newton does not converge."""
+        if prev is None:
+            first = coulomb_orbit(dataclasses.replace(q, omega=target), guess, tol=tol)
+            if first.iterations == 0:
+                raise OrbitError(f"a rolling orbit at omega = {target}")
+            return first
+        steps = 1
+        for _ in range(6):
+            try:
+                o, g, w_prev = None, guess, prev
+                for j in range(1, steps + 1):
+                    w = prev + (target - prev) * j / steps
+                    qw = dataclasses.replace(q, omega=w)
+                    # the guess keeps its level relative to A_max, which moves
+                    # with omega (below A_max it would roll for ever)
+                    ratio = (amplitude_limits(qw)[2] /
+                             amplitude_limits(dataclasses.replace(q, omega=w_prev))[2])
+                    o = coulomb_orbit(qw, g * ratio, tol=tol)
+                    if o.iterations == 0:   # it rolled for ever: no cycle reached
+                        raise OrbitError(f"a rolling orbit at omega = {w}")
+                    g, w_prev = o.state0, w
+                return o
+            except OrbitError:
+                steps *= 2
+        raise OrbitError(f"no cycle reached at omega = {target}")
+
     for side in (order[start::-1], order[start:]):
         guess = np.asarray(z_guess, dtype=float)
+        prev = None
         for i in side:
             qi = dataclasses.replace(q, omega=float(om[i]))
             cols["a_max"][i] = amplitude_limits(qi)[2]
             try:
-                o = coulomb_orbit(qi, guess, tol=tol)
+                o = reach(float(om[i]), guess, prev)
             except OrbitError:
                 break
-            if o.iterations == 0:   # a rolling orbit: no slip-roll cycle here
-                break
+            prev = float(om[i])
             found[i] = True
             stable[i] = o.stable
             mu = o.multipliers

@@ -211,7 +211,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
         a_max = float(analysis.amplitude_limits(qv)[2])
         maps.append((v, stick_level_map(qv, a_max * np.linspace(1.002, 1.3, 16)), a_max))
     a_ex = float(analysis.amplitude_limits(EXAMPLE)[2])
-    fam = coulomb_orbit_family(EXAMPLE, np.linspace(4.0, 9.5, 23), [0.0, 0.0, 0.0, 1.5 * a_ex])
+    fam = coulomb_orbit_family(EXAMPLE, np.linspace(3.0, 10.0, 29), [0.0, 0.0, 0.0, 1.5 * a_ex])
     crossings = []
     for v, m, a_max in maps:
         d = m[:, 1] - m[:, 0]
