@@ -1,5 +1,4 @@
 """Parameter studies: the same Dataset serially, on processes and on dask."""
-import functools
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np

@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from typing import Any
 
-import numpy as np
 
 from . import _core
 from ._args import call_ufunc, normalized_vector

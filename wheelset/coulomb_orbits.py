@@ -39,7 +39,7 @@ import numpy as np
 
 from . import _core
 from ._args import as_float_array, normalized_vector
-from .analysis import amplitude_limits, slip_function
+from .analysis import amplitude_limits
 from .orbits import OrbitError, PeriodicOrbit, _amplitude
 from .params import Normalized
 from .simulate import EventKind, Mode, SimulationError, simulate
@@ -187,10 +187,9 @@ def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30
     """
     if not isinstance(q, Normalized):
         normalized_vector(q)   # the TypeError naming q
-    z = as_float_array(z_guess, "z_guess").astype(np.float64)
-    if z.shape != (4,) or not np.isfinite(z).all():
-        raise ValueError(f"z_guess must be 4 finite numbers, got {z_guess!r}")
-    from .orbits import _count, _positive
+    from .orbits import _count, _positive, _state4
+
+    z = _state4(z_guess, "z_guess")
 
     tol = _positive(tol, "tol")
     max_iter = _count(max_iter, "max_iter")

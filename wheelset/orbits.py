@@ -30,6 +30,9 @@ import numpy as np
 from . import _core
 from ._args import as_float_array, creep_model
 from .params import Normalized, Wheelset
+from .simulate import _positive_float as _positive
+from .simulate import _positive_int as _count
+from .simulate import _state as _state4
 
 _MODEL_CODE = {"linear": 0, "tanh": 1}
 
@@ -162,32 +165,6 @@ def _check_model_params(p: Any, model: Any) -> str:
         raise TypeError(f"p must be a wheelset.Wheelset (or a Normalized for the Coulomb "
                         f"model), got {type(p).__name__}")
     return creep_model(model)
-
-
-def _state4(value: Any, name: str) -> np.ndarray:
-    s = as_float_array(value, name).astype(np.float64)
-    if s.shape != (4,):
-        raise ValueError(f"{name} must have shape (4,), got {s.shape}")
-    if not np.isfinite(s).all():
-        raise ValueError(f"{name} must be finite, got {s}")
-    return s
-
-
-def _positive(value: Any, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be finite and positive, got {value!r}")
-    return value
-
-
-def _count(value: Any, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
-    if value < 1:
-        raise ValueError(f"{name} must be at least 1, got {value}")
-    return int(value)
 
 
 def _linear_period(p: Wheelset) -> float:
@@ -459,7 +436,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     arms, folds = [], []
     for sign in (-1.0, 1.0):
         tau = sign * tau0
-        X, A, pts, ds = X0, A0, [], step
+        X, pts, ds = X0, [], step
         for _ in range(max_points):
             got = None
             while ds >= 1e-6 * step:
@@ -477,7 +454,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
             tau_n = cont.tangent(An, tau)
             if tau_n[5] * tau[5] < 0:   # a fold between X and Xn
                 folds.append(_locate_fold(cont, X, tau, ds, scale))
-            X, A, tau = Xn, An, tau_n
+            X, tau = Xn, tau_n
             pt = record(X, Mn)
             if not (v_lo <= pt["v"] <= v_hi):
                 break
