@@ -137,10 +137,13 @@ def _times(t_end: Any, t_eval: Any) -> tuple[float, Optional[np.ndarray]]:
         raise ValueError(f"t_end must be finite and >= 0, got {t_end!r}")
     if t_eval is None:
         return t_end, None
-    te = as_float_array(t_eval, "t_eval").astype(np.float64)
+    # a float64 array as it is (no copy; the core only reads it), else converted
+    te = t_eval if (type(t_eval) is np.ndarray and t_eval.dtype == np.float64) else \
+        as_float_array(t_eval, "t_eval").astype(np.float64)
     if te.ndim != 1:
         raise ValueError(f"t_eval must be 1-D, got shape {te.shape}")
-    if te.size and not (te[0] >= 0 and te[-1] <= t_end and bool(np.isfinite(te).all())
+    # ascending and within [0, t_end] (NaN fails the comparisons): then finite
+    if te.size and not (te[0] >= 0 and te[-1] <= t_end
                         and (te.size == 1 or bool((te[1:] >= te[:-1]).all()))):
         raise ValueError("t_eval must be finite, ascending and within [0, t_end]")
     return t_end, te
