@@ -15,9 +15,13 @@ import argparse
 import os
 import sys
 
-import numpy as np
+# OpenBLAS's idle worker threads would compete with the measured threads on a
+# small machine; the NumPy peer's 4 x 4 eigvals run on one thread either way.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import wheelset as ws
+import numpy as np  # noqa: E402
+
+import wheelset as ws  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(__file__))
 from _timing import best_time  # noqa: E402
