@@ -177,6 +177,9 @@ def test_continuation_arguments(orbit60):
     part = ws.continue_orbits(p, orbit60, [62, 64], max_points=30)
     assert part.v.min() <= 60.0 + 1e-9 and part.v.max() <= 64.0
     assert part.folds.shape == (len(part.fold_v), 2)
+    # p at another speed: the branch starts at the orbit's own
+    other = ws.continue_orbits(at(30.0), orbit60, [58, 62], max_points=3)
+    assert np.any(np.abs(other.v - 60.0) < 1e-9)
     with pytest.raises(ValueError, match="step"):
         ws.continue_orbits(p, orbit60, [50, 70], step=0)
     with pytest.raises(TypeError, match="max_points"):

@@ -384,7 +384,8 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
                     tol: float = 1e-9) -> OrbitBranch:
     """Pseudo-arclength continuation of a periodic orbit's branch in the speed.
 
-    From ``orbit`` (from :func:`periodic_orbit` at ``p.v``) the branch of
+    From ``orbit`` (from :func:`periodic_orbit`; the branch starts at its
+    speed, with the other parameters of ``p``) the branch of
     zeros of ``G(s0, T, v) = (phi_T(s0; v) - s0, dy0)`` is followed in both
     directions through folds, with steps of ``step`` (in unknowns scaled by
     the start orbit's size, its period and its speed; adapted to the Newton
@@ -405,6 +406,9 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
         raise ValueError("continue_orbits follows the smooth models' orbits; for the "
                          "Coulomb model see coulomb_orbit_family")
     model = _check_model_params(p, orbit.model if model is None else model)
+    # the branch starts at the orbit's own speed (p's other parameters)
+    if isinstance(orbit.params, Wheelset) and orbit.params.v != p.v:
+        p = dataclasses.replace(p, v=orbit.params.v)
     sp = as_float_array(speeds, "speeds").astype(np.float64).ravel()
     if sp.size < 2 or not np.isfinite(sp).all() or not np.all(sp > 0):
         raise ValueError("speeds must hold at least two finite positive speeds [m/s]")
