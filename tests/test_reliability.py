@@ -220,6 +220,14 @@ def _rss_bytes():
         return int(fh.read().split()[1]) * 4096
 
 
+def _under_asan():
+    """AddressSanitizer loaded (CI's sanitizer pass): its quarantine holds
+    freed blocks back, up to 256 MB, so the resident size says nothing about
+    leaks there (LeakSanitizer and valgrind cover the core instead)."""
+    with open("/proc/self/maps") as fh:
+        return "libasan" in fh.read()
+
+
 def test_memory_flat_over_simulations_including_failures():
     z0 = [0.5, 0.3, 0.0, 0.96]
     te = np.linspace(0, 2, 21)
@@ -250,7 +258,8 @@ def test_memory_flat_over_simulations_including_failures():
     grown = tracemalloc.get_traced_memory()[0] - base
     tracemalloc.stop()
     assert grown < 200_000, grown
-    assert _rss_bytes() - rss0 < 20_000_000
+    if not _under_asan():
+        assert _rss_bytes() - rss0 < 20_000_000
 
 
 def test_regression_subnormal_point_with_large_k():
