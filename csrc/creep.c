@@ -480,10 +480,7 @@ int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4]
     ws__creep_coef_init(p, model, &cf);
     const creep_sys sys = {&cf, p, model, nb};
     double fail_t = 0.0;
-    const int st = nb == 1 ? drive(&sys, 4, y, T, rtol, atol, max_steps, NULL, NULL, steps,
-                                   &fail_t)
-                           : drive(&sys, 4 * nb, y, T, rtol, atol, max_steps, NULL, NULL,
-                                   steps, &fail_t);
+    const int st = drive(&sys, 4 * nb, y, T, rtol, atol, max_steps, NULL, NULL, steps, &fail_t);
     memcpy(sT, y, 4 * sizeof(double));
     if (phi)   /* row-major Phi[i][k] = d sT_i / d s0_k, from the columns */
         for (int i = 0; i < 4; i++)

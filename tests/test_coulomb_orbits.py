@@ -69,6 +69,7 @@ def test_multiplier_against_finite_differences_of_the_return_map(cycle):
     assert abs(mu_nt.real - fd) < 1e-6 and abs(mu_nt.imag) == 0
     assert abs(trivial - 1) < 1e-6
     assert np.sum(np.abs(mu) < 1e-12) == 2          # the collapse onto Sigma
+    assert mu.dtype.kind == "c"                     # complex, as for the smooth models
     assert o.stable == (abs(mu_nt) < 1)
 
 

@@ -72,6 +72,7 @@ def test_multipliers_against_a_finite_difference_monodromy(orbit60):
     for mu in o.multipliers:
         assert np.min(np.abs(mu_fd - mu)) < 1e-5
     assert abs(o.trivial_multiplier - 1.0) < 1e-6
+    assert o.multipliers.dtype.kind == "c"
     others = np.delete(o.multipliers, np.argmin(np.abs(o.multipliers - 1)))
     assert np.all(np.abs(others) < 1)
 
@@ -111,6 +112,7 @@ def test_guess_with_period_and_failures(orbit60):
 
 def test_branch_is_subcritical_with_one_fold(branch):
     b = branch
+    assert b.multipliers.dtype.kind == "c" and b.multipliers.shape == (len(b.v), 4)
     v_crit = ws.linear_critical_speed(P)
     assert b.linear_critical_speed == v_crit
     assert len(b.fold_v) == 1

@@ -256,7 +256,7 @@ def _finish(q: Normalized, B: np.ndarray, ev, X: np.ndarray, tr, it: int) -> Per
     samp = simulate(q, z0, period, t_eval=te, rtol=_RTOL, atol=_ATOL)
     M = np.zeros((4, 4))
     M[2:, 2:] = X
-    mu = np.linalg.eigvals(M)
+    mu = np.linalg.eigvals(M).astype(complex)
     mu = mu[np.argsort(-np.abs(mu), kind="stable")]
     others = np.delete(mu, np.argmin(np.abs(mu - 1.0)))
     end = np.array([sticks["x"][-1], sticks["y"][-1]])
@@ -276,7 +276,7 @@ def _rolling_orbit(q: Normalized, B: np.ndarray) -> PeriodicOrbit:
     samp = simulate(q, z0, T, t_eval=te, rtol=_RTOL, atol=_ATOL)
     M = np.zeros((4, 4))
     M[2:, 2:] = _rolling_matrix(q, T)
-    mu = np.linalg.eigvals(M)
+    mu = np.linalg.eigvals(M).astype(complex)
     mu = mu[np.argsort(-np.abs(mu), kind="stable")]
     scale = np.max(np.abs(samp.z), axis=0)
     closure = float(np.max(np.abs(samp.z[-1, 2:] - z0[2:]) / scale[2:]))

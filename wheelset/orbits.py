@@ -109,6 +109,12 @@ def _flow(p: Wheelset, model: str, s0: np.ndarray, T: float, variational: int,
     return sT, phi, dv
 
 
+def _rhs(p: Wheelset, model: str, s: np.ndarray) -> np.ndarray:
+    """ds/dt of eqs (1)-(3) or (1), (2), (4) at s."""
+    ufunc = _core.creep_rhs_tanh if model == "tanh" else _core.creep_rhs_linear
+    return ufunc(np.array(p.values()), s)
+
+
 def _sample(p: Wheelset, model: str, s0: np.ndarray, T: float, n: int = 801):
     from .simulate import simulate_creep
 
@@ -132,7 +138,7 @@ def _amplitude(t: np.ndarray, s: np.ndarray) -> float:
 
 
 def _multipliers(M: np.ndarray) -> tuple[np.ndarray, bool]:
-    mu = np.linalg.eigvals(M)
+    mu = np.linalg.eigvals(M).astype(complex)   # complex even when all are real
     mu = mu[np.argsort(-np.abs(mu), kind="stable")]
     others = np.delete(mu, np.argmin(np.abs(mu - 1.0)))
     return mu, bool(np.all(np.abs(others) < 1.0))
@@ -183,8 +189,7 @@ def _newton_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, scale: np.
     D = np.concatenate([scale, [T]])
     for it in range(1, max_iter + 1):
         sT, M, _ = _flow(p, model, s0, T, 1)
-        f_T = _core.creep_rhs_tanh(np.array(p.values()), sT) if model == "tanh" else \
-            _core.creep_rhs_linear(np.array(p.values()), sT)
+        f_T = _rhs(p, model, sT)
         G = np.concatenate([sT - s0, [s0[2]]])
         A = np.zeros((5, 5))
         A[:4, :4] = M - np.eye(4)
@@ -341,8 +346,7 @@ class _Continuation:
         p = dataclasses.replace(self.p, v=float(x[5]))
         s0, T = x[:4], x[4]
         sT, M, dv = _flow(p, self.model, s0, T, 2)
-        f_T = (_core.creep_rhs_tanh if self.model == "tanh" else _core.creep_rhs_linear)(
-            np.array(p.values()), sT)
+        f_T = _rhs(p, self.model, sT)
         G = np.concatenate([sT - s0, [s0[2]]])
         A = np.zeros((5, 6))
         A[:4, :4] = M - np.eye(4)

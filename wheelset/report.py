@@ -185,16 +185,16 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     from .orbits import hunting_branch
 
     br = hunting_branch(p)
-    i60 = int(np.argmax(br.amplitude))
+    i_big = int(np.argmax(br.amplitude))
     s["hunting"] = {
         "model": br.model,
         "linear_critical_speed": br.linear_critical_speed,
         "nonlinear_critical_speed": br.nonlinear_critical_speed,
         "fold_v": br.fold_v.tolist(), "fold_amplitude": br.fold_amplitude.tolist(),
         "points": int(len(br.v)),
-        "largest_cycle": {"v": float(br.v[i60]), "amplitude": float(br.amplitude[i60]),
-                          "period": float(br.period[i60]),
-                          "multipliers_abs": np.abs(br.multipliers[i60]).tolist()},
+        "largest_cycle": {"v": float(br.v[i_big]), "amplitude": float(br.amplitude[i_big]),
+                          "period": float(br.period[i_big]),
+                          "multipliers_abs": np.abs(br.multipliers[i_big]).tolist()},
     }
     stream.write(f"  hunting (tanh model): Hopf at {br.linear_critical_speed:.5g} m/s, "
                  f"subcritical; fold at {', '.join(f'{v:.5g}' for v in br.fold_v)} m/s "

@@ -136,15 +136,21 @@ static void fuzz_directions(reader *r, int raw)
     }
 }
 
+/* A normalised state: raw bits, or folded into [-2, 2]. */
+static void read_z(reader *r, int raw, double z[4])
+{
+    for (int i = 0; i < 4; i++) {
+        z[i] = next_double(r);
+        if (!raw) z[i] = fold(z[i], -2.0, 2.0);
+    }
+}
+
 static void fuzz_simulate(reader *r, int raw)
 {
     ws_normalized q;
     read_q(r, raw, &q);
     double z0[4];
-    for (int i = 0; i < 4; i++) {
-        z0[i] = next_double(r);
-        if (!raw) z0[i] = fold(z0[i], -2.0, 2.0);
-    }
+    read_z(r, raw, z0);
     if (!raw && (next_double(r) > 0.0)) z0[0] = z0[1] = 0.0;   /* a start on Sigma */
     double t_end = next_double(r);
     if (!raw) t_end = fold(t_end, 0.0, 3.0);
@@ -226,10 +232,7 @@ static void fuzz_slip_variational(reader *r, int raw)
     ws_normalized q;
     read_q(r, raw, &q);
     double z1[4];
-    for (int i = 0; i < 4; i++) {
-        z1[i] = next_double(r);
-        if (!raw) z1[i] = fold(z1[i], -2.0, 2.0);
-    }
+    read_z(r, raw, z1);
     double t_max = next_double(r), u_stop = next_double(r);
     if (!raw) {
         t_max = fold(t_max, 0.0, 3.0);
