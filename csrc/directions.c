@@ -451,9 +451,19 @@ int ws_limit_directions(const ws_normalized *q, double x, double y,
  * generic path (P or Q zero, eta = 1, magnitudes that need rescaling, a
  * root that needs the angle polish) are handed to the scalar code. */
 
-#define WS_W WS_DIR_BLOCK   /* lanes */
+#define WS_W 4   /* lanes */
+/* The kernel's parts are inlined into the one function that target_clones
+ * compiles for each instruction set (called, they would be compiled for
+ * the default one only). */
+#if defined(__GNUC__)
+#define WS_KERNEL static inline __attribute__((always_inline))
+#else
+#define WS_KERNEL static inline
+#endif
 typedef double v4d __attribute__((vector_size(8 * WS_W)));
 typedef long long v4l __attribute__((vector_size(8 * WS_W)));
+typedef int v4i __attribute__((vector_size(4 * WS_W)));
+_Static_assert(WS_W == 4, "the kernel spells out its four lanes");
 
 /* Element-wise helpers, as macros: functions taking 32-byte vectors by
  * value draw GCC's ABI note where AVX is not enabled. */
@@ -577,12 +587,15 @@ static inline void vangle(v4d *out, const v4d *c, const v4d *s)
     const v4d num = VSEL(swap, ax, ay), den = VSEL(swap, ay, ax);
     const v4d z = num / den;
     const v4l bad = ~(z <= VSPLAT(1.0));
-    v4d ci, T;
-    for (int l = 0; l < WS_W; l++) {
-        const int i = bad[l] ? 0 : (int)(z[l] * 8.0 + 0.5);
-        ci[l] = 0.125 * i;
-        T[l] = atan_eighths[i];
-    }
+    /* the table index (int)(z 8 + 0.5) by a vector conversion (bad lanes:
+     * 0, so that no NaN is converted), the table entries gathered into a
+     * vector built in registers (lane stores into a vector in memory would
+     * stall the vector load that follows) */
+    const v4i idx = __builtin_convertvector(VSEL(bad, VSPLAT(0.0), z * VSPLAT(8.0) + VSPLAT(0.5)),
+                                            v4i);
+    const v4d ci = __builtin_convertvector(idx, v4d) * VSPLAT(0.125);
+    const v4d T = {atan_eighths[idx[0]], atan_eighths[idx[1]], atan_eighths[idx[2]],
+                   atan_eighths[idx[3]]};
     const v4d w = (num - ci * den) / (den + ci * num), w2 = w * w;
     v4d th = T + WS_ATAN_SERIES(w, w2);
     th = VSEL(swap, VSPLAT(WS_HALF_PI) - th, th);
@@ -628,47 +641,81 @@ static unit_dir branch4_dir(const sigma_point *sc, int near_is_a, int middle, do
     return branch_dir(sc, &br);
 }
 
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void ws_limit_directions_block(const ws_normalized *q, const double x[WS_DIR_BLOCK],
-                               const double y[WS_DIR_BLOCK], ws_directions out[WS_DIR_BLOCK])
+/* Working storage of one chunk of points (ws_limit_directions_many). */
+typedef struct {
+    sigma_point pt[WS_DIR_CHUNK];
+    unit_dir dirs[WS_DIR_CHUNK][4];
+    double phis[WS_DIR_CHUNK][4];
+    int n[WS_DIR_CHUNK];                     /* roots found so far */
+    int generic[WS_DIR_CHUNK];               /* on the vector path */
+    int mid[WS_DIR_CHUNK], n_mid;            /* points with middle roots */
+} dir_chunk;
+
+/* The solved branch b (0, 1: outer; 2, 3: middle) of the lanes idx[l] with
+ * use[l] set, from the vector root s: unit vectors and angles into the
+ * chunk (the scalar branch_dir where a lane needs the rescaling or the
+ * angle polish). */
+WS_KERNEL void store_branch(dir_chunk *w, const int idx[WS_W], const v4l *use,
+                                const v4d *P, const v4d *Q, double k, int near_is_a, int b,
+                                const v4d *s)
 {
-    sigma_point pt[WS_W];
-    int generic[WS_W], any_generic = 0;
-    const int q_ok = ws_normalized_check(q, NULL) == WS_OK;
-    for (int i = 0; i < WS_W; i++) {
-        pt[i] = make_point(q, x[i], y[i]);
-        /* the generic path of ws_limit_directions without rescaling; the
-         * finiteness first, so that no comparison meets a NaN (it would
-         * raise the invalid flag, which the scalar code does not) */
-        generic[i] = q_ok && isfinite(pt[i].P) && isfinite(pt[i].Q) && isfinite(pt[i].k);
-        if (generic[i]) {
-            const double m = WS_MAX(WS_MAX(fabs(pt[i].P), fabs(pt[i].Q)), fabs(pt[i].k));
-            generic[i] = m > 1e-60 && m < 1e60 && pt[i].P != 0.0 && pt[i].Q != 0.0 &&
-                         pt[i].k != 0.0;
+    static const double signs[4][2] = {{1.0, 1.0}, {-1.0, -1.0}, {-1.0, 1.0}, {1.0, -1.0}};
+    const int middle = b >= 2;
+    v4d c, sn, phi;
+    v4l redo;
+    vbranch_dir(&c, &sn, &redo, P, Q, k, near_is_a, middle, signs[b][0], signs[b][1], s);
+    const v4l fix = redo & *use;
+    if (!vnone(&fix)) {
+        double cf[WS_W], sf[WS_W];
+        for (int l = 0; l < WS_W; l++) {
+            cf[l] = c[l];
+            sf[l] = sn[l];
+            if (fix[l]) {
+                const unit_dir f = branch4_dir(&w->pt[idx[l]], near_is_a, middle,
+                                               signs[b][0], signs[b][1], (*s)[l]);
+                cf[l] = f.c;
+                sf[l] = f.s;
+            }
         }
-        any_generic |= generic[i];
+        c = (v4d){cf[0], cf[1], cf[2], cf[3]};
+        sn = (v4d){sf[0], sf[1], sf[2], sf[3]};
     }
-    if (!any_generic) {
-        for (int i = 0; i < WS_W; i++) (void)ws_limit_directions(q, x[i], y[i], &out[i]);
-        return;
+    vangle(&phi, &c, &sn);
+    for (int l = 0; l < WS_W; l++) {
+        if (!(*use)[l]) continue;
+        const int i = idx[l];
+        w->dirs[i][b].c = c[l];
+        w->dirs[i][b].s = sn[l];
+        w->phis[i][b] = phi[l];
+        w->n[i]++;
     }
-    /* The lanes compute both sides of every select, and finished or unused
-     * lanes go on computing: the floating-point flags they raise (0/0, say)
-     * are not the scalar code's.  The flags the vector part raised are
-     * cleared (the caller's stay); the scalar calls below raise their own. */
-    const int flags_before = fetestexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
-    const double k = pt[0].k, K = fabs(k);
+}
+
+/* The outer roots of the four points from i0 on (all on the vector path
+ * or not, as w->generic says); points with middle roots join w->mid. */
+WS_KERNEL void outer_block(dir_chunk *w, int i0, double k)
+{
+    const double K = fabs(k);
     const int min_is_a = k < 0.0;
+    int idx[WS_W];
     v4d P, Q;
-    v4l skip;
-    for (int i = 0; i < WS_W; i++) {
-        /* non-generic lanes compute on a harmless stand-in and are ignored */
-        P[i] = generic[i] ? pt[i].P : 1.0;
-        Q[i] = generic[i] ? pt[i].Q : 1.0;
-        skip[i] = generic[i] ? 0 : -1;
+    v4l use;
+    {
+        double Pl[WS_W], Ql[WS_W];
+        long long ul[WS_W];
+        for (int l = 0; l < WS_W; l++) {
+            const int i = i0 + l, g = w->generic[i];
+            idx[l] = i;
+            /* lanes off the vector path compute on a harmless stand-in */
+            Pl[l] = g ? w->pt[i].P : 1.0;
+            Ql[l] = g ? w->pt[i].Q : 1.0;
+            ul[l] = g ? -1 : 0;
+        }
+        P = (v4d){Pl[0], Pl[1], Pl[2], Pl[3]};
+        Q = (v4d){Ql[0], Ql[1], Ql[2], Ql[3]};
+        use = (v4l){ul[0], ul[1], ul[2], ul[3]};
     }
+    const v4l skip = ~use;
     /* the outer roots: right (near pole -a when a < b) and left */
     root_lane4 L[2];
     for (int b = 0; b < 2; b++) {
@@ -685,91 +732,125 @@ void ws_limit_directions_block(const ws_normalized *q, const double x[WS_DIR_BLO
         lane4_init(&L[b], &A, &B, &lo, &hi, &s1, &skip);
     }
     solve_pair4(&L[0], &L[1], K, 0);
-    unit_dir dirs[WS_W][4];
-    v4d phi[4];   /* root r of lane i: dirs[i][r], phi[r][i] */
-    int n[WS_W] = {0};
-    static const double signs[4][2] = {{1.0, 1.0}, {-1.0, -1.0}, {-1.0, 1.0}, {1.0, -1.0}};
-    for (int b = 0; b < 2; b++) {
-        const int near_is_a = b == 0 ? min_is_a : !min_is_a;
-        v4d c, sn;
-        v4l redo;
-        vbranch_dir(&c, &sn, &redo, &P, &Q, k, near_is_a, 0, signs[b][0], signs[b][1], &L[b].s);
-        for (int i = 0; i < WS_W; i++) {
-            if (!generic[i]) continue;
-            if (redo[i]) {
-                dirs[i][b] = branch4_dir(&pt[i], near_is_a, 0, signs[b][0], signs[b][1],
-                                         L[b].s[i]);
-                c[i] = dirs[i][b].c;
-                sn[i] = dirs[i][b].s;
-            } else {
-                dirs[i][b].c = c[i];
-                dirs[i][b].s = sn[i];
-            }
-            n[i]++;
+    for (int b = 0; b < 2; b++)
+        store_branch(w, idx, &use, &P, &Q, k, b == 0 ? min_is_a : !min_is_a, b, &L[b].s);
+    /* middle roots exactly inside the astroid (the test of generic_roots) */
+    const v4d u = VABS(P) / VSPLAT(K), v = VABS(Q) / VSPLAT(K);
+    const v4d m = u * u + v * v - VSPLAT(1.0);
+    const v4l in = use & ~((u >= VSPLAT(1.0)) | (v >= VSPLAT(1.0))) &
+                   (m * m * m + VSPLAT(27.0) * u * u * v * v < VSPLAT(0.0));
+    for (int l = 0; l < WS_W; l++)
+        if (in[l]) w->mid[w->n_mid++] = idx[l];
+}
+
+/* The middle roots of the points w->mid[j0 .. j0 + 3] (fewer at the end:
+ * the missing lanes repeat the last point and are not stored). */
+WS_KERNEL void middle_block(dir_chunk *w, int j0, double k)
+{
+    const double K = fabs(k);
+    const int min_is_a = k < 0.0;
+    int idx[WS_W];
+    v4d P, Q, rho;
+    v4l use;
+    {
+        double Pl[WS_W], Ql[WS_W], rl[WS_W];
+        long long ul[WS_W];
+        for (int l = 0; l < WS_W; l++) {
+            const int j = j0 + l < w->n_mid ? j0 + l : w->n_mid - 1;
+            const int i = w->mid[j];
+            idx[l] = i;
+            ul[l] = j0 + l < w->n_mid ? -1 : 0;
+            Pl[l] = w->pt[i].P;
+            Ql[l] = w->pt[i].Q;
+            /* the minimum of F lies K / (1 + rho^2) from the nearer pole,
+             * rho = (|A_max| / |A_min|)^(1/3) (generic_roots) */
+            const double Amin = min_is_a ? Pl[l] : Ql[l], Amax = min_is_a ? Ql[l] : Pl[l];
+            rl[l] = cbrt(fabs(Amax) / fabs(Amin));
         }
-        vangle(&phi[b], &c, &sn);
+        P = (v4d){Pl[0], Pl[1], Pl[2], Pl[3]};
+        Q = (v4d){Ql[0], Ql[1], Ql[2], Ql[3]};
+        rho = (v4d){rl[0], rl[1], rl[2], rl[3]};
+        use = (v4l){ul[0], ul[1], ul[2], ul[3]};
     }
-    /* the middle roots, exactly inside the astroid */
-    v4l mid;
-    int any_mid = 0;
-    v4d lo0, hi0, lo1, hi1;
     const v4d Amin = min_is_a ? P : Q, Amax = min_is_a ? Q : P;
-    for (int i = 0; i < WS_W; i++) {
-        const double u = fabs(P[i]) / K, w = fabs(Q[i]) / K;
-        const double m = u * u + w * w - 1.0;
-        const int in = generic[i] && !(u >= 1.0 || w >= 1.0) &&
-                       m * m * m + 27.0 * u * u * w * w < 0.0;
-        mid[i] = in ? -1 : 0;
-        any_mid |= in;
-        const double rho = in ? cbrt(fabs(Amax[i]) / fabs(Amin[i])) : 1.0, rho2 = rho * rho;
-        lo0[i] = fabs(Amin[i]);
-        hi0[i] = K / (1.0 + rho2);
-        lo1[i] = fabs(Amax[i]);
-        hi1[i] = K / (1.0 + 1.0 / rho2);
-    }
-    if (any_mid) {
-        const v4d vK = VSPLAT(K);
-        v4d g0, g1;
-        vpole_guess(&g0, &Amin, &Amax, &vK);
-        vpole_guess(&g1, &Amax, &Amin, &vK);
-        const v4l outside = ~mid;
-        lane4_init(&L[0], &Amin, &Amax, &lo0, &hi0, &g0, &outside);
-        lane4_init(&L[1], &Amax, &Amin, &lo1, &hi1, &g1, &outside);
-        solve_pair4(&L[0], &L[1], K, 1);
-        for (int b = 0; b < 2; b++) {
-            const int near_is_a = b == 0 ? min_is_a : !min_is_a;
-            v4d c, sn;
-            v4l redo;
-            vbranch_dir(&c, &sn, &redo, &P, &Q, k, near_is_a, 1, signs[2 + b][0],
-                        signs[2 + b][1], &L[b].s);
-            for (int i = 0; i < WS_W; i++) {
-                if (!mid[i]) continue;
-                if (redo[i]) {
-                    dirs[i][2 + b] = branch4_dir(&pt[i], near_is_a, 1, signs[2 + b][0],
-                                                 signs[2 + b][1], L[b].s[i]);
-                    c[i] = dirs[i][2 + b].c;
-                    sn[i] = dirs[i][2 + b].s;
-                } else {
-                    dirs[i][2 + b].c = c[i];
-                    dirs[i][2 + b].s = sn[i];
-                }
-                n[i]++;
-            }
-            vangle(&phi[2 + b], &c, &sn);
+    const v4d rho2 = rho * rho, vK = VSPLAT(K), one = VSPLAT(1.0);
+    const v4d lo0 = VABS(Amin), hi0 = vK / (one + rho2);
+    const v4d lo1 = VABS(Amax), hi1 = vK / (one + one / rho2);
+    v4d g0, g1;
+    vpole_guess(&g0, &Amin, &Amax, &vK);
+    vpole_guess(&g1, &Amax, &Amin, &vK);
+    const v4l none = {0};
+    root_lane4 L[2];
+    lane4_init(&L[0], &Amin, &Amax, &lo0, &hi0, &g0, &none);
+    lane4_init(&L[1], &Amax, &Amin, &lo1, &hi1, &g1, &none);
+    solve_pair4(&L[0], &L[1], K, 1);
+    store_branch(w, idx, &use, &P, &Q, k, min_is_a, 2, &L[0].s);
+    store_branch(w, idx, &use, &P, &Q, k, !min_is_a, 3, &L[1].s);
+}
+
+/* n <= WS_DIR_CHUNK points */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+__attribute__((target_clones("avx2", "default")))
+#endif
+static void directions_chunk(const ws_normalized *q, size_t n, const double *x,
+                             const double *y, ws_directions *out)
+{
+    dir_chunk w;
+    const int m = (int)n;
+    const int q_ok = ws_normalized_check(q, NULL) == WS_OK;
+    const int nv = m - m % WS_W;   /* points on the vector path: whole blocks */
+    int any_generic = 0;
+    w.n_mid = 0;
+    for (int i = 0; i < m; i++) {
+        const sigma_point pt = make_point(q, x[i], y[i]);
+        /* the generic path of ws_limit_directions without rescaling; the
+         * finiteness first, so that no comparison meets a NaN (it would
+         * raise the invalid flag, which the scalar code does not) */
+        int g = i < nv && q_ok && isfinite(pt.P) && isfinite(pt.Q) && isfinite(pt.k);
+        if (g) {
+            const double mx = WS_MAX(WS_MAX(fabs(pt.P), fabs(pt.Q)), fabs(pt.k));
+            g = mx > 1e-60 && mx < 1e60 && pt.P != 0.0 && pt.Q != 0.0 && pt.k != 0.0;
         }
+        w.pt[i] = pt;
+        w.generic[i] = g;
+        w.n[i] = 0;
+        any_generic |= g;
     }
-    for (int i = 0; i < WS_W; i++) {
-        if (!generic[i]) continue;
-        double phis[4];
-        for (int r = 0; r < n[i]; r++) phis[r] = phi[r][i];
-        clear(&out[i]);
-        finish_sorted(q, &pt[i], dirs[i], phis, n[i], &out[i]);
+    if (any_generic) {
+        /* The lanes compute both sides of every select, and finished or
+         * unused lanes go on computing: the floating-point flags they raise
+         * (0/0, say) are not the scalar code's.  The flags the vector part
+         * raised are cleared (the caller's stay); the scalar calls below
+         * raise their own. */
+        const int flags_before = fetestexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW);
+        const double k = q->kappa * (q->eta - 1.0);
+        for (int i0 = 0; i0 < nv; i0 += WS_W) {
+            const int g = w.generic[i0] | w.generic[i0 + 1] | w.generic[i0 + 2] |
+                          w.generic[i0 + 3];
+            if (g) outer_block(&w, i0, k);
+        }
+        for (int j0 = 0; j0 < w.n_mid; j0 += WS_W) middle_block(&w, j0, k);
+        for (int i = 0; i < m; i++) {
+            if (!w.generic[i]) continue;
+            clear(&out[i]);
+            finish_sorted(q, &w.pt[i], w.dirs[i], w.phis[i], w.n[i], &out[i]);
+        }
+        /* inexact and underflow the scalar code raises too; keep them */
+        const int raised =
+            fetestexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW) & ~flags_before;
+        if (raised) (void)feclearexcept(raised);
     }
-    /* inexact and underflow the scalar code raises too; keep them */
-    const int raised = fetestexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW) & ~flags_before;
-    if (raised) (void)feclearexcept(raised);
-    for (int i = 0; i < WS_W; i++)
-        if (!generic[i]) (void)ws_limit_directions(q, x[i], y[i], &out[i]);
+    for (int i = 0; i < m; i++)
+        if (!w.generic[i]) (void)ws_limit_directions(q, x[i], y[i], &out[i]);
+}
+
+void ws_limit_directions_many(const ws_normalized *q, size_t n, const double *x,
+                              const double *y, ws_directions *out)
+{
+    for (size_t i = 0; i < n; i += WS_DIR_CHUNK) {
+        const size_t m = n - i < WS_DIR_CHUNK ? n - i : WS_DIR_CHUNK;
+        directions_chunk(q, m, x + i, y + i, out + i);
+    }
 }
 
 double ws_repelling_direction(const ws_normalized *q, double x, double y)

@@ -144,42 +144,47 @@ static void loop_rolling_exit(char **args, npy_intp const *dim,
 }
 
 /* (6),(),()->(4),(4),(4),()  invariant directions on Sigma */
+static void put_directions(char **args, npy_intp const *steps, npy_intp i,
+                           const ws_directions *d)
+{
+    for (int k = 0; k < 4; k++) {
+        put_d(args[3] + i * steps[3] + k * steps[8], d->phi[k]);
+        put_d(args[4] + i * steps[4] + k * steps[9], d->udot[k]);
+        put_d(args[5] + i * steps[5] + k * steps[10], d->dphi[k]);
+    }
+    const npy_intp count = d->count;
+    memcpy(args[6] + i * steps[6], &count, sizeof count);
+}
+
 static void loop_limit_directions(char **args, npy_intp const *dim,
                                   npy_intp const *steps, void *data)
 {
     (void)data;
     const npy_intp n = dim[0], sq = steps[7];
-    const npy_intp sphi = steps[8], sud = steps[9], sdp = steps[10];
-    npy_intp i = 0;
     ws_normalized q;
-    ws_directions d[WS_DIR_BLOCK];
-    /* with one parameter set for the whole loop, WS_DIR_BLOCK points at a
-     * time (ws_limit_directions_block: the same numbers, vectorised) */
-    const int same_q = steps[0] == 0;
-    if (same_q) ws_normalized_load(&q, args[0], sq);
-    while (i < n) {
-        const npy_intp m = (same_q && n - i >= WS_DIR_BLOCK) ? WS_DIR_BLOCK : 1;
-        if (m == WS_DIR_BLOCK) {
-            double x[WS_DIR_BLOCK], y[WS_DIR_BLOCK];
-            for (int j = 0; j < WS_DIR_BLOCK; j++) {
-                x[j] = get_d(args[1] + (i + j) * steps[1]);
-                y[j] = get_d(args[2] + (i + j) * steps[2]);
-            }
-            ws_limit_directions_block(&q, x, y, d);
-        } else {
+    if (steps[0] != 0) {
+        for (npy_intp i = 0; i < n; i++) {
+            ws_directions d;
             ws_normalized_load(&q, args[0] + i * steps[0], sq);
             (void)ws_limit_directions(&q, get_d(args[1] + i * steps[1]),
-                                      get_d(args[2] + i * steps[2]), &d[0]);
+                                      get_d(args[2] + i * steps[2]), &d);
+            put_directions(args, steps, i, &d);
         }
-        for (npy_intp j = 0; j < m; j++, i++) {
-            for (int k = 0; k < 4; k++) {
-                put_d(args[3] + i * steps[3] + k * sphi, d[j].phi[k]);
-                put_d(args[4] + i * steps[4] + k * sud, d[j].udot[k]);
-                put_d(args[5] + i * steps[5] + k * sdp, d[j].dphi[k]);
-            }
-            const npy_intp count = d[j].count;
-            memcpy(args[6] + i * steps[6], &count, sizeof count);
+        return;
+    }
+    /* one parameter set for the whole loop: WS_DIR_CHUNK points at a time
+     * (ws_limit_directions_many: the same numbers, vectorised) */
+    ws_normalized_load(&q, args[0], sq);
+    double x[WS_DIR_CHUNK], y[WS_DIR_CHUNK];
+    ws_directions d[WS_DIR_CHUNK];
+    for (npy_intp i0 = 0; i0 < n; i0 += WS_DIR_CHUNK) {
+        const npy_intp m = n - i0 < WS_DIR_CHUNK ? n - i0 : WS_DIR_CHUNK;
+        for (npy_intp j = 0; j < m; j++) {
+            x[j] = get_d(args[1] + (i0 + j) * steps[1]);
+            y[j] = get_d(args[2] + (i0 + j) * steps[2]);
         }
+        ws_limit_directions_many(&q, (size_t)m, x, y, d);
+        for (npy_intp j = 0; j < m; j++) put_directions(args, steps, i0 + j, &d[j]);
     }
 }
 

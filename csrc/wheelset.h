@@ -153,11 +153,13 @@ typedef struct {
 int ws_limit_directions(const ws_normalized *q, double x, double y,
                         ws_directions *out);
 
-/* ws_limit_directions at WS_DIR_BLOCK points (x[i], y[i]) at once, bit for
- * bit the same results (vectorised; AVX-512 or AVX2 where the CPU has it). */
-enum { WS_DIR_BLOCK = 4 };
-void ws_limit_directions_block(const ws_normalized *q, const double x[WS_DIR_BLOCK],
-                               const double y[WS_DIR_BLOCK], ws_directions out[WS_DIR_BLOCK]);
+/* ws_limit_directions at the n points (x[i], y[i]), into out[i], bit for bit
+ * the same results: vectorised (four points at a time, AVX2 where the CPU has
+ * it) over chunks of WS_DIR_CHUNK points, inside which the points with
+ * middle roots are gathered so that their lanes stay full. */
+enum { WS_DIR_CHUNK = 64 };
+void ws_limit_directions_many(const ws_normalized *q, size_t n, const double *x,
+                              const double *y, ws_directions *out);
 
 /* The unique repelling direction [rad, in [0, 2 pi)] at (x, y) outside or on
  * the slip ellipse (12) (MODEL.md section 4, fact 3); NaN strictly inside. */

@@ -276,9 +276,10 @@ def test_threads_give_the_same_numbers(rng):
 
 
 def test_vectorised_blocks_match_single_points(rng):
-    """Arrays go through the core four points at a time (vectorised); each
+    """Arrays go through the core in chunks of 64 points, four at a time
+    (vectorised), the points with middle roots gathered within a chunk; each
     point alone goes through the scalar code.  The numbers are the same to
-    the bit, special points mixed in included."""
+    the bit, special points mixed in included, and so is a strided view."""
     q = ws.Normalized(omega=1.0, lam=3.0, eta=4.0, alpha_x=2.0, alpha_y=1.5, kappa=1.0)
     x = rng.uniform(-1.5, 1.5, 4001)
     y = rng.uniform(-1.5, 1.5, 4001)
@@ -288,7 +289,9 @@ def test_vectorised_blocks_match_single_points(rng):
     y[7::59] = 1e200
     x[9::61] = np.nan
     many = ws.limit_directions(q, x, y, threads=1)
-    for i in range(0, len(x), 7):
+    strided = ws.limit_directions(q, x[::3], y[::3], threads=1)
+    assert np.array_equal(strided.phi, many.phi[::3], equal_nan=True)
+    for i in range(len(x)):
         one = ws.limit_directions(q, x[i], y[i])
         for name in ("phi", "udot", "dphi"):
             assert np.array_equal(getattr(one, name), getattr(many, name)[i], equal_nan=True)

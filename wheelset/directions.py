@@ -72,9 +72,10 @@ def limit_directions(q: Any, x: Any, y: Any, *, threads: Optional[int] = None) -
     ``eta = 1``, roots next to a pole and huge or tiny coordinates.  There
     are 4 directions exactly inside the astroid
     ``|P|^(2/3) + |Q|^(2/3) < |kappa (eta - 1)|^(2/3)``, 2 elsewhere.
-    With one parameter set, the core works on four points at a time in SIMD
-    vectors (AVX2 where the CPU has it), with the same numbers to the bit as
-    one point at a time.
+    With one parameter set, the core works on chunks of 64 points, four at a
+    time in SIMD vectors (AVX2 where the CPU has it), the points with four
+    roots gathered so that the extra root pair fills whole vectors; the
+    numbers are the same to the bit as one point at a time.
 
     Parameters
     ----------

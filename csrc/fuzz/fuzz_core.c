@@ -116,17 +116,20 @@ static void fuzz_directions(reader *r, int raw)
     }
     const double rep = ws_repelling_direction(&q, x, y);
     CHECK(isnan(rep) || (rep >= 0.0 && rep < 6.283185307179587));
-    /* the vectorised block: the scalar numbers, bit for bit, for this point
-     * among neighbours of other kinds */
-    double xs[WS_DIR_BLOCK], ys[WS_DIR_BLOCK];
-    for (int j = 0; j < WS_DIR_BLOCK; j++) {
+    /* the vectorised path: the scalar numbers, bit for bit, for this point
+     * among neighbours of other kinds, in a call of 9 points (two blocks of
+     * four and a point left over) */
+    enum { NB = 9 };
+    double xs[NB], ys[NB];
+    for (int j = 0; j < NB; j++) {
         xs[j] = (j & 1) ? -x : x;
         ys[j] = (j & 2) ? 0.5 * y : y;
     }
-    xs[WS_DIR_BLOCK - 1] = next_double(r);
-    ws_directions blk[WS_DIR_BLOCK];
-    ws_limit_directions_block(&q, xs, ys, blk);
-    for (int j = 0; j < WS_DIR_BLOCK; j++) {
+    xs[3] = next_double(r);
+    ys[6] = next_double(r);
+    ws_directions blk[NB];
+    ws_limit_directions_many(&q, NB, xs, ys, blk);
+    for (int j = 0; j < NB; j++) {
         ws_directions one;
         (void)ws_limit_directions(&q, xs[j], ys[j], &one);
         CHECK(one.count == blk[j].count);

@@ -254,42 +254,49 @@ static void test_variational(void)
           "a start on Sigma is refused");
 }
 
-/* ws_limit_directions_block gives ws_limit_directions' numbers bit for bit,
- * on generic points and on every special case mixed into the blocks. */
-static void test_directions_block(void)
+/* ws_limit_directions_many gives ws_limit_directions' numbers bit for bit,
+ * on generic points and on every special case mixed in, for calls of every
+ * length (partial blocks of four, chunks of WS_DIR_CHUNK and their ends). */
+static void test_directions_many(void)
 {
+    enum { N = 20000 };
+    static double x[N], y[N];
+    static ws_directions a[N];
     const ws_normalized qs[3] = {{1.0, 3.0, 4.0, 2.0, 1.5, 1.0},
                                  {1.5, 3.0, 0.4, 1.6, 1.0, 1.0},
                                  {1.0, 3.0, 1.0, 2.0, 1.5, 1.0}};   /* eta = 1 */
     const double special[] = {0.0, -0.0, 1e-200, -1e-300, 1e200, NAN, INFINITY, 1.0, -1.0};
+    const size_t lengths[] = {1, 3, 4, 5, 8, 63, 64, 65, 129, 256, 1000};
     unsigned state = 12345u;
     int mismatches = 0;
     for (int iq = 0; iq < 3; iq++) {
-        for (int blk = 0; blk < 5000; blk++) {
-            double x[WS_DIR_BLOCK], y[WS_DIR_BLOCK];
-            for (int j = 0; j < WS_DIR_BLOCK; j++) {
-                state = state * 1103515245u + 12345u;
-                const double u1 = (double)(state >> 8) / 16777216.0;
-                state = state * 1103515245u + 12345u;
-                const double u2 = (double)(state >> 8) / 16777216.0;
-                x[j] = 3.0 * u1 - 1.5;
-                y[j] = 3.0 * u2 - 1.5;
-                if (blk % 7 == 0 && j == blk % WS_DIR_BLOCK) x[j] = special[blk % 9];
-                if (blk % 11 == 0 && j == 0) y[j] = special[(blk / 11) % 9];
-            }
-            ws_directions a[WS_DIR_BLOCK], b;
-            ws_limit_directions_block(&qs[iq], x, y, a);
-            for (int j = 0; j < WS_DIR_BLOCK; j++) {
-                (void)ws_limit_directions(&qs[iq], x[j], y[j], &b);
-                /* field by field (the struct has padding), bits of the doubles */
-                if (a[j].count != b.count || memcmp(a[j].phi, b.phi, sizeof b.phi) != 0 ||
-                    memcmp(a[j].udot, b.udot, sizeof b.udot) != 0 ||
-                    memcmp(a[j].dphi, b.dphi, sizeof b.dphi) != 0)
-                    mismatches++;
-            }
+        for (int i = 0; i < N; i++) {
+            state = state * 1103515245u + 12345u;
+            const double u1 = (double)(state >> 8) / 16777216.0;
+            state = state * 1103515245u + 12345u;
+            const double u2 = (double)(state >> 8) / 16777216.0;
+            x[i] = 3.0 * u1 - 1.5;
+            y[i] = 3.0 * u2 - 1.5;
+            if (i % 29 == 0) x[i] = special[(i / 29) % 9];
+            if (i % 43 == 0) y[i] = special[(i / 43) % 9];
+        }
+        for (size_t i = 0, j = 0; i < N; j++) {
+            const size_t want = lengths[j % (sizeof lengths / sizeof lengths[0])];
+            const size_t len = want < N - i ? want : N - i;
+            ws_limit_directions_many(&qs[iq], len, x + i, y + i, a + i);
+            i += len;
+        }
+        for (int i = 0; i < N; i++) {
+            ws_directions b;
+            (void)ws_limit_directions(&qs[iq], x[i], y[i], &b);
+            /* field by field (the struct has padding), bits of the doubles */
+            if (a[i].count != b.count || memcmp(a[i].phi, b.phi, sizeof b.phi) != 0 ||
+                memcmp(a[i].udot, b.udot, sizeof b.udot) != 0 ||
+                memcmp(a[i].dphi, b.dphi, sizeof b.dphi) != 0)
+                mismatches++;
         }
     }
-    CHECK(mismatches == 0, "block and single results differ at %d points", mismatches);
+    CHECK(mismatches == 0, "vectorised and single results differ at %d points", mismatches);
 }
 
 /* Regressions found by fuzzing (csrc/fuzz). */
@@ -328,7 +335,7 @@ int main(void)
     test_fields();
     test_simulate();
     test_variational();
-    test_directions_block();
+    test_directions_many();
     test_fuzz_regressions();
     if (failures) {
         printf("%d failed\n", failures);
