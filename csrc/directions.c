@@ -390,30 +390,47 @@ static void finish(const ws_normalized *q, const sigma_point *pt, unit_dir *dirs
     finish_sorted(q, pt, dirs, phis, n, out);
 }
 
-/* finish with the angles phis of dirs given */
+/* One compare-exchange of the sorting network of finish_sorted, carrying
+ * the unit vectors along (without branches: the order is data). */
+#define WS_CE(i, j)                                                        \
+    do {                                                                   \
+        const int sw_ = ph[i] > ph[j];                                     \
+        const double p_ = ph[i], c_ = cs[i], s_ = sn[i];                   \
+        ph[i] = sw_ ? ph[j] : p_;                                          \
+        cs[i] = sw_ ? cs[j] : c_;                                          \
+        sn[i] = sw_ ? sn[j] : s_;                                          \
+        ph[j] = sw_ ? p_ : ph[j];                                          \
+        cs[j] = sw_ ? c_ : cs[j];                                          \
+        sn[j] = sw_ ? s_ : sn[j];                                          \
+    } while (0)
+
+/* finish with the angles phis of the n <= 4 unit vectors dirs given: all of
+ * *out is written.  The four entries are sorted by a network of five
+ * compare-exchanges, the missing ones as +inf (they stay at the end). */
 static void finish_sorted(const ws_normalized *q, const sigma_point *pt, unit_dir *dirs,
                           double *phis, int n, ws_directions *out)
 {
-    /* insertion sort by angle, carrying the unit vectors along */
-    for (int i = 1; i < n; i++) {
-        const double key = phis[i];
-        const unit_dir fk = dirs[i];
-        int j = i - 1;
-        while (j >= 0 && phis[j] > key) {
-            phis[j + 1] = phis[j];
-            dirs[j + 1] = dirs[j];
-            j--;
-        }
-        phis[j + 1] = key;
-        dirs[j + 1] = fk;
+    double ph[4], cs[4], sn[4];
+    for (int i = 0; i < 4; i++) {
+        ph[i] = i < n ? phis[i] : INFINITY;
+        cs[i] = i < n ? dirs[i].c : 0.0;
+        sn[i] = i < n ? dirs[i].s : 0.0;
     }
-    for (int i = 0; i < n; i++) {
-        out->phi[i] = phis[i];
-        out->udot[i] = ws__udot_cs(q, pt->P, pt->Q, dirs[i].c, dirs[i].s);
-        out->dphi[i] = ws__duphidot_cs(pt->P, pt->Q, pt->k, dirs[i].c, dirs[i].s);
+    WS_CE(0, 1);
+    WS_CE(2, 3);
+    WS_CE(0, 2);
+    WS_CE(1, 3);
+    WS_CE(1, 2);
+    for (int i = 0; i < 4; i++) {
+        const double ud = ws__udot_cs(q, pt->P, pt->Q, cs[i], sn[i]);
+        const double dp = ws__duphidot_cs(pt->P, pt->Q, pt->k, cs[i], sn[i]);
+        out->phi[i] = i < n ? ph[i] : NAN;
+        out->udot[i] = i < n ? ud : NAN;
+        out->dphi[i] = i < n ? dp : NAN;
     }
     out->count = n;
 }
+#undef WS_CE
 
 static void clear(ws_directions *out)
 {
@@ -641,23 +658,26 @@ static unit_dir branch4_dir(const sigma_point *sc, int near_is_a, int middle, do
     return branch_dir(sc, &br);
 }
 
-/* Working storage of one chunk of points (ws_limit_directions_many). */
+/* Working storage of one chunk of points (ws_limit_directions_many): the
+ * roots of point i = 4 j + l in lane l of the vectors of block j, slot r
+ * (0, 1: the outer roots; 2, 3: the middle ones), as unit vectors (c, s)
+ * and angles. */
 typedef struct {
     sigma_point pt[WS_DIR_CHUNK];
-    unit_dir dirs[WS_DIR_CHUNK][4];
-    double phis[WS_DIR_CHUNK][4];
-    int n[WS_DIR_CHUNK];                     /* roots found so far */
+    v4d c[WS_DIR_CHUNK / WS_W][4], s[WS_DIR_CHUNK / WS_W][4], ph[WS_DIR_CHUNK / WS_W][4];
+    int n[WS_DIR_CHUNK];                     /* roots found */
     int generic[WS_DIR_CHUNK];               /* on the vector path */
     int mid[WS_DIR_CHUNK], n_mid;            /* points with middle roots */
 } dir_chunk;
 
 /* The solved branch b (0, 1: outer; 2, 3: middle) of the lanes idx[l] with
- * use[l] set, from the vector root s: unit vectors and angles into the
- * chunk (the scalar branch_dir where a lane needs the rescaling or the
- * angle polish). */
-WS_KERNEL void store_branch(dir_chunk *w, const int idx[WS_W], const v4l *use,
-                                const v4d *P, const v4d *Q, double k, int near_is_a, int b,
-                                const v4d *s)
+ * use[l] set, from the vector root s: unit vectors and angles (the scalar
+ * branch_dir where a lane needs the rescaling or the angle polish).  The
+ * outer branches of block j are stored as whole vectors, the middle ones
+ * lane by lane into their points' blocks. */
+WS_KERNEL void store_branch(dir_chunk *w, int j, const int idx[WS_W], const v4l *use,
+                            const v4d *P, const v4d *Q, double k, int near_is_a, int b,
+                            const v4d *s)
 {
     static const double signs[4][2] = {{1.0, 1.0}, {-1.0, -1.0}, {-1.0, 1.0}, {1.0, -1.0}};
     const int middle = b >= 2;
@@ -681,13 +701,19 @@ WS_KERNEL void store_branch(dir_chunk *w, const int idx[WS_W], const v4l *use,
         sn = (v4d){sf[0], sf[1], sf[2], sf[3]};
     }
     vangle(&phi, &c, &sn);
+    if (!middle) {
+        w->c[j][b] = c;
+        w->s[j][b] = sn;
+        w->ph[j][b] = phi;
+        return;
+    }
     for (int l = 0; l < WS_W; l++) {
         if (!(*use)[l]) continue;
-        const int i = idx[l];
-        w->dirs[i][b].c = c[l];
-        w->dirs[i][b].s = sn[l];
-        w->phis[i][b] = phi[l];
-        w->n[i]++;
+        const int i = idx[l], jb = i / WS_W, lb = i % WS_W;
+        w->c[jb][b][lb] = c[l];
+        w->s[jb][b][lb] = sn[l];
+        w->ph[jb][b][lb] = phi[l];
+        w->n[i] += 2 * (b == 3);
     }
 }
 
@@ -732,15 +758,24 @@ WS_KERNEL void outer_block(dir_chunk *w, int i0, double k)
         lane4_init(&L[b], &A, &B, &lo, &hi, &s1, &skip);
     }
     solve_pair4(&L[0], &L[1], K, 0);
+    const int j = i0 / WS_W;
     for (int b = 0; b < 2; b++)
-        store_branch(w, idx, &use, &P, &Q, k, b == 0 ? min_is_a : !min_is_a, b, &L[b].s);
+        store_branch(w, j, idx, &use, &P, &Q, k, b == 0 ? min_is_a : !min_is_a, b, &L[b].s);
+    /* the middle slots empty until middle_block fills them (finish_block) */
+    for (int r = 2; r < 4; r++) {
+        w->c[j][r] = VSPLAT(0.0);
+        w->s[j][r] = VSPLAT(0.0);
+        w->ph[j][r] = VSPLAT(INFINITY);
+    }
     /* middle roots exactly inside the astroid (the test of generic_roots) */
     const v4d u = VABS(P) / VSPLAT(K), v = VABS(Q) / VSPLAT(K);
     const v4d m = u * u + v * v - VSPLAT(1.0);
     const v4l in = use & ~((u >= VSPLAT(1.0)) | (v >= VSPLAT(1.0))) &
                    (m * m * m + VSPLAT(27.0) * u * u * v * v < VSPLAT(0.0));
-    for (int l = 0; l < WS_W; l++)
+    for (int l = 0; l < WS_W; l++) {
+        w->n[idx[l]] = use[l] ? 2 : 0;
         if (in[l]) w->mid[w->n_mid++] = idx[l];
+    }
 }
 
 /* The middle roots of the points w->mid[j0 .. j0 + 3] (fewer at the end:
@@ -784,8 +819,63 @@ WS_KERNEL void middle_block(dir_chunk *w, int j0, double k)
     lane4_init(&L[0], &Amin, &Amax, &lo0, &hi0, &g0, &none);
     lane4_init(&L[1], &Amax, &Amin, &lo1, &hi1, &g1, &none);
     solve_pair4(&L[0], &L[1], K, 1);
-    store_branch(w, idx, &use, &P, &Q, k, min_is_a, 2, &L[0].s);
-    store_branch(w, idx, &use, &P, &Q, k, !min_is_a, 3, &L[1].s);
+    store_branch(w, 0, idx, &use, &P, &Q, k, min_is_a, 2, &L[0].s);
+    store_branch(w, 0, idx, &use, &P, &Q, k, !min_is_a, 3, &L[1].s);
+}
+
+/* finish_sorted on the four points of block j, lane by lane the same
+ * operations; only the points on the vector path are written. */
+WS_KERNEL void finish_block(const ws_normalized *q, dir_chunk *w, int j, ws_directions *out)
+{
+    v4d ph[4], cs[4], sn[4];
+    const v4l n = {w->n[4 * j], w->n[4 * j + 1], w->n[4 * j + 2], w->n[4 * j + 3]};
+    for (int r = 0; r < 4; r++) {
+        /* slots beyond n: +inf (the outer slots of points off the path) */
+        const v4l have = n > (v4l){0} + r;
+        ph[r] = VSEL(have, w->ph[j][r], VSPLAT(INFINITY));
+        cs[r] = VSEL(have, w->c[j][r], VSPLAT(0.0));
+        sn[r] = VSEL(have, w->s[j][r], VSPLAT(0.0));
+    }
+#define WS_VCE(a, b)                                                       \
+    do {                                                                   \
+        const v4l sw_ = ph[a] > ph[b];                                     \
+        const v4d p_ = ph[a], c_ = cs[a], s_ = sn[a];                      \
+        ph[a] = VSEL(sw_, ph[b], p_);                                      \
+        cs[a] = VSEL(sw_, cs[b], c_);                                      \
+        sn[a] = VSEL(sw_, sn[b], s_);                                      \
+        ph[b] = VSEL(sw_, p_, ph[b]);                                      \
+        cs[b] = VSEL(sw_, c_, cs[b]);                                      \
+        sn[b] = VSEL(sw_, s_, sn[b]);                                      \
+    } while (0)
+    WS_VCE(0, 1);
+    WS_VCE(2, 3);
+    WS_VCE(0, 2);
+    WS_VCE(1, 3);
+    WS_VCE(1, 2);
+#undef WS_VCE
+    const sigma_point *pt = &w->pt[4 * j];
+    const v4d P = {pt[0].P, pt[1].P, pt[2].P, pt[3].P}, Q = {pt[0].Q, pt[1].Q, pt[2].Q, pt[3].Q};
+    const v4d k = VSPLAT(pt[0].k), kap = VSPLAT(q->kappa), eta = VSPLAT(q->eta);
+    v4d ud[4], dp[4];
+    for (int r = 0; r < 4; r++) {
+        /* ws__udot_cs and ws__duphidot_cs */
+        const v4l have = n > (v4l){0} + r;
+        ud[r] = VSEL(have, P * cs[r] + Q * sn[r] - kap * (eta * cs[r] * cs[r] + sn[r] * sn[r]),
+                     VSPLAT(NAN));
+        dp[r] = VSEL(have, -Q * sn[r] - P * cs[r] + k * (cs[r] * cs[r] - sn[r] * sn[r]),
+                     VSPLAT(NAN));
+        ph[r] = VSEL(have, ph[r], VSPLAT(NAN));
+    }
+    for (int l = 0; l < WS_W; l++) {
+        const int i = 4 * j + l;
+        if (!w->generic[i]) continue;
+        for (int r = 0; r < 4; r++) {
+            out[i].phi[r] = ph[r][l];
+            out[i].udot[r] = ud[r][l];
+            out[i].dphi[r] = dp[r][l];
+        }
+        out[i].count = w->n[i];
+    }
 }
 
 /* n <= WS_DIR_CHUNK points */
@@ -830,11 +920,8 @@ static void directions_chunk(const ws_normalized *q, size_t n, const double *x,
             if (g) outer_block(&w, i0, k);
         }
         for (int j0 = 0; j0 < w.n_mid; j0 += WS_W) middle_block(&w, j0, k);
-        for (int i = 0; i < m; i++) {
-            if (!w.generic[i]) continue;
-            clear(&out[i]);
-            finish_sorted(q, &w.pt[i], w.dirs[i], w.phis[i], w.n[i], &out[i]);
-        }
+        for (int i0 = 0; i0 < nv; i0 += WS_W)
+            if (w.n[i0] | w.n[i0 + 1] | w.n[i0 + 2] | w.n[i0 + 3]) finish_block(q, &w, i0 / WS_W, out);
         /* inexact and underflow the scalar code raises too; keep them */
         const int raised =
             fetestexcept(FE_INVALID | FE_DIVBYZERO | FE_OVERFLOW) & ~flags_before;
