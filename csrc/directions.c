@@ -635,10 +635,14 @@ static inline void vbranch_dir(v4d *c, v4d *sn, v4l *redo, const v4d *P, const v
     const v4d fx = near_is_a ? fA : fB, fy = near_is_a ? fB : fA;
     const v4d n2 = fx * fx + fy * fy;
     const v4l scale = ~((n2 > VSPLAT(1e-300)) & (n2 < VSPLAT(1e300)));
-    v4d root;
-    vsqrt(&root, &n2);
-    const v4d inv = VSEL(VABS(n2 - VSPLAT(1.0)) < VSPLAT(1e-6), VSPLAT(1.5) - VSPLAT(0.5) * n2,
-                         VSPLAT(1.0) / root);
+    /* unit()'s 1/sqrt only where some lane is not a unit vector already */
+    const v4l near1 = VABS(n2 - VSPLAT(1.0)) < VSPLAT(1e-6);
+    v4d inv = VSPLAT(1.5) - VSPLAT(0.5) * n2;
+    if (!vall(&near1)) {
+        v4d root;
+        vsqrt(&root, &n2);
+        inv = VSEL(near1, inv, VSPLAT(1.0) / root);
+    }
     *c = fx * inv;
     *sn = fy * inv;
     const v4d h = *Q * *c - *P * *sn + VSPLAT(k) * *sn * *c;
