@@ -20,8 +20,13 @@ import argparse
 import os
 import sys
 
-import numpy as np
-from scipy.integrate import solve_ivp
+# OpenBLAS's idle worker threads (woken by the peers' small LU solves) would
+# compete with the measured code on a small machine; 4 x 4 systems run on
+# one thread either way.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import numpy as np  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
 sys.path.insert(0, os.path.dirname(__file__))
