@@ -110,7 +110,7 @@ static int push_event(ws_trajectory *tr, double t, int kind, double x, double y,
 static int full_rhs(double t, const double *z, double *dz, void *ctx)
 {
     (void)t;
-    ws_slipping_rhs((const ws_normalized *)ctx, z, dz);
+    ws__slip_field((const ws__slip_coef *)ctx, z, dz);
     return !(isfinite(dz[0]) && isfinite(dz[1]) && isfinite(dz[2]) && isfinite(dz[3]));
 }
 
@@ -350,7 +350,9 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
     const ws_sim_options *opt = S->opt;
     const int n = is_layer ? 3 : 4;
     ws__rhs_fn f = is_layer ? layer_rhs : full_rhs;
-    void *ctx = is_layer ? (void *)lc : (void *)S->q;
+    /* the slipping field's constants once for the phase (full_rhs) */
+    ws__slip_coef sc = ws__make_slip_coef(S->q);
+    void *ctx = is_layer ? (void *)lc : (void *)&sc;
     double y[WS_RK_NMAX], k1[WS_RK_NMAX], err;
     ws__rk_step st;
     double zf[4];

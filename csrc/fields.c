@@ -6,17 +6,8 @@
 
 void ws_slipping_rhs(const ws_normalized *q, const double z[4], double dz[4])
 {
-    const double ux = z[0], uy = z[1], x = z[2], y = z[3];
-    const double w2 = q->omega * q->omega;
-    const double u = ws__norm2(ux, uy);
-    /* Coulomb force direction; undefined (NaN) on Sigma itself. */
-    const double cx = (u > 0.0) ? ux / u : (double)NAN;
-    const double cy = (u > 0.0) ? uy / u : (double)NAN;
-    const double wl = q->omega / q->lam, lw = q->lam * q->omega;
-    dz[0] = -(q->alpha_x * q->alpha_x - w2) * x + wl * uy - q->eta * q->kappa * cx;
-    dz[1] = -(q->alpha_y * q->alpha_y - w2) * y - lw * ux - q->kappa * cy;
-    dz[2] = ux - wl * y;
-    dz[3] = uy + lw * x;
+    const ws__slip_coef c = ws__make_slip_coef(q);
+    ws__slip_field(&c, z, dz);
 }
 
 void ws_rolling_rhs(const ws_normalized *q, const double z[4], double dz[4])

@@ -15,6 +15,36 @@ static inline double ws__norm2(double a, double b)
     return hypot(a, b);
 }
 
+/* The slipping field, eq (6): its constants (computed once a simulation by
+ * the simulator, per call by ws_slipping_rhs) and the field itself. */
+typedef struct {
+    double ax, ay;   /* -(alpha_x^2 - omega^2), -(alpha_y^2 - omega^2) */
+    double wl, lw;   /* omega / lam, lam omega */
+    double ek, k;    /* eta kappa, kappa */
+} ws__slip_coef;
+
+static inline ws__slip_coef ws__make_slip_coef(const ws_normalized *q)
+{
+    const double w2 = q->omega * q->omega;
+    const ws__slip_coef c = {-(q->alpha_x * q->alpha_x - w2), -(q->alpha_y * q->alpha_y - w2),
+                             q->omega / q->lam, q->lam * q->omega, q->eta * q->kappa,
+                             q->kappa};
+    return c;
+}
+
+static inline void ws__slip_field(const ws__slip_coef *c, const double z[4], double dz[4])
+{
+    const double ux = z[0], uy = z[1], x = z[2], y = z[3];
+    const double u = ws__norm2(ux, uy);
+    /* Coulomb force direction; undefined (NaN) on Sigma itself. */
+    const double fx = (u > 0.0) ? ux / u : (double)NAN;
+    const double fy = (u > 0.0) ? uy / u : (double)NAN;
+    dz[0] = c->ax * x + c->wl * uy - c->ek * fx;
+    dz[1] = c->ay * y - c->lw * ux - c->k * fy;
+    dz[2] = ux - c->wl * y;
+    dz[3] = uy + c->lw * x;
+}
+
 /* (P, Q) of MODEL.md section 4 at the rolling point (x, y). */
 static inline void ws__pq(const ws_normalized *q, double x, double y,
                           double *P, double *Q)
