@@ -15,8 +15,8 @@ static inline double ws__norm2(double a, double b)
     return hypot(a, b);
 }
 
-/* The slipping field, eq (6): its constants (computed once a simulation by
- * the simulator, per call by ws_slipping_rhs) and the field itself. */
+/* The slipping field, eq (6): its constants (computed once a phase by the
+ * simulator, per call by ws_slipping_rhs) and the field itself. */
 typedef struct {
     double ax, ay;   /* -(alpha_x^2 - omega^2), -(alpha_y^2 - omega^2) */
     double wl, lw;   /* omega / lam, lam omega */
