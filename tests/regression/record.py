@@ -1,0 +1,147 @@
+"""A record of the package's own numbers, to show that a refactor changed none.
+
+    python tests/regression/record.py record FILE   # before the change
+    python tests/regression/record.py check FILE    # after: bit for bit
+
+This is not a test of correctness (the suite's independent references are):
+it only proves that code moved around computes what it computed before.  It
+is not collected by pytest (a later issue may change numbers on purpose).
+Cases: the simulate tests' four runs (events, samples, final states), a
+t_eval run, simulate_many, limit and repelling directions, closed forms,
+the vector fields, creep trajectories (both models), creep flows with
+variational equations, linear eigenvalues, the critical speed, a hunting
+cycle and a short continuation, a Coulomb slip-roll cycle and the
+stick-level map.
+"""
+from __future__ import annotations
+
+import dataclasses
+import sys
+
+import numpy as np
+
+import wheelset as ws
+
+CASES = [
+    ("regime1", (2.0, 3.0, 1.5, 3.0, 1.0, 1.0), "roll", 0.5),
+    ("regime2", (1.5, 3.0, 1.5, 1.6, 1.0, 1.0), "z", (0.5, 0.3, 0.0, 0.96)),
+    ("regime3", (1.4, 3.0, 1.5, 1.0, 1.5, 1.0), "amax", 1.1),
+    ("cross", (2.0, 3.0, 4.0, 2.0, 1.5, 1.0), "z", (0.5, 0.3, 0.0, 0.686)),
+]
+
+
+def _start(qt, kind, value):
+    if kind == "z":
+        return np.array(value, dtype=float)
+    if kind == "roll":
+        return np.array([0.0, 0.0, 0.0, value])
+    a_max = ws.amplitude_limits(ws.Normalized(*qt))[2]
+    return np.array([0.0, 0.0, 0.0, value * a_max])
+
+
+def compute(quick: bool = False) -> dict[str, np.ndarray]:
+    out: dict[str, np.ndarray] = {}
+    for name, qt, kind, value in CASES:
+        q = ws.Normalized(*qt)
+        z0 = _start(qt, kind, value)
+        tr = ws.simulate(q, z0, 15.0)
+        for f in ("t", "kind", "x", "y", "phi"):
+            out[f"sim_{name}_ev_{f}"] = np.asarray(tr.events[f])
+        out[f"sim_{name}_t"] = tr.t
+        out[f"sim_{name}_z"] = tr.z
+        out[f"sim_{name}_mode"] = tr.mode
+        out[f"sim_{name}_steps"] = np.array(tr.steps)
+        te = np.linspace(0, 15.0, 301)
+        out[f"sim_{name}_dense"] = ws.simulate(q, z0, 15.0, t_eval=te, rtol=1e-8).z
+    q = ws.Normalized(*CASES[1][1])
+    z0s = np.array([[0.5, 0.3, 0.0, 0.96], [0, 0, 0, 0.9], [0.1, -0.2, 0.3, 0.1]])
+    b = ws.simulate_many(q, z0s, 5.0, t_eval=np.linspace(0, 5, 51), threads=2)
+    for f in b._fields:
+        out[f"many_{f}"] = np.asarray(getattr(b, f))
+    rng = np.random.default_rng(0)
+    x, y = rng.normal(size=(2, 3000)) * 0.8
+    for qt in (CASES[0][1], CASES[3][1], tuple(ws.Wheelset.default().normalized().values())):
+        qq = ws.Normalized(*qt)
+        key = "_".join(f"{v:.3g}" for v in qt)
+        d = ws.limit_directions(qq, x * (0.1 if qt[0] > 10 else 1), y * (0.1 if qt[0] > 10 else 1))
+        out[f"dir_{key}_phi"], out[f"dir_{key}_udot"] = d.phi, d.udot
+        out[f"dir_{key}_dphi"], out[f"dir_{key}_count"] = d.dphi, d.count
+        out[f"dir_{key}_rep"] = ws.repelling_direction(qq, x, y)
+        out[f"cf_{key}_slip"] = ws.slip_function(qq, x, y)
+        out[f"cf_{key}_amp"] = np.array(ws.amplitude_limits(qq, np.linspace(0, 40, 401)))
+        out[f"cf_{key}_cross"] = np.array(ws.crossover_frequencies(qq))
+        out[f"cf_{key}_exit"] = np.array(ws.rolling_exit(qq, x[:200], y[:200]))
+        phi = rng.uniform(0, 7, 200)
+        out[f"cf_{key}_udot"] = ws.udot_limit(qq, phi, x[:200], y[:200])
+        out[f"cf_{key}_uphidot"] = ws.uphidot_limit(qq, phi, x[:200], y[:200])
+        z = rng.normal(size=(200, 4))
+        out[f"f_{key}_slip"] = ws.slipping_rhs(qq, z)
+        out[f"f_{key}_roll"] = ws.rolling_rhs(qq, z)
+    p = ws.Wheelset.default()
+    s = rng.normal(size=(200, 4)) * [1e-3, 1e-3, 1e-2, 1e-2]
+    for model in ("linear", "tanh"):
+        out[f"creep_rhs_{model}"] = ws.creep_rhs(p, s, model)
+        out[f"creep_jac_{model}"] = ws.creep_jacobian(p, s, model)
+        out[f"creep_forces_{model}"] = np.array(ws.creep_forces(p, s[:, 2], s[:, 3], model))
+        tr = ws.simulate_creep(p, [4e-3, 0, 0, 0], 2.0, model=model)
+        out[f"creep_sim_{model}_t"], out[f"creep_sim_{model}_s"] = tr.t, tr.s
+        tr = ws.simulate_creep(dataclasses.replace(p, v=2.0), [4e-3, 0, 0, 0], 2.0,
+                               model=model, t_eval=np.linspace(0, 2, 201))
+        out[f"creep_sim2_{model}_s"] = tr.s
+    out["to_norm"] = ws.to_normalized_state(p, s)
+    out["creep_forces_coulomb"] = np.array(ws.creep_forces(p, s[:, 2], s[:, 3], "coulomb"))
+    out["eig"] = ws.linear_eigenvalues(p, np.linspace(1, 100, 50))
+    out["vcrit"] = np.array(ws.linear_critical_speed(p))
+    out["normalized"] = np.array(p.normalized().values())
+    # orbits
+    p60 = dataclasses.replace(p, v=60.0)
+    guess = ws.simulate_creep(p60, [1e-3, 0, 0, 0], 20.0).s[-1]
+    o = ws.periodic_orbit(p60, guess)
+    out["orbit_state0"], out["orbit_period"] = o.state0, np.array(o.period)
+    out["orbit_mu"], out["orbit_M"] = o.multipliers, o.monodromy
+    out["orbit_amp"], out["orbit_closure"] = np.array(o.amplitude), np.array(o.closure)
+    if not quick:
+        br = ws.continue_orbits(p60, o, [58, 62], step=0.05)
+        out["branch_v"], out["branch_amp"] = br.v, br.amplitude
+        out["branch_mu"] = br.multipliers
+    from wheelset.coulomb_orbits import EXAMPLE
+    c = ws.periodic_orbit(EXAMPLE, [0, 0, 0, 0.013])
+    out["corbit_state0"], out["corbit_period"] = c.state0, np.array(c.period)
+    out["corbit_mu"], out["corbit_M"] = c.multipliers, c.monodromy
+    out["corbit_amp"], out["corbit_closure"] = np.array(c.amplitude), np.array(c.closure)
+    qd = dataclasses.replace(p, v=50.0).normalized()
+    a_max = ws.amplitude_limits(qd)[2]
+    out["stick_map"] = ws.stick_level_map(qd, a_max * np.linspace(1.01, 1.2, 4))
+    return out
+
+
+def check(path: str, quick: bool = False) -> int:
+    ref = dict(np.load(path))
+    new = compute(quick)
+    bad = 0
+    for key, val in ref.items():
+        if key not in new:
+            if not (quick and key.startswith("branch_")):
+                print(f"missing: {key}")
+                bad += 1
+            continue
+        a, b = np.asarray(val), np.asarray(new[key])
+        same = a.shape == b.shape and a.dtype == b.dtype and \
+            np.ascontiguousarray(a).tobytes() == np.ascontiguousarray(b).tobytes()
+        if not same:
+            diff = (np.nanmax(np.abs(a - b)) if a.shape == b.shape and a.dtype.kind in "fc"
+                    else "shape/dtype")
+            print(f"DIFFERS: {key}: {a.shape} {a.dtype} vs {b.shape} {b.dtype}; max diff {diff}")
+            bad += 1
+    print(f"{len(ref) - bad} of {len(ref)} arrays bit-identical")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3 or sys.argv[1] not in ("record", "check"):
+        sys.exit(__doc__)
+    if sys.argv[1] == "record":
+        np.savez_compressed(sys.argv[2], **compute())
+        print(f"recorded {sys.argv[2]}")
+    else:
+        sys.exit(check(sys.argv[2]))
