@@ -2,15 +2,17 @@
 import numpy
 from setuptools import Extension, setup
 
-CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c", "rk.c", "coulomb.c",
-                "batch.c", "creep.c"]
+CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c",
+                "directions_simd.c", "rk.c", "coulomb.c",
+                "cycles.c", "batch.c", "creep.c"]
+BINDING_SOURCES = ["py/module.c", "py/module_ufuncs.c", "py/module_solvers.c"]
 
 setup(
     ext_modules=[
         Extension(
             "wheelset._core",
-            sources=["csrc/module.c"] + [f"csrc/{name}" for name in CORE_SOURCES],
-            depends=["csrc/wheelset.h", "csrc/ws_internal.h"],
+            sources=[f"csrc/{name}" for name in BINDING_SOURCES + CORE_SOURCES],
+            depends=["csrc/wheelset.h", "csrc/ws_internal.h", "csrc/directions.h", "csrc/py/binding.h"],
             include_dirs=["csrc", numpy.get_include()],
             define_macros=[("NPY_TARGET_VERSION", "NPY_1_23_API_VERSION")],
             # -ffp-contract=off: no FMA contraction, so event times are reproducible

@@ -6,9 +6,9 @@ SHELL := /bin/bash
 #   make fuzz       the libFuzzer target on the corpus (needs clang)
 CC ?= cc
 CFLAGS ?= -std=c11 -O3 -g -Wall -Wextra -Wconversion -Werror -ffp-contract=off -fno-math-errno
-CORE = params.c closed_form.c fields.c directions.c rk.c coulomb.c batch.c creep.c
+CORE = params.c closed_form.c fields.c directions.c directions_simd.c rk.c coulomb.c cycles.c batch.c creep.c
 
-tests/test_core: tests/test_core.c $(CORE) wheelset.h ws_internal.h
+tests/test_core: tests/test_core.c $(CORE) wheelset.h ws_internal.h directions.h
 	$(CC) $(CFLAGS) -pthread -I. -o $@ tests/test_core.c $(CORE) -lm
 
 test: tests/test_core

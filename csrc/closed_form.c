@@ -85,6 +85,36 @@ void ws_rolling_advance(const ws_normalized *q, double t, double *x, double *y)
     *y = y0 * c + q->lam * x0 * s;
 }
 
+void ws_rolling_matrix(const ws_normalized *q, double t, double m[4])
+{
+    const double c = cos(q->omega * t), s = sin(q->omega * t);
+    m[0] = c;
+    m[1] = -s / q->lam;
+    m[2] = q->lam * s;
+    m[3] = c;
+}
+
+double ws_rolling_level(const ws_normalized *q, double x, double y)
+{
+    return ws__norm2(q->lam * x, y);
+}
+
+void ws_slip_gradient(const ws_normalized *q, double x, double y, double *gx, double *gy)
+{
+    const double w2 = q->omega * q->omega;
+    const double ax = q->alpha_x * q->alpha_x - w2;
+    const double ay = q->alpha_y * q->alpha_y - w2;
+    *gx = 2.0 * (ax * ax) * x;
+    *gy = 2.0 * (q->eta * q->eta) * (ay * ay) * y;
+}
+
+double ws_layer_width(const ws_normalized *q, double t_end, double rel)
+{
+    const double floor_rate = (t_end > 0.0) ? 1.0 / t_end : 1.0;
+    const double rate = fmax(fmax(q->omega, q->alpha_x), fmax(q->alpha_y, floor_rate));
+    return rel * q->kappa / rate;
+}
+
 /*
  * In X = lam x the rolling flow (7) is a rotation of (X, y) at rate omega,
  * so with X = A cos th, y = A sin th the slip function (12) along the orbit is

@@ -214,6 +214,7 @@ typedef struct {
     size_t n_eval, next_eval;   /* t_eval[next_eval] is the next to emit */
     double t_end;
     double width;               /* the layer width in u */
+    ws__probe *probe;           /* departures' level crossings, or NULL */
 } sim;
 
 /* Emit the samples of a stretch [ta, tb] whose state at time t is given by
@@ -326,6 +327,33 @@ static double first_crossing(const ws__rk_step *st, int is_layer, double level, 
     return INFINITY;
 }
 
+/* Arm the probe at a departure from Sigma (after event `event`, or -1). */
+static void probe_arm(sim *S, long event)
+{
+    if (S->probe) {
+        S->probe->armed = 1;
+        S->probe->armed_event = event;
+    }
+}
+
+/* The first time in [st->t, tb] at which u passes the probe's level upwards
+ * in an armed departure: record the state there (on the dense output). */
+static void probe_step(sim *S, const ws__rk_step *st, int is_layer, eval_fn ev,
+                       const void *src, double tb)
+{
+    ws__probe *P = S->probe;
+    if (!P || !P->armed) return;
+    const double tp = first_crossing(st, is_layer, P->level, 0);
+    if (!(tp <= tb)) return;
+    if (P->n < P->cap) {
+        P->t[P->n] = tp;
+        ev(src, tp, P->z + 4 * P->n);
+        P->event[P->n] = P->armed_event;
+        P->n++;
+    }
+    P->armed = 0;
+}
+
 static int fail(sim *S, int status, double t, const double z[4])
 {
     S->tr->status = status;
@@ -414,6 +442,7 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
         const full_src fs = {&st};
         const void *src = is_layer ? (const void *)&ls : (const void *)&fs;
         eval_fn ev = is_layer ? eval_layer : eval_full;
+        probe_step(S, &st, is_layer, ev, src, te <= t + h ? te : t + h);
         if (te <= t + h) {
             int e = emit(S, ev, src, t, te, WS_MODE_SLIP);
             if (e) return fail(S, e, te, NULL);
@@ -483,6 +512,13 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
                 const double *t_eval, size_t n_eval, const ws_sim_options *opt,
                 ws_trajectory *tr)
 {
+    return ws__simulate_probed(q, z0, t_end, t_eval, n_eval, opt, tr, NULL);
+}
+
+int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end,
+                        const double *t_eval, size_t n_eval, const ws_sim_options *opt,
+                        ws_trajectory *tr, ws__probe *probe)
+{
     ws_trajectory_init(tr);
     if (ws_normalized_check(q, NULL) != WS_OK) return tr->status = WS_EPARAM;
     if (!(isfinite(t_end) && t_end >= 0.0) || !(opt->rtol > 0.0) || !(opt->atol > 0.0) ||
@@ -496,12 +532,10 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
                 return tr->status = WS_EARG;
         }
     }
-    sim S = {q, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0};
+    sim S = {q, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0, probe};
     /* the layer's velocity scale kappa / rate; the rate is at least 1/t_end
      * so that degenerate parameters (all frequencies ~ 0) keep it sane */
-    const double rate = fmax(fmax(q->omega, q->alpha_x),
-                             fmax(q->alpha_y, t_end > 0.0 ? 1.0 / t_end : 1.0));
-    S.width = opt->layer * q->kappa / rate;
+    S.width = ws_layer_width(q, t_end, opt->layer);
 
     double t = 0.0, x = z0[2], y = z0[3];
     const double u0 = ws__norm2(z0[0], z0[1]);
@@ -521,6 +555,7 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
         lc.phi = departure_direction(q, x, y);
         yv[0] = 0.0; yv[1] = x; yv[2] = y;
         departing = 1;
+        probe_arm(&S, -1);
     }
     {
         double zs[4] = {z0[0], z0[1], z0[2], z0[3]};
@@ -577,6 +612,7 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
             if (push_event(tr, t, WS_EVENT_SLIP, x, y, lc.phi)) return fail(&S, WS_ENOMEM, t, NULL);
             yv[0] = 0.0; yv[1] = x; yv[2] = y;
             departing = 1;
+            probe_arm(&S, (long)tr->ne - 1);
             ph = PH_LAYER;
             continue;
         }
@@ -663,6 +699,7 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
             lc.phi = departure_direction(q, x, y);
             yv[0] = 0.0; yv[1] = x; yv[2] = y;
             departing = 1;
+            probe_arm(&S, (long)tr->ne - 1);
             ph = PH_LAYER;
         }
     }

@@ -54,3 +54,13 @@ void ws_to_normalized_state(const ws_wheelset *p, const double s[4], double z[4]
     z[2] = p->b * psi;
     z[3] = y;
 }
+
+void ws_to_physical_state(const ws_wheelset *p, const double z[4], double s[4])
+{
+    const double u_x = z[0], u_y = z[1], x = z[2], y = z[3];
+    const double psi = x / p->b;
+    s[0] = y;
+    s[1] = psi;
+    s[2] = u_y + p->v * psi;
+    s[3] = (u_x - p->v * p->h / p->r * y) / p->b;
+}

@@ -1,40 +1,49 @@
 /* params.c -- loading, checking and normalising the parameters (Table 2). */
 #include <math.h>
-#include <string.h>
 
 #include "wheelset.h"
 
-static double load_double(const char *data, ptrdiff_t stride, int i)
+void ws_wheelset_load(ws_wheelset *p, const double v[WS_NPHYS])
 {
-    double v;
-    /* memcpy: the strided data need not be aligned for double. */
-    memcpy(&v, data + (ptrdiff_t)i * stride, sizeof v);
-    return v;
+    p->m = v[WS_P_M];
+    p->J = v[WS_P_J];
+    p->b = v[WS_P_B];
+    p->r = v[WS_P_R];
+    p->h = v[WS_P_H];
+    p->s_y = v[WS_P_SY];
+    p->s_psi = v[WS_P_SPSI];
+    p->C = v[WS_P_C];
+    p->k_x = v[WS_P_KX];
+    p->k_y = v[WS_P_KY];
+    p->v = v[WS_P_V];
 }
 
-void ws_wheelset_load(ws_wheelset *p, const char *data, ptrdiff_t stride)
+void ws_normalized_load(ws_normalized *q, const double v[WS_NNORM])
 {
-    p->m = load_double(data, stride, WS_P_M);
-    p->J = load_double(data, stride, WS_P_J);
-    p->b = load_double(data, stride, WS_P_B);
-    p->r = load_double(data, stride, WS_P_R);
-    p->h = load_double(data, stride, WS_P_H);
-    p->s_y = load_double(data, stride, WS_P_SY);
-    p->s_psi = load_double(data, stride, WS_P_SPSI);
-    p->C = load_double(data, stride, WS_P_C);
-    p->k_x = load_double(data, stride, WS_P_KX);
-    p->k_y = load_double(data, stride, WS_P_KY);
-    p->v = load_double(data, stride, WS_P_V);
+    q->omega = v[WS_Q_OMEGA];
+    q->lam = v[WS_Q_LAM];
+    q->eta = v[WS_Q_ETA];
+    q->alpha_x = v[WS_Q_AX];
+    q->alpha_y = v[WS_Q_AY];
+    q->kappa = v[WS_Q_KAPPA];
 }
 
-void ws_normalized_load(ws_normalized *q, const char *data, ptrdiff_t stride)
+const char *ws_status_message(int status)
 {
-    q->omega = load_double(data, stride, WS_Q_OMEGA);
-    q->lam = load_double(data, stride, WS_Q_LAM);
-    q->eta = load_double(data, stride, WS_Q_ETA);
-    q->alpha_x = load_double(data, stride, WS_Q_AX);
-    q->alpha_y = load_double(data, stride, WS_Q_AY);
-    q->kappa = load_double(data, stride, WS_Q_KAPPA);
+    switch (status) {
+    case WS_OK: return "success";
+    case WS_EPARAM: return "invalid parameters";
+    case WS_ENOMEM: return "out of memory";
+    case WS_EARG: return "invalid arguments";
+    case WS_EDOMAIN: return "the vector field could not be evaluated";
+    case WS_ESTEP: return "the step size fell below the rounding of t (step-size underflow)";
+    case WS_EMAXSTEPS: return "the maximum number of steps (max_steps) was reached";
+    case WS_EMAXEVENTS: return "max_events was reached: Zeno-like chattering between modes?";
+    case WS_ECYCLE: return "not a slip-roll cycle of alternating SLIP and STICK events";
+    case WS_ESHORT: return "a slipping phase too short to carry the variational equations "
+                           "(its creep speed stays below the layer)";
+    default: return "unknown status";
+    }
 }
 
 static int positive(double v) { return isfinite(v) && v > 0.0; }

@@ -23,7 +23,7 @@
 extern "C" {
 #endif
 
-/* Status codes.  Keep in step with the table in module.c. */
+/* Status codes; ws_status_message() gives each its text. */
 typedef enum {
     WS_OK = 0,
     WS_EPARAM = 1,      /* a parameter is out of its domain */
@@ -32,8 +32,14 @@ typedef enum {
     WS_EDOMAIN = 4,     /* a vector field could not be evaluated (NaN) */
     WS_ESTEP = 5,       /* the step size fell below the rounding of t */
     WS_EMAXSTEPS = 6,   /* more steps than allowed */
-    WS_EMAXEVENTS = 7   /* more events than allowed: Zeno-like chattering */
+    WS_EMAXEVENTS = 7,  /* more events than allowed: Zeno-like chattering */
+    WS_ECYCLE = 8,      /* the events are not those of a slip-roll cycle */
+    WS_ESHORT = 9,      /* a slip phase too short for the variational equations */
+    WS_NSTATUS = 10
 } ws_status;
+
+/* A sentence for each status (static storage; "unknown status" otherwise). */
+const char *ws_status_message(int status);
 
 /* Indices of the physical parameters, in the order of ws_wheelset and of
  * the Python dataclass Wheelset(m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v). */
@@ -77,10 +83,10 @@ typedef enum { WS_CREEP_LINEAR = 0, WS_CREEP_TANH = 1, WS_CREEP_COULOMB = 2 } ws
 
 /* ---- parameters (params.c) -------------------------------------------- */
 
-/* Load a ws_wheelset from WS_NPHYS doubles spaced `stride` bytes apart. */
-void ws_wheelset_load(ws_wheelset *p, const char *data, ptrdiff_t stride);
-/* Load a ws_normalized from WS_NNORM doubles spaced `stride` bytes apart. */
-void ws_normalized_load(ws_normalized *q, const char *data, ptrdiff_t stride);
+/* Load a ws_wheelset from WS_NPHYS doubles in the order of WS_P_*. */
+void ws_wheelset_load(ws_wheelset *p, const double v[WS_NPHYS]);
+/* Load a ws_normalized from WS_NNORM doubles in the order of WS_Q_*. */
+void ws_normalized_load(ws_normalized *q, const double v[WS_NNORM]);
 
 /* Check physical parameters: all finite and positive.  On failure returns
  * WS_EPARAM and, if bad_field is not NULL, stores the WS_P_* index. */
@@ -136,6 +142,22 @@ void ws_rolling_exit(const ws_normalized *q, double x0, double y0,
 /* Exact rolling flow, eq (7): advance (x, y) by time t in place. */
 void ws_rolling_advance(const ws_normalized *q, double t, double *x, double *y);
 
+/* Its matrix d(x, y)(t) / d(x, y)(0), row-major 2 x 2:
+ * [[cos wt, -sin wt / lam], [lam sin wt, cos wt]]. */
+void ws_rolling_matrix(const ws_normalized *q, double t, double m[4]);
+
+/* The rolling level sqrt(lam^2 x^2 + y^2) [m], conserved by (7): the
+ * amplitude A of the rolling ellipse (8) through (x, y). */
+double ws_rolling_level(const ws_normalized *q, double x, double y);
+
+/* The gradient (dS/dx, dS/dy) of the slip function (12). */
+void ws_slip_gradient(const ws_normalized *q, double x, double y, double *gx, double *gy);
+
+/* The width of the simulator's layer next to Sigma [m/s]: rel times the
+ * velocity scale kappa / max(omega, alpha_x, alpha_y, 1/t_end) (the rate
+ * 1/t_end keeps degenerate parameters sane; with t_end <= 0 it is 1). */
+double ws_layer_width(const ws_normalized *q, double t_end, double rel);
+
 /* ---- limit directions (directions.c) ---------------------------------- */
 
 /* The invariant directions at a point (x, y) of Sigma: the roots of eq (10)
@@ -188,6 +210,10 @@ void ws_creep_rhs(const ws_wheelset *p, ws_creep_model model,
 /* Physical state -> normalised state:
  * z = (b dpsi + v h/r y, dy - v psi, b psi, y), eq (2) and Table 2. */
 void ws_to_normalized_state(const ws_wheelset *p, const double s[4], double z[4]);
+
+/* Its inverse, normalised state -> physical state:
+ * s = (y, x/b, u_y + v x/b, (u_x - v h/r y)/b). */
+void ws_to_physical_state(const ws_wheelset *p, const double z[4], double s[4]);
 
 /* ---- the Coulomb simulator (coulomb.c) ------------------------------- */
 
@@ -252,6 +278,37 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
 int ws_slip_variational(const ws_normalized *q, const double z1[4], double t_max,
                         double u_stop, const ws_sim_options *opt, double z2[4], double phi[16],
                         double *elapsed, size_t *steps);
+
+/* ---- slip-roll cycles (cycles.c) -------------------------------------- */
+
+/* The return map of a slip-roll cycle over n STICK events. */
+typedef struct {
+    size_t n_stick;      /* STICK events reached (at most the n asked for) */
+    double X[4];         /* d(x, y) at the n-th STICK / d(x, y) at the start,
+                            row-major 2 x 2 (NaN unless n were reached) */
+    double period;       /* the time of the n-th STICK */
+    double stick_x, stick_y;   /* the n-th stick point */
+    double dlevel;       /* the derivative of the return map of the rolling
+                            levels (ws_rolling_level) along the ray of the
+                            start: d l_n / d l_0 */
+} ws_cycle;
+
+/*
+ * From the rolling state (x0, y0) on Sigma, simulate (tr: the events; no
+ * samples) until n_stick STICK events or the time horizon, and assemble the
+ * monodromy X of the rolling coordinates from the start to the n-th STICK:
+ * the exact rolling flow, the saltation at SLIP from the exact exit point
+ * and the departure state where the creep speed first passes eps_dep, the
+ * variational equations of eq (6) down to the creep speed eps_arr, and the
+ * rank reduction at STICK.  eps_dep and eps_arr are relative to the layer's
+ * velocity scale (ws_layer_width).  Returns WS_OK (out->n_stick < n_stick if
+ * the simulation did not stick n times), WS_ECYCLE if the events up to the
+ * n-th STICK do not alternate SLIP, STICK, WS_ESHORT if a slipping phase
+ * stays below eps_dep, or the status of a failed variational run.
+ */
+int ws_slip_roll_cycle(const ws_normalized *q, double x0, double y0, size_t n_stick,
+                       double horizon, const ws_sim_options *opt, double eps_dep,
+                       double eps_arr, ws_trajectory *tr, ws_cycle *out);
 
 /* ---- smooth creep models (creep.c) ------------------------------------ */
 

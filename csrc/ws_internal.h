@@ -3,6 +3,7 @@
 #define WS_INTERNAL_H
 
 #include <math.h>
+#include <stddef.h>
 
 #include "wheelset.h"
 
@@ -54,23 +55,31 @@ static inline void ws__pq(const ws_normalized *q, double x, double y,
     *Q = -(q->alpha_y * q->alpha_y - w2) * y;
 }
 
-/* udot*, eq (11), for the direction (c, s) = (cos phi, sin phi). */
+/* Eqs (10) and (11) as type-generic macros: the operands may be doubles or
+ * GCC vectors of doubles (directions_simd.c), so every user does the same
+ * operations in the same order.  (c, s) = (cos phi, sin phi); k = kappa (eta - 1). */
+#define WS_UPHIDOT(P, Q, k, c, s) ((Q) * (c) - (P) * (s) + (k) * (s) * (c))
+#define WS_DUPHIDOT(P, Q, k, c, s) (-(Q) * (s) - (P) * (c) + (k) * ((c) * (c) - (s) * (s)))
+#define WS_UDOT(P, Q, kappa, eta, c, s) \
+    ((P) * (c) + (Q) * (s) - (kappa) * ((eta) * (c) * (c) + (s) * (s)))
+
+/* udot*, eq (11), for the direction (c, s). */
 static inline double ws__udot_cs(const ws_normalized *q, double P, double Q,
                                  double c, double s)
 {
-    return P * c + Q * s - q->kappa * (q->eta * c * c + s * s);
+    return WS_UDOT(P, Q, q->kappa, q->eta, c, s);
 }
 
 /* uphidot*, eq (10), for the direction (c, s); k = kappa (eta - 1). */
 static inline double ws__uphidot_cs(double P, double Q, double k, double c, double s)
 {
-    return Q * c - P * s + k * s * c;
+    return WS_UPHIDOT(P, Q, k, c, s);
 }
 
 /* Derivative of uphidot* in phi for the direction (c, s). */
 static inline double ws__duphidot_cs(double P, double Q, double k, double c, double s)
 {
-    return -Q * s - P * c + k * (c * c - s * s);
+    return WS_DUPHIDOT(P, Q, k, c, s);
 }
 
 /* ---- the smooth creep models (fields.c, creep.c) --------------------- */
@@ -170,5 +179,24 @@ double ws__rk_next_h(double h, double err);
 /* A first step size for (t, y) with y' = dy. */
 double ws__rk_initial_h(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
                         const double *dy, double rtol, double atol, double hmax);
+
+/* ---- the Coulomb simulator's probe (coulomb.c, cycles.c) -------------- */
+
+/* Records, for each departure from Sigma (a SLIP or CROSS event, or a start
+ * on Sigma outside (12)), the first state at which the creep speed passes
+ * `level` upwards, located on the dense output of the step. */
+typedef struct {
+    double level;
+    size_t cap, n;      /* capacity and number of the records below */
+    double *t, *z;      /* n times and n x 4 states */
+    long *event;        /* index of the event that began each departure, -1 the start */
+    int armed;          /* inside a departure not yet past the level */
+    long armed_event;
+} ws__probe;
+
+/* ws_simulate with a probe (which may be NULL). */
+int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end,
+                        const double *t_eval, size_t n_eval, const ws_sim_options *opt,
+                        ws_trajectory *tr, ws__probe *probe);
 
 #endif /* WS_INTERNAL_H */

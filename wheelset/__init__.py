@@ -5,31 +5,35 @@ discontinuous model of the contact forces"; equation numbers in docstrings
 are the poster's.  The numerics live in a C core (``wheelset._core``).
 """
 from .params import Normalized, Wheelset
-from .analysis import (amplitude_limits, crossover_frequencies, regime,
-                       rolling_exit, slip_function, udot_limit, uphidot_limit)
+from .analysis import (amplitude_limits, crossover_frequencies, regime, rolling_exit,
+                       rolling_level, slip_ellipse, slip_function, slip_gradient, udot_limit,
+                       uphidot_limit)
 from .directions import LimitDirections, limit_directions, repelling_direction
-from .fields import creep_forces, creep_rhs, rolling_rhs, slipping_rhs, to_normalized_state
+from .fields import (creep_forces, creep_rhs, rolling_rhs, slipping_rhs, to_normalized_state,
+                     to_physical_state)
 from .simulate import (Batch, CreepTrajectory, EventKind, Mode, SimulationError, Trajectory,
                        coulomb_limit, simulate, simulate_creep, simulate_many)
 from .stability import creep_jacobian, linear_critical_speed, linear_eigenvalues
 from .orbits import (OrbitBranch, OrbitError, PeriodicOrbit, continue_orbits, hunting_branch,
                      periodic_orbit)
 from .coulomb_orbits import CoulombFamily, coulomb_orbit_family, stick_level_map
-from . import study
+from . import examples, study
 
 __version__ = "0.1.0"
 
 __all__ = [
     "Wheelset", "Normalized",
     "slip_function", "amplitude_limits", "crossover_frequencies", "regime",
-    "udot_limit", "uphidot_limit", "rolling_exit",
+    "udot_limit", "uphidot_limit", "rolling_exit", "rolling_level", "slip_gradient",
+    "slip_ellipse",
     "LimitDirections", "limit_directions", "repelling_direction",
     "slipping_rhs", "rolling_rhs", "creep_rhs", "creep_forces", "to_normalized_state",
+    "to_physical_state",
     "Mode", "EventKind", "Trajectory", "SimulationError", "simulate",
     "Batch", "simulate_many", "CreepTrajectory", "simulate_creep", "coulomb_limit",
     "creep_jacobian", "linear_eigenvalues", "linear_critical_speed",
     "PeriodicOrbit", "OrbitBranch", "OrbitError", "periodic_orbit", "continue_orbits",
     "hunting_branch",
     "CoulombFamily", "coulomb_orbit_family", "stick_level_map",
-    "study",
+    "examples", "study",
 ]

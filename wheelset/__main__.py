@@ -5,6 +5,8 @@ import argparse
 import sys
 from typing import Optional, Sequence
 
+from .report import run
+
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m wheelset",
@@ -20,8 +22,6 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     rep.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
     args = parser.parse_args(argv)
     if args.command == "report":
-        from .report import run
-
         try:
             run(out=args.out, speeds=args.speed, formats=args.format,
                 progress=None if args.quiet else sys.stderr)

@@ -1,11 +1,14 @@
-"""Argument handling shared by the public functions.
+"""Argument handling: every check of the package, in one place.
 
 Every public function coerces and checks its arguments here, naming each
-argument in its error messages, before it hands them to a ufunc of the C core
-(``wheelset._core``), which then does the broadcasting and the loops.
+argument in its error messages, before it hands them to the C core
+(``wheelset._core``): a ufunc, which then does the broadcasting and the
+loops, or a solver.  Nothing here computes the model.
 """
 from __future__ import annotations
 
+import math
+import numbers
 import os
 import re
 from concurrent.futures import ThreadPoolExecutor
@@ -13,7 +16,14 @@ from typing import Any, Optional, Sequence
 
 import numpy as np
 
+from . import _core
 from .params import Normalized, Wheelset
+
+#: Creep-model name -> the C core's enum (``ws_creep_model``); the one table.
+CREEP_MODELS = {"linear": _core.CREEP_LINEAR, "tanh": _core.CREEP_TANH,
+                "coulomb": _core.CREEP_COULOMB}
+#: The smooth creep models, which the integrators take.
+SMOOTH_MODELS = ("linear", "tanh")
 
 
 def as_float_array(value: Any, name: str) -> np.ndarray:
@@ -41,22 +51,112 @@ def as_float_array(value: Any, name: str) -> np.ndarray:
     raise TypeError(f"{name} must be an array of real numbers, got dtype {arr.dtype}")
 
 
-def normalized_vector(q: Any, name: str = "q") -> np.ndarray:
-    """The (6,) parameter vector of Table 2 for ``q`` (Normalized or Wheelset)."""
+def positive_int(value: Any, name: str) -> int:
+    """An integer >= 1 (bools refused)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
+        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
+    if value < 1:
+        raise ValueError(f"{name} must be at least 1, got {value}")
+    return int(value)
+
+
+def positive_float(value: Any, name: str) -> float:
+    """A finite real number > 0 (bools refused)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    value = float(value)
+    if not (math.isfinite(value) and value > 0):
+        raise ValueError(f"{name} must be finite and positive, got {value!r}")
+    return value
+
+
+def state(value: Any, name: str = "z0") -> np.ndarray:
+    """A finite state of shape (4,), as a new float64 array."""
+    z = as_float_array(value, name).astype(np.float64)
+    if z.shape != (4,):
+        raise ValueError(f"{name} must have shape (4,), got {z.shape}")
+    if not all(map(math.isfinite, z.tolist())):
+        raise ValueError(f"{name} must be finite, got {z}")
+    return z
+
+
+def states(value: Any, name: str = "z0s") -> np.ndarray:
+    """Finite states of shape (N, 4), as a float64 array."""
+    z = as_float_array(value, name).astype(np.float64)
+    if z.ndim != 2 or z.shape[1] != 4:
+        raise ValueError(f"{name} must have shape (N, 4), got {z.shape}")
+    if not np.isfinite(z).all():
+        raise ValueError(f"{name} must be finite")
+    return z
+
+
+def times(t_end: Any, t_eval: Any) -> tuple[float, Optional[np.ndarray]]:
+    """``t_end`` (finite, >= 0) and ``t_eval`` (None, or 1-D ascending in
+    ``[0, t_end]``; a float64 array is used as it is, the core only reads it)."""
+    if isinstance(t_end, bool) or not isinstance(t_end, numbers.Real):
+        raise TypeError(f"t_end must be a real number, got {type(t_end).__name__}")
+    t_end = float(t_end)
+    if not (math.isfinite(t_end) and t_end >= 0):
+        raise ValueError(f"t_end must be finite and >= 0, got {t_end!r}")
+    if t_eval is None:
+        return t_end, None
+    te = t_eval if (type(t_eval) is np.ndarray and t_eval.dtype == np.float64) else \
+        as_float_array(t_eval, "t_eval").astype(np.float64)
+    if te.ndim != 1:
+        raise ValueError(f"t_eval must be 1-D, got shape {te.shape}")
+    # ascending and within [0, t_end] (NaN fails the comparisons): then finite
+    if te.size and not (te[0] >= 0 and te[-1] <= t_end
+                        and (te.size == 1 or bool((te[1:] >= te[:-1]).all()))):
+        raise ValueError("t_eval must be finite, ascending and within [0, t_end]")
+    return t_end, te
+
+
+def sim_options(rtol: Any, atol: Any, max_events: Any, max_steps: Any,
+                layer: Any) -> tuple[float, float, int, int, float]:
+    """The Coulomb simulator's options, checked, in the core's order."""
+    return (positive_float(rtol, "rtol"), positive_float(atol, "atol"),
+            positive_int(max_events, "max_events"), positive_int(max_steps, "max_steps"),
+            positive_float(layer, "layer"))
+
+
+def positive_array(value: Any, name: str, min_size: int = 1) -> np.ndarray:
+    """A 1-D float64 array of at least ``min_size`` finite positive numbers."""
+    arr = as_float_array(value, name).astype(np.float64)
+    if arr.ndim != 1 or arr.size < min_size or not np.isfinite(arr).all() \
+            or not np.all(arr > 0):
+        what = {0: "a 1-D array of", 1: "a non-empty 1-D array of"}.get(
+            min_size, f"a 1-D array of at least {min_size}")
+        raise ValueError(f"{name} must be {what} finite positive numbers, got "
+                         f"shape {arr.shape}")
+    return arr
+
+
+def wheelset(p: Any, name: str = "p") -> Wheelset:
+    """``p`` if it is a Wheelset, else the TypeError naming it."""
+    if not isinstance(p, Wheelset):
+        raise TypeError(f"{name} must be a wheelset.Wheelset, got {type(p).__name__}")
+    return p
+
+
+def normalized(q: Any, name: str = "q") -> Normalized:
+    """``q`` as a Normalized (a Wheelset is normalised), else a TypeError."""
     if isinstance(q, Wheelset):
-        q = q.normalized()
+        return q.normalized()
     if not isinstance(q, Normalized):
         raise TypeError(
             f"{name} must be a wheelset.Normalized (or Wheelset), got {type(q).__name__}"
         )
-    return np.array(q.values(), dtype=np.float64)
+    return q
+
+
+def normalized_vector(q: Any, name: str = "q") -> np.ndarray:
+    """The (6,) parameter vector of Table 2 for ``q`` (Normalized or Wheelset)."""
+    return np.array(normalized(q, name).values(), dtype=np.float64)
 
 
 def wheelset_vector(p: Any, name: str = "p") -> np.ndarray:
     """The (11,) physical parameter vector of ``p`` (a Wheelset)."""
-    if not isinstance(p, Wheelset):
-        raise TypeError(f"{name} must be a wheelset.Wheelset, got {type(p).__name__}")
-    return np.array(p.values(), dtype=np.float64)
+    return np.array(wheelset(p, name).values(), dtype=np.float64)
 
 
 #: Below this many points a ufunc call stays on the calling thread.
@@ -67,11 +167,9 @@ def thread_count(threads: Any) -> int:
     """``threads`` checked: ``None`` means the machine's CPU count."""
     if threads is None:
         return os.cpu_count() or 1
-    if isinstance(threads, bool) or not isinstance(threads, (int, np.integer)):
+    if isinstance(threads, bool) or not isinstance(threads, numbers.Integral):
         raise TypeError(f"threads must be an integer or None, got {type(threads).__name__}")
-    if threads < 1:
-        raise ValueError(f"threads must be at least 1, got {threads}")
-    return int(threads)
+    return positive_int(threads, "threads")
 
 
 def _output_layout(ufunc: np.ufunc) -> list[tuple[tuple[int, ...], np.dtype]]:
@@ -150,10 +248,15 @@ def call_ufunc(
     return ufunc(params, *arrays, out=out)
 
 
-def creep_model(model: Any, allowed: Sequence[str] = ("linear", "tanh")) -> str:
+def creep_model(model: Any, allowed: Sequence[str] = SMOOTH_MODELS) -> str:
     """Check a creep model name."""
     if not isinstance(model, str):
         raise TypeError(f"model must be a string, one of {list(allowed)}, got {type(model).__name__}")
     if model not in allowed:
         raise ValueError(f"model must be one of {list(allowed)}, got {model!r}")
     return model
+
+
+def creep_model_code(model: Any, allowed: Sequence[str] = SMOOTH_MODELS) -> int:
+    """A creep model name checked, as the core's enum value."""
+    return CREEP_MODELS[creep_model(model, allowed)]

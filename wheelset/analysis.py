@@ -10,8 +10,9 @@ from __future__ import annotations
 
 from typing import Any
 
+import numpy as np
 
-from . import _core
+from . import _args, _core
 from ._args import call_ufunc, normalized_vector
 
 ArrayLike = Any
@@ -111,5 +112,39 @@ def rolling_exit(q: Any, x: ArrayLike, y: ArrayLike) -> tuple[Any, Any, Any]:
                       [("x", x, 0), ("y", y, 0)])
 
 
-__all__ = ["slip_function", "amplitude_limits", "crossover_frequencies", "regime",
+def slip_ellipse(q: Any, n: int = 721) -> tuple[Any, Any]:
+    """``n`` points ``(x, y)`` [m] around the slip ellipse (12).
+
+    Its semi-axes are ``A_1 / lam`` in ``x`` and ``A_2`` in ``y`` (eq 13):
+    ``x = (A_1/lam) cos t``, ``y = A_2 sin t`` for ``t`` in ``[0, 2 pi]``;
+    infinite at a resonance.
+    """
+    qq = _args.normalized(q)
+    n = _args.positive_int(n, "n")
+    a1, a2, _ = amplitude_limits(qq)
+    t = np.linspace(0.0, 2.0 * np.pi, n)
+    with np.errstate(invalid="ignore"):
+        return a1 / qq.lam * np.cos(t), a2 * np.sin(t)
+
+
+def rolling_level(q: Any, x: ArrayLike, y: ArrayLike, *, out: Any = None) -> Any:
+    """The rolling level ``sqrt(lam^2 x^2 + y^2)`` [m], eq (8).
+
+    Pure rolling (7) conserves it: it is the amplitude ``A`` (the largest
+    ``|y|``) of the rolling ellipse through ``(x, y)``.
+    """
+    return call_ufunc(_core.rolling_level, normalized_vector(q),
+                      [("x", x, 0), ("y", y, 0)], out)
+
+
+def slip_gradient(q: Any, x: ArrayLike, y: ArrayLike) -> tuple[Any, Any]:
+    """The gradient ``(dS/dx, dS/dy)`` of the slip function (12) [1/s^4 m ...].
+
+    ``2 (alpha_x^2 - omega^2)^2 x`` and ``2 eta^2 (alpha_y^2 - omega^2)^2 y``.
+    """
+    return call_ufunc(_core.slip_gradient, normalized_vector(q),
+                      [("x", x, 0), ("y", y, 0)])
+
+
+__all__ = ["slip_ellipse", "rolling_level", "slip_gradient", "slip_function", "amplitude_limits", "crossover_frequencies", "regime",
            "udot_limit", "uphidot_limit", "rolling_exit"]

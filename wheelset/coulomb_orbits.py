@@ -8,13 +8,15 @@ depends on ``l`` only, so the return map on the STICK events is the
 one-dimensional map ``l -> P(l)`` of the stick levels: a cycle is a fixed point
 of ``P`` (taken over two STICK events, one on each side of the track).
 
-Its stability comes from the monodromy matrix, assembled along the computed
-cycle from
+Its stability comes from the monodromy matrix, assembled in C next to the
+simulator (``ws_slip_roll_cycle``, from the exact transition states it
+computes) from
 
-* the slipping phases' variational equations ``dPhi/dt = J Phi`` of eq (6),
-  integrated in C (:func:`wheelset._core.slip_variational`) from just after
-  the departure (creep speed ``eps_dep``) to just before the arrival
-  (``eps_arr``), where the Jacobian's ``1/|u|`` terms would be singular;
+* the slipping phases' variational equations ``dPhi/dt = J Phi`` of eq (6)
+  from just after the departure (where the creep speed first passes
+  ``eps_dep``, located on the simulator's dense output) to just before the
+  arrival (``eps_arr``), where the Jacobian's ``1/|u|`` terms would be
+  singular;
 * the saltation at STICK, which drops the creep components (the rolling set
   has dimension 2; at ``u = 0`` the lateral and yaw velocities are those of
   rolling, so (x, y) carry over unchanged);
@@ -37,46 +39,21 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import _core
-from ._args import as_float_array, normalized_vector
-from .analysis import amplitude_limits
-from .orbits import OrbitError, PeriodicOrbit, _amplitude
+from . import _args, _core
+from .analysis import amplitude_limits, rolling_level
+from .examples import SLIP_ROLL_EXAMPLE
+from .orbit_types import OrbitError, PeriodicOrbit, floquet, sampled_amplitude, split_trivial
 from .params import Normalized
-from .simulate import EventKind, Mode, SimulationError, simulate
+from .simulate import EventKind, Mode, SimulationError, failure_reason, simulate
 
 _RTOL, _ATOL = 1e-11, 1e-13
 
-#: A regime-1 parameter set with stable slip-roll cycles for omega above about
-#: 4.7 rad/s (found by scanning the stick-level map of random parameter sets;
-#: the default wheelset has none, see :func:`stick_level_map`).
-EXAMPLE = Normalized(omega=6.648449201807155, lam=3.47694032254505, eta=1.5314835439222663,
-                     alpha_x=9.793708086673702, alpha_y=1.4913015955221907,
-                     kappa=0.40022546257124236)
-
-
-def _scale(q: Normalized) -> float:
-    """The velocity scale of the simulator's layer (kappa / max rate)."""
-    return q.kappa / max(q.omega, q.alpha_x, q.alpha_y)
+#: The example set with slip-roll cycles (:data:`wheelset.examples.SLIP_ROLL_EXAMPLE`).
+EXAMPLE = SLIP_ROLL_EXAMPLE
 
 
 def _level(q: Normalized, x: float, y: float) -> float:
-    return math.sqrt((q.lam * x) ** 2 + y ** 2)
-
-
-def _rolling_matrix(q: Normalized, t: float) -> np.ndarray:
-    """d(x, y)(t) / d(x, y)(0) of eq (7): x' = -(omega/lam) y, y' = lam omega x."""
-    c, s = math.cos(q.omega * t), math.sin(q.omega * t)
-    return np.array([[c, -s / q.lam], [q.lam * s, c]])
-
-
-def _grad_slip(q: Normalized, x: float, y: float) -> np.ndarray:
-    w2 = q.omega ** 2
-    return np.array([2 * (q.alpha_x ** 2 - w2) ** 2 * x,
-                     2 * q.eta ** 2 * (q.alpha_y ** 2 - w2) ** 2 * y])
-
-
-def _f_roll(q: Normalized, x: float, y: float) -> np.ndarray:
-    return np.array([-(q.omega / q.lam) * y, q.lam * q.omega * x])
+    return float(rolling_level(q, x, y))
 
 
 def _run(q: Normalized, z0: np.ndarray, t_end: float, n_stick: int, t_eval: Any = None):
@@ -93,75 +70,24 @@ def _sticks(tr) -> np.ndarray:
     return tr.events[tr.events["kind"] == EventKind.STICK]
 
 
-def _cycle(q: Normalized, B: np.ndarray, n_stick: int, horizon: float):
-    """From the rolling state at B = (x, y), the events of n_stick episodes
-    (roll, SLIP, slip, STICK) and the trajectory sampled at every step."""
-    z0 = np.array([0.0, 0.0, B[0], B[1]])
-    tr = _run(q, z0, horizon, n_stick)
-    ev = tr.events
-    kinds = ev["kind"]
-    st = np.nonzero(kinds == EventKind.STICK)[0]
-    if len(st) < n_stick:
-        return tr, None
-    last = st[n_stick - 1]
-    seq = kinds[:last + 1]
-    expect = np.tile([EventKind.SLIP, EventKind.STICK], n_stick)
-    if len(seq) != len(expect) or not np.all(seq == expect):
+def _cycle(q: Normalized, B: np.ndarray, n_stick: int, horizon: float, eps_dep: float,
+           eps_arr: float) -> Optional[dict]:
+    """From the rolling state at B = (x, y), n_stick episodes (roll, SLIP,
+    slip, STICK) by the core, with the monodromy X of (x, y) over them, its
+    derivative of the level map and the period; None if the simulation does
+    not stick n_stick times before ``horizon``."""
+    r = _core.slip_roll_cycle(q.values(), float(B[0]), float(B[1]), n_stick, horizon, _RTOL,
+                              _ATOL, 4 * n_stick + 8, eps_dep, eps_arr)
+    if r["status"] == _core.ECYCLE:
+        kinds = r["events"]["kind"]
+        last = np.nonzero(kinds == EventKind.STICK)[0][n_stick - 1]
         raise OrbitError("the cycle near the guess is not a plain slip-roll cycle "
-                         f"(events {[EventKind(k).name for k in seq]}); only cycles of "
-                         "alternating SLIP and STICK events are supported")
-    return tr, ev[:last + 1]
-
-
-def _monodromy(q: Normalized, tr, ev, eps_dep: float, eps_arr: float):
-    """The 2 x 2 block X of the monodromy at the first stick point of ev
-    (which holds n pairs SLIP, STICK from a rolling start), and its period.
-
-    Perturbations (x, y) at the start (rolling) are carried: rolling to the
-    SLIP event; the departure map to the state at creep speed eps_dep; the
-    variational equations to creep speed eps_arr; STICK; rolling to the next
-    SLIP event or, after the last STICK, to the end of the period."""
-    t_all, z_all = tr.t, tr.z
-    u_all = np.hypot(z_all[:, 0], z_all[:, 1])
-    slips = ev[ev["kind"] == EventKind.SLIP]
-    sticks = ev[ev["kind"] == EventKind.STICK]
-    X = np.eye(2)
-    t_roll_start = 0.0          # rolling since this time, from (x, y) = start
-    for k in range(len(slips)):
-        ts, xe, ye = slips["t"][k], slips["x"][k], slips["y"][k]
-        X = _rolling_matrix(q, ts - t_roll_start) @ X
-        # departure: the first sample after the SLIP with creep speed >= eps_dep
-        after = np.nonzero((t_all > ts) & (u_all >= eps_dep))[0]
-        if len(after) == 0 or t_all[after[0]] >= sticks["t"][k]:
-            raise OrbitError("the slipping phase is too short to carry the variational "
-                             "equations (its creep speed stays below the layer)")
-        i1 = after[0]
-        z1, t1 = z_all[i1], t_all[i1]
-        g = _grad_slip(q, xe, ye)
-        fr = _f_roll(q, xe, ye)
-        f1 = np.empty(4)
-        f1[:] = _core.slipping_rhs(np.array(q.values()), z1)
-        # dz(t1) = [-udot(z1) dt_e; R (dxy + f_roll(E) dt_e) - f_xy(z1) dt_e]
-        # with dt_e = -(g . dxy) / (g . f_roll) the shift of the exit time and
-        # R the rolling flow over t1 - ts (the creep part of d z1 / d exit
-        # point is O(eps_dep))
-        D = np.zeros((4, 2))
-        dte = -g / (g @ fr)
-        D[:2, :] = -np.outer(f1[:2], dte)
-        R1 = _rolling_matrix(q, t1 - ts)
-        D[2:, :] = R1 + np.outer(R1 @ fr - f1[2:], dte)
-        z2, Phi, elapsed, _, status = _core.slip_variational(
-            q.values(), z1.tolist(), 2.0 * (sticks["t"][k] - t1) + 1.0, eps_arr, _RTOL, _ATOL,
-            10_000_000)
-        if status != _core.OK:
-            raise OrbitError(f"the variational equations of the slip phase failed "
-                             f"(status {status})")
-        # STICK: the creep components drop out, (x, y) carry over
-        X = (Phi @ D)[2:, :] @ X
-        t_roll_start = t1 + elapsed
-    # rolling on to the last STICK's time, the end of the period
-    X = _rolling_matrix(q, sticks["t"][-1] - t_roll_start) @ X
-    return X, float(sticks["t"][-1])
+                         f"(events {[EventKind(k).name for k in kinds[:last + 1]]}); only "
+                         "cycles of alternating SLIP and STICK events are supported")
+    if r["status"] != _core.OK:
+        raise OrbitError(f"the monodromy of the slip-roll cycle failed: "
+                         f"{failure_reason(r['status'])}")
+    return r if r["n_stick"] >= n_stick else None
 
 
 def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30,
@@ -176,25 +102,22 @@ def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30
     return map of stick levels over two STICK events, found by Newton's
     method with the map's derivative from the variational equations and
     saltation matrices (see the module's text), to ``tol`` relative in the
-    level.  ``eps_dep`` and ``eps_arr`` (relative to the velocity scale
-    ``kappa / max(omega, alpha_x, alpha_y)``) bound the layers where the
-    variational equations are replaced by the saltation rules.
+    level.  ``eps_dep`` and ``eps_arr`` (relative to the simulator's
+    velocity scale ``kappa / max(omega, alpha_x, alpha_y)``, like its
+    ``layer``) bound the layers where the variational equations are
+    replaced by the saltation rules.
 
     ``state0`` is the rolling state at the first STICK event, ``period`` the
     time to the same point again.  Raises :class:`OrbitError` where there is
     no cycle to converge to (for example where the levels creep towards the
     grazing orbit at ``A_max``, whose multiplier is 1).
     """
-    if not isinstance(q, Normalized):
-        normalized_vector(q)   # the TypeError naming q
-    from .orbits import _count, _positive, _state4
-
-    z = _state4(z_guess, "z_guess")
-
-    tol = _positive(tol, "tol")
-    max_iter = _count(max_iter, "max_iter")
-    eps_dep = _positive(eps_dep, "eps_dep") * _scale(q)
-    eps_arr = _positive(eps_arr, "eps_arr") * _scale(q)
+    q = _args.normalized(q)
+    z = _args.state(z_guess, "z_guess")
+    tol = _args.positive_float(tol, "tol")
+    max_iter = _args.positive_int(max_iter, "max_iter")
+    eps_dep = _args.positive_float(eps_dep, "eps_dep")
+    eps_arr = _args.positive_float(eps_arr, "eps_arr")
     if not q.omega > 0:
         raise OrbitError("omega = 0: the rolling set is at rest, no orbit")
     T_roll = 2.0 * math.pi / q.omega
@@ -211,25 +134,21 @@ def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30
         return _rolling_orbit(q, B)
     lev = _level(q, *B)
     for it in range(1, max_iter + 1):
-        trc, ev = _cycle(q, B, 2, horizon)
-        if ev is None:
+        cyc = _cycle(q, B, 2, horizon, eps_dep, eps_arr)
+        if cyc is None:
             a_max = float(amplitude_limits(q)[2])
             why = (f" (at or below A_max = {a_max:.6g} m: it rolls for ever; near the "
                    "grazing orbit at A_max the return map's derivative tends to 1 and the "
                    "levels creep towards it)") if lev <= a_max * (1 + 1e-9) else ""
             raise OrbitError(f"from the stick level {lev:.6g} m the cycle does not come "
                              f"back to the rolling set twice{why}")
-        sticks = ev[ev["kind"] == EventKind.STICK]
-        B2 = np.array([sticks["x"][-1], sticks["y"][-1]])
+        B2 = np.array(cyc["stick"])
         lev2 = _level(q, *B2)
-        X, _ = _monodromy(q, trc, ev, eps_dep, eps_arr)
-        # d lev2 / d lev: a radial perturbation of B, measured by the level
-        grad2 = np.array([q.lam ** 2 * B2[0], B2[1]]) / lev2
-        dP = float(grad2 @ X @ (B / lev))
+        dP = cyc["dlevel"]   # d lev2 / d lev: a radial perturbation of B
         gap = lev2 - lev
         if abs(gap) <= tol * lev:
             if np.linalg.norm(B2 - B) <= 10 * tol * lev:
-                return _finish(q, B, ev, X, trc, it)
+                return _finish(q, B, cyc, it)
             # the level is that of the cycle, but B (a scaled start) need not
             # lie on it: its own stick point does; one more round from there
             B, lev = B2, lev2
@@ -248,25 +167,21 @@ def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30
                      f"{max_iter} iterations (last levels {lev:.8g} -> {lev2:.8g} m)")
 
 
-def _finish(q: Normalized, B: np.ndarray, ev, X: np.ndarray, tr, it: int) -> PeriodicOrbit:
-    sticks = ev[ev["kind"] == EventKind.STICK]
-    period = float(sticks["t"][-1])
+def _finish(q: Normalized, B: np.ndarray, cyc: dict, it: int) -> PeriodicOrbit:
+    period = float(cyc["period"])
     te = np.linspace(0.0, period, 2001)
     z0 = np.array([0.0, 0.0, B[0], B[1]])
     samp = simulate(q, z0, period, t_eval=te, rtol=_RTOL, atol=_ATOL)
     M = np.zeros((4, 4))
-    M[2:, 2:] = X
-    mu = np.linalg.eigvals(M).astype(complex)
-    mu = mu[np.argsort(-np.abs(mu), kind="stable")]
-    others = np.delete(mu, np.argmin(np.abs(mu - 1.0)))
-    end = np.array([sticks["x"][-1], sticks["y"][-1]])
+    M[2:, 2:] = cyc["X"]
+    mu, stable = floquet(M)
+    end = np.array(cyc["stick"])
     scale = np.max(np.abs(samp.z), axis=0)
     closure = float(np.max(np.abs(end - B) / scale[2:]))
     return PeriodicOrbit(state0=z0, period=period, multipliers=mu,
-                         amplitude=_amplitude(samp.t, samp.z[:, 3:]),
-                         stable=bool(np.all(np.abs(others) < 1.0)), monodromy=M,
-                         closure=closure, iterations=it, model="coulomb", params=q,
-                         t=samp.t, s=samp.z)
+                         amplitude=sampled_amplitude(samp.t, samp.z[:, 3:]),
+                         stable=stable, monodromy=M, closure=closure, iterations=it,
+                         model="coulomb", params=q, t=samp.t, s=samp.z)
 
 
 def _rolling_orbit(q: Normalized, B: np.ndarray) -> PeriodicOrbit:
@@ -275,12 +190,12 @@ def _rolling_orbit(q: Normalized, B: np.ndarray) -> PeriodicOrbit:
     z0 = np.array([0.0, 0.0, B[0], B[1]])
     samp = simulate(q, z0, T, t_eval=te, rtol=_RTOL, atol=_ATOL)
     M = np.zeros((4, 4))
-    M[2:, 2:] = _rolling_matrix(q, T)
-    mu = np.linalg.eigvals(M).astype(complex)
-    mu = mu[np.argsort(-np.abs(mu), kind="stable")]
+    M[2:, 2:] = _core.rolling_matrix(np.array(q.values()), T)
+    mu, _ = floquet(M)
     scale = np.max(np.abs(samp.z), axis=0)
     closure = float(np.max(np.abs(samp.z[-1, 2:] - z0[2:]) / scale[2:]))
-    # rolling keeps lam^2 x^2 + y^2, so the largest |y| is the level
+    # rolling keeps the level, so the largest |y| is the level; multipliers
+    # 1, 1, 0, 0: neutral, not stable
     return PeriodicOrbit(state0=z0, period=T, multipliers=mu,
                          amplitude=_level(q, B[0], B[1]), stable=False,
                          monodromy=M, closure=closure, iterations=0, model="coulomb",
@@ -297,11 +212,9 @@ def stick_level_map(q: Any, levels: Any) -> np.ndarray:
     leave (12) or does not stick again.  A slip-roll cycle is where the two
     agree; the sign of their difference tells whether cycles grow or shrink.
     """
-    if not isinstance(q, Normalized):
-        normalized_vector(q)
-    lv = as_float_array(levels, "levels").astype(np.float64).ravel()
-    if not (np.isfinite(lv).all() and np.all(lv > 0)):
-        raise ValueError("levels must be finite and positive")
+    q = _args.normalized(q)
+    lv = _args.positive_array(np.ravel(_args.as_float_array(levels, "levels")), "levels",
+                              min_size=0)
     out = np.full((len(lv), 2), np.nan)
     horizon = 50.0 * 2.0 * math.pi / q.omega if q.omega > 0 else 1.0
     for i, l0 in enumerate(lv):
@@ -342,11 +255,8 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
     to five times); where it still fails the rest of that side is left
     ``nan``.
     """
-    if not isinstance(q, Normalized):
-        normalized_vector(q)
-    om = as_float_array(omegas, "omegas").astype(np.float64).ravel()
-    if om.size == 0 or not (np.isfinite(om).all() and np.all(om > 0)):
-        raise ValueError("omegas must be finite and positive")
+    q = _args.normalized(q)
+    om = _args.positive_array(np.ravel(_args.as_float_array(omegas, "omegas")), "omegas")
     n = len(om)
     cols = {k: np.full(n, np.nan) for k in ("amplitude", "a_max", "period", "mu", "trivial",
                                              "closure")}
@@ -354,6 +264,7 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
     stable = np.zeros(n, bool)
     order = np.argsort(om)
     start = int(np.argmin(np.abs(om[order] - q.omega)))
+
     def reach(target: float, guess: np.ndarray, prev: Optional[float]) -> PeriodicOrbit:
         """The cycle at omega = target from the one at prev (state guess),
         halving the step up to 5 times where Newton does not converge."""
@@ -395,12 +306,10 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
             prev = float(om[i])
             found[i] = True
             stable[i] = o.stable
-            mu = o.multipliers
-            k1 = int(np.argmin(np.abs(mu - 1.0)))
-            rest = np.delete(mu, k1)
+            trivial, rest = split_trivial(o.multipliers)
             cols["amplitude"][i] = o.amplitude
             cols["period"][i] = o.period
-            cols["trivial"][i] = mu[k1].real
+            cols["trivial"][i] = trivial.real
             cols["mu"][i] = rest[np.argmax(np.abs(rest))].real
             cols["closure"][i] = o.closure
             guess = o.state0

@@ -11,6 +11,11 @@ from typing import Any
 from . import _core
 from ._args import call_ufunc, creep_model, normalized_vector, wheelset_vector
 
+# the core's ufunc of each creep model (the enum travels inside them)
+_CREEP_RHS = {"linear": _core.creep_rhs_linear, "tanh": _core.creep_rhs_tanh}
+_CREEP_FORCES = {"linear": _core.creep_forces_linear, "tanh": _core.creep_forces_tanh,
+                 "coulomb": _core.creep_forces_coulomb}
+
 
 def slipping_rhs(q: Any, z: Any, *, out: Any = None) -> Any:
     """Slipping dynamics with Coulomb friction, eq (6).
@@ -39,8 +44,7 @@ def creep_rhs(p: Any, s: Any, model: str = "tanh", *, out: Any = None) -> Any:
 
     Returns ``ds/dt`` [m/s, rad/s, m/s^2, rad/s^2].
     """
-    ufunc = (_core.creep_rhs_linear if creep_model(model) == "linear"
-             else _core.creep_rhs_tanh)
+    ufunc = _CREEP_RHS[creep_model(model)]
     return call_ufunc(ufunc, wheelset_vector(p), [("s", s, 4)], out)
 
 
@@ -51,9 +55,7 @@ def creep_forces(p: Any, u_x: Any, u_y: Any, model: str = "tanh") -> tuple[Any, 
     ``"coulomb"`` (eq 5, ``-C u_i/u``; ``nan`` at ``u = 0``, where the law is
     set-valued).  Broadcasts like a ufunc.
     """
-    name = creep_model(model, ("linear", "tanh", "coulomb"))
-    ufunc = {"linear": _core.creep_forces_linear, "tanh": _core.creep_forces_tanh,
-             "coulomb": _core.creep_forces_coulomb}[name]
+    ufunc = _CREEP_FORCES[creep_model(model, tuple(_CREEP_FORCES))]
     return call_ufunc(ufunc, wheelset_vector(p), [("u_x", u_x, 0), ("u_y", u_y, 0)])
 
 
@@ -66,4 +68,14 @@ def to_normalized_state(p: Any, s: Any, *, out: Any = None) -> Any:
     return call_ufunc(_core.to_normalized_state, wheelset_vector(p), [("s", s, 4)], out)
 
 
-__all__ = ["slipping_rhs", "rolling_rhs", "creep_rhs", "creep_forces", "to_normalized_state"]
+def to_physical_state(p: Any, z: Any, *, out: Any = None) -> Any:
+    """Normalised state to physical state: the inverse of eq (2) and Table 2.
+
+    ``s = (y, x/b, u_y + v x/b, (u_x - v h/r y)/b)``
+    [m, rad, m/s, rad/s] from ``z = (u_x, u_y, x, y)``; shape ``(..., 4)``.
+    """
+    return call_ufunc(_core.to_physical_state, wheelset_vector(p), [("z", z, 4)], out)
+
+
+__all__ = ["slipping_rhs", "rolling_rhs", "creep_rhs", "creep_forces", "to_normalized_state",
+           "to_physical_state"]

@@ -57,7 +57,7 @@ class Wheelset:
 
     def __post_init__(self) -> None:
         _coerce_fields(self)
-        bad = _core.check_wheelset(*self.values())
+        bad = _core.check_wheelset(self.values())
         if bad is not None:
             raise ValueError(
                 f"Wheelset.{bad} must be finite and positive, got {getattr(self, bad)!r}"
@@ -128,7 +128,7 @@ class Normalized:
 
     def __post_init__(self) -> None:
         _coerce_fields(self)
-        bad = _core.check_normalized(*self.values())
+        bad = _core.check_normalized(self.values())
         if bad is not None:
             rule = "finite and >= 0" if bad == "omega" else "finite and positive"
             raise ValueError(f"Normalized.{bad} must be {rule}, got {getattr(self, bad)!r}")

@@ -1,7 +1,8 @@
-"""Figures of the poster, one function each.
+"""Axes-level plots of the model, one function each.
 
 Every function takes an optional matplotlib ``ax`` (a new figure is made if it
-is ``None``) and returns the axes, so notebooks and scripts can compose them.
+is ``None``) and returns the axes, so notebooks and scripts can compose them;
+the report's multi-panel figures (:mod:`wheelset.report`) are made of them.
 Lengths are drawn in millimetres, frequencies in rad/s, speeds in m/s.
 matplotlib is imported here only, never by ``import wheelset``.
 """
@@ -11,13 +12,17 @@ from typing import Any, Iterable, Optional, Sequence
 
 import numpy as np
 
-from . import analysis
-from ._args import normalized_vector
-from .params import Normalized, Wheelset
+from . import analysis, directions, fields, stability
+from ._args import normalized
+from .params import Wheelset
+from .simulate import EventKind, Mode
 
 MM = 1e3  # metres to millimetres
 
+
 # One palette for every figure of the package.
+
+
 COLORS = {
     "rolling": "#1a1a1a",      # valid rolling trajectories (Figure 3)
     "virtual": "#a0522d",      # virtual, unrealised trajectories (brown, Figure 3)
@@ -40,14 +45,7 @@ def _axes(ax: Any) -> Any:
     return ax
 
 
-def _as_normalized(q: Any) -> Normalized:
-    if isinstance(q, Wheelset):
-        return q.normalized()
-    normalized_vector(q)  # raises TypeError with the argument named
-    return q
-
-
-def amplitude_limits(
+def amplitude_limit_curves(
     q: Any,
     ax: Any = None,
     *,
@@ -76,7 +74,7 @@ def amplitude_limits(
     speeds : speeds [m/s] to mark (needs ``wheelset``).
     """
     ax = _axes(ax)
-    q = _as_normalized(q)
+    q = normalized(q)
     top = 1.6 * max(q.alpha_x, q.alpha_y)
     w = np.linspace(0.0, top, 4001) if omega is None else np.asarray(omega, dtype=float)
     a1, a2, am = analysis.amplitude_limits(q, w)
@@ -115,15 +113,6 @@ def amplitude_limits(
     return ax
 
 
-def _ellipse_12(q: Normalized, n: int = 721) -> tuple[np.ndarray, np.ndarray]:
-    """Points of the slip ellipse (12): x = kappa eta cos t / |a_x|, y = kappa sin t / |a_y|."""
-    t = np.linspace(0.0, 2.0 * np.pi, n)
-    ax2 = abs(q.alpha_x**2 - q.omega**2)
-    ay2 = abs(q.alpha_y**2 - q.omega**2)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return q.kappa * q.eta * np.cos(t) / ax2, q.kappa * np.sin(t) / ay2
-
-
 def rolling_phase_portrait(
     q: Any,
     ax: Any = None,
@@ -145,13 +134,13 @@ def rolling_phase_portrait(
         ``max(A_1, A_2)``, the range in which an orbit crosses (12).
     """
     ax = _axes(ax)
-    q = _as_normalized(q)
+    q = normalized(q)
     a1, a2, a_max = (float(a) for a in analysis.amplitude_limits(q))
     if amplitudes is None:
         a_other = min(max(a1, a2), 4.0 * a_max)
         amplitudes = np.concatenate([a_max * np.array([0.4, 0.7, 1.0]),
                                      a_max * (a_other / a_max) ** np.array([0.3, 0.6, 0.9])])
-    ex, ey = _ellipse_12(q)
+    ex, ey = analysis.slip_ellipse(q)
     ax.plot(ex * MM, ey * MM, color=COLORS["ellipse"], lw=2.0, label="slip boundary (12)")
     th = np.linspace(0.0, 2.0 * np.pi, 1441)
     first_virtual = first_rolling = first_exit = True
@@ -187,62 +176,6 @@ def rolling_phase_portrait(
     return ax
 
 
-# Example parameter sets for the three panels of Figure 4 (Table 2 values).
-REGIME_EXAMPLES = {
-    1: Normalized(omega=1.0, lam=3.0, eta=1.5, alpha_x=3.0, alpha_y=1.0, kappa=1.0),
-    2: Normalized(omega=1.0, lam=3.0, eta=1.5, alpha_x=1.6, alpha_y=1.0, kappa=1.0),
-    3: Normalized(omega=1.0, lam=3.0, eta=1.5, alpha_x=1.0, alpha_y=1.5, kappa=1.0),
-}
-REGIME_LABELS = {
-    1: r"$\alpha_x^2 > \eta\lambda\alpha_y^2$",
-    2: r"$\eta\lambda\alpha_y^2 > \alpha_x^2 > \alpha_y^2$",
-    3: r"$\alpha_y^2 > \alpha_x^2$",
-}
-
-
-def figure4(wheelset: Optional[Wheelset] = None, speeds: Sequence[float] = ()) -> Any:
-    """Figure 4 in full: the three regimes (examples) and the given wheelset."""
-    import matplotlib.pyplot as plt
-
-    p = Wheelset.default() if wheelset is None else wheelset
-    fig, axes = plt.subplots(2, 2, figsize=(11.0, 8.0), constrained_layout=True)
-    for k, ax in zip((1, 2, 3), axes.flat):
-        amplitude_limits(REGIME_EXAMPLES[k], ax,
-                         title=f"regime {k}: {REGIME_LABELS[k]} (example)")
-    q = p.normalized()
-    r = analysis.regime(q)
-    amplitude_limits(q, axes.flat[3], wheelset=p, speeds=tuple(speeds) or (p.v,),
-                     title=f"the given wheelset (regime {r})")
-    fig.suptitle("Largest amplitude without slip, eq (13)")
-    return fig
-
-
-def figure3(wheelset: Optional[Wheelset] = None, speeds: Sequence[float] = ()) -> Any:
-    """Figure 3 for a wheelset at each of ``speeds`` [m/s] (default: its own).
-
-    One panel per speed; when only one speed is given, a second panel at
-    1.5 times that speed shows the generic picture, since near a crossover
-    frequency (14) the ellipses (8) and (12) are nearly proportional and
-    orbits above ``A_max`` leave (12) almost everywhere at once.
-    """
-    import dataclasses
-
-    import matplotlib.pyplot as plt
-
-    p = Wheelset.default() if wheelset is None else wheelset
-    speeds = list(speeds) or [p.v]
-    if len(speeds) == 1:
-        speeds.append(1.5 * speeds[0])
-    fig, axes = plt.subplots(1, len(speeds), figsize=(5.5 * len(speeds), 5.0),
-                             constrained_layout=True, squeeze=False)
-    for v, ax in zip(speeds, axes.flat):
-        q = dataclasses.replace(p, v=v).normalized()
-        rolling_phase_portrait(q, ax)
-        ax.set_title(f"v = {v:g} m/s ($\\omega$ = {q.omega:.3g} rad/s)", fontsize=10)
-    fig.suptitle("Rolling orbits (8), the slip ellipse (12) and the exits to slipping")
-    return fig
-
-
 def limit_directions_sketch(
     q: Any,
     x: float,
@@ -265,10 +198,8 @@ def limit_directions_sketch(
     x, y : the rolling point [m]
     radius : half width of the drawn neighbourhood [m/s]
     """
-    from . import directions, fields
-
     ax = _axes(ax)
-    q = _as_normalized(q)
+    q = normalized(q)
     n = 121
     g = np.linspace(-radius, radius, n)
     ux, uy = np.meshgrid(g, g)
@@ -305,6 +236,8 @@ def limit_directions_sketch(
 
 
 # Classes of the direction map: (count, number repelling) -> (index, label)
+
+
 DIRECTION_CLASSES = {
     (4, 0): (0, "4 attracting"),
     (2, 0): (1, "2 attracting"),
@@ -322,11 +255,9 @@ def direction_map(q: Any, ax: Any = None, *, extent: float = 1.6, n: int = 401) 
     """
     import matplotlib.colors as mcolors
 
-    from . import directions
-
     ax = _axes(ax)
-    q = _as_normalized(q)
-    ex, ey = _ellipse_12(q)
+    q = normalized(q)
+    ex, ey = analysis.slip_ellipse(q)
     X, Y = extent * np.nanmax(np.abs(ex)), extent * np.nanmax(np.abs(ey))
     xs, ys = np.linspace(-X, X, n), np.linspace(-Y, Y, n)
     d = directions.limit_directions(q, xs[None, :], ys[:, None])
@@ -351,54 +282,13 @@ def direction_map(q: Any, ax: Any = None, *, extent: float = 1.6, n: int = 401) 
     return ax
 
 
-# A set with a large eta, where four directions reach outside (12).
-LARGE_ETA_EXAMPLE = Normalized(omega=1.0, lam=3.0, eta=4.0, alpha_x=2.0, alpha_y=1.5, kappa=1.0)
-
-
-def example_points(q: Normalized) -> tuple[tuple[float, float], tuple[float, float]]:
-    """Two rolling points for Figure 2: inside (12) with four attracting
-    directions (inside the astroid) when eta != 1, and outside (12)."""
-    ax2 = q.alpha_x**2 - q.omega**2
-    ay2 = q.alpha_y**2 - q.omega**2
-    K = abs(q.kappa * (q.eta - 1.0))
-    inside = (-0.25 * K / ax2, -0.25 * K / ay2)
-    th = np.deg2rad(50.0)
-    outside = (1.3 * q.kappa * q.eta * np.cos(th) / abs(ax2), 1.3 * q.kappa * np.sin(th) / abs(ay2))
-    return inside, (float(outside[0]), float(outside[1]))
-
-
-def figure2(wheelset: Optional[Wheelset] = None) -> Any:
-    """Figure 2 in full: limit directions at two points, and maps of the plane."""
-    import matplotlib.pyplot as plt
-
-    p = Wheelset.default() if wheelset is None else wheelset
-    q = p.normalized()
-    fig, axes = plt.subplots(2, 2, figsize=(11.0, 10.0), constrained_layout=True)
-    inside, outside = example_points(q)
-    limit_directions_sketch(q, *inside, axes[0, 0])
-    axes[0, 0].set_title(f"inside (12): x = {inside[0] * MM:.3g} mm, y = {inside[1] * MM:.3g} mm",
-                         fontsize=10)
-    limit_directions_sketch(q, *outside, axes[0, 1])
-    axes[0, 1].set_title(f"outside (12): x = {outside[0] * MM:.3g} mm, "
-                         f"y = {outside[1] * MM:.3g} mm", fontsize=10)
-    direction_map(q, axes[1, 0])
-    axes[1, 0].set_title(f"the given wheelset at v = {p.v:g} m/s (eta = {q.eta:.3g})",
-                         fontsize=10)
-    for point, marker in ((inside, "o"), (outside, "s")):
-        axes[1, 0].plot(point[0] * MM, point[1] * MM, marker, color="k", ms=5)
-    direction_map(LARGE_ETA_EXAMPLE, axes[1, 1])
-    axes[1, 1].set_title("example with eta = 4: four directions reach outside (12)",
-                         fontsize=10)
-    fig.suptitle("Limit directions on the rolling set, eqs (10)-(11)")
-    return fig
-
-
-EVENT_STYLE = {1: ("v", "STICK"), 2: ("^", "SLIP"), 3: ("X", "CROSS")}
+EVENT_STYLE = {EventKind.STICK: ("v", "STICK"), EventKind.SLIP: ("^", "SLIP"),
+               EventKind.CROSS: ("X", "CROSS")}
 
 
 def _shade_rolling(ax: Any, t: np.ndarray, mode: np.ndarray) -> None:
     """Shade the time intervals in which the samples roll."""
-    rolling = mode == 1
+    rolling = mode == Mode.ROLL
     if not rolling.any():
         return
     edges = np.flatnonzero(np.diff(np.concatenate([[0], rolling.astype(int), [0]])))
@@ -446,15 +336,15 @@ def trajectory_phase_portrait(traj: Any, q: Any, ax: Any = None) -> Any:
     points.
     """
     ax = _axes(ax)
-    q = _as_normalized(q)
-    ex, ey = _ellipse_12(q)
+    q = normalized(q)
+    ex, ey = analysis.slip_ellipse(q)
     ax.plot(ex * MM, ey * MM, color=COLORS["ellipse"], lw=2.0, label="slip boundary (12)")
     a_max = float(analysis.amplitude_limits(q)[2])
     th = np.linspace(0, 2 * np.pi, 721)
     ax.plot(a_max * np.cos(th) / q.lam * MM, a_max * np.sin(th) * MM, color="0.5", lw=1.0,
             ls="--", label=r"rolling ellipse (8), $A = A_{\max}$")
     x, y = traj.z[:, 2] * MM, traj.z[:, 3] * MM
-    roll = traj.mode == 1
+    roll = traj.mode == Mode.ROLL
     ax.plot(np.where(roll, np.nan, x), np.where(roll, np.nan, y), color=COLORS["virtual"],
             lw=0.8, label="slipping")
     ax.plot(np.where(roll, x, np.nan), np.where(roll, y, np.nan), color=COLORS["rolling"],
@@ -472,21 +362,6 @@ def trajectory_phase_portrait(traj: Any, q: Any, ax: Any = None) -> Any:
     return ax
 
 
-def figure_trajectory(traj: Any, q: Any, title: str = "") -> Any:
-    """Time series and phase portrait of one simulated trajectory."""
-    import matplotlib.pyplot as plt
-
-    fig = plt.figure(figsize=(12.0, 6.0), constrained_layout=True)
-    grid = fig.add_gridspec(3, 2, width_ratios=[1.4, 1.0])
-    axes = [fig.add_subplot(grid[0, 0])]
-    axes += [fig.add_subplot(grid[i, 0], sharex=axes[0]) for i in (1, 2)]
-    trajectory_timeseries(traj, axes)
-    trajectory_phase_portrait(traj, q, fig.add_subplot(grid[:, 1]))
-    if title:
-        fig.suptitle(title)
-    return fig
-
-
 def creep_force_curves(p: Optional[Wheelset] = None, ax: Any = None) -> Any:
     """Longitudinal creep force against creep velocity for eqs (3), (4), (5).
 
@@ -494,8 +369,6 @@ def creep_force_curves(p: Optional[Wheelset] = None, ax: Any = None) -> Any:
     laws; the linear law is the tangent of the tanh law at zero creep, the
     Coulomb law its limit for large creep.
     """
-    from . import fields
-
     ax = _axes(ax)
     p = Wheelset.default() if p is None else p
     scale = p.C * p.v / p.k_x          # the creep velocity at which tanh saturates
@@ -516,12 +389,11 @@ def creep_force_curves(p: Optional[Wheelset] = None, ax: Any = None) -> Any:
     return ax
 
 
-def stability(p: Optional[Wheelset] = None, ax: Any = None, *,
-              speeds: Optional[np.ndarray] = None) -> Any:
+def stability_diagram(p: Optional[Wheelset] = None, ax: Any = None, *,
+                      speeds: Optional[np.ndarray] = None) -> Any:
     """Real parts of the linear creep model's eigenvalues against speed,
     with the linear critical (hunting) speed marked."""
-    from . import stability as st
-
+    st = stability
     ax = _axes(ax)
     p = Wheelset.default() if p is None else p
     v = np.linspace(1.0, 100.0, 500) if speeds is None else np.asarray(speeds, dtype=float)
@@ -543,7 +415,7 @@ def stability(p: Optional[Wheelset] = None, ax: Any = None, *,
     return ax
 
 
-def coulomb_limit(result: dict, ax: Any = None) -> Any:
+def coulomb_limit_convergence(result: dict, ax: Any = None) -> Any:
     """Log-log plot of :func:`wheelset.coulomb_limit`: the tanh model's distance
     to the Coulomb trajectory against the creep-coefficient factor."""
     ax = _axes(ax)
@@ -555,16 +427,6 @@ def coulomb_limit(result: dict, ax: Any = None) -> Any:
     ax.set_title("tanh creep (3) tends to Coulomb friction (5)", fontsize=10)
     ax.legend(fontsize=8)
     return ax
-
-
-def figure_creep(p: Optional[Wheelset] = None) -> Any:
-    """Creep-force curves and the stability diagram side by side."""
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(12.0, 4.6), constrained_layout=True)
-    creep_force_curves(p, axes[0])
-    stability(p, axes[1])
-    return fig
 
 
 def bifurcation(branch: Any, ax: Any = None) -> Any:
@@ -608,37 +470,11 @@ def bifurcation(branch: Any, ax: Any = None) -> Any:
     return ax
 
 
-def figure_bifurcation(branch: Any) -> Any:
-    """The bifurcation diagram with an inset-like zoom on the fold and Hopf point."""
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(12.0, 4.6), constrained_layout=True)
-    bifurcation(branch, axes[0])
-    bifurcation(branch, axes[1])
-    v_c = branch.linear_critical_speed
-    lo = min(branch.fold_v.min() if len(branch.fold_v) else v_c, v_c)
-    w = max(v_c - lo, 0.2)
-    axes[1].set_xlim(lo - 0.4 * w, v_c + 0.6 * w)
-    axes[1].get_legend().remove()
-    axes[1].set_title("zoom: the subcritical range, fold to Hopf point", fontsize=10)
-    return fig
-
-
-def coulomb_cycles(family: Any, level_maps: Sequence[tuple[float, np.ndarray, float]],
-                   ) -> Any:
-    """What the Coulomb model has for periodic orbits.
-
-    Left: a family of slip-roll cycles against omega (``family`` from
-    :func:`wheelset.coulomb_orbit_family`): amplitude over ``A_max`` and the
-    nontrivial Floquet multiplier.  Right: the stick-level return map of the
-    default wheelset at several speeds, ``(P(l) - l) / A_max`` against
-    ``l / A_max`` (``level_maps`` holds ``(v, map, A_max)``): no zero above
-    ``A_max``, i.e. no slip-roll cycle there.
-    """
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 2, figsize=(12.0, 4.6), constrained_layout=True)
-    ax = axes[0]
+def slip_roll_family(family: Any, ax: Any = None) -> Any:
+    """A family of slip-roll cycles against omega (from
+    :func:`wheelset.coulomb_orbit_family`): amplitude over ``A_max`` (left
+    axis) and the nontrivial Floquet multiplier ``|mu|`` (right axis, log)."""
+    ax = _axes(ax)
     f = family.found
     ax.plot(family.omega[f], family.amplitude[f] / family.a_max[f], "o-",
             color=COLORS["ellipse"], label="amplitude / A_max (stable cycles)")
@@ -652,9 +488,15 @@ def coulomb_cycles(family: Any, level_maps: Sequence[tuple[float, np.ndarray, fl
     h2, l2 = ax2.get_legend_handles_labels()
     ax.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13),
               ncol=2)
-    ax.set_title("slip-roll cycles of a regime-1 parameter set (not the default)",
-                 fontsize=10)
-    ax = axes[1]
+    return ax
+
+
+def stick_level_maps(level_maps: Sequence[tuple[float, np.ndarray, float]],
+                     ax: Any = None) -> Any:
+    """Return maps of the stick levels (:func:`wheelset.stick_level_map`),
+    ``(P(l) - l) / A_max`` against ``l / A_max``; ``level_maps`` holds
+    ``(v, map, A_max)`` triples.  A zero is a slip-roll cycle."""
+    ax = _axes(ax)
     for v, m, a_max in level_maps:
         ok = np.isfinite(m[:, 1])
         ax.plot(m[ok, 0] / a_max, (m[ok, 1] - m[ok, 0]) / a_max, "o-", ms=3,
@@ -662,6 +504,5 @@ def coulomb_cycles(family: Any, level_maps: Sequence[tuple[float, np.ndarray, fl
     ax.axhline(0.0, color="0.4", lw=0.8)
     ax.set_xlabel("stick level l / A_max [-]")
     ax.set_ylabel("(P(l) - l) / A_max [-]")
-    ax.set_title("default wheelset: return map of the stick levels", fontsize=10)
     ax.legend(fontsize=8)
-    return fig
+    return ax

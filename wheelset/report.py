@@ -1,8 +1,9 @@
-"""The main job: ``python -m wheelset report``.
+"""The main job: ``python -m wheelset report``, and its composed figures.
 
 Runs on :meth:`Wheelset.default` (or given speeds) with no other input, and
 writes the poster's figures as PNG, ``summary.json`` with the key numbers and
-a readable table on stdout.
+a readable table on stdout.  The multi-panel figures (``figure2`` ...) are
+composed here from the axes-level plots of :mod:`wheelset.plot`.
 """
 from __future__ import annotations
 
@@ -16,7 +17,10 @@ from typing import Any, Optional, Sequence, TextIO
 
 import numpy as np
 
-from . import analysis
+from . import analysis, plot
+from .coulomb_orbits import coulomb_orbit_family, stick_level_map
+from .creep_orbits import hunting_branch
+from .examples import LARGE_ETA_EXAMPLE, REGIME_EXAMPLES, SLIP_ROLL_EXAMPLE, example_points
 from .params import Wheelset
 from .simulate import EventKind, Mode, coulomb_limit, simulate
 from .stability import linear_critical_speed
@@ -27,6 +31,146 @@ REGIME_NAMES = {
     3: "3: alpha_y^2 > alpha_x^2",
 }
 
+
+# ---- composed figures (made of wheelset.plot's axes-level plots) ----------
+# (matplotlib is imported where a figure is made)
+
+REGIME_LABELS = {
+    1: r"$\alpha_x^2 > \eta\lambda\alpha_y^2$",
+    2: r"$\eta\lambda\alpha_y^2 > \alpha_x^2 > \alpha_y^2$",
+    3: r"$\alpha_y^2 > \alpha_x^2$",
+}
+
+
+def figure4(wheelset: Optional[Wheelset] = None, speeds: Sequence[float] = ()) -> Any:
+    """Figure 4 in full: the three regimes (examples) and the given wheelset."""
+    import matplotlib.pyplot as plt
+
+    p = Wheelset.default() if wheelset is None else wheelset
+    fig, axes = plt.subplots(2, 2, figsize=(11.0, 8.0), constrained_layout=True)
+    for k, ax in zip((1, 2, 3), axes.flat):
+        plot.amplitude_limit_curves(REGIME_EXAMPLES[k], ax,
+                         title=f"regime {k}: {REGIME_LABELS[k]} (example)")
+    q = p.normalized()
+    r = analysis.regime(q)
+    plot.amplitude_limit_curves(q, axes.flat[3], wheelset=p, speeds=tuple(speeds) or (p.v,),
+                     title=f"the given wheelset (regime {r})")
+    fig.suptitle("Largest amplitude without slip, eq (13)")
+    return fig
+
+
+def figure3(wheelset: Optional[Wheelset] = None, speeds: Sequence[float] = ()) -> Any:
+    """Figure 3 for a wheelset at each of ``speeds`` [m/s] (default: its own).
+
+    One panel per speed; when only one speed is given, a second panel at
+    1.5 times that speed shows the generic picture, since near a crossover
+    frequency (14) the ellipses (8) and (12) are nearly proportional and
+    orbits above ``A_max`` leave (12) almost everywhere at once.
+    """
+    import matplotlib.pyplot as plt
+
+    p = Wheelset.default() if wheelset is None else wheelset
+    speeds = list(speeds) or [p.v]
+    if len(speeds) == 1:
+        speeds.append(1.5 * speeds[0])
+    fig, axes = plt.subplots(1, len(speeds), figsize=(5.5 * len(speeds), 5.0),
+                             constrained_layout=True, squeeze=False)
+    for v, ax in zip(speeds, axes.flat):
+        q = dataclasses.replace(p, v=v).normalized()
+        plot.rolling_phase_portrait(q, ax)
+        ax.set_title(f"v = {v:g} m/s ($\\omega$ = {q.omega:.3g} rad/s)", fontsize=10)
+    fig.suptitle("Rolling orbits (8), the slip ellipse (12) and the exits to slipping")
+    return fig
+
+
+def figure2(wheelset: Optional[Wheelset] = None) -> Any:
+    """Figure 2 in full: limit directions at two points, and maps of the plane."""
+    import matplotlib.pyplot as plt
+
+    p = Wheelset.default() if wheelset is None else wheelset
+    q = p.normalized()
+    fig, axes = plt.subplots(2, 2, figsize=(11.0, 10.0), constrained_layout=True)
+    inside, outside = example_points(q)
+    plot.limit_directions_sketch(q, *inside, axes[0, 0])
+    axes[0, 0].set_title(f"inside (12): x = {inside[0] * plot.MM:.3g} mm, "
+                         f"y = {inside[1] * plot.MM:.3g} mm", fontsize=10)
+    plot.limit_directions_sketch(q, *outside, axes[0, 1])
+    axes[0, 1].set_title(f"outside (12): x = {outside[0] * plot.MM:.3g} mm, "
+                         f"y = {outside[1] * plot.MM:.3g} mm", fontsize=10)
+    plot.direction_map(q, axes[1, 0])
+    axes[1, 0].set_title(f"the given wheelset at v = {p.v:g} m/s (eta = {q.eta:.3g})",
+                         fontsize=10)
+    for point, marker in ((inside, "o"), (outside, "s")):
+        axes[1, 0].plot(point[0] * plot.MM, point[1] * plot.MM, marker, color="k", ms=5)
+    plot.direction_map(LARGE_ETA_EXAMPLE, axes[1, 1])
+    axes[1, 1].set_title("example with eta = 4: four directions reach outside (12)",
+                         fontsize=10)
+    fig.suptitle("Limit directions on the rolling set, eqs (10)-(11)")
+    return fig
+
+
+def figure_trajectory(traj: Any, q: Any, title: str = "") -> Any:
+    """Time series and phase portrait of one simulated trajectory."""
+    import matplotlib.pyplot as plt
+
+    fig = plt.figure(figsize=(12.0, 6.0), constrained_layout=True)
+    grid = fig.add_gridspec(3, 2, width_ratios=[1.4, 1.0])
+    axes = [fig.add_subplot(grid[0, 0])]
+    axes += [fig.add_subplot(grid[i, 0], sharex=axes[0]) for i in (1, 2)]
+    plot.trajectory_timeseries(traj, axes)
+    plot.trajectory_phase_portrait(traj, q, fig.add_subplot(grid[:, 1]))
+    if title:
+        fig.suptitle(title)
+    return fig
+
+
+def figure_creep(p: Optional[Wheelset] = None) -> Any:
+    """Creep-force curves and the stability diagram side by side."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12.0, 4.6), constrained_layout=True)
+    plot.creep_force_curves(p, axes[0])
+    plot.stability_diagram(p, axes[1])
+    return fig
+
+
+def figure_bifurcation(branch: Any) -> Any:
+    """The bifurcation diagram with an inset-like zoom on the fold and Hopf point."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12.0, 4.6), constrained_layout=True)
+    plot.bifurcation(branch, axes[0])
+    plot.bifurcation(branch, axes[1])
+    v_c = branch.linear_critical_speed
+    lo = min(branch.fold_v.min() if len(branch.fold_v) else v_c, v_c)
+    w = max(v_c - lo, 0.2)
+    axes[1].set_xlim(lo - 0.4 * w, v_c + 0.6 * w)
+    axes[1].get_legend().remove()
+    axes[1].set_title("zoom: the subcritical range, fold to Hopf point", fontsize=10)
+    return fig
+
+
+def figure_coulomb_cycles(family: Any,
+                          level_maps: Sequence[tuple[float, np.ndarray, float]]) -> Any:
+    """What the Coulomb model has for periodic orbits.
+
+    Left: a family of slip-roll cycles against omega (``family`` from
+    :func:`wheelset.coulomb_orbit_family`); right: the stick-level return map
+    of the default wheelset at several speeds (``level_maps`` holds
+    ``(v, map, A_max)``): no zero above ``A_max``, i.e. no slip-roll cycle.
+    """
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12.0, 4.6), constrained_layout=True)
+    plot.slip_roll_family(family, axes[0])
+    axes[0].set_title("slip-roll cycles of a regime-1 parameter set (not the default)",
+                      fontsize=10)
+    plot.stick_level_maps(level_maps, axes[1])
+    axes[1].set_title("default wheelset: return map of the stick levels", fontsize=10)
+    return fig
+
+
+# ---- the report ------------------------------------------------------------
 
 def _finite_or_none(x: float) -> Optional[float]:
     return float(x) if math.isfinite(x) else None
@@ -107,8 +251,6 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from . import plot
-
     p = Wheelset.default() if wheelset is None else wheelset
     speeds = [p.v] if not speeds else [float(v) for v in speeds]
     for v in speeds:
@@ -139,11 +281,11 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
         plt.close(fig)
 
     step("Figure 2: limit directions")
-    save(plot.figure2(p), "fig2_limit_directions.png")
+    save(figure2(p), "fig2_limit_directions.png")
     step("Figure 4: largest amplitude without slip")
-    save(plot.figure4(p, speeds), "fig4_amplitude_limits.png")
+    save(figure4(p, speeds), "fig4_amplitude_limits.png")
     step("Figure 3: rolling orbits and the slip ellipse")
-    save(plot.figure3(p, speeds), "fig3_rolling_phase_portrait.png")
+    save(figure3(p, speeds), "fig3_rolling_phase_portrait.png")
 
     # simulated trajectories: from rest on Sigma at 1.3 A_max, at each speed
     # and, for a single speed, also at 1.5 times it (as in Figure 3)
@@ -157,37 +299,39 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
         t_end = 1.0
         traj = simulate(qv, z0, t_end, t_eval=np.linspace(0.0, t_end, 4001))
         counts = {k.name: traj.count(k) for k in EventKind}
-        amp = float(np.hypot(qv.lam * traj.z[-1, 2], traj.z[-1, 3]))
+        amp = float(analysis.rolling_level(qv, traj.z[-1, 2], traj.z[-1, 3]))
         s["simulations"].append({"v": v, "z0": z0, "t_end": t_end, "events": counts,
                                  "final_mode": Mode(int(traj.mode[-1])).name,
                                  "final_amplitude": amp, "A_max": a_max})
         stream.write(f"  simulation at v = {v:g} m/s from y = 1.3 A_max at rest: "
                      f"{counts}, final mode {Mode(int(traj.mode[-1])).name}, "
                      f"final amplitude {amp * 1e3:.4g} mm (A_max {a_max * 1e3:.4g} mm)\n")
-        fig = plot.figure_trajectory(traj, qv, f"Coulomb model, v = {v:g} m/s, start at rest "
+        fig = figure_trajectory(traj, qv, f"Coulomb model, v = {v:g} m/s, start at rest "
                                      f"on Sigma with y = 1.3 A_max")
         save(fig, f"trajectory_v{v:g}.png")
 
     # smooth creep models: forces, linear stability, the Coulomb limit
     step("creep forces and linear stability")
-    save(plot.figure_creep(p), "creep_and_stability.png")
+    save(figure_creep(p), "creep_and_stability.png")
     step("the Coulomb limit of the tanh model")
     limit = coulomb_limit(p)
     s["coulomb_limit"] = {"factor": limit["factor"].tolist(), "error": limit["error"].tolist()}
     stream.write("  Coulomb limit, max |(x, y)| difference tanh - Coulomb against k factor: " +
                  ", ".join(f"x{f:g}: {e * 1e3:.3g} mm"
                            for f, e in zip(limit["factor"], limit["error"])) + "\n")
-    save(plot.coulomb_limit(limit).figure, "coulomb_limit.png")
+    save(plot.coulomb_limit_convergence(limit).figure, "coulomb_limit.png")
 
     # periodic orbits: the hunting branch of the tanh model, and what the
     # Coulomb model has
     step("periodic orbits: the hunting branch (tanh model)")
-    from .orbits import hunting_branch
-
     br = hunting_branch(p)
     i_big = int(np.argmax(br.amplitude))
+    kind = "subcritical" if br.subcritical else "supercritical"
+    n_stable = int(np.count_nonzero(br.stable))
     s["hunting"] = {
         "model": br.model,
+        "hopf": kind,
+        "stable_cycles": n_stable,
         "linear_critical_speed": br.linear_critical_speed,
         "nonlinear_critical_speed": br.nonlinear_critical_speed,
         "fold_v": br.fold_v.tolist(), "fold_amplitude": br.fold_amplitude.tolist(),
@@ -197,21 +341,20 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
                           "multipliers_abs": np.abs(br.multipliers[i_big]).tolist()},
     }
     stream.write(f"  hunting (tanh model): Hopf at {br.linear_critical_speed:.5g} m/s, "
-                 f"subcritical; fold at {', '.join(f'{v:.5g}' for v in br.fold_v)} m/s "
+                 f"{kind}; {n_stable} of {len(br.v)} cycles stable; fold at {', '.join(f'{v:.5g}' for v in br.fold_v)} m/s "
                  f"(amplitude {', '.join(f'{a * 1e3:.4g}' for a in br.fold_amplitude)} mm): "
                  f"nonlinear critical speed {br.nonlinear_critical_speed:.5g} m/s\n")
-    save(plot.figure_bifurcation(br), "hunting_bifurcation.png")
+    save(figure_bifurcation(br), "hunting_bifurcation.png")
 
     step("periodic orbits of the Coulomb model")
-    from .coulomb_orbits import EXAMPLE, coulomb_orbit_family, stick_level_map
-
     maps = []
     for v in (40.0, 45.0, 50.0, 60.0, 80.0):
         qv = dataclasses.replace(p, v=v).normalized()
         a_max = float(analysis.amplitude_limits(qv)[2])
         maps.append((v, stick_level_map(qv, a_max * np.linspace(1.002, 1.3, 16)), a_max))
-    a_ex = float(analysis.amplitude_limits(EXAMPLE)[2])
-    fam = coulomb_orbit_family(EXAMPLE, np.linspace(3.0, 10.0, 29), [0.0, 0.0, 0.0, 1.5 * a_ex])
+    a_ex = float(analysis.amplitude_limits(SLIP_ROLL_EXAMPLE)[2])
+    fam = coulomb_orbit_family(SLIP_ROLL_EXAMPLE, np.linspace(3.0, 10.0, 29),
+                               [0.0, 0.0, 0.0, 1.5 * a_ex])
     crossings = []
     for v, m, a_max in maps:
         d = m[:, 1] - m[:, 0]
@@ -222,7 +365,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
                               "next_over_A_max": (m[:, 1] / a).tolist(),
                               "fixed_point_between_samples": c}
                              for (v, m, a), c in zip(maps, crossings)],
-        "example": {"normalized": dataclasses.asdict(EXAMPLE),
+        "example": {"normalized": dataclasses.asdict(SLIP_ROLL_EXAMPLE),
                     "omega": fam.omega[fam.found].tolist(),
                     "amplitude_over_A_max": (fam.amplitude / fam.a_max)[fam.found].tolist(),
                     "mu": fam.mu[fam.found].tolist(), "trivial": fam.trivial[fam.found].tolist(),
@@ -233,7 +376,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
                  f"example set: {int(fam.found.sum())} stable slip-roll cycles for omega in "
                  f"[{fam.omega[fam.found].min():.3g}, {fam.omega[fam.found].max():.3g}] rad/s, "
                  f"max closure {np.nanmax(fam.closure):.2g}\n")
-    save(plot.coulomb_cycles(fam, maps), "coulomb_cycles.png")
+    save(figure_coulomb_cycles(fam, maps), "coulomb_cycles.png")
 
     s["files"] = files
     with open(os.path.join(out, "summary.json"), "w") as fh:

@@ -9,37 +9,36 @@ released.
 """
 from __future__ import annotations
 
+import dataclasses
 import enum
-import math
-import numbers
-import os
 from dataclasses import dataclass
 from typing import Any, NamedTuple, Optional
 
 import numpy as np
 
 from . import _core
-from ._args import as_float_array, creep_model, normalized_vector, wheelset_vector
-from .params import Wheelset
+from . import _args
+from .analysis import amplitude_limits
+from .fields import to_normalized_state
 
 
 class Mode(enum.IntEnum):
     """Mode of a sample: slipping (eq 6) or pure rolling (eq 7)."""
 
-    SLIP = 0
-    ROLL = 1
+    SLIP = _core.MODE_SLIP
+    ROLL = _core.MODE_ROLL
 
 
 class EventKind(enum.IntEnum):
     """Kind of a transition, MODEL.md section 6."""
 
-    STICK = 1   #: slipping reaches u = 0 inside (12): rolling from there
-    SLIP = 2    #: a rolling orbit reaches (12): slipping begins
-    CROSS = 3   #: slipping reaches u = 0 outside (12) and leaves at once
+    STICK = _core.EVENT_STICK   #: slipping reaches u = 0 inside (12): rolling from there
+    SLIP = _core.EVENT_SLIP     #: a rolling orbit reaches (12): slipping begins
+    CROSS = _core.EVENT_CROSS   #: slipping reaches u = 0 outside (12) and leaves at once
 
 
-EVENT_DTYPE = np.dtype([("t", np.float64), ("kind", np.int8), ("x", np.float64),
-                        ("y", np.float64), ("phi", np.float64)])
+#: The dtype of :attr:`Trajectory.events` (built by the binding).
+EVENT_DTYPE = _core.EVENT_DTYPE
 
 
 @dataclass(frozen=True)
@@ -95,65 +94,9 @@ class SimulationError(RuntimeError):
         self.trajectory = trajectory
 
 
-_FAILURES = {
-    _core.EDOMAIN: "the vector field could not be evaluated",
-    _core.ESTEP: "the step size fell below the rounding of t (step-size underflow)",
-    _core.EMAXSTEPS: "the maximum number of steps (max_steps) was reached",
-    _core.EMAXEVENTS: "max_events was reached: Zeno-like chattering between modes?",
-}
-
-
-def _positive_int(value: Any, name: str) -> int:
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral):
-        raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
-    if value < 1:
-        raise ValueError(f"{name} must be at least 1, got {value}")
-    return int(value)
-
-
-def _positive_float(value: Any, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
-    value = float(value)
-    if not (math.isfinite(value) and value > 0):
-        raise ValueError(f"{name} must be finite and positive, got {value!r}")
-    return value
-
-
-def _state(z0: Any, name: str = "z0") -> np.ndarray:
-    z = as_float_array(z0, name).astype(np.float64)
-    if z.shape != (4,):
-        raise ValueError(f"{name} must have shape (4,), got {z.shape}")
-    if not all(map(math.isfinite, z.tolist())):
-        raise ValueError(f"{name} must be finite, got {z}")
-    return z
-
-
-def _times(t_end: Any, t_eval: Any) -> tuple[float, Optional[np.ndarray]]:
-    if isinstance(t_end, bool) or not isinstance(t_end, numbers.Real):
-        raise TypeError(f"t_end must be a real number, got {type(t_end).__name__}")
-    t_end = float(t_end)
-    if not (math.isfinite(t_end) and t_end >= 0):
-        raise ValueError(f"t_end must be finite and >= 0, got {t_end!r}")
-    if t_eval is None:
-        return t_end, None
-    # a float64 array as it is (no copy; the core only reads it), else converted
-    te = t_eval if (type(t_eval) is np.ndarray and t_eval.dtype == np.float64) else \
-        as_float_array(t_eval, "t_eval").astype(np.float64)
-    if te.ndim != 1:
-        raise ValueError(f"t_eval must be 1-D, got shape {te.shape}")
-    # ascending and within [0, t_end] (NaN fails the comparisons): then finite
-    if te.size and not (te[0] >= 0 and te[-1] <= t_end
-                        and (te.size == 1 or bool((te[1:] >= te[:-1]).all()))):
-        raise ValueError("t_eval must be finite, ascending and within [0, t_end]")
-    return t_end, te
-
-
-def _options(rtol: Any, atol: Any, max_events: Any, max_steps: Any,
-             layer: Any) -> tuple[float, float, int, int, float]:
-    return (_positive_float(rtol, "rtol"), _positive_float(atol, "atol"),
-            _positive_int(max_events, "max_events"), _positive_int(max_steps, "max_steps"),
-            _positive_float(layer, "layer"))
+def failure_reason(status: int) -> str:
+    """The core's sentence for a failure status (``ws_status_message``)."""
+    return _core.status_message(int(status))
 
 
 def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float = 1e-10,
@@ -192,20 +135,18 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
         On step-size underflow, ``max_steps`` or ``max_events`` (with the time
         and state where it stopped and the partial trajectory).
     """
-    qv = normalized_vector(q)
-    z = _state(z0)
-    t_end, te = _times(t_end, t_eval)
-    opts = _options(rtol, atol, max_events, max_steps, layer)
-    (t, zs, mode, et, ek, ex, ey, ephi, steps, status, fail_t, fail_z) = _core.simulate(
-        tuple(qv), tuple(z), t_end, te, *opts)
-    events = np.empty(len(et), dtype=EVENT_DTYPE)
-    events["t"], events["kind"], events["x"], events["y"], events["phi"] = et, ek, ex, ey, ephi
-    traj = Trajectory(t=t, z=zs, mode=mode, events=events, steps=int(steps))
-    if status != _core.OK:
-        reason = _FAILURES.get(status, f"status {status}")
+    qv = _args.normalized_vector(q)
+    z = _args.state(z0)
+    t_end, te = _args.times(t_end, t_eval)
+    opts = _args.sim_options(rtol, atol, max_events, max_steps, layer)
+    r = _core.simulate(qv, z, t_end, te, *opts)
+    traj = Trajectory(t=r["t"], z=r["z"], mode=r["mode"], events=r["events"],
+                      steps=r["steps"])
+    if r["status"] != _core.OK:
+        fail_t, fail_z = r["fail_t"], np.array(r["fail_z"])
         raise SimulationError(
-            f"simulation stopped at t = {fail_t:.17g} s, z = {list(fail_z)}: {reason}",
-            fail_t, np.array(fail_z), status, traj)
+            f"simulation stopped at t = {fail_t:.17g} s, z = {list(r['fail_z'])}: "
+            f"{failure_reason(r['status'])}", fail_t, fail_z, r["status"], traj)
     return traj
 
 
@@ -250,21 +191,20 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
     max_steps : int
         Limit; reaching it raises :class:`SimulationError`.
     """
-    if not isinstance(p, Wheelset):
-        wheelset_vector(p)   # raises the TypeError naming p
-    which = creep_model(model)
-    s = _state(s0, "s0")
-    t_end, te = _times(t_end, t_eval)
-    rtol = _positive_float(rtol, "rtol")
-    atol = _positive_float(atol, "atol")
-    max_steps = _positive_int(max_steps, "max_steps")
-    t, ss, steps, status, fail_t = _core.simulate_creep(
-        p.values(), s.tolist(), t_end, te, 1 if which == "tanh" else 0, rtol, atol, max_steps)
-    traj = CreepTrajectory(t=t, s=ss, steps=int(steps))
-    if status != _core.OK:
-        reason = _FAILURES.get(status, f"status {status}")
-        raise SimulationError(f"simulate_creep stopped at t = {fail_t:.17g} s: {reason}",
-                              fail_t, ss[-1] if len(ss) else np.array(s), status, traj)
+    _args.wheelset(p)
+    code = _args.creep_model_code(model)
+    s = _args.state(s0, "s0")
+    t_end, te = _args.times(t_end, t_eval)
+    rtol = _args.positive_float(rtol, "rtol")
+    atol = _args.positive_float(atol, "atol")
+    max_steps = _args.positive_int(max_steps, "max_steps")
+    r = _core.simulate_creep(p.values(), s, t_end, te, code, rtol, atol, max_steps)
+    traj = CreepTrajectory(t=r["t"], s=r["s"], steps=r["steps"])
+    if r["status"] != _core.OK:
+        fail_t = r["fail_t"]
+        raise SimulationError(f"simulate_creep stopped at t = {fail_t:.17g} s: "
+                              f"{failure_reason(r['status'])}",
+                              fail_t, r["s"][-1] if len(r["s"]) else s, r["status"], traj)
     return traj
 
 
@@ -278,24 +218,20 @@ def coulomb_limit(p: Any, factors: Any = (10, 100, 1000), *, s0: Any = None, t_e
     returns ``{"factor": ..., "error": ...}``: the largest difference [m] of
     ``(x, y)`` over ``samples`` times in ``[0, t_end]``.
     """
-    import dataclasses as _dc
-
-    from .analysis import amplitude_limits
-    from .fields import to_normalized_state
-
-    f = as_float_array(factors, "factors").astype(np.float64)
-    if f.ndim != 1 or not (np.isfinite(f).all() and np.all(f > 0)):
-        raise ValueError("factors must be a 1-D array of positive numbers")
+    _args.wheelset(p)
+    f = _args.positive_array(factors, "factors")
+    t_end = _args.positive_float(t_end, "t_end")
+    samples = _args.positive_int(samples, "samples")
     q = p.normalized()
     if s0 is None:
         s0 = [1.3 * float(amplitude_limits(q)[2]), 0.0, 0.0, 0.0]
+    s0 = _args.state(s0, "s0")
     te = np.linspace(0.0, float(t_end), int(samples))
-    coul = simulate(q, to_normalized_state(p, np.asarray(s0, dtype=float)), float(t_end),
-                    t_eval=te)
+    coul = simulate(q, to_normalized_state(p, s0), t_end, t_eval=te)
     errors = []
     for factor in f:
-        pk = _dc.replace(p, k_x=p.k_x * factor, k_y=p.k_y * factor)
-        tr = simulate_creep(pk, s0, float(t_end), model="tanh", t_eval=te, rtol=1e-10,
+        pk = dataclasses.replace(p, k_x=p.k_x * factor, k_y=p.k_y * factor)
+        tr = simulate_creep(pk, s0, t_end, model="tanh", t_eval=te, rtol=1e-10,
                             atol=1e-14)
         z = to_normalized_state(pk, tr.s)
         errors.append(float(np.max(np.abs(z[:, 2:] - coul.z[:, 2:]))))
@@ -344,22 +280,17 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
     rtol, atol, max_events, max_steps, layer
         As for :func:`simulate`.
     """
-    qv = normalized_vector(q)
-    z = as_float_array(z0s, "z0s").astype(np.float64)
-    if z.ndim != 2 or z.shape[1] != 4:
-        raise ValueError(f"z0s must have shape (N, 4), got {z.shape}")
-    if not np.isfinite(z).all():
-        raise ValueError("z0s must be finite")
+    qv = _args.normalized_vector(q)
+    z = _args.states(z0s, "z0s")
     if t_eval is None:
         raise TypeError("t_eval is required (the common sample times)")
-    t_end, te = _times(t_end, t_eval)
-    opts = _options(rtol, atol, max_events, max_steps, layer)
-    if threads is None:
-        threads = os.cpu_count() or 1
-    threads = _positive_int(threads, "threads")
-    zs, nev, counts, fmode, status = _core.simulate_many(tuple(qv), z, t_end, te, *opts, threads)
-    return Batch(zs, nev, fmode, status, counts)
+    t_end, te = _args.times(t_end, t_eval)
+    opts = _args.sim_options(rtol, atol, max_events, max_steps, layer)
+    threads = _args.thread_count(threads)
+    r = _core.simulate_many(qv, z, t_end, te, *opts, threads)
+    return Batch(r["z"], r["n_events"], r["final_mode"], r["status"], r["event_counts"])
 
 
 __all__ = ["Mode", "EventKind", "Trajectory", "SimulationError", "simulate", "EVENT_DTYPE",
-           "Batch", "simulate_many", "CreepTrajectory", "simulate_creep", "coulomb_limit"]
+           "Batch", "simulate_many", "CreepTrajectory", "simulate_creep", "coulomb_limit",
+           "failure_reason"]

@@ -7,22 +7,21 @@ crosses 0.  ``A(v)`` is the analytic Jacobian computed by the C core.
 """
 from __future__ import annotations
 
-import numbers
 from typing import Any
 
 import numpy as np
 
 from . import _core
-from ._args import as_float_array, creep_model, wheelset_vector
+from ._args import (call_ufunc, creep_model, positive_array, positive_float, wheelset,
+                    wheelset_vector)
 from .params import Wheelset
+
+_CREEP_JACOBIAN = {"linear": _core.creep_jacobian_linear, "tanh": _core.creep_jacobian_tanh}
 
 
 def creep_jacobian(p: Any, s: Any, model: str = "tanh") -> np.ndarray:
     """The Jacobian ``d(ds/dt)/ds`` of eqs (1)-(4) at states ``s`` (..., 4) -> (..., 4, 4)."""
-    from ._args import call_ufunc
-
-    ufunc = (_core.creep_jacobian_linear if creep_model(model) == "linear"
-             else _core.creep_jacobian_tanh)
+    ufunc = _CREEP_JACOBIAN[creep_model(model)]
     return call_ufunc(ufunc, wheelset_vector(p), [("s", s, 4)])
 
 
@@ -32,12 +31,8 @@ def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
     Returns a complex array of shape ``(len(speeds), 4)``, each row sorted by
     real part, largest first.
     """
-    wheelset_vector(p)
-    v = as_float_array(speeds, "speeds").astype(np.float64)
-    if v.ndim != 1:
-        raise ValueError(f"speeds must be 1-D, got shape {v.shape}")
-    if not (np.isfinite(v).all() and np.all(v > 0)):
-        raise ValueError("speeds must be finite and positive")
+    wheelset(p)
+    v = positive_array(speeds, "speeds", min_size=0)
     vecs = np.tile(np.array(p.values()), (len(v), 1))
     vecs[:, 10] = v
     jac = _core.creep_jacobian_linear(vecs, np.zeros(4))
@@ -57,12 +52,9 @@ def linear_critical_speed(p: Any, *, v_max: float = 1e4, rtol: float = 1e-12) ->
     speed).  Found on a logarithmic grid from 0.01 m/s to ``v_max`` and
     refined by bisection to ``rtol``; ``inf`` if it is stable up to ``v_max``.
     """
-    wheelset_vector(p)
-    for name, value in (("v_max", v_max), ("rtol", rtol)):
-        if isinstance(value, bool) or not isinstance(value, numbers.Real):
-            raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
-        if not (np.isfinite(value) and value > 0):
-            raise ValueError(f"{name} must be finite and positive, got {value!r}")
+    wheelset(p)
+    v_max = positive_float(v_max, "v_max")
+    rtol = positive_float(rtol, "rtol")
     if not v_max > 0.01:
         raise ValueError(f"v_max must exceed 0.01 m/s, got {v_max!r}")
     grid = np.geomspace(0.01, float(v_max), 2001)

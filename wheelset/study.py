@@ -14,16 +14,20 @@ wheelset`` does not need them.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import itertools
 import math
-import numbers
 import os
-from concurrent.futures import Executor
+from concurrent.futures import Executor, as_completed
 from typing import Any, Callable, Mapping, Optional, Sequence
 
 import numpy as np
 
+from . import _args
+from .analysis import amplitude_limits, rolling_level
+from .fields import to_normalized_state, to_physical_state
 from .params import Wheelset
+from .simulate import SimulationError, simulate_creep, simulate_many
 
 
 def _axes(axes: Mapping[str, Any]) -> tuple[list[str], list[np.ndarray]]:
@@ -105,8 +109,7 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
     if chunksize is None:
         workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
         chunksize = n if executor is None else max(1, math.ceil(n / (4 * workers)))
-    if isinstance(chunksize, bool) or not isinstance(chunksize, numbers.Integral) or chunksize < 1:
-        raise ValueError(f"chunksize must be a positive integer, got {chunksize!r}")
+    chunksize = _args.positive_int(chunksize, "chunksize")
     chunks = [points[i:i + chunksize] for i in range(0, n, chunksize)]
     bar = _progress_bar(n, progress, "sweep")
     results: list = [None] * len(chunks)
@@ -118,8 +121,6 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
                     bar.update(len(chunk))
         else:
             futures = {executor.submit(_run_chunk, func, chunk): k for k, chunk in enumerate(chunks)}
-            from concurrent.futures import as_completed
-
             for fut in as_completed(futures):
                 k = futures[fut]
                 results[k] = fut.result()
@@ -143,10 +144,6 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
 def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end: float,
                       model: str, samples: int) -> dict:
     """All amplitudes at one speed: one task of :func:`outcome_map`."""
-    from .analysis import amplitude_limits
-    from .fields import to_normalized_state
-    from .simulate import simulate_creep, simulate_many
-
     pv = dataclasses.replace(p, v=float(v))
     q = pv.normalized()
     amps = np.asarray(amplitudes, dtype=float)
@@ -161,19 +158,23 @@ def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end:
         slip_events = b.event_counts[:, 1].astype(np.int64)
         status = b.status.astype(np.int32)
     else:
-        zs, status = [], []
-        for A in amps:
-            # rolling at rest: u_x = u_y = 0 with psi = 0, y = A
-            s0 = [A, 0.0, 0.0, -pv.v * pv.h / pv.r * A / pv.b]
-            tr = simulate_creep(pv, s0, float(t_end), model=model, t_eval=te)
-            zs.append(to_normalized_state(pv, tr.s))
-            status.append(0)
-        z = np.array(zs)
+        # rolling at rest on Sigma: z = (0, 0, 0, A) in physical units
+        s0s = to_physical_state(pv, np.column_stack([np.zeros((len(amps), 3)), amps]))
+        z = np.full((len(amps), len(te), 4), np.nan)
+        status = np.zeros(len(amps), dtype=np.int32)
+        for i, s0 in enumerate(s0s):
+            try:
+                tr = simulate_creep(pv, s0, float(t_end), model=model, t_eval=te)
+            except SimulationError as exc:   # NaN from the failure on, and its status
+                status[i] = exc.status
+                part = exc.trajectory
+                z[i, :len(part.s)] = to_normalized_state(pv, part.s)
+                continue
+            z[i] = to_normalized_state(pv, tr.s)
         mode = np.full(len(amps), -1, dtype=np.int8)   # no exact rolling in a smooth model
         slip_events = np.full(len(amps), -1, dtype=np.int64)
-        status = np.array(status, dtype=np.int32)
     u = np.hypot(z[:, :, 0], z[:, :, 1])
-    final_amp = np.hypot(q.lam * z[:, -1, 2], z[:, -1, 3])
+    final_amp = rolling_level(q, z[:, -1, 2], z[:, -1, 3])
     creep_scale = pv.C * pv.v / max(pv.k_x, pv.k_y)
     slipping = u > (0.0 if model == "coulomb" else 1e-3 * creep_scale)
     return {"final_mode": mode, "final_amplitude": final_amp, "slip_events": slip_events,
@@ -200,21 +201,12 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     for smooth models), ``A_max`` (eq 13) and ``status`` (0, or the
     simulator's failure code); the wheelset's fields are attributes.
     """
-    from ._args import as_float_array, creep_model
-
-    if not isinstance(p, Wheelset):
-        raise TypeError(f"p must be a wheelset.Wheelset, got {type(p).__name__}")
-    model = creep_model(model, ("coulomb", "tanh", "linear"))
-    v = as_float_array(speeds, "speeds").astype(np.float64)
-    a = as_float_array(amplitudes, "amplitudes").astype(np.float64)
-    for name, arr in (("speeds", v), ("amplitudes", a)):
-        if arr.ndim != 1 or arr.size == 0 or not np.isfinite(arr).all() or np.any(arr <= 0):
-            raise ValueError(f"{name} must be a non-empty 1-D array of positive numbers")
-    if isinstance(t_end, bool) or not isinstance(t_end, numbers.Real) or not (
-            math.isfinite(t_end) and t_end > 0):
-        raise ValueError(f"t_end must be finite and positive, got {t_end!r}")
-    import functools
-
+    _args.wheelset(p)
+    model = _args.creep_model(model, ("coulomb", "tanh", "linear"))
+    v = _args.positive_array(speeds, "speeds")
+    a = _args.positive_array(amplitudes, "amplitudes")
+    t_end = _args.positive_float(t_end, "t_end")
+    samples = _args.positive_int(samples, "samples")
     import xarray as xr
 
     task = functools.partial(_outcome_at_speed, p, amplitudes=tuple(a), t_end=float(t_end),

@@ -55,7 +55,7 @@ static void read_q(reader *r, int raw, ws_normalized *q)
         v[WS_Q_AY] = fold(v[WS_Q_AY], 0.2, 5.0);
         v[WS_Q_KAPPA] = fold(v[WS_Q_KAPPA], 0.1, 5.0);
     }
-    ws_normalized_load(q, (const char *)v, (ptrdiff_t)sizeof(double));
+    ws_normalized_load(q, v);
 }
 
 static void fuzz_params(reader *r)
@@ -63,7 +63,7 @@ static void fuzz_params(reader *r)
     double v[WS_NPHYS];
     for (int i = 0; i < WS_NPHYS; i++) v[i] = next_double(r);
     ws_wheelset p;
-    ws_wheelset_load(&p, (const char *)v, (ptrdiff_t)sizeof(double));
+    ws_wheelset_load(&p, v);
     ws_normalized q;
     int bad = -1;
     const int ok = ws_wheelset_check(&p, &bad) == WS_OK;
@@ -192,7 +192,7 @@ static void read_p(reader *r, int raw, ws_wheelset *p)
         if (!raw) v[i] = typical[i] * pow(10.0, fold(v[i], -1.0, 1.0));
     }
     if (!raw) v[WS_P_V] = fold(v[WS_P_V], 1.0, 100.0);
-    ws_wheelset_load(p, (const char *)v, (ptrdiff_t)sizeof(double));
+    ws_wheelset_load(p, v);
 }
 
 static void fuzz_creep(reader *r, int raw)

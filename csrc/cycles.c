@@ -1,0 +1,165 @@
+/*
+ * cycles.c -- slip-roll cycles of the Coulomb model: the monodromy of the
+ * return map of stick levels, assembled next to the simulator from the exact
+ * transition states it computes.
+ *
+ * A perturbation (dx, dy) of a rolling start is carried through each episode
+ * roll -> SLIP -> slip -> STICK by
+ *   - the exact rolling flow (7) to the SLIP event (ws_rolling_matrix);
+ *   - the saltation at SLIP: the two fields agree on (12) (the departure is
+ *     tangential, udot* = 0 there), and the shift of the exit time
+ *     dt_e = -(grad S . dxy) / (grad S . f_roll) enters the slipping phase
+ *     as the creep perturbation -udot dt_e at the departure state z1, where
+ *     the creep speed first passes eps_dep (the simulator's probe);
+ *   - the variational equations of eq (6) from z1 until the creep speed falls
+ *     to eps_arr (ws_slip_variational), where the Jacobian's 1/|u| terms
+ *     would become singular;
+ *   - STICK: the creep components drop out (the rank reduction onto Sigma);
+ *     (x, y) carry over.
+ * The layers below eps_dep and eps_arr contribute O(eps).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ws_internal.h"
+
+static void mat2_mul(const double a[4], const double b[4], double out[4])
+{
+    const double r[4] = {a[0] * b[0] + a[1] * b[2], a[0] * b[1] + a[1] * b[3],
+                         a[2] * b[0] + a[3] * b[2], a[2] * b[1] + a[3] * b[3]};
+    memcpy(out, r, sizeof r);
+}
+
+/* X <- R(t) X with R the rolling matrix over time t. */
+static void roll_on(const ws_normalized *q, double t, double X[4])
+{
+    double R[4];
+    ws_rolling_matrix(q, t, R);
+    mat2_mul(R, X, X);
+}
+
+/* One episode's slipping part: from the SLIP event at (ts, xe, ye) with the
+ * departure state z1 at t1, to the creep speed eps_arr before the STICK at
+ * t_stick; X <- (Phi D)[2:, :] X, *t_roll the time rolling resumes. */
+static int slip_episode(const ws_normalized *q, const ws_sim_options *opt, double ts,
+                        double xe, double ye, double t1, const double z1[4], double t_stick,
+                        double u_arr, double X[4], double *t_roll)
+{
+    double gx, gy, f1[4], R1[4], Phi[16], z2[4], elapsed;
+    size_t steps;
+    ws_slip_gradient(q, xe, ye, &gx, &gy);
+    const double frx = -(q->omega / q->lam) * ye, fry = q->lam * q->omega * xe;
+    ws_slipping_rhs(q, z1, f1);
+    const double gf = gx * frx + gy * fry;
+    const double dte[2] = {-gx / gf, -gy / gf};
+    ws_rolling_matrix(q, t1 - ts, R1);
+    const double Rfx = R1[0] * frx + R1[1] * fry, Rfy = R1[2] * frx + R1[3] * fry;
+    /* D = d z1 / d (x, y) at the start of the roll, 4 x 2 row-major */
+    const double D[8] = {-f1[0] * dte[0], -f1[0] * dte[1],
+                         -f1[1] * dte[0], -f1[1] * dte[1],
+                         R1[0] + (Rfx - f1[2]) * dte[0], R1[1] + (Rfx - f1[2]) * dte[1],
+                         R1[2] + (Rfy - f1[3]) * dte[0], R1[3] + (Rfy - f1[3]) * dte[1]};
+    const int rc = ws_slip_variational(q, z1, 2.0 * (t_stick - t1) + 1.0, u_arr, opt, z2, Phi,
+                                       &elapsed, &steps);
+    if (rc != WS_OK) return rc;
+    /* rows 2, 3 of Phi D: the (x, y) part after STICK */
+    double E[4];
+    for (int i = 0; i < 2; i++)
+        for (int j = 0; j < 2; j++) {
+            double acc = 0.0;
+            for (int k = 0; k < 4; k++) acc += Phi[4 * (i + 2) + k] * D[2 * k + j];
+            E[2 * i + j] = acc;
+        }
+    mat2_mul(E, X, X);
+    *t_roll = t1 + elapsed;
+    return WS_OK;
+}
+
+int ws_slip_roll_cycle(const ws_normalized *q, double x0, double y0, size_t n_stick,
+                       double horizon, const ws_sim_options *opt, double eps_dep,
+                       double eps_arr, ws_trajectory *tr, ws_cycle *out)
+{
+    ws_trajectory_init(tr);
+    out->n_stick = 0;
+    out->period = NAN;
+    out->stick_x = out->stick_y = out->dlevel = NAN;
+    for (int i = 0; i < 4; i++) out->X[i] = NAN;
+    if (ws_normalized_check(q, NULL) != WS_OK) return WS_EPARAM;
+    if (!(isfinite(x0) && isfinite(y0)) || n_stick == 0 || !(horizon > 0.0) ||
+        !isfinite(horizon) || !(eps_dep > 0.0) || !(eps_arr > 0.0))
+        return WS_EARG;
+    ws__probe probe = {ws_layer_width(q, horizon, eps_dep), 0, 0, NULL, NULL, NULL, 0, 0};
+    /* one departure per SLIP event; the simulation stops at max_events */
+    probe.cap = opt->max_events + 1;
+    probe.t = malloc(probe.cap * sizeof(double));
+    probe.z = malloc(4 * probe.cap * sizeof(double));
+    probe.event = malloc(probe.cap * sizeof(long));
+    int status = WS_OK;
+    if (!probe.t || !probe.z || !probe.event) {
+        status = WS_ENOMEM;
+        goto done;
+    }
+    const double z0[4] = {0.0, 0.0, x0, y0};
+    const double t_eval[1] = {0.0};   /* no samples wanted: only the events */
+    status = ws__simulate_probed(q, z0, horizon, t_eval, 1, opt, tr, &probe);
+    /* a simulation that stops (max_events, a failure) keeps its events */
+    if (status == WS_ENOMEM || status == WS_EPARAM || status == WS_EARG) goto done;
+    status = WS_OK;
+    size_t found = 0, last = 0;
+    for (size_t i = 0; i < tr->ne && found < n_stick; i++) {
+        if (tr->ekind[i] == WS_EVENT_STICK) {
+            found++;
+            last = i;
+        }
+    }
+    out->n_stick = found;
+    if (found < n_stick) goto done;
+    /* the events up to the n-th STICK must be SLIP, STICK, SLIP, STICK, ... */
+    if (last + 1 != 2 * n_stick) {
+        status = WS_ECYCLE;
+        goto done;
+    }
+    for (size_t i = 0; i <= last; i++) {
+        if (tr->ekind[i] != ((i % 2 == 0) ? WS_EVENT_SLIP : WS_EVENT_STICK)) {
+            status = WS_ECYCLE;
+            goto done;
+        }
+    }
+    const double u_arr = ws_layer_width(q, horizon, eps_arr);
+    double X[4] = {1.0, 0.0, 0.0, 1.0};
+    double t_roll = 0.0;   /* rolling since this time */
+    size_t k = 0;          /* the probe record of the current departure */
+    for (size_t i = 0; i <= last; i += 2) {
+        const double ts = tr->et[i], t_stick = tr->et[i + 1];
+        roll_on(q, ts - t_roll, X);
+        while (k < probe.n && probe.event[k] < (long)i) k++;
+        if (k >= probe.n || probe.event[k] != (long)i || !(probe.t[k] < t_stick)) {
+            status = WS_ESHORT;
+            goto done;
+        }
+        status = slip_episode(q, opt, ts, tr->ex[i], tr->ey[i], probe.t[k], probe.z + 4 * k,
+                              t_stick, u_arr, X, &t_roll);
+        if (status != WS_OK) goto done;
+    }
+    out->period = tr->et[last];
+    roll_on(q, out->period - t_roll, X);
+    memcpy(out->X, X, sizeof X);
+    out->stick_x = tr->ex[last];
+    out->stick_y = tr->ey[last];
+    {
+        /* d l_n / d l_0 for a radial perturbation of the start: the
+         * gradient of the level at the end, (lam^2 x, y) / l, times X times
+         * the unit vector of the start */
+        const double l0 = ws_rolling_level(q, x0, y0);
+        const double ln = ws_rolling_level(q, out->stick_x, out->stick_y);
+        const double gx = q->lam * q->lam * out->stick_x / ln, gy = out->stick_y / ln;
+        const double ex = x0 / l0, ey = y0 / l0;
+        out->dlevel = gx * (X[0] * ex + X[1] * ey) + gy * (X[2] * ex + X[3] * ey);
+    }
+done:
+    free(probe.t);
+    free(probe.z);
+    free(probe.event);
+    return status;
+}

@@ -1,0 +1,82 @@
+/*
+ * binding.h -- what the binding's files (csrc/py/) share; the only headers
+ * besides them that know CPython and NumPy.  Not part of the C core.
+ *
+ * Every function of the binding that another of its files calls starts with
+ * ws_py_; each file includes this header, and module.c defines the
+ * module.  NO_IMPORT_ARRAY / PY_ARRAY_UNIQUE_SYMBOL: the NumPy C-API table
+ * is imported once (module.c) and shared by the files.
+ */
+#ifndef WS_PY_BINDING_H
+#define WS_PY_BINDING_H
+
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#define NPY_NO_DEPRECATED_API NPY_1_23_API_VERSION
+#define PY_ARRAY_UNIQUE_SYMBOL ws_py_ARRAY_API
+#define PY_UFUNC_UNIQUE_SYMBOL ws_py_UFUNC_API
+#ifndef WS_PY_MODULE_C
+#define NO_IMPORT_ARRAY
+#define NO_IMPORT_UFUNC
+#endif
+#include <numpy/arrayobject.h>
+#include <numpy/ufuncobject.h>
+
+#include <string.h>
+
+#include "../wheelset.h"
+
+/* ---- strided element access (the gather from NumPy's strides) -------- */
+
+static inline double get_d(const char *p)
+{
+    double v;
+    memcpy(&v, p, sizeof v);   /* strided data need not be aligned */
+    return v;
+}
+
+static inline void put_d(char *p, double v) { memcpy(p, &v, sizeof v); }
+
+static inline void get_vec4(const char *p, npy_intp stride, double v[4])
+{
+    for (int k = 0; k < 4; k++) v[k] = get_d(p + k * stride);
+}
+
+static inline void put_vec4(char *p, npy_intp stride, const double v[4])
+{
+    for (int k = 0; k < 4; k++) put_d(p + k * stride, v[k]);
+}
+
+/* A parameter set from a strided core dimension. */
+static inline void load_q(ws_normalized *q, const char *p, npy_intp stride)
+{
+    double v[WS_NNORM];
+    for (int k = 0; k < WS_NNORM; k++) v[k] = get_d(p + k * stride);
+    ws_normalized_load(q, v);
+}
+
+static inline void load_p(ws_wheelset *w, const char *p, npy_intp stride)
+{
+    double v[WS_NPHYS];
+    for (int k = 0; k < WS_NPHYS; k++) v[k] = get_d(p + k * stride);
+    ws_wheelset_load(w, v);
+}
+
+/* The module's state: the events' structured dtype, built once. */
+typedef struct {
+    PyArray_Descr *event_dtype;
+} ws_py_state;
+
+/* module_ufuncs.c: add the ufuncs to the module. */
+int ws_py_add_ufuncs(PyObject *module);
+
+/* module_solvers.c: the plain functions. */
+extern PyMethodDef ws_py_solver_methods[];
+
+/* module.c: raise the exception of a core status that is an error of the
+ * call itself (EPARAM, EARG: ValueError; ENOMEM: MemoryError) and return
+ * -1; 0 for the others, whose numerical failures the Python layer reports
+ * with context (its message from ws_status_message). */
+int ws_py_raise_status(int status, const char *fname);
+
+#endif /* WS_PY_BINDING_H */

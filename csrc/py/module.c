@@ -1,0 +1,111 @@
+/*
+ * module.c -- the CPython module wheelset._core: its definition, state and
+ * constants, and the one table from core status to Python exception.
+ *
+ * The binding is csrc/py/: module_ufuncs.c (pointwise functions as NumPy
+ * generalized ufuncs) and module_solvers.c (simulators, flows, checks).
+ * Only these files know Python and NumPy; the core (the .c files of csrc) is pure C.
+ */
+#define WS_PY_MODULE_C
+#include "binding.h"
+
+int ws_py_raise_status(int status, const char *fname)
+{
+    switch (status) {
+    case WS_EPARAM:
+    case WS_EARG:
+        PyErr_Format(PyExc_ValueError, "%s: %s", fname, ws_status_message(status));
+        return -1;
+    case WS_ENOMEM:
+        PyErr_NoMemory();
+        return -1;
+    default:
+        return 0;
+    }
+}
+
+/* The dtype of the events: packed records (t, kind, x, y, phi), the layout
+ * that module_solvers.c's events_array writes. */
+static PyArray_Descr *make_event_dtype(void)
+{
+    PyObject *spec = Py_BuildValue("[(ss)(ss)(ss)(ss)(ss)]", "t", "<f8", "kind", "i1", "x",
+                                   "<f8", "y", "<f8", "phi", "<f8");
+    if (spec == NULL) return NULL;
+    PyArray_Descr *descr = NULL;
+    const int ok = PyArray_DescrConverter(spec, &descr);
+    Py_DECREF(spec);
+    if (!ok) return NULL;
+    if (PyDataType_ELSIZE(descr) != 33) {
+        PyErr_SetString(PyExc_RuntimeError, "wheelset._core: unexpected event dtype layout");
+        Py_DECREF(descr);
+        return NULL;
+    }
+    return descr;
+}
+
+static int core_exec(PyObject *module)
+{
+    if (_import_array() < 0) return -1;
+    if (_import_umath() < 0) return -1;
+    ws_py_state *st = (ws_py_state *)PyModule_GetState(module);
+    if ((st->event_dtype = make_event_dtype()) == NULL) return -1;
+    if (PyModule_AddObjectRef(module, "EVENT_DTYPE", (PyObject *)st->event_dtype) < 0)
+        return -1;
+    if (ws_py_add_ufuncs(module) < 0) return -1;
+    static const struct { const char *name; int value; } constants[] = {
+        {"NPHYS", WS_NPHYS}, {"NNORM", WS_NNORM},
+        {"OK", WS_OK}, {"EPARAM", WS_EPARAM}, {"ENOMEM", WS_ENOMEM}, {"EARG", WS_EARG},
+        {"EDOMAIN", WS_EDOMAIN}, {"ESTEP", WS_ESTEP}, {"EMAXSTEPS", WS_EMAXSTEPS},
+        {"EMAXEVENTS", WS_EMAXEVENTS}, {"ECYCLE", WS_ECYCLE}, {"ESHORT", WS_ESHORT},
+        {"CREEP_LINEAR", WS_CREEP_LINEAR}, {"CREEP_TANH", WS_CREEP_TANH},
+        {"CREEP_COULOMB", WS_CREEP_COULOMB},
+        {"MODE_SLIP", WS_MODE_SLIP}, {"MODE_ROLL", WS_MODE_ROLL},
+        {"EVENT_STICK", WS_EVENT_STICK}, {"EVENT_SLIP", WS_EVENT_SLIP},
+        {"EVENT_CROSS", WS_EVENT_CROSS},
+    };
+    for (size_t i = 0; i < sizeof constants / sizeof constants[0]; i++) {
+        if (PyModule_AddIntConstant(module, constants[i].name, constants[i].value) < 0)
+            return -1;
+    }
+    return 0;
+}
+
+static int core_traverse(PyObject *module, visitproc visit, void *arg)
+{
+    ws_py_state *st = (ws_py_state *)PyModule_GetState(module);
+    if (st) Py_VISIT(st->event_dtype);
+    return 0;
+}
+
+static int core_clear(PyObject *module)
+{
+    ws_py_state *st = (ws_py_state *)PyModule_GetState(module);
+    if (st) Py_CLEAR(st->event_dtype);
+    return 0;
+}
+
+static void core_free(void *module) { (void)core_clear((PyObject *)module); }
+
+static PyModuleDef_Slot core_slots[] = {
+    {Py_mod_exec, (void *)core_exec},
+#ifdef Py_mod_multiple_interpreters
+    {Py_mod_multiple_interpreters, Py_MOD_MULTIPLE_INTERPRETERS_NOT_SUPPORTED},
+#endif
+#ifdef Py_mod_gil
+    {Py_mod_gil, Py_MOD_GIL_NOT_USED},
+#endif
+    {0, NULL}};
+
+static struct PyModuleDef core_module = {
+    PyModuleDef_HEAD_INIT,
+    .m_name = "wheelset._core",
+    .m_doc = "C core of wheelset: closed forms, vector fields and solvers.",
+    .m_size = sizeof(ws_py_state),
+    .m_methods = ws_py_solver_methods,
+    .m_slots = core_slots,
+    .m_traverse = core_traverse,
+    .m_clear = core_clear,
+    .m_free = core_free,
+};
+
+PyMODINIT_FUNC PyInit__core(void) { return PyModuleDef_Init(&core_module); }

@@ -1,0 +1,496 @@
+/*
+ * module_solvers.c -- the core's solvers as plain functions: the Coulomb
+ * simulator (one and many trajectories), slip-roll cycles, the smooth creep
+ * integrator and its flow map, the variational equations of a slip phase,
+ * and the parameter checks.
+ *
+ * Each parses and converts its arguments, allocates what it returns with the
+ * GIL held, releases the GIL only around the pure-C call, and returns its
+ * results by name (a dict; the events as a NumPy structured array).  The
+ * Python layer (wheelset/_args.py) has checked the arguments' values and
+ * names them in its messages; what arrives here wrong is a TypeError or
+ * ValueError all the same, never a crash.
+ */
+#include "binding.h"
+
+static const char *const phys_names[WS_NPHYS] = {
+    "m", "J", "b", "r", "h", "s_y", "s_psi", "C", "k_x", "k_y", "v"};
+static const char *const norm_names[WS_NNORM] = {
+    "omega", "lam", "eta", "alpha_x", "alpha_y", "kappa"};
+
+/* ---- argument conversion ---------------------------------------------- */
+
+/* Exactly n floats from a sequence (a parameter vector or a state). */
+static int parse_vector(PyObject *obj, double *out, Py_ssize_t n, const char *what)
+{
+    PyObject *tup = PySequence_Tuple(obj);
+    if (tup == NULL) return -1;
+    int rc = 0;
+    if (PyTuple_GET_SIZE(tup) != n) {
+        PyErr_Format(PyExc_ValueError, "%s must hold %zd numbers, got %zd", what, n,
+                     PyTuple_GET_SIZE(tup));
+        rc = -1;
+    }
+    for (Py_ssize_t i = 0; rc == 0 && i < n; i++) {
+        out[i] = PyFloat_AsDouble(PyTuple_GET_ITEM(tup, i));
+        if (out[i] == -1.0 && PyErr_Occurred()) rc = -1;
+    }
+    Py_DECREF(tup);
+    return rc;
+}
+
+/* t_eval: None (no samples) or a 1-D float array, held in *arr. */
+static int get_teval(PyObject *obj, PyArrayObject **arr, const double **data, size_t *n)
+{
+    *arr = NULL;
+    *data = NULL;
+    *n = 0;
+    if (obj == Py_None) return 0;
+    *arr = (PyArrayObject *)PyArray_FROM_OTF(obj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    if (*arr == NULL) return -1;
+    if (PyArray_NDIM(*arr) != 1) {
+        PyErr_SetString(PyExc_ValueError, "t_eval must be 1-D");
+        return -1;
+    }
+    *data = (const double *)PyArray_DATA(*arr);
+    *n = (size_t)PyArray_DIM(*arr, 0);
+    return 0;
+}
+
+/* A smooth creep model's enum value: WS_CREEP_LINEAR or WS_CREEP_TANH. */
+static int get_smooth_model(int code, ws_creep_model *model, const char *fname)
+{
+    if (code != WS_CREEP_LINEAR && code != WS_CREEP_TANH) {
+        PyErr_Format(PyExc_ValueError, "%s: model must be CREEP_LINEAR or CREEP_TANH, got %d",
+                     fname, code);
+        return -1;
+    }
+    *model = (ws_creep_model)code;
+    return 0;
+}
+
+/* ---- results ------------------------------------------------------------ */
+
+/* A new 1-D or 2-D float64 array holding a copy of n (x width) doubles. */
+static PyObject *copy_doubles(const double *src, size_t n, npy_intp width)
+{
+    npy_intp dims[2] = {(npy_intp)n, width};
+    PyObject *arr = PyArray_SimpleNew(width > 0 ? 2 : 1, dims, NPY_DOUBLE);
+    if (arr == NULL) return NULL;
+    if (n > 0) memcpy(PyArray_DATA((PyArrayObject *)arr), src,
+                      n * (size_t)(width > 0 ? width : 1) * sizeof(double));
+    return arr;
+}
+
+static PyObject *copy_int8(const signed char *src, size_t n)
+{
+    npy_intp dims[1] = {(npy_intp)n};
+    PyObject *arr = PyArray_SimpleNew(1, dims, NPY_INT8);
+    if (arr == NULL) return NULL;
+    if (n > 0) memcpy(PyArray_DATA((PyArrayObject *)arr), src, n);
+    return arr;
+}
+
+/* The first ne events of tr as the structured array of the module's
+ * event dtype (packed: t f8 at 0, kind i1 at 8, x, y, phi f8 at 9, 17, 25). */
+static PyObject *events_array(PyObject *module, const ws_trajectory *tr, size_t ne)
+{
+    ws_py_state *st = (ws_py_state *)PyModule_GetState(module);
+    if (st == NULL) return NULL;
+    npy_intp dims[1] = {(npy_intp)ne};
+    Py_INCREF(st->event_dtype);   /* PyArray_NewFromDescr steals it */
+    PyObject *arr = PyArray_NewFromDescr(&PyArray_Type, st->event_dtype, 1, dims, NULL, NULL,
+                                         0, NULL);
+    if (arr == NULL) return NULL;
+    char *rec = (char *)PyArray_DATA((PyArrayObject *)arr);
+    for (size_t i = 0; i < ne; i++, rec += 33) {
+        memcpy(rec, &tr->et[i], 8);
+        memcpy(rec + 8, &tr->ekind[i], 1);
+        memcpy(rec + 9, &tr->ex[i], 8);
+        memcpy(rec + 17, &tr->ey[i], 8);
+        memcpy(rec + 25, &tr->ephi[i], 8);
+    }
+    return arr;
+}
+
+/* d[key] = value, taking the reference to value (which may be NULL after a
+ * failed constructor: then -1 with the exception set). */
+static int put_item(PyObject *d, const char *key, PyObject *value)
+{
+    if (value == NULL) return -1;
+    const int rc = PyDict_SetItemString(d, key, value);
+    Py_DECREF(value);
+    return rc;
+}
+
+static PyObject *state_tuple(const double z[4])
+{
+    return Py_BuildValue("(dddd)", z[0], z[1], z[2], z[3]);
+}
+
+/* ---- the parameter checks ------------------------------------------------ */
+
+static PyObject *py_check_wheelset(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *obj;
+    double v[WS_NPHYS];
+    if (!PyArg_ParseTuple(args, "O:check_wheelset", &obj)) return NULL;
+    if (parse_vector(obj, v, WS_NPHYS, "check_wheelset: the parameters") < 0) return NULL;
+    ws_wheelset p;
+    ws_wheelset_load(&p, v);
+    int bad = -1;
+    if (ws_wheelset_check(&p, &bad) == WS_OK) Py_RETURN_NONE;
+    return PyUnicode_FromString(phys_names[bad]);
+}
+
+static PyObject *py_check_normalized(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *obj;
+    double v[WS_NNORM];
+    if (!PyArg_ParseTuple(args, "O:check_normalized", &obj)) return NULL;
+    if (parse_vector(obj, v, WS_NNORM, "check_normalized: the parameters") < 0) return NULL;
+    ws_normalized q;
+    ws_normalized_load(&q, v);
+    int bad = -1;
+    if (ws_normalized_check(&q, &bad) == WS_OK) Py_RETURN_NONE;
+    return PyUnicode_FromString(norm_names[bad]);
+}
+
+static PyObject *py_status_message(PyObject *self, PyObject *args)
+{
+    (void)self;
+    int status;
+    if (!PyArg_ParseTuple(args, "i:status_message", &status)) return NULL;
+    return PyUnicode_FromString(ws_status_message(status));
+}
+
+/* ---- the Coulomb simulator ------------------------------------------------ */
+
+/*
+ * simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer)
+ * -> {t, z, mode, events, steps, status, fail_t, fail_z}
+ */
+static PyObject *py_simulate(PyObject *self, PyObject *args)
+{
+    PyObject *qobj = NULL, *z0obj = NULL, *tevalobj = NULL, *out = NULL;
+    PyArrayObject *teval = NULL;
+    double t_end, qv[WS_NNORM], z0[4];
+    unsigned long long max_events, max_steps;
+    ws_sim_options opt;
+    ws_trajectory tr;
+    ws_trajectory_init(&tr);
+    ws_sim_options_default(&opt);
+    if (!PyArg_ParseTuple(args, "OOdOddKKd:simulate", &qobj, &z0obj, &t_end, &tevalobj,
+                          &opt.rtol, &opt.atol, &max_events, &max_steps, &opt.layer))
+        return NULL;
+    opt.max_events = (size_t)max_events;
+    opt.max_steps = (size_t)max_steps;
+    if (parse_vector(qobj, qv, WS_NNORM, "simulate: q") < 0 ||
+        parse_vector(z0obj, z0, 4, "simulate: z0") < 0)
+        return NULL;
+    const double *tev;
+    size_t nev;
+    if (get_teval(tevalobj, &teval, &tev, &nev) < 0) goto fail;
+    ws_normalized q;
+    ws_normalized_load(&q, qv);
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_simulate(&q, z0, t_end, tev, nev, &opt, &tr);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "simulate") < 0) goto fail;
+    if ((out = PyDict_New()) == NULL) goto fail;
+    if (put_item(out, "t", copy_doubles(tr.t, tr.n, 0)) < 0 ||
+        put_item(out, "z", copy_doubles(tr.z, tr.n, 4)) < 0 ||
+        put_item(out, "mode", copy_int8(tr.mode, tr.n)) < 0 ||
+        put_item(out, "events", events_array(self, &tr, tr.ne)) < 0 ||
+        put_item(out, "steps", PyLong_FromSize_t(tr.steps)) < 0 ||
+        put_item(out, "status", PyLong_FromLong(tr.status)) < 0 ||
+        put_item(out, "fail_t", PyFloat_FromDouble(tr.fail_t)) < 0 ||
+        put_item(out, "fail_z", state_tuple(tr.fail_z)) < 0)
+        Py_CLEAR(out);
+fail:
+    Py_XDECREF(teval);
+    ws_trajectory_free(&tr);
+    return out;
+}
+
+/*
+ * simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer,
+ *               threads) -> {z, n_events, event_counts, final_mode, status}
+ */
+static PyObject *py_simulate_many(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *qobj = NULL, *z0obj = NULL, *tevalobj = NULL, *result = NULL;
+    PyArrayObject *z0s = NULL, *teval = NULL;
+    PyArrayObject *z = NULL, *nev = NULL, *counts = NULL, *fmode = NULL, *status = NULL;
+    double t_end, qv[WS_NNORM];
+    unsigned long long max_events, max_steps;
+    int threads;
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    if (!PyArg_ParseTuple(args, "OOdOddKKdi:simulate_many", &qobj, &z0obj, &t_end, &tevalobj,
+                          &opt.rtol, &opt.atol, &max_events, &max_steps, &opt.layer, &threads))
+        return NULL;
+    opt.max_events = (size_t)max_events;
+    opt.max_steps = (size_t)max_steps;
+    if (parse_vector(qobj, qv, WS_NNORM, "simulate_many: q") < 0) return NULL;
+    z0s = (PyArrayObject *)PyArray_FROM_OTF(z0obj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    if (z0s == NULL) goto fail;
+    if (PyArray_NDIM(z0s) != 2 || PyArray_DIM(z0s, 1) != 4) {
+        PyErr_SetString(PyExc_ValueError, "z0s must have shape (N, 4)");
+        goto fail;
+    }
+    teval = (PyArrayObject *)PyArray_FROM_OTF(tevalobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    if (teval == NULL) goto fail;
+    if (PyArray_NDIM(teval) != 1) {
+        PyErr_SetString(PyExc_ValueError, "t_eval must be 1-D");
+        goto fail;
+    }
+    const npy_intp n = PyArray_DIM(z0s, 0), ne = PyArray_DIM(teval, 0);
+    npy_intp dz[3] = {n, ne, 4}, d1[1] = {n}, d3[2] = {n, 3};
+    z = (PyArrayObject *)PyArray_SimpleNew(3, dz, NPY_DOUBLE);
+    nev = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_LONGLONG);
+    counts = (PyArrayObject *)PyArray_SimpleNew(2, d3, NPY_LONGLONG);
+    fmode = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_INT8);
+    status = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_INT);
+    if (!z || !nev || !counts || !fmode || !status) goto fail;
+    ws_normalized q;
+    ws_normalized_load(&q, qv);
+    int rc;
+    Py_BEGIN_ALLOW_THREADS
+    rc = ws_simulate_many(&q, (size_t)n, (const double *)PyArray_DATA(z0s), t_end,
+                          (const double *)PyArray_DATA(teval), (size_t)ne, &opt, threads,
+                          (double *)PyArray_DATA(z), (long long *)PyArray_DATA(nev),
+                          (long long *)PyArray_DATA(counts), (signed char *)PyArray_DATA(fmode),
+                          (int *)PyArray_DATA(status));
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(rc, "simulate_many") < 0) goto fail;
+    if ((result = PyDict_New()) == NULL) goto fail;
+    {
+        /* put_item takes each reference, also on failure */
+        static const char *const names[5] = {"z", "n_events", "event_counts", "final_mode",
+                                             "status"};
+        PyObject *items[5] = {(PyObject *)z, (PyObject *)nev, (PyObject *)counts,
+                              (PyObject *)fmode, (PyObject *)status};
+        z = nev = counts = fmode = status = NULL;
+        for (int i = 0; i < 5; i++) {
+            if (put_item(result, names[i], items[i]) < 0) {
+                for (int j = i + 1; j < 5; j++) Py_DECREF(items[j]);
+                Py_CLEAR(result);
+                break;
+            }
+        }
+    }
+fail:
+    Py_XDECREF(z0s);
+    Py_XDECREF(teval);
+    Py_XDECREF(z);
+    Py_XDECREF(nev);
+    Py_XDECREF(counts);
+    Py_XDECREF(fmode);
+    Py_XDECREF(status);
+    return result;
+}
+
+/*
+ * slip_roll_cycle(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr)
+ * -> {events, n_stick, X (2, 2), period, stick (x, y), dlevel, status, sim_status}
+ * see ws_slip_roll_cycle; status WS_ECYCLE / WS_ESHORT / a variational
+ * failure is returned, not raised (the orbit code words it).
+ */
+static PyObject *py_slip_roll_cycle(PyObject *self, PyObject *args)
+{
+    PyObject *qobj = NULL, *out = NULL;
+    double qv[WS_NNORM], x0, y0, horizon, eps_dep, eps_arr;
+    unsigned long long n_stick, max_events;
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    if (!PyArg_ParseTuple(args, "OddKdddKdd:slip_roll_cycle", &qobj, &x0, &y0, &n_stick,
+                          &horizon, &opt.rtol, &opt.atol, &max_events, &eps_dep, &eps_arr))
+        return NULL;
+    opt.max_events = (size_t)max_events;
+    if (parse_vector(qobj, qv, WS_NNORM, "slip_roll_cycle: q") < 0) return NULL;
+    ws_normalized q;
+    ws_normalized_load(&q, qv);
+    ws_trajectory tr;
+    ws_cycle cyc;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_slip_roll_cycle(&q, x0, y0, (size_t)n_stick, horizon, &opt, eps_dep, eps_arr,
+                                &tr, &cyc);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "slip_roll_cycle") < 0) goto fail;
+    if ((out = PyDict_New()) == NULL) goto fail;
+    if (put_item(out, "events", events_array(self, &tr, tr.ne)) < 0 ||
+        put_item(out, "n_stick", PyLong_FromSize_t(cyc.n_stick)) < 0 ||
+        put_item(out, "X", copy_doubles(cyc.X, 2, 2)) < 0 ||
+        put_item(out, "period", PyFloat_FromDouble(cyc.period)) < 0 ||
+        put_item(out, "stick", Py_BuildValue("(dd)", cyc.stick_x, cyc.stick_y)) < 0 ||
+        put_item(out, "dlevel", PyFloat_FromDouble(cyc.dlevel)) < 0 ||
+        put_item(out, "status", PyLong_FromLong(status)) < 0 ||
+        put_item(out, "sim_status", PyLong_FromLong(tr.status)) < 0)
+        Py_CLEAR(out);
+fail:
+    ws_trajectory_free(&tr);
+    return out;
+}
+
+/* ---- the smooth creep models --------------------------------------------- */
+
+/*
+ * simulate_creep(p, s0, t_end, t_eval, model, rtol, atol, max_steps)
+ * -> {t, s, steps, status, fail_t}; model: CREEP_LINEAR or CREEP_TANH.
+ */
+static PyObject *py_simulate_creep(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj = NULL, *s0obj = NULL, *tevalobj = NULL, *out = NULL;
+    PyArrayObject *teval = NULL;
+    double pv[WS_NPHYS], s0[4], t_end, rtol, atol;
+    int code;
+    ws_creep_model model;
+    unsigned long long max_steps;
+    ws_creep_trajectory tr;
+    memset(&tr, 0, sizeof tr);
+    if (!PyArg_ParseTuple(args, "OOdOiddK:simulate_creep", &pobj, &s0obj, &t_end, &tevalobj,
+                          &code, &rtol, &atol, &max_steps))
+        return NULL;
+    if (get_smooth_model(code, &model, "simulate_creep") < 0 ||
+        parse_vector(pobj, pv, WS_NPHYS, "simulate_creep: p") < 0 ||
+        parse_vector(s0obj, s0, 4, "simulate_creep: s0") < 0)
+        return NULL;
+    const double *tev;
+    size_t nev;
+    if (get_teval(tevalobj, &teval, &tev, &nev) < 0) goto fail;
+    ws_wheelset p;
+    ws_wheelset_load(&p, pv);
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_simulate_creep(&p, model, s0, t_end, tev, nev, rtol, atol, (size_t)max_steps,
+                               &tr);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "simulate_creep") < 0) goto fail;
+    if ((out = PyDict_New()) == NULL) goto fail;
+    if (put_item(out, "t", copy_doubles(tr.t, tr.n, 0)) < 0 ||
+        put_item(out, "s", copy_doubles(tr.s, tr.n, 4)) < 0 ||
+        put_item(out, "steps", PyLong_FromSize_t(tr.steps)) < 0 ||
+        put_item(out, "status", PyLong_FromLong(tr.status)) < 0 ||
+        put_item(out, "fail_t", PyFloat_FromDouble(tr.fail_t)) < 0)
+        Py_CLEAR(out);
+fail:
+    Py_XDECREF(teval);
+    ws_creep_trajectory_free(&tr);
+    return out;
+}
+
+/*
+ * creep_flow(p, s0, T, model, rtol, atol, max_steps, variational)
+ * -> {sT, phi, dsdv, steps, status}: variational 0: phi = dsdv = None;
+ * 1: phi (4, 4) only; 2: phi and dsdv (4,).
+ */
+static PyObject *py_creep_flow(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj = NULL, *s0obj = NULL, *out = NULL;
+    double pv[WS_NPHYS], s0[4], T, rtol, atol, y[4], m[16], d[4];
+    int code, variational;
+    ws_creep_model model;
+    unsigned long long max_steps;
+    if (!PyArg_ParseTuple(args, "OOdiddKi:creep_flow", &pobj, &s0obj, &T, &code, &rtol, &atol,
+                          &max_steps, &variational))
+        return NULL;
+    if (get_smooth_model(code, &model, "creep_flow") < 0 ||
+        parse_vector(pobj, pv, WS_NPHYS, "creep_flow: p") < 0 ||
+        parse_vector(s0obj, s0, 4, "creep_flow: s0") < 0)
+        return NULL;
+    if (variational < 0 || variational > 2) {
+        PyErr_SetString(PyExc_ValueError, "creep_flow: variational must be 0, 1 or 2");
+        return NULL;
+    }
+    ws_wheelset p;
+    ws_wheelset_load(&p, pv);
+    size_t steps = 0;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_creep_flow(&p, model, s0, T, rtol, atol, (size_t)max_steps, y,
+                           variational ? m : NULL, variational == 2 ? d : NULL, &steps);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "creep_flow") < 0) return NULL;
+    if ((out = PyDict_New()) == NULL) return NULL;
+    if (put_item(out, "sT", copy_doubles(y, 4, 0)) < 0 ||
+        put_item(out, "phi", variational ? copy_doubles(m, 4, 4) : Py_NewRef(Py_None)) < 0 ||
+        put_item(out, "dsdv", variational == 2 ? copy_doubles(d, 4, 0) : Py_NewRef(Py_None)) < 0 ||
+        put_item(out, "steps", PyLong_FromSize_t(steps)) < 0 ||
+        put_item(out, "status", PyLong_FromLong(status)) < 0)
+        Py_CLEAR(out);
+    return out;
+}
+
+/*
+ * slip_variational(q, z1, t_max, u_stop, rtol, atol, max_steps)
+ * -> {z2, phi (4, 4), elapsed, steps, status}; see ws_slip_variational.
+ */
+static PyObject *py_slip_variational(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *qobj = NULL, *z1obj = NULL, *out = NULL;
+    double qv[WS_NNORM], z1[4], t_max, u_stop, zo[4], m[16], elapsed;
+    unsigned long long max_steps;
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    if (!PyArg_ParseTuple(args, "OOddddK:slip_variational", &qobj, &z1obj, &t_max, &u_stop,
+                          &opt.rtol, &opt.atol, &max_steps))
+        return NULL;
+    opt.max_steps = (size_t)max_steps;
+    if (parse_vector(qobj, qv, WS_NNORM, "slip_variational: q") < 0 ||
+        parse_vector(z1obj, z1, 4, "slip_variational: z1") < 0)
+        return NULL;
+    ws_normalized q;
+    ws_normalized_load(&q, qv);
+    size_t steps = 0;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_slip_variational(&q, z1, t_max, u_stop, &opt, zo, m, &elapsed, &steps);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "slip_variational") < 0) return NULL;
+    if ((out = PyDict_New()) == NULL) return NULL;
+    if (put_item(out, "z2", copy_doubles(zo, 4, 0)) < 0 ||
+        put_item(out, "phi", copy_doubles(m, 4, 4)) < 0 ||
+        put_item(out, "elapsed", PyFloat_FromDouble(elapsed)) < 0 ||
+        put_item(out, "steps", PyLong_FromSize_t(steps)) < 0 ||
+        put_item(out, "status", PyLong_FromLong(status)) < 0)
+        Py_CLEAR(out);
+    return out;
+}
+
+PyMethodDef ws_py_solver_methods[] = {
+    {"creep_flow", py_creep_flow, METH_VARARGS,
+     "creep_flow(p, s0, T, model, rtol, atol, max_steps, variational) -> "
+     "{sT, phi, dsdv, steps, status}; the flow map and its derivatives."},
+    {"slip_variational", py_slip_variational, METH_VARARGS,
+     "slip_variational(q, z1, t_max, u_stop, rtol, atol, max_steps) -> "
+     "{z2, phi, elapsed, steps, status}; eq (6) with its variational equations."},
+    {"slip_roll_cycle", py_slip_roll_cycle, METH_VARARGS,
+     "slip_roll_cycle(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr)"
+     " -> {events, n_stick, X, period, stick, status, sim_status}; see ws_slip_roll_cycle."},
+    {"simulate_creep", py_simulate_creep, METH_VARARGS,
+     "simulate_creep(p, s0, t_end, t_eval, model, rtol, atol, max_steps) -> "
+     "{t, s, steps, status, fail_t}; see wheelset.simulate_creep."},
+    {"simulate_many", py_simulate_many, METH_VARARGS,
+     "simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer, "
+     "threads) -> {z, n_events, event_counts, final_mode, status}; see wheelset.simulate_many."},
+    {"simulate", py_simulate, METH_VARARGS,
+     "simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer) -> "
+     "{t, z, mode, events, steps, status, fail_t, fail_z}; see wheelset.simulate."},
+    {"check_wheelset", py_check_wheelset, METH_VARARGS,
+     "check_wheelset(values) -> None or the name of the first parameter that is not "
+     "finite and positive (values: the 11 fields of Wheelset)."},
+    {"check_normalized", py_check_normalized, METH_VARARGS,
+     "check_normalized(values) -> None or the name of the first invalid parameter "
+     "(omega >= 0, others > 0; values: the 6 fields of Normalized)."},
+    {"status_message", py_status_message, METH_VARARGS,
+     "status_message(status) -> the core's sentence for a status code."},
+    {NULL, NULL, 0, NULL}};

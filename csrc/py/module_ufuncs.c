@@ -1,0 +1,446 @@
+/*
+ * module_ufuncs.c -- the core's pointwise functions as NumPy generalized
+ * ufuncs, so NumPy supplies broadcasting, casting (any dtype it can turn
+ * into float64, strided, Fortran-ordered, byte-swapped), out= and the
+ * release of the GIL around the loops.  The parameters travel as a core
+ * dimension: (6) for the normalised set (Table 2), (11) for the physical
+ * one, in the order of wheelset.h; each loop gathers them into a plain
+ * array for the core's loaders.
+ *
+ * These ufuncs are private: the Python layer (wheelset/_args.py) checks and
+ * names the arguments before calling them.
+ */
+#include "binding.h"
+
+/* ---- loops ------------------------------------------------------------ */
+
+/* (6),(),()->()  slip function (12) */
+static void loop_slip_function(char **args, npy_intp const *dim,
+                               npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[4];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        load_q(&q, args[0] + i * steps[0], sq);
+        put_d(args[3] + i * steps[3],
+              ws_slip_function(&q, get_d(args[1] + i * steps[1]),
+                               get_d(args[2] + i * steps[2])));
+    }
+}
+
+/* (6),()->(),(),()  amplitude limits (13) */
+static void loop_amplitude_limits(char **args, npy_intp const *dim,
+                                  npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        double a1, a2, am;
+        load_q(&q, args[0] + i * steps[0], sq);
+        ws_amplitude_limits(&q, get_d(args[1] + i * steps[1]), &a1, &a2, &am);
+        put_d(args[2] + i * steps[2], a1);
+        put_d(args[3] + i * steps[3], a2);
+        put_d(args[4] + i * steps[4], am);
+    }
+}
+
+/* (6)->(),()  crossover frequencies (14) */
+static void loop_crossover(char **args, npy_intp const *dim,
+                           npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[3];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        double w1, w2;
+        load_q(&q, args[0] + i * steps[0], sq);
+        ws_crossover_frequencies(&q, &w1, &w2);
+        put_d(args[1] + i * steps[1], w1);
+        put_d(args[2] + i * steps[2], w2);
+    }
+}
+
+/* (6)->()  regime of Figure 4, int8 */
+static void loop_regime(char **args, npy_intp const *dim,
+                        npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[2];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        load_q(&q, args[0] + i * steps[0], sq);
+        *(npy_int8 *)(args[1] + i * steps[1]) = (npy_int8)ws_regime(&q);
+    }
+}
+
+/* (6),(),(),()->()  a limit on Sigma, eq (10) or (11), chosen by data */
+typedef struct {
+    double (*f)(const ws_normalized *, double, double, double);
+} limit_fn;
+
+static void loop_limit(char **args, npy_intp const *dim,
+                       npy_intp const *steps, void *data)
+{
+    const limit_fn *fn = (const limit_fn *)data;
+    const npy_intp n = dim[0], sq = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        load_q(&q, args[0] + i * steps[0], sq);
+        put_d(args[4] + i * steps[4],
+              fn->f(&q, get_d(args[1] + i * steps[1]),
+                    get_d(args[2] + i * steps[2]),
+                    get_d(args[3] + i * steps[3])));
+    }
+}
+
+/* (6),(),()->(),(),()  rolling exit time and point */
+static void loop_rolling_exit(char **args, npy_intp const *dim,
+                              npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[6];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        double t, xe, ye;
+        load_q(&q, args[0] + i * steps[0], sq);
+        ws_rolling_exit(&q, get_d(args[1] + i * steps[1]),
+                        get_d(args[2] + i * steps[2]), &t, &xe, &ye);
+        put_d(args[3] + i * steps[3], t);
+        put_d(args[4] + i * steps[4], xe);
+        put_d(args[5] + i * steps[5], ye);
+    }
+}
+
+/* (6),(),()->(4),(4),(4),()  invariant directions on Sigma */
+static void put_directions(char **args, npy_intp const *steps, npy_intp i,
+                           const ws_directions *d)
+{
+    for (int k = 0; k < 4; k++) {
+        put_d(args[3] + i * steps[3] + k * steps[8], d->phi[k]);
+        put_d(args[4] + i * steps[4] + k * steps[9], d->udot[k]);
+        put_d(args[5] + i * steps[5] + k * steps[10], d->dphi[k]);
+    }
+    const npy_intp count = d->count;
+    memcpy(args[6] + i * steps[6], &count, sizeof count);
+}
+
+static void loop_limit_directions(char **args, npy_intp const *dim,
+                                  npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[7];
+    ws_normalized q;
+    if (steps[0] != 0) {
+        for (npy_intp i = 0; i < n; i++) {
+            ws_directions d;
+            load_q(&q, args[0] + i * steps[0], sq);
+            (void)ws_limit_directions(&q, get_d(args[1] + i * steps[1]),
+                                      get_d(args[2] + i * steps[2]), &d);
+            put_directions(args, steps, i, &d);
+        }
+        return;
+    }
+    /* one parameter set for the whole loop: WS_DIR_CHUNK points at a time
+     * (ws_limit_directions_many: the same numbers, vectorised) */
+    load_q(&q, args[0], sq);
+    double x[WS_DIR_CHUNK], y[WS_DIR_CHUNK];
+    ws_directions d[WS_DIR_CHUNK];
+    for (npy_intp i0 = 0; i0 < n; i0 += WS_DIR_CHUNK) {
+        const npy_intp m = n - i0 < WS_DIR_CHUNK ? n - i0 : WS_DIR_CHUNK;
+        for (npy_intp j = 0; j < m; j++) {
+            x[j] = get_d(args[1] + (i0 + j) * steps[1]);
+            y[j] = get_d(args[2] + (i0 + j) * steps[2]);
+        }
+        ws_limit_directions_many(&q, (size_t)m, x, y, d);
+        for (npy_intp j = 0; j < m; j++) put_directions(args, steps, i0 + j, &d[j]);
+    }
+}
+
+/* (6),(),()->()  repelling direction */
+static void loop_repelling(char **args, npy_intp const *dim,
+                           npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[4];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        load_q(&q, args[0] + i * steps[0], sq);
+        put_d(args[3] + i * steps[3],
+              ws_repelling_direction(&q, get_d(args[1] + i * steps[1]),
+                                     get_d(args[2] + i * steps[2])));
+    }
+}
+
+/* (6),(4)->(4)  a normalised vector field, eq (6) or (7), chosen by data */
+typedef struct {
+    void (*f)(const ws_normalized *, const double[4], double[4]);
+} norm_field_fn;
+
+static void loop_norm_field(char **args, npy_intp const *dim,
+                            npy_intp const *steps, void *data)
+{
+    const norm_field_fn *fn = (const norm_field_fn *)data;
+    const npy_intp n = dim[0], sq = steps[3], sz = steps[4], so = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        double z[4], dz[4];
+        load_q(&q, args[0] + i * steps[0], sq);
+        get_vec4(args[1] + i * steps[1], sz, z);
+        fn->f(&q, z, dz);
+        put_vec4(args[2] + i * steps[2], so, dz);
+    }
+}
+
+/* (11),(4)->(4)  a physical map of the state: creep_rhs or to_normalized */
+typedef struct {
+    void (*f)(const ws_wheelset *, ws_creep_model, const double[4], double[4]);
+    ws_creep_model model;
+} phys_field_fn;
+
+static void to_normalized_adapter(const ws_wheelset *p, ws_creep_model model,
+                                  const double s[4], double z[4])
+{
+    (void)model;
+    ws_to_normalized_state(p, s, z);
+}
+
+static void to_physical_adapter(const ws_wheelset *p, ws_creep_model model,
+                                const double z[4], double s[4])
+{
+    (void)model;
+    ws_to_physical_state(p, z, s);
+}
+
+static void loop_phys_field(char **args, npy_intp const *dim,
+                            npy_intp const *steps, void *data)
+{
+    const phys_field_fn *fn = (const phys_field_fn *)data;
+    const npy_intp n = dim[0], sp = steps[3], ss = steps[4], so = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_wheelset p;
+        double s[4], ds[4];
+        load_p(&p, args[0] + i * steps[0], sp);
+        get_vec4(args[1] + i * steps[1], ss, s);
+        fn->f(&p, fn->model, s, ds);
+        put_vec4(args[2] + i * steps[2], so, ds);
+    }
+}
+
+/* (11),(4)->(4,4)  the Jacobian of a creep model, chosen by data */
+typedef struct { ws_creep_model model; } jac_fn;
+
+static void loop_creep_jacobian(char **args, npy_intp const *dim,
+                                npy_intp const *steps, void *data)
+{
+    const jac_fn *fn = (const jac_fn *)data;
+    const npy_intp n = dim[0], sp = steps[3], ss = steps[4], so0 = steps[5], so1 = steps[6];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_wheelset p;
+        double s[4], jac[16];
+        load_p(&p, args[0] + i * steps[0], sp);
+        get_vec4(args[1] + i * steps[1], ss, s);
+        ws_creep_jacobian(&p, fn->model, s, jac);
+        char *o = args[2] + i * steps[2];
+        for (int r = 0; r < 4; r++)
+            for (int c = 0; c < 4; c++) put_d(o + r * so0 + c * so1, jac[4 * r + c]);
+    }
+}
+
+/* (11),(),()->(),()  creep forces of a model, chosen by data */
+static void loop_creep_forces(char **args, npy_intp const *dim,
+                              npy_intp const *steps, void *data)
+{
+    const jac_fn *fn = (const jac_fn *)data;
+    const npy_intp n = dim[0], sp = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_wheelset p;
+        double fx, fy;
+        load_p(&p, args[0] + i * steps[0], sp);
+        ws_creep_forces(&p, fn->model, get_d(args[1] + i * steps[1]),
+                        get_d(args[2] + i * steps[2]), &fx, &fy);
+        put_d(args[3] + i * steps[3], fx);
+        put_d(args[4] + i * steps[4], fy);
+    }
+}
+
+/* (11)->(6)  Table 2 normalisation; NaN for invalid parameters */
+static void loop_normalize(char **args, npy_intp const *dim,
+                           npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sp = steps[2], so = steps[3];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_wheelset p;
+        ws_normalized q;
+        load_p(&p, args[0] + i * steps[0], sp);
+        char *o = args[1] + i * steps[1];
+        if (ws_normalize(&p, &q) != WS_OK) {
+            for (int k = 0; k < WS_NNORM; k++) put_d(o + k * so, NAN);
+            continue;
+        }
+        const double v[WS_NNORM] = {q.omega, q.lam, q.eta,
+                                    q.alpha_x, q.alpha_y, q.kappa};
+        for (int k = 0; k < WS_NNORM; k++) put_d(o + k * so, v[k]);
+    }
+}
+
+/* (6),(),()->()  rolling level sqrt(lam^2 x^2 + y^2) */
+static void loop_rolling_level(char **args, npy_intp const *dim,
+                               npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[4];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        load_q(&q, args[0] + i * steps[0], sq);
+        put_d(args[3] + i * steps[3],
+              ws_rolling_level(&q, get_d(args[1] + i * steps[1]),
+                               get_d(args[2] + i * steps[2])));
+    }
+}
+
+/* (6),(),()->(),()  gradient of the slip function (12) */
+static void loop_slip_gradient(char **args, npy_intp const *dim,
+                               npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        double gx, gy;
+        load_q(&q, args[0] + i * steps[0], sq);
+        ws_slip_gradient(&q, get_d(args[1] + i * steps[1]), get_d(args[2] + i * steps[2]),
+                         &gx, &gy);
+        put_d(args[3] + i * steps[3], gx);
+        put_d(args[4] + i * steps[4], gy);
+    }
+}
+
+/* (6),()->(2,2)  the rolling flow's matrix over time t */
+static void loop_rolling_matrix(char **args, npy_intp const *dim,
+                                npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sq = steps[3], so0 = steps[4], so1 = steps[5];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        double m[4];
+        load_q(&q, args[0] + i * steps[0], sq);
+        ws_rolling_matrix(&q, get_d(args[1] + i * steps[1]), m);
+        char *o = args[2] + i * steps[2];
+        for (int r = 0; r < 2; r++)
+            for (int c = 0; c < 2; c++) put_d(o + r * so0 + c * so1, m[2 * r + c]);
+    }
+}
+
+/* ---- ufunc table ------------------------------------------------------- */
+
+/* Read-only after module load: the function pointers each ufunc carries. */
+static limit_fn udot_fn = {ws_udot_limit};
+static limit_fn uphidot_fn = {ws_uphidot_limit};
+static norm_field_fn slipping_fn = {ws_slipping_rhs};
+static norm_field_fn rolling_fn = {ws_rolling_rhs};
+static phys_field_fn creep_linear_fn = {ws_creep_rhs, WS_CREEP_LINEAR};
+static phys_field_fn creep_tanh_fn = {ws_creep_rhs, WS_CREEP_TANH};
+static phys_field_fn to_norm_fn = {to_normalized_adapter, WS_CREEP_LINEAR};
+static phys_field_fn to_phys_fn = {to_physical_adapter, WS_CREEP_LINEAR};
+static jac_fn jac_linear_fn = {WS_CREEP_LINEAR};
+static jac_fn jac_tanh_fn = {WS_CREEP_TANH};
+static jac_fn coulomb_fn = {WS_CREEP_COULOMB};
+
+#define D NPY_DOUBLE
+static char types_d2[] = {D, D};
+static char types_d3[] = {D, D, D};
+static char types_d4[] = {D, D, D, D};
+static char types_d5[] = {D, D, D, D, D};
+static char types_d6[] = {D, D, D, D, D, D};
+static char types_regime[] = {D, NPY_INT8};
+static char types_directions[] = {D, D, D, D, D, D, NPY_INTP};
+#undef D
+
+/* PyUFunc keeps the loop, data and types arrays it is given, so each ufunc's
+ * arrays live here, in static storage that is never written. */
+typedef struct {
+    const char *name;
+    PyUFuncGenericFunction loop[1];
+    void *data[1];
+    char *types;
+    int nin, nout;
+    const char *signature;
+    const char *doc;
+} ufunc_spec;
+
+enum { N_UFUNCS = 24 };
+static ufunc_spec specs[N_UFUNCS] = {
+    {"slip_function", {loop_slip_function}, {NULL}, types_d4, 3, 1,
+     "(6),(),()->()", "slip_function(q, x, y): eq (12), left minus right."},
+    {"amplitude_limits", {loop_amplitude_limits}, {NULL}, types_d5, 2, 3,
+     "(6),()->(),(),()", "amplitude_limits(q, omega) -> A_1, A_2, A_max: eq (13)."},
+    {"crossover_frequencies", {loop_crossover}, {NULL}, types_d3, 1, 2,
+     "(6)->(),()", "crossover_frequencies(q) -> omega_I, omega_II: eq (14)."},
+    {"regime", {loop_regime}, {NULL}, types_regime, 1, 1,
+     "(6)->()", "regime(q) -> 1, 2 or 3: the panel of Figure 4."},
+    {"udot_limit", {loop_limit}, {&udot_fn}, types_d5, 4, 1,
+     "(6),(),(),()->()", "udot_limit(q, phi, x, y): eq (11)."},
+    {"uphidot_limit", {loop_limit}, {&uphidot_fn}, types_d5, 4, 1,
+     "(6),(),(),()->()", "uphidot_limit(q, phi, x, y): eq (10)."},
+    {"rolling_exit", {loop_rolling_exit}, {NULL}, types_d6, 3, 3,
+     "(6),(),()->(),(),()", "rolling_exit(q, x, y) -> t, x_exit, y_exit."},
+    {"limit_directions", {loop_limit_directions}, {NULL}, types_directions, 3, 4,
+     "(6),(),()->(4),(4),(4),()",
+     "limit_directions(q, x, y) -> phi, udot, dphi, count: roots of eq (10)."},
+    {"repelling_direction", {loop_repelling}, {NULL}, types_d4, 3, 1,
+     "(6),(),()->()", "repelling_direction(q, x, y): NaN inside (12)."},
+    {"slipping_rhs", {loop_norm_field}, {&slipping_fn}, types_d3, 2, 1,
+     "(6),(4)->(4)", "slipping_rhs(q, z): eq (6)."},
+    {"rolling_rhs", {loop_norm_field}, {&rolling_fn}, types_d3, 2, 1,
+     "(6),(4)->(4)", "rolling_rhs(q, z): eq (7)."},
+    {"creep_rhs_linear", {loop_phys_field}, {&creep_linear_fn}, types_d3, 2, 1,
+     "(11),(4)->(4)", "creep_rhs_linear(p, s): eqs (1), (2), (4)."},
+    {"creep_rhs_tanh", {loop_phys_field}, {&creep_tanh_fn}, types_d3, 2, 1,
+     "(11),(4)->(4)", "creep_rhs_tanh(p, s): eqs (1), (2), (3)."},
+    {"to_normalized_state", {loop_phys_field}, {&to_norm_fn}, types_d3, 2, 1,
+     "(11),(4)->(4)", "to_normalized_state(p, s): eq (2) and Table 2."},
+    {"creep_jacobian_linear", {loop_creep_jacobian}, {&jac_linear_fn}, types_d3, 2, 1,
+     "(11),(4)->(4,4)", "creep_jacobian_linear(p, s): d(ds/dt)/ds of eqs (1), (2), (4)."},
+    {"creep_jacobian_tanh", {loop_creep_jacobian}, {&jac_tanh_fn}, types_d3, 2, 1,
+     "(11),(4)->(4,4)", "creep_jacobian_tanh(p, s): d(ds/dt)/ds of eqs (1), (2), (3)."},
+    {"creep_forces_linear", {loop_creep_forces}, {&jac_linear_fn}, types_d5, 3, 2,
+     "(11),(),()->(),()", "creep_forces_linear(p, u_x, u_y) -> F_x, F_y: eq (4)."},
+    {"creep_forces_tanh", {loop_creep_forces}, {&jac_tanh_fn}, types_d5, 3, 2,
+     "(11),(),()->(),()", "creep_forces_tanh(p, u_x, u_y) -> F_x, F_y: eq (3)."},
+    {"creep_forces_coulomb", {loop_creep_forces}, {&coulomb_fn}, types_d5, 3, 2,
+     "(11),(),()->(),()", "creep_forces_coulomb(p, u_x, u_y) -> F_x, F_y: eq (5)."},
+    {"normalize", {loop_normalize}, {NULL}, types_d2, 1, 1,
+     "(11)->(6)", "normalize(p): Table 2; NaN for invalid parameters."},
+    {"to_physical_state", {loop_phys_field}, {&to_phys_fn}, types_d3, 2, 1,
+     "(11),(4)->(4)", "to_physical_state(p, z): the inverse of eq (2) and Table 2."},
+    {"rolling_level", {loop_rolling_level}, {NULL}, types_d4, 3, 1,
+     "(6),(),()->()", "rolling_level(q, x, y): sqrt(lam^2 x^2 + y^2), conserved by (7)."},
+    {"slip_gradient", {loop_slip_gradient}, {NULL}, types_d5, 3, 2,
+     "(6),(),()->(),()", "slip_gradient(q, x, y) -> dS/dx, dS/dy of eq (12)."},
+    {"rolling_matrix", {loop_rolling_matrix}, {NULL}, types_d3, 2, 1,
+     "(6),()->(2,2)", "rolling_matrix(q, t): d(x, y)(t) / d(x, y)(0) of eq (7)."},
+};
+
+static int add_ufunc(PyObject *module, ufunc_spec *s)
+{
+    PyObject *uf = PyUFunc_FromFuncAndDataAndSignature(
+        s->loop, s->data, s->types, 1, s->nin, s->nout, PyUFunc_None,
+        s->name, s->doc, 0, s->signature);
+    if (uf == NULL) return -1;
+    /* PyModule_AddObjectRef leaves the reference with us either way. */
+    int rc = PyModule_AddObjectRef(module, s->name, uf);
+    Py_DECREF(uf);
+    return rc;
+}
+
+int ws_py_add_ufuncs(PyObject *module)
+{
+    for (int i = 0; i < N_UFUNCS; i++) {
+        if (add_ufunc(module, &specs[i]) < 0) return -1;
+    }
+    return 0;
+}
