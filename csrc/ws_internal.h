@@ -11,8 +11,9 @@
  * hypot (which is exact but several times slower). */
 static inline double ws__norm2(double a, double b)
 {
-    const double m = fabs(a) > fabs(b) ? fabs(a) : fabs(b);
-    if (m > 1e-150 && m < 1e150) return sqrt(a * a + b * b);
+    /* quiet comparisons: a NaN goes to hypot without raising "invalid" */
+    const double m = isgreater(fabs(a), fabs(b)) ? fabs(a) : fabs(b);
+    if (isgreater(m, 1e-150) && isless(m, 1e150)) return sqrt(a * a + b * b);
     return hypot(a, b);
 }
 

@@ -141,9 +141,20 @@ def test_family_is_born_at_a_grazing_orbit():
     fam = coulomb_orbit_family(Q, [4.2, 4.5, Q.omega], [0.0, 0.0, 0.0, 1.5 * A])
     assert fam.found.all()
     assert 1.0 < fam.amplitude[0] / a42 < 1.03 and 0 < fam.mu[0] < 1
+    # at 4.1 no cycle: from every start above A_max the slipping wheelset
+    # sticks once, at a level below A_max, and rolls for ever
     q41 = dataclasses.replace(Q, omega=4.1)
-    try:
-        o = ws.periodic_orbit(q41, [0.0, 0.0, 0.0, 1.02 * float(ws.amplitude_limits(q41)[2])])
-    except ws.OrbitError:
-        return
-    assert o.iterations == 0          # a rolling orbit, not a slip-roll cycle
+    a41 = float(ws.amplitude_limits(q41)[2])
+    for f in (1.02, 1.2, 1.5, 2.0, 3.0):
+        tr = ws.simulate(q41, [0.0, 0.0, 0.0, f * a41], 60 * 2 * math.pi / q41.omega,
+                         max_events=50)
+        assert list(tr.events["kind"]) == [ws.EventKind.STICK]
+        assert tr.mode[-1] == ws.Mode.ROLL
+        assert level(q41, tr.events["x"][0], tr.events["y"][0]) < a41
+    # so the return map of stick levels is undefined there (no second STICK)
+    assert np.isnan(stick_level_map(q41, a41 * np.array([1.01, 1.1, 1.5]))).all()
+    # and the orbit search ends on the rolling orbit through the stick point
+    o = ws.periodic_orbit(q41, [0.0, 0.0, 0.0, 1.02 * a41])
+    assert o.iterations == 0 and not o.stable
+    assert o.amplitude < a41
+    np.testing.assert_allclose(np.sort(np.abs(o.multipliers)), [0, 0, 1, 1], atol=1e-12)

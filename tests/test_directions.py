@@ -296,3 +296,43 @@ def test_vectorised_blocks_match_single_points(rng):
         for name in ("phi", "udot", "dphi"):
             assert np.array_equal(getattr(one, name), getattr(many, name)[i], equal_nan=True)
         assert one.count == many.count[i]
+
+
+@pytest.mark.parametrize("regime", [1, 2, 3])
+def test_kind_and_angle_stability_against_the_scan(rng, regime):
+    """LimitDirections.kind, .attracting and .angle_stable against a
+    classification made from the brute-force scan alone: a root is repelling
+    where eq (11) (the NumPy formula) is positive there, and stable for the
+    angle where eq (10) falls through zero as phi grows (its sign on the
+    grid goes from + to -)."""
+    for _ in range(3):
+        qt = random_normalized(rng, regime)
+        x, y = random_points(rng, qt, 2000)
+        d = ws.limit_directions(ws.Normalized(*qt), x, y)
+        n_grid = 2048
+        count, rows, roots = scan_roots(qt, x, y, n_grid)
+        step = TWO_PI / n_grid
+        falling = uphidot(qt, roots + 0.25 * step, x[rows], y[rows]) < \
+            uphidot(qt, roots - 0.25 * step, x[rows], y[rows])
+        repelling = udot(qt, roots, x[rows], y[rows]) > 0
+        # expected kind per point: 2 with a repelling root, else 1 (counts are 2 or 4)
+        rep_any = np.zeros(len(x), bool)
+        np.logical_or.at(rep_any, rows, repelling)
+        ok = count == d.count
+        assert ok.mean() > 0.99
+        assert (d.kind[ok] == np.where(rep_any, 2, 1)[ok]).all()
+        # each scan root against the direction of ours nearest to it
+        j = np.nanargmin(np.where(np.isnan(d.phi[rows]), np.inf,
+                                  angle_diff(d.phi[rows], roots[:, None])), axis=1)
+        near = angle_diff(d.phi[rows, j], roots) < 1e-9
+        # away from near-double roots, where the grid cannot tell the slope
+        P, Q = PQ(qt, x, y)
+        k = qt[5] * (qt[2] - 1)
+        c, s = np.cos(roots), np.sin(roots)
+        slope = np.abs(-Q[rows] * s - P[rows] * c + k * (c**2 - s**2)) / \
+            (np.abs(P[rows]) + np.abs(Q[rows]) + qt[5] * qt[2])
+        sel = near & ok[rows] & (slope > 1e-3)
+        assert sel.mean() > 0.95
+        assert (d.angle_stable[rows, j][sel] == falling[sel]).all()
+        assert (d.attracting[rows, j][sel] == ~repelling[sel]).all()
+        assert (d.repelling[rows, j][sel] == repelling[sel]).all()

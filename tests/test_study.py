@@ -82,6 +82,18 @@ def test_outcome_map_processes_dask_and_saving(tmp_path):
     assert back.attrs["k_x"] == P.k_x and back.attrs["model"] == "coulomb"
 
 
+def test_outcome_map_reports_failures_of_both_models():
+    """A failed point is NaN with the simulator's status, for every model."""
+    for model in ("coulomb", "tanh", "linear"):
+        # amplitudes above A_max (about 71 mm at 30 m/s): the Coulomb model slips
+        ds = ws.study.outcome_map(P, [30.0, 40.0], [0.1, 0.12], 0.5, model=model, progress=False,
+                                  max_steps=3)
+        assert (ds["status"] == ws._core.EMAXSTEPS).all(), model
+        assert np.isnan(ds["final_amplitude"]).all(), model
+        ok = ws.study.outcome_map(P, [30.0], AMPS[:2], 0.2, model=model, progress=False)
+        assert (ok["status"] == 0).all() and np.isfinite(ok["final_amplitude"]).all()
+
+
 def test_outcome_map_tanh_and_bad_arguments():
     ds = ws.study.outcome_map(P, [30.0], AMPS[:2], 0.2, model="tanh", progress=False)
     assert np.all(ds["final_mode"] == -1) and np.isfinite(ds["final_amplitude"]).all()

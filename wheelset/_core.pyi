@@ -1,55 +1,87 @@
-"""Type stub of the compiled core, wheelset._core (see csrc/module.c)."""
-from typing import Optional
+"""Type stub of the compiled core, wheelset._core (the binding in csrc/py/)."""
+from typing import Any, Optional, Sequence
 
 import numpy as np
 
 NPHYS: int
 NNORM: int
 
+# Status codes of the core (ws_status; status_message gives their sentences)
+OK: int
+EPARAM: int
+ENOMEM: int
+EARG: int
+EDOMAIN: int
+ESTEP: int
+EMAXSTEPS: int
+EMAXEVENTS: int
+ECYCLE: int
+ESHORT: int
+
+# Enums of the core: creep models, modes, event kinds
+CREEP_LINEAR: int
+CREEP_TANH: int
+CREEP_COULOMB: int
+MODE_SLIP: int
+MODE_ROLL: int
+EVENT_STICK: int
+EVENT_SLIP: int
+EVENT_CROSS: int
+
+#: The structured dtype of the events (t, kind, x, y, phi), packed.
+EVENT_DTYPE: np.dtype
+
 # Generalized ufuncs: the parameter vector is a core dimension, (6) for the
 # normalised set of Table 2, (11) for the physical one.
 slip_function: np.ufunc          # (6),(),()->()
+slip_gradient: np.ufunc          # (6),(),()->(),()
 amplitude_limits: np.ufunc       # (6),()->(),(),()
 crossover_frequencies: np.ufunc  # (6)->(),()
 regime: np.ufunc                 # (6)->() int8
 udot_limit: np.ufunc             # (6),(),(),()->()
 uphidot_limit: np.ufunc          # (6),(),(),()->()
 rolling_exit: np.ufunc           # (6),(),()->(),(),()
+rolling_level: np.ufunc          # (6),(),()->()
+rolling_matrix: np.ufunc         # (6),()->(2,2)
+limit_directions: np.ufunc       # (6),(),()->(4),(4),(4),()  phi, udot, dphi, count
+repelling_direction: np.ufunc    # (6),(),()->()
 slipping_rhs: np.ufunc           # (6),(4)->(4)
 rolling_rhs: np.ufunc            # (6),(4)->(4)
 creep_rhs_linear: np.ufunc       # (11),(4)->(4)
 creep_rhs_tanh: np.ufunc         # (11),(4)->(4)
-to_normalized_state: np.ufunc    # (11),(4)->(4)
-normalize: np.ufunc              # (11)->(6)
-
-def check_wheelset(m: float, J: float, b: float, r: float, h: float, s_y: float,
-                   s_psi: float, C: float, k_x: float, k_y: float, v: float) -> Optional[str]: ...
-def check_normalized(omega: float, lam: float, eta: float, alpha_x: float,
-                     alpha_y: float, kappa: float) -> Optional[str]: ...
-limit_directions: np.ufunc       # (6),(),()->(4),(4),(4),()  phi, udot, dphi, count
-repelling_direction: np.ufunc    # (6),(),()->()
 creep_jacobian_linear: np.ufunc  # (11),(4)->(4,4)
+creep_jacobian_tanh: np.ufunc    # (11),(4)->(4,4)
 creep_forces_linear: np.ufunc    # (11),(),()->(),()
 creep_forces_tanh: np.ufunc      # (11),(),()->(),()
 creep_forces_coulomb: np.ufunc   # (11),(),()->(),()
-creep_jacobian_tanh: np.ufunc    # (11),(4)->(4,4)
+to_normalized_state: np.ufunc    # (11),(4)->(4)
+to_physical_state: np.ufunc      # (11),(4)->(4)
+normalize: np.ufunc              # (11)->(6)
 
-OK: int
-EDOMAIN: int
-ESTEP: int
-EMAXSTEPS: int
-EMAXEVENTS: int
+def check_wheelset(values: Sequence[float]) -> Optional[str]: ...
+def check_normalized(values: Sequence[float]) -> Optional[str]: ...
+def status_message(status: int) -> str: ...
 
-def simulate(q: tuple, z0: tuple, t_end: float, t_eval: Optional[np.ndarray], rtol: float,
-             atol: float, max_events: int, max_steps: int, layer: float) -> tuple: ...
-def simulate_many(q: tuple, z0s: np.ndarray, t_end: float, t_eval: np.ndarray, rtol: float,
-                  atol: float, max_events: int, max_steps: int, layer: float,
-                  threads: int) -> tuple: ...
-def simulate_creep(p: tuple, s0: tuple, t_end: float, t_eval: Optional[np.ndarray], model: int,
-                   rtol: float, atol: float, max_steps: int) -> tuple: ...
-def creep_flow(p: tuple, s0: list, T: float, model: int, rtol: float, atol: float,
-               max_steps: int, variational: int
-               ) -> tuple[np.ndarray, Optional[np.ndarray], Optional[np.ndarray], int, int]: ...
-def slip_variational(q: tuple, z1: list, t_max: float, u_stop: float, rtol: float,
-                     atol: float, max_steps: int
-                     ) -> tuple[np.ndarray, np.ndarray, float, int, int]: ...
+# The solvers return their results by name.
+def simulate(q: Sequence[float], z0: Sequence[float], t_end: float,
+             t_eval: Optional[np.ndarray], rtol: float, atol: float, max_events: int,
+             max_steps: int, layer: float) -> dict[str, Any]: ...
+    # t, z, mode, events, steps, status, fail_t, fail_z
+def simulate_many(q: Sequence[float], z0s: np.ndarray, t_end: float, t_eval: np.ndarray,
+                  rtol: float, atol: float, max_events: int, max_steps: int, layer: float,
+                  threads: int) -> dict[str, np.ndarray]: ...
+    # z, n_events, event_counts, final_mode, status
+def slip_roll_cycle(q: Sequence[float], x0: float, y0: float, n_stick: int, horizon: float,
+                    rtol: float, atol: float, max_events: int, eps_dep: float,
+                    eps_arr: float) -> dict[str, Any]: ...
+    # events, n_stick, X, period, stick, dlevel, status, sim_status
+def simulate_creep(p: Sequence[float], s0: Sequence[float], t_end: float,
+                   t_eval: Optional[np.ndarray], model: int, rtol: float, atol: float,
+                   max_steps: int) -> dict[str, Any]: ...
+    # t, s, steps, status, fail_t
+def creep_flow(p: Sequence[float], s0: Sequence[float], T: float, model: int, rtol: float,
+               atol: float, max_steps: int, variational: int) -> dict[str, Any]: ...
+    # sT, phi (or None), dsdv (or None), steps, status
+def slip_variational(q: Sequence[float], z1: Sequence[float], t_max: float, u_stop: float,
+                     rtol: float, atol: float, max_steps: int) -> dict[str, Any]: ...
+    # z2, phi, elapsed, steps, status

@@ -142,7 +142,7 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
 
 
 def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end: float,
-                      model: str, samples: int) -> dict:
+                      model: str, samples: int, options: Mapping[str, Any]) -> dict:
     """All amplitudes at one speed: one task of :func:`outcome_map`."""
     pv = dataclasses.replace(p, v=float(v))
     q = pv.normalized()
@@ -152,7 +152,7 @@ def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end:
     if model == "coulomb":
         # at rest on Sigma at (x, y) = (0, A): the rolling orbit of amplitude A
         z0s = np.column_stack([np.zeros((len(amps), 3)), amps])
-        b = simulate_many(q, z0s, float(t_end), t_eval=te, threads=1)
+        b = simulate_many(q, z0s, float(t_end), t_eval=te, threads=1, **options)
         z = b.z
         mode = b.final_mode.astype(np.int8)
         slip_events = b.event_counts[:, 1].astype(np.int64)
@@ -164,7 +164,7 @@ def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end:
         status = np.zeros(len(amps), dtype=np.int32)
         for i, s0 in enumerate(s0s):
             try:
-                tr = simulate_creep(pv, s0, float(t_end), model=model, t_eval=te)
+                tr = simulate_creep(pv, s0, float(t_end), model=model, t_eval=te, **options)
             except SimulationError as exc:   # NaN from the failure on, and its status
                 status[i] = exc.status
                 part = exc.trajectory
@@ -184,7 +184,8 @@ def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end:
 
 def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
                 model: str = "coulomb", executor: Optional[Executor] = None,
-                progress: bool = True, samples: int = 401) -> Any:
+                progress: bool = True, samples: int = 401,
+                max_steps: Optional[int] = None) -> Any:
     """Where the wheelset ends up from a rolling start, over ``(v, amplitude)``.
 
     For each speed ``v`` [m/s] (one task, run by ``executor``) and each
@@ -199,7 +200,9 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     events; -1 for smooth models), ``slip_fraction`` (of the ``samples``
     times at which ``u > 0``, or above 1e-3 of the creep scale ``C v / k``
     for smooth models), ``A_max`` (eq 13) and ``status`` (0, or the
-    simulator's failure code); the wheelset's fields are attributes.
+    simulator's failure code, with NaN states from the failure on);
+    the wheelset's fields are attributes.  ``max_steps`` is passed to the
+    simulators (default: theirs).
     """
     _args.wheelset(p)
     model = _args.creep_model(model, ("coulomb", "tanh", "linear"))
@@ -207,10 +210,13 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     a = _args.positive_array(amplitudes, "amplitudes")
     t_end = _args.positive_float(t_end, "t_end")
     samples = _args.positive_int(samples, "samples")
+    # the simulators' own default unless given
+    options = {} if max_steps is None else {"max_steps": _args.positive_int(max_steps,
+                                                                           "max_steps")}
     import xarray as xr
 
     task = functools.partial(_outcome_at_speed, p, amplitudes=tuple(a), t_end=float(t_end),
-                             model=model, samples=int(samples))
+                             model=model, samples=samples, options=options)
     raw = sweep(task, {"v": v}, executor=executor, progress=progress, chunksize=1)
     return xr.Dataset({k: (("v", "amplitude"), raw[k].values) for k in raw.data_vars},
                       coords={"v": v, "amplitude": a},

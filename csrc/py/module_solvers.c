@@ -130,32 +130,47 @@ static PyObject *state_tuple(const double z[4])
 
 /* ---- the parameter checks ------------------------------------------------ */
 
+/* Load n doubles into a parameter struct and check it (the core's check):
+ * None, or the name of the first bad field. */
+typedef int (*check_fn)(const double *v, int *bad);
+
+static int check_p(const double *v, int *bad)
+{
+    ws_wheelset p;
+    ws_wheelset_load(&p, v);
+    return ws_wheelset_check(&p, bad);
+}
+
+static int check_q(const double *v, int *bad)
+{
+    ws_normalized q;
+    ws_normalized_load(&q, v);
+    return ws_normalized_check(&q, bad);
+}
+
+static PyObject *check_params(PyObject *args, Py_ssize_t n, check_fn check,
+                              const char *const *names, const char *fname)
+{
+    PyObject *obj;
+    double v[WS_NPHYS > WS_NNORM ? WS_NPHYS : WS_NNORM];
+    if (!PyArg_ParseTuple(args, "O", &obj)) return NULL;
+    if (parse_vector(obj, v, n, fname) < 0) return NULL;
+    int bad = -1;
+    if (check(v, &bad) == WS_OK) Py_RETURN_NONE;
+    return PyUnicode_FromString(names[bad]);
+}
+
 static PyObject *py_check_wheelset(PyObject *self, PyObject *args)
 {
     (void)self;
-    PyObject *obj;
-    double v[WS_NPHYS];
-    if (!PyArg_ParseTuple(args, "O:check_wheelset", &obj)) return NULL;
-    if (parse_vector(obj, v, WS_NPHYS, "check_wheelset: the parameters") < 0) return NULL;
-    ws_wheelset p;
-    ws_wheelset_load(&p, v);
-    int bad = -1;
-    if (ws_wheelset_check(&p, &bad) == WS_OK) Py_RETURN_NONE;
-    return PyUnicode_FromString(phys_names[bad]);
+    return check_params(args, WS_NPHYS, check_p, phys_names, "check_wheelset: the parameters");
 }
 
 static PyObject *py_check_normalized(PyObject *self, PyObject *args)
 {
     (void)self;
-    PyObject *obj;
-    double v[WS_NNORM];
-    if (!PyArg_ParseTuple(args, "O:check_normalized", &obj)) return NULL;
-    if (parse_vector(obj, v, WS_NNORM, "check_normalized: the parameters") < 0) return NULL;
-    ws_normalized q;
-    ws_normalized_load(&q, v);
-    int bad = -1;
-    if (ws_normalized_check(&q, &bad) == WS_OK) Py_RETURN_NONE;
-    return PyUnicode_FromString(norm_names[bad]);
+    return check_params(args, WS_NNORM, check_q, norm_names,
+                        "check_normalized: the parameters");
 }
 
 static PyObject *py_status_message(PyObject *self, PyObject *args)

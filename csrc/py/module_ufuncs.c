@@ -14,20 +14,6 @@
 
 /* ---- loops ------------------------------------------------------------ */
 
-/* (6),(),()->()  slip function (12) */
-static void loop_slip_function(char **args, npy_intp const *dim,
-                               npy_intp const *steps, void *data)
-{
-    (void)data;
-    const npy_intp n = dim[0], sq = steps[4];
-    for (npy_intp i = 0; i < n; i++) {
-        ws_normalized q;
-        load_q(&q, args[0] + i * steps[0], sq);
-        put_d(args[3] + i * steps[3],
-              ws_slip_function(&q, get_d(args[1] + i * steps[1]),
-                               get_d(args[2] + i * steps[2])));
-    }
-}
 
 /* (6),()->(),(),()  amplitude limits (13) */
 static void loop_amplitude_limits(char **args, npy_intp const *dim,
@@ -72,6 +58,24 @@ static void loop_regime(char **args, npy_intp const *dim,
         ws_normalized q;
         load_q(&q, args[0] + i * steps[0], sq);
         *(npy_int8 *)(args[1] + i * steps[1]) = (npy_int8)ws_regime(&q);
+    }
+}
+
+/* (6),(),()->()  a function of a point (x, y), chosen by data: the slip
+ * function (12), the rolling level, the repelling direction */
+typedef struct {
+    double (*f)(const ws_normalized *, double, double);
+} point_fn;
+
+static void loop_point(char **args, npy_intp const *dim, npy_intp const *steps, void *data)
+{
+    const point_fn *fn = (const point_fn *)data;
+    const npy_intp n = dim[0], sq = steps[4];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_normalized q;
+        load_q(&q, args[0] + i * steps[0], sq);
+        put_d(args[3] + i * steps[3],
+              fn->f(&q, get_d(args[1] + i * steps[1]), get_d(args[2] + i * steps[2])));
     }
 }
 
@@ -158,20 +162,6 @@ static void loop_limit_directions(char **args, npy_intp const *dim,
     }
 }
 
-/* (6),(),()->()  repelling direction */
-static void loop_repelling(char **args, npy_intp const *dim,
-                           npy_intp const *steps, void *data)
-{
-    (void)data;
-    const npy_intp n = dim[0], sq = steps[4];
-    for (npy_intp i = 0; i < n; i++) {
-        ws_normalized q;
-        load_q(&q, args[0] + i * steps[0], sq);
-        put_d(args[3] + i * steps[3],
-              ws_repelling_direction(&q, get_d(args[1] + i * steps[1]),
-                                     get_d(args[2] + i * steps[2])));
-    }
-}
 
 /* (6),(4)->(4)  a normalised vector field, eq (6) or (7), chosen by data */
 typedef struct {
@@ -286,20 +276,6 @@ static void loop_normalize(char **args, npy_intp const *dim,
     }
 }
 
-/* (6),(),()->()  rolling level sqrt(lam^2 x^2 + y^2) */
-static void loop_rolling_level(char **args, npy_intp const *dim,
-                               npy_intp const *steps, void *data)
-{
-    (void)data;
-    const npy_intp n = dim[0], sq = steps[4];
-    for (npy_intp i = 0; i < n; i++) {
-        ws_normalized q;
-        load_q(&q, args[0] + i * steps[0], sq);
-        put_d(args[3] + i * steps[3],
-              ws_rolling_level(&q, get_d(args[1] + i * steps[1]),
-                               get_d(args[2] + i * steps[2])));
-    }
-}
 
 /* (6),(),()->(),()  gradient of the slip function (12) */
 static void loop_slip_gradient(char **args, npy_intp const *dim,
@@ -338,6 +314,9 @@ static void loop_rolling_matrix(char **args, npy_intp const *dim,
 /* ---- ufunc table ------------------------------------------------------- */
 
 /* Read-only after module load: the function pointers each ufunc carries. */
+static point_fn slip_fn = {ws_slip_function};
+static point_fn level_fn = {ws_rolling_level};
+static point_fn repelling_fn = {ws_repelling_direction};
 static limit_fn udot_fn = {ws_udot_limit};
 static limit_fn uphidot_fn = {ws_uphidot_limit};
 static norm_field_fn slipping_fn = {ws_slipping_rhs};
@@ -374,7 +353,7 @@ typedef struct {
 
 enum { N_UFUNCS = 24 };
 static ufunc_spec specs[N_UFUNCS] = {
-    {"slip_function", {loop_slip_function}, {NULL}, types_d4, 3, 1,
+    {"slip_function", {loop_point}, {&slip_fn}, types_d4, 3, 1,
      "(6),(),()->()", "slip_function(q, x, y): eq (12), left minus right."},
     {"amplitude_limits", {loop_amplitude_limits}, {NULL}, types_d5, 2, 3,
      "(6),()->(),(),()", "amplitude_limits(q, omega) -> A_1, A_2, A_max: eq (13)."},
@@ -391,7 +370,7 @@ static ufunc_spec specs[N_UFUNCS] = {
     {"limit_directions", {loop_limit_directions}, {NULL}, types_directions, 3, 4,
      "(6),(),()->(4),(4),(4),()",
      "limit_directions(q, x, y) -> phi, udot, dphi, count: roots of eq (10)."},
-    {"repelling_direction", {loop_repelling}, {NULL}, types_d4, 3, 1,
+    {"repelling_direction", {loop_point}, {&repelling_fn}, types_d4, 3, 1,
      "(6),(),()->()", "repelling_direction(q, x, y): NaN inside (12)."},
     {"slipping_rhs", {loop_norm_field}, {&slipping_fn}, types_d3, 2, 1,
      "(6),(4)->(4)", "slipping_rhs(q, z): eq (6)."},
@@ -417,7 +396,7 @@ static ufunc_spec specs[N_UFUNCS] = {
      "(11)->(6)", "normalize(p): Table 2; NaN for invalid parameters."},
     {"to_physical_state", {loop_phys_field}, {&to_phys_fn}, types_d3, 2, 1,
      "(11),(4)->(4)", "to_physical_state(p, z): the inverse of eq (2) and Table 2."},
-    {"rolling_level", {loop_rolling_level}, {NULL}, types_d4, 3, 1,
+    {"rolling_level", {loop_point}, {&level_fn}, types_d4, 3, 1,
      "(6),(),()->()", "rolling_level(q, x, y): sqrt(lam^2 x^2 + y^2), conserved by (7)."},
     {"slip_gradient", {loop_slip_gradient}, {NULL}, types_d5, 3, 2,
      "(6),(),()->(),()", "slip_gradient(q, x, y) -> dS/dx, dS/dy of eq (12)."},

@@ -326,6 +326,114 @@ static void test_fuzz_regressions(void)
     ws_trajectory_free(&tr);
 }
 
+/* The helpers the Python layer once computed itself: against differences
+ * of the functions they belong to. */
+static void test_helpers(void)
+{
+    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0};
+    const double x = 0.13, y = -0.41, h = 1e-6;
+    double gx, gy;
+    ws_slip_gradient(&q, x, y, &gx, &gy);
+    const double fx = (ws_slip_function(&q, x + h, y) - ws_slip_function(&q, x - h, y)) / (2 * h);
+    const double fy = (ws_slip_function(&q, x, y + h) - ws_slip_function(&q, x, y - h)) / (2 * h);
+    CHECK(close_rel(gx, fx, 1e-8) && close_rel(gy, fy, 1e-8), "slip gradient %g %g", gx - fx,
+          gy - fy);
+    /* the rolling matrix is the derivative of the exact flow (linear: exact) */
+    double m[4];
+    ws_rolling_matrix(&q, 0.7, m);
+    for (int j = 0; j < 2; j++) {
+        double ex = j == 0 ? 1.0 : 0.0, ey = j == 0 ? 0.0 : 1.0;
+        ws_rolling_advance(&q, 0.7, &ex, &ey);
+        CHECK(fabs(ex - m[j]) < 1e-15 && fabs(ey - m[2 + j]) < 1e-15, "rolling matrix col %d", j);
+    }
+    /* the level is conserved by the flow */
+    double xr = x, yr = y;
+    ws_rolling_advance(&q, 2.3, &xr, &yr);
+    CHECK(close_rel(ws_rolling_level(&q, xr, yr), ws_rolling_level(&q, x, y), 1e-14),
+          "rolling level conserved");
+    CHECK(ws_layer_width(&q, 10.0, 1e-6) == 1e-6 * q.kappa / 1.6, "layer width");
+    /* to_physical_state inverts to_normalized_state */
+    const ws_wheelset p = default_wheelset();
+    const double s[4] = {3e-3, -2e-3, 0.05, -0.01};
+    double z[4], back[4];
+    ws_to_normalized_state(&p, s, z);
+    ws_to_physical_state(&p, z, back);
+    for (int i = 0; i < 4; i++) CHECK(close_rel(back[i], s[i], 1e-13), "inverse of eq (2) %d", i);
+    /* a sentence for every status, one for unknown ones */
+    for (int k = 0; k < WS_NSTATUS; k++)
+        CHECK(strcmp(ws_status_message(k), "unknown status") != 0, "status %d has a message", k);
+    CHECK(strcmp(ws_status_message(WS_NSTATUS), "unknown status") == 0, "unknown status");
+}
+
+/* The slip-roll cycle's monodromy: the derivative of the stick-level map
+ * against a central difference of the map itself (two ws_simulate runs). */
+static double stick_level_after(const ws_normalized *q, double x0, double y0, size_t n)
+{
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.rtol = 1e-12;
+    opt.atol = 1e-14;
+    opt.max_events = 4 * n + 8;
+    ws_trajectory tr;
+    const double z0[4] = {0.0, 0.0, x0, y0};
+    (void)ws_simulate(q, z0, 50.0 * 6.283185307179586 / q->omega, NULL, 0, &opt, &tr);
+    size_t found = 0;
+    double lv = NAN;
+    for (size_t i = 0; i < tr.ne && found < n; i++) {
+        if (tr.ekind[i] == WS_EVENT_STICK && ++found == n)
+            lv = ws_rolling_level(q, tr.ex[i], tr.ey[i]);
+    }
+    ws_trajectory_free(&tr);
+    return lv;
+}
+
+static void test_slip_roll_cycle(void)
+{
+    /* the regime-1 example set with slip-roll cycles (wheelset.examples) */
+    const ws_normalized q = {6.648449201807155, 3.47694032254505, 1.5314835439222663,
+                             9.793708086673702, 1.4913015955221907, 0.40022546257124236};
+    double a1, a2, am;
+    ws_amplitude_limits(&q, q.omega, &a1, &a2, &am);
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.rtol = 1e-11;
+    opt.atol = 1e-13;
+    opt.max_events = 16;
+    const double horizon = 50.0 * 6.283185307179586 / q.omega;
+    ws_trajectory tr;
+    ws_cycle cyc;
+    /* from rest at y = 1.5 A_max (outside (12): it slips at once) to its
+     * first STICK: a rolling start near the cycle */
+    const double zs[4] = {0.0, 0.0, 0.0, 1.5 * am};
+    (void)ws_simulate(&q, zs, horizon, NULL, 0, &opt, &tr);
+    CHECK(tr.ne >= 1 && tr.ekind[0] == WS_EVENT_STICK, "the start sticks first");
+    const double x0 = tr.ex[0], y0 = tr.ey[0];
+    ws_trajectory_free(&tr);
+    int st = ws_slip_roll_cycle(&q, x0, y0, 2, horizon, &opt, 1e-7, 1e-8, &tr, &cyc);
+    CHECK(st == WS_OK && cyc.n_stick == 2, "cycle status %d, sticks %zu", st, cyc.n_stick);
+    CHECK(tr.ne >= 4 && tr.ekind[0] == WS_EVENT_SLIP && tr.ekind[1] == WS_EVENT_STICK,
+          "cycle events");
+    CHECK(tr.ne >= 4 && cyc.period == tr.et[3], "period is the second STICK's time");
+    /* a radial perturbation of the start, measured by the level */
+    const double d = 1e-6;
+    const double l0 = ws_rolling_level(&q, x0, y0);
+    const double fd = (stick_level_after(&q, x0 * (1 + d), y0 * (1 + d), 2) -
+                       stick_level_after(&q, x0 * (1 - d), y0 * (1 - d), 2)) / (2.0 * d * l0);
+    CHECK(fabs(cyc.dlevel - fd) < 1e-5 * fmax(1.0, fabs(fd)), "dlevel %.10g vs FD %.10g",
+          cyc.dlevel, fd);
+    ws_trajectory_free(&tr);
+    /* a rolling start inside A_max never sticks: n_stick 0, X NaN, status OK */
+    st = ws_slip_roll_cycle(&q, 0.0, 0.5 * am, 2, horizon, &opt, 1e-7, 1e-8, &tr, &cyc);
+    CHECK(st == WS_OK && cyc.n_stick == 0 && isnan(cyc.X[0]), "rolling start: no cycle");
+    ws_trajectory_free(&tr);
+    st = ws_slip_roll_cycle(&q, x0, y0, 0, horizon, &opt, 1e-7, 1e-8, &tr, &cyc);
+    CHECK(st == WS_EARG, "n_stick 0 refused");
+    ws_trajectory_free(&tr);
+    st = ws_slip_roll_cycle(&q, x0, y0, 2, horizon, &opt, -1.0, 1e-8, &tr, &cyc);
+    CHECK(st == WS_EARG, "negative eps refused");
+    ws_trajectory_free(&tr);
+}
+
 int main(void)
 {
     test_params();
@@ -337,6 +445,8 @@ int main(void)
     test_variational();
     test_directions_many();
     test_fuzz_regressions();
+    test_helpers();
+    test_slip_roll_cycle();
     if (failures) {
         printf("%d failed\n", failures);
         return 1;

@@ -16,32 +16,23 @@ stick-level map.
 from __future__ import annotations
 
 import dataclasses
+import pathlib
 import sys
 
 import numpy as np
 
 import wheelset as ws
 
-CASES = [
-    ("regime1", (2.0, 3.0, 1.5, 3.0, 1.0, 1.0), "roll", 0.5),
-    ("regime2", (1.5, 3.0, 1.5, 1.6, 1.0, 1.0), "z", (0.5, 0.3, 0.0, 0.96)),
-    ("regime3", (1.4, 3.0, 1.5, 1.0, 1.5, 1.0), "amax", 1.1),
-    ("cross", (2.0, 3.0, 4.0, 2.0, 1.5, 1.0), "z", (0.5, 0.3, 0.0, 0.686)),
-]
-
-
-def _start(qt, kind, value):
-    if kind == "z":
-        return np.array(value, dtype=float)
-    if kind == "roll":
-        return np.array([0.0, 0.0, 0.0, value])
-    a_max = ws.amplitude_limits(ws.Normalized(*qt))[2]
-    return np.array([0.0, 0.0, 0.0, value * a_max])
+# the simulate tests' four cases (runs of 15 time units, >= 10 transitions each)
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
+from test_simulate import CASES, start as _start  # noqa: E402
 
 
 def compute(quick: bool = False) -> dict[str, np.ndarray]:
     out: dict[str, np.ndarray] = {}
     for name, qt, kind, value in CASES:
+        name = name.replace(" ", "").replace(",", "").replace("=", "")
+        name = {"CROSSeta4": "cross"}.get(name, name)
         q = ws.Normalized(*qt)
         z0 = _start(qt, kind, value)
         tr = ws.simulate(q, z0, 15.0)
