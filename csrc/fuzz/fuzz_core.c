@@ -257,6 +257,39 @@ static void fuzz_slip_variational(reader *r, int raw)
     }
 }
 
+static void fuzz_cycle(reader *r, int raw)
+{
+    ws_normalized q;
+    read_q(r, raw, &q);
+    double x0 = next_double(r), y0 = next_double(r), horizon = next_double(r);
+    double eps_dep = next_double(r), eps_arr = next_double(r);
+    const size_t n_stick = (size_t)(fabs(fold(next_double(r), 0.0, 3.99)));
+    if (!raw) {
+        x0 = fold(x0, -2.0, 2.0);
+        y0 = fold(y0, -2.0, 2.0);
+        horizon = fold(horizon, 0.1, 30.0);
+        eps_dep = pow(10.0, fold(eps_dep, -9.0, -3.0));
+        eps_arr = pow(10.0, fold(eps_arr, -9.0, -3.0));
+    }
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.max_events = 12;
+    opt.max_steps = 20000;
+    ws_trajectory tr;
+    ws_cycle cyc;
+    const int st = ws_slip_roll_cycle(&q, x0, y0, n_stick, horizon, &opt, eps_dep, eps_arr, &tr,
+                                      &cyc);
+    CHECK(st == WS_OK || st == WS_EPARAM || st == WS_EARG || st == WS_ECYCLE ||
+          st == WS_ESHORT || st == WS_ESTEP || st == WS_EMAXSTEPS || st == WS_EDOMAIN);
+    CHECK(cyc.n_stick <= n_stick);
+    CHECK(tr.ne <= opt.max_events + 1);
+    if (st == WS_OK && n_stick > 0 && cyc.n_stick == n_stick) {
+        CHECK(cyc.period >= 0.0 && cyc.period <= horizon);
+        CHECK(!isnan(cyc.stick_x) && !isnan(cyc.stick_y));
+    }
+    ws_trajectory_free(&tr);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size < 1) return 0;
@@ -265,9 +298,11 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     switch (data[0] % 4) {
     case 0:
         /* bit 0x40 of a parameter input selects the smooth-creep integrator
-         * or the slip phase's variational equations instead */
+         * (with 0x20), or the slip phase's variational equations or (with
+         * 0x10) the slip-roll cycle instead */
         if (!(data[0] & 0x40)) fuzz_params(&r);
         else if (data[0] & 0x20) fuzz_creep(&r, raw);
+        else if (data[0] & 0x10) fuzz_cycle(&r, raw);
         else fuzz_slip_variational(&r, raw);
         break;
     case 1: fuzz_closed_forms(&r, raw); break;
