@@ -3,12 +3,16 @@
  *
  * Each trajectory is computed by ws_simulate on its own, so the numbers are
  * those of one-by-one calls whatever the thread count or scheduling.  Work is
- * handed out one trajectory at a time through an atomic counter.
+ * handed out one trajectory at a time through an atomic counter.  The
+ * caller's interrupt poll runs on the calling thread only (it may need the
+ * caller's context, e.g. Python's GIL); a shared flag stops the others.
  */
+#define _POSIX_C_SOURCE 200809L   /* nanosleep */
 #include <math.h>
 #include <pthread.h>
 #include <stdatomic.h>
 #include <string.h>
+#include <time.h>
 
 #include "wheelset.h"
 
@@ -27,13 +31,46 @@ typedef struct {
     int *status;
     atomic_size_t next;
     atomic_int nomem;
+    atomic_int stop;        /* the caller's interrupt fired: every thread stops */
+    atomic_int running;     /* threads still working */
 } batch_job;
 
-static void run_one(batch_job *job, size_t i)
+/* The interrupt poll of one thread's simulations: the shared stop flag, and
+ * for the calling thread the caller's own poll, which sets it. */
+typedef struct {
+    batch_job *job;
+    int caller;
+} batch_poll_ctx;
+
+static int batch_poll(void *ctx)
+{
+    const batch_poll_ctx *c = (const batch_poll_ctx *)ctx;
+    batch_job *job = c->job;
+    if (atomic_load(&job->stop)) return 1;
+    const ws_interrupt *user = &job->opt->interrupt;
+    if (c->caller && user->poll && user->poll(user->ctx)) {
+        atomic_store(&job->stop, 1);
+        return 1;
+    }
+    return 0;
+}
+
+/* Trajectory i not simulated (the batch was stopped): NaN, WS_EINTR. */
+static void skip_one(batch_job *job, size_t i)
+{
+    double *dst = job->out + 4 * job->n_eval * i;
+    for (size_t k = 0; k < 4 * job->n_eval; k++) dst[k] = NAN;
+    job->n_events[i] = 0;
+    if (job->counts) job->counts[3 * i] = job->counts[3 * i + 1] = job->counts[3 * i + 2] = 0;
+    job->final_mode[i] = -1;
+    job->status[i] = WS_EINTR;
+}
+
+static void run_one(batch_job *job, size_t i, const ws_sim_options *opt)
 {
     ws_trajectory tr;
     const int st = ws_simulate(job->q, job->z0s + 4 * i, job->t_end, job->t_eval,
-                               job->n_eval, job->opt, &tr);
+                               job->n_eval, opt, &tr);
     double *dst = job->out + 4 * job->n_eval * i;
     const size_t got = tr.n < job->n_eval ? tr.n : job->n_eval;
     if (got > 0) memcpy(dst, tr.z, 4 * got * sizeof(double));
@@ -52,14 +89,25 @@ static void run_one(batch_job *job, size_t i)
     ws_trajectory_free(&tr);
 }
 
-static void *worker(void *arg)
+static void work(batch_job *job, int caller)
 {
-    batch_job *job = (batch_job *)arg;
+    batch_poll_ctx pc = {job, caller};
+    ws_sim_options opt = *job->opt;
+    opt.interrupt.poll = batch_poll;
+    opt.interrupt.ctx = &pc;
     for (;;) {
         const size_t i = atomic_fetch_add(&job->next, 1);
         if (i >= job->n) break;
-        run_one(job, i);
+        if (batch_poll(&pc)) skip_one(job, i);
+        else run_one(job, i, &opt);
     }
+}
+
+static void *worker(void *arg)
+{
+    batch_job *job = (batch_job *)arg;
+    work(job, 0);
+    atomic_fetch_sub(&job->running, 1);
     return NULL;
 }
 
@@ -69,19 +117,33 @@ int ws_simulate_many(const ws_normalized *q, size_t n, const double *z0s, double
                      signed char *final_mode, int *status)
 {
     batch_job job = {q, z0s, n, t_end, t_eval, n_eval, opt, out, n_events, counts,
-                     final_mode, status, 0, 0};
+                     final_mode, status, 0, 0, 0, 0};
     atomic_init(&job.next, 0);
     atomic_init(&job.nomem, 0);
+    atomic_init(&job.stop, 0);
+    atomic_init(&job.running, 0);
     enum { WS_MAX_THREADS = 256 };
     pthread_t tid[WS_MAX_THREADS];
     int nt = threads < 1 ? 1 : (threads > WS_MAX_THREADS ? WS_MAX_THREADS : threads);
     if ((size_t)nt > n) nt = n > 0 ? (int)n : 1;
     int started = 0;
     for (int k = 1; k < nt; k++) {
-        if (pthread_create(&tid[started], NULL, worker, &job) != 0) break;
+        atomic_fetch_add(&job.running, 1);
+        if (pthread_create(&tid[started], NULL, worker, &job) != 0) {
+            atomic_fetch_sub(&job.running, 1);
+            break;
+        }
         started++;
     }
-    worker(&job);   /* the calling thread works too */
+    work(&job, 1);   /* the calling thread works too */
+    /* while the others finish, the caller keeps polling (every 5 ms) */
+    const struct timespec pause = {0, 5000000};
+    while (atomic_load(&job.running) > 0) {
+        if (opt->interrupt.poll && !atomic_load(&job.stop) && opt->interrupt.poll(opt->interrupt.ctx))
+            atomic_store(&job.stop, 1);
+        nanosleep(&pause, NULL);
+    }
     for (int k = 0; k < started; k++) pthread_join(tid[k], NULL);
+    if (atomic_load(&job.stop)) return WS_EINTR;
     return atomic_load(&job.nomem) ? WS_ENOMEM : WS_OK;
 }

@@ -25,6 +25,7 @@
  */
 #include <float.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -40,6 +41,9 @@ void ws_sim_options_default(ws_sim_options *opt)
     opt->max_events = 100000;
     opt->max_steps = 10000000;
     opt->layer = 1e-6;
+    opt->max_samples = 10000000;
+    opt->interrupt.poll = NULL;
+    opt->interrupt.ctx = NULL;
 }
 
 void ws_trajectory_init(ws_trajectory *tr) { memset(tr, 0, sizeof *tr); }
@@ -69,6 +73,7 @@ static int grow(void **p, size_t newcap, size_t elem)
 
 static int push_sample(ws_trajectory *tr, double t, const double z[4], int mode)
 {
+    if (tr->n >= tr->max_n) return WS_EMAXSAMPLES;
     if (tr->n == tr->cap) {
         const size_t nc = tr->cap ? 2 * tr->cap : 256;
         if (grow((void **)&tr->t, nc, sizeof(double)) ||
@@ -229,7 +234,8 @@ static int emit(sim *S, eval_fn eval, const void *src, double ta, double tb, int
             const double te = S->t_eval[S->next_eval];
             if (te > ta || (te == ta && S->tr->n == 0)) {
                 eval(src, te, z);
-                if (push_sample(S->tr, te, z, mode)) return WS_ENOMEM;
+                const int e = push_sample(S->tr, te, z, mode);
+                if (e) return e;
             }
             S->next_eval++;
         }
@@ -400,13 +406,20 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             return WS_OK;
         }
         if (h > S->t_end - t) h = S->t_end - t;
-        if (!(h > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
+        /* a step to t_end is taken however short (t_end a few ulps after an
+         * event, or a tiny t_end); only a step shrunk by the error control
+         * below the rounding of t is an underflow */
+        if (h < S->t_end - t && !(h > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
             if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
             return fail(S, WS_ESTEP, t, zf);
         }
         if (++S->tr->steps > opt->max_steps) {
             if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
             return fail(S, WS_EMAXSTEPS, t, zf);
+        }
+        if (ws__interrupted(&opt->interrupt, S->tr->steps, 255)) {
+            if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
+            return fail(S, WS_EINTR, t, zf);
         }
         const int rc = ws__dopri5_try(f, ctx, n, t, y, k1, h, opt->rtol, opt->atol, &st, &err);
         if (rc != WS_OK || err > 1.0) {
@@ -520,6 +533,7 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
                         ws_trajectory *tr, ws__probe *probe)
 {
     ws_trajectory_init(tr);
+    tr->max_n = t_eval ? SIZE_MAX : opt->max_samples;   /* with t_eval: n_eval at most */
     if (ws_normalized_check(q, NULL) != WS_OK) return tr->status = WS_EPARAM;
     if (!(isfinite(t_end) && t_end >= 0.0) || !(opt->rtol > 0.0) || !(opt->atol > 0.0) ||
         !(opt->layer > 0.0) || !(isfinite(z0[0]) && isfinite(z0[1]) && isfinite(z0[2]) &&
@@ -561,17 +575,24 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
         double zs[4] = {z0[0], z0[1], z0[2], z0[3]};
         const int m = (ph == PH_ROLL) ? WS_MODE_ROLL : WS_MODE_SLIP;
         if (!t_eval) {
-            if (push_sample(tr, 0.0, zs, m)) return fail(&S, WS_ENOMEM, 0.0, zs);
+            const int e = push_sample(tr, 0.0, zs, m);
+            if (e) return fail(&S, e, 0.0, zs);
         } else {
             while (S.next_eval < S.n_eval && S.t_eval[S.next_eval] <= 0.0) {
-                if (push_sample(tr, S.t_eval[S.next_eval], zs, m))
-                    return fail(&S, WS_ENOMEM, 0.0, zs);
+                const int e = push_sample(tr, S.t_eval[S.next_eval], zs, m);
+                if (e) return fail(&S, e, 0.0, zs);
                 S.next_eval++;
             }
         }
     }
 
+    size_t phases = 0;
     while (ph != PH_DONE) {
+        if (ws__interrupted(&opt->interrupt, ++phases, 63)) {
+            double zf[4] = {0.0, 0.0, x, y};
+            if (ph == PH_FULL) memcpy(zf, yv, sizeof zf);
+            return fail(&S, WS_EINTR, t, zf);
+        }
         if (tr->ne >= opt->max_events) {
             double zf[4] = {0.0, 0.0, x, y};
             if (ph == PH_FULL) memcpy(zf, yv, sizeof zf);
@@ -598,11 +619,13 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
                     const double ts = t + (tb - t) * ((double)k / (double)m);
                     double z[4];
                     eval_roll(&rs, ts, z);
-                    if (push_sample(tr, ts, z, WS_MODE_ROLL)) return fail(&S, WS_ENOMEM, ts, z);
+                    const int e = push_sample(tr, ts, z, WS_MODE_ROLL);
+                    if (e) return fail(&S, e, ts, z);
                 }
                 double z[4];
                 eval_roll(&rs, tb, z);
-                if (push_sample(tr, tb, z, WS_MODE_ROLL)) return fail(&S, WS_ENOMEM, tb, z);
+                const int e = push_sample(tr, tb, z, WS_MODE_ROLL);
+                if (e) return fail(&S, e, tb, z);
             }
             if (tb >= t_end) break;
             t = tb;
@@ -674,7 +697,8 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
                                 {dz[0], dz[1], dz[2], dz[3]}};
             x += dt * dz[2];
             y += dt * dz[3];
-            if (emit(&S, eval_lin, &ls, t, t + dt, WS_MODE_SLIP)) return fail(&S, WS_ENOMEM, t, NULL);
+            const int e = emit(&S, eval_lin, &ls, t, t + dt, WS_MODE_SLIP);
+            if (e) return fail(&S, e, t, NULL);
             t += dt;
             lc.phi = phi;
             pe.next = PH_ROLL;   /* decided as for the layer's arrival below */
@@ -708,7 +732,8 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
         double z[4];
         memcpy(z, tr->z + 4 * (tr->n - 1), sizeof z);
         /* only reachable when a phase ended exactly at t_end without a sample */
-        if (push_sample(tr, t_end, z, tr->mode[tr->n - 1])) return fail(&S, WS_ENOMEM, t_end, z);
+        const int e = push_sample(tr, t_end, z, tr->mode[tr->n - 1]);
+        if (e) return fail(&S, e, t_end, z);
     }
     tr->status = WS_OK;
     return WS_OK;
@@ -767,12 +792,16 @@ int ws_slip_variational(const ws_normalized *q, const double z1[4], double t_max
         ws__rk_step st;
         while (t < t_max) {
             if (h > t_max - t) h = t_max - t;
-            if (!(h > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
+            if (h < t_max - t && !(h > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
                 status = WS_ESTEP;
                 break;
             }
             if (++*steps > opt->max_steps) {
                 status = WS_EMAXSTEPS;
+                break;
+            }
+            if (ws__interrupted(&opt->interrupt, *steps, 255)) {
+                status = WS_EINTR;
                 break;
             }
             const int rc = ws__dopri5_try(slip_var_rhs, (void *)q, N, t, y, k1, h, opt->rtol,

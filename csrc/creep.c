@@ -324,8 +324,8 @@ typedef int (*step_hook)(void *ctx, const ws__stages *st, double t0, const doubl
 /* Integrate sys (n = 4 nb components) from (0, y) to t_end; y is updated.
  * The last step lands on t_end exactly. */
 static inline int drive(const creep_sys *sys, int n, double *y, double t_end, double rtol,
-                        double atol, size_t max_steps, step_hook hook, void *ctx,
-                        size_t *steps, double *fail_t)
+                        double atol, size_t max_steps, const ws_interrupt *intr,
+                        step_hook hook, void *ctx, size_t *steps, double *fail_t)
 {
     double t = 0.0, f[WS_FLOW_N], jac[16];
     sys_rhs(sys, y, f);
@@ -350,6 +350,10 @@ static inline int drive(const creep_sys *sys, int n, double *y, double t_end, do
         if (++*steps > max_steps) {
             *fail_t = t;
             return WS_EMAXSTEPS;
+        }
+        if (ws__interrupted(intr, *steps, 15)) {
+            *fail_t = t;
+            return WS_EINTR;
         }
         double ynew[WS_FLOW_N], err;
         if (extrap_step(sys, n, y, f, jac, hh, rtol, atol, &st, ynew, &err) != WS_OK)
@@ -429,7 +433,8 @@ static int sample_step(void *ctx, const ws__stages *st, double t0, const double 
 
 int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s0[4],
                       double t_end, const double *t_eval, size_t n_eval, double rtol,
-                      double atol, size_t max_steps, ws_creep_trajectory *tr)
+                      double atol, size_t max_steps, const ws_interrupt *intr,
+                      ws_creep_trajectory *tr)
 {
     memset(tr, 0, sizeof *tr);
     if (ws_wheelset_check(p, NULL) != WS_OK) return tr->status = WS_EPARAM;
@@ -455,13 +460,13 @@ int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s
     ws__creep_coef cf;
     ws__creep_coef_init(p, model, &cf);
     const creep_sys sys = {&cf, p, model, 1};
-    return tr->status = drive(&sys, 4, y, t_end, rtol, atol, max_steps, sample_step, &sm,
+    return tr->status = drive(&sys, 4, y, t_end, rtol, atol, max_steps, intr, sample_step, &sm,
                               &tr->steps, &tr->fail_t);
 }
 
 int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4], double T,
-                  double rtol, double atol, size_t max_steps, double sT[4], double *phi,
-                  double *dsdv, size_t *steps)
+                  double rtol, double atol, size_t max_steps, const ws_interrupt *intr,
+                  double sT[4], double *phi, double *dsdv, size_t *steps)
 {
     *steps = 0;
     if (ws_wheelset_check(p, NULL) != WS_OK) return WS_EPARAM;
@@ -480,7 +485,8 @@ int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4]
     ws__creep_coef_init(p, model, &cf);
     const creep_sys sys = {&cf, p, model, nb};
     double fail_t = 0.0;
-    const int st = drive(&sys, 4 * nb, y, T, rtol, atol, max_steps, NULL, NULL, steps, &fail_t);
+    const int st = drive(&sys, 4 * nb, y, T, rtol, atol, max_steps, intr, NULL, NULL, steps,
+                         &fail_t);
     memcpy(sT, y, 4 * sizeof(double));
     if (phi)   /* row-major Phi[i][k] = d sT_i / d s0_k, from the columns */
         for (int i = 0; i < 4; i++)

@@ -104,7 +104,8 @@ int ws_slip_roll_cycle(const ws_normalized *q, double x0, double y0, size_t n_st
     const double t_eval[1] = {0.0};   /* no samples wanted: only the events */
     status = ws__simulate_probed(q, z0, horizon, t_eval, 1, opt, tr, &probe);
     /* a simulation that stops (max_events, a failure) keeps its events */
-    if (status == WS_ENOMEM || status == WS_EPARAM || status == WS_EARG) goto done;
+    if (status == WS_ENOMEM || status == WS_EPARAM || status == WS_EARG || status == WS_EINTR)
+        goto done;
     status = WS_OK;
     size_t found = 0, last = 0;
     for (size_t i = 0; i < tr->ne && found < n_stick; i++) {

@@ -42,6 +42,9 @@ const char *ws_status_message(int status)
     case WS_ECYCLE: return "not a slip-roll cycle of alternating SLIP and STICK events";
     case WS_ESHORT: return "a slipping phase too short to carry the variational equations "
                            "(its creep speed stays below the layer)";
+    case WS_EINTR: return "interrupted";
+    case WS_EMAXSAMPLES: return "more samples than max_samples: pass t_eval, or raise "
+                                "max_samples (41 bytes a sample)";
     default: return "unknown status";
     }
 }

@@ -35,8 +35,18 @@ typedef enum {
     WS_EMAXEVENTS = 7,  /* more events than allowed: Zeno-like chattering */
     WS_ECYCLE = 8,      /* the events are not those of a slip-roll cycle */
     WS_ESHORT = 9,      /* a slip phase too short for the variational equations */
-    WS_NSTATUS = 10
+    WS_EINTR = 10,      /* stopped by the caller's interrupt poll */
+    WS_EMAXSAMPLES = 11,  /* more samples than allowed (max_samples) */
+    WS_NSTATUS = 12
 } ws_status;
+
+/* A cancellation poll for calls that can run long: poll(ctx) is called
+ * every few hundred steps (from the calling thread only); a nonzero result
+ * stops the call with WS_EINTR, releasing what it took.  poll == NULL: never. */
+typedef struct {
+    int (*poll)(void *ctx);
+    void *ctx;
+} ws_interrupt;
 
 /* A sentence for each status (static storage; "unknown status" otherwise). */
 const char *ws_status_message(int status);
@@ -229,17 +239,20 @@ typedef struct {
                               creep angle is slaved to an invariant direction,
                               relative to the velocity scale kappa / max(omega,
                               alpha_x, alpha_y) */
+    size_t max_samples;    /* without t_eval: stop with WS_EMAXSAMPLES beyond
+                              this many samples (memory: 41 bytes a sample) */
+    ws_interrupt interrupt;   /* polled every 256 steps */
 } ws_sim_options;
 
 /* Fill *opt with the defaults: rtol 1e-10, atol 1e-12, 100000 events,
- * 10^7 steps, layer 1e-6. */
+ * 10^7 steps, layer 1e-6, 10^7 samples, no interrupt poll. */
 void ws_sim_options_default(ws_sim_options *opt);
 
 /* A trajectory: samples (t, z, mode) and events, in arrays owned by the
  * struct (free them with ws_trajectory_free).  On failure `status` holds
  * the code and fail_t, fail_z where it happened; the samples so far stay. */
 typedef struct {
-    size_t n, cap;
+    size_t n, cap, max_n;   /* samples, capacity, the cap (max_samples) */
     double *t, *z;          /* n times, n x 4 states (u_x, u_y, x, y) */
     signed char *mode;      /* n modes, WS_MODE_* */
     size_t ne, ecap;
@@ -336,18 +349,20 @@ void ws_creep_trajectory_free(ws_creep_trajectory *tr);
 /* Integrate eqs (1)-(4) from s0 over [0, t_end] with a stiff method (the
  * linearly implicit Euler method extrapolated to order 8, analytic
  * Jacobian), sampling at t_eval (ascending in [0, t_end]) by dense output,
- * or, with t_eval NULL, at every step.  Returns the status. */
+ * or, with t_eval NULL, at every step.  intr (may be NULL) is polled every
+ * 16 steps (also by ws_creep_flow).  Returns the status. */
 int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s0[4],
                       double t_end, const double *t_eval, size_t n_eval, double rtol,
-                      double atol, size_t max_steps, ws_creep_trajectory *tr);
+                      double atol, size_t max_steps, const ws_interrupt *intr,
+                      ws_creep_trajectory *tr);
 
 /* The flow over [0, T] from s0 by the integrator of ws_simulate_creep:
  * sT = s(T); with phi (row-major 4 x 4) also the monodromy d sT / d s0 from
  * the variational equations integrated with the state; with dsdv (needs
  * phi) also d sT / dv.  *steps counts the steps.  Returns the status. */
 int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4], double T,
-                  double rtol, double atol, size_t max_steps, double sT[4], double *phi,
-                  double *dsdv, size_t *steps);
+                  double rtol, double atol, size_t max_steps, const ws_interrupt *intr,
+                  double sT[4], double *phi, double *dsdv, size_t *steps);
 
 /* ---- many trajectories (batch.c) -------------------------------------- */
 
@@ -357,8 +372,11 @@ int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4]
  * x 4; NaN past a failure), n_events, counts (n x 3: STICK, SLIP, CROSS;
  * may be NULL), final_mode (the mode of the last sample) and status (per
  * trajectory: WS_OK or the failure).  Each trajectory
- * is that of a single ws_simulate call, bit for bit.  Returns WS_ENOMEM if
- * any trajectory ran out of memory, else WS_OK.
+ * is that of a single ws_simulate call, bit for bit.  opt->interrupt is
+ * polled by the calling thread only (every 256 steps, and every few ms while
+ * it waits for the others); when it fires, every thread stops (status
+ * WS_EINTR, NaN states).  Returns WS_EINTR then, WS_ENOMEM if any
+ * trajectory ran out of memory, else WS_OK.
  */
 int ws_simulate_many(const ws_normalized *q, size_t n, const double *z0s, double t_end,
                      const double *t_eval, size_t n_eval, const ws_sim_options *opt,

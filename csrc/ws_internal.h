@@ -181,6 +181,12 @@ double ws__rk_next_h(double h, double err);
 double ws__rk_initial_h(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
                         const double *dy, double rtol, double atol, double hmax);
 
+/* Whether a call should stop: the poll, every (mask + 1)-th count. */
+static inline int ws__interrupted(const ws_interrupt *in, size_t count, size_t mask)
+{
+    return in != NULL && in->poll != NULL && (count & mask) == 0 && in->poll(in->ctx) != 0;
+}
+
 /* ---- the Coulomb simulator's probe (coulomb.c, cycles.c) -------------- */
 
 /* Records, for each departure from Sigma (a SLIP or CROSS event, or a start

@@ -101,7 +101,7 @@ def failure_reason(status: int) -> str:
 
 def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float = 1e-10,
              atol: float = 1e-12, max_events: int = 100_000, max_steps: int = 10_000_000,
-             layer: float = 1e-6) -> Trajectory:
+             layer: float = 1e-6, max_samples: int = 10_000_000) -> Trajectory:
     """Simulate the Coulomb model (6)-(7) from ``z0`` over ``[0, t_end]``.
 
     Parameters
@@ -124,6 +124,12 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
         Width of the layer next to Sigma, relative to the velocity scale
         ``kappa / max(omega, alpha_x, alpha_y)``, in which the creep angle is
         slaved to its invariant direction (error O(layer^2)).
+    max_samples : int
+        Without ``t_eval``, the most samples kept (a sample at every step
+        and event: 41 bytes each in C and as much again in the arrays
+        returned, so the default 10^7 is about 0.8 GB); beyond it the
+        simulation stops with :class:`SimulationError`.  With ``t_eval`` the
+        samples are those asked for.
 
     Returns
     -------
@@ -132,14 +138,19 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     Raises
     ------
     SimulationError
-        On step-size underflow, ``max_steps`` or ``max_events`` (with the time
-        and state where it stopped and the partial trajectory).
+        On step-size underflow, ``max_steps``, ``max_events`` or
+        ``max_samples`` (with the time and state where it stopped and the
+        partial trajectory).
+    KeyboardInterrupt
+        On Ctrl-C (SIGINT), within about a millisecond: the C loop polls
+        Python's signal handlers every 256 steps.
     """
     qv = _args.normalized_vector(q)
     z = _args.state(z0)
     t_end, te = _args.times(t_end, t_eval)
     opts = _args.sim_options(rtol, atol, max_events, max_steps, layer)
-    r = _core.simulate(qv, z, t_end, te, *opts)
+    max_samples = _args.positive_int(max_samples, "max_samples")
+    r = _core.simulate(qv, z, t_end, te, *opts, max_samples)
     traj = Trajectory(t=r["t"], z=r["z"], mode=r["mode"], events=r["events"],
                       steps=r["steps"])
     if r["status"] != _core.OK:

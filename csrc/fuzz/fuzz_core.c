@@ -210,7 +210,7 @@ static void fuzz_creep(reader *r, int raw)
     const ws_creep_model model = (r->size & 1) ? WS_CREEP_TANH : WS_CREEP_LINEAR;
     double sT[4], phi[16], dv[4];
     size_t steps = 0;
-    int st = ws_creep_flow(&p, model, s0, T, 1e-8, 1e-12, 3000, sT, phi, dv, &steps);
+    int st = ws_creep_flow(&p, model, s0, T, 1e-8, 1e-12, 3000, NULL, sT, phi, dv, &steps);
     CHECK(st == WS_OK || st == WS_EPARAM || st == WS_EARG || st == WS_ESTEP ||
           st == WS_EMAXSTEPS);
     CHECK(steps <= 3001);
@@ -219,7 +219,7 @@ static void fuzz_creep(reader *r, int raw)
     double te[5];
     for (int i = 0; i < 5; i++) te[i] = isfinite(T) && T > 0.0 ? T * i / 4.0 : 0.0;
     ws_creep_trajectory tr;
-    st = ws_simulate_creep(&p, model, s0, T, te, 5, 1e-8, 1e-12, 3000, &tr);
+    st = ws_simulate_creep(&p, model, s0, T, te, 5, 1e-8, 1e-12, 3000, NULL, &tr);
     CHECK(st == tr.status);
     CHECK(st == WS_OK || st == WS_EPARAM || st == WS_EARG || st == WS_ESTEP ||
           st == WS_EMAXSTEPS || st == WS_ENOMEM);

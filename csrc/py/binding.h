@@ -67,6 +67,13 @@ typedef struct {
     PyArray_Descr *event_dtype;
 } ws_py_state;
 
+/* module.c: the core's interrupt poll for calls made with the GIL released:
+ * takes the GIL back for a moment and runs Python's signal handlers
+ * (PyErr_CheckSignals); nonzero (the exception set, KeyboardInterrupt for
+ * Ctrl-C) stops the core's loop with WS_EINTR. */
+int ws_py_poll_signals(void *ctx);
+extern const ws_interrupt ws_py_interrupt;
+
 /* module_ufuncs.c: add the ufuncs to the module. */
 int ws_py_add_ufuncs(PyObject *module);
 

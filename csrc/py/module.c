@@ -9,9 +9,24 @@
 #define WS_PY_MODULE_C
 #include "binding.h"
 
+int ws_py_poll_signals(void *ctx)
+{
+    (void)ctx;
+    const PyGILState_STATE g = PyGILState_Ensure();
+    const int r = PyErr_CheckSignals();
+    PyGILState_Release(g);
+    return r < 0;
+}
+
+const ws_interrupt ws_py_interrupt = {ws_py_poll_signals, NULL};
+
 int ws_py_raise_status(int status, const char *fname)
 {
     switch (status) {
+    case WS_EINTR:
+        /* the poll left its exception (KeyboardInterrupt) set */
+        if (!PyErr_Occurred()) PyErr_SetNone(PyExc_KeyboardInterrupt);
+        return -1;
     case WS_EPARAM:
     case WS_EARG:
         PyErr_Format(PyExc_ValueError, "%s: %s", fname, ws_status_message(status));
@@ -57,6 +72,7 @@ static int core_exec(PyObject *module)
         {"OK", WS_OK}, {"EPARAM", WS_EPARAM}, {"ENOMEM", WS_ENOMEM}, {"EARG", WS_EARG},
         {"EDOMAIN", WS_EDOMAIN}, {"ESTEP", WS_ESTEP}, {"EMAXSTEPS", WS_EMAXSTEPS},
         {"EMAXEVENTS", WS_EMAXEVENTS}, {"ECYCLE", WS_ECYCLE}, {"ESHORT", WS_ESHORT},
+        {"EINTR", WS_EINTR}, {"EMAXSAMPLES", WS_EMAXSAMPLES},
         {"CREEP_LINEAR", WS_CREEP_LINEAR}, {"CREEP_TANH", WS_CREEP_TANH},
         {"CREEP_COULOMB", WS_CREEP_COULOMB},
         {"MODE_SLIP", WS_MODE_SLIP}, {"MODE_ROLL", WS_MODE_ROLL},

@@ -152,7 +152,7 @@ static PyObject *check_params(PyObject *args, Py_ssize_t n, check_fn check,
                               const char *const *names, const char *fname)
 {
     PyObject *obj;
-    double v[WS_NPHYS > WS_NNORM ? WS_NPHYS : WS_NNORM];
+    double v[(int)WS_NPHYS > (int)WS_NNORM ? (int)WS_NPHYS : (int)WS_NNORM];
     if (!PyArg_ParseTuple(args, "O", &obj)) return NULL;
     if (parse_vector(obj, v, n, fname) < 0) return NULL;
     int bad = -1;
@@ -184,7 +184,7 @@ static PyObject *py_status_message(PyObject *self, PyObject *args)
 /* ---- the Coulomb simulator ------------------------------------------------ */
 
 /*
- * simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer)
+ * simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer, max_samples)
  * -> {t, z, mode, events, steps, status, fail_t, fail_z}
  */
 static PyObject *py_simulate(PyObject *self, PyObject *args)
@@ -197,11 +197,15 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
     ws_trajectory tr;
     ws_trajectory_init(&tr);
     ws_sim_options_default(&opt);
-    if (!PyArg_ParseTuple(args, "OOdOddKKd:simulate", &qobj, &z0obj, &t_end, &tevalobj,
-                          &opt.rtol, &opt.atol, &max_events, &max_steps, &opt.layer))
+    opt.interrupt = ws_py_interrupt;
+    unsigned long long max_samples;
+    if (!PyArg_ParseTuple(args, "OOdOddKKdK:simulate", &qobj, &z0obj, &t_end, &tevalobj,
+                          &opt.rtol, &opt.atol, &max_events, &max_steps, &opt.layer,
+                          &max_samples))
         return NULL;
     opt.max_events = (size_t)max_events;
     opt.max_steps = (size_t)max_steps;
+    opt.max_samples = (size_t)max_samples;
     if (parse_vector(qobj, qv, WS_NNORM, "simulate: q") < 0 ||
         parse_vector(z0obj, z0, 4, "simulate: z0") < 0)
         return NULL;
@@ -246,6 +250,7 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     int threads;
     ws_sim_options opt;
     ws_sim_options_default(&opt);
+    opt.interrupt = ws_py_interrupt;
     if (!PyArg_ParseTuple(args, "OOdOddKKdi:simulate_many", &qobj, &z0obj, &t_end, &tevalobj,
                           &opt.rtol, &opt.atol, &max_events, &max_steps, &opt.layer, &threads))
         return NULL;
@@ -323,6 +328,7 @@ static PyObject *py_slip_roll_cycle(PyObject *self, PyObject *args)
     unsigned long long n_stick, max_events;
     ws_sim_options opt;
     ws_sim_options_default(&opt);
+    opt.interrupt = ws_py_interrupt;
     if (!PyArg_ParseTuple(args, "OddKdddKdd:slip_roll_cycle", &qobj, &x0, &y0, &n_stick,
                           &horizon, &opt.rtol, &opt.atol, &max_events, &eps_dep, &eps_arr))
         return NULL;
@@ -385,7 +391,7 @@ static PyObject *py_simulate_creep(PyObject *self, PyObject *args)
     int status;
     Py_BEGIN_ALLOW_THREADS
     status = ws_simulate_creep(&p, model, s0, t_end, tev, nev, rtol, atol, (size_t)max_steps,
-                               &tr);
+                               &ws_py_interrupt, &tr);
     Py_END_ALLOW_THREADS
     if (ws_py_raise_status(status, "simulate_creep") < 0) goto fail;
     if ((out = PyDict_New()) == NULL) goto fail;
@@ -430,7 +436,7 @@ static PyObject *py_creep_flow(PyObject *self, PyObject *args)
     size_t steps = 0;
     int status;
     Py_BEGIN_ALLOW_THREADS
-    status = ws_creep_flow(&p, model, s0, T, rtol, atol, (size_t)max_steps, y,
+    status = ws_creep_flow(&p, model, s0, T, rtol, atol, (size_t)max_steps, &ws_py_interrupt, y,
                            variational ? m : NULL, variational == 2 ? d : NULL, &steps);
     Py_END_ALLOW_THREADS
     if (ws_py_raise_status(status, "creep_flow") < 0) return NULL;
@@ -456,6 +462,7 @@ static PyObject *py_slip_variational(PyObject *self, PyObject *args)
     unsigned long long max_steps;
     ws_sim_options opt;
     ws_sim_options_default(&opt);
+    opt.interrupt = ws_py_interrupt;
     if (!PyArg_ParseTuple(args, "OOddddK:slip_variational", &qobj, &z1obj, &t_max, &u_stop,
                           &opt.rtol, &opt.atol, &max_steps))
         return NULL;
@@ -498,7 +505,7 @@ PyMethodDef ws_py_solver_methods[] = {
      "simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer, "
      "threads) -> {z, n_events, event_counts, final_mode, status}; see wheelset.simulate_many."},
     {"simulate", py_simulate, METH_VARARGS,
-     "simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer) -> "
+     "simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer, max_samples) -> "
      "{t, z, mode, events, steps, status, fail_t, fail_z}; see wheelset.simulate."},
     {"check_wheelset", py_check_wheelset, METH_VARARGS,
      "check_wheelset(values) -> None or the name of the first parameter that is not "

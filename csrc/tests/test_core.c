@@ -193,7 +193,7 @@ static void test_variational(void)
     const double s0[4] = {0.1, 0.005, 0.0, 0.1}, T = 0.1;
     double sT[4], phi[16], dv[4];
     size_t steps;
-    CHECK(ws_creep_flow(&p, WS_CREEP_TANH, s0, T, 1e-10, 1e-14, 100000, sT, phi, dv, &steps) ==
+    CHECK(ws_creep_flow(&p, WS_CREEP_TANH, s0, T, 1e-10, 1e-14, 100000, NULL, sT, phi, dv, &steps) ==
               WS_OK, "creep_flow");
     const double size[4] = {0.1, 0.005, 1.0, 0.1};
     for (int k = 0; k < 4; k++) {
@@ -203,9 +203,9 @@ static void test_variational(void)
         const double h = 1e-5 * size[k];
         sp[k] += h;
         sm[k] -= h;
-        CHECK(ws_creep_flow(&p, WS_CREEP_TANH, sp, T, 1e-11, 1e-15, 100000, a, NULL, NULL,
+        CHECK(ws_creep_flow(&p, WS_CREEP_TANH, sp, T, 1e-11, 1e-15, 100000, NULL, a, NULL, NULL,
                             &steps) == WS_OK, "flow +");
-        CHECK(ws_creep_flow(&p, WS_CREEP_TANH, sm, T, 1e-11, 1e-15, 100000, b, NULL, NULL,
+        CHECK(ws_creep_flow(&p, WS_CREEP_TANH, sm, T, 1e-11, 1e-15, 100000, NULL, b, NULL, NULL,
                             &steps) == WS_OK, "flow -");
         for (int i = 0; i < 4; i++) {
             const double fd = (a[i] - b[i]) / (2.0 * h);
@@ -217,15 +217,15 @@ static void test_variational(void)
     ws_wheelset pp = p, pm = p;
     pp.v += 1e-4;
     pm.v -= 1e-4;
-    CHECK(ws_creep_flow(&pp, WS_CREEP_TANH, s0, T, 1e-11, 1e-15, 100000, a, NULL, NULL, &steps) ==
-              WS_OK && ws_creep_flow(&pm, WS_CREEP_TANH, s0, T, 1e-11, 1e-15, 100000, b, NULL,
+    CHECK(ws_creep_flow(&pp, WS_CREEP_TANH, s0, T, 1e-11, 1e-15, 100000, NULL, a, NULL, NULL, &steps) ==
+              WS_OK && ws_creep_flow(&pm, WS_CREEP_TANH, s0, T, 1e-11, 1e-15, 100000, NULL, b, NULL,
                                      NULL, &steps) == WS_OK, "flow in v");
     for (int i = 0; i < 4; i++)
         CHECK(fabs((a[i] - b[i]) / 2e-4 - dv[i]) <= 1e-5 * (fabs(dv[i]) + size[i] / 60.0),
               "d sT / dv [%d]", i);
-    CHECK(ws_creep_flow(&p, WS_CREEP_COULOMB, s0, T, 1e-10, 1e-14, 100, sT, phi, dv, &steps) ==
+    CHECK(ws_creep_flow(&p, WS_CREEP_COULOMB, s0, T, 1e-10, 1e-14, 100, NULL, sT, phi, dv, &steps) ==
               WS_EARG, "no flow for the Coulomb law");
-    CHECK(ws_creep_flow(&p, WS_CREEP_TANH, s0, T, 1e-10, 1e-14, 100, sT, NULL, dv, &steps) ==
+    CHECK(ws_creep_flow(&p, WS_CREEP_TANH, s0, T, 1e-10, 1e-14, 100, NULL, sT, NULL, dv, &steps) ==
               WS_EARG, "dsdv needs phi");
 
     /* eq (6) with its variational equations over a short slip */
