@@ -136,12 +136,13 @@ int ws_simulate_many(const ws_normalized *q, size_t n, const double *z0s, double
         started++;
     }
     work(&job, 1);   /* the calling thread works too */
-    /* while the others finish, the caller keeps polling (every 5 ms) */
-    const struct timespec pause = {0, 5000000};
+    /* while the others finish, the caller keeps polling (every millisecond) */
+    const struct timespec pause = {0, 1000000};
     while (atomic_load(&job.running) > 0) {
-        if (opt->interrupt.poll && !atomic_load(&job.stop) && opt->interrupt.poll(opt->interrupt.ctx))
-            atomic_store(&job.stop, 1);
         nanosleep(&pause, NULL);
+        if (opt->interrupt.poll && !atomic_load(&job.stop) &&
+            opt->interrupt.poll(opt->interrupt.ctx))
+            atomic_store(&job.stop, 1);
     }
     for (int k = 0; k < started; k++) pthread_join(tid[k], NULL);
     if (atomic_load(&job.stop)) return WS_EINTR;

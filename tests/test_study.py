@@ -20,7 +20,8 @@ def test_sweep_scalar_and_dict_results():
     a, b = np.meshgrid([1, 2, 3], [0.5, 1.5], indexing="ij")
     np.testing.assert_array_equal(ds["result"].values, a * a + 10 * b)
     ds = ws.study.sweep(several, {"a": [1.0, 2.0], "b": [3.0, 4.0, 5.0]}, progress=False)
-    assert set(ds.data_vars) == {"sum", "vec"} and ds["vec"].shape == (2, 3, 3)
+    assert set(ds.data_vars) == {"sum", "vec", "point_status", "point_error"}
+    assert ds["vec"].shape == (2, 3, 3) and (ds["point_status"] == 0).all()
     assert float(ds["vec"].sel(a=2.0, b=4.0)[2]) == 8.0
 
 

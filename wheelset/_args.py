@@ -36,14 +36,19 @@ def as_float_array(value: Any, name: str) -> np.ndarray:
     """
     try:
         arr = np.asarray(value)
-    except (ValueError, TypeError) as exc:
+    except (ValueError, TypeError, OverflowError) as exc:
         raise ValueError(f"{name} must be array-like of real numbers: {exc}") from None
     kind = arr.dtype.kind
+    if kind == "f" and arr.dtype.itemsize > 8:
+        raise TypeError(f"{name} must be float64 or narrower, got {arr.dtype} (long double "
+                        "would be rounded silently)")
     if kind in "biuf":
         return arr
     if kind == "O":
         try:
             return arr.astype(np.float64)
+        except OverflowError:
+            raise ValueError(f"{name} holds a number too large for float64") from None
         except (TypeError, ValueError):
             raise TypeError(
                 f"{name} must hold real numbers; its objects cannot be converted to float"
@@ -51,20 +56,37 @@ def as_float_array(value: Any, name: str) -> np.ndarray:
     raise TypeError(f"{name} must be an array of real numbers, got dtype {arr.dtype}")
 
 
-def positive_int(value: Any, name: str) -> int:
-    """An integer >= 1 (bools refused)."""
+#: The largest count the core takes (it stores counts as 64-bit sizes).
+MAX_COUNT = 2**63 - 1
+
+
+def positive_int(value: Any, name: str, maximum: int = MAX_COUNT) -> int:
+    """An integer in ``[1, maximum]`` (bools refused; no silent wrap-around)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
     if value < 1:
         raise ValueError(f"{name} must be at least 1, got {value}")
+    if value > maximum:
+        raise ValueError(f"{name} must be at most {maximum}, got {value}")
     return int(value)
+
+
+def real(value: Any, name: str) -> float:
+    """A real number as a float: a TypeError for what is not one (bools, long
+    double, complex), a ValueError naming it where float would overflow."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    if isinstance(value, np.floating) and value.dtype.itemsize > 8:
+        raise TypeError(f"{name} must be a float64 or narrower, got {type(value).__name__}")
+    try:
+        return float(value)
+    except OverflowError:
+        raise ValueError(f"{name} must be finite, got a number too large for float64") from None
 
 
 def positive_float(value: Any, name: str) -> float:
     """A finite real number > 0 (bools refused)."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
-    value = float(value)
+    value = real(value, name)
     if not (math.isfinite(value) and value > 0):
         raise ValueError(f"{name} must be finite and positive, got {value!r}")
     return value
@@ -93,9 +115,7 @@ def states(value: Any, name: str = "z0s") -> np.ndarray:
 def times(t_end: Any, t_eval: Any) -> tuple[float, Optional[np.ndarray]]:
     """``t_end`` (finite, >= 0) and ``t_eval`` (None, or 1-D ascending in
     ``[0, t_end]``; a float64 array is used as it is, the core only reads it)."""
-    if isinstance(t_end, bool) or not isinstance(t_end, numbers.Real):
-        raise TypeError(f"t_end must be a real number, got {type(t_end).__name__}")
-    t_end = float(t_end)
+    t_end = real(t_end, "t_end")
     if not (math.isfinite(t_end) and t_end >= 0):
         raise ValueError(f"t_end must be finite and >= 0, got {t_end!r}")
     if t_eval is None:
@@ -169,7 +189,7 @@ def thread_count(threads: Any) -> int:
         return os.cpu_count() or 1
     if isinstance(threads, bool) or not isinstance(threads, numbers.Integral):
         raise TypeError(f"threads must be an integer or None, got {type(threads).__name__}")
-    return positive_int(threads, "threads")
+    return positive_int(threads, "threads", 2**31 - 1)
 
 
 def _output_layout(ufunc: np.ufunc) -> list[tuple[tuple[int, ...], np.dtype]]:

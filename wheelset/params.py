@@ -15,11 +15,17 @@ def _coerce_fields(obj: Any) -> None:
     cls = type(obj).__name__
     for f in fields(obj):
         value = getattr(obj, f.name)
-        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real) or (
+                isinstance(value, np.floating) and value.dtype.itemsize > 8):
             raise TypeError(
-                f"{cls}.{f.name} must be a real number, got {type(value).__name__}"
+                f"{cls}.{f.name} must be a real number (float64 or narrower), "
+                f"got {type(value).__name__}"
             )
-        object.__setattr__(obj, f.name, float(value))
+        try:
+            object.__setattr__(obj, f.name, float(value))
+        except OverflowError:
+            raise ValueError(f"{cls}.{f.name} must be finite, got a number too large for "
+                             "float64") from None
 
 
 @dataclass(frozen=True)

@@ -93,6 +93,10 @@ class SimulationError(RuntimeError):
         self.status = status
         self.trajectory = trajectory
 
+    def __reduce__(self) -> tuple:
+        # pickled with all its attributes, so it crosses process boundaries
+        return (type(self), (self.args[0], self.t, self.z, self.status, self.trajectory))
+
 
 def failure_reason(status: int) -> str:
     """The core's sentence for a failure status (``ws_status_message``)."""
@@ -249,6 +253,11 @@ def coulomb_limit(p: Any, factors: Any = (10, 100, 1000), *, s0: Any = None, t_e
     return {"factor": f, "error": np.array(errors)}
 
 
+#: The largest output :func:`simulate_many` allocates [bytes]: a clear error
+#: before a multi-GB allocation (raise it deliberately for bigger batches).
+MAX_BATCH_BYTES = 4 * 2**30
+
+
 class Batch(NamedTuple):
     """Result of :func:`simulate_many` (unpacks as a tuple).
 
@@ -296,6 +305,12 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
     if t_eval is None:
         raise TypeError("t_eval is required (the common sample times)")
     t_end, te = _args.times(t_end, t_eval)
+    size = 32 * len(z) * len(te)
+    if size > MAX_BATCH_BYTES:
+        raise ValueError(f"z0s and t_eval ask for {len(z)} x {len(te)} samples "
+                         f"({size / 2**30:.3g} GiB), above the cap of "
+                         f"{MAX_BATCH_BYTES / 2**30:g} GiB (wheelset.simulate.MAX_BATCH_BYTES); "
+                         "split the batch or sample fewer times")
     opts = _args.sim_options(rtol, atol, max_events, max_steps, layer)
     threads = _args.thread_count(threads)
     r = _core.simulate_many(qv, z, t_end, te, *opts, threads)

@@ -35,7 +35,11 @@ def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
     v = positive_array(speeds, "speeds", min_size=0)
     vecs = np.tile(np.array(p.values()), (len(v), 1))
     vecs[:, 10] = v
-    jac = _core.creep_jacobian_linear(vecs, np.zeros(4))
+    with np.errstate(over="ignore", invalid="ignore"):   # checked just below
+        jac = _core.creep_jacobian_linear(vecs, np.zeros(4))
+    if not np.isfinite(jac).all():
+        raise ValueError("p: the linear model's matrix overflows (is not finite) at these "
+                         "parameters and speeds; they are outside any physical range")
     lam = np.linalg.eigvals(jac) if len(v) else np.zeros((0, 4), complex)
     order = np.argsort(-lam.real, axis=-1, kind="stable")
     return np.take_along_axis(lam, order, axis=-1)

@@ -45,9 +45,27 @@ def _axes(axes: Mapping[str, Any]) -> tuple[list[str], list[np.ndarray]]:
     return names, values
 
 
-def _run_chunk(func: Callable[..., Any], points: Sequence[dict]) -> list:
-    """Evaluate ``func(**point)`` for each point (module level, so it pickles)."""
-    return [func(**point) for point in points]
+#: The point_status of a point whose function raised something other than
+#: a SimulationError (which brings the core's own status).
+FAILED = -1
+
+
+def _run_chunk(func: Callable[..., Any], points: Sequence[dict],
+               raise_errors: bool = False) -> list:
+    """Evaluate ``func(**point)`` for each point (module level, so it pickles):
+    ``(status, error, result)`` triples, a failed point recorded as
+    ``(status, message, None)`` unless ``raise_errors``."""
+    out = []
+    for point in points:
+        try:
+            out.append((0, "", func(**point)))
+        except Exception as exc:   # a KeyboardInterrupt is not caught
+            if raise_errors:
+                raise
+            status = getattr(exc, "status", FAILED)
+            status = status if isinstance(status, int) and status > 0 else FAILED
+            out.append((status, f"{type(exc).__name__}: {exc}", None))
+    return out
 
 
 def _progress_bar(total: int, enabled: bool, desc: str) -> Any:
@@ -68,7 +86,8 @@ def _as_record(result: Any) -> dict:
 
 def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
           executor: Optional[Executor] = None, progress: bool = True,
-          chunksize: Optional[int] = None, attrs: Optional[Mapping[str, Any]] = None) -> Any:
+          chunksize: Optional[int] = None, attrs: Optional[Mapping[str, Any]] = None,
+          raise_errors: bool = False) -> Any:
     """Evaluate ``func(**point)`` over the Cartesian grid of ``axes``.
 
     Parameters
@@ -89,6 +108,14 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
         Points per task (default: about four tasks per worker).
     attrs : mapping, optional
         Attributes of the Dataset (e.g. the parameters of the study).
+    raise_errors : bool
+        With False (the default) a point whose function raises is recorded
+        and the sweep goes on: NaN in every variable there, its
+        ``point_status`` (the core's status for a
+        :class:`~wheelset.SimulationError`, :data:`FAILED` for anything else;
+        0 where it worked) and ``point_error`` (the message).  With True the
+        first failure is raised (exceptions of the package pickle with their
+        attributes, so they also arrive from other processes).
 
     Returns
     -------
@@ -116,11 +143,12 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
     try:
         if executor is None:
             for k, chunk in enumerate(chunks):
-                results[k] = _run_chunk(func, chunk)
+                results[k] = _run_chunk(func, chunk, raise_errors)
                 if bar is not None:
                     bar.update(len(chunk))
         else:
-            futures = {executor.submit(_run_chunk, func, chunk): k for k, chunk in enumerate(chunks)}
+            futures = {executor.submit(_run_chunk, func, chunk, raise_errors): k
+                       for k, chunk in enumerate(chunks)}
             for fut in as_completed(futures):
                 k = futures[fut]
                 results[k] = fut.result()
@@ -129,14 +157,21 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
     finally:
         if bar is not None:
             bar.close()
-    records = [_as_record(r) for chunk in results for r in chunk]
-    keys = list(records[0])
+    triples = [r for chunk in results for r in chunk]
+    status = np.array([s for s, _, _ in triples], dtype=np.int32).reshape(shape)
+    errors = np.array([e for _, e, _ in triples], dtype=object).reshape(shape)
+    records = [None if r is None else _as_record(r) for _, _, r in triples]
+    good = next((rec for rec in records if rec is not None), None)
     data_vars = {}
-    for key in keys:
-        first = np.asarray(records[0][key])
-        arr = np.stack([np.asarray(rec[key]) for rec in records]).reshape(shape + first.shape)
+    for key in ([] if good is None else list(good)):
+        first = np.asarray(good[key])
+        # a failed point: NaN of the record's shape (integer variables become float)
+        fill = np.full(first.shape, np.nan)
+        arr = np.stack([fill if rec is None else np.asarray(rec[key]) for rec in records])
         extra = [f"{key}_dim{j}" for j in range(first.ndim)]
-        data_vars[key] = (names + extra, arr)
+        data_vars[key] = (names + extra, arr.reshape(shape + first.shape))
+    data_vars["point_status"] = (names, status)
+    data_vars["point_error"] = (names, errors.astype(str))
     return xr.Dataset(data_vars, coords={n: v for n, v in zip(names, values)},
                       attrs=dict(attrs or {}))
 
@@ -185,7 +220,7 @@ def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end:
 def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
                 model: str = "coulomb", executor: Optional[Executor] = None,
                 progress: bool = True, samples: int = 401,
-                max_steps: Optional[int] = None) -> Any:
+                max_steps: Optional[int] = None, raise_errors: bool = False) -> Any:
     """Where the wheelset ends up from a rolling start, over ``(v, amplitude)``.
 
     For each speed ``v`` [m/s] (one task, run by ``executor``) and each
@@ -202,7 +237,9 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     for smooth models), ``A_max`` (eq 13) and ``status`` (0, or the
     simulator's failure code, with NaN states from the failure on);
     the wheelset's fields are attributes.  ``max_steps`` is passed to the
-    simulators (default: theirs).
+    simulators (default: theirs).  A speed whose task fails as a whole is
+    NaN, with ``point_status`` and ``point_error`` over ``v`` saying why
+    (see :func:`sweep`; ``raise_errors=True`` raises instead).
     """
     _args.wheelset(p)
     model = _args.creep_model(model, ("coulomb", "tanh", "linear"))
@@ -217,8 +254,12 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
 
     task = functools.partial(_outcome_at_speed, p, amplitudes=tuple(a), t_end=float(t_end),
                              model=model, samples=samples, options=options)
-    raw = sweep(task, {"v": v}, executor=executor, progress=progress, chunksize=1)
-    return xr.Dataset({k: (("v", "amplitude"), raw[k].values) for k in raw.data_vars},
+    raw = sweep(task, {"v": v}, executor=executor, progress=progress, chunksize=1,
+                raise_errors=raise_errors)
+    per_speed = {"point_status", "point_error"}
+    data = {k: (("v", "amplitude"), raw[k].values) for k in raw.data_vars if k not in per_speed}
+    data.update({k: ("v", raw[k].values) for k in per_speed})
+    return xr.Dataset(data,
                       coords={"v": v, "amplitude": a},
                       attrs={**dataclasses.asdict(p), "model": model, "t_end": float(t_end)})
 

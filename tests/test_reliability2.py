@@ -1,0 +1,193 @@
+"""Reliability II: Ctrl-C, exceptions across processes, no wrap-around, step
+underflow at t_end, bounded memory.
+
+The SIGINT tests run each long call in a subprocess that sends itself SIGINT
+one second in and times the KeyboardInterrupt; the interpreter must stay
+usable afterwards (the same call then gives the numbers of a fresh process).
+"""
+import multiprocessing
+import pickle
+import subprocess
+import sys
+import textwrap
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+import pytest
+
+import study_funcs
+import wheelset as ws
+
+Q = ws.Normalized(1.5, 3.0, 1.5, 1.6, 1.0, 1.0)
+Z0 = [0.5, 0.3, 0.0, 0.96]
+
+# each: the setup and a call that runs for minutes unless interrupted
+LONG_CALLS = {
+    "simulate": "ws.simulate(Q, Z0, 1e7, t_eval=np.linspace(0, 1e7, 11), max_events=10**9)",
+    "simulate_many": "ws.simulate_many(Q, np.tile(Z0, (4, 1)), 1e7, t_eval=np.linspace(0, 1e7, 11),"
+                     " max_events=10**9, threads=2)",
+    "simulate_creep": "ws.simulate_creep(P60, [4e-3, 0, 0, 0], 1e6, t_eval=np.linspace(0, 1e6, 11),"
+                      " max_steps=10**9)",
+    "creep_flow (periodic_orbit)": "ws.periodic_orbit(P60, [0.13, 0, 0, 0], period=1e5)",
+    "continue_orbits": "ws.continue_orbits(P60, ORBIT, [1, 1e6], step=1e-4, max_points=10**6)",
+    "study.sweep": "ws.study.sweep(lambda v: ws.simulate(Q, Z0, 1e7, t_eval=[0, 1e7],"
+                   " max_events=10**9).z[-1], {'v': [1.0, 2.0]}, progress=False)",
+}
+
+SCRIPT = """
+import dataclasses, os, signal, threading, time
+import numpy as np
+import wheelset as ws
+Q = ws.Normalized(1.5, 3.0, 1.5, 1.6, 1.0, 1.0)
+Z0 = [0.5, 0.3, 0.0, 0.96]
+P60 = dataclasses.replace(ws.Wheelset.default(), v=60.0)
+{setup}
+sent = []
+def fire():
+    time.sleep(1.0)
+    sent.append(time.perf_counter())
+    os.kill(os.getpid(), signal.SIGINT)
+threading.Thread(target=fire, daemon=True).start()
+start = time.perf_counter()
+try:
+    {call}
+    print("FINISHED", time.perf_counter() - start)
+except KeyboardInterrupt:
+    print("LATENCY", time.perf_counter() - sent[0])
+# usable afterwards: a short run gives the numbers of a fresh process
+print("AFTER", repr(ws.simulate(Q, Z0, 3.0).z[-1].tolist()))
+"""
+
+
+@pytest.mark.parametrize("name", list(LONG_CALLS))
+def test_sigint_stops_long_calls_quickly(name):
+    setup = ""
+    if name == "continue_orbits":
+        setup = "ORBIT = ws.periodic_orbit(P60, [0.13, 0, 0, 0])"
+    code = SCRIPT.format(setup=setup, call=LONG_CALLS[name])
+    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         timeout=120)
+    out = dict(line.split(" ", 1) for line in res.stdout.splitlines() if " " in line)
+    assert "FINISHED" not in out, f"{name} ended by itself before the signal"
+    assert "LATENCY" in out, res.stdout + res.stderr
+    assert float(out["LATENCY"]) < 0.1, f"{name}: {out['LATENCY']} s"
+    fresh = repr(ws.simulate(Q, Z0, 3.0).z[-1].tolist())
+    assert out["AFTER"] == fresh
+
+
+def test_simulation_error_pickles_with_its_attributes():
+    with pytest.raises(ws.SimulationError) as info:
+        ws.simulate(Q, Z0, 5.0, max_steps=3)
+    exc = info.value
+    back = pickle.loads(pickle.dumps(exc))
+    assert type(back) is ws.SimulationError and str(back) == str(exc)
+    assert back.t == exc.t and back.status == exc.status == ws._core.EMAXSTEPS
+    np.testing.assert_array_equal(back.z, exc.z)
+    np.testing.assert_array_equal(back.trajectory.z, exc.trajectory.z)
+    orbit_error = pickle.loads(pickle.dumps(ws.OrbitError("no cycle")))
+    assert isinstance(orbit_error, ws.OrbitError) and str(orbit_error) == "no cycle"
+
+
+def test_a_study_records_failed_points_on_any_executor():
+    axes = {"v": [1.0, 2.0, 3.0]}
+    serial = ws.study.sweep(study_funcs.simulate_or_fail, axes, progress=False)
+    assert list(serial["point_status"].values) == [0, ws._core.EMAXSTEPS, ws.study.FAILED]
+    assert "max_steps" in str(serial["point_error"].values[1])
+    assert "ArithmeticError" in str(serial["point_error"].values[2])
+    assert np.isfinite(serial["y_end"].values[0]) and np.isnan(serial["y_end"].values[1:]).all()
+    with ProcessPoolExecutor(2) as ex:
+        assert ws.study.sweep(study_funcs.simulate_or_fail, axes, executor=ex,
+                              progress=False).identical(serial)
+        # asked to raise: the SimulationError arrives from the worker whole
+        with pytest.raises(ws.SimulationError) as info:
+            ws.study.sweep(study_funcs.simulate_or_fail, {"v": [2.0]}, executor=ex,
+                           progress=False, raise_errors=True)
+        assert info.value.status == ws._core.EMAXSTEPS and len(info.value.trajectory.t) > 0
+    # a multiprocessing.Pool gets the exception back instead of hanging
+    with multiprocessing.get_context("spawn").Pool(1) as pool:
+        with pytest.raises(ws.SimulationError):
+            pool.apply(study_funcs.simulate_or_fail, (2.0,))
+
+
+def test_counts_do_not_wrap_and_huge_numbers_are_named():
+    for name in ("max_events", "max_steps", "max_samples"):
+        with pytest.raises(ValueError, match=name):
+            ws.simulate(Q, Z0, 1.0, **{name: 2**64})
+    with pytest.raises(ValueError, match="max_steps"):
+        ws.simulate_creep(ws.Wheelset.default(), [1e-3, 0, 0, 0], 1.0, max_steps=2**64)
+    with pytest.raises(ValueError, match="threads"):
+        ws.simulate_many(Q, [Z0], 1.0, t_eval=[0.0, 1.0], threads=2**40)
+    with pytest.raises(ValueError, match="threads"):
+        ws.limit_directions(Q, 0.1, 0.2, threads=2**64)
+    with pytest.raises(ValueError, match="t_end"):
+        ws.simulate(Q, Z0, 10**400)
+    with pytest.raises(ValueError, match="rtol"):
+        ws.simulate(Q, Z0, 1.0, rtol=10**400)
+    with pytest.raises(ValueError, match="z0"):
+        ws.simulate(Q, [0, 0, 0, 10**400], 1.0)
+    with pytest.raises(ValueError, match="x"):
+        ws.slip_function(Q, 10**400, 0.0)
+    with pytest.raises(ValueError, match="Wheelset.m"):
+        ws.Wheelset(**{**vars(ws.Wheelset.default()), "m": 10**400})
+    with pytest.raises(ValueError, match="speeds"):
+        ws.linear_eigenvalues(ws.Wheelset.default(), [10**400])
+
+
+def test_long_double_is_refused_by_name():
+    ld = np.longdouble
+    with pytest.raises(TypeError, match="z0"):
+        ws.simulate(Q, np.array(Z0, dtype=ld), 1.0)
+    with pytest.raises(TypeError, match="t_end"):
+        ws.simulate(Q, Z0, ld(1.0))
+    with pytest.raises(TypeError, match="x"):
+        ws.slip_function(Q, np.ones(3, dtype=ld), 0.0)
+    with pytest.raises(TypeError, match="t_eval"):
+        ws.simulate(Q, Z0, 1.0, t_eval=np.linspace(0, 1, 3).astype(ld))
+    with pytest.raises(TypeError, match="Normalized.kappa"):
+        ws.Normalized(1.5, 3.0, 1.5, 1.6, 1.0, ld(1.0))
+
+
+def test_absurd_parameters_give_a_clear_value_error():
+    p = ws.Wheelset(**{**vars(ws.Wheelset.default()), "m": 1e-300, "s_y": 1e300})
+    with pytest.raises(ValueError, match="overflows"):
+        ws.linear_critical_speed(p)
+
+
+def test_no_step_size_underflow_at_t_end():
+    # a tiny t_end, from slipping and from rolling starts
+    for z0 in (Z0, [0.0, 0.0, 0.0, 0.5], [0.0, 0.0, 0.0, 0.96]):
+        for t_end in (1e-15, 1e-300, 5e-324):
+            tr = ws.simulate(Q, z0, t_end)
+            assert tr.t[-1] == t_end and np.isfinite(tr.z).all()
+    # t_end a few ulps after an event
+    tr = ws.simulate(Q, Z0, 5.0)
+    for ev_t in tr.events["t"][:4]:
+        for k in (1, 2, 5):
+            t_end = float(np.nextafter(ev_t, np.inf)) + k * np.spacing(ev_t)
+            short = ws.simulate(Q, Z0, t_end)
+            assert short.t[-1] == t_end
+            np.testing.assert_allclose(short.events["t"], tr.events["t"][:len(short.events)])
+    # the slip phase's variational equations over a tiny interval
+    r = ws._core.slip_variational(Q.values(), Z0, 1e-15, 0.0, 1e-10, 1e-12, 1000)
+    assert r["status"] == ws._core.OK and r["elapsed"] == 1e-15
+    # the smooth creep integrator (already handled it)
+    c = ws.simulate_creep(ws.Wheelset.default(), [1e-3, 0, 0, 0], 1e-15)
+    assert c.t[-1] == 1e-15
+
+
+def test_memory_stays_bounded_on_purpose():
+    # sampling at every step: a clear error at max_samples, with the part computed
+    with pytest.raises(ws.SimulationError, match="max_samples") as info:
+        ws.simulate(Q, Z0, 1e4, max_samples=1000)
+    assert info.value.status == ws._core.EMAXSAMPLES
+    assert len(info.value.trajectory.t) == 1000
+    # with t_eval the samples are those asked for, whatever max_samples
+    tr = ws.simulate(Q, Z0, 20.0, t_eval=np.linspace(0, 20, 5000), max_samples=10)
+    assert len(tr.t) == 5000
+    # a batch over the output cap fails before allocating
+    from wheelset.simulate import MAX_BATCH_BYTES
+
+    n = MAX_BATCH_BYTES // (32 * 1000) + 1
+    with pytest.raises(ValueError, match="GiB"):
+        ws.simulate_many(Q, np.broadcast_to(np.array(Z0), (n, 4)), 1.0,
+                         t_eval=np.linspace(0, 1, 1000))
