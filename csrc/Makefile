@@ -4,6 +4,7 @@ SHELL := /bin/bash
 #   make valgrind   the same driver under valgrind's memcheck
 #   make check-symbols  the ws_ prefix and no static mutable state
 #   make fuzz       the libFuzzer target on the corpus (needs clang)
+#   make tsan       the driver under ThreadSanitizer (simulate_many's threads)
 CC ?= cc
 CFLAGS ?= -std=c11 -O3 -g -Wall -Wextra -Wconversion -Werror -ffp-contract=off -fno-math-errno
 CORE = params.c closed_form.c fields.c directions.c directions_simd.c rk.c coulomb.c cycles.c batch.c creep.c
@@ -17,10 +18,20 @@ test: tests/test_core
 valgrind: tests/test_core
 	valgrind --error-exitcode=1 --leak-check=full ./tests/test_core
 
-clean:
-	rm -f tests/test_core fuzz/fuzz_core
+# ThreadSanitizer: the driver (ws_simulate_many on two threads, and its
+# interrupt flag) built without target_clones, whose ifunc resolver runs
+# before TSan's runtime is ready
+tests/test_core_tsan: tests/test_core.c $(CORE) wheelset.h ws_internal.h directions.h
+	$(CC) -std=c11 -O1 -g -Wall -Wextra -Werror -ffp-contract=off -fno-math-errno \
+	    -fsanitize=thread -DWS_NO_CLONES -pthread -I. -o $@ tests/test_core.c $(CORE) -lm
 
-.PHONY: test valgrind clean
+tsan: tests/test_core_tsan
+	TSAN_OPTIONS=halt_on_error=1 ./tests/test_core_tsan
+
+clean:
+	rm -f tests/test_core tests/test_core_tsan fuzz/fuzz_core
+
+.PHONY: test valgrind tsan clean
 
 # Every exported symbol of the core carries the ws_ prefix, and the core has
 # no static mutable state (no symbol in .data, .bss or common).

@@ -418,7 +418,9 @@ WS_KERNEL void finish_block(const ws_normalized *q, dir_chunk *w, int j, ws_dire
 }
 
 /* n <= WS_DIR_CHUNK points */
-#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__)
+/* WS_NO_CLONES: one build for the ThreadSanitizer run, whose runtime does
+ * not survive the clones' ifunc resolver */
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(WS_NO_CLONES)
 __attribute__((target_clones("avx2", "default")))
 #endif
 static void directions_chunk(const ws_normalized *q, size_t n, const double *x,

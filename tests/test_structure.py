@@ -82,8 +82,10 @@ def test_rolling_matrix_against_the_exact_flow(rng):
 
 
 def test_status_messages_are_one_table():
-    msgs = {ws._core.status_message(k) for k in range(12)}
-    assert len(msgs) == 11                       # 10 codes, and "unknown status" twice
+    n = ws._core.NSTATUS
+    msgs = {ws._core.status_message(k) for k in range(n)}
+    assert len(msgs) == n and "unknown status" not in msgs   # a sentence for each code
+    assert ws._core.status_message(n) == ws._core.status_message(-1) == "unknown status"
     from wheelset.simulate import failure_reason
 
     assert failure_reason(ws._core.EMAXSTEPS) == ws._core.status_message(ws._core.EMAXSTEPS)

@@ -17,6 +17,9 @@ EMAXSTEPS: int
 EMAXEVENTS: int
 ECYCLE: int
 ESHORT: int
+EINTR: int
+EMAXSAMPLES: int
+NSTATUS: int
 
 # Enums of the core: creep models, modes, event kinds
 CREEP_LINEAR: int

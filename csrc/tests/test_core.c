@@ -434,6 +434,63 @@ static void test_slip_roll_cycle(void)
     ws_trajectory_free(&tr);
 }
 
+/* The interrupt poll: fires on its n-th call (a counter, called from the
+ * calling thread only). */
+static int fire_after(void *ctx)
+{
+    int *left = (int *)ctx;
+    return --*left <= 0;
+}
+
+static void test_interrupt(void)
+{
+    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0};
+    const double z0[4] = {0.5, 0.3, 0.0, 0.96}, te[2] = {0.0, 1e6};
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.max_events = 1000000000;
+    int left = 20;
+    opt.interrupt.poll = fire_after;
+    opt.interrupt.ctx = &left;
+    ws_trajectory tr;
+    CHECK(ws_simulate(&q, z0, 1e6, te, 2, &opt, &tr) == WS_EINTR && tr.status == WS_EINTR,
+          "simulate interrupted");
+    CHECK(left == 0, "the poll stops at its first nonzero answer");
+    ws_trajectory_free(&tr);
+    /* many: every thread stops, the rest are skipped with WS_EINTR */
+    enum { N = 6 };
+    double z0s[4 * N], out[4 * 2 * N];
+    long long nev[N], counts[3 * N];
+    signed char mode[N];
+    int status[N];
+    for (int i = 0; i < N; i++) memcpy(z0s + 4 * i, z0, sizeof z0);
+    left = 50;
+    CHECK(ws_simulate_many(&q, N, z0s, 1e6, te, 2, &opt, 2, out, nev, counts, mode, status) ==
+              WS_EINTR, "simulate_many interrupted");
+    for (int i = 0; i < N; i++) CHECK(status[i] == WS_EINTR, "trajectory %d stopped", i);
+    /* the samples after the stop are NaN */
+    CHECK(isnan(out[4 * 2 * N - 1]), "NaN after the stop");
+    /* the creep integrator */
+    const ws_wheelset p = default_wheelset();
+    ws_creep_trajectory ct;
+    const double s0[4] = {4e-3, 0.0, 0.0, 0.0};
+    left = 5;
+    const ws_interrupt in = {fire_after, &left};
+    CHECK(ws_simulate_creep(&p, WS_CREEP_TANH, s0, 1e6, NULL, 0, 1e-8, 1e-12, 100000000, &in,
+                            &ct) == WS_EINTR, "creep interrupted");
+    ws_creep_trajectory_free(&ct);
+    /* a step to t_end is taken however short: no step-size underflow */
+    opt.interrupt.poll = NULL;
+    CHECK(ws_simulate(&q, z0, 1e-15, NULL, 0, &opt, &tr) == WS_OK && tr.t[tr.n - 1] == 1e-15,
+          "tiny t_end");
+    ws_trajectory_free(&tr);
+    /* the sample cap */
+    opt.max_samples = 100;
+    CHECK(ws_simulate(&q, z0, 1e3, NULL, 0, &opt, &tr) == WS_EMAXSAMPLES && tr.n == 100,
+          "max_samples");
+    ws_trajectory_free(&tr);
+}
+
 int main(void)
 {
     test_params();
@@ -447,6 +504,7 @@ int main(void)
     test_fuzz_regressions();
     test_helpers();
     test_slip_roll_cycle();
+    test_interrupt();
     if (failures) {
         printf("%d failed\n", failures);
         return 1;

@@ -1,0 +1,116 @@
+"""Reference and block leaks of every entry point of the binding, on success
+and on each of its error paths.
+
+Each call is made many times straight into ``wheelset._core`` (no Python
+layer in between that could hide a leak behind its own temporaries); the
+reference counts of the arguments and of ``None`` (not immortal before
+Python 3.12) and ``sys.getallocatedblocks()`` must come back to where they
+were.  A single leaked reference or array a call shows up as hundreds.
+"""
+import gc
+import sys
+
+import numpy as np
+import pytest
+
+import wheelset as ws
+from wheelset import _core
+
+ROUNDS = 300
+Q = np.array(ws.Normalized(1.5, 3.0, 1.5, 1.6, 1.0, 1.0).values())
+P = np.array(ws.Wheelset.default().values())
+Z0 = np.array([0.5, 0.3, 0.0, 0.96])
+S0 = np.array([4e-3, 0.0, 0.0, 0.0])
+TE = np.linspace(0.0, 0.5, 11)
+EX = ws.examples.SLIP_ROLL_EXAMPLE
+# a rolling start next to the example's slip-roll cycle (its first stick point)
+_B = ws.simulate(EX, [0, 0, 0, 1.5 * float(ws.amplitude_limits(EX)[2])], 20.0).events[0]
+B = (float(_B["x"]), float(_B["y"]))
+
+SIM = (1e-8, 1e-10, 1000, 100000, 1e-6)           # rtol, atol, max_events, max_steps, layer
+LINEAR, TANH = _core.CREEP_LINEAR, _core.CREEP_TANH
+
+# (name, call, exception or None): every entry point, then its error paths
+CALLS = [
+    ("simulate", lambda: _core.simulate(Q, Z0, 0.5, None, *SIM, 10**6), None),
+    ("simulate t_eval", lambda: _core.simulate(Q, Z0, 0.5, TE, *SIM, 10**6), None),
+    ("simulate failure", lambda: _core.simulate(Q, Z0, 0.5, TE, 1e-8, 1e-10, 1000, 3, 1e-6,
+                                                10**6), None),
+    ("simulate bad q", lambda: _core.simulate(Q[:5], Z0, 0.5, TE, *SIM, 10**6), ValueError),
+    ("simulate q values", lambda: _core.simulate(-Q, Z0, 0.5, TE, *SIM, 10**6), ValueError),
+    ("simulate 2-D t_eval", lambda: _core.simulate(Q, Z0, 0.5, TE[None], *SIM, 10**6),
+     ValueError),
+    ("simulate bad t_eval", lambda: _core.simulate(Q, Z0, 0.5, TE[::-1], *SIM, 10**6),
+     ValueError),
+    ("simulate_many", lambda: _core.simulate_many(Q, Z0[None].repeat(3, 0), 0.5, TE, *SIM, 2),
+     None),
+    ("simulate_many bad z0s", lambda: _core.simulate_many(Q, Z0, 0.5, TE, *SIM, 2), ValueError),
+    ("simulate_many 2-D t_eval", lambda: _core.simulate_many(Q, Z0[None], 0.5, TE[None], *SIM,
+                                                             2), ValueError),
+    ("simulate_many q values", lambda: _core.simulate_many(-Q, Z0[None], 0.5, TE, *SIM, 2),
+     None),   # a per-trajectory status, not an exception
+    ("simulate_creep", lambda: _core.simulate_creep(P, S0, 0.3, None, TANH, 1e-8, 1e-12, 10**5),
+     None),
+    ("simulate_creep t_eval", lambda: _core.simulate_creep(P, S0, 0.5, TE, LINEAR, 1e-8, 1e-12,
+                                                           10**5), None),
+    ("simulate_creep failure", lambda: _core.simulate_creep(P, S0, 0.5, TE, TANH, 1e-8, 1e-12,
+                                                            2), None),
+    ("simulate_creep bad model", lambda: _core.simulate_creep(P, S0, 0.5, TE, 7, 1e-8, 1e-12,
+                                                              10), ValueError),
+    ("simulate_creep 2-D t_eval", lambda: _core.simulate_creep(P, S0, 0.5, TE[None], TANH,
+                                                               1e-8, 1e-12, 10), ValueError),
+    ("simulate_creep p values", lambda: _core.simulate_creep(-P, S0, 0.5, TE, TANH, 1e-8, 1e-12,
+                                                             10), ValueError),
+    ("creep_flow 0", lambda: _core.creep_flow(P, S0, 0.05, TANH, 1e-8, 1e-12, 10**5, 0), None),
+    ("creep_flow 1", lambda: _core.creep_flow(P, S0, 0.05, TANH, 1e-8, 1e-12, 10**5, 1), None),
+    ("creep_flow 2", lambda: _core.creep_flow(P, S0, 0.05, TANH, 1e-8, 1e-12, 10**5, 2), None),
+    ("creep_flow bad variational", lambda: _core.creep_flow(P, S0, 0.05, TANH, 1e-8, 1e-12,
+                                                            10, 3), ValueError),
+    ("creep_flow bad s0", lambda: _core.creep_flow(P, S0[:3], 0.05, TANH, 1e-8, 1e-12, 10, 0),
+     ValueError),
+    ("slip_variational", lambda: _core.slip_variational(Q, Z0, 0.2, 0.0, 1e-8, 1e-10, 10**5),
+     None),
+    ("slip_variational bad z1", lambda: _core.slip_variational(Q, [0, 0, 0, 0], 0.2, 0.0, 1e-8,
+                                                               1e-10, 10**5), ValueError),
+    ("slip_roll_cycle", lambda: _core.slip_roll_cycle(EX.values(), *B, 2, 20.0, 1e-9, 1e-11, 16,
+                                                      1e-7, 1e-8), None),
+    ("slip_roll_cycle bad n", lambda: _core.slip_roll_cycle(EX.values(), *B, 0, 20.0, 1e-9,
+                                                            1e-11, 16, 1e-7, 1e-8), ValueError),
+    ("check_wheelset", lambda: _core.check_wheelset(P), None),
+    ("check_wheelset bad", lambda: _core.check_wheelset(-P), None),
+    ("check_wheelset short", lambda: _core.check_wheelset(P[:3]), ValueError),
+    ("check_normalized", lambda: _core.check_normalized(Q), None),
+    ("check_normalized not a sequence", lambda: _core.check_normalized(3.0), TypeError),
+    ("status_message", lambda: _core.status_message(5), None),
+    ("ufunc", lambda: _core.limit_directions(Q, Z0, Z0), None),
+    ("ufunc bad shape", lambda: _core.slipping_rhs(Q, Z0[:3]), ValueError),
+]
+
+ARGS = (Q, P, Z0, S0, TE)
+
+
+def _state():
+    gc.collect()
+    return ([sys.getrefcount(a) for a in ARGS], sys.getrefcount(None),
+            sys.getallocatedblocks())
+
+
+@pytest.mark.parametrize("name,call,exc", CALLS, ids=[c[0] for c in CALLS])
+def test_no_reference_or_block_leaks(name, call, exc):
+    def once():
+        if exc is None:
+            call()
+        else:
+            with pytest.raises(exc):
+                call()
+
+    for _ in range(20):   # warm up caches (type objects, interned strings)
+        once()
+    refs0, none0, blocks0 = _state()
+    for _ in range(ROUNDS):
+        once()
+    refs1, none1, blocks1 = _state()
+    assert refs1 == refs0, f"{name}: argument references {refs0} -> {refs1}"
+    if sys.version_info < (3, 12):   # None is immortal from 3.12 on
+        assert abs(none1 - none0) < ROUNDS // 3, f"{name}: None {none0} -> {none1}"
+    assert blocks1 - blocks0 < ROUNDS // 3, f"{name}: blocks {blocks0} -> {blocks1}"
