@@ -137,7 +137,12 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
         workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
         chunksize = n if executor is None else max(1, math.ceil(n / (4 * workers)))
     chunksize = _args.positive_int(chunksize, "chunksize")
-    chunks = [points[i:i + chunksize] for i in range(0, n, chunksize)]
+    # chunk k holds the points k, k + m, k + 2m, ... (m chunks): neighbouring
+    # points cost alike (a speed axis: slipping grows with v), so interleaved
+    # chunks cost alike too and no worker is left with the dearest ones
+    m = max(1, math.ceil(n / chunksize))
+    index = [list(range(k, n, m)) for k in range(m)]
+    chunks = [[points[i] for i in idx] for idx in index]
     bar = _progress_bar(n, progress, "sweep")
     results: list = [None] * len(chunks)
     try:
@@ -157,7 +162,10 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
     finally:
         if bar is not None:
             bar.close()
-    triples = [r for chunk in results for r in chunk]
+    triples: list = [None] * n
+    for idx, chunk in zip(index, results):
+        for i, r in zip(idx, chunk):
+            triples[i] = r
     status = np.array([s for s, _, _ in triples], dtype=np.int32).reshape(shape)
     errors = np.array([e for _, e, _ in triples], dtype=object).reshape(shape)
     records = [None if r is None else _as_record(r) for _, _, r in triples]
@@ -220,7 +228,8 @@ def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end:
 def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
                 model: str = "coulomb", executor: Optional[Executor] = None,
                 progress: bool = True, samples: int = 401,
-                max_steps: Optional[int] = None, raise_errors: bool = False) -> Any:
+                max_steps: Optional[int] = None, raise_errors: bool = False,
+                chunksize: Optional[int] = None) -> Any:
     """Where the wheelset ends up from a rolling start, over ``(v, amplitude)``.
 
     For each speed ``v`` [m/s] (one task, run by ``executor``) and each
@@ -239,7 +248,8 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     the wheelset's fields are attributes.  ``max_steps`` is passed to the
     simulators (default: theirs).  A speed whose task fails as a whole is
     NaN, with ``point_status`` and ``point_error`` over ``v`` saying why
-    (see :func:`sweep`; ``raise_errors=True`` raises instead).
+    (see :func:`sweep`; ``raise_errors=True`` raises instead).  ``chunksize``:
+    speeds per task (default: about four tasks per worker, see :func:`sweep`).
     """
     _args.wheelset(p)
     model = _args.creep_model(model, ("coulomb", "tanh", "linear"))
@@ -254,7 +264,7 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
 
     task = functools.partial(_outcome_at_speed, p, amplitudes=tuple(a), t_end=float(t_end),
                              model=model, samples=samples, options=options)
-    raw = sweep(task, {"v": v}, executor=executor, progress=progress, chunksize=1,
+    raw = sweep(task, {"v": v}, executor=executor, progress=progress, chunksize=chunksize,
                 raise_errors=raise_errors)
     per_speed = {"point_status", "point_error"}
     data = {k: (("v", "amplitude"), raw[k].values) for k in raw.data_vars if k not in per_speed}
