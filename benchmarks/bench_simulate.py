@@ -7,7 +7,11 @@ Peers, on the same starts over 15 time units in three regimes and a CROSS case:
      MODEL.md 6) with the same method and tolerances as wheelset (RK45, i.e.
      Dormand-Prince 5(4), rtol 1e-10) and arrivals extrapolated from u = 1e-7
      of the velocity scale, which makes it about as accurate as wheelset;
-  3. simulate_many on 1 and 2 threads.
+  3. the strongest Python peer: the same event loop with DOP853 at rtol 1e-12
+     (slaved departure, extrapolation from 1e-7), as accurate as wheelset;
+  4. simulate_many on 1 and 2 threads.
+Steps and right-hand-side evaluations are printed beside the times (wheelset's
+Dormand-Prince 5(4) evaluates its field 6 times a step, FSAL).
 Accuracy of each is measured against a converged reference (the event loop
 with DOP853 at rtol 1e-13, extrapolating from 1e-8).  Prints times per
 trajectory, errors and ratios.
@@ -49,10 +53,11 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
-    rows = []
+    rows, counts = [], []
     print(f"{'case':<10} {'wheelset':>10} {'Radau tanh':>11} {'ratio':>7} "
-          f"{'RK45 loop':>10} {'ratio':>7}   max errors vs converged: final state "
-          f"wheelset / Radau tanh / RK45 loop; event times wheelset / RK45 loop")
+          f"{'RK45 loop':>10} {'ratio':>7} {'DOP853 loop':>12} {'ratio':>7}   max errors vs "
+          f"converged: final state wheelset / Radau tanh / RK45 / DOP853; event times "
+          f"wheelset / RK45 / DOP853")
     for name, qt, z0 in CASES:
         q = ws.Normalized(*qt)
         if z0[3] is None:
@@ -66,21 +71,36 @@ def main() -> None:
         t_loop, (ev_loop, z_loop) = timed(
             lambda: reference_sim.simulate(qt, z0, T, method="RK45", rtol=1e-10, atol=1e-12,
                                            eps=1e-7), 1)
+        st853: dict = {}
+        t_853, (ev_853, z_853) = timed(
+            lambda: reference_sim.simulate(qt, z0, T, method="DOP853", rtol=1e-12, atol=1e-14,
+                                           eps=1e-7, stats=st853), 1)
         e_ws = np.max(np.abs(tr.z[-1] - z_ref))
         e_radau = np.max(np.abs(sol.y[:, -1] - z_ref))
         e_loop = np.max(np.abs(z_loop - z_ref))
+        e_853 = np.max(np.abs(z_853 - z_ref))
+        t_8 = np.array([e[0] for e in ev_853])
+        ev_8 = np.max(np.abs(t_8 - t_ref)) if len(t_8) == len(t_ref) else np.inf
         ev_ws = np.max(np.abs(tr.events["t"] - t_ref)) if len(t_ref) == len(tr.events) else np.inf
         t_l = np.array([e[0] for e in ev_loop])
         ev_l = np.max(np.abs(t_l - t_ref)) if len(t_l) == len(t_ref) else np.inf
-        rows.append((t_radau / t_ws, t_loop / t_ws))
+        rows.append((t_radau / t_ws, t_loop / t_ws, t_853 / t_ws))
+        counts.append((name, tr.steps, 6 * tr.steps, sol.t.size - 1, sol.nfev, st853["steps"],
+                       st853["nfev"]))
         print(f"{name:<10} {t_ws * 1e3:8.2f}ms {t_radau:10.2f}s {t_radau / t_ws:7.0f} "
-              f"{t_loop:9.2f}s {t_loop / t_ws:7.0f}   {e_ws:.1e} / {e_radau:.1e} / {e_loop:.1e};"
-              f" {ev_ws:.1e} / {ev_l:.1e}")
+              f"{t_loop:9.2f}s {t_loop / t_ws:7.0f} {t_853:11.2f}s {t_853 / t_ws:7.0f}   "
+              f"{e_ws:.1e} / {e_radau:.1e} / {e_loop:.1e} / {e_853:.1e};"
+              f" {ev_ws:.1e} / {ev_l:.1e} / {ev_8:.1e}")
     r = np.array(rows)
+    print(f"\n{'case':<10} {'wheelset steps':>15} {'f-evals':>9} {'Radau steps':>12} "
+          f"{'f-evals':>9} {'DOP853 steps':>13} {'f-evals':>9}")
+    for name, s_ws, f_ws, s_r, f_r, s_8, f_8 in counts:
+        print(f"{name:<10} {s_ws:15d} {f_ws:9d} {s_r:12d} {f_r:9d} {s_8:13d} {f_8:9d}")
     print(f"\nspeed ratio vs Radau on tanh (width 1e-4): min {r[:, 0].min():.0f}x "
-          f"(target >= 100x)")
-    print(f"speed ratio vs Python event loop (RK45):   min {r[:, 1].min():.0f}x "
-          f"(target >= 1000x)")
+          f"(target >= 300x)")
+    print(f"speed ratio vs Python event loop (RK45):   min {r[:, 1].min():.0f}x")
+    print(f"speed ratio vs Python event loop (DOP853, rtol 1e-12): min {r[:, 2].min():.0f}x "
+          f"(target >= 1500x)")
 
     # threads: many starts of the regime-2 case
     qt = CASES[1][1]

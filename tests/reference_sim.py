@@ -104,12 +104,14 @@ def depart(qt, x, y, quadratic, eps):
 
 
 def simulate(qt, z0, t_end, max_events=1000, method="DOP853", rtol=None, atol=None,
-             eps=None):
+             eps=None, stats=None):
     """Events [(t, kind, x, y)] (kinds 1 STICK, 2 SLIP, 3 CROSS) and the final z.
 
     method, rtol, atol (relative to the velocity scale) and eps: the SciPy
     integrator and its tolerances, and the level below which arrivals are
-    extrapolated (defaults: DOP853, RTOL, ATOL, EPS)."""
+    extrapolated (defaults: DOP853, RTOL, ATOL, EPS).  stats: a dict that
+    receives the integrator's steps ("steps") and right-hand-side
+    evaluations ("nfev"), summed over the slipping phases."""
     om, lam, eta, ax, ay, ka = qt
     scale = ka / max(om, ax, ay)
     eps = (EPS if eps is None else eps) * scale
@@ -145,6 +147,9 @@ def simulate(qt, z0, t_end, max_events=1000, method="DOP853", rtol=None, atol=No
             low.terminal, low.direction = True, -1
             sol = solve_ivp(rhs, (t, t_end), z, method=method, rtol=rtol, atol=atol * scale,
                             events=low)
+            if stats is not None:
+                stats["steps"] = stats.get("steps", 0) + sol.t.size - 1
+                stats["nfev"] = stats.get("nfev", 0) + sol.nfev
             if sol.status == 0:
                 return events, sol.y[:, -1]
             t = sol.t_events[0][0]
