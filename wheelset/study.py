@@ -27,7 +27,7 @@ from . import _args
 from .analysis import amplitude_limits, rolling_level
 from .fields import to_normalized_state, to_physical_state
 from .params import Wheelset
-from .simulate import SimulationError, simulate_creep, simulate_many
+from .simulate import EventKind, SimulationError, simulate_creep, simulate_many
 
 
 def _axes(axes: Mapping[str, Any]) -> tuple[list[str], list[np.ndarray]]:
@@ -198,7 +198,8 @@ def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end:
         b = simulate_many(q, z0s, float(t_end), t_eval=te, threads=1, **options)
         z = b.z
         mode = b.final_mode.astype(np.int8)
-        slip_events = b.event_counts[:, 1].astype(np.int64)
+        # event_counts' columns are STICK, SLIP, CROSS
+        slip_events = b.event_counts[:, EventKind.SLIP - EventKind.STICK].astype(np.int64)
         status = b.status.astype(np.int32)
     else:
         # rolling at rest on Sigma: z = (0, 0, 0, A) in physical units
