@@ -9,7 +9,6 @@ import multiprocessing
 import pickle
 import subprocess
 import sys
-import textwrap
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
