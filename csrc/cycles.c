@@ -19,6 +19,7 @@
  * The layers below eps_dep and eps_arr contribute O(eps).
  */
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -90,7 +91,9 @@ int ws_slip_roll_cycle(const ws_normalized *q, double x0, double y0, size_t n_st
         !isfinite(horizon) || !(eps_dep > 0.0) || !(eps_arr > 0.0))
         return WS_EARG;
     ws__probe probe = {ws_layer_width(q, horizon, eps_dep), 0, 0, NULL, NULL, NULL, 0, 0};
-    /* one departure per SLIP event; the simulation stops at max_events */
+    /* one departure per SLIP event; the simulation stops at max_events (a cap
+     * beyond what could be allocated is refused, not wrapped) */
+    if (opt->max_events >= SIZE_MAX / (4 * sizeof(double))) return WS_ENOMEM;
     probe.cap = opt->max_events + 1;
     probe.t = malloc(probe.cap * sizeof(double));
     probe.z = malloc(4 * probe.cap * sizeof(double));

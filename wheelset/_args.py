@@ -18,6 +18,7 @@ import numpy as np
 
 from . import _core
 from .params import Normalized, Wheelset
+from .params import real_number as real
 
 #: Creep-model name -> the C core's enum (``ws_creep_model``); the one table.
 CREEP_MODELS = {"linear": _core.CREEP_LINEAR, "tanh": _core.CREEP_TANH,
@@ -69,19 +70,6 @@ def positive_int(value: Any, name: str, maximum: int = MAX_COUNT) -> int:
     if value > maximum:
         raise ValueError(f"{name} must be at most {maximum}, got {value}")
     return int(value)
-
-
-def real(value: Any, name: str) -> float:
-    """A real number as a float: a TypeError for what is not one (bools, long
-    double, complex), a ValueError naming it where float would overflow."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
-    if isinstance(value, np.floating) and value.dtype.itemsize > 8:
-        raise TypeError(f"{name} must be a float64 or narrower, got {type(value).__name__}")
-    try:
-        return float(value)
-    except OverflowError:
-        raise ValueError(f"{name} must be finite, got a number too large for float64") from None
 
 
 def positive_float(value: Any, name: str) -> float:

@@ -10,22 +10,26 @@ import numpy as np
 from . import _core
 
 
+def real_number(value: Any, name: str) -> float:
+    """A real number as a float: a TypeError naming ``name`` for what is not
+    one (bools, complex, long double, which would be rounded silently), a
+    ValueError where float would overflow.  (The one coercion of a scalar;
+    :mod:`wheelset._args` uses it too.)"""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real) or (
+            isinstance(value, np.floating) and value.dtype.itemsize > 8):
+        raise TypeError(f"{name} must be a real number (float64 or narrower), "
+                        f"got {type(value).__name__}")
+    try:
+        return float(value)
+    except OverflowError:
+        raise ValueError(f"{name} must be finite, got a number too large for float64") from None
+
+
 def _coerce_fields(obj: Any) -> None:
     """Turn every field into a float, refusing what is not a real number."""
     cls = type(obj).__name__
     for f in fields(obj):
-        value = getattr(obj, f.name)
-        if isinstance(value, bool) or not isinstance(value, numbers.Real) or (
-                isinstance(value, np.floating) and value.dtype.itemsize > 8):
-            raise TypeError(
-                f"{cls}.{f.name} must be a real number (float64 or narrower), "
-                f"got {type(value).__name__}"
-            )
-        try:
-            object.__setattr__(obj, f.name, float(value))
-        except OverflowError:
-            raise ValueError(f"{cls}.{f.name} must be finite, got a number too large for "
-                             "float64") from None
+        object.__setattr__(obj, f.name, real_number(getattr(obj, f.name), f"{cls}.{f.name}"))
 
 
 @dataclass(frozen=True)
