@@ -3,7 +3,7 @@ import numpy
 from setuptools import Extension, setup
 
 CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c",
-                "directions_simd.c", "rk.c", "coulomb.c",
+                "directions_simd.c", "rk.c", "radau.c", "coulomb.c",
                 "cycles.c", "batch.c", "creep.c"]
 BINDING_SOURCES = ["py/module.c", "py/module_ufuncs.c", "py/module_solvers.c"]
 

@@ -33,6 +33,21 @@
 
 #define WS_TWO_PI 6.28318530717958647692
 #define WS_ROLL_SAMPLES 1000000.0
+/* The band next to Sigma in which Radau steps are taken: from the layer
+ * width to WS_BAND_TOP of the velocity scale (measured best between 0.02
+ * and 0.05), and above it wherever h |lambda| of the Dormand-Prince steps
+ * exceeds WS_TO_BAND (their stability bound on the negative real axis is
+ * about 3.3); back to Dormand-Prince above twice the top once h |lambda| of
+ * the Radau steps is below WS_TO_DOPRI. */
+#define WS_BAND_TOP 0.05
+#define WS_TO_BAND 2.5
+#define WS_TO_DOPRI 1.0
+/* the most u may change by (as a factor) within one Radau step */
+#define WS_BAND_RATIO 4.0
+/* the Radau error estimate is of order 3 for a method of order 5, so its
+ * tolerance is rtol^WS_BAND_EXP (Hairer & Wanner's RADAU5 uses
+ * 0.1 rtol^(2/3); that was measured to cost 1e-9 in event times here) */
+#define WS_BAND_EXP 0.9
 
 void ws_sim_options_default(ws_sim_options *opt)
 {
@@ -42,6 +57,7 @@ void ws_sim_options_default(ws_sim_options *opt)
     opt->max_steps = 10000000;
     opt->layer = 1e-6;
     opt->max_samples = 10000000;
+    opt->band = 1;
     opt->interrupt.poll = NULL;
     opt->interrupt.ctx = NULL;
 }
@@ -209,7 +225,7 @@ static void layer_to_z(const layer_ctx *lc, const double *v, double z[4])
 
 /* ---- the simulation ---------------------------------------------------- */
 
-typedef enum { PH_FULL, PH_LAYER, PH_ROLL, PH_DONE } phase;
+typedef enum { PH_FULL, PH_LAYER, PH_ROLL, PH_DONE, PH_BAND } phase;
 
 typedef struct {
     const ws_normalized *q;
@@ -219,6 +235,9 @@ typedef struct {
     size_t n_eval, next_eval;   /* t_eval[next_eval] is the next to emit */
     double t_end;
     double width;               /* the layer width in u */
+    int banded;                 /* Radau steps where the field is stiff */
+    double band_top;            /* Radau steps below this u (and above the width) */
+    double band_rtol, band_atol;   /* the tolerances of the Radau error estimate */
     ws__probe *probe;           /* departures' level crossings, or NULL */
 } sim;
 
@@ -280,23 +299,33 @@ static void eval_lin(const void *src, double t, double z[4])
     for (int i = 0; i < 4; i++) z[i] = ls->z0[i] + (t - ls->t0) * ls->dz[i];
 }
 
-/* The level function on the dense output of a step: u - level. */
-static double level_gap(const ws__rk_step *st, int is_layer, double t, double level)
+/* What a level is measured on, in the dense output of a step: u of the FULL
+ * state z, of the LAYER state (u, x, y), of the blown-up state
+ * (log u, phi, x, y, tau), or the blown-up state's elapsed time tau. */
+enum { GAP_FULL = 0, GAP_LAYER = 1, GAP_BLOW = 2, GAP_TAU = 3 };
+
+/* The level function on the dense output of a step: (u or tau) - level. */
+static double level_gap(const ws__rk_step *st, int kind, double t, double level)
 {
     double y[WS_RK_NMAX];
     ws__dopri5_dense(st, t, y);
-    return (is_layer ? y[0] : ws__norm2(y[0], y[1])) - level;
+    switch (kind) {
+    case GAP_FULL: return ws__norm2(y[0], y[1]) - level;
+    case GAP_LAYER: return y[0] - level;
+    case GAP_BLOW: return exp(y[0]) - level;
+    default: return y[4] - level;
+    }
 }
 
 /* A root of level_gap in [ta, tb], where it changes sign (Illinois). */
-static double locate(const ws__rk_step *st, int is_layer, double level, double ta,
+static double locate(const ws__rk_step *st, int kind, double level, double ta,
                      double ga, double tb, double gb)
 {
     int side = 0;
     for (int it = 0; it < 200; it++) {
         const double tm = (ga * tb - gb * ta) / (ga - gb);
         if (!(tm > ta && tm < tb)) break;
-        const double gm = level_gap(st, is_layer, tm, level);
+        const double gm = level_gap(st, kind, tm, level);
         if (gm == 0.0) return tm;
         if ((gm > 0.0) == (ga > 0.0)) {
             ta = tm;
@@ -312,21 +341,21 @@ static double locate(const ws__rk_step *st, int is_layer, double level, double t
         if (tb - ta <= 4.0 * DBL_EPSILON * fmax(fabs(ta), fabs(tb))) break;
     }
     /* the end at or past the crossing */
-    return (gb <= 0.0) == (level_gap(st, is_layer, tb, level) <= 0.0) ? tb : ta;
+    return (gb <= 0.0) == (level_gap(st, kind, tb, level) <= 0.0) ? tb : ta;
 }
 
 /* The first time in the step at which u crosses `level` in direction
  * `down` (checking the end and three interior points of the dense output),
  * or a value > the step end if none. */
-static double first_crossing(const ws__rk_step *st, int is_layer, double level, int down)
+static double first_crossing(const ws__rk_step *st, int kind, double level, int down)
 {
     const double ts[4] = {st->t + 0.25 * st->h, st->t + 0.5 * st->h, st->t + 0.75 * st->h,
                           st->t + st->h};
-    double ta = st->t, ga = level_gap(st, is_layer, ta, level);
+    double ta = st->t, ga = level_gap(st, kind, ta, level);
     for (int i = 0; i < 4; i++) {
-        const double g = level_gap(st, is_layer, ts[i], level);
+        const double g = level_gap(st, kind, ts[i], level);
         const int crossed = down ? (ga > 0.0 && g <= 0.0) : (ga < 0.0 && g >= 0.0);
-        if (crossed) return locate(st, is_layer, level, ta, ga, ts[i], g);
+        if (crossed) return locate(st, kind, level, ta, ga, ts[i], g);
         ta = ts[i];
         ga = g;
     }
@@ -343,17 +372,24 @@ static void probe_arm(sim *S, long event)
 }
 
 /* The first time in [st->t, tb] at which u passes the probe's level upwards
- * in an armed departure: record the state there (on the dense output). */
-static void probe_step(sim *S, const ws__rk_step *st, int is_layer, eval_fn ev,
-                       const void *src, double tb)
+ * in an armed departure: record the state there (on the dense output).  A
+ * blown-up step (kind GAP_BLOW) runs in s; its real time is t0 + tau(s). */
+static void probe_step(sim *S, const ws__rk_step *st, int kind, eval_fn ev,
+                       const void *src, double tb, double t0)
 {
     ws__probe *P = S->probe;
     if (!P || !P->armed) return;
-    const double tp = first_crossing(st, is_layer, P->level, 0);
+    const double tp = first_crossing(st, kind, P->level, 0);
     if (!(tp <= tb)) return;
     if (P->n < P->cap) {
-        P->t[P->n] = tp;
-        ev(src, tp, P->z + 4 * P->n);
+        double t_real = tp;
+        if (kind == GAP_BLOW) {
+            double v[WS_RK_NMAX];
+            ws__dopri5_dense(st, tp, v);
+            t_real = t0 + v[4];
+        }
+        P->t[P->n] = t_real;
+        ev(src, t_real, P->z + 4 * P->n);
         P->event[P->n] = P->armed_event;
         P->n++;
     }
@@ -375,11 +411,22 @@ typedef struct {
     double t;
     double y[WS_RK_NMAX];   /* the state at the phase's end */
     int event;              /* 0, or the WS_EVENT_* that ends the phase */
+    double h;               /* the step size to go on with (PH_BAND, PH_FULL) */
 } phase_end;
+
+/* The stiff eigenvalue of eq (6) at z, in modulus: the friction term's
+ * Jacobian -(kappa/u) diag(eta, 1) (I - e e^T), e = (c, s), has the
+ * eigenvalues 0 and -(kappa/u) (eta s^2 + c^2). */
+static double friction_rate(const ws_normalized *q, const double *z)
+{
+    const double u = ws__norm2(z[0], z[1]);
+    const double c = z[0] / u, s = z[1] / u;
+    return q->kappa * (q->eta * s * s + c * c) / u;
+}
 
 static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
                          layer_ctx *lc, double enter_level, int departing,
-                         phase_end *pe)
+                         double h0, phase_end *pe)
 {
     const ws_sim_options *opt = S->opt;
     const int n = is_layer ? 3 : 4;
@@ -395,7 +442,10 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
         if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
         return fail(S, WS_EDOMAIN, t, zf);
     }
-    double h = ws__rk_initial_h(f, ctx, n, t, y, k1, opt->rtol, opt->atol, S->t_end - t);
+    double h = (h0 > 0.0) ? h0
+                          : ws__rk_initial_h(f, ctx, n, t, y, k1, opt->rtol, opt->atol, S->t_end - t);
+    /* hand over to the Radau band where the step is held by stability */
+    const int band_ok = !is_layer && S->banded && ws__norm2(y[0], y[1]) >= S->width;
     int seen_positive = !departing;   /* u > 0 seen at a step end in this phase */
     for (;;) {
         if (t >= S->t_end) {
@@ -455,7 +505,7 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
         const full_src fs = {&st};
         const void *src = is_layer ? (const void *)&ls : (const void *)&fs;
         eval_fn ev = is_layer ? eval_layer : eval_full;
-        probe_step(S, &st, is_layer, ev, src, te <= t + h ? te : t + h);
+        probe_step(S, &st, is_layer, ev, src, te <= t + h ? te : t + h, 0.0);
         if (te <= t + h) {
             int e = emit(S, ev, src, t, te, WS_MODE_SLIP);
             if (e) return fail(S, e, te, NULL);
@@ -486,6 +536,223 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             if (y[0] > 0.0) seen_positive = 1;
         }
         h = ws__rk_next_h(h, err);
+        if (band_ok && t < S->t_end && ws__norm2(y[0], y[1]) >= S->width &&
+            (ws__norm2(y[0], y[1]) < S->band_top || h * friction_rate(S->q, y) > WS_TO_BAND)) {
+            pe->next = PH_BAND;
+            pe->t = t;
+            memcpy(pe->y, y, 4 * sizeof(double));
+            pe->event = 0;
+            pe->h = h;
+            return WS_OK;
+        }
+    }
+}
+
+/* ---- the stiff band next to Sigma --------------------------------------- */
+
+/* The Jacobian of eq (6) at z (u > 0), row-major; the friction term's
+ * d(u/|u|)/du = (I - u u^T / |u|^2) / |u| is what makes it stiff near Sigma. */
+static int slip_jacobian(const ws__slip_coef *cf, const double *z, double jac[16])
+{
+    const double r = ws__norm2(z[0], z[1]);
+    if (!(r > 0.0) || !isfinite(r)) return 1;
+    const double c = z[0] / r, s = z[1] / r, k = cf->k, ek = cf->ek;
+    const double wl = cf->wl, lw = cf->lw;
+    const double j[16] = {
+        -ek * s * s / r, wl + ek * c * s / r, cf->ax, 0.0,
+        -lw + k * c * s / r, -k * c * c / r, 0.0, cf->ay,
+        1.0, 0.0, 0.0, -wl,
+        0.0, 1.0, lw, 0.0};
+    memcpy(jac, j, sizeof j);
+    return 0;
+}
+
+/* One accepted Radau step of the band, with what is needed to step again
+ * from its start to a time inside it. */
+typedef struct {
+    sim *S;
+    const ws__radau_step *st;
+    void *ctx;
+    const double *f0, *J;   /* the field and its Jacobian at the step's start */
+} band_src;
+
+/* A Radau step from the start of bs's step to time t_b (<= its end). */
+static int band_restep(const band_src *bs, double tb, double z[4])
+{
+    const ws__radau_step *st = bs->st;
+    if (tb >= st->t + st->h) {
+        memcpy(z, st->y1, 4 * sizeof(double));
+        return WS_OK;
+    }
+    ws__radau_step tr;
+    double err;
+    size_t nfev = 0;
+    bs->S->tr->steps++;
+    if (tb > st->t &&
+        ws__radau_try(full_rhs, bs->ctx, 4, st->t, st->y0, bs->f0, bs->J, st, tb - st->t,
+                      bs->S->band_rtol, bs->S->band_atol, &tr, &err, &nfev) == WS_OK) {
+        memcpy(z, tr.y1, 4 * sizeof(double));
+        return WS_OK;
+    }
+    ws__radau_dense(st, tb, z);   /* cubic; only if the shorter step fails */
+    return WS__ECONV;
+}
+
+static void eval_band(const void *src, double t, double z[4])
+{
+    (void)band_restep((const band_src *)src, t, z);
+}
+
+/* The first time in the step at which u crosses `level` upwards on the
+ * collocation polynomial (four points checked), then made exact by Newton's
+ * method on the length of a step from the step's start; or INFINITY. */
+static double band_crossing(const band_src *bs, double level, double z[4])
+{
+    const ws__radau_step *st = bs->st;
+    double v[WS_RADAU_NMAX];
+    double ta = st->t, ga = ws__norm2(st->y0[0], st->y0[1]) - level;
+    for (int k = 1; k <= 4; k++) {
+        const double tb = st->t + 0.25 * k * st->h;
+        ws__radau_dense(st, tb, v);
+        const double gb = (k == 4 ? ws__norm2(st->y1[0], st->y1[1]) : ws__norm2(v[0], v[1])) - level;
+        if (ga < 0.0 && gb >= 0.0) {
+            double tm = ta + (tb - ta) * ga / (ga - gb);
+            for (int it = 0; it < 8; it++) {
+                double d[4];
+                (void)band_restep(bs, tm, z);
+                const double u = ws__norm2(z[0], z[1]);
+                if (full_rhs(tm, z, d, bs->ctx) || !(u > 0.0)) break;
+                const double udot = (z[0] * d[0] + z[1] * d[1]) / u;
+                if (!(udot > 0.0)) break;
+                const double dt = (level - u) / udot;
+                tm += dt;
+                if (!(tm > st->t && tm <= st->t + st->h)) break;
+                if (fabs(dt) <= 4.0 * DBL_EPSILON * fabs(tm)) break;
+            }
+            (void)band_restep(bs, tm, z);
+            return tm;
+        }
+        ta = tb;
+        ga = gb;
+    }
+    return INFINITY;
+}
+
+/* Slipping in the band next to Sigma from (t, z), 0 < |u| < up_level, by
+ * Radau IIA steps (L-stable: the angular time scale u/kappa, which holds an
+ * explicit method to steps of that size, does not limit them), until u at
+ * a step's end is below down_level (next PH_LAYER, as the FULL phase ends
+ * there) or above up_level (next PH_FULL), or t reaches t_end.  The band
+ * holds no event of the model, so phases change at step ends; the samples
+ * of t_eval and the probe's level are landed on by steps from a step's
+ * start. */
+static int run_band_phase(sim *S, double t, const double z0[4], double down_level,
+                          double h0, phase_end *pe)
+{
+    const ws_sim_options *opt = S->opt;
+    const int n = 4;
+    ws__slip_coef sc = ws__make_slip_coef(S->q);
+    void *ctx = (void *)&sc;
+    double z[4], f0[4], J[16], err;
+    memcpy(z, z0, sizeof z);
+    size_t nfev = 0;
+    ws__radau_step st, prev;
+    int have_prev = 0;
+    if (full_rhs(t, z, f0, ctx) || slip_jacobian(&sc, z, J)) return fail(S, WS_EDOMAIN, t, z0);
+    double h = (h0 > 0.0) ? h0
+                          : ws__rk_initial_h(full_rhs, ctx, n, t, z, f0, opt->rtol, opt->atol,
+                                             S->t_end - t);
+    for (;;) {
+        if (t >= S->t_end) {
+            pe->next = PH_DONE;
+            pe->t = t;
+            memcpy(pe->y, z, sizeof z);
+            pe->event = 0;
+            return WS_OK;
+        }
+        if (h > S->t_end - t) h = S->t_end - t;
+        /* relative to t alone: the ratio rule below may ask for steps far
+         * below 1e-16 at t ~ 0 when t_end itself is that short */
+        if (h < S->t_end - t && !(h > 16.0 * DBL_EPSILON * fabs(t) && h > 0.0))
+            return fail(S, WS_ESTEP, t, z);
+        if (++S->tr->steps > opt->max_steps) return fail(S, WS_EMAXSTEPS, t, z);
+        if (ws__interrupted(&opt->interrupt, S->tr->steps, 255)) return fail(S, WS_EINTR, t, z);
+        const int rc = ws__radau_try(full_rhs, ctx, n, t, z, f0, J, have_prev ? &prev : NULL, h,
+                                     S->band_rtol, S->band_atol, &st, &err, &nfev);
+        if (rc != WS_OK || err > 1.0) {
+            h = (rc != WS_OK) ? 0.5 * h : ws__radau_next_h(h, err);
+            continue;
+        }
+        /* the error estimate is filtered through the Jacobian at the step's
+         * start; where u, and with it the stiffness kappa/u, changes by a
+         * large factor within the step it can no longer be trusted */
+        {
+            const double ratio = ws__norm2(st.y1[0], st.y1[1]) / ws__norm2(z[0], z[1]);
+            if (!(ratio <= WS_BAND_RATIO && ratio >= 1.0 / WS_BAND_RATIO)) {
+                h *= 0.5;
+                continue;
+            }
+        }
+        const band_src bs = {S, &st, ctx, f0, J};
+        const double tb = (h >= S->t_end - t) ? S->t_end : t + h;
+        if (S->probe && S->probe->armed && S->probe->n < S->probe->cap) {
+            ws__probe *P = S->probe;
+            double zp[4];
+            const double tp = band_crossing(&bs, P->level, zp);
+            if (tp <= tb) {
+                P->t[P->n] = tp;
+                memcpy(P->z + 4 * P->n, zp, sizeof zp);
+                P->event[P->n] = P->armed_event;
+                P->n++;
+                P->armed = 0;
+            }
+        }
+        int e = emit(S, eval_band, &bs, t, tb, WS_MODE_SLIP);
+        if (e) return fail(S, e, tb, NULL);
+        t = tb;
+        memcpy(z, st.y1, sizeof z);
+        prev = st;
+        have_prev = 1;
+        const double u = ws__norm2(z[0], z[1]);
+        h = ws__radau_next_h(h, err);
+        if (t < S->t_end && (u < down_level || (u > 2.0 * S->band_top &&
+                                                h * friction_rate(S->q, z) < WS_TO_DOPRI))) {
+            memcpy(pe->y, z, sizeof z);
+            pe->t = t;
+            pe->next = (u < down_level) ? PH_LAYER : PH_FULL;
+            pe->event = 0;
+            pe->h = h;
+            return WS_OK;
+        }
+        if (full_rhs(t, z, f0, ctx) || slip_jacobian(&sc, z, J)) return fail(S, WS_EDOMAIN, t, z);
+    }
+}
+
+/* Slipping (the FULL phase of the main loop) from (t, z): eq (6) in z by
+ * Dormand-Prince steps above the blow level and below the layer width, by
+ * Radau steps in the band between them, until u falls to enter_level
+ * (next PH_LAYER) or t reaches t_end. */
+static int run_slip_phase(sim *S, double t, const double *y0, layer_ctx *lc,
+                          double enter_level, int stiff, phase_end *pe)
+{
+    double z[4], h = 0.0;
+    memcpy(z, y0, sizeof z);
+    for (;;) {
+        const double u = ws__norm2(z[0], z[1]);
+        int rc;
+        if (S->banded && (stiff || (u < S->band_top)) && u >= S->width) {
+            rc = run_band_phase(S, t, z, fmax(enter_level, S->width), h, pe);
+            if (rc != WS_OK || pe->next == PH_DONE) return rc;
+            if (pe->next == PH_LAYER && ws__norm2(pe->y[0], pe->y[1]) <= enter_level) return rc;
+            stiff = 0;
+        } else {
+            rc = run_ode_phase(S, 0, t, z, lc, enter_level, 0, h, pe);
+            if (rc != WS_OK || pe->next != PH_BAND) return rc;
+            stiff = 1;
+        }
+        t = pe->t;
+        h = pe->h;
+        memcpy(z, pe->y, sizeof z);
     }
 }
 
@@ -546,17 +813,20 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
                 return tr->status = WS_EARG;
         }
     }
-    sim S = {q, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0, probe};
+    sim S = {q, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0, opt->band != 0, 0.0, 0.0, 0.0, probe};
     /* the layer's velocity scale kappa / rate; the rate is at least 1/t_end
      * so that degenerate parameters (all frequencies ~ 0) keep it sane */
     S.width = ws_layer_width(q, t_end, opt->layer);
+    S.band_rtol = pow(opt->rtol, WS_BAND_EXP);
+    S.band_atol = S.band_rtol * (opt->atol / opt->rtol);
+    S.band_top = ws_layer_width(q, t_end, WS_BAND_TOP);
 
     double t = 0.0, x = z0[2], y = z0[3];
     const double u0 = ws__norm2(z0[0], z0[1]);
     phase ph;
     layer_ctx lc = {q, 0.0};
     double yv[WS_RK_NMAX] = {0};
-    int departing = 0;
+    int departing = 0, departed_layer = 0;
     double enter_level = S.width;
     if (u0 > 0.0) {
         ph = PH_FULL;
@@ -643,9 +913,10 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
         int rc;
         const double enter_level_now = enter_level;
         if (ph == PH_FULL) {
-            rc = run_ode_phase(&S, 0, t, yv, &lc, enter_level, 0, &pe);
+            rc = run_slip_phase(&S, t, yv, &lc, enter_level, departed_layer, &pe);
+            departed_layer = 0;
         } else {
-            rc = run_ode_phase(&S, 1, t, yv, &lc, 0.0, departing, &pe);
+            rc = run_ode_phase(&S, 1, t, yv, &lc, 0.0, departing, 0.0, &pe);
         }
         if (rc != WS_OK) return rc;
         enter_level = S.width;
@@ -711,6 +982,7 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
             layer_to_z(&lc, pe.y, z);
             memcpy(yv, z, sizeof z);
             ph = PH_FULL;
+            departed_layer = 1;   /* the band's Radau steps from here */
             continue;
         }
     reached_sigma:
@@ -748,16 +1020,9 @@ static int slip_var_rhs(double t, const double *y, double *dy, void *ctx)
     (void)t;
     const ws_normalized *q = (const ws_normalized *)ctx;
     ws_slipping_rhs(q, y, dy);
-    const double r = ws__norm2(y[0], y[1]);
-    if (!(r > 0.0) || !isfinite(dy[0]) || !isfinite(dy[1])) return 1;
-    const double c = y[0] / r, s = y[1] / r, k = q->kappa, eta = q->eta;
-    const double wl = q->omega / q->lam, lw = q->lam * q->omega, w2 = q->omega * q->omega;
-    /* d(u/|u|)/du = (I - u u^T / |u|^2) / |u| */
-    const double jac[16] = {
-        -eta * k * s * s / r, wl + eta * k * c * s / r, -(q->alpha_x * q->alpha_x - w2), 0.0,
-        -lw + k * c * s / r, -k * c * c / r, 0.0, -(q->alpha_y * q->alpha_y - w2),
-        1.0, 0.0, 0.0, -wl,
-        0.0, 1.0, lw, 0.0};
+    double jac[16];
+    const ws__slip_coef cf = ws__make_slip_coef(q);
+    if (!isfinite(dy[0]) || !isfinite(dy[1]) || slip_jacobian(&cf, y, jac)) return 1;
     for (int col = 0; col < 4; col++) {
         const double *x = y + 4 + 4 * col;
         for (int i = 0; i < 4; i++)

@@ -241,11 +241,14 @@ typedef struct {
                               alpha_x, alpha_y) */
     size_t max_samples;    /* without t_eval: stop with WS_EMAXSAMPLES beyond
                               this many samples (memory: 41 bytes a sample) */
+    int band;              /* nonzero: Radau IIA steps in the stiff band next
+                              to Sigma (u from the layer width to 0.05 of the
+                              velocity scale); 0: Dormand-Prince throughout */
     ws_interrupt interrupt;   /* polled every 256 steps */
 } ws_sim_options;
 
 /* Fill *opt with the defaults: rtol 1e-10, atol 1e-12, 100000 events,
- * 10^7 steps, layer 1e-6, 10^7 samples, no interrupt poll. */
+ * 10^7 steps, layer 1e-6, 10^7 samples, the band on, no interrupt poll. */
 void ws_sim_options_default(ws_sim_options *opt);
 
 /* A trajectory: samples (t, z, mode) and events, in arrays owned by the

@@ -181,6 +181,37 @@ double ws__rk_next_h(double h, double err);
 double ws__rk_initial_h(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
                         const double *dy, double rtol, double atol, double hmax);
 
+/* ---- Radau IIA (radau.c) ---------------------------------------------- */
+
+enum { WS_RADAU_NMAX = 4 };
+/* internal: the Newton iteration of a Radau step did not converge (the
+ * caller shrinks the step); never returned by a public function */
+#define WS__ECONV (-2)
+
+/* One Radau IIA step: stage increments Z_i = y(t + c_i h) - y0. */
+typedef struct {
+    int n;
+    double t, h;
+    double y0[WS_RADAU_NMAX], y1[WS_RADAU_NMAX];
+    double z[3][WS_RADAU_NMAX];
+} ws__radau_step;
+
+/* A forward-difference Jacobian J (row-major n x n) of f at (t, y), f0 = f(t, y). */
+int ws__fd_jacobian(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
+                    const double *f0, double *J);
+/* Try a step of size h from (t, y), f0 = f(t, y), J its Jacobian, prev a
+ * neighbouring step whose polynomial is the first guess, or NULL; *err is
+ * the scaled error norm (accept when <= 1), *nfev counts evaluations.
+ * Returns WS_OK, WS_EDOMAIN (singular matrix) or WS__ECONV (Newton failed
+ * or f could not be evaluated at a stage: shrink the step). */
+int ws__radau_try(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
+                  const double *f0, const double *J, const ws__radau_step *prev, double h,
+                  double rtol, double atol, ws__radau_step *st, double *err, size_t *nfev);
+/* The collocation polynomial of step st at t (cubic: for locating only). */
+void ws__radau_dense(const ws__radau_step *st, double t, double *y);
+/* The next step size after an error norm err (order 5, estimate order 3). */
+double ws__radau_next_h(double h, double err);
+
 /* Whether a call should stop: the poll, every (mask + 1)-th count. */
 static inline int ws__interrupted(const ws_interrupt *in, size_t count, size_t mask)
 {

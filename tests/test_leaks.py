@@ -27,7 +27,7 @@ EX = ws.examples.SLIP_ROLL_EXAMPLE
 _B = ws.simulate(EX, [0, 0, 0, 1.5 * float(ws.amplitude_limits(EX)[2])], 20.0).events[0]
 B = (float(_B["x"]), float(_B["y"]))
 
-SIM = (1e-8, 1e-10, 1000, 100000, 1e-6)           # rtol, atol, max_events, max_steps, layer
+SIM = (1e-8, 1e-10, 1000, 100000, 1e-6, True)     # rtol, atol, max_events, max_steps, layer, band
 LINEAR, TANH = _core.CREEP_LINEAR, _core.CREEP_TANH
 
 # (name, call, exception or None): every entry point, then its error paths
@@ -35,7 +35,7 @@ CALLS = [
     ("simulate", lambda: _core.simulate(Q, Z0, 0.5, None, *SIM, 10**6), None),
     ("simulate t_eval", lambda: _core.simulate(Q, Z0, 0.5, TE, *SIM, 10**6), None),
     ("simulate failure", lambda: _core.simulate(Q, Z0, 0.5, TE, 1e-8, 1e-10, 1000, 3, 1e-6,
-                                                10**6), None),
+                                                True, 10**6), None),
     ("simulate bad q", lambda: _core.simulate(Q[:5], Z0, 0.5, TE, *SIM, 10**6), ValueError),
     ("simulate q values", lambda: _core.simulate(-Q, Z0, 0.5, TE, *SIM, 10**6), ValueError),
     ("simulate 2-D t_eval", lambda: _core.simulate(Q, Z0, 0.5, TE[None], *SIM, 10**6),

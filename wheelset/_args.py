@@ -119,12 +119,19 @@ def times(t_end: Any, t_eval: Any) -> tuple[float, Optional[np.ndarray]]:
     return t_end, te
 
 
-def sim_options(rtol: Any, atol: Any, max_events: Any, max_steps: Any,
-                layer: Any) -> tuple[float, float, int, int, float]:
+def flag(value: Any, name: str) -> bool:
+    """A bool (Python's or NumPy's); anything else is a TypeError."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, not {type(value).__name__}")
+    return bool(value)
+
+
+def sim_options(rtol: Any, atol: Any, max_events: Any, max_steps: Any, layer: Any,
+                band: Any) -> tuple[float, float, int, int, float, bool]:
     """The Coulomb simulator's options, checked, in the core's order."""
     return (positive_float(rtol, "rtol"), positive_float(atol, "atol"),
             positive_int(max_events, "max_events"), positive_int(max_steps, "max_steps"),
-            positive_float(layer, "layer"))
+            positive_float(layer, "layer"), flag(band, "band"))
 
 
 def positive_array(value: Any, name: str, min_size: int = 1) -> np.ndarray:

@@ -105,7 +105,7 @@ def failure_reason(status: int) -> str:
 
 def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float = 1e-10,
              atol: float = 1e-12, max_events: int = 100_000, max_steps: int = 10_000_000,
-             layer: float = 1e-6, max_samples: int = 10_000_000) -> Trajectory:
+             layer: float = 1e-6, max_samples: int = 10_000_000, band: bool = True) -> Trajectory:
     """Simulate the Coulomb model (6)-(7) from ``z0`` over ``[0, t_end]``.
 
     Parameters
@@ -121,13 +121,22 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     t_eval : array_like, optional
         Ascending times in ``[0, t_end]`` at which to sample (dense output).
     rtol, atol : float
-        Error tolerances of the Dormand-Prince 5(4) steps.
+        Error tolerances of the steps: Dormand-Prince 5(4) away from Sigma;
+        Radau IIA in the band next to it, whose error estimate (of order 3
+        for a method of order 5) is held to ``rtol**0.9``.
     max_events, max_steps : int
         Limits; reaching one raises :class:`SimulationError`.
     layer : float
         Width of the layer next to Sigma, relative to the velocity scale
         ``kappa / max(omega, alpha_x, alpha_y)``, in which the creep angle is
         slaved to its invariant direction (error O(layer^2)).
+    band : bool
+        Integrate the stiff band next to Sigma (``u`` from the layer width
+        to 0.05 of the velocity scale, and wherever the Dormand-Prince steps
+        are held by stability) by L-stable Radau IIA steps, which the angular
+        time scale ``u / kappa`` does not limit (default).  ``False``:
+        Dormand-Prince 5(4) throughout, the method of wheelset 0.1 (about 3x
+        the steps); the two agree to the tolerance.
     max_samples : int
         Without ``t_eval``, the most samples kept (a sample at every step
         and event: 41 bytes each in C and as much again in the arrays
@@ -152,7 +161,7 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     qv = _args.normalized_vector(q)
     z = _args.state(z0)
     t_end, te = _args.times(t_end, t_eval)
-    opts = _args.sim_options(rtol, atol, max_events, max_steps, layer)
+    opts = _args.sim_options(rtol, atol, max_events, max_steps, layer, band)
     max_samples = _args.positive_int(max_samples, "max_samples")
     r = _core.simulate(qv, z, t_end, te, *opts, max_samples)
     traj = Trajectory(t=r["t"], z=r["z"], mode=r["mode"], events=r["events"],
@@ -278,7 +287,7 @@ class Batch(NamedTuple):
 
 def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optional[int] = None,
                   rtol: float = 1e-10, atol: float = 1e-12, max_events: int = 100_000,
-                  max_steps: int = 10_000_000, layer: float = 1e-6) -> Batch:
+                  max_steps: int = 10_000_000, layer: float = 1e-6, band: bool = True) -> Batch:
     """Many trajectories of :func:`simulate` at once, on C threads.
 
     The same numbers as ``N`` calls of :func:`simulate` (each trajectory is
@@ -297,7 +306,7 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
         Ascending sample times in ``[0, t_end]`` (required).
     threads : int, optional
         Number of threads (default: the machine's CPU count).
-    rtol, atol, max_events, max_steps, layer
+    rtol, atol, max_events, max_steps, layer, band
         As for :func:`simulate`.
     """
     qv = _args.normalized_vector(q)
@@ -311,7 +320,7 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
                          f"({size / 2**30:.3g} GiB), above the cap of "
                          f"{MAX_BATCH_BYTES / 2**30:g} GiB (wheelset.simulate.MAX_BATCH_BYTES); "
                          "split the batch or sample fewer times")
-    opts = _args.sim_options(rtol, atol, max_events, max_steps, layer)
+    opts = _args.sim_options(rtol, atol, max_events, max_steps, layer, band)
     threads = _args.thread_count(threads)
     r = _core.simulate_many(qv, z, t_end, te, *opts, threads)
     return Batch(r["z"], r["n_events"], r["final_mode"], r["status"], r["event_counts"])

@@ -184,7 +184,7 @@ static PyObject *py_status_message(PyObject *self, PyObject *args)
 /* ---- the Coulomb simulator ------------------------------------------------ */
 
 /*
- * simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer, max_samples)
+ * simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer, band, max_samples)
  * -> {t, z, mode, events, steps, status, fail_t, fail_z}
  */
 static PyObject *py_simulate(PyObject *self, PyObject *args)
@@ -199,8 +199,8 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
     ws_sim_options_default(&opt);
     opt.interrupt = ws_py_interrupt;
     unsigned long long max_samples;
-    if (!PyArg_ParseTuple(args, "OOdOddKKdK:simulate", &qobj, &z0obj, &t_end, &tevalobj,
-                          &opt.rtol, &opt.atol, &max_events, &max_steps, &opt.layer,
+    if (!PyArg_ParseTuple(args, "OOdOddKKdpK:simulate", &qobj, &z0obj, &t_end, &tevalobj,
+                          &opt.rtol, &opt.atol, &max_events, &max_steps, &opt.layer, &opt.band,
                           &max_samples))
         return NULL;
     opt.max_events = (size_t)max_events;
@@ -236,7 +236,7 @@ fail:
 }
 
 /*
- * simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer,
+ * simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer, band,
  *               threads) -> {z, n_events, event_counts, final_mode, status}
  */
 static PyObject *py_simulate_many(PyObject *self, PyObject *args)
@@ -251,8 +251,9 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
     ws_sim_options opt;
     ws_sim_options_default(&opt);
     opt.interrupt = ws_py_interrupt;
-    if (!PyArg_ParseTuple(args, "OOdOddKKdi:simulate_many", &qobj, &z0obj, &t_end, &tevalobj,
-                          &opt.rtol, &opt.atol, &max_events, &max_steps, &opt.layer, &threads))
+    if (!PyArg_ParseTuple(args, "OOdOddKKdpi:simulate_many", &qobj, &z0obj, &t_end, &tevalobj,
+                          &opt.rtol, &opt.atol, &max_events, &max_steps, &opt.layer, &opt.band,
+                          &threads))
         return NULL;
     opt.max_events = (size_t)max_events;
     opt.max_steps = (size_t)max_steps;
@@ -502,10 +503,10 @@ PyMethodDef ws_py_solver_methods[] = {
      "simulate_creep(p, s0, t_end, t_eval, model, rtol, atol, max_steps) -> "
      "{t, s, steps, status, fail_t}; see wheelset.simulate_creep."},
     {"simulate_many", py_simulate_many, METH_VARARGS,
-     "simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer, "
+     "simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer, band, "
      "threads) -> {z, n_events, event_counts, final_mode, status}; see wheelset.simulate_many."},
     {"simulate", py_simulate, METH_VARARGS,
-     "simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer, max_samples) -> "
+     "simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer, band, max_samples) -> "
      "{t, z, mode, events, steps, status, fail_t, fail_z}; see wheelset.simulate."},
     {"check_wheelset", py_check_wheelset, METH_VARARGS,
      "check_wheelset(values) -> None or the name of the first parameter that is not "
