@@ -10,8 +10,10 @@ Peers, on the same starts over 15 time units in three regimes and a CROSS case:
   3. the strongest Python peer: the same event loop with DOP853 at rtol 1e-12
      (slaved departure, extrapolation from 1e-7), as accurate as wheelset;
   4. simulate_many on 1 and 2 threads.
-Steps and right-hand-side evaluations are printed beside the times (wheelset's
-Dormand-Prince 5(4) evaluates its field 6 times a step, FSAL).
+Steps and right-hand-side evaluations are printed beside the times, for
+wheelset as it is (Radau IIA in the stiff band next to Sigma) and with
+band=False (Dormand-Prince 5(4) throughout, the method of 0.1), both timed
+here.
 Accuracy of each is measured against a converged reference (the event loop
 with DOP853 at rtol 1e-13, extrapolating from 1e-8).  Prints times per
 trajectory, errors and ratios.
@@ -66,6 +68,7 @@ def main() -> None:
         ev_ref, z_ref = reference_sim.simulate(qt, z0, T, eps=1e-8)
         t_ref = np.array([e[0] for e in ev_ref])
         t_ws, tr = timed(lambda: ws.simulate(q, z0, T), max(args.repeat, 5))
+        t_dp, tr_dp = timed(lambda: ws.simulate(q, z0, T, band=False), max(args.repeat, 5))
         t_radau, sol = timed(lambda: solve_ivp(tanh_rhs, (0, T), z0, method="Radau", rtol=1e-8,
                                                atol=1e-12, args=(qt, 1e-4)), 1)
         t_loop, (ev_loop, z_loop) = timed(
@@ -84,18 +87,28 @@ def main() -> None:
         ev_ws = np.max(np.abs(tr.events["t"] - t_ref)) if len(t_ref) == len(tr.events) else np.inf
         t_l = np.array([e[0] for e in ev_loop])
         ev_l = np.max(np.abs(t_l - t_ref)) if len(t_l) == len(t_ref) else np.inf
-        rows.append((t_radau / t_ws, t_loop / t_ws, t_853 / t_ws))
-        counts.append((name, tr.steps, 6 * tr.steps, sol.t.size - 1, sol.nfev, st853["steps"],
-                       st853["nfev"]))
+        ev_dp = (np.max(np.abs(tr_dp.events["t"] - t_ref)) if len(t_ref) == len(tr_dp.events)
+                 else np.inf)
+        rows.append((t_radau / t_ws, t_loop / t_ws, t_853 / t_ws, t_dp / t_ws))
+        counts.append((name, tr.steps, tr.nfev, tr_dp.steps, tr_dp.nfev, t_dp * 1e3, ev_dp,
+                       sol.t.size - 1, sol.nfev, st853["steps"], st853["nfev"]))
         print(f"{name:<10} {t_ws * 1e3:8.2f}ms {t_radau:10.2f}s {t_radau / t_ws:7.0f} "
               f"{t_loop:9.2f}s {t_loop / t_ws:7.0f} {t_853:11.2f}s {t_853 / t_ws:7.0f}   "
               f"{e_ws:.1e} / {e_radau:.1e} / {e_loop:.1e} / {e_853:.1e};"
               f" {ev_ws:.1e} / {ev_l:.1e} / {ev_8:.1e}")
     r = np.array(rows)
-    print(f"\n{'case':<10} {'wheelset steps':>15} {'f-evals':>9} {'Radau steps':>12} "
-          f"{'f-evals':>9} {'DOP853 steps':>13} {'f-evals':>9}")
-    for name, s_ws, f_ws, s_r, f_r, s_8, f_8 in counts:
-        print(f"{name:<10} {s_ws:15d} {f_ws:9d} {s_r:12d} {f_r:9d} {s_8:13d} {f_8:9d}")
+    print(f"\n{'case':<10} {'wheelset steps':>15} {'f-evals':>9} | {'band=False steps':>16} "
+          f"{'f-evals':>9} {'time':>8} {'events':>8} | {'Radau steps':>12} {'f-evals':>9} "
+          f"{'DOP853 steps':>13} {'f-evals':>9}")
+    for name, s_ws, f_ws, s_d, f_d, t_d, e_d, s_r, f_r, s_8, f_8 in counts:
+        print(f"{name:<10} {s_ws:15d} {f_ws:9d} | {s_d:16d} {f_d:9d} {t_d:6.2f}ms {e_d:8.1e} | "
+              f"{s_r:12d} {f_r:9d} {s_8:13d} {f_8:9d}")
+    steps_band = sum(c[1] for c in counts)
+    steps_dp = sum(c[3] for c in counts)
+    print(f"\nsteps: band (Radau next to Sigma) {steps_band}, band=False (Dormand-Prince "
+          f"throughout, the 0.1 method) {steps_dp}: {steps_dp / steps_band:.2f}x fewer "
+          f"(per case {', '.join(f'{c[3] / c[1]:.2f}x' for c in counts)}); time "
+          f"{', '.join(f'{x:.2f}x' for x in r[:, 3])} faster")
     print(f"\nspeed ratio vs Radau on tanh (width 1e-4): min {r[:, 0].min():.0f}x "
           f"(target >= 300x)")
     print(f"speed ratio vs Python event loop (RK45):   min {r[:, 1].min():.0f}x")

@@ -472,6 +472,7 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             return fail(S, WS_EINTR, t, zf);
         }
         const int rc = ws__dopri5_try(f, ctx, n, t, y, k1, h, opt->rtol, opt->atol, &st, &err);
+        S->tr->nfev += 6;
         if (rc != WS_OK || err > 1.0) {
             h = (rc != WS_OK) ? 0.25 * h : ws__rk_next_h(h, err);
             continue;
@@ -586,11 +587,10 @@ static int band_restep(const band_src *bs, double tb, double z[4])
     }
     ws__radau_step tr;
     double err;
-    size_t nfev = 0;
     bs->S->tr->steps++;
     if (tb > st->t &&
         ws__radau_try(full_rhs, bs->ctx, 4, st->t, st->y0, bs->f0, bs->J, st, tb - st->t,
-                      bs->S->band_rtol, bs->S->band_atol, &tr, &err, &nfev) == WS_OK) {
+                      bs->S->band_rtol, bs->S->band_atol, &tr, &err, &bs->S->tr->nfev) == WS_OK) {
         memcpy(z, tr.y1, 4 * sizeof(double));
         return WS_OK;
     }
@@ -655,7 +655,6 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
     void *ctx = (void *)&sc;
     double z[4], f0[4], J[16], err;
     memcpy(z, z0, sizeof z);
-    size_t nfev = 0;
     ws__radau_step st, prev;
     int have_prev = 0;
     if (full_rhs(t, z, f0, ctx) || slip_jacobian(&sc, z, J)) return fail(S, WS_EDOMAIN, t, z0);
@@ -678,7 +677,7 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
         if (++S->tr->steps > opt->max_steps) return fail(S, WS_EMAXSTEPS, t, z);
         if (ws__interrupted(&opt->interrupt, S->tr->steps, 255)) return fail(S, WS_EINTR, t, z);
         const int rc = ws__radau_try(full_rhs, ctx, n, t, z, f0, J, have_prev ? &prev : NULL, h,
-                                     S->band_rtol, S->band_atol, &st, &err, &nfev);
+                                     S->band_rtol, S->band_atol, &st, &err, &S->tr->nfev);
         if (rc != WS_OK || err > 1.0) {
             h = (rc != WS_OK) ? 0.5 * h : ws__radau_next_h(h, err);
             continue;

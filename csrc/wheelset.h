@@ -262,6 +262,7 @@ typedef struct {
     double *et, *ex, *ey, *ephi;   /* event time, point, direction */
     signed char *ekind;            /* WS_EVENT_* */
     size_t steps;           /* accepted and rejected steps */
+    size_t nfev;            /* evaluations of eq (6) (also inside the layer) */
     int status;
     double fail_t, fail_z[4];
 } ws_trajectory;

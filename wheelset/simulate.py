@@ -59,7 +59,10 @@ class Trajectory:
         [rad]: the arrival direction for STICK and CROSS, the departure
         direction for SLIP.
     steps : int
-        Runge-Kutta steps taken (accepted and rejected).
+        Runge-Kutta steps taken (accepted and rejected; Dormand-Prince and,
+        in the band next to Sigma, Radau IIA).
+    nfev : int
+        Evaluations of the slipping field (6) by the steps.
     """
 
     t: np.ndarray
@@ -67,6 +70,7 @@ class Trajectory:
     mode: np.ndarray
     events: np.ndarray
     steps: int
+    nfev: int = 0
 
     @property
     def u(self) -> np.ndarray:
@@ -165,7 +169,7 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     max_samples = _args.positive_int(max_samples, "max_samples")
     r = _core.simulate(qv, z, t_end, te, *opts, max_samples)
     traj = Trajectory(t=r["t"], z=r["z"], mode=r["mode"], events=r["events"],
-                      steps=r["steps"])
+                      steps=r["steps"], nfev=r["nfev"])
     if r["status"] != _core.OK:
         fail_t, fail_z = r["fail_t"], np.array(r["fail_z"])
         raise SimulationError(

@@ -185,7 +185,7 @@ static PyObject *py_status_message(PyObject *self, PyObject *args)
 
 /*
  * simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer, band, max_samples)
- * -> {t, z, mode, events, steps, status, fail_t, fail_z}
+ * -> {t, z, mode, events, steps, nfev, status, fail_t, fail_z}
  */
 static PyObject *py_simulate(PyObject *self, PyObject *args)
 {
@@ -225,6 +225,7 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
         put_item(out, "mode", copy_int8(tr.mode, tr.n)) < 0 ||
         put_item(out, "events", events_array(self, &tr, tr.ne)) < 0 ||
         put_item(out, "steps", PyLong_FromSize_t(tr.steps)) < 0 ||
+        put_item(out, "nfev", PyLong_FromSize_t(tr.nfev)) < 0 ||
         put_item(out, "status", PyLong_FromLong(tr.status)) < 0 ||
         put_item(out, "fail_t", PyFloat_FromDouble(tr.fail_t)) < 0 ||
         put_item(out, "fail_z", state_tuple(tr.fail_z)) < 0)
