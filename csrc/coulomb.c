@@ -2,7 +2,10 @@
  * coulomb.c -- the event-driven simulator of the Coulomb model.
  *
  * Three phases (MODEL.md section 6):
- *   FULL   slipping, eq (6) in z = (u_x, u_y, x, y), Dormand-Prince 5(4);
+ *   FULL   slipping, eq (6) in z = (u_x, u_y, x, y): Dormand-Prince 5(4)
+ *          steps, and Radau IIA steps (radau.c) in the stiff band next to
+ *          Sigma (below); both are eq (6) itself, the band only changes the
+ *          integrator;
  *   LAYER  slipping next to Sigma (u below the layer width): the creep angle
  *          phi is slaved to the invariant direction it travels along (a root
  *          of eq (10), tracked by Newton's method) and the regular reduced
@@ -20,8 +23,19 @@
  *
  * The slaving error in phi is O(u), so the error it brings into the arrival
  * time is O(width^2): with the default width 1e-6 it is far below the
- * integrator's tolerance, while the explicit steps in the FULL phase never
- * have to resolve the angular time scale u/kappa below the width.
+ * integrator's tolerance.
+ *
+ * The band: above the layer the angle still relaxes onto its invariant
+ * direction at the rate |h'(phi)| / u (h = uphidot*), which holds an explicit
+ * method to steps of the size u/kappa; with Dormand-Prince throughout
+ * (band = 0, the method of 0.1) about 70% of all steps lay between 1e-6 and
+ * 1e-2 of the velocity scale, most in departures.  In the band (from the
+ * layer width to WS_BAND_TOP of the velocity scale, and wherever the
+ * Dormand-Prince steps are held by stability) the L-stable Radau IIA steps
+ * are limited by accuracy only.  The band holds no event of the model: its
+ * phases end at step ends (u below the layer, or above twice the top), and
+ * samples and the probe's level inside a step are landed on by a step from
+ * the step's start.
  */
 #include <float.h>
 #include <math.h>

@@ -62,6 +62,29 @@ def test_events_match_independent_reference(name, qt, kind, value):
     assert np.all(tr.u[tr.mode == ws.Mode.ROLL] == 0)
 
 
+BENCH_CASE = ("benchmark", (1.0, 3.0, 2.0, 1.2, 0.8, 1.0), "amax", 1.3)
+
+
+@pytest.mark.parametrize("name,qt,kind,value", CASES + [BENCH_CASE],
+                         ids=[c[0] for c in CASES + [BENCH_CASE]])
+def test_band_and_dormand_prince_agree_with_a_converged_reference(name, qt, kind, value):
+    # The Radau band next to Sigma (default) and Dormand-Prince throughout
+    # (band=False) are two methods for the same trajectory: both within 1e-9
+    # of the reference at its tightest (DOP853 rtol 1e-13, extrapolation from
+    # 1e-8 of the velocity scale), and the band with about 3x fewer steps.
+    q = ws.Normalized(*qt)
+    z0 = start(qt, kind, value)
+    events, z_end = rs.simulate(qt, z0, 3.5, eps=1e-8)
+    t_ref = np.array([e[0] for e in events])
+    runs = {band: ws.simulate(q, z0, 3.5, band=band) for band in (True, False)}
+    assert len(events) >= 2
+    for band, tr in runs.items():
+        assert list(tr.events["kind"]) == [e[1] for e in events], band
+        np.testing.assert_allclose(tr.events["t"], t_ref, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(tr.z[-1], z_end, rtol=0, atol=1e-9)
+    assert runs[True].steps < runs[False].steps / 2
+
+
 @pytest.mark.parametrize("regime", [1, 2, 3])
 def test_first_slip_of_rolling_orbit_is_exact(regime):
     from test_closed_forms import random_normalized
@@ -207,6 +230,8 @@ def test_failures_are_reported():
     (dict(max_events=0), ValueError, "max_events"),
     (dict(max_events=2.5), TypeError, "max_events"),
     (dict(layer=0.0), ValueError, "layer"),
+    (dict(band=1), TypeError, "band"),
+    (dict(band="yes"), TypeError, "band"),
     (dict(q=(1, 2, 3, 4, 5, 6)), TypeError, "q"),
 ])
 def test_bad_arguments(kwargs, exc, word):

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "wheelset.h"
+#include "ws_internal.h"
 
 static int failures = 0;
 
@@ -491,8 +492,92 @@ static void test_interrupt(void)
     ws_trajectory_free(&tr);
 }
 
+
+/* ---- the Radau IIA steps (radau.c) against exact solutions --------------- */
+
+/* Prothero-Robinson: y' = lam (y - sin t) + cos t, exact y = sin t. */
+static int pr_rhs(double t, const double *y, double *dy, void *ctx)
+{
+    const double lam = *(const double *)ctx;
+    dy[0] = lam * (y[0] - sin(t)) + cos(t);
+    return 0;
+}
+
+/* y' = cos(t) y, exact y = exp(sin t). */
+static int es_rhs(double t, const double *y, double *dy, void *ctx)
+{
+    (void)ctx;
+    dy[0] = cos(t) * y[0];
+    return 0;
+}
+
+static double radau_run(ws__rhs_fn f, void *ctx, double t_end, double y0, double rtol,
+                        double h_fixed, size_t *steps)
+{
+    double t = 0.0, y[1] = {y0}, f0[1], J[1], h = h_fixed > 0.0 ? h_fixed : 1e-4, err;
+    size_t nfev = 0;
+    ws__radau_step st, prev;
+    int have_prev = 0;
+    *steps = 0;
+    while (t < t_end && *steps < 100000) {
+        if (h > t_end - t) h = t_end - t;
+        f(t, y, f0, ctx);
+        (void)ws__fd_jacobian(f, ctx, 1, t, y, f0, J);
+        ++*steps;
+        const int rc = ws__radau_try(f, ctx, 1, t, y, f0, J, have_prev ? &prev : NULL, h, rtol,
+                                     rtol * 1e-2, &st, &err, &nfev);
+        if (rc != WS_OK || (h_fixed == 0.0 && err > 1.0)) {
+            if (h_fixed > 0.0) return NAN;
+            h = (rc != WS_OK) ? 0.5 * h : ws__radau_next_h(h, err);
+            continue;
+        }
+        t += h;
+        y[0] = st.y1[0];
+        prev = st;
+        have_prev = 1;
+        if (h_fixed == 0.0) h = ws__radau_next_h(h, err);
+    }
+    return y[0];
+}
+
+static void test_radau(void)
+{
+    size_t steps;
+    /* stiff: lam = -1e6 is no limit on the steps (an explicit method would
+     * need about 10^6 of them over [0, 2]) */
+    double lam = -1e6;
+    double y = radau_run(pr_rhs, &lam, 2.0, 0.0, 1e-10, 0.0, &steps);
+    CHECK(fabs(y - sin(2.0)) < 1e-9 && steps < 400, "Radau on Prothero-Robinson, lam -1e6: "
+          "error %.2e in %zu steps", fabs(y - sin(2.0)), steps);
+    lam = -1.0;
+    y = radau_run(pr_rhs, &lam, 2.0, 0.0, 1e-10, 0.0, &steps);
+    CHECK(fabs(y - sin(2.0)) < 1e-9, "Radau on Prothero-Robinson, lam -1: error %.2e",
+          fabs(y - sin(2.0)));
+    /* the order: fixed steps h and h/2 on a non-stiff problem, error ratio ~2^5 */
+    const double exact = exp(sin(1.0));
+    const double e1 = fabs(radau_run(es_rhs, NULL, 1.0, 1.0, 1e-13, 0.1, &steps) - exact);
+    const double e2 = fabs(radau_run(es_rhs, NULL, 1.0, 1.0, 1e-13, 0.05, &steps) - exact);
+    CHECK(e1 / e2 > 24.0 && e1 / e2 < 44.0, "Radau IIA of order 5: error ratio %.1f (%.2e, %.2e)",
+          e1 / e2, e1, e2);
+    /* the collocation polynomial passes through the step's ends */
+    double yd[1];
+    lam = -1.0;
+    double f0[1], J[1], err, yy[1] = {0.3};
+    size_t nfev = 0;
+    ws__radau_step st;
+    pr_rhs(0.0, yy, f0, &lam);
+    J[0] = lam;
+    CHECK(ws__radau_try(pr_rhs, &lam, 1, 0.0, yy, f0, J, NULL, 0.1, 1e-10, 1e-12, &st, &err,
+                        &nfev) == WS_OK, "a Radau step");
+    ws__radau_dense(&st, 0.1, yd);
+    CHECK(fabs(yd[0] - st.y1[0]) < 1e-15, "dense output at the step end");
+    ws__radau_dense(&st, 0.0, yd);
+    CHECK(fabs(yd[0] - 0.3) < 1e-15, "dense output at the step start");
+}
+
 int main(void)
 {
+    test_radau();
     test_params();
     test_closed_forms();
     test_limits();
