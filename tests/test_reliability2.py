@@ -40,10 +40,11 @@ import wheelset as ws
 Q = ws.Normalized(1.5, 3.0, 1.5, 1.6, 1.0, 1.0)
 Z0 = [0.5, 0.3, 0.0, 0.96]
 P60 = dataclasses.replace(ws.Wheelset.default(), v=60.0)
-# Python's own handler whatever the disposition this process inherited (a
-# parent started in the background by a shell without job control ignores
-# SIGINT, and an ignored SIGINT stays ignored across exec)
+# Python's own handler, unblocked, whatever this process inherited (a parent
+# started in the background by a shell without job control ignores SIGINT,
+# and an ignored or blocked SIGINT stays so across exec)
 signal.signal(signal.SIGINT, signal.default_int_handler)
+signal.pthread_sigmask(signal.SIG_UNBLOCK, [signal.SIGINT])
 {setup}
 sent = []
 def fire():
