@@ -314,21 +314,15 @@ static void eval_lin(const void *src, double t, double z[4])
 }
 
 /* What a level is measured on, in the dense output of a step: u of the FULL
- * state z, of the LAYER state (u, x, y), of the blown-up state
- * (log u, phi, x, y, tau), or the blown-up state's elapsed time tau. */
-enum { GAP_FULL = 0, GAP_LAYER = 1, GAP_BLOW = 2, GAP_TAU = 3 };
+ * state z or of the LAYER state (u, x, y). */
+enum { GAP_FULL = 0, GAP_LAYER = 1 };
 
-/* The level function on the dense output of a step: (u or tau) - level. */
+/* The level function on the dense output of a step: u - level. */
 static double level_gap(const ws__rk_step *st, int kind, double t, double level)
 {
     double y[WS_RK_NMAX];
     ws__dopri5_dense(st, t, y);
-    switch (kind) {
-    case GAP_FULL: return ws__norm2(y[0], y[1]) - level;
-    case GAP_LAYER: return y[0] - level;
-    case GAP_BLOW: return exp(y[0]) - level;
-    default: return y[4] - level;
-    }
+    return (kind == GAP_LAYER ? y[0] : ws__norm2(y[0], y[1])) - level;
 }
 
 /* A root of level_gap in [ta, tb], where it changes sign (Illinois). */
@@ -386,24 +380,17 @@ static void probe_arm(sim *S, long event)
 }
 
 /* The first time in [st->t, tb] at which u passes the probe's level upwards
- * in an armed departure: record the state there (on the dense output).  A
- * blown-up step (kind GAP_BLOW) runs in s; its real time is t0 + tau(s). */
+ * in an armed departure: record the state there (on the dense output). */
 static void probe_step(sim *S, const ws__rk_step *st, int kind, eval_fn ev,
-                       const void *src, double tb, double t0)
+                       const void *src, double tb)
 {
     ws__probe *P = S->probe;
     if (!P || !P->armed) return;
     const double tp = first_crossing(st, kind, P->level, 0);
     if (!(tp <= tb)) return;
     if (P->n < P->cap) {
-        double t_real = tp;
-        if (kind == GAP_BLOW) {
-            double v[WS_RK_NMAX];
-            ws__dopri5_dense(st, tp, v);
-            t_real = t0 + v[4];
-        }
-        P->t[P->n] = t_real;
-        ev(src, t_real, P->z + 4 * P->n);
+        P->t[P->n] = tp;
+        ev(src, tp, P->z + 4 * P->n);
         P->event[P->n] = P->armed_event;
         P->n++;
     }
@@ -520,7 +507,7 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
         const full_src fs = {&st};
         const void *src = is_layer ? (const void *)&ls : (const void *)&fs;
         eval_fn ev = is_layer ? eval_layer : eval_full;
-        probe_step(S, &st, is_layer, ev, src, te <= t + h ? te : t + h, 0.0);
+        probe_step(S, &st, is_layer, ev, src, te <= t + h ? te : t + h);
         if (te <= t + h) {
             int e = emit(S, ev, src, t, te, WS_MODE_SLIP);
             if (e) return fail(S, e, te, NULL);
@@ -742,8 +729,9 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
 }
 
 /* Slipping (the FULL phase of the main loop) from (t, z): eq (6) in z by
- * Dormand-Prince steps above the blow level and below the layer width, by
- * Radau steps in the band between them, until u falls to enter_level
+ * Dormand-Prince steps above the band's top and below the layer width, by
+ * Radau steps in the band between them (and where Dormand-Prince is held by
+ * stability), until u falls to enter_level
  * (next PH_LAYER) or t reaches t_end. */
 static int run_slip_phase(sim *S, double t, const double *y0, layer_ctx *lc,
                           double enter_level, int stiff, phase_end *pe)
