@@ -627,10 +627,13 @@ static double band_crossing(const band_src *bs, double level, double z[4])
                 if (!(udot > 0.0)) break;
                 const double dt = (level - u) / udot;
                 tm += dt;
-                if (!(tm > st->t && tm <= st->t + st->h)) break;
+                if (!(tm > st->t && tm <= st->t + st->h)) {
+                    tm = fmin(fmax(tm, st->t), st->t + st->h);
+                    break;
+                }
                 if (fabs(dt) <= 4.0 * DBL_EPSILON * fabs(tm)) break;
             }
-            (void)band_restep(bs, tm, z);
+            (void)band_restep(bs, tm, z);   /* the state at the final tm */
             return tm;
         }
         ta = tb;
@@ -639,11 +642,12 @@ static double band_crossing(const band_src *bs, double level, double z[4])
     return INFINITY;
 }
 
-/* Slipping in the band next to Sigma from (t, z), 0 < |u| < up_level, by
- * Radau IIA steps (L-stable: the angular time scale u/kappa, which holds an
- * explicit method to steps of that size, does not limit them), until u at
- * a step's end is below down_level (next PH_LAYER, as the FULL phase ends
- * there) or above up_level (next PH_FULL), or t reaches t_end.  The band
+/* Slipping in the band next to Sigma from (t, z), starting with step h0
+ * (0: estimate one), by Radau IIA steps (L-stable: the angular time scale
+ * u/kappa, which holds an explicit method to steps of that size, does not
+ * limit them), until u at a step's end is below down_level (next PH_LAYER,
+ * as the FULL phase ends there) or above twice the band's top with the
+ * field no longer stiff at the step size (next PH_FULL), or t reaches t_end.  The band
  * holds no event of the model, so phases change at step ends; the samples
  * of t_eval and the probe's level are landed on by steps from a step's
  * start. */
