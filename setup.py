@@ -12,7 +12,7 @@ setup(
         Extension(
             "wheelset._core",
             sources=[f"csrc/{name}" for name in BINDING_SOURCES + CORE_SOURCES],
-            depends=["csrc/wheelset.h", "csrc/ws_internal.h", "csrc/directions.h", "csrc/py/binding.h"],
+            depends=["csrc/wheelset.h", "csrc/ws_internal.h", "csrc/directions.h", "csrc/dop853_tab.h", "csrc/py/binding.h"],
             include_dirs=["csrc", numpy.get_include()],
             define_macros=[("NPY_TARGET_VERSION", "NPY_1_23_API_VERSION")],
             # -ffp-contract=off: no FMA contraction, so event times are reproducible

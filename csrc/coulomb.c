@@ -56,6 +56,12 @@
 #define WS_BAND_TOP 0.05
 #define WS_TO_BAND 2.5
 #define WS_TO_DOPRI 1.0
+/* Above the band, at tolerances at or below WS_DP8_RTOL, slip phases take
+ * the 8(5,3) pair instead of the 5(4) one; its stability bound on the
+ * negative real axis is about 6, so it hands over to the band where
+ * h |lambda| exceeds WS_TO_BAND8. */
+#define WS_DP8_RTOL 1e-9
+#define WS_TO_BAND8 5.0
 /* the most u may change by (as a factor) within one Radau step */
 #define WS_BAND_RATIO 4.0
 /* the Radau error estimate is of order 3 for a method of order 5, so its
@@ -281,7 +287,7 @@ static int emit(sim *S, eval_fn eval, const void *src, double ta, double tb, int
 typedef struct { const ws__rk_step *st; } full_src;
 static void eval_full(const void *src, double t, double z[4])
 {
-    ws__dopri5_dense(((const full_src *)src)->st, t, z);
+    ws__rk_dense(((const full_src *)src)->st, t, z);
 }
 
 typedef struct { const ws__rk_step *st; const layer_ctx *lc; } layer_src;
@@ -289,7 +295,7 @@ static void eval_layer(const void *src, double t, double z[4])
 {
     const layer_src *ls = (const layer_src *)src;
     double v[3];
-    ws__dopri5_dense(ls->st, t, v);
+    ws__rk_dense(ls->st, t, v);
     layer_to_z(ls->lc, v, z);
 }
 
@@ -321,7 +327,7 @@ enum { GAP_FULL = 0, GAP_LAYER = 1 };
 static double level_gap(const ws__rk_step *st, int kind, double t, double level)
 {
     double y[WS_RK_NMAX];
-    ws__dopri5_dense(st, t, y);
+    ws__rk_dense(st, t, y);
     return (kind == GAP_LAYER ? y[0] : ws__norm2(y[0], y[1])) - level;
 }
 
@@ -331,7 +337,11 @@ static double locate(const ws__rk_step *st, int kind, double level, double ta,
 {
     int side = 0;
     for (int it = 0; it < 200; it++) {
-        const double tm = (ga * tb - gb * ta) / (ga - gb);
+        double tm = (ga * tb - gb * ta) / (ga - gb);
+        /* the secant point rounds onto an end when the root lies within an
+         * ulp or so of it in a long bracket (an arrival at the start of a
+         * long layer step): bisect then, never stop with the far end */
+        if (!(tm > ta && tm < tb)) tm = ta + 0.5 * (tb - ta);
         if (!(tm > ta && tm < tb)) break;
         const double gm = level_gap(st, kind, tm, level);
         if (gm == 0.0) return tm;
@@ -425,6 +435,27 @@ static double friction_rate(const ws_normalized *q, const double *z)
     return q->kappa * (q->eta * s * s + c * c) / u;
 }
 
+/* Whether the events and samples of an accepted slip step need its dense
+ * output (always true for Dormand-Prince 5(4), whose dense output comes with
+ * the step): a t_eval sample or an armed probe in it, or u coming near the
+ * layer's entry level on the cubic Hermite screen (at the ends and three
+ * interior points, u below 4 entry levels or a quarter of its smaller end). */
+static int step_needs_dense(const sim *S, const ws__rk_step *st, double level, double tb)
+{
+    if (st->dense_ready) return 1;
+    if (S->t_eval && S->next_eval < S->n_eval && S->t_eval[S->next_eval] <= tb) return 1;
+    if (S->probe && S->probe->armed) return 1;
+    const double ue = fmin(ws__norm2(st->y0[0], st->y0[1]), ws__norm2(st->y1[0], st->y1[1]));
+    const double floor = fmax(4.0 * level, 0.25 * ue);
+    if (ue < floor) return 1;
+    for (int i = 1; i < 4; i++) {
+        double z[WS_RK_NMAX];
+        ws__rk_dense(st, st->t + 0.25 * i * st->h, z);
+        if (ws__norm2(z[0], z[1]) < floor) return 1;
+    }
+    return 0;
+}
+
 static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
                          layer_ctx *lc, double enter_level, int departing,
                          double h0, phase_end *pe)
@@ -447,6 +478,9 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
                           : ws__rk_initial_h(f, ctx, n, t, y, k1, opt->rtol, opt->atol, S->t_end - t);
     /* hand over to the Radau band where the step is held by stability */
     const int band_ok = !is_layer && S->banded && ws__norm2(y[0], y[1]) >= S->width;
+    /* the 8(5,3) pair above the band at tight tolerances */
+    const int order = (band_ok && opt->rtol <= WS_DP8_RTOL) ? 8 : 5;
+    const double to_band = (order == 8) ? WS_TO_BAND8 : WS_TO_BAND;
     int seen_positive = !departing;   /* u > 0 seen at a step end in this phase */
     for (;;) {
         if (t >= S->t_end) {
@@ -472,10 +506,12 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
             return fail(S, WS_EINTR, t, zf);
         }
-        const int rc = ws__dopri5_try(f, ctx, n, t, y, k1, h, opt->rtol, opt->atol, &st, &err);
-        S->tr->nfev += 6;
+        const int rc = (order == 8)
+                           ? ws__dop853_try(f, ctx, n, t, y, k1, h, opt->rtol, opt->atol, &st, &err)
+                           : ws__dopri5_try(f, ctx, n, t, y, k1, h, opt->rtol, opt->atol, &st, &err);
+        S->tr->nfev += (order == 8) ? 12 : 6;
         if (rc != WS_OK || err > 1.0) {
-            h = (rc != WS_OK) ? 0.25 * h : ws__rk_next_h(h, err);
+            h = (rc != WS_OK) ? 0.25 * h : ws__rk_next_h(h, err, st.order);
             continue;
         }
         /* A step whose creep velocity turns by more than 90 degrees close to
@@ -486,11 +522,19 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             h *= 0.25;
             continue;
         }
+        /* the dense output where it is used (3 evaluations for the 8(5,3)
+         * pair); a step whose extra stages cannot be evaluated is retried */
+        if (step_needs_dense(S, &st, enter_level, t + h) &&
+            ws__rk_prepare_dense(f, ctx, &st, &S->tr->nfev) != WS_OK) {
+            h *= 0.5;
+            continue;
+        }
         /* accepted: look for the events of the phase inside the step */
         double te = INFINITY, level = 0.0;
         int kind = 0;
         if (!is_layer) {
-            te = first_crossing(&st, 0, enter_level, 1);
+            /* a step left without its dense output has no crossing */
+            if (st.dense_ready) te = first_crossing(&st, 0, enter_level, 1);
             level = enter_level;
         } else {
             const double t_exit = first_crossing(&st, 1, 2.0 * S->width, 0);
@@ -511,7 +555,7 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
         if (te <= t + h) {
             int e = emit(S, ev, src, t, te, WS_MODE_SLIP);
             if (e) return fail(S, e, te, NULL);
-            ws__dopri5_dense(&st, te, pe->y);
+            ws__rk_dense(&st, te, pe->y);
             if (is_layer && kind == -1) pe->y[0] = 0.0;
             if (is_layer && kind != -1) pe->y[0] = level;
             pe->t = te;
@@ -531,15 +575,15 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
         if (e) return fail(S, e, tb, NULL);
         t = tb;
         memcpy(y, st.y1, (size_t)n * sizeof(double));
-        memcpy(k1, st.k[6], (size_t)n * sizeof(double));
+        memcpy(k1, st.k[st.kf], (size_t)n * sizeof(double));
         if (is_layer) {
             double phi;
             if (slaved_angle(lc->q, y[1], y[2], lc->phi, &phi) == WS_OK) lc->phi = phi;
             if (y[0] > 0.0) seen_positive = 1;
         }
-        h = ws__rk_next_h(h, err);
+        h = ws__rk_next_h(h, err, st.order);
         if (band_ok && t < S->t_end && ws__norm2(y[0], y[1]) >= S->width &&
-            (ws__norm2(y[0], y[1]) < S->band_top || h * friction_rate(S->q, y) > WS_TO_BAND)) {
+            (ws__norm2(y[0], y[1]) < S->band_top || h * friction_rate(S->q, y) > to_band)) {
             pe->next = PH_BAND;
             pe->t = t;
             memcpy(pe->y, y, 4 * sizeof(double));
@@ -582,7 +626,8 @@ typedef struct {
 static int band_restep(const band_src *bs, double tb, double z[4])
 {
     const ws__radau_step *st = bs->st;
-    if (tb >= st->t + st->h) {
+    /* the step's end (a step landed on a sample ends at it to rounding) */
+    if (tb >= st->t + st->h || st->t + st->h - tb <= 4.0 * DBL_EPSILON * fabs(tb)) {
         memcpy(z, st->y1, 4 * sizeof(double));
         return WS_OK;
     }
@@ -675,6 +720,18 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
             return WS_OK;
         }
         if (h > S->t_end - t) h = S->t_end - t;
+        /* a step that would pass a t_eval sample ends on it (unless that is
+         * within a hundredth of the step): a sample inside a step would cost
+         * a second Radau step from its start */
+        double t_land = INFINITY;
+        const double h_proposed = h;
+        if (S->t_eval && S->next_eval < S->n_eval) {
+            const double ts = S->t_eval[S->next_eval];
+            if (ts > t + 0.01 * h && ts < t + h) {
+                h = ts - t;
+                t_land = ts;
+            }
+        }
         /* relative to t alone: the ratio rule below may ask for steps far
          * below 1e-16 at t ~ 0 when t_end itself is that short */
         if (h < S->t_end - t && !(h > 16.0 * DBL_EPSILON * fabs(t) && h > 0.0))
@@ -698,7 +755,7 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
             }
         }
         const band_src bs = {S, &st, ctx, f0, J};
-        const double tb = (h >= S->t_end - t) ? S->t_end : t + h;
+        const double tb = (h >= S->t_end - t) ? S->t_end : (h == t_land - t) ? t_land : t + h;
         if (S->probe && S->probe->armed && S->probe->n < S->probe->cap) {
             ws__probe *P = S->probe;
             double zp[4];
@@ -718,7 +775,8 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
         prev = st;
         have_prev = 1;
         const double u = ws__norm2(z[0], z[1]);
-        h = ws__radau_next_h(h, err);
+        /* after a step cut short for a sample, the step proposed before */
+        h = (tb == t_land) ? fmax(ws__radau_next_h(h, err), h_proposed) : ws__radau_next_h(h, err);
         if (t < S->t_end && (u < down_level || (u > 2.0 * S->band_top &&
                                                 h * friction_rate(S->q, z) < WS_TO_DOPRI))) {
             memcpy(pe->y, z, sizeof z);
@@ -1077,14 +1135,14 @@ int ws_slip_variational(const ws_normalized *q, const double z1[4], double t_max
             const int rc = ws__dopri5_try(slip_var_rhs, (void *)q, N, t, y, k1, h, opt->rtol,
                                           opt->atol, &st, &err);
             if (rc != WS_OK || err > 1.0) {
-                h = (rc != WS_OK) ? 0.25 * h : ws__rk_next_h(h, err);
+                h = (rc != WS_OK) ? 0.25 * h : ws__rk_next_h(h, err, st.order);
                 continue;
             }
             t = (h >= t_max - t) ? t_max : t + h;
             memcpy(y, st.y1, sizeof y);
-            memcpy(k1, st.k[6], sizeof k1);
+            memcpy(k1, st.k[st.kf], sizeof k1);
             if (ws__norm2(y[0], y[1]) <= u_stop) break;
-            h = ws__rk_next_h(h, err);
+            h = ws__rk_next_h(h, err, st.order);
         }
     }
     *elapsed = t;

@@ -3,14 +3,18 @@
  *
  * Coefficients of Dormand & Prince (1980); the continuous extension of
  * order 4 is that of Hairer, Norsett & Wanner, "Solving ODEs I", sec. II.6
- * (dopri5).  The caller owns the loop, so that it can stop a step at an
- * event located on the dense output.
+ * (dopri5).  And the 8(5,3) pair of Hairer, Norsett & Wanner (sec. II.5,
+ * code DOP853) with its continuous extension of order 7 (sec. II.6), whose
+ * three extra stages are evaluated only for steps whose dense output is
+ * used.  The caller owns the loop, so that it can stop a step at an event
+ * located on the dense output.
  */
 #include <float.h>
 #include <math.h>
 #include <string.h>
 
 #include "ws_internal.h"
+#include "dop853_tab.h"
 
 /* nodes and stage weights */
 static const double c2 = 1.0 / 5.0, c3 = 3.0 / 10.0, c4 = 4.0 / 5.0, c5 = 8.0 / 9.0;
@@ -39,6 +43,9 @@ int ws__dopri5_try(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
     double (*k)[WS_RK_NMAX] = st->k;
     int i;
     st->n = n;
+    st->order = 5;
+    st->kf = 6;
+    st->dense_ready = 1;
     st->t = t;
     st->h = h;
     memcpy(st->y0, y, (size_t)n * sizeof(double));
@@ -84,19 +91,114 @@ int ws__dopri5_try(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
     return WS_OK;
 }
 
-void ws__dopri5_dense(const ws__rk_step *st, double t, double *y)
+/* Stage s of the 8(5,3) pair: k[s] = f(t + c_s h, y + h sum_j a_sj k[j]). */
+static int dp8_stage(ws__rhs_fn f, void *ctx, ws__rk_step *st, int s)
 {
-    const double th = (t - st->t) / st->h, th1 = 1.0 - th;
-    for (int i = 0; i < st->n; i++)
-        y[i] = st->rc[0][i] +
-               th * (st->rc[1][i] +
-                     th1 * (st->rc[2][i] + th * (st->rc[3][i] + th1 * st->rc[4][i])));
+    double tmp[WS_RK_NMAX];
+    const double *a = ws__dp8_a[s];
+    for (int i = 0; i < st->n; i++) {
+        double acc = 0.0;
+        for (int j = 0; j < s; j++) acc += a[j] * st->k[j][i];
+        tmp[i] = st->y0[i] + st->h * acc;
+    }
+    return f(st->t + ws__dp8_c[s] * st->h, tmp, st->k[s], ctx) ? WS_EDOMAIN : WS_OK;
 }
 
-double ws__rk_next_h(double h, double err)
+int ws__dop853_try(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
+                   const double *k1, double h, double rtol, double atol,
+                   ws__rk_step *st, double *err)
+{
+    st->n = n;
+    st->order = 8;
+    st->kf = WS__DP8_S;
+    st->dense_ready = 0;
+    st->t = t;
+    st->h = h;
+    memcpy(st->y0, y, (size_t)n * sizeof(double));
+    memcpy(st->k[0], k1, (size_t)n * sizeof(double));
+    for (int s = 1; s < WS__DP8_S; s++)
+        if (dp8_stage(f, ctx, st, s)) return WS_EDOMAIN;
+    /* the solution is the 13th row of a (stiffly placed at c = 1) */
+    const double *b = ws__dp8_a[WS__DP8_S];
+    for (int i = 0; i < n; i++) {
+        double acc = 0.0;
+        for (int j = 0; j < WS__DP8_S; j++) acc += b[j] * st->k[j][i];
+        st->y1[i] = y[i] + h * acc;
+    }
+    if (f(t + h, st->y1, st->k[WS__DP8_S], ctx)) return WS_EDOMAIN;
+    /* the error estimate of DOP853: the 5th-order estimate, damped where the
+     * 3rd-order one is much larger (Hairer, Norsett & Wanner II.10) */
+    double e5 = 0.0, e3 = 0.0;
+    for (int i = 0; i < n; i++) {
+        double a5 = 0.0, a3 = 0.0;
+        for (int j = 0; j <= WS__DP8_S; j++) {
+            a5 += ws__dp8_e5[j] * st->k[j][i];
+            a3 += ws__dp8_e3[j] * st->k[j][i];
+        }
+        const double sc = atol + rtol * fmax(fabs(y[i]), fabs(st->y1[i]));
+        e5 += (h * a5 / sc) * (h * a5 / sc);
+        e3 += (h * a3 / sc) * (h * a3 / sc);
+    }
+    const double den = e5 + 0.01 * e3;
+    *err = (den > 0.0) ? e5 / sqrt(den * n) : 0.0;
+    if (!isfinite(*err)) *err = INFINITY;
+    return WS_OK;
+}
+
+int ws__rk_prepare_dense(ws__rhs_fn f, void *ctx, ws__rk_step *st, size_t *nfev)
+{
+    if (st->dense_ready) return WS_OK;
+    for (int s = WS__DP8_S + 1; s < WS__DP8_SX; s++)
+        if (dp8_stage(f, ctx, st, s)) return WS_EDOMAIN;
+    *nfev += WS__DP8_SX - WS__DP8_S - 1;
+    const double h = st->h;
+    for (int i = 0; i < st->n; i++) {
+        const double dy = st->y1[i] - st->y0[i];
+        st->rc[0][i] = dy;
+        st->rc[1][i] = h * st->k[0][i] - dy;
+        st->rc[2][i] = 2.0 * dy - h * (st->k[WS__DP8_S][i] + st->k[0][i]);
+        for (int r = 0; r < 4; r++) {
+            double acc = 0.0;
+            for (int j = 0; j < WS__DP8_SX; j++) acc += ws__dp8_d[r][j] * st->k[j][i];
+            st->rc[3 + r][i] = h * acc;
+        }
+    }
+    st->dense_ready = 1;
+    return WS_OK;
+}
+
+void ws__rk_dense(const ws__rk_step *st, double t, double *y)
+{
+    const double th = (t - st->t) / st->h, th1 = 1.0 - th;
+    const double (*rc)[WS_RK_NMAX] = st->rc;
+    int i;
+    if (st->order == 5) {
+        for (i = 0; i < st->n; i++)
+            y[i] = rc[0][i] + th * (rc[1][i] + th1 * (rc[2][i] + th * (rc[3][i] + th1 * rc[4][i])));
+    } else if (st->dense_ready) {
+        for (i = 0; i < st->n; i++)
+            y[i] = st->y0[i] +
+                   th * (rc[0][i] +
+                         th1 * (rc[1][i] +
+                                th * (rc[2][i] +
+                                      th1 * (rc[3][i] +
+                                             th * (rc[4][i] + th1 * (rc[5][i] + th * rc[6][i]))))));
+    } else {
+        /* cubic Hermite: y0 + th dy + th th1 ((1 - 2 th) ... ) in the same
+         * nested form as the order-5 output without its last term */
+        for (i = 0; i < st->n; i++) {
+            const double dy = st->y1[i] - st->y0[i];
+            const double bspl = st->h * st->k[0][i] - dy;
+            const double c3 = dy - st->h * st->k[st->kf][i] - bspl;
+            y[i] = st->y0[i] + th * (dy + th1 * (bspl + th * c3));
+        }
+    }
+}
+
+double ws__rk_next_h(double h, double err, int order)
 {
     /* standard controller: safety 0.9, growth limited to [0.2, 5] */
-    double fac = (err > 0.0) ? 0.9 * pow(err, -0.2) : 5.0;
+    double fac = (err > 0.0) ? 0.9 * pow(err, order == 8 ? -0.125 : -0.2) : 5.0;
     if (fac > 5.0) fac = 5.0;
     if (fac < 0.2) fac = 0.2;
     return h * fac;

@@ -159,24 +159,38 @@ enum { WS_RK_NMAX = 20 };   /* the state (4) and a variational matrix (16) */
 /* A vector field: returns 0, or nonzero where it cannot be evaluated. */
 typedef int (*ws__rhs_fn)(double t, const double *y, double *dy, void *ctx);
 
-/* One Dormand-Prince step and its dense output. */
+/* One explicit Runge-Kutta step and its dense output: Dormand-Prince 5(4)
+ * (order 5) or Dormand-Prince 8(5,3) (order 8). */
 typedef struct {
-    int n;
+    int n, order;
+    int kf;                     /* the stage that is f(t + h, y1): 6 or 12 */
+    int dense_ready;            /* order 8: the dense output's 3 stages are in */
     double t, h;
     double y0[WS_RK_NMAX], y1[WS_RK_NMAX];
-    double k[7][WS_RK_NMAX];    /* stages; k[6] is f(t + h, y1) (FSAL) */
-    double rc[5][WS_RK_NMAX];   /* dense output coefficients */
+    double k[16][WS_RK_NMAX];   /* stages */
+    double rc[7][WS_RK_NMAX];   /* dense output coefficients */
 } ws__rk_step;
 
 /* Try a step of size h from (t, y) with k1 = f(t, y); *err is the scaled
- * error norm (accept when <= 1).  Returns WS_EDOMAIN if f failed. */
+ * error norm (accept when <= 1).  Returns WS_EDOMAIN if f failed.
+ * Dormand-Prince 5(4): 6 evaluations, dense output (order 4) included. */
 int ws__dopri5_try(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
                    const double *k1, double h, double rtol, double atol,
                    ws__rk_step *st, double *err);
-/* The dense output of step st at time t in [st->t, st->t + st->h]. */
-void ws__dopri5_dense(const ws__rk_step *st, double t, double *y);
-/* The next step size after an error norm err. */
-double ws__rk_next_h(double h, double err);
+/* Dormand-Prince 8(5,3): 12 evaluations; the dense output (order 7) costs 3
+ * more, taken by ws__rk_prepare_dense only for steps that need it. */
+int ws__dop853_try(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
+                   const double *k1, double h, double rtol, double atol,
+                   ws__rk_step *st, double *err);
+/* Make the dense output of an accepted step available (order 8: 3
+ * evaluations, once; order 5: nothing).  *nfev counts evaluations. */
+int ws__rk_prepare_dense(ws__rhs_fn f, void *ctx, ws__rk_step *st, size_t *nfev);
+/* The dense output of step st at time t in [st->t, st->t + st->h]; for an
+ * order-8 step not prepared, the cubic Hermite interpolant of the ends
+ * (a screen, accurate to O(h^4) only). */
+void ws__rk_dense(const ws__rk_step *st, double t, double *y);
+/* The next step size after an error norm err, for a method of `order`. */
+double ws__rk_next_h(double h, double err, int order);
 /* A first step size for (t, y) with y' = dy. */
 double ws__rk_initial_h(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
                         const double *dy, double rtol, double atol, double hmax);

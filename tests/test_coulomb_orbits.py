@@ -32,6 +32,7 @@ def cycle():
     return ws.periodic_orbit(Q, [0.0, 0.0, 0.0, 1.5 * A])
 
 
+@pytest.mark.slow
 def test_cycle_closes_under_the_reference_event_loop(cycle):
     o = cycle
     assert o.model == "coulomb" and o.iterations >= 1
@@ -132,6 +133,7 @@ def test_bad_input():
         stick_level_map("q", [1.0])
 
 
+@pytest.mark.slow
 def test_family_is_born_at_a_grazing_orbit():
     """Down in omega the cycles shrink onto A_max (a grazing bifurcation from
     the rolling orbit that touches (12)): at omega = 4.2 a cycle within 3% of

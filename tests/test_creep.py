@@ -46,6 +46,7 @@ def test_linear_model_is_its_matrix_exponential(v):
 
 
 @pytest.mark.parametrize("v", SPEEDS)
+@pytest.mark.slow
 def test_tanh_model_against_radau(v):
     p = at_speed(v)
     s0 = np.array([4e-3, 1e-3, 0.0, 0.0])
@@ -59,6 +60,7 @@ def test_tanh_model_against_radau(v):
 
 
 @pytest.mark.parametrize("v", [2.0, 30.0, 70.0])
+@pytest.mark.slow
 def test_dense_output_between_steps(v):
     """Samples between the steps (2001 of them, about 10-100 per step) hold
     the accuracy of the steps, including the stiff start at 2 m/s, and do not

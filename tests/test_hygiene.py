@@ -132,6 +132,7 @@ def test_inputs_not_modified(rng):
     ws.slipping_rhs(Q, ro)  # read-only input is fine
 
 
+@pytest.mark.slow
 def test_memory_flat_over_thousands_of_calls(rng):
     calls = list(_all_calls(rng))
     raising = list(_raising_calls())

@@ -40,6 +40,7 @@ def branch(orbit60):
     return ws.continue_orbits(at(60.0), orbit60, [50.0, 70.0])
 
 
+@pytest.mark.slow
 def test_orbit_closes_under_an_independent_integrator(orbit60):
     o = orbit60
     scale = np.max(np.abs(o.s), axis=0)
@@ -53,6 +54,7 @@ def test_orbit_closes_under_an_independent_integrator(orbit60):
     np.testing.assert_allclose(half, -o.state0, atol=1e-7 * scale.max())
 
 
+@pytest.mark.slow
 def test_multipliers_against_a_finite_difference_monodromy(orbit60):
     o = orbit60
     scale = np.max(np.abs(o.s), axis=0)

@@ -228,6 +228,7 @@ def _under_asan():
         return "libasan" in fh.read()
 
 
+@pytest.mark.slow
 def test_memory_flat_over_simulations_including_failures():
     z0 = [0.5, 0.3, 0.0, 0.96]
     te = np.linspace(0, 2, 21)

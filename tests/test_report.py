@@ -12,6 +12,7 @@ from reference import amplitudes, table2
 pytest.importorskip("matplotlib")
 
 
+@pytest.mark.slow
 def test_report_command(tmp_path):
     out = tmp_path / "rep"
     res = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out", str(out)],
@@ -34,6 +35,7 @@ def test_report_command(tmp_path):
         assert word in res.stdout
 
 
+@pytest.mark.slow
 def test_report_speeds_and_bad_speed(tmp_path):
     res = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out",
                           str(tmp_path), "--speed", "20", "45", "--format", "svg"],

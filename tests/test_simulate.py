@@ -33,6 +33,7 @@ def start(qt, kind, value):
 
 
 @pytest.mark.parametrize("name,qt,kind,value", CASES, ids=[c[0] for c in CASES])
+@pytest.mark.slow
 def test_events_match_independent_reference(name, qt, kind, value):
     q = ws.Normalized(*qt)
     z0 = start(qt, kind, value)
@@ -67,6 +68,7 @@ BENCH_CASE = ("benchmark", (1.0, 3.0, 2.0, 1.2, 0.8, 1.0), "amax", 1.3)
 
 @pytest.mark.parametrize("name,qt,kind,value", CASES + [BENCH_CASE],
                          ids=[c[0] for c in CASES + [BENCH_CASE]])
+@pytest.mark.slow
 def test_band_and_dormand_prince_agree_with_a_converged_reference(name, qt, kind, value):
     # The Radau band next to Sigma (default) and Dormand-Prince throughout
     # (band=False) are two methods for the same trajectory: both within 1e-9
@@ -83,6 +85,26 @@ def test_band_and_dormand_prince_agree_with_a_converged_reference(name, qt, kind
         np.testing.assert_allclose(tr.events["t"], t_ref, rtol=0, atol=1e-9)
         np.testing.assert_allclose(tr.z[-1], z_end, rtol=0, atol=1e-9)
     assert runs[True].steps < runs[False].steps / 2
+
+
+@pytest.mark.slow
+def test_arrival_at_the_start_of_a_long_layer_step():
+    # Found on random parameter sets: a layer step of 2e-3 began 1e-7 before
+    # u = 0; the root search's secant point rounded onto the step's start and
+    # the search returned the step's far end, a STICK 4.9e-4 late.
+    qt = (4.06312269891413, 4.157121781304672, 8.131965451843579, 19.05377999205603,
+          1.3283024966460975, 2.1462182892562525)
+    z0 = np.array([0.31684541759793505, -0.33908504581281285, 0.1233794853649625,
+                   0.1718293823045028])
+    events, z_end = rs.simulate(qt, z0, 8.0, eps=1e-8)
+    t_ref = np.array([e[0] for e in events])
+    assert len(events) == 14
+    # the 0.1 method (band=False) drifts to 1.1e-9 over the 14 events
+    for band, tol in ((True, 1e-9), (False, 2e-9)):
+        tr = ws.simulate(ws.Normalized(*qt), z0, 8.0, band=band)
+        assert list(tr.events["kind"]) == [e[1] for e in events], band
+        np.testing.assert_allclose(tr.events["t"], t_ref, rtol=0, atol=tol)
+        np.testing.assert_allclose(tr.z[-1], z_end, rtol=0, atol=tol)
 
 
 @pytest.mark.parametrize("regime", [1, 2, 3])
@@ -161,6 +183,7 @@ def test_moreau_time_stepping_converges_to_it_at_first_order():
     assert errs[-1] < 1e-2
 
 
+@pytest.mark.slow
 def test_tanh_regularised_model_converges_to_it():
     qt, z0, T = CASES[1][1], np.array(CASES[1][3]), 2.0
     tr = ws.simulate(ws.Normalized(*qt), z0, T)
@@ -173,6 +196,7 @@ def test_tanh_regularised_model_converges_to_it():
     assert errs[2] < 5e-3
 
 
+@pytest.mark.slow
 def test_t_eval_dense_output_and_modes():
     qt, z0 = CASES[0][1], start(*CASES[0][1:])
     q = ws.Normalized(*qt)

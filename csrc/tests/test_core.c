@@ -575,8 +575,80 @@ static void test_radau(void)
     CHECK(fabs(yd[0] - 0.3) < 1e-15, "dense output at the step start");
 }
 
+/* ---- the explicit pairs (rk.c) against an exact solution ------------------ */
+
+/* fixed steps of the 5(4) or 8(5,3) pair on y' = cos(t) y over [0, 1] */
+static double rk_fixed(int order, double h)
+{
+    double t = 0.0, y[1] = {1.0}, k1[1], err;
+    ws__rk_step st;
+    es_rhs(t, y, k1, NULL);
+    const int n_steps = (int)lround(1.0 / h);
+    for (int i = 0; i < n_steps; i++) {
+        const int rc = (order == 8) ? ws__dop853_try(es_rhs, NULL, 1, t, y, k1, h, 1e-13, 1e-15, &st, &err)
+                                    : ws__dopri5_try(es_rhs, NULL, 1, t, y, k1, h, 1e-13, 1e-15, &st, &err);
+        if (rc != WS_OK) return NAN;
+        t += h;
+        y[0] = st.y1[0];
+        k1[0] = st.k[st.kf][0];
+    }
+    return y[0];
+}
+
+/* the dense output's error at 0.3 of one step of size h from t = 0.2 */
+static double rk_dense_error(int order, double h, int prepare)
+{
+    const double t0 = 0.2, y0[1] = {exp(sin(t0))};
+    double k1[1], err, yd[1];
+    size_t nfev = 0;
+    ws__rk_step st;
+    es_rhs(t0, y0, k1, NULL);
+    if (order == 8) ws__dop853_try(es_rhs, NULL, 1, t0, y0, k1, h, 1e-13, 1e-15, &st, &err);
+    else ws__dopri5_try(es_rhs, NULL, 1, t0, y0, k1, h, 1e-13, 1e-15, &st, &err);
+    if (prepare && ws__rk_prepare_dense(es_rhs, NULL, &st, &nfev) != WS_OK) return NAN;
+    ws__rk_dense(&st, t0 + 0.3 * h, yd);
+    return fabs(yd[0] - exp(sin(t0 + 0.3 * h)));
+}
+
+static void test_explicit_pairs(void)
+{
+    const double exact = exp(sin(1.0));
+    /* global errors of fixed steps h and h/2: ratios ~2^5 and ~2^8 */
+    double e1 = fabs(rk_fixed(5, 0.1) - exact), e2 = fabs(rk_fixed(5, 0.05) - exact);
+    CHECK(e1 / e2 > 24.0 && e1 / e2 < 44.0, "Dormand-Prince 5(4) of order 5: ratio %.1f", e1 / e2);
+    e1 = fabs(rk_fixed(8, 0.2) - exact);
+    e2 = fabs(rk_fixed(8, 0.1) - exact);
+    CHECK(e1 / e2 > 180.0 && e1 / e2 < 360.0 && e2 < 1e-10,
+          "Dormand-Prince 8(5,3) of order 8: ratio %.1f (%.2e, %.2e)", e1 / e2, e1, e2);
+    /* local dense-output errors: O(h^8) for the order-7 output of the
+     * 8(5,3) pair, O(h^5) for the order-4 one, O(h^4) for the screen */
+    e1 = rk_dense_error(8, 0.4, 1);
+    e2 = rk_dense_error(8, 0.2, 1);
+    CHECK(e1 / e2 > 160.0 && e1 / e2 < 400.0, "8(5,3) dense output of order 7: ratio %.1f "
+          "(%.2e, %.2e)", e1 / e2, e1, e2);
+    e1 = rk_dense_error(5, 0.1, 0);
+    e2 = rk_dense_error(5, 0.05, 0);
+    CHECK(e1 / e2 > 20.0 && e1 / e2 < 48.0, "5(4) dense output of order 4: ratio %.1f", e1 / e2);
+    e1 = rk_dense_error(8, 0.4, 0);
+    e2 = rk_dense_error(8, 0.2, 0);
+    CHECK(e1 / e2 > 10.0 && e1 / e2 < 24.0, "the cubic Hermite screen: ratio %.1f", e1 / e2);
+    /* the prepared dense output passes through the step's ends */
+    double y0[1] = {1.0}, k1[1], err, yd[1];
+    size_t nfev = 0;
+    ws__rk_step st;
+    es_rhs(0.0, y0, k1, NULL);
+    ws__dop853_try(es_rhs, NULL, 1, 0.0, y0, k1, 0.3, 1e-10, 1e-12, &st, &err);
+    CHECK(ws__rk_prepare_dense(es_rhs, NULL, &st, &nfev) == WS_OK && nfev == 3,
+          "the dense output's three stages");
+    ws__rk_dense(&st, 0.3, yd);
+    CHECK(fabs(yd[0] - st.y1[0]) < 1e-15, "8(5,3) dense output at the step end");
+    ws__rk_dense(&st, 0.0, yd);
+    CHECK(fabs(yd[0] - 1.0) < 1e-15, "8(5,3) dense output at the step start");
+}
+
 int main(void)
 {
+    test_explicit_pairs();
     test_radau();
     test_params();
     test_closed_forms();
