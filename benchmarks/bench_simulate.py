@@ -105,7 +105,7 @@ def main() -> None:
               f"{s_r:12d} {f_r:9d} {s_8:13d} {f_8:9d}")
     steps_band = sum(c[1] for c in counts)
     steps_dp = sum(c[3] for c in counts)
-    print(f"\nsteps: band (Radau next to Sigma) {steps_band}, band=False (Dormand-Prince "
+    print(f"\nsteps: band (Radau next to Sigma, DOP853 above) {steps_band}, band=False (Dormand-Prince "
           f"throughout, the 0.1 method) {steps_dp}: {steps_dp / steps_band:.2f}x fewer "
           f"(per case {', '.join(f'{c[3] / c[1]:.2f}x' for c in counts)}); time "
           f"{', '.join(f'{x:.2f}x' for x in r[:, 3])} faster")
@@ -125,7 +125,7 @@ def main() -> None:
     t2, b2 = timed(lambda: ws.simulate_many(q, z0s, T, t_eval=te, threads=2), args.repeat)
     assert np.array_equal(b1.z, b2.z)
     print(f"\nsimulate_many, 400 trajectories: 1 thread {t1:.3f} s, 2 threads {t2:.3f} s, "
-          f"speed-up {t1 / t2:.2f}x (target >= 1.6x), {400 / t2:.0f} trajectories/s")
+          f"speed-up {t1 / t2:.2f}x (target >= 1.9x), {400 / t2:.0f} trajectories/s")
 
 
 if __name__ == "__main__":

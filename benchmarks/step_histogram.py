@@ -3,7 +3,8 @@
 For the simulate tests' four cases and the benchmark's case (15 time units,
 rtol 1e-10), the steps of a slip phase binned by u / scale at their ends
 (scale = kappa / max(omega, alpha_x, alpha_y), the velocity scale of the
-layer), with the band of Radau steps next to Sigma (default) and without it
+layer), with the band of Radau steps next to Sigma and the 8(5,3) pair above
+it (default) and without them
 (band=False: Dormand-Prince 5(4) throughout, the method of wheelset 0.1), in
 one run.  Without t_eval every step end is a sample, so the samples count
 the accepted steps (rejected ones are in the totals only).

@@ -3,7 +3,7 @@
  *
  * Three phases (MODEL.md section 6):
  *   FULL   slipping, eq (6) in z = (u_x, u_y, x, y): Dormand-Prince 5(4)
- *          steps, and Radau IIA steps (radau.c) in the stiff band next to
+ *          steps (8(5,3) above the band at rtol <= WS_DP8_RTOL), and Radau IIA steps (radau.c) in the stiff band next to
  *          Sigma (below); both are eq (6) itself, the band only changes the
  *          integrator;
  *   LAYER  slipping next to Sigma (u below the layer width): the creep angle

@@ -232,7 +232,8 @@ enum { WS_MODE_SLIP = 0, WS_MODE_ROLL = 1 };
 enum { WS_EVENT_STICK = 1, WS_EVENT_SLIP = 2, WS_EVENT_CROSS = 3 };
 
 typedef struct {
-    double rtol, atol;     /* Dormand-Prince 5(4) error control */
+    double rtol, atol;     /* error control of the steps (Dormand-Prince 5(4)
+                              or 8(5,3); Radau IIA in the band: rtol^0.9) */
     size_t max_events;     /* stop with WS_EMAXEVENTS beyond this */
     size_t max_steps;      /* stop with WS_EMAXSTEPS beyond this */
     double layer;          /* width of the layer next to Sigma in which the
@@ -272,7 +273,8 @@ void ws_trajectory_free(ws_trajectory *tr);
 
 /*
  * Simulate the Coulomb model from z0 over [0, t_end] with the semantics of
- * MODEL.md section 6: SLIP phases integrate eq (6) (Dormand-Prince 5(4)),
+ * MODEL.md section 6: SLIP phases integrate eq (6) (Dormand-Prince pairs,
+ * Radau IIA in the stiff band next to Sigma),
  * ROLL phases follow the exact solution of (7), and the transitions STICK,
  * SLIP and CROSS are located and logged.  Next to Sigma (u below the layer
  * width) the creep angle is slaved to the invariant direction it is

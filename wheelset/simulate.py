@@ -1,7 +1,8 @@
 """Simulation of the Coulomb model, event by event (MODEL.md section 6).
 
-:func:`simulate` integrates the slipping dynamics (6) with an explicit
-Dormand-Prince 5(4) method, follows pure rolling (7) exactly, and locates and
+:func:`simulate` integrates the slipping dynamics (6) with explicit
+Dormand-Prince pairs (5(4), and 8(5,3) at tight tolerances) and L-stable
+Radau IIA steps next to Sigma, follows pure rolling (7) exactly, and locates and
 classifies every transition: STICK (slipping reaches Sigma inside (12)), SLIP
 (a rolling orbit reaches (12)) and CROSS (slipping reaches Sigma outside (12)
 and leaves at once along the repelling direction).  All in C, with the GIL
@@ -125,9 +126,10 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     t_eval : array_like, optional
         Ascending times in ``[0, t_end]`` at which to sample (dense output).
     rtol, atol : float
-        Error tolerances of the steps: Dormand-Prince 5(4) away from Sigma;
-        Radau IIA in the band next to it, whose error estimate (of order 3
-        for a method of order 5) is held to ``rtol**0.9``.
+        Error tolerances of the steps: Dormand-Prince away from Sigma (the
+        8(5,3) pair above the band when ``rtol <= 1e-9`` and ``band``, else
+        5(4)); Radau IIA in the band next to Sigma, whose error estimate (of
+        order 3 for a method of order 5) is held to ``rtol**0.9``.
     max_events, max_steps : int
         Limits; reaching one raises :class:`SimulationError`.
     layer : float
@@ -139,8 +141,8 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
         to 0.05 of the velocity scale, and wherever the Dormand-Prince steps
         are held by stability) by L-stable Radau IIA steps, which the angular
         time scale ``u / kappa`` does not limit (default).  ``False``:
-        Dormand-Prince 5(4) throughout, the method of wheelset 0.1 (about 3x
-        the steps); the two agree to the tolerance.
+        Dormand-Prince 5(4) throughout, the method of wheelset 0.1 (about 5x
+        the steps at ``rtol=1e-10``); the two agree to the tolerance.
     max_samples : int
         Without ``t_eval``, the most samples kept (a sample at every step
         and event: 41 bytes each in C and as much again in the arrays
