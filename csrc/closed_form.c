@@ -12,6 +12,12 @@ double ws_slip_function(const ws_normalized *q, double x, double y)
     const double ax = q->alpha_x * q->alpha_x - q->omega * q->omega;
     const double ay = q->alpha_y * q->alpha_y - q->omega * q->omega;
     const double ke = q->kappa * q->eta;
+    if (fabs(y) > q->delta) {   /* with the flange's Q (section 9) */
+        double P, Q;
+        ws__pq(q, x, y, &P, &Q);
+        const double eq = q->eta * Q;
+        return P * P + eq * eq - ke * ke;
+    }
     const double ey = q->eta * ay * y;
     const double ex = ax * x;
     return ex * ex + ey * ey - ke * ke;
@@ -106,6 +112,11 @@ void ws_slip_gradient(const ws_normalized *q, double x, double y, double *gx, do
     const double ay = q->alpha_y * q->alpha_y - w2;
     *gx = 2.0 * (ax * ax) * x;
     *gy = 2.0 * (q->eta * q->eta) * (ay * ay) * y;
+    if (fabs(y) > q->delta) {   /* d(eta^2 Q^2)/dy with Q of section 9 (one-sided) */
+        const double af2 = q->alpha_f * q->alpha_f;
+        const double Qm = ay * y + af2 * ws__dead_band(y, q->delta);   /* -Q */
+        *gy = 2.0 * (q->eta * q->eta) * Qm * (ay + af2);
+    }
 }
 
 double ws_layer_width(const ws_normalized *q, double t_end, double rel)

@@ -610,6 +610,8 @@ static int slip_jacobian(const ws__slip_coef *cf, const double *z, double jac[16
         1.0, 0.0, 0.0, -wl,
         0.0, 1.0, lw, 0.0};
     memcpy(jac, j, sizeof j);
+    /* the flange's slope, one-sided: the outer one where |y| > delta */
+    if (fabs(z[3]) > cf->delta) jac[7] -= cf->af2;
     return 0;
 }
 

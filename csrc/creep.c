@@ -78,6 +78,8 @@ void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double 
     }
     jac[2 * 4 + 0] -= p->s_y / p->m;
     jac[3 * 4 + 1] -= p->s_psi / p->J;
+    /* the flange's slope, one-sided: the outer one where |y| > delta */
+    if (fabs(s[0]) > p->delta) jac[2 * 4 + 0] -= p->k_f / p->m;
 }
 
 void ws_creep_dfdv(const ws_wheelset *p, ws_creep_model model, const double s[4],

@@ -16,6 +16,8 @@ void ws_wheelset_load(ws_wheelset *p, const double v[WS_NPHYS])
     p->k_x = v[WS_P_KX];
     p->k_y = v[WS_P_KY];
     p->v = v[WS_P_V];
+    p->delta = v[WS_P_DELTA];
+    p->k_f = v[WS_P_KF];
 }
 
 void ws_normalized_load(ws_normalized *q, const double v[WS_NNORM])
@@ -26,6 +28,8 @@ void ws_normalized_load(ws_normalized *q, const double v[WS_NNORM])
     q->alpha_x = v[WS_Q_AX];
     q->alpha_y = v[WS_Q_AY];
     q->kappa = v[WS_Q_KAPPA];
+    q->delta = v[WS_Q_DELTA];
+    q->alpha_f = v[WS_Q_AF];
 }
 
 const char *ws_status_message(int status)
@@ -50,13 +54,19 @@ const char *ws_status_message(int status)
 }
 
 static int positive(double v) { return isfinite(v) && v > 0.0; }
+/* the flange's rules: a clearance > 0 (INFINITY: none), a stiffness >= 0 */
+static int clearance(double v) { return v > 0.0; }
+static int nonnegative(double v) { return isfinite(v) && v >= 0.0; }
 
 int ws_wheelset_check(const ws_wheelset *p, int *bad_field)
 {
     const double f[WS_NPHYS] = {p->m, p->J, p->b, p->r, p->h, p->s_y,
-                                p->s_psi, p->C, p->k_x, p->k_y, p->v};
+                                p->s_psi, p->C, p->k_x, p->k_y, p->v, p->delta, p->k_f};
     for (int i = 0; i < WS_NPHYS; i++) {
-        if (!positive(f[i])) {
+        const int ok = (i == WS_P_DELTA) ? clearance(f[i])
+                       : (i == WS_P_KF)  ? nonnegative(f[i])
+                                         : positive(f[i]);
+        if (!ok) {
             if (bad_field) *bad_field = i;
             return WS_EPARAM;
         }
@@ -67,10 +77,11 @@ int ws_wheelset_check(const ws_wheelset *p, int *bad_field)
 int ws_normalized_check(const ws_normalized *q, int *bad_field)
 {
     const double f[WS_NNORM] = {q->omega, q->lam, q->eta,
-                                q->alpha_x, q->alpha_y, q->kappa};
+                                q->alpha_x, q->alpha_y, q->kappa, q->delta, q->alpha_f};
     for (int i = 0; i < WS_NNORM; i++) {
-        int ok = (i == WS_Q_OMEGA) ? (isfinite(f[i]) && f[i] >= 0.0)
-                                   : positive(f[i]);
+        const int ok = (i == WS_Q_OMEGA || i == WS_Q_AF) ? nonnegative(f[i])
+                       : (i == WS_Q_DELTA)               ? clearance(f[i])
+                                                         : positive(f[i]);
         if (!ok) {
             if (bad_field) *bad_field = i;
             return WS_EPARAM;
@@ -88,5 +99,7 @@ int ws_normalize(const ws_wheelset *p, ws_normalized *q)
     q->alpha_x = sqrt(p->s_psi / p->J);
     q->alpha_y = sqrt(p->s_y / p->m);
     q->kappa = 2.0 * p->C / p->m;
+    q->delta = p->delta;
+    q->alpha_f = sqrt(p->k_f / p->m);
     return WS_OK;
 }

@@ -52,15 +52,18 @@ typedef struct {
 const char *ws_status_message(int status);
 
 /* Indices of the physical parameters, in the order of ws_wheelset and of
- * the Python dataclass Wheelset(m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v). */
+ * the Python dataclass Wheelset(m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v,
+ * delta, k_f). */
 enum {
     WS_P_M, WS_P_J, WS_P_B, WS_P_R, WS_P_H, WS_P_SY, WS_P_SPSI,
-    WS_P_C, WS_P_KX, WS_P_KY, WS_P_V, WS_NPHYS
+    WS_P_C, WS_P_KX, WS_P_KY, WS_P_V, WS_P_DELTA, WS_P_KF, WS_NPHYS
 };
 
 /* Indices of the normalised parameters (Table 2), in the order of
- * ws_normalized and of Normalized(omega, lam, eta, alpha_x, alpha_y, kappa). */
-enum { WS_Q_OMEGA, WS_Q_LAM, WS_Q_ETA, WS_Q_AX, WS_Q_AY, WS_Q_KAPPA, WS_NNORM };
+ * ws_normalized and of Normalized(omega, lam, eta, alpha_x, alpha_y, kappa,
+ * delta, alpha_f). */
+enum { WS_Q_OMEGA, WS_Q_LAM, WS_Q_ETA, WS_Q_AX, WS_Q_AY, WS_Q_KAPPA, WS_Q_DELTA, WS_Q_AF,
+       WS_NNORM };
 
 /* Physical parameters, SI units. */
 typedef struct {
@@ -75,6 +78,8 @@ typedef struct {
     double k_x;    /* longitudinal creep coefficient (Kalker f11) [N] */
     double k_y;    /* lateral creep coefficient (Kalker f22) [N] */
     double v;      /* speed [m/s] */
+    double delta;  /* flange clearance [m] (INFINITY: no flange, MODEL.md 9) */
+    double k_f;    /* flange stiffness of the dead-band spring [N/m] (>= 0) */
 } ws_wheelset;
 
 /* Normalised parameters, Table 2. */
@@ -85,6 +90,8 @@ typedef struct {
     double alpha_x;  /* yaw natural frequency sqrt(s_psi/J) [rad/s] */
     double alpha_y;  /* lateral natural frequency sqrt(s_y/m) [rad/s] */
     double kappa;    /* normalised friction 2 C / m [m/s^2] */
+    double delta;    /* flange clearance [m] (INFINITY: no flange) */
+    double alpha_f;  /* flange frequency sqrt(k_f / m) [rad/s] (>= 0) */
 } ws_normalized;
 
 /* Creep force models of eqs (3), (4) and (5).  The Coulomb law (5) is
@@ -98,10 +105,12 @@ void ws_wheelset_load(ws_wheelset *p, const double v[WS_NPHYS]);
 /* Load a ws_normalized from WS_NNORM doubles in the order of WS_Q_*. */
 void ws_normalized_load(ws_normalized *q, const double v[WS_NNORM]);
 
-/* Check physical parameters: all finite and positive.  On failure returns
+/* Check physical parameters: all finite and positive, but delta > 0 may be
+ * INFINITY and k_f >= 0 (finite).  On failure returns
  * WS_EPARAM and, if bad_field is not NULL, stores the WS_P_* index. */
 int ws_wheelset_check(const ws_wheelset *p, int *bad_field);
-/* Check normalised parameters: finite, omega >= 0, the others > 0. */
+/* Check normalised parameters: finite, omega >= 0, alpha_f >= 0, delta > 0
+ * (INFINITY allowed), the others > 0. */
 int ws_normalized_check(const ws_normalized *q, int *bad_field);
 
 /* Table 2: normalise p into q.  Returns WS_EPARAM (and leaves q untouched)

@@ -17,12 +17,21 @@ static inline double ws__norm2(double a, double b)
     return hypot(a, b);
 }
 
+/* The flange's dead band, MODEL.md section 9: g(y) = (|y| - delta)_+ sign(y);
+ * the callers add its term only where |y| > delta, so that without a flange
+ * (delta = INFINITY) every number is what it was without these lines. */
+static inline double ws__dead_band(double y, double delta)
+{
+    return fabs(y) > delta ? copysign(fabs(y) - delta, y) : 0.0;
+}
+
 /* The slipping field, eq (6): its constants (computed once a phase by the
  * simulator, per call by ws_slipping_rhs) and the field itself. */
 typedef struct {
     double ax, ay;   /* -(alpha_x^2 - omega^2), -(alpha_y^2 - omega^2) */
     double wl, lw;   /* omega / lam, lam omega */
     double ek, k;    /* eta kappa, kappa */
+    double delta, af2;   /* the flange: clearance, alpha_f^2 (section 9) */
 } ws__slip_coef;
 
 static inline ws__slip_coef ws__make_slip_coef(const ws_normalized *q)
@@ -30,7 +39,7 @@ static inline ws__slip_coef ws__make_slip_coef(const ws_normalized *q)
     const double w2 = q->omega * q->omega;
     const ws__slip_coef c = {-(q->alpha_x * q->alpha_x - w2), -(q->alpha_y * q->alpha_y - w2),
                              q->omega / q->lam, q->lam * q->omega, q->eta * q->kappa,
-                             q->kappa};
+                             q->kappa, q->delta, q->alpha_f * q->alpha_f};
     return c;
 }
 
@@ -43,17 +52,20 @@ static inline void ws__slip_field(const ws__slip_coef *c, const double z[4], dou
     const double fy = (u > 0.0) ? uy / u : (double)NAN;
     dz[0] = c->ax * x + c->wl * uy - c->ek * fx;
     dz[1] = c->ay * y - c->lw * ux - c->k * fy;
+    if (fabs(y) > c->delta) dz[1] -= c->af2 * ws__dead_band(y, c->delta);
     dz[2] = ux - c->wl * y;
     dz[3] = uy + c->lw * x;
 }
 
-/* (P, Q) of MODEL.md section 4 at the rolling point (x, y). */
+/* (P, Q) of MODEL.md section 4 at the rolling point (x, y), with the
+ * flange's term of section 9 in Q where |y| > delta. */
 static inline void ws__pq(const ws_normalized *q, double x, double y,
                           double *P, double *Q)
 {
     const double w2 = q->omega * q->omega;
     *P = -(q->alpha_x * q->alpha_x - w2) * x;
     *Q = -(q->alpha_y * q->alpha_y - w2) * y;
+    if (fabs(y) > q->delta) *Q -= q->alpha_f * q->alpha_f * ws__dead_band(y, q->delta);
 }
 
 /* Eqs (10) and (11) as type-generic macros: the operands may be doubles or
@@ -109,6 +121,7 @@ typedef struct {
     double C;                /* the friction force [N] */
     double sy_m, spsi_J;     /* s_y / m, s_psi / J */
     double two_m, two_b_J;   /* 2 / m, 2 b / J */
+    double delta, kf_m;      /* the flange: clearance [m], k_f / m [1/s^2] */
 } ws__creep_coef;
 
 static inline void ws__creep_coef_init(const ws_wheelset *p, ws_creep_model model,
@@ -127,6 +140,8 @@ static inline void ws__creep_coef_init(const ws_wheelset *p, ws_creep_model mode
     c->spsi_J = p->s_psi / p->J;
     c->two_m = 2.0 / p->m;
     c->two_b_J = 2.0 * p->b / p->J;
+    c->delta = p->delta;
+    c->kf_m = p->k_f / p->m;
 }
 
 /* Eqs (1), (2) with the creep forces of eq (3) (tanh), (4) (linear) or (5)
@@ -149,6 +164,7 @@ static inline void ws__creep_rhs(const ws__creep_coef *c, const double s[4], dou
     ds[0] = s[2];
     ds[1] = s[3];
     ds[2] = -c->sy_m * s[0] + c->two_m * F_y;
+    if (fabs(s[0]) > c->delta) ds[2] -= c->kf_m * ws__dead_band(s[0], c->delta);
     ds[3] = -c->spsi_J * s[1] + c->two_b_J * F_x;
 }
 

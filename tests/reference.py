@@ -5,19 +5,35 @@ These are the test oracles: none of them calls the package's numerics.
 import numpy as np
 
 
-def table2(m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v):
-    """Normalised parameters (omega, lam, eta, alpha_x, alpha_y, kappa)."""
+def table2(m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v, delta=np.inf, k_f=0.0):
+    """Normalised parameters (omega, lam, eta, alpha_x, alpha_y, kappa, delta, alpha_f)."""
     return (v * np.sqrt(h / (b * r)), np.sqrt(r / (h * b)), m * b**2 / J,
-            np.sqrt(s_psi / J), np.sqrt(s_y / m), 2 * C / m)
+            np.sqrt(s_psi / J), np.sqrt(s_y / m), 2 * C / m, delta, np.sqrt(k_f / m))
+
+
+def flange(q):
+    """(delta, alpha_f) of a Table 2 tuple: (inf, 0) for the poster's six."""
+    return (q[6], q[7]) if len(q) > 6 else (np.inf, 0.0)
+
+
+def dead_band(y, delta):
+    """g(y) = (|y| - delta)_+ sign(y), MODEL.md section 9."""
+    y = np.asarray(y, dtype=float)
+    return np.where(np.abs(y) > delta, (np.abs(y) - delta) * np.sign(y), 0.0)
 
 
 def slip(q, x, y):
-    om, lam, eta, ax, ay, ka = q
+    om, lam, eta, ax, ay, ka = q[:6]
+    delta, af = flange(q)
+    if af > 0 and np.isfinite(delta):
+        P, Q = PQ(q, x, y)
+        return P**2 + eta**2 * Q**2 - ka**2 * eta**2
     return (ax**2 - om**2) ** 2 * x**2 + eta**2 * (ay**2 - om**2) ** 2 * y**2 - ka**2 * eta**2
 
 
 def amplitudes(q, omega):
-    om, lam, eta, ax, ay, ka = q
+    """The poster's eq (13) (no flange)."""
+    om, lam, eta, ax, ay, ka = q[:6]
     with np.errstate(divide="ignore"):
         a1 = ka * eta * lam / np.abs(ax**2 - omega**2)
         a2 = ka / np.abs(ay**2 - omega**2)
@@ -25,8 +41,9 @@ def amplitudes(q, omega):
 
 
 def PQ(q, x, y):
-    om, lam, eta, ax, ay, ka = q
-    return -(ax**2 - om**2) * x, -(ay**2 - om**2) * y
+    om, lam, eta, ax, ay, ka = q[:6]
+    delta, af = flange(q)
+    return -(ax**2 - om**2) * x, -(ay**2 - om**2) * y - af**2 * dead_band(y, delta)
 
 
 def udot(q, phi, x, y):
@@ -42,12 +59,13 @@ def uphidot(q, phi, x, y):
 
 
 def slipping(q, z):
-    om, lam, eta, ax, ay, ka = q
+    om, lam, eta, ax, ay, ka = q[:6]
+    delta, af = flange(q)
     ux, uy, x, y = np.moveaxis(np.asarray(z, dtype=float), -1, 0)
     u = np.hypot(ux, uy)
     return np.stack([
         -(ax**2 - om**2) * x + om / lam * uy - eta * ka * ux / u,
-        -(ay**2 - om**2) * y - lam * om * ux - ka * uy / u,
+        -(ay**2 - om**2) * y - af**2 * dead_band(y, delta) - lam * om * ux - ka * uy / u,
         ux - om / lam * y,
         uy + lam * om * x,
     ], axis=-1)
@@ -67,8 +85,10 @@ def rolling_solution(q, x0, y0, t):
 
 
 def creep(p, s, model):
-    """Eqs (1)-(4) in physical units; p is the 11-tuple of Wheelset fields."""
-    m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v = p
+    """Eqs (1)-(4) in physical units, with the flange spring of MODEL.md
+    section 9; p is the tuple of Wheelset fields (11, or 13 with delta, k_f)."""
+    m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v = p[:11]
+    delta, k_f = (p[11], p[12]) if len(p) > 11 else (np.inf, 0.0)
     y, psi, dy, dpsi = np.moveaxis(np.asarray(s, dtype=float), -1, 0)
     ux = b * dpsi + v * h / r * y
     uy = dy - v * psi
@@ -78,11 +98,13 @@ def creep(p, s, model):
         u = np.hypot(ux, uy)
         Fx = -C * ux / u * np.tanh(k_x * u / (C * v))
         Fy = -C * uy / u * np.tanh(k_y * u / (C * v))
-    return np.stack([dy, dpsi, (-s_y * y + 2 * Fy) / m, (-s_psi * psi + 2 * b * Fx) / J], axis=-1)
+    F_f = k_f * dead_band(y, delta)
+    return np.stack([dy, dpsi, (-s_y * y - F_f + 2 * Fy) / m, (-s_psi * psi + 2 * b * Fx) / J],
+                    axis=-1)
 
 
 def to_z(p, s):
-    m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v = p
+    m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v = p[:11]
     y, psi, dy, dpsi = np.moveaxis(np.asarray(s, dtype=float), -1, 0)
     return np.stack([b * dpsi + v * h / r * y, dy - v * psi, b * psi, y], axis=-1)
 
@@ -109,7 +131,7 @@ def random_wheelset(rng):
 
 def creep_scale(p, s, model):
     """Sum of the magnitudes of the terms of eqs (1)-(4): a fair error scale."""
-    m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v = p
+    m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v = p[:11]
     y, psi, dy, dpsi = np.moveaxis(np.abs(np.asarray(s, dtype=float)), -1, 0)
     ux = b * dpsi + v * h / r * y
     uy = dy + v * psi

@@ -25,7 +25,7 @@ RTOL, ATOL = 1e-13, 1e-16
 
 def tanh_rhs(t, z, qt, width):
     """Eq (6) with the Coulomb law regularised: u_i/u -> (u_i/u) tanh(u/width)."""
-    om, lam, eta, ax, ay, ka = qt
+    om, lam, eta, ax, ay, ka = qt[:6]
     ux, uy, x, y = z
     u = np.hypot(ux, uy)
     g = np.tanh(u / width) / u if u > 1e-3 * width else 1.0 / width
@@ -112,7 +112,7 @@ def simulate(qt, z0, t_end, max_events=1000, method="DOP853", rtol=None, atol=No
     extrapolated (defaults: DOP853, RTOL, ATOL, EPS).  stats: a dict that
     receives the integrator's steps ("steps") and right-hand-side
     evaluations ("nfev"), summed over the slipping phases."""
-    om, lam, eta, ax, ay, ka = qt
+    om, lam, eta, ax, ay, ka = qt[:6]
     scale = ka / max(om, ax, ay)
     eps = (EPS if eps is None else eps) * scale
     rtol = RTOL if rtol is None else rtol

@@ -8,18 +8,20 @@ import pytest
 import wheelset as ws
 from reference import table2
 
-FIELDS = [f.name for f in dataclasses.fields(ws.Wheelset)]
+# the poster's fields, all 'finite and positive' (the flange's have their own rules: test_flange.py)
+FIELDS = [f.name for f in dataclasses.fields(ws.Wheelset)][:11]
 
 
 def test_default_is_model_section_8():
     p = ws.Wheelset.default()
-    assert p.values() == (1420.0, 751.0, 0.7465, 0.43, 0.1, 1.0e6, 1.0e6, 21e3, 10.0e6, 9.4e6, 30.0)
+    assert p.values() == (1420.0, 751.0, 0.7465, 0.43, 0.1, 1.0e6, 1.0e6, 21e3, 10.0e6, 9.4e6, 30.0,
+                          math.inf, 0.0)
     assert "1584624" in ws.Wheelset.default.__doc__  # the sources are given
 
 
 def test_normalized_is_table_2(rng):
     for _ in range(200):
-        vals = tuple(np.array(ws.Wheelset.default().values()) * rng.uniform(0.2, 5, 11))
+        vals = tuple(np.array(ws.Wheelset.default().values()[:11]) * rng.uniform(0.2, 5, 11))
         q = ws.Wheelset(*vals).normalized()
         np.testing.assert_allclose(q.values(), table2(*vals), rtol=1e-14)
 

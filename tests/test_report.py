@@ -23,7 +23,9 @@ def test_report_command(tmp_path):
     s = json.loads((out / "summary.json").read_text())
     p = ws.Wheelset.default()
     qt = table2(*p.values())
-    np.testing.assert_allclose(list(s["normalized"].values()), qt, rtol=1e-14)
+    # the poster's six; no flange: delta is null (JSON has no infinity), alpha_f 0
+    np.testing.assert_allclose(list(s["normalized"].values())[:6], qt[:6], rtol=1e-14)
+    assert s["normalized"]["delta"] is None and s["normalized"]["alpha_f"] == 0.0
     a1, a2, am = amplitudes(qt, qt[0])
     row = s["at_speed"][0]
     assert row["v"] == 30.0

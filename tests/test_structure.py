@@ -74,7 +74,7 @@ def test_slip_ellipse_lies_on_eq_12(rng):
 
 def test_rolling_matrix_against_the_exact_flow(rng):
     qt = random_normalized(rng)
-    q = np.array(qt)
+    q = np.array(ws.Normalized(*qt).values())   # the core takes the 8 of Normalized
     for t in (0.0, 0.3, 2.0):
         M = ws._core.rolling_matrix(q, t)
         for e in np.eye(2):

@@ -34,32 +34,32 @@ EVENT_CROSS: int
 #: The structured dtype of the events (t, kind, x, y, phi), packed.
 EVENT_DTYPE: np.dtype
 
-# Generalized ufuncs: the parameter vector is a core dimension, (6) for the
-# normalised set of Table 2, (11) for the physical one.
-slip_function: np.ufunc          # (6),(),()->()
-slip_gradient: np.ufunc          # (6),(),()->(),()
-amplitude_limits: np.ufunc       # (6),()->(),(),()
-crossover_frequencies: np.ufunc  # (6)->(),()
-regime: np.ufunc                 # (6)->() int8
-udot_limit: np.ufunc             # (6),(),(),()->()
-uphidot_limit: np.ufunc          # (6),(),(),()->()
-rolling_exit: np.ufunc           # (6),(),()->(),(),()
-rolling_level: np.ufunc          # (6),(),()->()
-rolling_matrix: np.ufunc         # (6),()->(2,2)
-limit_directions: np.ufunc       # (6),(),()->(4),(4),(4),()  phi, udot, dphi, count
-repelling_direction: np.ufunc    # (6),(),()->()
-slipping_rhs: np.ufunc           # (6),(4)->(4)
-rolling_rhs: np.ufunc            # (6),(4)->(4)
-creep_rhs_linear: np.ufunc       # (11),(4)->(4)
-creep_rhs_tanh: np.ufunc         # (11),(4)->(4)
-creep_jacobian_linear: np.ufunc  # (11),(4)->(4,4)
-creep_jacobian_tanh: np.ufunc    # (11),(4)->(4,4)
-creep_forces_linear: np.ufunc    # (11),(),()->(),()
-creep_forces_tanh: np.ufunc      # (11),(),()->(),()
-creep_forces_coulomb: np.ufunc   # (11),(),()->(),()
-to_normalized_state: np.ufunc    # (11),(4)->(4)
-to_physical_state: np.ufunc      # (11),(4)->(4)
-normalize: np.ufunc              # (11)->(6)
+# Generalized ufuncs: the parameter vector is a core dimension, (8) for the
+# normalised set of Table 2 and the flange, (13) for the physical one.
+slip_function: np.ufunc          # (8),(),()->()
+slip_gradient: np.ufunc          # (8),(),()->(),()
+amplitude_limits: np.ufunc       # (8),()->(),(),()
+crossover_frequencies: np.ufunc  # (8)->(),()
+regime: np.ufunc                 # (8)->() int8
+udot_limit: np.ufunc             # (8),(),(),()->()
+uphidot_limit: np.ufunc          # (8),(),(),()->()
+rolling_exit: np.ufunc           # (8),(),()->(),(),()
+rolling_level: np.ufunc          # (8),(),()->()
+rolling_matrix: np.ufunc         # (8),()->(2,2)
+limit_directions: np.ufunc       # (8),(),()->(4),(4),(4),()  phi, udot, dphi, count
+repelling_direction: np.ufunc    # (8),(),()->()
+slipping_rhs: np.ufunc           # (8),(4)->(4)
+rolling_rhs: np.ufunc            # (8),(4)->(4)
+creep_rhs_linear: np.ufunc       # (13),(4)->(4)
+creep_rhs_tanh: np.ufunc         # (13),(4)->(4)
+creep_jacobian_linear: np.ufunc  # (13),(4)->(4,4)
+creep_jacobian_tanh: np.ufunc    # (13),(4)->(4,4)
+creep_forces_linear: np.ufunc    # (13),(),()->(),()
+creep_forces_tanh: np.ufunc      # (13),(),()->(),()
+creep_forces_coulomb: np.ufunc   # (13),(),()->(),()
+to_normalized_state: np.ufunc    # (13),(4)->(4)
+to_physical_state: np.ufunc      # (13),(4)->(4)
+normalize: np.ufunc              # (13)->(8)
 
 def check_wheelset(values: Sequence[float]) -> Optional[str]: ...
 def check_normalized(values: Sequence[float]) -> Optional[str]: ...

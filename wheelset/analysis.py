@@ -50,6 +50,7 @@ def amplitude_limits(q: Any, omega: ArrayLike = None) -> tuple[Any, Any, Any]:
         Angular frequencies [rad/s] overriding ``q.omega``, so that one call
         gives the whole curve of Figure 4.
     """
+    _args.without_flange(_args.normalized(q), "amplitude_limits")
     vec = normalized_vector(q)
     if omega is None:
         omega = vec[0]
@@ -108,6 +109,7 @@ def rolling_exit(q: Any, x: ArrayLike, y: ArrayLike) -> tuple[Any, Any, Any]:
     ``t = 0`` if the start is already outside; ``t = inf`` and a ``nan`` point
     if the orbit never leaves (amplitude ``<= A_max``).
     """
+    _args.without_flange(_args.normalized(q), "rolling_exit")
     return call_ufunc(_core.rolling_exit, normalized_vector(q),
                       [("x", x, 0), ("y", y, 0)])
 

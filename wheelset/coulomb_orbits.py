@@ -113,6 +113,7 @@ def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30
     grazing orbit at ``A_max``, whose multiplier is 1).
     """
     q = _args.normalized(q)
+    _args.without_flange(q, "periodic_orbit (Coulomb)")
     z = _args.state(z_guess, "z_guess")
     tol = _args.positive_float(tol, "tol")
     max_iter = _args.positive_int(max_iter, "max_iter")
@@ -213,6 +214,7 @@ def stick_level_map(q: Any, levels: Any) -> np.ndarray:
     agree; the sign of their difference tells whether cycles grow or shrink.
     """
     q = _args.normalized(q)
+    _args.without_flange(q, "stick_level_map")
     lv = _args.positive_array(np.ravel(_args.as_float_array(levels, "levels")), "levels",
                               min_size=0)
     out = np.full((len(lv), 2), np.nan)
@@ -256,6 +258,7 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
     ``nan``.
     """
     q = _args.normalized(q)
+    _args.without_flange(q, "continue_orbits (Coulomb)")
     om = _args.positive_array(np.ravel(_args.as_float_array(omegas, "omegas")), "omegas")
     n = len(om)
     cols = {k: np.full(n, np.nan) for k in ("amplitude", "a_max", "period", "mu", "trivial",

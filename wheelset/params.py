@@ -1,7 +1,9 @@
 """Parameter sets: the physical wheelset and its normalised form (Table 2)."""
 from __future__ import annotations
 
+import math
 import numbers
+import dataclasses
 from dataclasses import dataclass, fields
 from typing import Any
 
@@ -32,6 +34,11 @@ def _coerce_fields(obj: Any) -> None:
         object.__setattr__(obj, f.name, real_number(getattr(obj, f.name), f"{cls}.{f.name}"))
 
 
+#: the rules of the fields that are not "finite and positive"
+_RULES = {"delta": "positive (math.inf: no flange)", "k_f": "finite and >= 0",
+          "alpha_f": "finite and >= 0"}
+
+
 @dataclass(frozen=True)
 class Wheelset:
     """Physical parameters of the wheelset, SI units (the poster's Table 1).
@@ -48,9 +55,14 @@ class Wheelset:
     C : Coulomb friction force per wheel, ``mu * N`` [N]
     k_x, k_y : creep coefficients (Kalker's f11, f22) [N]
     v : speed [m/s]
+    delta : flange clearance [m]; ``math.inf`` (the default) means no flange
+    k_f : flange stiffness of the dead-band spring of MODEL.md section 9
+        [N/m], ``>= 0`` (default 0: no flange force)
 
-    All must be finite and positive; a bad value raises ``ValueError`` (or
-    ``TypeError`` for a non-number) naming the field.
+    All must be finite and positive, except ``delta > 0``, which may be
+    ``math.inf``, and ``k_f >= 0``; a bad value raises ``ValueError`` (or
+    ``TypeError`` for a non-number) naming the field.  :meth:`with_flange`
+    gives the default wheelset with a published flange.
     """
 
     m: float
@@ -64,14 +76,15 @@ class Wheelset:
     k_x: float
     k_y: float
     v: float
+    delta: float = math.inf
+    k_f: float = 0.0
 
     def __post_init__(self) -> None:
         _coerce_fields(self)
         bad = _core.check_wheelset(self.values())
         if bad is not None:
-            raise ValueError(
-                f"Wheelset.{bad} must be finite and positive, got {getattr(self, bad)!r}"
-            )
+            raise ValueError(f"Wheelset.{bad} must be {_RULES.get(bad, 'finite and positive')}, "
+                             f"got {getattr(self, bad)!r}")
 
     @classmethod
     def default(cls) -> "Wheelset":
@@ -97,10 +110,27 @@ class Wheelset:
         return cls(m=1420.0, J=751.0, b=0.7465, r=0.43, h=0.1, s_y=1.0e6,
                    s_psi=1.0e6, C=21e3, k_x=10.0e6, k_y=9.4e6, v=30.0)
 
+    @classmethod
+    def with_flange(cls) -> "Wheelset":
+        """The default wheelset with flange contact (MODEL.md section 9).
+
+        ``delta = 9.1 mm``, ``k_f = 1.823e7 N/m``: the flange clearance and
+        the stiffness of the dead-band flange spring of the Cooperrider
+        bogie model as used in the bifurcation studies of True and
+        co-workers (True & Kaas-Petersen, 1984; Knudsen, Feldberg & True,
+        1992), figures only.
+        """
+        return dataclasses.replace(cls.default(), delta=0.0091, k_f=1.823e7)
+
     def values(self) -> tuple[float, ...]:
         """The fields as a tuple, in declaration order."""
         return (self.m, self.J, self.b, self.r, self.h, self.s_y, self.s_psi,
-                self.C, self.k_x, self.k_y, self.v)
+                self.C, self.k_x, self.k_y, self.v, self.delta, self.k_f)
+
+    @property
+    def has_flange(self) -> bool:
+        """Whether the flange acts anywhere: a finite clearance and ``k_f > 0``."""
+        return math.isfinite(self.delta) and self.k_f > 0.0
 
     def normalized(self) -> "Normalized":
         """The normalised parameters of Table 2 (computed by the C core)."""
@@ -124,8 +154,11 @@ class Normalized:
     alpha_x : yaw natural frequency ``sqrt(s_psi/J)`` [rad/s]
     alpha_y : lateral natural frequency ``sqrt(s_y/m)`` [rad/s]
     kappa : normalised friction ``2 C / m`` [m/s^2]
+    delta : flange clearance [m]; ``math.inf`` (the default): no flange
+    alpha_f : flange frequency ``sqrt(k_f / m)`` [rad/s], ``>= 0`` (default 0)
 
-    All finite, ``omega >= 0`` and the others positive; a bad value raises
+    All finite, ``omega >= 0``, ``alpha_f >= 0``, ``delta > 0`` (may be
+    ``math.inf``) and the others positive; a bad value raises
     ``ValueError`` (or ``TypeError``) naming the field.
     """
 
@@ -135,17 +168,25 @@ class Normalized:
     alpha_x: float
     alpha_y: float
     kappa: float
+    delta: float = math.inf
+    alpha_f: float = 0.0
 
     def __post_init__(self) -> None:
         _coerce_fields(self)
         bad = _core.check_normalized(self.values())
         if bad is not None:
-            rule = "finite and >= 0" if bad == "omega" else "finite and positive"
+            rule = "finite and >= 0" if bad == "omega" else _RULES.get(bad, "finite and positive")
             raise ValueError(f"Normalized.{bad} must be {rule}, got {getattr(self, bad)!r}")
 
     def values(self) -> tuple[float, ...]:
         """The fields as a tuple, in declaration order."""
-        return (self.omega, self.lam, self.eta, self.alpha_x, self.alpha_y, self.kappa)
+        return (self.omega, self.lam, self.eta, self.alpha_x, self.alpha_y, self.kappa,
+                self.delta, self.alpha_f)
+
+    @property
+    def has_flange(self) -> bool:
+        """Whether the flange acts anywhere: a finite clearance and ``alpha_f > 0``."""
+        return math.isfinite(self.delta) and self.alpha_f > 0.0
 
 
 __all__ = ["Wheelset", "Normalized"]

@@ -188,8 +188,8 @@ def summary(p: Wheelset, speeds: Sequence[float]) -> dict[str, Any]:
         at_speed.append({"v": float(v), "omega": qv.omega, "A_1": _finite_or_none(a1),
                          "A_2": _finite_or_none(a2), "A_max": _finite_or_none(am)})
     return {
-        "wheelset": dataclasses.asdict(p),
-        "normalized": dataclasses.asdict(q),
+        "wheelset": _json_fields(p),
+        "normalized": _json_fields(q),
         "regime": analysis.regime(q),
         "regime_name": REGIME_NAMES[analysis.regime(q)],
         "omega_I": _finite_or_none(w_I),
@@ -199,6 +199,11 @@ def summary(p: Wheelset, speeds: Sequence[float]) -> dict[str, Any]:
         "at_speed": at_speed,
         "linear_critical_speed": _finite_or_none(linear_critical_speed(p)),
     }
+
+
+def _json_fields(obj: Any) -> dict[str, Optional[float]]:
+    """A parameter set's fields for JSON: an infinite clearance (no flange) is null."""
+    return {k: _finite_or_none(v) for k, v in dataclasses.asdict(obj).items()}
 
 
 def _fmt(x: Optional[float], unit: str = "", scale: float = 1.0, digits: int = 5) -> str:
@@ -211,9 +216,12 @@ def print_table(s: dict[str, Any], stream: TextIO = sys.stdout) -> None:
     w("wheelset report: Antali & Stepan, Coulomb-friction wheelset\n\n")
     w("normalised parameters (Table 2)\n")
     units = {"omega": "rad/s", "lam": "-", "eta": "-", "alpha_x": "rad/s",
-             "alpha_y": "rad/s", "kappa": "m/s^2"}
+             "alpha_y": "rad/s", "kappa": "m/s^2", "delta": "m", "alpha_f": "rad/s"}
     for name, value in s["normalized"].items():
-        w(f"  {name:<10} {value:>12.6g} {units[name]}\n")
+        if value is None:
+            w(f"  {name:<10} {'none':>12} (no flange)\n")
+        else:
+            w(f"  {name:<10} {value:>12.6g} {units[name]}\n")
     w(f"\nregime of Figure 4    {s['regime_name']}\n")
     w(f"omega_I  (eq 14)      {_fmt(s['omega_I'], ' rad/s')}   "
       f"= v {_fmt(s['v_I'], ' m/s')}\n")

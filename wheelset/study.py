@@ -253,6 +253,7 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     speeds per task (default: about four tasks per worker, see :func:`sweep`).
     """
     _args.wheelset(p)
+    _args.without_flange(p, "outcome_map")
     model = _args.creep_model(model, ("coulomb", "tanh", "linear"))
     v = _args.positive_array(speeds, "speeds")
     a = _args.positive_array(amplitudes, "amplitudes")

@@ -54,6 +54,8 @@ static void read_q(reader *r, int raw, ws_normalized *q)
         v[WS_Q_AX] = fold(v[WS_Q_AX], 0.2, 5.0);
         v[WS_Q_AY] = fold(v[WS_Q_AY], 0.2, 5.0);
         v[WS_Q_KAPPA] = fold(v[WS_Q_KAPPA], 0.1, 5.0);
+        v[WS_Q_DELTA] = INFINITY;   /* no flange (yet) */
+        v[WS_Q_AF] = 0.0;
     }
     ws_normalized_load(q, v);
 }
@@ -185,13 +187,17 @@ static void fuzz_simulate(reader *r, int raw)
 static void read_p(reader *r, int raw, ws_wheelset *p)
 {
     static const double typical[WS_NPHYS] = {1420.0, 751.0, 0.7465, 0.43, 0.1, 1e6, 1e6,
-                                             21000.0, 1e7, 9.4e6, 30.0};
+                                             21000.0, 1e7, 9.4e6, 30.0, 1.0, 1.0};
     double v[WS_NPHYS];
     for (int i = 0; i < WS_NPHYS; i++) {
         v[i] = next_double(r);
         if (!raw) v[i] = typical[i] * pow(10.0, fold(v[i], -1.0, 1.0));
     }
-    if (!raw) v[WS_P_V] = fold(v[WS_P_V], 1.0, 100.0);
+    if (!raw) {
+        v[WS_P_V] = fold(v[WS_P_V], 1.0, 100.0);
+        v[WS_P_DELTA] = INFINITY;   /* no flange (yet) */
+        v[WS_P_KF] = 0.0;
+    }
     ws_wheelset_load(p, v);
 }
 

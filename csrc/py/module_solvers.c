@@ -14,9 +14,9 @@
 #include "binding.h"
 
 static const char *const phys_names[WS_NPHYS] = {
-    "m", "J", "b", "r", "h", "s_y", "s_psi", "C", "k_x", "k_y", "v"};
+    "m", "J", "b", "r", "h", "s_y", "s_psi", "C", "k_x", "k_y", "v", "delta", "k_f"};
 static const char *const norm_names[WS_NNORM] = {
-    "omega", "lam", "eta", "alpha_x", "alpha_y", "kappa"};
+    "omega", "lam", "eta", "alpha_x", "alpha_y", "kappa", "delta", "alpha_f"};
 
 /* ---- argument conversion ---------------------------------------------- */
 

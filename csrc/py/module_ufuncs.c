@@ -3,7 +3,7 @@
  * ufuncs, so NumPy supplies broadcasting, casting (any dtype it can turn
  * into float64, strided, Fortran-ordered, byte-swapped), out= and the
  * release of the GIL around the loops.  The parameters travel as a core
- * dimension: (6) for the normalised set (Table 2), (11) for the physical
+ * dimension: (8) for the normalised set (Table 2 and the flange), (13) for the physical
  * one, in the order of wheelset.h; each loop gathers them into a plain
  * array for the core's loaders.
  *
@@ -15,7 +15,10 @@
 /* ---- loops ------------------------------------------------------------ */
 
 
-/* (6),()->(),(),()  amplitude limits (13) */
+/* the core dimensions in the signatures below are these */
+_Static_assert(WS_NNORM == 8 && WS_NPHYS == 13, "the ufunc signatures name (8) and (13)");
+
+/* (8),()->(),(),()  amplitude limits (13) */
 static void loop_amplitude_limits(char **args, npy_intp const *dim,
                                   npy_intp const *steps, void *data)
 {
@@ -32,7 +35,7 @@ static void loop_amplitude_limits(char **args, npy_intp const *dim,
     }
 }
 
-/* (6)->(),()  crossover frequencies (14) */
+/* (8)->(),()  crossover frequencies (14) */
 static void loop_crossover(char **args, npy_intp const *dim,
                            npy_intp const *steps, void *data)
 {
@@ -48,7 +51,7 @@ static void loop_crossover(char **args, npy_intp const *dim,
     }
 }
 
-/* (6)->()  regime of Figure 4, int8 */
+/* (8)->()  regime of Figure 4, int8 */
 static void loop_regime(char **args, npy_intp const *dim,
                         npy_intp const *steps, void *data)
 {
@@ -61,7 +64,7 @@ static void loop_regime(char **args, npy_intp const *dim,
     }
 }
 
-/* (6),(),()->()  a function of a point (x, y), chosen by data: the slip
+/* (8),(),()->()  a function of a point (x, y), chosen by data: the slip
  * function (12), the rolling level, the repelling direction */
 typedef struct {
     double (*f)(const ws_normalized *, double, double);
@@ -79,7 +82,7 @@ static void loop_point(char **args, npy_intp const *dim, npy_intp const *steps, 
     }
 }
 
-/* (6),(),(),()->()  a limit on Sigma, eq (10) or (11), chosen by data */
+/* (8),(),(),()->()  a limit on Sigma, eq (10) or (11), chosen by data */
 typedef struct {
     double (*f)(const ws_normalized *, double, double, double);
 } limit_fn;
@@ -99,7 +102,7 @@ static void loop_limit(char **args, npy_intp const *dim,
     }
 }
 
-/* (6),(),()->(),(),()  rolling exit time and point */
+/* (8),(),()->(),(),()  rolling exit time and point */
 static void loop_rolling_exit(char **args, npy_intp const *dim,
                               npy_intp const *steps, void *data)
 {
@@ -117,7 +120,7 @@ static void loop_rolling_exit(char **args, npy_intp const *dim,
     }
 }
 
-/* (6),(),()->(4),(4),(4),()  invariant directions on Sigma */
+/* (8),(),()->(4),(4),(4),()  invariant directions on Sigma */
 static void put_directions(char **args, npy_intp const *steps, npy_intp i,
                            const ws_directions *d)
 {
@@ -163,7 +166,7 @@ static void loop_limit_directions(char **args, npy_intp const *dim,
 }
 
 
-/* (6),(4)->(4)  a normalised vector field, eq (6) or (7), chosen by data */
+/* (8),(4)->(4)  a normalised vector field, eq (6) or (7), chosen by data */
 typedef struct {
     void (*f)(const ws_normalized *, const double[4], double[4]);
 } norm_field_fn;
@@ -183,7 +186,7 @@ static void loop_norm_field(char **args, npy_intp const *dim,
     }
 }
 
-/* (11),(4)->(4)  a physical map of the state: creep_rhs or to_normalized */
+/* (13),(4)->(4)  a physical map of the state: creep_rhs or to_normalized */
 typedef struct {
     void (*f)(const ws_wheelset *, ws_creep_model, const double[4], double[4]);
     ws_creep_model model;
@@ -218,7 +221,7 @@ static void loop_phys_field(char **args, npy_intp const *dim,
     }
 }
 
-/* (11),(4)->(4,4)  the Jacobian of a creep model, chosen by data */
+/* (13),(4)->(4,4)  the Jacobian of a creep model, chosen by data */
 typedef struct { ws_creep_model model; } jac_fn;
 
 static void loop_creep_jacobian(char **args, npy_intp const *dim,
@@ -238,7 +241,7 @@ static void loop_creep_jacobian(char **args, npy_intp const *dim,
     }
 }
 
-/* (11),(),()->(),()  creep forces of a model, chosen by data */
+/* (13),(),()->(),()  creep forces of a model, chosen by data */
 static void loop_creep_forces(char **args, npy_intp const *dim,
                               npy_intp const *steps, void *data)
 {
@@ -255,7 +258,7 @@ static void loop_creep_forces(char **args, npy_intp const *dim,
     }
 }
 
-/* (11)->(6)  Table 2 normalisation; NaN for invalid parameters */
+/* (13)->(8)  Table 2 normalisation; NaN for invalid parameters */
 static void loop_normalize(char **args, npy_intp const *dim,
                            npy_intp const *steps, void *data)
 {
@@ -270,14 +273,14 @@ static void loop_normalize(char **args, npy_intp const *dim,
             for (int k = 0; k < WS_NNORM; k++) put_d(o + k * so, NAN);
             continue;
         }
-        const double v[WS_NNORM] = {q.omega, q.lam, q.eta,
-                                    q.alpha_x, q.alpha_y, q.kappa};
+        const double v[WS_NNORM] = {q.omega, q.lam, q.eta, q.alpha_x,
+                                    q.alpha_y, q.kappa, q.delta, q.alpha_f};
         for (int k = 0; k < WS_NNORM; k++) put_d(o + k * so, v[k]);
     }
 }
 
 
-/* (6),(),()->(),()  gradient of the slip function (12) */
+/* (8),(),()->(),()  gradient of the slip function (12) */
 static void loop_slip_gradient(char **args, npy_intp const *dim,
                                npy_intp const *steps, void *data)
 {
@@ -294,7 +297,7 @@ static void loop_slip_gradient(char **args, npy_intp const *dim,
     }
 }
 
-/* (6),()->(2,2)  the rolling flow's matrix over time t */
+/* (8),()->(2,2)  the rolling flow's matrix over time t */
 static void loop_rolling_matrix(char **args, npy_intp const *dim,
                                 npy_intp const *steps, void *data)
 {
@@ -354,54 +357,54 @@ typedef struct {
 enum { N_UFUNCS = 24 };
 static ufunc_spec specs[N_UFUNCS] = {
     {"slip_function", {loop_point}, {&slip_fn}, types_d4, 3, 1,
-     "(6),(),()->()", "slip_function(q, x, y): eq (12), left minus right."},
+     "(8),(),()->()", "slip_function(q, x, y): eq (12), left minus right."},
     {"amplitude_limits", {loop_amplitude_limits}, {NULL}, types_d5, 2, 3,
-     "(6),()->(),(),()", "amplitude_limits(q, omega) -> A_1, A_2, A_max: eq (13)."},
+     "(8),()->(),(),()", "amplitude_limits(q, omega) -> A_1, A_2, A_max: eq (13)."},
     {"crossover_frequencies", {loop_crossover}, {NULL}, types_d3, 1, 2,
-     "(6)->(),()", "crossover_frequencies(q) -> omega_I, omega_II: eq (14)."},
+     "(8)->(),()", "crossover_frequencies(q) -> omega_I, omega_II: eq (14)."},
     {"regime", {loop_regime}, {NULL}, types_regime, 1, 1,
-     "(6)->()", "regime(q) -> 1, 2 or 3: the panel of Figure 4."},
+     "(8)->()", "regime(q) -> 1, 2 or 3: the panel of Figure 4."},
     {"udot_limit", {loop_limit}, {&udot_fn}, types_d5, 4, 1,
-     "(6),(),(),()->()", "udot_limit(q, phi, x, y): eq (11)."},
+     "(8),(),(),()->()", "udot_limit(q, phi, x, y): eq (11)."},
     {"uphidot_limit", {loop_limit}, {&uphidot_fn}, types_d5, 4, 1,
-     "(6),(),(),()->()", "uphidot_limit(q, phi, x, y): eq (10)."},
+     "(8),(),(),()->()", "uphidot_limit(q, phi, x, y): eq (10)."},
     {"rolling_exit", {loop_rolling_exit}, {NULL}, types_d6, 3, 3,
-     "(6),(),()->(),(),()", "rolling_exit(q, x, y) -> t, x_exit, y_exit."},
+     "(8),(),()->(),(),()", "rolling_exit(q, x, y) -> t, x_exit, y_exit."},
     {"limit_directions", {loop_limit_directions}, {NULL}, types_directions, 3, 4,
-     "(6),(),()->(4),(4),(4),()",
+     "(8),(),()->(4),(4),(4),()",
      "limit_directions(q, x, y) -> phi, udot, dphi, count: roots of eq (10)."},
     {"repelling_direction", {loop_point}, {&repelling_fn}, types_d4, 3, 1,
-     "(6),(),()->()", "repelling_direction(q, x, y): NaN inside (12)."},
+     "(8),(),()->()", "repelling_direction(q, x, y): NaN inside (12)."},
     {"slipping_rhs", {loop_norm_field}, {&slipping_fn}, types_d3, 2, 1,
-     "(6),(4)->(4)", "slipping_rhs(q, z): eq (6)."},
+     "(8),(4)->(4)", "slipping_rhs(q, z): eq (6)."},
     {"rolling_rhs", {loop_norm_field}, {&rolling_fn}, types_d3, 2, 1,
-     "(6),(4)->(4)", "rolling_rhs(q, z): eq (7)."},
+     "(8),(4)->(4)", "rolling_rhs(q, z): eq (7)."},
     {"creep_rhs_linear", {loop_phys_field}, {&creep_linear_fn}, types_d3, 2, 1,
-     "(11),(4)->(4)", "creep_rhs_linear(p, s): eqs (1), (2), (4)."},
+     "(13),(4)->(4)", "creep_rhs_linear(p, s): eqs (1), (2), (4)."},
     {"creep_rhs_tanh", {loop_phys_field}, {&creep_tanh_fn}, types_d3, 2, 1,
-     "(11),(4)->(4)", "creep_rhs_tanh(p, s): eqs (1), (2), (3)."},
+     "(13),(4)->(4)", "creep_rhs_tanh(p, s): eqs (1), (2), (3)."},
     {"to_normalized_state", {loop_phys_field}, {&to_norm_fn}, types_d3, 2, 1,
-     "(11),(4)->(4)", "to_normalized_state(p, s): eq (2) and Table 2."},
+     "(13),(4)->(4)", "to_normalized_state(p, s): eq (2) and Table 2."},
     {"creep_jacobian_linear", {loop_creep_jacobian}, {&jac_linear_fn}, types_d3, 2, 1,
-     "(11),(4)->(4,4)", "creep_jacobian_linear(p, s): d(ds/dt)/ds of eqs (1), (2), (4)."},
+     "(13),(4)->(4,4)", "creep_jacobian_linear(p, s): d(ds/dt)/ds of eqs (1), (2), (4)."},
     {"creep_jacobian_tanh", {loop_creep_jacobian}, {&jac_tanh_fn}, types_d3, 2, 1,
-     "(11),(4)->(4,4)", "creep_jacobian_tanh(p, s): d(ds/dt)/ds of eqs (1), (2), (3)."},
+     "(13),(4)->(4,4)", "creep_jacobian_tanh(p, s): d(ds/dt)/ds of eqs (1), (2), (3)."},
     {"creep_forces_linear", {loop_creep_forces}, {&jac_linear_fn}, types_d5, 3, 2,
-     "(11),(),()->(),()", "creep_forces_linear(p, u_x, u_y) -> F_x, F_y: eq (4)."},
+     "(13),(),()->(),()", "creep_forces_linear(p, u_x, u_y) -> F_x, F_y: eq (4)."},
     {"creep_forces_tanh", {loop_creep_forces}, {&jac_tanh_fn}, types_d5, 3, 2,
-     "(11),(),()->(),()", "creep_forces_tanh(p, u_x, u_y) -> F_x, F_y: eq (3)."},
+     "(13),(),()->(),()", "creep_forces_tanh(p, u_x, u_y) -> F_x, F_y: eq (3)."},
     {"creep_forces_coulomb", {loop_creep_forces}, {&coulomb_fn}, types_d5, 3, 2,
-     "(11),(),()->(),()", "creep_forces_coulomb(p, u_x, u_y) -> F_x, F_y: eq (5)."},
+     "(13),(),()->(),()", "creep_forces_coulomb(p, u_x, u_y) -> F_x, F_y: eq (5)."},
     {"normalize", {loop_normalize}, {NULL}, types_d2, 1, 1,
-     "(11)->(6)", "normalize(p): Table 2; NaN for invalid parameters."},
+     "(13)->(8)", "normalize(p): Table 2; NaN for invalid parameters."},
     {"to_physical_state", {loop_phys_field}, {&to_phys_fn}, types_d3, 2, 1,
-     "(11),(4)->(4)", "to_physical_state(p, z): the inverse of eq (2) and Table 2."},
+     "(13),(4)->(4)", "to_physical_state(p, z): the inverse of eq (2) and Table 2."},
     {"rolling_level", {loop_point}, {&level_fn}, types_d4, 3, 1,
-     "(6),(),()->()", "rolling_level(q, x, y): sqrt(lam^2 x^2 + y^2), conserved by (7)."},
+     "(8),(),()->()", "rolling_level(q, x, y): sqrt(lam^2 x^2 + y^2), conserved by (7)."},
     {"slip_gradient", {loop_slip_gradient}, {NULL}, types_d5, 3, 2,
-     "(6),(),()->(),()", "slip_gradient(q, x, y) -> dS/dx, dS/dy of eq (12)."},
+     "(8),(),()->(),()", "slip_gradient(q, x, y) -> dS/dx, dS/dy of eq (12)."},
     {"rolling_matrix", {loop_rolling_matrix}, {NULL}, types_d3, 2, 1,
-     "(6),()->(2,2)", "rolling_matrix(q, t): d(x, y)(t) / d(x, y)(0) of eq (7)."},
+     "(8),()->(2,2)", "rolling_matrix(q, t): d(x, y)(t) / d(x, y)(0) of eq (7)."},
 };
 
 static int add_ufunc(PyObject *module, ufunc_spec *s)

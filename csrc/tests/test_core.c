@@ -26,7 +26,7 @@ static int close_rel(double a, double b, double tol)
 static ws_wheelset default_wheelset(void)
 {
     ws_wheelset p = {1420.0, 751.0, 0.7465, 0.43, 0.1, 1.0e6, 1.0e6,
-                     21e3, 10.0e6, 9.4e6, 30.0};
+                     21e3, 10.0e6, 9.4e6, 30.0, INFINITY, 0.0};
     return p;
 }
 
@@ -44,19 +44,38 @@ static void test_params(void)
     p = default_wheelset();
     p.v = NAN;
     CHECK(ws_normalize(&p, &q) == WS_EPARAM, "NaN speed refused");
-    ws_normalized q2 = {0.0, 2.0, 1.5, 3.0, 1.0, 1.0};
+    ws_normalized q2 = {0.0, 2.0, 1.5, 3.0, 1.0, 1.0, INFINITY, 0.0};
     CHECK(ws_normalized_check(&q2, &bad) == WS_OK, "omega = 0 allowed");
     q2.kappa = 0.0;
     CHECK(ws_normalized_check(&q2, &bad) == WS_EPARAM && bad == WS_Q_KAPPA,
           "kappa = 0 refused");
+    /* the flange: a clearance > 0 (INFINITY: none), a stiffness >= 0 */
+    q2.kappa = 1.0;
+    q2.delta = 0.0;
+    CHECK(ws_normalized_check(&q2, &bad) == WS_EPARAM && bad == WS_Q_DELTA, "delta = 0 refused");
+    q2.delta = 0.01;
+    q2.alpha_f = -1.0;
+    CHECK(ws_normalized_check(&q2, &bad) == WS_EPARAM && bad == WS_Q_AF, "alpha_f < 0 refused");
+    q2.alpha_f = INFINITY;
+    CHECK(ws_normalized_check(&q2, &bad) == WS_EPARAM && bad == WS_Q_AF, "alpha_f = inf refused");
+    p = default_wheelset();
+    p.delta = 0.0091;
+    p.k_f = 1.823e7;
+    CHECK(ws_normalize(&p, &q) == WS_OK && q.delta == 0.0091 &&
+          close_rel(q.alpha_f, sqrt(1.823e7 / 1420.0), 1e-15), "the flange normalised");
+    p.delta = NAN;
+    CHECK(ws_wheelset_check(&p, &bad) == WS_EPARAM && bad == WS_P_DELTA, "NaN clearance refused");
+    p.delta = INFINITY;
+    p.k_f = -1.0;
+    CHECK(ws_wheelset_check(&p, &bad) == WS_EPARAM && bad == WS_P_KF, "negative k_f refused");
 }
 
 static void test_closed_forms(void)
 {
     const ws_normalized regimes[3] = {
-        {1.0, 3.0, 1.5, 3.0, 1.0, 1.0},
-        {1.0, 3.0, 1.5, 1.5, 1.0, 1.0},
-        {1.0, 3.0, 1.5, 1.0, 1.5, 1.0},
+        {1.0, 3.0, 1.5, 3.0, 1.0, 1.0, INFINITY, 0.0},
+        {1.0, 3.0, 1.5, 1.5, 1.0, 1.0, INFINITY, 0.0},
+        {1.0, 3.0, 1.5, 1.0, 1.5, 1.0, INFINITY, 0.0},
     };
     for (int k = 0; k < 3; k++) {
         const ws_normalized *q = &regimes[k];
@@ -78,7 +97,7 @@ static void test_closed_forms(void)
 
 static void test_limits(void)
 {
-    const ws_normalized q = {1.0, 3.0, 2.0, 1.5, 1.0, 0.5};
+    const ws_normalized q = {1.0, 3.0, 2.0, 1.5, 1.0, 0.5, INFINITY, 0.0};
     const double x = 0.3, y = -0.2;
     const double P = -(q.alpha_x * q.alpha_x - 1.0) * x;
     const double Q = -(q.alpha_y * q.alpha_y - 1.0) * y;
@@ -91,7 +110,7 @@ static void test_limits(void)
 
 static void test_rolling_exit(void)
 {
-    const ws_normalized q = {1.0, 3.0, 1.5, 1.5, 1.0, 1.0};
+    const ws_normalized q = {1.0, 3.0, 1.5, 1.5, 1.0, 1.0, INFINITY, 0.0};
     double a1, a2, am;
     ws_amplitude_limits(&q, q.omega, &a1, &a2, &am);
     /* Below A_max the orbit never leaves. */
@@ -145,7 +164,7 @@ static void test_fields(void)
 static void test_simulate(void)
 {
     /* regime 2 of Figure 4, 15 time units with a dozen stick-slip events */
-    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0};
+    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0, INFINITY, 0.0};
     const double z0[4] = {0.5, 0.3, 0.0, 0.96};
     ws_sim_options opt;
     ws_sim_options_default(&opt);
@@ -230,7 +249,7 @@ static void test_variational(void)
               WS_EARG, "dsdv needs phi");
 
     /* eq (6) with its variational equations over a short slip */
-    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0};
+    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0, INFINITY, 0.0};
     const double z1[4] = {0.5, 0.3, 0.0, 0.96};
     ws_sim_options opt;
     ws_sim_options_default(&opt);
@@ -263,9 +282,9 @@ static void test_directions_many(void)
     enum { N = 20000 };
     static double x[N], y[N];
     static ws_directions a[N];
-    const ws_normalized qs[3] = {{1.0, 3.0, 4.0, 2.0, 1.5, 1.0},
-                                 {1.5, 3.0, 0.4, 1.6, 1.0, 1.0},
-                                 {1.0, 3.0, 1.0, 2.0, 1.5, 1.0}};   /* eta = 1 */
+    const ws_normalized qs[3] = {{1.0, 3.0, 4.0, 2.0, 1.5, 1.0, INFINITY, 0.0},
+                                 {1.5, 3.0, 0.4, 1.6, 1.0, 1.0, INFINITY, 0.0},
+                                 {1.0, 3.0, 1.0, 2.0, 1.5, 1.0, INFINITY, 0.0}};   /* eta = 1 */
     const double special[] = {0.0, -0.0, 1e-200, -1e-300, 1e200, NAN, INFINITY, 1.0, -1.0};
     const size_t lengths[] = {1, 3, 4, 5, 8, 63, 64, 65, 129, 256, 1000};
     unsigned state = 12345u;
@@ -304,18 +323,18 @@ static void test_directions_many(void)
 static void test_fuzz_regressions(void)
 {
     /* invalid parameters: the rolling exit is NaN, not a negative time */
-    const ws_normalized bad = {-1e-62, 2.4, 1.05, 1e-148, 2.0, 26.5};
+    const ws_normalized bad = {-1e-62, 2.4, 1.05, 1e-148, 2.0, 26.5, INFINITY, 0.0};
     double t, xe, ye;
     ws_rolling_exit(&bad, 0.01, 0.05, &t, &xe, &ye);
     CHECK(isnan(t), "rolling exit with omega < 0");
     /* huge kappa forces rescaling, under which tiny P and Q become 0 */
-    const ws_normalized huge = {1.0, 3.0, 4.0, 2.0, 1.5, 3e231};
+    const ws_normalized huge = {1.0, 3.0, 4.0, 2.0, 1.5, 3e231, INFINITY, 0.0};
     ws_directions d;
     CHECK(ws_limit_directions(&huge, 8e-308, 4.8e-299, &d) == WS_OK, "huge kappa");
     CHECK(d.count == 4, "huge kappa: four directions, got %d", d.count);
     for (int i = 0; i < d.count; i++) CHECK(isfinite(d.phi[i]), "huge kappa: finite angles");
     /* unsorted or out-of-range t_eval is refused by the C API too */
-    const ws_normalized q = {1.0, 3.0, 1.5, 1.6, 1.0, 1.0};
+    const ws_normalized q = {1.0, 3.0, 1.5, 1.6, 1.0, 1.0, INFINITY, 0.0};
     const double z0[4] = {0.1, 0.0, 0.0, 0.1}, te[3] = {0.0, 0.5, 0.25};
     ws_sim_options opt;
     ws_sim_options_default(&opt);
@@ -331,7 +350,7 @@ static void test_fuzz_regressions(void)
  * of the functions they belong to. */
 static void test_helpers(void)
 {
-    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0};
+    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0, INFINITY, 0.0};
     const double x = 0.13, y = -0.41, h = 1e-6;
     double gx, gy;
     ws_slip_gradient(&q, x, y, &gx, &gy);
@@ -392,7 +411,7 @@ static void test_slip_roll_cycle(void)
 {
     /* the regime-1 example set with slip-roll cycles (wheelset.examples) */
     const ws_normalized q = {6.648449201807155, 3.47694032254505, 1.5314835439222663,
-                             9.793708086673702, 1.4913015955221907, 0.40022546257124236};
+                             9.793708086673702, 1.4913015955221907, 0.40022546257124236, INFINITY, 0.0};
     double a1, a2, am;
     ws_amplitude_limits(&q, q.omega, &a1, &a2, &am);
     ws_sim_options opt;
@@ -445,7 +464,7 @@ static int fire_after(void *ctx)
 
 static void test_interrupt(void)
 {
-    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0};
+    const ws_normalized q = {1.5, 3.0, 1.5, 1.6, 1.0, 1.0, INFINITY, 0.0};
     const double z0[4] = {0.5, 0.3, 0.0, 0.96}, te[2] = {0.0, 1e6};
     ws_sim_options opt;
     ws_sim_options_default(&opt);

@@ -53,7 +53,7 @@ def compute(quick: bool = False) -> dict[str, np.ndarray]:
     x, y = rng.normal(size=(2, 3000)) * 0.8
     for qt in (CASES[0][1], CASES[3][1], tuple(ws.Wheelset.default().normalized().values())):
         qq = ws.Normalized(*qt)
-        key = "_".join(f"{v:.3g}" for v in qt)
+        key = "_".join(f"{v:.3g}" for v in qt[:6])   # the poster's six (no flange)
         d = ws.limit_directions(qq, x * (0.1 if qt[0] > 10 else 1), y * (0.1 if qt[0] > 10 else 1))
         out[f"dir_{key}_phi"], out[f"dir_{key}_udot"] = d.phi, d.udot
         out[f"dir_{key}_dphi"], out[f"dir_{key}_count"] = d.dphi, d.count
@@ -83,7 +83,7 @@ def compute(quick: bool = False) -> dict[str, np.ndarray]:
     out["creep_forces_coulomb"] = np.array(ws.creep_forces(p, s[:, 2], s[:, 3], "coulomb"))
     out["eig"] = ws.linear_eigenvalues(p, np.linspace(1, 100, 50))
     out["vcrit"] = np.array(ws.linear_critical_speed(p))
-    out["normalized"] = np.array(p.normalized().values())
+    out["normalized"] = np.array(p.normalized().values()[:6])   # the flange's two are new
     # orbits
     p60 = dataclasses.replace(p, v=60.0)
     guess = ws.simulate_creep(p60, [1e-3, 0, 0, 0], 20.0).s[-1]
