@@ -446,12 +446,12 @@ static int step_needs_dense(const sim *S, const ws__rk_step *st, double level, d
     if (S->t_eval && S->next_eval < S->n_eval && S->t_eval[S->next_eval] <= tb) return 1;
     if (S->probe && S->probe->armed) return 1;
     const double ue = fmin(ws__norm2(st->y0[0], st->y0[1]), ws__norm2(st->y1[0], st->y1[1]));
-    const double floor = fmax(4.0 * level, 0.25 * ue);
-    if (ue < floor) return 1;
+    const double u_floor = fmax(4.0 * level, 0.25 * ue);
+    if (ue < u_floor) return 1;
     for (int i = 1; i < 4; i++) {
         double z[WS_RK_NMAX];
         ws__rk_dense(st, st->t + 0.25 * i * st->h, z);
-        if (ws__norm2(z[0], z[1]) < floor) return 1;
+        if (ws__norm2(z[0], z[1]) < u_floor) return 1;
     }
     return 0;
 }
