@@ -3,9 +3,9 @@
  *
  * Three phases (MODEL.md section 6):
  *   FULL   slipping, eq (6) in z = (u_x, u_y, x, y): Dormand-Prince 5(4)
- *          steps (8(5,3) above the band at rtol <= WS_DP8_RTOL), and Radau IIA steps (radau.c) in the stiff band next to
- *          Sigma (below); both are eq (6) itself, the band only changes the
- *          integrator;
+ *          steps (8(5,3) above the band at rtol <= WS_DP8_RTOL), and Radau
+ *          IIA steps (radau.c) in the stiff band next to Sigma (below); all
+ *          are eq (6) itself, the band only changes the integrator;
  *   LAYER  slipping next to Sigma (u below the layer width): the creep angle
  *          phi is slaved to the invariant direction it travels along (a root
  *          of eq (10), tracked by Newton's method) and the regular reduced

@@ -31,52 +31,57 @@ static const double rc_[3] = {(4.0 - S6) / 10.0, (4.0 + S6) / 10.0, 1.0};
 #define RE2 ((-13.0 + 7.0 * S6) / 3.0)
 #define RE3 (-1.0 / 3.0)
 
-/* LU with partial pivoting of the m x m matrix a (row-major), in place. */
-static int lu_factor(int m, double *a, int *piv)
-{
-    for (int k = 0; k < m; k++) {
-        int p = k;
-        double big = fabs(a[k * m + k]);
-        for (int i = k + 1; i < m; i++)
-            if (fabs(a[i * m + k]) > big) {
-                big = fabs(a[i * m + k]);
-                p = i;
-            }
-        if (!(big > 0.0) || !isfinite(big)) return WS_EDOMAIN;
-        piv[k] = p;
-        if (p != k)
-            for (int j = 0; j < m; j++) {
-                const double tmp = a[k * m + j];
-                a[k * m + j] = a[p * m + j];
-                a[p * m + j] = tmp;
-            }
-        const double inv = 1.0 / a[k * m + k];
-        for (int i = k + 1; i < m; i++) {
-            const double l = a[i * m + k] * inv;
-            a[i * m + k] = l;
-            if (l != 0.0)
-                for (int j = k + 1; j < m; j++) a[i * m + j] -= l * a[k * m + j];
-        }
+/* LU with partial pivoting of an m x m matrix a (row-major, in place) and
+ * its solve, one text for the two types Newton's iteration needs: real (the
+ * real eigenvalue of A^-1) and complex (its complex pair). */
+#define WS__LU_DEFINE(FACTOR, SOLVE, T, ABS)                                     \
+    static int FACTOR(int m, T *a, int *piv)                                     \
+    {                                                                            \
+        for (int k = 0; k < m; k++) {                                            \
+            int p = k;                                                           \
+            double big = ABS(a[k * m + k]);                                      \
+            for (int i = k + 1; i < m; i++)                                      \
+                if (ABS(a[i * m + k]) > big) {                                   \
+                    big = ABS(a[i * m + k]);                                     \
+                    p = i;                                                       \
+                }                                                                \
+            if (!(big > 0.0) || !isfinite(big)) return WS_EDOMAIN;              \
+            piv[k] = p;                                                          \
+            if (p != k)                                                          \
+                for (int j = 0; j < m; j++) {                                    \
+                    const T tmp = a[k * m + j];                                  \
+                    a[k * m + j] = a[p * m + j];                                 \
+                    a[p * m + j] = tmp;                                          \
+                }                                                                \
+            const T inv = 1.0 / a[k * m + k];                                    \
+            for (int i = k + 1; i < m; i++) {                                    \
+                const T l = a[i * m + k] * inv;                                  \
+                a[i * m + k] = l;                                                \
+                if (l != 0.0)                                                    \
+                    for (int j = k + 1; j < m; j++) a[i * m + j] -= l * a[k * m + j]; \
+            }                                                                    \
+        }                                                                        \
+        return WS_OK;                                                            \
+    }                                                                            \
+    static void SOLVE(int m, const T *a, const int *piv, T *b)                   \
+    {                                                                            \
+        for (int k = 0; k < m; k++) {                                            \
+            if (piv[k] != k) {                                                   \
+                const T tmp = b[k];                                              \
+                b[k] = b[piv[k]];                                                \
+                b[piv[k]] = tmp;                                                 \
+            }                                                                    \
+            for (int i = k + 1; i < m; i++) b[i] -= a[i * m + k] * b[k];         \
+        }                                                                        \
+        for (int k = m - 1; k >= 0; k--) {                                       \
+            T s = b[k];                                                          \
+            for (int j = k + 1; j < m; j++) s -= a[k * m + j] * b[j];            \
+            b[k] = s / a[k * m + k];                                             \
+        }                                                                        \
     }
-    return WS_OK;
-}
 
-static void lu_solve(int m, const double *a, const int *piv, double *b)
-{
-    for (int k = 0; k < m; k++) {
-        if (piv[k] != k) {
-            const double tmp = b[k];
-            b[k] = b[piv[k]];
-            b[piv[k]] = tmp;
-        }
-        for (int i = k + 1; i < m; i++) b[i] -= a[i * m + k] * b[k];
-    }
-    for (int k = m - 1; k >= 0; k--) {
-        double s = b[k];
-        for (int j = k + 1; j < m; j++) s -= a[k * m + j] * b[j];
-        b[k] = s / a[k * m + k];
-    }
-}
+WS__LU_DEFINE(lu_factor, lu_solve, double, fabs)
+WS__LU_DEFINE(lu_factor_c, lu_solve_c, double complex, cabs)
 
 int ws__fd_jacobian(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
                     const double *f0, double *J)
@@ -120,52 +125,6 @@ static const double rT_[3][3] = {{0.09443876248897555, -0.1412552950209542, 0.03
 static const double rTi_[3][3] = {{4.178718591551895, 0.32768282076106964, 0.523376445499447},
                                    {-4.178718591551895, -0.32768282076106964, 0.4766235545005531},
                                    {0.5028726349458064, -2.571926949855601, 0.5960392048282258}};
-
-/* LU with partial pivoting of a complex m x m matrix, and its solve */
-static int lu_factor_c(int m, double complex *a, int *piv)
-{
-    for (int k = 0; k < m; k++) {
-        int p = k;
-        double big = cabs(a[k * m + k]);
-        for (int i = k + 1; i < m; i++)
-            if (cabs(a[i * m + k]) > big) {
-                big = cabs(a[i * m + k]);
-                p = i;
-            }
-        if (!(big > 0.0) || !isfinite(big)) return WS_EDOMAIN;
-        piv[k] = p;
-        if (p != k)
-            for (int j = 0; j < m; j++) {
-                const double complex tmp = a[k * m + j];
-                a[k * m + j] = a[p * m + j];
-                a[p * m + j] = tmp;
-            }
-        const double complex inv = 1.0 / a[k * m + k];
-        for (int i = k + 1; i < m; i++) {
-            const double complex l = a[i * m + k] * inv;
-            a[i * m + k] = l;
-            for (int j = k + 1; j < m; j++) a[i * m + j] -= l * a[k * m + j];
-        }
-    }
-    return WS_OK;
-}
-
-static void lu_solve_c(int m, const double complex *a, const int *piv, double complex *b)
-{
-    for (int k = 0; k < m; k++) {
-        if (piv[k] != k) {
-            const double complex tmp = b[k];
-            b[k] = b[piv[k]];
-            b[piv[k]] = tmp;
-        }
-        for (int i = k + 1; i < m; i++) b[i] -= a[i * m + k] * b[k];
-    }
-    for (int k = m - 1; k >= 0; k--) {
-        double complex s = b[k];
-        for (int j = k + 1; j < m; j++) s -= a[k * m + j] * b[j];
-        b[k] = s / a[k * m + k];
-    }
-}
 
 int ws__radau_try(ws__rhs_fn f, void *ctx, int n, double t, const double *y,
                   const double *f0, const double *J, const ws__radau_step *prev, double h,

@@ -141,3 +141,14 @@ def creep_scale(p, s, model):
         Fx = np.minimum(C, k_x * ux / v)
         Fy = np.minimum(C, k_y * uy / v)
     return np.stack([dy, dpsi, (s_y * y + 2 * Fy) / m, (s_psi * psi + 2 * b * Fx) / J], axis=-1)
+
+
+def central_jacobian(f, s, rel=1e-7, floor=1e-6):
+    """d f / d s at the state s by central differences, step rel * max(|s_j|, floor)."""
+    s = np.asarray(s, dtype=float)
+    fd = np.empty((len(s), len(s)))
+    for j in range(len(s)):
+        e = np.zeros(len(s))
+        e[j] = rel * max(abs(s[j]), floor)
+        fd[:, j] = (f(s + e) - f(s - e)) / (2 * e[j])
+    return fd

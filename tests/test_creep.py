@@ -15,7 +15,7 @@ from scipy.linalg import expm
 from scipy.optimize import brentq
 
 import wheelset as ws
-from reference import creep, to_z
+from reference import central_jacobian, creep, to_z
 
 P = ws.Wheelset.default()
 SPEEDS = [2.0, 10.0, 30.0, 50.0, 70.0]
@@ -92,13 +92,7 @@ def test_jacobian_against_finite_differences(rng):
             for _ in range(5):
                 s = rng.normal(size=4) * [3e-3, 1e-3, 1e-2, 1e-2] * 10.0 ** rng.uniform(-3, 1)
                 jac = ws.creep_jacobian(p, s, model)
-                fd = np.empty((4, 4))
-                for j in range(4):
-                    h = 1e-7 * max(abs(s[j]), 1e-6)
-                    e = np.zeros(4)
-                    e[j] = h
-                    fd[:, j] = (creep(p.values(), s + e, model)
-                                - creep(p.values(), s - e, model)) / (2 * h)
+                fd = central_jacobian(lambda x: creep(p.values(), x, model), s)
                 assert np.allclose(jac, fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())
     # regular at zero creep, where the tanh model is the linear one
     z = np.zeros(4)

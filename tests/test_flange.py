@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import wheelset as ws
-from reference import PQ, creep, dead_band, slip, slipping, table2, udot, uphidot
+from reference import PQ, central_jacobian, creep, slip, slipping, table2, udot, uphidot
 
 P0 = ws.Wheelset.default()
 PF = ws.Wheelset.with_flange()
@@ -120,13 +120,7 @@ def test_creep_rhs_and_one_sided_jacobian(rng):
                 if abs(abs(si[0]) - p.delta) < 1e-4:
                     continue   # central differences across the kink
                 jac = ws.creep_jacobian(p, si, model)
-                fd = np.empty((4, 4))
-                for j in range(4):
-                    h = 1e-7 * max(abs(si[j]), 1e-6)
-                    e = np.zeros(4)
-                    e[j] = h
-                    fd[:, j] = (creep(p.values(), si + e, model)
-                                - creep(p.values(), si - e, model)) / (2 * h)
+                fd = central_jacobian(lambda x: creep(p.values(), x, model), si)
                 assert np.allclose(jac, fd, rtol=1e-5, atol=1e-6 * np.abs(fd).max())
     # the stiffness seen beyond the clearance is s_y + k_f
     s_out = np.array([0.02, 0.0, 0.0, 0.0])
