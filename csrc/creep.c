@@ -58,8 +58,10 @@ static void creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, d
     d[2] = -p->C * gy * gy * gy * u_x * u_y * dyy;
 }
 
-void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double s[4],
-                       double jac[16])
+/* The Jacobian of eqs (1)-(4) with the flange's slope of the given side
+ * (ws__flange_side): the one-sided Jacobian on the surface |y| = delta. */
+static void creep_jacobian_side(const ws_wheelset *p, ws_creep_model model, int side,
+                                const double s[4], double jac[16])
 {
     const double vhr = p->v * p->h / p->r;
     const double u_x = p->b * s[3] + vhr * s[0];
@@ -78,8 +80,13 @@ void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double 
     }
     jac[2 * 4 + 0] -= p->s_y / p->m;
     jac[3 * 4 + 1] -= p->s_psi / p->J;
-    /* the flange's slope, one-sided: the outer one where |y| > delta */
-    if (fabs(s[0]) > p->delta) jac[2 * 4 + 0] -= p->k_f / p->m;
+    if (side) jac[2 * 4 + 0] -= p->k_f / p->m;   /* the flange's slope */
+}
+
+void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double s[4],
+                       double jac[16])
+{
+    creep_jacobian_side(p, model, ws__flange_side(s[0], p->delta), s, jac);
 }
 
 void ws_creep_dfdv(const ws_wheelset *p, ws_creep_model model, const double s[4],
@@ -169,15 +176,16 @@ typedef struct {
     const ws__creep_coef *cf;
     const ws_wheelset *p;
     ws_creep_model model;
-    int nb;   /* 1: the state only; 5: with Phi; 6: with Phi and psi */
+    int nb;     /* 1: the state only; 5: with Phi; 6: with Phi and psi */
+    int side;   /* the flange's side whose field is integrated (ws__flange_side) */
 } creep_sys;
 
 static void sys_rhs(const creep_sys *sys, const double *y, double *f)
 {
-    ws__creep_rhs(sys->cf, y, f);
+    ws__creep_rhs_side(sys->cf, sys->side, y, f);
     if (sys->nb == 1) return;
     double jac[16];
-    ws_creep_jacobian(sys->p, sys->model, y, jac);
+    creep_jacobian_side(sys->p, sys->model, sys->side, y, jac);
     for (int b = 1; b < sys->nb; b++) {
         const double *x = y + 4 * b;
         for (int i = 0; i < 4; i++)
@@ -273,7 +281,7 @@ typedef struct {
     double t0, h, y0[4], y1[4], d[WS_EXTRAP_K][4], c[4];
 } ws__dense;
 
-static void dense_build(const ws__stages *st, double t0, const double y0[4],
+static void dense_build(const ws__stages *st, int n_all, double t0, const double y0[4],
                         const double y1[4], ws__dense *dn)
 {
     dn->t0 = t0;
@@ -290,7 +298,7 @@ static void dense_build(const ws__stages *st, double t0, const double y0[4],
             for (int c = 0; c < 4; c++) v[j][c] = 0.0;
             for (int m = 0; m <= k; m++) {   /* nabla^k y_n */
                 const double wgt = ((m & 1) ? -binom : binom) * nk;
-                const double *ym = STAGE(st, 4, j, n - m);
+                const double *ym = STAGE(st, n_all, j, n - m);
                 for (int c = 0; c < 4; c++) v[j][c] += wgt * ym[c];
                 binom = binom * (k - m) / (m + 1);
             }
@@ -316,31 +324,144 @@ static void dense_eval(const ws__dense *dn, double t, double out[4])
     }
 }
 
+/* ---- flange contact: the switching surface |y| = delta -----------------
+ * The field is integrated one side of the dead band at a time (creep_sys's
+ * side), continued smoothly past the surface, so every step sees a smooth
+ * field and keeps its order.  g >= 0 on the side being integrated. */
+static inline double flange_g(int side, double delta, double y)
+{
+    return side ? side * y - delta : delta - fabs(y);
+}
+
+/* Whether the accepted step [t0, t0 + h] (y0 -> y1, n components, internal
+ * values st) leaves the side; if so, *t_ev is the first time on the
+ * surface, from the dense output.  A cubic Hermite interpolant of y through
+ * (y, dy/dt) at the ends screens the step first; the dense output, sampled
+ * at 16 points, decides.  (A graze that enters and leaves between two of
+ * these samples, by less than the dense output's error, is not seen.) */
+static int flange_crossing(const ws__stages *st, int n, int side, double delta, double t0,
+                           const double *y0, const double *y1, double *t_ev)
+{
+    const double h = st->h;
+    int alarm = flange_g(side, delta, y1[0]) < 0.0;
+    for (int i = 1; i < 8 && !alarm; i++) {
+        const double th = i / 8.0, om = 1.0 - th;
+        const double yy = (1.0 + 2.0 * th) * om * om * y0[0] + th * om * om * h * y0[2] +
+                          th * th * (3.0 - 2.0 * th) * y1[0] - th * th * om * h * y1[2];
+        alarm = flange_g(side, delta, yy) < 0.0;
+    }
+    if (!alarm) return 0;
+    ws__dense dn;
+    dense_build(st, n, t0, y0, y1, &dn);
+    double a = t0, ga = fmax(flange_g(side, delta, y0[0]), 0.0);
+    for (int i = 1; i <= 16; i++) {
+        double b = t0 + h * i / 16.0, s[4];
+        if (i == 16) {
+            b = t0 + h;
+            memcpy(s, y1, sizeof s);
+        } else {
+            dense_eval(&dn, b, s);
+        }
+        double gb = flange_g(side, delta, s[0]);
+        if (!(gb < 0.0)) {
+            a = b;
+            ga = gb;
+            continue;
+        }
+        /* Illinois on [a, b], g(a) >= 0 > g(b); bisection where the secant
+         * point is not strictly inside */
+        int last = 0;
+        for (int it = 0; it < 200; it++) {
+            double c = b - gb * (b - a) / (gb - ga);
+            if (!(c > a && c < b)) c = 0.5 * (a + b);
+            if (!(c > a && c < b)) break;
+            dense_eval(&dn, c, s);
+            const double gc = flange_g(side, delta, s[0]);
+            if (gc < 0.0) {
+                b = c;
+                gb = gc;
+                if (last == -1) ga *= 0.5;
+                last = -1;
+            } else {
+                a = c;
+                ga = gc;
+                if (last == 1) gb *= 0.5;
+                last = 1;
+            }
+        }
+        *t_ev = a;
+        return 1;
+    }
+    return 0;   /* a false alarm of the screen */
+}
+
+/* The side a trajectory continues on after reaching the surface from side
+ * at the position y, and the event: FLANGE_ON leaving the dead band,
+ * FLANGE_OFF entering it. */
+static int flange_next_side(int side, double y, int *kind)
+{
+    *kind = side ? WS_EVENT_FLANGE_OFF : WS_EVENT_FLANGE_ON;
+    return side ? 0 : (y > 0.0 ? 1 : -1);
+}
+
 /* ---- the driver --------------------------------------------------------- */
 
-/* Called after each accepted step [t0, t1] (y0 -> y1, internal values st);
- * returns WS_OK to go on, 1 to stop early, or an error status. */
+/* Called after each accepted step [t0, t1] (y0 -> y1, internal values st)
+ * and with event (WS_EVENT_FLANGE_*) when the step ends on the flange's
+ * surface; st is NULL for an event at t0 = t1 without a step.  Returns
+ * WS_OK to go on, 1 to stop early, or an error status. */
 typedef int (*step_hook)(void *ctx, const ws__stages *st, double t0, const double *y0,
-                         double t1, const double *y1);
+                         double t1, const double *y1, int event);
 
 /* Integrate sys (n = 4 nb components) from (0, y) to t_end; y is updated.
- * The last step lands on t_end exactly. */
-static inline int drive(const creep_sys *sys, int n, double *y, double t_end, double rtol,
+ * The last step lands on t_end exactly.  With a flange (finite delta) the
+ * steps stop on |y| = delta (there y is set on the surface exactly) and
+ * go on with the other side's field and one-sided Jacobian; the field is
+ * continuous, so the variational blocks need no saltation. */
+static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, double rtol,
                         double atol, size_t max_steps, const ws_interrupt *intr,
                         step_hook hook, void *ctx, size_t *steps, double *fail_t)
 {
+    creep_sys sys = *sys0;
+    const double delta = sys.p->delta;
+    const int flange = isfinite(delta);
+    if (flange) {   /* on the surface, the side the velocity points into */
+        sys.side = ws__flange_side(y[0], delta);
+        if (fabs(y[0]) == delta && y[0] * y[2] > 0.0) sys.side = y[0] > 0.0 ? 1 : -1;
+    }
     double t = 0.0, f[WS_FLOW_N], jac[16];
-    sys_rhs(sys, y, f);
-    ws_creep_jacobian(sys->p, sys->model, y, jac);
+    sys_rhs(&sys, y, f);
+    creep_jacobian_side(sys.p, sys.model, sys.side, y, jac);
     /* a first step from the fastest time scale of the Jacobian's rows */
     double rate = 0.0;
     for (int i = 0; i < 16; i++) rate = fmax(rate, fabs(jac[i]));
     double h = fmin(t_end, (rate > 0.0) ? 1.0 / rate : t_end);
+    /* a step cut short to end on the flange's surface at t_ev, and the step
+     * size to go on with after it */
+    int pending = 0;
+    double t_ev = 0.0, h_after = 0.0;
     ws__stages st;
     while (t < t_end) {
         double hh = fmin(h, t_end - t);
         int landed = hh >= t_end - t;
+        if (pending) {
+            hh = t_ev - t;
+            landed = 0;
+        }
         if (!(hh > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
+            if (pending) {   /* the surface at the step's start: switch there */
+                int kind;
+                sys.side = flange_next_side(sys.side, y[0], &kind);
+                pending = 0;
+                if (hook) {
+                    const int r = hook(ctx, NULL, t, y, t, y, kind);
+                    if (r != WS_OK) return r == 1 ? WS_OK : r;
+                }
+                sys_rhs(&sys, y, f);
+                creep_jacobian_side(sys.p, sys.model, sys.side, y, jac);
+                h = h_after;
+                continue;
+            }
             if (t_end - t <= 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0)) {
                 hh = t_end - t;   /* the end at the rounding of t: take it */
                 landed = 1;
@@ -358,23 +479,37 @@ static inline int drive(const creep_sys *sys, int n, double *y, double t_end, do
             return WS_EINTR;
         }
         double ynew[WS_FLOW_N], err;
-        if (extrap_step(sys, n, y, f, jac, hh, rtol, atol, &st, ynew, &err) != WS_OK)
+        if (extrap_step(&sys, n, y, f, jac, hh, rtol, atol, &st, ynew, &err) != WS_OK)
             err = INFINITY;
         if (err > 1.0) {
             h = hh * (isfinite(err) ? fmax(0.1, 0.9 * pow(err, -1.0 / WS_EXTRAP_K)) : 0.1);
+            pending = 0;
             continue;
         }
-        const double t1 = landed ? t_end : t + hh;
+        const double fac = (err > 0.0) ? 0.9 * pow(err, -1.0 / WS_EXTRAP_K) : 4.0;
+        const double h_next = hh * fmin(4.0, fmax(0.1, fac));
+        double t1 = landed ? t_end : t + hh;
+        int event = 0;
+        if (pending) {   /* the step that ends on the surface */
+            t1 = t_ev;
+            const int side = sys.side;
+            sys.side = flange_next_side(side, ynew[0], &event);
+            ynew[0] = (side ? side : sys.side) * delta;
+            pending = 0;
+        } else if (flange && flange_crossing(&st, n, sys.side, delta, t, y, ynew, &t_ev)) {
+            pending = 1;   /* take the step again, ending on the surface */
+            h_after = h_next;
+            continue;
+        }
         if (hook) {
-            const int r = hook(ctx, &st, t, y, t1, ynew);
+            const int r = hook(ctx, &st, t, y, t1, ynew, event);
             if (r != WS_OK) return r == 1 ? WS_OK : r;
         }
         t = t1;
         memcpy(y, ynew, (size_t)n * sizeof(double));
-        sys_rhs(sys, y, f);
-        ws_creep_jacobian(sys->p, sys->model, y, jac);
-        const double fac = (err > 0.0) ? 0.9 * pow(err, -1.0 / WS_EXTRAP_K) : 4.0;
-        h = hh * fmin(4.0, fmax(0.1, fac));
+        sys_rhs(&sys, y, f);
+        creep_jacobian_side(sys.p, sys.model, sys.side, y, jac);
+        h = event ? fmax(h_after, h_next) : h_next;
     }
     return WS_OK;
 }
@@ -397,24 +532,54 @@ static int push_creep(ws_creep_trajectory *tr, double t, const double s[4])
     return WS_OK;
 }
 
+static int push_creep_event(ws_creep_trajectory *tr, double t, int kind, const double s[4])
+{
+    if (tr->ne == tr->ecap) {
+        const size_t nc = tr->ecap ? 2 * tr->ecap : 16;
+        double *nt = realloc(tr->et, nc * sizeof(double));
+        if (nt == NULL) return WS_ENOMEM;
+        tr->et = nt;
+        double *ns = realloc(tr->es, 4 * nc * sizeof(double));
+        if (ns == NULL) return WS_ENOMEM;
+        tr->es = ns;
+        signed char *nk = realloc(tr->ekind, nc);
+        if (nk == NULL) return WS_ENOMEM;
+        tr->ekind = nk;
+        tr->ecap = nc;
+    }
+    tr->et[tr->ne] = t;
+    tr->ekind[tr->ne] = (signed char)kind;
+    memcpy(tr->es + 4 * tr->ne, s, 4 * sizeof(double));
+    tr->ne++;
+    return WS_OK;
+}
+
 void ws_creep_trajectory_free(ws_creep_trajectory *tr)
 {
     free(tr->t);
     free(tr->s);
+    free(tr->et);
+    free(tr->es);
+    free(tr->ekind);
     memset(tr, 0, sizeof *tr);
 }
 
-/* Samples of ws_simulate_creep: at t_eval by dense output, or every step. */
+/* Samples of ws_simulate_creep: at t_eval by dense output, or every step;
+ * and the flange's events.  Without a flange the integration stops after
+ * the last sample; with one it goes on to t_end for the events. */
 typedef struct {
     ws_creep_trajectory *tr;
     const double *t_eval;
     size_t n_eval, next;
+    int to_end;
 } sampler;
 
 static int sample_step(void *ctx, const ws__stages *st, double t0, const double *y0,
-                       double t1, const double *y1)
+                       double t1, const double *y1, int event)
 {
     sampler *sm = (sampler *)ctx;
+    if (event && push_creep_event(sm->tr, t1, event, y1)) return WS_ENOMEM;
+    if (st == NULL) return WS_OK;
     if (!sm->t_eval) return push_creep(sm->tr, t1, y1);
     int built = 0;
     ws__dense dn;
@@ -423,14 +588,14 @@ static int sample_step(void *ctx, const ws__stages *st, double t0, const double 
         if (sm->t_eval[sm->next] >= t1) {
             memcpy(s, y1, sizeof s);
         } else {
-            if (!built) dense_build(st, t0, y0, y1, &dn);
+            if (!built) dense_build(st, 4, t0, y0, y1, &dn);
             built = 1;
             dense_eval(&dn, sm->t_eval[sm->next], s);
         }
         if (push_creep(sm->tr, sm->t_eval[sm->next], s)) return WS_ENOMEM;
         sm->next++;
     }
-    return sm->next < sm->n_eval ? WS_OK : 1;   /* all samples taken: stop */
+    return (sm->next < sm->n_eval || sm->to_end) ? WS_OK : 1;   /* all taken: stop */
 }
 
 int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s0[4],
@@ -449,19 +614,19 @@ int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s
             return tr->status = WS_EARG;
     double y[4];
     memcpy(y, s0, sizeof y);
-    sampler sm = {tr, t_eval, n_eval, 0};
+    sampler sm = {tr, t_eval, n_eval, 0, isfinite(p->delta)};
     if (t_eval) {
         while (sm.next < n_eval && t_eval[sm.next] <= 0.0) {
             if (push_creep(tr, 0.0, y)) return tr->status = WS_ENOMEM;
             sm.next++;
         }
-        if (sm.next == n_eval) return tr->status = WS_OK;
+        if (sm.next == n_eval && !sm.to_end) return tr->status = WS_OK;
     } else if (push_creep(tr, 0.0, y)) {
         return tr->status = WS_ENOMEM;
     }
     ws__creep_coef cf;
     ws__creep_coef_init(p, model, &cf);
-    const creep_sys sys = {&cf, p, model, 1};
+    const creep_sys sys = {&cf, p, model, 1, 0};
     return tr->status = drive(&sys, 4, y, t_end, rtol, atol, max_steps, intr, sample_step, &sm,
                               &tr->steps, &tr->fail_t);
 }
@@ -485,7 +650,7 @@ int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4]
     }
     ws__creep_coef cf;
     ws__creep_coef_init(p, model, &cf);
-    const creep_sys sys = {&cf, p, model, nb};
+    const creep_sys sys = {&cf, p, model, nb, 0};
     double fail_t = 0.0;
     const int st = drive(&sys, 4 * nb, y, T, rtol, atol, max_steps, intr, NULL, NULL, steps,
                          &fail_t);

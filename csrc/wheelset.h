@@ -238,7 +238,15 @@ void ws_to_physical_state(const ws_wheelset *p, const double z[4], double s[4]);
 
 /* Modes and event kinds, as in the Python API (ws.Mode, ws.EventKind). */
 enum { WS_MODE_SLIP = 0, WS_MODE_ROLL = 1 };
-enum { WS_EVENT_STICK = 1, WS_EVENT_SLIP = 2, WS_EVENT_CROSS = 3 };
+/* Events; FLANGE_ON / FLANGE_OFF: |y| passes the flange clearance delta
+ * outwards / inwards (MODEL.md section 9). */
+enum {
+    WS_EVENT_STICK = 1,
+    WS_EVENT_SLIP = 2,
+    WS_EVENT_CROSS = 3,
+    WS_EVENT_FLANGE_ON = 4,
+    WS_EVENT_FLANGE_OFF = 5
+};
 
 typedef struct {
     double rtol, atol;     /* error control of the steps (Dormand-Prince 5(4)
@@ -350,10 +358,14 @@ void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double 
 void ws_creep_dfdv(const ws_wheelset *p, ws_creep_model model, const double s[4],
                    double out[4]);
 
-/* Samples (t, s) of a smooth-creep trajectory; free with ws_creep_trajectory_free. */
+/* Samples (t, s) of a smooth-creep trajectory and its events (the flange's);
+ * free with ws_creep_trajectory_free. */
 typedef struct {
     size_t n, cap;
     double *t, *s;    /* n times, n x 4 states (y, psi, dy, dpsi) */
+    size_t ne, ecap;
+    double *et, *es;         /* event times, ne x 4 states there */
+    signed char *ekind;      /* WS_EVENT_FLANGE_ON or WS_EVENT_FLANGE_OFF */
     size_t steps;
     int status;
     double fail_t;
@@ -364,7 +376,9 @@ void ws_creep_trajectory_free(ws_creep_trajectory *tr);
 /* Integrate eqs (1)-(4) from s0 over [0, t_end] with a stiff method (the
  * linearly implicit Euler method extrapolated to order 8, analytic
  * Jacobian), sampling at t_eval (ascending in [0, t_end]) by dense output,
- * or, with t_eval NULL, at every step.  intr (may be NULL) is polled every
+ * or, with t_eval NULL, at every step.  With a flange (finite delta) the
+ * steps stop on |y| = delta, recorded as FLANGE_ON / FLANGE_OFF events, and
+ * continue with the other side's field.  intr (may be NULL) is polled every
  * 16 steps (also by ws_creep_flow).  Returns the status. */
 int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s0[4],
                       double t_end, const double *t_eval, size_t n_eval, double rtol,
@@ -374,7 +388,9 @@ int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s
 /* The flow over [0, T] from s0 by the integrator of ws_simulate_creep:
  * sT = s(T); with phi (row-major 4 x 4) also the monodromy d sT / d s0 from
  * the variational equations integrated with the state; with dsdv (needs
- * phi) also d sT / dv.  *steps counts the steps.  Returns the status. */
+ * phi) also d sT / dv.  The steps stop on the flange's surface as in
+ * ws_simulate_creep, and the variational equations use the one-sided
+ * Jacobians.  *steps counts the steps.  Returns the status. */
 int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4], double T,
                   double rtol, double atol, size_t max_steps, const ws_interrupt *intr,
                   double sT[4], double *phi, double *dsdv, size_t *steps);

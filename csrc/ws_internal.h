@@ -147,7 +147,18 @@ static inline void ws__creep_coef_init(const ws_wheelset *p, ws_creep_model mode
 /* Eqs (1), (2) with the creep forces of eq (3) (tanh), (4) (linear) or (5)
  * (Coulomb): F_i = -(k_i / v) u_i tanhc(k_i u / (C v)), -(k_i / v) u_i, or
  * -C u_i / u (NaN on Sigma, where it is set-valued). */
-static inline void ws__creep_rhs(const ws__creep_coef *c, const double s[4], double ds[4])
+/* The side of the flange's dead band the lateral position y lies on: -1
+ * (y < -delta), 0 (|y| <= delta) or +1 (y > delta). */
+static inline int ws__flange_side(double y, double delta)
+{
+    return y > delta ? 1 : (y < -delta ? -1 : 0);
+}
+
+/* ws__creep_rhs with the flange's side given rather than taken from y: the
+ * field of that side, continued smoothly past |y| = delta (the event-driven
+ * integrator of creep.c steps with one side's field up to the surface). */
+static inline void ws__creep_rhs_side(const ws__creep_coef *c, int side, const double s[4],
+                                      double ds[4])
 {
     const double u_x = c->b * s[3] + c->vhr * s[0];
     const double u_y = s[2] - c->v * s[1];
@@ -164,8 +175,13 @@ static inline void ws__creep_rhs(const ws__creep_coef *c, const double s[4], dou
     ds[0] = s[2];
     ds[1] = s[3];
     ds[2] = -c->sy_m * s[0] + c->two_m * F_y;
-    if (fabs(s[0]) > c->delta) ds[2] -= c->kf_m * ws__dead_band(s[0], c->delta);
+    if (side) ds[2] -= c->kf_m * (s[0] - side * c->delta);
     ds[3] = -c->spsi_J * s[1] + c->two_b_J * F_x;
+}
+
+static inline void ws__creep_rhs(const ws__creep_coef *c, const double s[4], double ds[4])
+{
+    ws__creep_rhs_side(c, ws__flange_side(s[0], c->delta), s, ds);
 }
 
 /* ---- Runge-Kutta (rk.c) ---------------------------------------------- */

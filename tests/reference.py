@@ -19,7 +19,7 @@ def flange(q):
 def dead_band(y, delta):
     """g(y) = (|y| - delta)_+ sign(y), MODEL.md section 9."""
     y = np.asarray(y, dtype=float)
-    return np.where(np.abs(y) > delta, (np.abs(y) - delta) * np.sign(y), 0.0)
+    return np.maximum(np.abs(y) - delta, 0.0) * np.sign(y)
 
 
 def slip(q, x, y):
@@ -152,3 +152,59 @@ def central_jacobian(f, s, rel=1e-7, floor=1e-6):
         e[j] = rel * max(abs(s[j]), floor)
         fd[:, j] = (f(s + e) - f(s - e)) / (2 * e[j])
     return fd
+
+
+def creep_side(p, s, model, side):
+    """Eqs (1)-(4) with the flange spring of one side of the dead band
+    (side -1, 0, +1), continued smoothly past |y| = delta."""
+    s = np.asarray(s, dtype=float)
+    free = tuple(p[:11]) + (np.inf, 0.0)
+    ds = creep(free, s, model)
+    if side:
+        delta, k_f, m = p[11], p[12], p[0]
+        ds[..., 2] -= k_f * (s[..., 0] - side * delta) / m
+    return ds
+
+
+def flange_reference(p, s0, t_end, model, rtol=1e-12, atol=1e-15, t_eval=None):
+    """SciPy Radau with terminal events at y = +-delta: one side's field at a
+    time, restarted on the other side after each crossing.  Returns (events,
+    final state, samples at t_eval): events as a list of (t, kind, state),
+    kind 4 outwards (FLANGE_ON) and 5 inwards (FLANGE_OFF)."""
+    from scipy.integrate import solve_ivp
+    delta = p[11]
+    s = np.array(s0, dtype=float)
+    t = 0.0
+    side = int(np.sign(s[0])) if abs(s[0]) > delta else 0
+    events, samples = [], []
+    te = np.asarray(t_eval if t_eval is not None else [], dtype=float)
+    while t < t_end:
+        if side == 0:
+            evs = [lambda t, s: s[0] - delta, lambda t, s: s[0] + delta]
+            for e in evs:
+                e.terminal = True
+            evs[0].direction, evs[1].direction = 1.0, -1.0
+        else:
+            ev = (lambda t, s: s[0] - side * delta)
+            ev.terminal, ev.direction = True, -float(side)
+            evs = [ev]
+        sel = te[(te >= t) & (te <= t_end)]
+        field = (lambda t, s, side=side: creep_side(p, s, model, side))
+        sol = solve_ivp(field, (t, t_end), s, method="Radau", rtol=rtol, atol=atol, events=evs,
+                        dense_output=True,
+                        jac=lambda t, s: central_jacobian(lambda x: field(t, x), s))
+        assert sol.status >= 0, sol.message
+        t_stop = sol.t[-1]
+        for tt in sel[sel <= t_stop]:
+            samples.append(sol.sol(tt))
+        te = te[te > t_stop]
+        if sol.status == 1:
+            s = sol.y[:, -1].copy()
+            t = t_stop
+            new = (int(np.sign(s[0])) if side == 0 else 0)
+            events.append((t, 4 if side == 0 else 5, s.copy()))
+            side = new
+        else:
+            s = sol.y[:, -1]
+            t = t_end
+    return events, s, np.array(samples).reshape(-1, 4)

@@ -12,7 +12,9 @@ import numpy as np
 import pytest
 
 import wheelset as ws
-from reference import PQ, central_jacobian, creep, slip, slipping, table2, udot, uphidot
+from wheelset.simulate import CREEP_EVENT_DTYPE
+from reference import (PQ, central_jacobian, creep, flange_reference, slip, slipping, table2,
+                       udot, uphidot)
 
 P0 = ws.Wheelset.default()
 PF = ws.Wheelset.with_flange()
@@ -145,7 +147,6 @@ def test_slip_gradient_with_the_flange(rng):
 @pytest.mark.parametrize("call", [
     lambda: ws.simulate(PF.normalized(), [0, 0, 0, 0.005], 1.0),
     lambda: ws.simulate_many(PF.normalized(), np.zeros((2, 4)), 1.0, t_eval=[0.0, 1.0]),
-    lambda: ws.simulate_creep(PF, [0.001, 0, 0, 0], 1.0),
     lambda: ws.amplitude_limits(PF.normalized()),
     lambda: ws.rolling_exit(PF.normalized(), 0.0, 0.005),
     lambda: ws.study.outcome_map(PF, [30.0], [0.005], 0.1, progress=False),
@@ -153,3 +154,118 @@ def test_slip_gradient_with_the_flange(rng):
 def test_what_does_not_handle_the_flange_yet_says_so(call):
     with pytest.raises(ValueError, match="flange"):
         call()
+
+
+# ---- the smooth models in time: events on |y| = delta ---------------------
+
+@pytest.mark.slow
+@pytest.mark.parametrize("model", ["tanh", "linear"])
+@pytest.mark.parametrize("s0", [[0.02, 0.0, 0.0, 0.0], [0.0, 0.01, 0.0, 0.5]])
+def test_simulate_creep_stops_on_the_flange_like_scipy_radau(model, s0):
+    """Events and samples against SciPy Radau with terminal events at y = +-delta
+    (one side's field at a time), both at tight tolerances."""
+    T = 0.5
+    te = np.linspace(0.0, T, 26)
+    tr = ws.simulate_creep(PF, s0, T, model=model, t_eval=te, rtol=1e-11, atol=1e-15)
+    ev, s_end, samples = flange_reference(PF.values(), s0, T, model, rtol=1e-11, atol=1e-16,
+                                          t_eval=te)
+    assert len(ev) >= 2
+    assert len(tr.events) == len(ev)
+    np.testing.assert_array_equal(tr.events["kind"], [e[1] for e in ev])
+    t_ref = np.array([e[0] for e in ev])
+    assert np.max(np.abs(tr.events["t"] - t_ref)) < 1e-7 * T
+    # on the surface, and the state there
+    np.testing.assert_array_equal(np.abs(tr.events["s"][:, 0]), PF.delta)
+    s_ref = np.array([e[2] for e in ev])
+    scale = np.max(np.abs(samples), axis=0)
+    assert np.max(np.abs(tr.events["s"] - s_ref) / scale) < 1e-7
+    assert np.max(np.abs(tr.s - samples) / scale) < 1e-7
+    # FLANGE_ON leaves the dead band, FLANGE_OFF enters it, alternately
+    assert tr.count(ws.EventKind.FLANGE_ON) + tr.count(ws.EventKind.FLANGE_OFF) == len(ev)
+    assert np.all(np.diff(tr.events["kind"]) != 0)
+
+
+def test_creep_events_every_step_and_without_flange():
+    tr = ws.simulate_creep(PF, [0.02, 0.0, 0.0, 0.0], 0.2)
+    # without t_eval every step is a sample, the event steps among them
+    for e in tr.events:
+        i = np.searchsorted(tr.t, e["t"])
+        assert tr.t[i] == e["t"]
+        np.testing.assert_array_equal(tr.s[i], e["s"])
+    free = ws.simulate_creep(P0, [0.02, 0.0, 0.0, 0.0], 0.2)
+    assert free.events.shape == (0,) and free.events.dtype == CREEP_EVENT_DTYPE
+    # a finite clearance without stiffness: the events, and the field of no flange
+    soft = dataclasses.replace(PF, k_f=0.0)
+    te = np.linspace(0.0, 0.2, 21)
+    a = ws.simulate_creep(soft, [0.02, 0.0, 0.0, 0.0], 0.2, t_eval=te, rtol=1e-11)
+    b = ws.simulate_creep(P0, [0.02, 0.0, 0.0, 0.0], 0.2, t_eval=te, rtol=1e-11)
+    assert len(a.events) >= 1
+    np.testing.assert_allclose(a.s, b.s, rtol=0, atol=1e-9 * np.abs(b.s).max())
+
+
+def test_hunting_above_the_critical_speed_is_held_by_the_flange():
+    """Above the linear critical speed the free wheelset hunts at ~0.14 m;
+    with the flange the lateral amplitude stays a little above delta."""
+    v = 1.05 * ws.linear_critical_speed(PF)
+    pf = dataclasses.replace(PF, v=v)
+    tr = ws.simulate_creep(pf, [0.001, 0.0, 0.0, 0.0], 20.0, rtol=1e-9,
+                           t_eval=np.linspace(15.0, 20.0, 2001))
+    amp = np.abs(tr.s[:, 0]).max()
+    assert PF.delta < amp < PF.delta + 0.002
+    assert tr.count(ws.EventKind.FLANGE_ON) > 20
+
+
+# ---- periodic orbits of the smooth models with the flange -----------------
+
+def _flange_cycle(v):
+    pf = dataclasses.replace(PF, v=v)
+    tr = ws.simulate_creep(pf, [0.001, 0.0, 0.0, 0.0], 30.0, rtol=1e-9)
+    return pf, ws.periodic_orbit(pf, tr.s[-1], model="tanh")
+
+
+def test_monodromy_across_flange_contact_against_finite_differences():
+    """The flange-limited cycle crosses |y| = delta four times a period; the
+    monodromy (variational equations, one-sided Jacobians, no saltation)
+    against central differences of the flow map."""
+    pf, orb = _flange_cycle(60.0)
+    assert PF.delta < orb.amplitude < PF.delta + 0.002 and orb.stable
+    tr = ws.simulate_creep(pf, orb.state0, orb.period, rtol=1e-12, atol=1e-16)
+    assert tr.count(ws.EventKind.FLANGE_ON) == 2 and tr.count(ws.EventKind.FLANGE_OFF) == 2
+    scale = np.max(np.abs(orb.s), axis=0)
+
+    def flow(s0):
+        return ws.simulate_creep(pf, s0, orb.period, rtol=1e-12, atol=1e-16).s[-1]
+
+    fd = np.empty((4, 4))
+    for k in range(4):
+        e = np.zeros(4)
+        e[k] = 1e-5 * scale[k]
+        fd[:, k] = (flow(orb.state0 + e) - flow(orb.state0 - e)) / (2 * e[k])
+    # compared in the orbit's scales: M_ik s_k / s_i
+    rel = (orb.monodromy - fd) * scale[None, :] / scale[:, None]
+    assert np.max(np.abs(rel)) < 1e-6
+    # the trivial multiplier
+    assert np.min(np.abs(orb.multipliers - 1.0)) < 1e-7
+
+
+def test_hunting_branch_with_the_flange_folds_at_grazing():
+    """The subcritical branch grows to A = delta, turns there (the fold) and
+    continues as stable flange-limited cycles just above delta; the fold's
+    speed checked by simulations on either side of it."""
+    br = ws.hunting_branch(PF)
+    assert len(br.fold_v) == 1
+    v_fold, a_fold = br.fold_v[0], br.fold_amplitude[0]
+    assert abs(a_fold - PF.delta) < 1e-4
+    assert br.linear_critical_speed - 0.05 < v_fold < br.linear_critical_speed
+    # unstable below delta, stable above, amplitudes within a few mm of delta up high
+    small = br.amplitude < PF.delta
+    assert not br.stable[small].any() and br.stable[~small].all()
+    assert br.amplitude.max() < PF.delta + 0.003
+    # second method: from a flange-limited cycle, a run 0.02 m/s above the fold
+    # stays on a cycle; 0.02 m/s below it, the motion dies out
+    _, orb = _flange_cycle(br.linear_critical_speed + 0.5)
+    for dv, hunts in ((0.02, True), (-0.02, False)):
+        pv = dataclasses.replace(PF, v=v_fold + dv)
+        tr = ws.simulate_creep(pv, orb.state0, 60.0, rtol=1e-9,
+                               t_eval=np.linspace(55.0, 60.0, 501))
+        assert (np.abs(tr.s[:, 0]).max() > PF.delta) == hunts

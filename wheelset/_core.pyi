@@ -30,6 +30,8 @@ MODE_ROLL: int
 EVENT_STICK: int
 EVENT_SLIP: int
 EVENT_CROSS: int
+EVENT_FLANGE_ON: int
+EVENT_FLANGE_OFF: int
 
 #: The structured dtype of the events (t, kind, x, y, phi), packed.
 EVENT_DTYPE: np.dtype
@@ -81,7 +83,7 @@ def slip_roll_cycle(q: Sequence[float], x0: float, y0: float, n_stick: int, hori
 def simulate_creep(p: Sequence[float], s0: Sequence[float], t_end: float,
                    t_eval: Optional[np.ndarray], model: int, rtol: float, atol: float,
                    max_steps: int) -> dict[str, Any]: ...
-    # t, s, steps, status, fail_t
+    # t, s, event_t, event_kind, event_s, steps, status, fail_t
 def creep_flow(p: Sequence[float], s0: Sequence[float], T: float, model: int, rtol: float,
                atol: float, max_steps: int, variational: int) -> dict[str, Any]: ...
     # sT, phi (or None), dsdv (or None), steps, status

@@ -42,7 +42,6 @@ _ATOL = 1e-14
 
 def _flow(p: Wheelset, model: str, s0: np.ndarray, T: float, variational: int,
           rtol: float = _RTOL, atol: float = _ATOL, max_steps: int = 10_000_000):
-    _args.without_flange(p, "periodic orbits of the smooth models")
     r = _core.creep_flow(p.values(), s0, float(T), _args.CREEP_MODELS[model], rtol, atol,
                          max_steps, variational)
     if r["status"] != _core.OK:

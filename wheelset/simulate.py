@@ -36,6 +36,8 @@ class EventKind(enum.IntEnum):
     STICK = _core.EVENT_STICK   #: slipping reaches u = 0 inside (12): rolling from there
     SLIP = _core.EVENT_SLIP     #: a rolling orbit reaches (12): slipping begins
     CROSS = _core.EVENT_CROSS   #: slipping reaches u = 0 outside (12) and leaves at once
+    FLANGE_ON = _core.EVENT_FLANGE_ON     #: |y| passes the flange clearance delta outwards
+    FLANGE_OFF = _core.EVENT_FLANGE_OFF   #: |y| passes delta inwards (MODEL.md section 9)
 
 
 #: The dtype of :attr:`Trajectory.events` (built by the binding).
@@ -181,17 +183,40 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     return traj
 
 
+#: The dtype of :attr:`CreepTrajectory.events`: time ``t`` [s], ``kind``
+#: (:class:`EventKind`) and the state ``s`` (4,) there [m, rad, m/s, rad/s].
+CREEP_EVENT_DTYPE = np.dtype([("t", "<f8"), ("kind", "i1"), ("s", "<f8", (4,))])
+
+
+def _empty_creep_events() -> np.ndarray:
+    return np.zeros(0, dtype=CREEP_EVENT_DTYPE)
+
+
 @dataclass(frozen=True)
 class CreepTrajectory:
     """A trajectory of a smooth creep model, physical units.
 
-    Attributes: ``t`` (n,) [s]; ``s`` (n, 4), the states ``(y, psi, dy/dt,
-    dpsi/dt)`` [m, rad, m/s, rad/s]; ``steps``, the steps taken.
+    Attributes
+    ----------
+    t : ndarray (n,)
+        Times [s].
+    s : ndarray (n, 4)
+        States ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
+    steps : int
+        Steps taken (accepted and rejected).
+    events : structured ndarray (:data:`CREEP_EVENT_DTYPE`)
+        Where ``|y|`` passes the flange clearance: ``FLANGE_ON`` outwards,
+        ``FLANGE_OFF`` inwards (MODEL.md section 9); empty without a flange.
     """
 
     t: np.ndarray
     s: np.ndarray
     steps: int
+    events: np.ndarray = dataclasses.field(default_factory=_empty_creep_events)
+
+    def count(self, kind: "EventKind") -> int:
+        """Number of events of ``kind``."""
+        return int(np.count_nonzero(self.events["kind"] == kind))
 
 
 def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval: Any = None,
@@ -204,6 +229,13 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
     extrapolated to order 8 (SEULEX-type), in C with the GIL released;
     samples between steps come from its dense output (error O(h^8), built from
     the damped internal stages, so stiff components are not amplified).
+
+    With a flange (``p.delta`` finite; MODEL.md section 9) the dead-band
+    spring acts in the lateral equation, and ``|y| = delta`` is a switching
+    surface: a step that crosses it is taken again to end on it (the time
+    from the dense output), the crossing is recorded in ``.events``, and
+    the integration goes on with the other side's field, so the order is
+    kept on both sides.
 
     Parameters
     ----------
@@ -223,7 +255,6 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
         Limit; reaching it raises :class:`SimulationError`.
     """
     _args.wheelset(p)
-    _args.without_flange(p, "simulate_creep")
     code = _args.creep_model_code(model)
     s = _args.state(s0, "s0")
     t_end, te = _args.times(t_end, t_eval)
@@ -231,7 +262,9 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
     atol = _args.positive_float(atol, "atol")
     max_steps = _args.positive_int(max_steps, "max_steps")
     r = _core.simulate_creep(p.values(), s, t_end, te, code, rtol, atol, max_steps)
-    traj = CreepTrajectory(t=r["t"], s=r["s"], steps=r["steps"])
+    events = np.zeros(len(r["event_t"]), dtype=CREEP_EVENT_DTYPE)
+    events["t"], events["kind"], events["s"] = r["event_t"], r["event_kind"], r["event_s"]
+    traj = CreepTrajectory(t=r["t"], s=r["s"], steps=r["steps"], events=events)
     if r["status"] != _core.OK:
         fail_t = r["fail_t"]
         raise SimulationError(f"simulate_creep stopped at t = {fail_t:.17g} s: "

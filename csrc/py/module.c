@@ -77,7 +77,8 @@ static int core_exec(PyObject *module)
         {"CREEP_COULOMB", WS_CREEP_COULOMB},
         {"MODE_SLIP", WS_MODE_SLIP}, {"MODE_ROLL", WS_MODE_ROLL},
         {"EVENT_STICK", WS_EVENT_STICK}, {"EVENT_SLIP", WS_EVENT_SLIP},
-        {"EVENT_CROSS", WS_EVENT_CROSS},
+        {"EVENT_CROSS", WS_EVENT_CROSS}, {"EVENT_FLANGE_ON", WS_EVENT_FLANGE_ON},
+        {"EVENT_FLANGE_OFF", WS_EVENT_FLANGE_OFF},
     };
     for (size_t i = 0; i < sizeof constants / sizeof constants[0]; i++) {
         if (PyModule_AddIntConstant(module, constants[i].name, constants[i].value) < 0)

@@ -365,7 +365,8 @@ fail:
 
 /*
  * simulate_creep(p, s0, t_end, t_eval, model, rtol, atol, max_steps)
- * -> {t, s, steps, status, fail_t}; model: CREEP_LINEAR or CREEP_TANH.
+ * -> {t, s, event_t, event_kind, event_s, steps, status, fail_t}; model:
+ * CREEP_LINEAR or CREEP_TANH.
  */
 static PyObject *py_simulate_creep(PyObject *self, PyObject *args)
 {
@@ -399,6 +400,9 @@ static PyObject *py_simulate_creep(PyObject *self, PyObject *args)
     if ((out = PyDict_New()) == NULL) goto fail;
     if (put_item(out, "t", copy_doubles(tr.t, tr.n, 0)) < 0 ||
         put_item(out, "s", copy_doubles(tr.s, tr.n, 4)) < 0 ||
+        put_item(out, "event_t", copy_doubles(tr.et, tr.ne, 0)) < 0 ||
+        put_item(out, "event_kind", copy_int8(tr.ekind, tr.ne)) < 0 ||
+        put_item(out, "event_s", copy_doubles(tr.es, tr.ne, 4)) < 0 ||
         put_item(out, "steps", PyLong_FromSize_t(tr.steps)) < 0 ||
         put_item(out, "status", PyLong_FromLong(tr.status)) < 0 ||
         put_item(out, "fail_t", PyFloat_FromDouble(tr.fail_t)) < 0)
@@ -502,7 +506,8 @@ PyMethodDef ws_py_solver_methods[] = {
      " -> {events, n_stick, X, period, stick, status, sim_status}; see ws_slip_roll_cycle."},
     {"simulate_creep", py_simulate_creep, METH_VARARGS,
      "simulate_creep(p, s0, t_end, t_eval, model, rtol, atol, max_steps) -> "
-     "{t, s, steps, status, fail_t}; see wheelset.simulate_creep."},
+     "{t, s, event_t, event_kind, event_s, steps, status, fail_t}; see "
+     "wheelset.simulate_creep."},
     {"simulate_many", py_simulate_many, METH_VARARGS,
      "simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer, band, "
      "threads) -> {z, n_events, event_counts, final_mode, status}; see wheelset.simulate_many."},
