@@ -127,7 +127,11 @@ double ws_slip_function(const ws_normalized *q, double x, double y);
 /* Amplitude limits, eq (13), at angular frequency omega (which overrides
  * q->omega):  A_1 = kappa eta lam / |alpha_x^2 - omega^2|,
  *             A_2 = kappa / |alpha_y^2 - omega^2|,  A_max = min(A_1, A_2).
- * A resonance (zero denominator) gives +inf without raising FP flags. */
+ * A resonance (zero denominator) gives +inf without raising FP flags.
+ * With a flange (MODEL.md section 9) A_max is the largest rolling orbit (8)
+ * inside the rolling region of the flange's Q: the poster's while that is
+ * at most delta, else the root of a monotone function of the level, found
+ * by bisection to adjacent doubles (A_1, A_2 stay the poster's). */
 void ws_amplitude_limits(const ws_normalized *q, double omega,
                          double *A_1, double *A_2, double *A_max);
 
@@ -154,7 +158,8 @@ double ws_uphidot_limit(const ws_normalized *q, double phi, double x, double y);
  * *t_exit = 0 if (x0, y0) is already outside (12) or on it and leaving;
  * +inf (and the exit point NaN) if the orbit never leaves (A <= A_max, or
  * omega == 0); NaN for a non-finite point or invalid parameters.  The time
- * is exact: the root of a trigonometric equation. */
+ * is exact: the root of a trigonometric equation (with a flange and an
+ * orbit reaching |y| > delta, of a piecewise quadratic in y = A sin th). */
 void ws_rolling_exit(const ws_normalized *q, double x0, double y0,
                      double *t_exit, double *x_exit, double *y_exit);
 

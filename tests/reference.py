@@ -208,3 +208,57 @@ def flange_reference(p, s0, t_end, model, rtol=1e-12, atol=1e-15, t_eval=None):
             s = sol.y[:, -1]
             t = t_end
     return events, s, np.array(samples).reshape(-1, 4)
+
+
+def orbit_slip_max(q, A, omega=None, n=4001):
+    """The largest slip function (12) with the flange on the rolling orbit of
+    level A (lam x = A cos th, y = A sin th): a grid over th refined by a
+    bounded scalar search around each of the grid's best points."""
+    from scipy.optimize import minimize_scalar
+    q = tuple(q)
+    if omega is not None:
+        q = (omega,) + q[1:]
+    lam = q[1]
+    th = np.linspace(0.0, np.pi, n)
+    S = slip(q, A * np.cos(th) / lam, A * np.sin(th))
+    best = float(S.max())
+    d = th[1] - th[0]
+    for k in np.argsort(S)[-3:]:
+        r = minimize_scalar(lambda t: -float(slip(q, A * np.cos(t) / lam, A * np.sin(t))),
+                            bounds=(th[k] - d, th[k] + d), method="bounded",
+                            options={"xatol": 1e-13})
+        best = max(best, -float(r.fun))
+    return best
+
+
+def amplitude_with_flange(q, omega=None, A_hi=1.0):
+    """A_max with the flange by brute force: the smallest level A whose orbit
+    reaches S >= 0, by bisection over orbit_slip_max."""
+    lo, hi = 0.0, A_hi
+    assert orbit_slip_max(q, hi, omega) >= 0.0
+    for _ in range(60):
+        mid = 0.5 * (lo + hi)
+        if orbit_slip_max(q, mid, omega) >= 0.0:
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
+def rolling_exit_scan(q, x0, y0, n=200001):
+    """The first upward crossing of S = 0 along the rolling orbit from
+    (x0, y0), by a fine scan over one revolution and Brent's method."""
+    from scipy.optimize import brentq
+    om, lam = q[0], q[1]
+    X0 = lam * x0
+
+    def S(t):
+        c, s = np.cos(om * t), np.sin(om * t)
+        return slip(q, (X0 * c - y0 * s) / lam, y0 * c + X0 * s)
+
+    t = np.linspace(0.0, 2 * np.pi / om, n)
+    v = S(t)
+    k = np.nonzero((v[:-1] <= 0) & (v[1:] > 0))[0]
+    if len(k) == 0:
+        return np.inf
+    return brentq(S, t[k[0]], t[k[0] + 1], xtol=1e-15, rtol=1e-15)

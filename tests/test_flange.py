@@ -147,8 +147,6 @@ def test_slip_gradient_with_the_flange(rng):
 @pytest.mark.parametrize("call", [
     lambda: ws.simulate(PF.normalized(), [0, 0, 0, 0.005], 1.0),
     lambda: ws.simulate_many(PF.normalized(), np.zeros((2, 4)), 1.0, t_eval=[0.0, 1.0]),
-    lambda: ws.amplitude_limits(PF.normalized()),
-    lambda: ws.rolling_exit(PF.normalized(), 0.0, 0.005),
     lambda: ws.study.outcome_map(PF, [30.0], [0.005], 0.1, progress=False),
 ])
 def test_what_does_not_handle_the_flange_yet_says_so(call):
@@ -269,3 +267,52 @@ def test_hunting_branch_with_the_flange_folds_at_grazing():
         tr = ws.simulate_creep(pv, orb.state0, 60.0, rtol=1e-9,
                                t_eval=np.linspace(55.0, 60.0, 501))
         assert (np.abs(tr.s[:, 0]).max() > PF.delta) == hunts
+
+
+# ---- closed forms with the flange ------------------------------------------
+
+@pytest.mark.parametrize("v", [10.0, 30.0, 60.0, 100.0])
+def test_amplitude_limit_with_the_flange_against_a_brute_force_scan(v):
+    from reference import amplitude_with_flange
+    q = dataclasses.replace(PF, v=v).normalized()
+    A_1, A_2, A_max = ws.amplitude_limits(q)
+    free = ws.amplitude_limits(dataclasses.replace(q, delta=math.inf, alpha_f=0.0))
+    assert (A_1, A_2) == free[:2]
+    ref = amplitude_with_flange(q.values(), A_hi=float(A_1) * 1.01)
+    assert abs(A_max - ref) < 1e-10 * ref
+    assert A_max > q.delta
+
+
+def test_amplitude_limit_is_the_posters_within_the_clearance():
+    q0 = P0.normalized()
+    omega = np.linspace(0.2, 3.0, 41) * q0.omega
+    free = np.array(ws.amplitude_limits(q0, omega))
+    # a clearance above every A_max of the curve: bit for bit the poster's
+    big = dataclasses.replace(PF, delta=float(free[2].max()) * 1.01).normalized()
+    np.testing.assert_array_equal(np.array(ws.amplitude_limits(big, omega)), free)
+    # a clearance inside: equal where A_max <= delta, changed where above
+    qf = dataclasses.replace(PF, delta=float(np.median(free[2]))).normalized()
+    A = np.array(ws.amplitude_limits(qf, omega))
+    inside = free[2] <= qf.delta
+    np.testing.assert_array_equal(A[2][inside], free[2][inside])
+    assert np.all(A[2][~inside] != free[2][~inside]) and np.all(A[2][~inside] > qf.delta)
+
+
+@pytest.mark.parametrize("v", [30.0, 100.0])
+def test_rolling_exit_with_the_flange_against_a_scan(rng, v):
+    from reference import rolling_exit_scan
+    q = dataclasses.replace(PF, v=v).normalized()
+    A_max = float(ws.amplitude_limits(q)[2])
+    for _ in range(12):
+        A = A_max * rng.uniform(1.001, 1.6)
+        th = rng.uniform(0, 2 * np.pi)
+        x0, y0 = A * np.cos(th) / q.lam, A * np.sin(th)
+        if ws.slip_function(q, x0, y0) > 0:
+            continue
+        t, xe, ye = ws.rolling_exit(q, x0, y0)
+        ref = rolling_exit_scan(q.values(), x0, y0)
+        assert abs(t - ref) < 1e-10 * (2 * np.pi / q.omega)
+        assert abs(ws.slip_function(q, xe, ye)) < 1e-9 * (q.kappa * q.eta) ** 2
+    # an orbit below A_max never leaves
+    t, xe, ye = ws.rolling_exit(q, 0.0, 0.999 * A_max)
+    assert t == np.inf and np.isnan(xe)

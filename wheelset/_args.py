@@ -167,7 +167,9 @@ def normalized(q: Any, name: str = "q") -> Normalized:
 #: What honours the flange of MODEL.md section 9 so far (issue 17 brings the rest).
 FLANGE_READY = ("slip_function", "slipping_rhs", "creep_rhs", "limit_directions",
                 "repelling_direction", "udot_limit", "uphidot_limit", "linear_eigenvalues",
-                "critical_speed", "creep_jacobian", "slip_gradient", "simulate_creep")
+                "critical_speed", "creep_jacobian", "slip_gradient", "simulate_creep",
+                "amplitude_limits", "rolling_exit", "periodic_orbit", "continue_orbits",
+                "hunting_branch")
 
 
 def without_flange(params: Any, what: str) -> None:

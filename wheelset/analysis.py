@@ -43,6 +43,13 @@ def amplitude_limits(q: Any, omega: ArrayLike = None) -> tuple[Any, Any, Any]:
     rolling orbit (8) of amplitude ``A <= A_max`` never slips.  ``+inf`` at
     the resonances ``omega = alpha_x`` (A_1) and ``omega = alpha_y`` (A_2).
 
+    With a flange (``q.delta`` finite, ``q.alpha_f > 0``; MODEL.md section 9)
+    ``A_max`` is the largest rolling orbit (8) inside the rolling region of
+    the flange's ``Q``: the poster's value while that is at most ``delta``,
+    smaller above (computed in C: the root of the orbit's largest slip
+    function, a monotone function of the amplitude, by bisection to
+    adjacent doubles).  ``A_1`` and ``A_2`` stay the poster's.
+
     Parameters
     ----------
     q : Normalized
@@ -50,7 +57,6 @@ def amplitude_limits(q: Any, omega: ArrayLike = None) -> tuple[Any, Any, Any]:
         Angular frequencies [rad/s] overriding ``q.omega``, so that one call
         gives the whole curve of Figure 4.
     """
-    _args.without_flange(_args.normalized(q), "amplitude_limits")
     vec = normalized_vector(q)
     if omega is None:
         omega = vec[0]
@@ -107,9 +113,11 @@ def rolling_exit(q: Any, x: ArrayLike, y: ArrayLike) -> tuple[Any, Any, Any]:
     trigonometric equation, not an integration) until the orbit leaves the
     slip ellipse, and the exit point [m] (the poster's red crosses, Figure 3).
     ``t = 0`` if the start is already outside; ``t = inf`` and a ``nan`` point
-    if the orbit never leaves (amplitude ``<= A_max``).
+    if the orbit never leaves (amplitude ``<= A_max``).  With a flange the
+    exit of an orbit that reaches ``|y| > delta`` is the first upward root
+    of the slip function along it, a piecewise quadratic in ``y``: still
+    closed form.
     """
-    _args.without_flange(_args.normalized(q), "rolling_exit")
     return call_ufunc(_core.rolling_exit, normalized_vector(q),
                       [("x", x, 0), ("y", y, 0)])
 
