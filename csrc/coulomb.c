@@ -158,14 +158,16 @@ static int full_rhs(double t, const double *z, double *dz, void *ctx)
 typedef struct {
     const ws_normalized *q;
     double phi;   /* the slaved angle at the last accepted point: Newton's start */
+    int side;     /* the flange's side of the field (ws__flange_side) */
 } layer_ctx;
 
-/* The invariant direction next to phi0 at (x, y): Newton on eq (10). */
-static int slaved_angle(const ws_normalized *q, double x, double y, double phi0,
+/* The invariant direction next to phi0 at (x, y): Newton on eq (10), with
+ * the flange's Q of the given side. */
+static int slaved_angle(const ws_normalized *q, int side, double x, double y, double phi0,
                         double *phi)
 {
     double P, Q;
-    ws__pq(q, x, y, &P, &Q);
+    ws__pq_side(q, side, x, y, &P, &Q);
     const double k = q->kappa * (q->eta - 1.0);
     const double scale = fabs(P) + fabs(Q) + fabs(k);
     double p = phi0;
@@ -199,14 +201,16 @@ static int layer_angle(const layer_ctx *lc, const double *v, double *phi_star, d
 {
     const ws_normalized *q = lc->q;
     const double u = v[0], x = v[1], y = v[2];
-    if (slaved_angle(q, x, y, lc->phi, phi_star)) return WS_EDOMAIN;
+    if (slaved_angle(q, lc->side, x, y, lc->phi, phi_star)) return WS_EDOMAIN;
     double P, Q;
-    ws__pq(q, x, y, &P, &Q);
+    ws__pq_side(q, lc->side, x, y, &P, &Q);
     const double k = q->kappa * (q->eta - 1.0);
     const double c = cos(*phi_star), s = sin(*phi_star);
     const double dh = ws__duphidot_cs(P, Q, k, c, s);
     const double w2 = q->omega * q->omega;
-    const double Ax = q->alpha_x * q->alpha_x - w2, Ay = q->alpha_y * q->alpha_y - w2;
+    const double Ax = q->alpha_x * q->alpha_x - w2;
+    /* -dQ/dy, with the flange's slope on its side */
+    const double Ay = q->alpha_y * q->alpha_y - w2 + (lc->side ? q->alpha_f * q->alpha_f : 0.0);
     const double wl = q->omega / q->lam, lw = q->lam * q->omega;
     const double xd = u * c - wl * y, yd = u * s + lw * x;
     const double dphi_dt = -(Ax * s * xd - Ay * c * yd) / dh;
@@ -223,7 +227,7 @@ static int layer_rhs(double t, const double *v, double *dv, void *ctx)
     double phi_star, phi;
     if (layer_angle(lc, v, &phi_star, &phi)) return 1;
     double P, Q;
-    ws__pq(q, v[1], v[2], &P, &Q);
+    ws__pq_side(q, lc->side, v[1], v[2], &P, &Q);
     const double c = cos(phi), s = sin(phi);
     const double wl = q->omega / q->lam, lw = q->lam * q->omega;
     dv[0] = ws__udot_cs(q, P, Q, c, s) + v[0] * c * s * (wl - lw);
@@ -259,6 +263,8 @@ typedef struct {
     double band_top;            /* Radau steps below this u (and above the width) */
     double band_rtol, band_atol;   /* the tolerances of the Radau error estimate */
     ws__probe *probe;           /* departures' level crossings, or NULL */
+    int flange;                 /* a finite clearance: steps stop on |y| = delta */
+    int side;                   /* the flange's side of the trajectory now */
 } sim;
 
 /* Emit the samples of a stretch [ta, tb] whose state at time t is given by
@@ -407,6 +413,22 @@ static void probe_step(sim *S, const ws__rk_step *st, int kind, eval_fn ev,
     P->armed = 0;
 }
 
+static void rk_dense_fn(const void *src, double t, double *out)
+{
+    ws__rk_dense((const ws__rk_step *)src, t, out);
+}
+
+/* A step ended on the flange's surface at t (x, y, creep angle phi): the
+ * event, and the side the trajectory goes on with; y is set on the surface. */
+static int flange_event(sim *S, double t, double x, double *y, double phi)
+{
+    int kind;
+    const int side = S->side;
+    S->side = ws__flange_next_side(side, *y, &kind);
+    *y = (side ? side : S->side) * S->q->delta;
+    return push_event(S->tr, t, kind, x, *y, phi);
+}
+
 static int fail(sim *S, int status, double t, const double z[4])
 {
     S->tr->status = status;
@@ -465,8 +487,15 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
     ws__rhs_fn f = is_layer ? layer_rhs : full_rhs;
     /* the slipping field's constants once for the phase (full_rhs) */
     ws__slip_coef sc = ws__make_slip_coef(S->q);
+    sc.side = S->side;
+    if (is_layer) lc->side = S->side;
     void *ctx = is_layer ? (void *)lc : (void *)&sc;
     double y[WS_RK_NMAX], k1[WS_RK_NMAX], err;
+    /* a step taken again to end on the flange's surface at t_pend, and the
+     * step size to go on with after it */
+    int pending = 0;
+    double t_pend = 0.0, h_after = 0.0;
+    const int iy = is_layer ? 2 : 3;   /* the lateral position y in the state */
     ws__rk_step st;
     double zf[4];
     memcpy(y, y0, (size_t)n * sizeof(double));
@@ -490,6 +519,7 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             pe->event = 0;
             return WS_OK;
         }
+        if (pending) h = t_pend - t;
         if (h > S->t_end - t) h = S->t_end - t;
         /* a step to t_end is taken however short (t_end a few ulps after an
          * event, or a tiny t_end); only a step shrunk by the error control
@@ -512,6 +542,7 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
         S->tr->nfev += (order == 8) ? 12 : 6;
         if (rc != WS_OK || err > 1.0) {
             h = (rc != WS_OK) ? 0.25 * h : ws__rk_next_h(h, err, st.order);
+            pending = 0;
             continue;
         }
         /* A step whose creep velocity turns by more than 90 degrees close to
@@ -520,15 +551,24 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
         if (!is_layer && y[0] * st.y1[0] + y[1] * st.y1[1] < 0.0 &&
             fmin(ws__norm2(y[0], y[1]), ws__norm2(st.y1[0], st.y1[1])) < 1e3 * S->width) {
             h *= 0.25;
+            pending = 0;
             continue;
         }
         /* the dense output where it is used (3 evaluations for the 8(5,3)
          * pair); a step whose extra stages cannot be evaluated is retried */
-        if (step_needs_dense(S, &st, enter_level, t + h) &&
+        /* a step that may leave the flange's side needs its dense output too */
+        const int alarm = S->flange && !pending &&
+                          ws__flange_alarm(S->side, S->q->delta, h, y[iy], k1[iy], st.y1[iy],
+                                           st.k[st.kf][iy]);
+        if ((alarm || step_needs_dense(S, &st, enter_level, t + h)) &&
             ws__rk_prepare_dense(f, ctx, &st, &S->tr->nfev) != WS_OK) {
             h *= 0.5;
+            pending = 0;
             continue;
         }
+        const double t_flange = alarm ? ws__flange_locate(S->side, S->q->delta, t, h, rk_dense_fn,
+                                                          &st, iy, st.y1[iy])
+                                      : INFINITY;
         /* accepted: look for the events of the phase inside the step */
         double te = INFINITY, level = 0.0;
         int kind = 0;
@@ -547,12 +587,21 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
                 level = 2.0 * S->width;
             }
         }
+        /* the flange's surface before the phase's events: the step again,
+         * ending on the surface */
+        if (t_flange <= t + h && t_flange < te) {
+            pending = 1;
+            t_pend = t_flange;
+            h_after = ws__rk_next_h(h, err, st.order);
+            continue;
+        }
         const layer_src ls = {&st, lc};
         const full_src fs = {&st};
         const void *src = is_layer ? (const void *)&ls : (const void *)&fs;
         eval_fn ev = is_layer ? eval_layer : eval_full;
         probe_step(S, &st, is_layer, ev, src, te <= t + h ? te : t + h);
         if (te <= t + h) {
+            pending = 0;
             int e = emit(S, ev, src, t, te, WS_MODE_SLIP);
             if (e) return fail(S, e, te, NULL);
             ws__rk_dense(&st, te, pe->y);
@@ -563,22 +612,41 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             pe->event = kind;
             if (is_layer) {
                 double phi;
-                if (slaved_angle(lc->q, pe->y[1], pe->y[2], lc->phi, &phi) == WS_OK)
+                if (slaved_angle(lc->q, lc->side, pe->y[1], pe->y[2], lc->phi, &phi) == WS_OK)
                     lc->phi = phi;
             }
             return WS_OK;
         }
         /* the step that reaches t_end ends at t_end exactly: t + (t_end - t)
          * need not round to t_end (found by fuzzing) */
-        const double tb = (h >= S->t_end - t) ? S->t_end : t + h;
+        const double tb = pending ? t_pend : (h >= S->t_end - t) ? S->t_end : t + h;
         int e = emit(S, ev, src, t, tb, WS_MODE_SLIP);
         if (e) return fail(S, e, tb, NULL);
         t = tb;
         memcpy(y, st.y1, (size_t)n * sizeof(double));
         memcpy(k1, st.k[st.kf], (size_t)n * sizeof(double));
+        if (pending) {   /* on the flange's surface: the other side's field from here */
+            pending = 0;
+            const double phi = is_layer ? lc->phi : atan2(y[1], y[0]);
+            if (flange_event(S, t, y[iy - 1], &y[iy], phi)) return fail(S, WS_ENOMEM, t, NULL);
+            sc.side = S->side;
+            if (is_layer) lc->side = S->side;
+            if (f(t, y, k1, ctx)) {
+                if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
+                return fail(S, WS_EDOMAIN, t, zf);
+            }
+            h = fmax(h_after, ws__rk_next_h(h, err, st.order));
+            if (is_layer) {
+                double phi_s;
+                if (slaved_angle(lc->q, lc->side, y[1], y[2], lc->phi, &phi_s) == WS_OK)
+                    lc->phi = phi_s;
+                if (y[0] > 0.0) seen_positive = 1;
+            }
+            continue;
+        }
         if (is_layer) {
             double phi;
-            if (slaved_angle(lc->q, y[1], y[2], lc->phi, &phi) == WS_OK) lc->phi = phi;
+            if (slaved_angle(lc->q, lc->side, y[1], y[2], lc->phi, &phi) == WS_OK) lc->phi = phi;
             if (y[0] > 0.0) seen_positive = 1;
         }
         h = ws__rk_next_h(h, err, st.order);
@@ -610,8 +678,8 @@ static int slip_jacobian(const ws__slip_coef *cf, const double *z, double jac[16
         1.0, 0.0, 0.0, -wl,
         0.0, 1.0, lw, 0.0};
     memcpy(jac, j, sizeof j);
-    /* the flange's slope, one-sided: the outer one where |y| > delta */
-    if (fabs(z[3]) > cf->delta) jac[7] -= cf->af2;
+    /* the flange's slope, one-sided: that of the field's side */
+    if (ws__side_at(cf->side, z[3], cf->delta)) jac[7] -= cf->af2;
     return 0;
 }
 
@@ -689,6 +757,24 @@ static double band_crossing(const band_src *bs, double level, double z[4])
     return INFINITY;
 }
 
+static void radau_dense_fn(const void *src, double t, double *out)
+{
+    ws__radau_dense((const ws__radau_step *)src, t, out);
+}
+
+/* Whether a Radau step may leave the flange's side: y at its end or on the
+ * collocation polynomial at 7 interior points past the surface. */
+static int band_leaves_side(const sim *S, const ws__radau_step *st)
+{
+    if (ws__flange_gap(S->side, S->q->delta, st->y1[3]) < 0.0) return 1;
+    for (int i = 1; i < 8; i++) {
+        double v[WS_RADAU_NMAX];
+        ws__radau_dense(st, st->t + st->h * i / 8.0, v);
+        if (ws__flange_gap(S->side, S->q->delta, v[3]) < 0.0) return 1;
+    }
+    return 0;
+}
+
 /* Slipping in the band next to Sigma from (t, z), starting with step h0
  * (0: estimate one), by Radau IIA steps (L-stable: the angular time scale
  * u/kappa, which holds an explicit method to steps of that size, does not
@@ -704,11 +790,15 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
     const ws_sim_options *opt = S->opt;
     const int n = 4;
     ws__slip_coef sc = ws__make_slip_coef(S->q);
+    sc.side = S->side;
     void *ctx = (void *)&sc;
     double z[4], f0[4], J[16], err;
     memcpy(z, z0, sizeof z);
     ws__radau_step st, prev;
     int have_prev = 0;
+    /* a step taken again to end on the flange's surface (as in run_ode_phase) */
+    int pending = 0;
+    double t_pend = 0.0, h_after = 0.0;
     if (full_rhs(t, z, f0, ctx) || slip_jacobian(&sc, z, J)) return fail(S, WS_EDOMAIN, t, z0);
     double h = (h0 > 0.0) ? h0
                           : ws__rk_initial_h(full_rhs, ctx, n, t, z, f0, opt->rtol, opt->atol,
@@ -721,17 +811,19 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
             pe->event = 0;
             return WS_OK;
         }
+        if (pending) h = t_pend - t;
         if (h > S->t_end - t) h = S->t_end - t;
         /* a step that would pass a t_eval sample ends on it (unless that is
          * within a hundredth of the step): a sample inside a step would cost
          * a second Radau step from its start */
         double t_land = INFINITY;
-        const double h_proposed = h;
+        const double h_proposed = pending ? h_after : h;
         if (S->t_eval && S->next_eval < S->n_eval) {
             const double ts = S->t_eval[S->next_eval];
             if (ts > t + 0.01 * h && ts < t + h) {
                 h = ts - t;
                 t_land = ts;
+                pending = 0;
             }
         }
         /* relative to t alone: the ratio rule below may ask for steps far
@@ -744,6 +836,7 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
                                      S->band_rtol, S->band_atol, &st, &err, &S->tr->nfev);
         if (rc != WS_OK || err > 1.0) {
             h = (rc != WS_OK) ? 0.5 * h : ws__radau_next_h(h, err);
+            pending = 0;
             continue;
         }
         /* the error estimate is filtered through the Jacobian at the step's
@@ -753,11 +846,25 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
             const double ratio = ws__norm2(st.y1[0], st.y1[1]) / ws__norm2(z[0], z[1]);
             if (!(ratio <= WS_BAND_RATIO && ratio >= 1.0 / WS_BAND_RATIO)) {
                 h *= 0.5;
+                pending = 0;
+                continue;
+            }
+        }
+        /* the flange's surface, on the collocation polynomial: the step
+         * again, ending there */
+        if (S->flange && !pending && band_leaves_side(S, &st)) {
+            const double tf = ws__flange_locate(S->side, S->q->delta, t, h, radau_dense_fn, &st,
+                                                3, st.y1[3]);
+            if (tf <= t + h) {
+                pending = 1;
+                t_pend = tf;
+                h_after = ws__radau_next_h(h, err);
                 continue;
             }
         }
         const band_src bs = {S, &st, ctx, f0, J};
-        const double tb = (h >= S->t_end - t) ? S->t_end : (h == t_land - t) ? t_land : t + h;
+        const double tb = pending ? t_pend
+                          : (h >= S->t_end - t) ? S->t_end : (h == t_land - t) ? t_land : t + h;
         if (S->probe && S->probe->armed && S->probe->n < S->probe->cap) {
             ws__probe *P = S->probe;
             double zp[4];
@@ -777,8 +884,15 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
         prev = st;
         have_prev = 1;
         const double u = ws__norm2(z[0], z[1]);
-        /* after a step cut short for a sample, the step proposed before */
-        h = (tb == t_land) ? fmax(ws__radau_next_h(h, err), h_proposed) : ws__radau_next_h(h, err);
+        /* after a step cut short for a sample or the flange, the step proposed before */
+        h = (tb == t_land || pending) ? fmax(ws__radau_next_h(h, err), h_proposed)
+                                      : ws__radau_next_h(h, err);
+        if (pending) {   /* on the flange's surface: the other side's field from here */
+            pending = 0;
+            if (flange_event(S, t, z[2], &z[3], atan2(z[1], z[0])))
+                return fail(S, WS_ENOMEM, t, NULL);
+            sc.side = S->side;
+        }
         if (t < S->t_end && (u < down_level || (u > 2.0 * S->band_top &&
                                                 h * friction_rate(S->q, z) < WS_TO_DOPRI))) {
             memcpy(pe->y, z, sizeof z);
@@ -853,6 +967,43 @@ static double departure_direction(const ws_normalized *q, double x, double y)
     return atan2(Q / q->kappa, P / (q->kappa * q->eta));
 }
 
+/* The flange's events of a rolling phase from (t0, x0, y0) up to (not
+ * including) tb: where the orbit (8) of level A = |(lam x, y)| > delta
+ * passes y = +-delta, in closed form (y = A sin th, th advancing at omega);
+ * their creep angle is NaN (u = 0). */
+static int roll_flange_events(sim *S, double t0, double x0, double y0, double tb)
+{
+    const ws_normalized *q = S->q;
+    const double X0 = q->lam * x0, A = ws__norm2(X0, y0);
+    if (!(A > q->delta) || !(q->omega > 0.0)) return WS_OK;
+    const double ta = asin(q->delta / A), th0 = atan2(y0, X0);
+    /* the four points of a revolution, by their angle after th0 */
+    double d[4];
+    const double th[4] = {ta, 0.5 * WS_TWO_PI - ta, 0.5 * WS_TWO_PI + ta, WS_TWO_PI - ta};
+    for (int k = 0; k < 4; k++) {
+        d[k] = fmod(th[k] - th0, WS_TWO_PI);
+        if (d[k] < 0.0) d[k] += WS_TWO_PI;
+    }
+    for (int i = 1; i < 4; i++)   /* ascending */
+        for (int j = i; j > 0 && d[j] < d[j - 1]; j--) {
+            const double tmp = d[j];
+            d[j] = d[j - 1];
+            d[j - 1] = tmp;
+        }
+    const double period = WS_TWO_PI / q->omega;
+    for (double rev = 0.0;; rev += 1.0) {
+        for (int k = 0; k < 4; k++) {
+            if (d[k] == 0.0 && rev == 0.0) continue;   /* the start on the surface */
+            const double te = t0 + d[k] / q->omega + rev * period;
+            if (!(te < tb)) return WS_OK;
+            if (S->tr->ne >= S->opt->max_events) return WS_EMAXEVENTS;
+            double x = x0, y = y0;
+            ws_rolling_advance(q, te - t0, &x, &y);
+            if (flange_event(S, te, x, &y, (double)NAN)) return WS_ENOMEM;
+        }
+    }
+}
+
 int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
                 const double *t_eval, size_t n_eval, const ws_sim_options *opt,
                 ws_trajectory *tr)
@@ -878,7 +1029,8 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
                 return tr->status = WS_EARG;
         }
     }
-    sim S = {q, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0, opt->band != 0, 0.0, 0.0, 0.0, probe};
+    sim S = {q,   opt, tr,  t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0, opt->band != 0, 0.0,
+             0.0, 0.0, probe, isfinite(q->delta), 0};
     /* the layer's velocity scale kappa / rate; the rate is at least 1/t_end
      * so that degenerate parameters (all frequencies ~ 0) keep it sane */
     S.width = ws_layer_width(q, t_end, opt->layer);
@@ -888,8 +1040,11 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
 
     double t = 0.0, x = z0[2], y = z0[3];
     const double u0 = ws__norm2(z0[0], z0[1]);
+    /* the flange's side; on the surface, the one dy/dt points into */
+    S.side = ws__flange_side(y, q->delta);
+    if (fabs(y) == q->delta && y * (z0[1] + q->lam * q->omega * x) > 0.0) S.side = y > 0.0 ? 1 : -1;
     phase ph;
-    layer_ctx lc = {q, 0.0};
+    layer_ctx lc = {q, 0.0, S.side};
     double yv[WS_RK_NMAX] = {0};
     int departing = 0, departed_layer = 0;
     double enter_level = S.width;
@@ -961,6 +1116,10 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
                 eval_roll(&rs, tb, z);
                 const int e = push_sample(tr, tb, z, WS_MODE_ROLL);
                 if (e) return fail(&S, e, tb, z);
+            }
+            if (S.flange) {
+                const int e = roll_flange_events(&S, t, x, y, tb);
+                if (e) return fail(&S, e, t, NULL);
             }
             if (tb >= t_end) break;
             t = tb;
@@ -1051,6 +1210,11 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
             continue;
         }
     reached_sigma:
+        /* a flange crossing in the last O(u) straight stretch */
+        if (S.flange && ws__flange_side(y, q->delta) != S.side) {
+            double ys = y;
+            if (flange_event(&S, t, x, &ys, lc.phi)) return fail(&S, WS_ENOMEM, t, NULL);
+        }
         /* u reached 0: STICK inside (12), CROSS outside */
         if (ws_slip_function(q, x, y) < 0.0) {
             if (push_event(tr, t, WS_EVENT_STICK, x, y, lc.phi)) return fail(&S, WS_ENOMEM, t, NULL);

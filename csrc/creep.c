@@ -327,81 +327,23 @@ static void dense_eval(const ws__dense *dn, double t, double out[4])
 /* ---- flange contact: the switching surface |y| = delta -----------------
  * The field is integrated one side of the dead band at a time (creep_sys's
  * side), continued smoothly past the surface, so every step sees a smooth
- * field and keeps its order.  g >= 0 on the side being integrated. */
-static inline double flange_g(int side, double delta, double y)
+ * field and keeps its order. */
+static void creep_dense_eval(const void *src, double t, double *out)
 {
-    return side ? side * y - delta : delta - fabs(y);
+    dense_eval((const ws__dense *)src, t, out);
 }
 
 /* Whether the accepted step [t0, t0 + h] (y0 -> y1, n components, internal
  * values st) leaves the side; if so, *t_ev is the first time on the
- * surface, from the dense output.  A cubic Hermite interpolant of y through
- * (y, dy/dt) at the ends screens the step first; the dense output, sampled
- * at 16 points, decides.  (A graze that enters and leaves between two of
- * these samples, by less than the dense output's error, is not seen.) */
+ * surface, from the dense output (ws__flange_alarm, ws__flange_locate). */
 static int flange_crossing(const ws__stages *st, int n, int side, double delta, double t0,
                            const double *y0, const double *y1, double *t_ev)
 {
-    const double h = st->h;
-    int alarm = flange_g(side, delta, y1[0]) < 0.0;
-    for (int i = 1; i < 8 && !alarm; i++) {
-        const double th = i / 8.0, om = 1.0 - th;
-        const double yy = (1.0 + 2.0 * th) * om * om * y0[0] + th * om * om * h * y0[2] +
-                          th * th * (3.0 - 2.0 * th) * y1[0] - th * th * om * h * y1[2];
-        alarm = flange_g(side, delta, yy) < 0.0;
-    }
-    if (!alarm) return 0;
+    if (!ws__flange_alarm(side, delta, st->h, y0[0], y0[2], y1[0], y1[2])) return 0;
     ws__dense dn;
     dense_build(st, n, t0, y0, y1, &dn);
-    double a = t0, ga = fmax(flange_g(side, delta, y0[0]), 0.0);
-    for (int i = 1; i <= 16; i++) {
-        double b = t0 + h * i / 16.0, s[4];
-        if (i == 16) {
-            b = t0 + h;
-            memcpy(s, y1, sizeof s);
-        } else {
-            dense_eval(&dn, b, s);
-        }
-        double gb = flange_g(side, delta, s[0]);
-        if (!(gb < 0.0)) {
-            a = b;
-            ga = gb;
-            continue;
-        }
-        /* Illinois on [a, b], g(a) >= 0 > g(b); bisection where the secant
-         * point is not strictly inside */
-        int last = 0;
-        for (int it = 0; it < 200; it++) {
-            double c = b - gb * (b - a) / (gb - ga);
-            if (!(c > a && c < b)) c = 0.5 * (a + b);
-            if (!(c > a && c < b)) break;
-            dense_eval(&dn, c, s);
-            const double gc = flange_g(side, delta, s[0]);
-            if (gc < 0.0) {
-                b = c;
-                gb = gc;
-                if (last == -1) ga *= 0.5;
-                last = -1;
-            } else {
-                a = c;
-                ga = gc;
-                if (last == 1) gb *= 0.5;
-                last = 1;
-            }
-        }
-        *t_ev = a;
-        return 1;
-    }
-    return 0;   /* a false alarm of the screen */
-}
-
-/* The side a trajectory continues on after reaching the surface from side
- * at the position y, and the event: FLANGE_ON leaving the dead band,
- * FLANGE_OFF entering it. */
-static int flange_next_side(int side, double y, int *kind)
-{
-    *kind = side ? WS_EVENT_FLANGE_OFF : WS_EVENT_FLANGE_ON;
-    return side ? 0 : (y > 0.0 ? 1 : -1);
+    *t_ev = ws__flange_locate(side, delta, t0, st->h, creep_dense_eval, &dn, 0, y1[0]);
+    return isfinite(*t_ev);
 }
 
 /* ---- the driver --------------------------------------------------------- */
@@ -451,7 +393,7 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
         if (!(hh > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
             if (pending) {   /* the surface at the step's start: switch there */
                 int kind;
-                sys.side = flange_next_side(sys.side, y[0], &kind);
+                sys.side = ws__flange_next_side(sys.side, y[0], &kind);
                 pending = 0;
                 if (hook) {
                     const int r = hook(ctx, NULL, t, y, t, y, kind);
@@ -493,7 +435,7 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
         if (pending) {   /* the step that ends on the surface */
             t1 = t_ev;
             const int side = sys.side;
-            sys.side = flange_next_side(side, ynew[0], &event);
+            sys.side = ws__flange_next_side(side, ynew[0], &event);
             ynew[0] = (side ? side : sys.side) * delta;
             pending = 0;
         } else if (flange && flange_crossing(&st, n, sys.side, delta, t, y, ynew, &t_ev)) {

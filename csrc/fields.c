@@ -64,3 +64,70 @@ void ws_to_physical_state(const ws_wheelset *p, const double z[4], double s[4])
     s[2] = u_y + p->v * psi;
     s[3] = (u_x - p->v * p->h / p->r * y) / p->b;
 }
+
+/* ---- the flange's switching surface |y| = delta (MODEL.md section 9) ---- */
+
+int ws__flange_alarm(int side, double delta, double h, double y0, double d0, double y1,
+                     double d1)
+{
+    if (ws__flange_gap(side, delta, y1) < 0.0) return 1;
+    for (int i = 1; i < 8; i++) {
+        const double th = i / 8.0, om = 1.0 - th;
+        const double yy = (1.0 + 2.0 * th) * om * om * y0 + th * om * om * h * d0 +
+                          th * th * (3.0 - 2.0 * th) * y1 - th * th * om * h * d1;
+        if (ws__flange_gap(side, delta, yy) < 0.0) return 1;
+    }
+    return 0;
+}
+
+double ws__flange_locate(int side, double delta, double t0, double h, ws__dense_fn ev,
+                         const void *src, int iy, double y_end)
+{
+    double out[WS__DENSE_NMAX];
+    double a = t0;
+    ev(src, t0, out);
+    double ga = fmax(ws__flange_gap(side, delta, out[iy]), 0.0);   /* on the side at t0 */
+    for (int i = 1; i <= 16; i++) {
+        double b = (i == 16) ? t0 + h : t0 + h * i / 16.0, gb;
+        if (i == 16) {
+            gb = ws__flange_gap(side, delta, y_end);
+        } else {
+            ev(src, b, out);
+            gb = ws__flange_gap(side, delta, out[iy]);
+        }
+        if (!(gb < 0.0)) {
+            a = b;
+            ga = gb;
+            continue;
+        }
+        /* Illinois on [a, b], gap(a) >= 0 > gap(b); bisection where the
+         * secant point is not strictly inside */
+        int last = 0;
+        for (int it = 0; it < 200; it++) {
+            double c = b - gb * (b - a) / (gb - ga);
+            if (!(c > a && c < b)) c = 0.5 * (a + b);
+            if (!(c > a && c < b)) break;
+            ev(src, c, out);
+            const double gc = ws__flange_gap(side, delta, out[iy]);
+            if (gc < 0.0) {
+                b = c;
+                gb = gc;
+                if (last == -1) ga *= 0.5;
+                last = -1;
+            } else {
+                a = c;
+                ga = gc;
+                if (last == 1) gb *= 0.5;
+                last = 1;
+            }
+        }
+        return a;
+    }
+    return INFINITY;   /* a false alarm of the screen */
+}
+
+int ws__flange_next_side(int side, double y, int *kind)
+{
+    *kind = side ? WS_EVENT_FLANGE_OFF : WS_EVENT_FLANGE_ON;
+    return side ? 0 : (y > 0.0 ? 1 : -1);
+}

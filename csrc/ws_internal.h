@@ -25,6 +25,50 @@ static inline double ws__dead_band(double y, double delta)
     return fabs(y) > delta ? copysign(fabs(y) - delta, y) : 0.0;
 }
 
+/* The side of the flange's dead band the lateral position y lies on: -1
+ * (y < -delta), 0 (|y| <= delta) or +1 (y > delta).  The event-driven
+ * integrators step with one side's field at a time, continued smoothly past
+ * |y| = delta; WS__SIDE_AUTO takes the side from y (pointwise evaluation). */
+enum { WS__SIDE_AUTO = 2 };
+
+static inline int ws__flange_side(double y, double delta)
+{
+    return y > delta ? 1 : (y < -delta ? -1 : 0);
+}
+
+static inline int ws__side_at(int side, double y, double delta)
+{
+    return side == WS__SIDE_AUTO ? ws__flange_side(y, delta) : side;
+}
+
+/* The gap to the surface |y| = delta seen from a side: >= 0 on it. */
+static inline double ws__flange_gap(int side, double delta, double y)
+{
+    return side ? side * y - delta : delta - fabs(y);
+}
+
+/* A dense output: the state (up to WS__DENSE_NMAX components) at time t. */
+enum { WS__DENSE_NMAX = 24 };
+typedef void (*ws__dense_fn)(const void *src, double t, double *out);
+
+/* Whether a step of length h may leave the side: y at its end, or a cubic
+ * Hermite interpolant through (y0, dy0/dt = d0) and (y1, d1) at 7 interior
+ * points, past the surface (fields.c). */
+int ws__flange_alarm(int side, double delta, double h, double y0, double d0, double y1,
+                     double d1);
+
+/* The first time in (t0, t0 + h] at which component iy of the dense output
+ * ev leaves the side (16 samples, y_end at the end, then Illinois on the
+ * dense output): the last time found still on the side, within rounding of
+ * the root; INFINITY if it stays (a graze between two samples by less than
+ * the dense output's error is not seen). */
+double ws__flange_locate(int side, double delta, double t0, double h, ws__dense_fn ev,
+                         const void *src, int iy, double y_end);
+
+/* The side after reaching the surface from `side` at y, and the event:
+ * FLANGE_ON leaving the dead band, FLANGE_OFF entering it. */
+int ws__flange_next_side(int side, double y, int *kind);
+
 /* The slipping field, eq (6): its constants (computed once a phase by the
  * simulator, per call by ws_slipping_rhs) and the field itself. */
 typedef struct {
@@ -32,6 +76,7 @@ typedef struct {
     double wl, lw;   /* omega / lam, lam omega */
     double ek, k;    /* eta kappa, kappa */
     double delta, af2;   /* the flange: clearance, alpha_f^2 (section 9) */
+    int side;            /* the flange's side of the field, or WS__SIDE_AUTO */
 } ws__slip_coef;
 
 static inline ws__slip_coef ws__make_slip_coef(const ws_normalized *q)
@@ -39,7 +84,7 @@ static inline ws__slip_coef ws__make_slip_coef(const ws_normalized *q)
     const double w2 = q->omega * q->omega;
     const ws__slip_coef c = {-(q->alpha_x * q->alpha_x - w2), -(q->alpha_y * q->alpha_y - w2),
                              q->omega / q->lam, q->lam * q->omega, q->eta * q->kappa,
-                             q->kappa, q->delta, q->alpha_f * q->alpha_f};
+                             q->kappa, q->delta, q->alpha_f * q->alpha_f, WS__SIDE_AUTO};
     return c;
 }
 
@@ -52,20 +97,28 @@ static inline void ws__slip_field(const ws__slip_coef *c, const double z[4], dou
     const double fy = (u > 0.0) ? uy / u : (double)NAN;
     dz[0] = c->ax * x + c->wl * uy - c->ek * fx;
     dz[1] = c->ay * y - c->lw * ux - c->k * fy;
-    if (fabs(y) > c->delta) dz[1] -= c->af2 * ws__dead_band(y, c->delta);
+    const int side = ws__side_at(c->side, y, c->delta);
+    if (side) dz[1] -= c->af2 * (y - side * c->delta);
     dz[2] = ux - c->wl * y;
     dz[3] = uy + c->lw * x;
 }
 
 /* (P, Q) of MODEL.md section 4 at the rolling point (x, y), with the
- * flange's term of section 9 in Q where |y| > delta. */
-static inline void ws__pq(const ws_normalized *q, double x, double y,
-                          double *P, double *Q)
+ * flange's term of section 9 in Q on the given side (ws__flange_side, or
+ * WS__SIDE_AUTO: where |y| > delta). */
+static inline void ws__pq_side(const ws_normalized *q, int side, double x, double y,
+                               double *P, double *Q)
 {
     const double w2 = q->omega * q->omega;
     *P = -(q->alpha_x * q->alpha_x - w2) * x;
     *Q = -(q->alpha_y * q->alpha_y - w2) * y;
-    if (fabs(y) > q->delta) *Q -= q->alpha_f * q->alpha_f * ws__dead_band(y, q->delta);
+    side = ws__side_at(side, y, q->delta);
+    if (side) *Q -= q->alpha_f * q->alpha_f * (y - side * q->delta);
+}
+
+static inline void ws__pq(const ws_normalized *q, double x, double y, double *P, double *Q)
+{
+    ws__pq_side(q, WS__SIDE_AUTO, x, y, P, Q);
 }
 
 /* Eqs (10) and (11) as type-generic macros: the operands may be doubles or
@@ -147,13 +200,6 @@ static inline void ws__creep_coef_init(const ws_wheelset *p, ws_creep_model mode
 /* Eqs (1), (2) with the creep forces of eq (3) (tanh), (4) (linear) or (5)
  * (Coulomb): F_i = -(k_i / v) u_i tanhc(k_i u / (C v)), -(k_i / v) u_i, or
  * -C u_i / u (NaN on Sigma, where it is set-valued). */
-/* The side of the flange's dead band the lateral position y lies on: -1
- * (y < -delta), 0 (|y| <= delta) or +1 (y > delta). */
-static inline int ws__flange_side(double y, double delta)
-{
-    return y > delta ? 1 : (y < -delta ? -1 : 0);
-}
-
 /* ws__creep_rhs with the flange's side given rather than taken from y: the
  * field of that side, continued smoothly past |y| = delta (the event-driven
  * integrator of creep.c steps with one side's field up to the surface). */

@@ -11,13 +11,17 @@ MODEL.md without any of the package's numerics or its method:
 - Departure from u = 0 (SLIP from rolling, or CROSS): a Taylor start along
   the repelling direction, found by bisection of the secular equation
   (MODEL.md 4, fact 3), up to u ~ EPS; then the full eq (6).
+- The flange (MODEL.md 9), when the parameter tuple has one: in SLIP one
+  side's field at a time with terminal events at y = +-delta (kinds 4
+  outwards, 5 inwards); in ROLL the crossings of the exact orbit found by a
+  scan and bisection.
 """
 from __future__ import annotations
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from reference import PQ, rolling_solution, slip, slipping
+from reference import PQ, flange, rolling_solution, slip, slipping
 
 EPS = 1e-6          # relative to the velocity scale, like the package's layer
 RTOL, ATOL = 1e-13, 1e-16
@@ -70,6 +74,47 @@ def roll_exit(qt, x0, y0, t_max):
     return 0.5 * (lo + hi)
 
 
+def slipping_side(qt, z, side):
+    """Eq (6) with the flange spring of one side (-1, 0, +1) of the dead band,
+    continued smoothly past |y| = delta."""
+    dz = slipping(tuple(qt[:6]), z)
+    if side:
+        delta, af = flange(qt)
+        dz[1] -= af**2 * (z[3] - side * delta)
+    return dz
+
+
+def side_of(qt, y):
+    delta = flange(qt)[0]
+    return int(np.sign(y)) if abs(y) > delta else 0
+
+
+def roll_flange_events(qt, x0, y0, t0, t_max):
+    """Where the rolling orbit from (x0, y0) at t0 passes |y| = delta in
+    (0, t_max): a scan of |y| - delta and bisection; [(t, kind, x, y)]."""
+    delta = flange(qt)[0]
+    if not np.isfinite(delta) or t_max <= 0:
+        return []
+    om = qt[0]
+    n = int(np.ceil(t_max / (2 * np.pi / om) * 4000)) + 2
+    ts = np.linspace(0.0, t_max, n)
+    g = np.abs(rolling_solution(qt, x0, y0, ts)[1]) - delta
+    out = []
+    for k in np.nonzero(np.sign(g[:-1]) * np.sign(g[1:]) < 0)[0]:
+        lo, hi = ts[k], ts[k + 1]
+        for _ in range(100):
+            mid = 0.5 * (lo + hi)
+            gm = abs(rolling_solution(qt, x0, y0, mid)[1]) - delta
+            if np.sign(gm) == np.sign(g[k]):
+                lo = mid
+            else:
+                hi = mid
+        tm = 0.5 * (lo + hi)
+        x, y = rolling_solution(qt, x0, y0, tm)
+        out.append((t0 + tm, 4 if g[k] < 0 else 5, x, y))
+    return out
+
+
 def _kin(qt, u, phi, x, y):
     om, lam = qt[0], qt[1]
     return u * np.cos(phi) - om / lam * y, u * np.sin(phi) + lam * om * x
@@ -117,10 +162,11 @@ def simulate(qt, z0, t_end, max_events=1000, method="DOP853", rtol=None, atol=No
     eps = (EPS if eps is None else eps) * scale
     rtol = RTOL if rtol is None else rtol
     atol = ATOL if atol is None else atol
-    rhs = lambda t, z: slipping(qt, z)
+    delta = flange(qt)[0]
     t = 0.0
     z = np.asarray(z0, dtype=float)
     events = []
+    side = side_of(qt, z[3])
     if np.hypot(z[0], z[1]) == 0:
         mode = "roll" if slip(qt, z[2], z[3]) < 0 else "depart_cross"
     else:
@@ -128,6 +174,11 @@ def simulate(qt, z0, t_end, max_events=1000, method="DOP853", rtol=None, atol=No
     while t < t_end and len(events) < max_events:
         if mode == "roll":
             te = roll_exit(qt, z[2], z[3], t_end - t)
+            fl = roll_flange_events(qt, z[2], z[3], t, t_end - t if te is None else te)
+            events.extend(fl)
+            if fl:
+                side = side_of(qt, 2 * fl[-1][3])   # beyond the last crossing
+                side = 0 if fl[-1][1] == 5 else side
             if te is None or t + te >= t_end:
                 x, y = rolling_solution(qt, z[2], z[3], t_end - t)
                 return events, np.array([0, 0, x, y])
@@ -145,13 +196,34 @@ def simulate(qt, z0, t_end, max_events=1000, method="DOP853", rtol=None, atol=No
             def low(t, z):
                 return np.hypot(z[0], z[1]) - eps
             low.terminal, low.direction = True, -1
+            evs = [low]
+            if np.isfinite(delta):
+                if side == 0:
+                    out_p = (lambda t, z: z[3] - delta)
+                    out_m = (lambda t, z: z[3] + delta)
+                    out_p.direction, out_m.direction = 1.0, -1.0
+                    evs += [out_p, out_m]
+                else:
+                    back = (lambda t, z, s=side: z[3] - s * delta)
+                    back.direction = -float(side)
+                    evs.append(back)
+                for e in evs[1:]:
+                    e.terminal = True
+            rhs = (lambda t, z, s=side: slipping_side(qt, z, s))
             sol = solve_ivp(rhs, (t, t_end), z, method=method, rtol=rtol, atol=atol * scale,
-                            events=low)
+                            events=evs)
             if stats is not None:
                 stats["steps"] = stats.get("steps", 0) + sol.t.size - 1
                 stats["nfev"] = stats.get("nfev", 0) + sol.nfev
             if sol.status == 0:
                 return events, sol.y[:, -1]
+            hit = [i for i, te in enumerate(sol.t_events) if len(te)][0]
+            if hit > 0:   # the flange's surface: the other side's field from here
+                t = sol.t_events[hit][0]
+                z = sol.y_events[hit][0].copy()
+                events.append((t, 4 if side == 0 else 5, z[2], z[3]))
+                side = side_of(qt, 2 * z[3]) if side == 0 else 0
+                continue
             t = sol.t_events[0][0]
             z = sol.y_events[0][0]
             # second-order Taylor extrapolation to u = 0 along the arrival direction

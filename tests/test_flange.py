@@ -145,8 +145,6 @@ def test_slip_gradient_with_the_flange(rng):
 
 
 @pytest.mark.parametrize("call", [
-    lambda: ws.simulate(PF.normalized(), [0, 0, 0, 0.005], 1.0),
-    lambda: ws.simulate_many(PF.normalized(), np.zeros((2, 4)), 1.0, t_eval=[0.0, 1.0]),
     lambda: ws.study.outcome_map(PF, [30.0], [0.005], 0.1, progress=False),
 ])
 def test_what_does_not_handle_the_flange_yet_says_so(call):
@@ -316,3 +314,73 @@ def test_rolling_exit_with_the_flange_against_a_scan(rng, v):
     # an orbit below A_max never leaves
     t, xe, ye = ws.rolling_exit(q, 0.0, 0.999 * A_max)
     assert t == np.inf and np.isnan(xe)
+
+
+# ---- the Coulomb simulator with the flange ---------------------------------
+
+def _random_flange_case(rng):
+    from reference import random_normalized
+    q6 = random_normalized(rng)
+    A0 = float(ws.amplitude_limits(ws.Normalized(*q6))[2])
+    q = ws.Normalized(*q6, delta=A0 * rng.uniform(0.3, 0.9),
+                      alpha_f=rng.uniform(1, 4) * max(q6[0], q6[4]))
+    A = float(ws.amplitude_limits(q)[2])
+    vs = 0.5 * q.kappa / q.omega
+    z0 = [rng.normal() * vs, rng.normal() * vs, rng.normal() * A / q.lam, rng.normal() * A]
+    return q, z0, 8.0 / q.omega * 2 * np.pi / 6
+
+
+def _check_against_reference(q, z0, T, tol=1e-7):
+    import reference_sim
+    tr = ws.simulate(q, z0, T)
+    ev, z_end = reference_sim.simulate(q.values(), z0, T)
+    np.testing.assert_array_equal(tr.events["kind"], [e[1] for e in ev])
+    t_ref = np.array([e[0] for e in ev])
+    assert np.max(np.abs(tr.events["t"] - t_ref), initial=0.0) < tol * T
+    fl = tr.events["kind"] >= ws.EventKind.FLANGE_ON
+    np.testing.assert_array_equal(np.abs(tr.events["y"][fl]), q.delta)
+    scale = np.array([q.kappa / q.omega] * 2 + [float(ws.amplitude_limits(q)[2])] * 2)
+    assert np.max(np.abs(tr.z[-1] - z_end) / scale) < tol
+    return tr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", range(4))
+def test_coulomb_simulation_with_the_flange_against_the_reference_loop(seed):
+    """Random parameter sets with a clearance inside the poster's A_max and a
+    random start: the event loop of tests/reference_sim.py (SciPy DOP853,
+    terminal events at y = +-delta, one side's field at a time)."""
+    rng = np.random.default_rng(100 + seed)
+    for _ in range(3):
+        q, z0, T = _random_flange_case(rng)
+        _check_against_reference(q, z0, T)
+
+
+def test_flange_events_of_the_default_wheelset_in_every_phase():
+    """Slipping across the flange, sticking outside the clearance, rolling on
+    an orbit that passes it (closed-form crossings): against the reference."""
+    q = PF.normalized()
+    tr = _check_against_reference(q, [0.3, 0.1, 0.0, 0.02], 1.5)
+    kinds = list(tr.events["kind"])
+    assert ws.EventKind.STICK in kinds and kinds.count(ws.EventKind.FLANGE_ON) >= 4
+    roll = tr.events["t"] > tr.events["t"][kinds.index(ws.EventKind.STICK)]
+    assert np.all(np.isnan(tr.events["phi"][roll]))   # crossings while rolling: u = 0
+    # FLANGE_ON and FLANGE_OFF alternate
+    fl = tr.events["kind"][tr.events["kind"] >= ws.EventKind.FLANGE_ON]
+    assert np.all(np.diff(fl) != 0)
+    # the 0.1 integrator (band=False) and samples at t_eval: the same events
+    b = ws.simulate(q, [0.3, 0.1, 0.0, 0.02], 1.5, band=False)
+    np.testing.assert_array_equal(b.events["kind"], tr.events["kind"])
+    assert np.max(np.abs(b.events["t"] - tr.events["t"])) < 1e-8
+
+
+def test_simulate_many_with_the_flange_is_simulate_bit_for_bit():
+    rng = np.random.default_rng(5)
+    q, z0, T = _random_flange_case(rng)
+    z0s = np.array([z0, [0.0, 0.0, 0.0, 1.2 * float(ws.amplitude_limits(q)[2])], z0])
+    te = np.linspace(0.0, T, 41)
+    batch = ws.simulate_many(q, z0s, T, t_eval=te, threads=2)
+    for i, z in enumerate(z0s):
+        tr = ws.simulate(q, z, T, t_eval=te)
+        np.testing.assert_array_equal(batch.z[i], tr.z)
+        assert batch.n_events[i] == len(tr.events)

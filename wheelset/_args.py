@@ -168,7 +168,7 @@ def normalized(q: Any, name: str = "q") -> Normalized:
 FLANGE_READY = ("slip_function", "slipping_rhs", "creep_rhs", "limit_directions",
                 "repelling_direction", "udot_limit", "uphidot_limit", "linear_eigenvalues",
                 "critical_speed", "creep_jacobian", "slip_gradient", "simulate_creep",
-                "amplitude_limits", "rolling_exit", "periodic_orbit", "continue_orbits",
+                "amplitude_limits", "rolling_exit", "simulate", "simulate_many", "periodic_orbit", "continue_orbits",
                 "hunting_branch")
 
 

@@ -166,7 +166,6 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
         On Ctrl-C (SIGINT), within about a millisecond: the C loop polls
         Python's signal handlers every 256 steps.
     """
-    _args.without_flange(_args.normalized(q), "simulate")
     qv = _args.normalized_vector(q)
     z = _args.state(z0)
     t_end, te = _args.times(t_end, t_eval)
@@ -350,7 +349,6 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
     rtol, atol, max_events, max_steps, layer, band
         As for :func:`simulate`.
     """
-    _args.without_flange(_args.normalized(q), "simulate_many")
     qv = _args.normalized_vector(q)
     z = _args.states(z0s, "z0s")
     if t_eval is None:
