@@ -26,7 +26,7 @@ typedef struct {
     const ws_sim_options *opt;
     double *out;
     long long *n_events;
-    long long *counts;      /* n x 3 events by kind, or NULL */
+    long long *counts;      /* n x WS_NEVENTKINDS events by kind, or NULL */
     signed char *final_mode;
     int *status;
     atomic_size_t next;
@@ -61,7 +61,8 @@ static void skip_one(batch_job *job, size_t i)
     double *dst = job->out + 4 * job->n_eval * i;
     for (size_t k = 0; k < 4 * job->n_eval; k++) dst[k] = NAN;
     job->n_events[i] = 0;
-    if (job->counts) job->counts[3 * i] = job->counts[3 * i + 1] = job->counts[3 * i + 2] = 0;
+    if (job->counts)
+        for (int k = 0; k < WS_NEVENTKINDS; k++) job->counts[WS_NEVENTKINDS * i + (size_t)k] = 0;
     job->final_mode[i] = -1;
     job->status[i] = WS_EINTR;
 }
@@ -77,10 +78,10 @@ static void run_one(batch_job *job, size_t i, const ws_sim_options *opt)
     for (size_t k = 4 * got; k < 4 * job->n_eval; k++) dst[k] = NAN;  /* not reached */
     job->n_events[i] = (long long)tr.ne;
     if (job->counts) {
-        long long *c = job->counts + 3 * i;
-        c[0] = c[1] = c[2] = 0;
+        long long *c = job->counts + WS_NEVENTKINDS * i;
+        for (int k = 0; k < WS_NEVENTKINDS; k++) c[k] = 0;
         for (size_t k = 0; k < tr.ne; k++)
-            if (tr.ekind[k] >= WS_EVENT_STICK && tr.ekind[k] <= WS_EVENT_CROSS)
+            if (tr.ekind[k] >= WS_EVENT_STICK && tr.ekind[k] <= WS_NEVENTKINDS)
                 c[tr.ekind[k] - WS_EVENT_STICK]++;
     }
     job->final_mode[i] = tr.n > 0 ? tr.mode[tr.n - 1] : (signed char)-1;

@@ -1243,15 +1243,15 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
 /* ---- the variational equations of a slip phase ------------------------ */
 
 /* Eq (6) with its variational equations dPhi/dt = J Phi: y[0..3] the state,
- * y[4 + 4 k + i] = Phi[i][k] (by columns). */
+ * y[4 + 4 k + i] = Phi[i][k] (by columns); ctx the field's constants, with
+ * the flange's side. */
 static int slip_var_rhs(double t, const double *y, double *dy, void *ctx)
 {
     (void)t;
-    const ws_normalized *q = (const ws_normalized *)ctx;
-    ws_slipping_rhs(q, y, dy);
+    const ws__slip_coef *cf = (const ws__slip_coef *)ctx;
+    ws__slip_field(cf, y, dy);
     double jac[16];
-    const ws__slip_coef cf = ws__make_slip_coef(q);
-    if (!isfinite(dy[0]) || !isfinite(dy[1]) || slip_jacobian(&cf, y, jac)) return 1;
+    if (!isfinite(dy[0]) || !isfinite(dy[1]) || slip_jacobian(cf, y, jac)) return 1;
     for (int col = 0; col < 4; col++) {
         const double *x = y + 4 + 4 * col;
         for (int i = 0; i < 4; i++)
@@ -1276,15 +1276,26 @@ int ws_slip_variational(const ws_normalized *q, const double z1[4], double t_max
     double y[N] = {0.0}, k1[N], err;
     memcpy(y, z1, 4 * sizeof(double));
     for (int i = 0; i < 4; i++) y[4 + 4 * i + i] = 1.0;
+    /* one side of the flange's dead band at a time, the steps stopping on
+     * |y| = delta (as in the simulator): the one-sided Jacobians, and no
+     * saltation (the field is continuous) */
+    ws__slip_coef cf = ws__make_slip_coef(q);
+    const int flange = isfinite(q->delta);
+    cf.side = ws__flange_side(z1[3], q->delta);
+    if (fabs(z1[3]) == q->delta && z1[3] * (z1[1] + q->lam * q->omega * z1[2]) > 0.0)
+        cf.side = z1[3] > 0.0 ? 1 : -1;
+    int pending = 0;
+    double t_pend = 0.0, h_after = 0.0;
     double t = 0.0;
     int status = WS_OK;
-    if (slip_var_rhs(t, y, k1, (void *)q)) {
+    if (slip_var_rhs(t, y, k1, &cf)) {
         status = WS_EDOMAIN;
     } else {
-        double h = ws__rk_initial_h(slip_var_rhs, (void *)q, N, t, y, k1, opt->rtol, opt->atol,
+        double h = ws__rk_initial_h(slip_var_rhs, &cf, N, t, y, k1, opt->rtol, opt->atol,
                                     t_max);
         ws__rk_step st;
         while (t < t_max) {
+            if (pending) h = t_pend - t;
             if (h > t_max - t) h = t_max - t;
             if (h < t_max - t && !(h > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
                 status = WS_ESTEP;
@@ -1298,15 +1309,41 @@ int ws_slip_variational(const ws_normalized *q, const double z1[4], double t_max
                 status = WS_EINTR;
                 break;
             }
-            const int rc = ws__dopri5_try(slip_var_rhs, (void *)q, N, t, y, k1, h, opt->rtol,
+            const int rc = ws__dopri5_try(slip_var_rhs, &cf, N, t, y, k1, h, opt->rtol,
                                           opt->atol, &st, &err);
             if (rc != WS_OK || err > 1.0) {
                 h = (rc != WS_OK) ? 0.25 * h : ws__rk_next_h(h, err, st.order);
+                pending = 0;
                 continue;
             }
-            t = (h >= t_max - t) ? t_max : t + h;
+            if (flange && !pending &&
+                ws__flange_alarm(cf.side, q->delta, h, y[3], k1[3], st.y1[3], st.k[st.kf][3])) {
+                const double tf = ws__flange_locate(cf.side, q->delta, t, h, rk_dense_fn, &st, 3,
+                                                    st.y1[3]);
+                if (tf <= t + h) {
+                    pending = 1;
+                    t_pend = tf;
+                    h_after = ws__rk_next_h(h, err, st.order);
+                    continue;
+                }
+            }
+            t = pending ? t_pend : (h >= t_max - t) ? t_max : t + h;
             memcpy(y, st.y1, sizeof y);
             memcpy(k1, st.k[st.kf], sizeof k1);
+            if (pending) {   /* on the surface: the other side's field */
+                int kind;
+                const int side = cf.side;
+                cf.side = ws__flange_next_side(side, y[3], &kind);
+                y[3] = (side ? side : cf.side) * q->delta;
+                pending = 0;
+                if (slip_var_rhs(t, y, k1, &cf)) {
+                    status = WS_EDOMAIN;
+                    break;
+                }
+                h = fmax(h_after, ws__rk_next_h(h, err, st.order));
+                if (ws__norm2(y[0], y[1]) <= u_stop) break;
+                continue;
+            }
             if (ws__norm2(y[0], y[1]) <= u_stop) break;
             h = ws__rk_next_h(h, err, st.order);
         }

@@ -250,7 +250,8 @@ enum {
     WS_EVENT_SLIP = 2,
     WS_EVENT_CROSS = 3,
     WS_EVENT_FLANGE_ON = 4,
-    WS_EVENT_FLANGE_OFF = 5
+    WS_EVENT_FLANGE_OFF = 5,
+    WS_NEVENTKINDS = 5   /* the kinds, 1 .. WS_NEVENTKINDS */
 };
 
 typedef struct {
@@ -405,8 +406,8 @@ int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4]
 /*
  * ws_simulate for n starts z0s (n x 4), sampled at the n_eval times t_eval,
  * on `threads` POSIX threads (the caller's included).  Writes out (n x n_eval
- * x 4; NaN past a failure), n_events, counts (n x 3: STICK, SLIP, CROSS;
- * may be NULL), final_mode (the mode of the last sample) and status (per
+ * x 4; NaN past a failure), n_events, counts (n x WS_NEVENTKINDS: STICK,
+ * SLIP, CROSS, FLANGE_ON, FLANGE_OFF; may be NULL), final_mode (the mode of the last sample) and status (per
  * trajectory: WS_OK or the failure).  Each trajectory
  * is that of a single ws_simulate call, bit for bit.  opt->interrupt is
  * polled by the calling thread only (every 256 steps, and every few ms while

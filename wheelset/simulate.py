@@ -314,8 +314,9 @@ class Batch(NamedTuple):
     a failure); n_events : ndarray (N,) of int64; final_mode : ndarray (N,)
     of int8 (:class:`Mode`); status : ndarray (N,) of int, 0 where the
     trajectory finished (else the failure code of :class:`SimulationError`);
-    event_counts : ndarray (N, 3) of int64, the events by kind (STICK, SLIP,
-    CROSS).
+    event_counts : ndarray (N, 5) of int64, the events by kind, one column
+    per :class:`EventKind` in order (STICK, SLIP, CROSS, FLANGE_ON,
+    FLANGE_OFF); the rows sum to ``n_events``.
     """
 
     z: np.ndarray

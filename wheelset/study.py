@@ -198,7 +198,7 @@ def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end:
         b = simulate_many(q, z0s, float(t_end), t_eval=te, threads=1, **options)
         z = b.z
         mode = b.final_mode.astype(np.int8)
-        # event_counts' columns are STICK, SLIP, CROSS
+        # event_counts' columns are the EventKinds in order, from STICK
         slip_events = b.event_counts[:, EventKind.SLIP - EventKind.STICK].astype(np.int64)
         status = b.status.astype(np.int32)
     else:

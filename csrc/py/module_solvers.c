@@ -272,7 +272,7 @@ static PyObject *py_simulate_many(PyObject *self, PyObject *args)
         goto fail;
     }
     const npy_intp n = PyArray_DIM(z0s, 0), ne = PyArray_DIM(teval, 0);
-    npy_intp dz[3] = {n, ne, 4}, d1[1] = {n}, d3[2] = {n, 3};
+    npy_intp dz[3] = {n, ne, 4}, d1[1] = {n}, d3[2] = {n, WS_NEVENTKINDS};
     z = (PyArrayObject *)PyArray_SimpleNew(3, dz, NPY_DOUBLE);
     nev = (PyArrayObject *)PyArray_SimpleNew(1, d1, NPY_LONGLONG);
     counts = (PyArrayObject *)PyArray_SimpleNew(2, d3, NPY_LONGLONG);

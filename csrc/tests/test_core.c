@@ -185,12 +185,13 @@ static void test_simulate(void)
     CHECK(ws_simulate(&q, z0, 15.0, te, 31, &opt, &tv) == WS_OK && tv.n == 31, "t_eval");
     CHECK(tv.ne == tr.ne, "same events with t_eval");
     double z0s[8] = {0.5, 0.3, 0.0, 0.96, 0.0, 0.0, 0.0, 0.2}, out[2 * 31 * 4];
-    long long nev[2], counts[6];
+    long long nev[2], counts[2 * WS_NEVENTKINDS];
     signed char fm[2];
     int st[2];
     CHECK(ws_simulate_many(&q, 2, z0s, 15.0, te, 31, &opt, 2, out, nev, counts, fm, st) ==
               WS_OK, "simulate_many");
-    CHECK(counts[0] + counts[1] + counts[2] == nev[0], "counts by kind add up");
+    CHECK(counts[0] + counts[1] + counts[2] + counts[3] + counts[4] == nev[0],
+          "counts by kind add up");
     CHECK(st[0] == WS_OK && st[1] == WS_OK && nev[0] == (long long)tr.ne, "many: status");
     CHECK(memcmp(out, tv.z, sizeof(double) * 31 * 4) == 0, "many: bit-identical");
     /* failures are reported with where and when */
@@ -480,7 +481,7 @@ static void test_interrupt(void)
     /* many: every thread stops, the rest are skipped with WS_EINTR */
     enum { N = 6 };
     double z0s[4 * N], out[4 * 2 * N];
-    long long nev[N], counts[3 * N];
+    long long nev[N], counts[WS_NEVENTKINDS * N];
     signed char mode[N];
     int status[N];
     for (int i = 0; i < N; i++) memcpy(z0s + 4 * i, z0, sizeof z0);

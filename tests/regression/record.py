@@ -49,6 +49,10 @@ def compute(quick: bool = False) -> dict[str, np.ndarray]:
     b = ws.simulate_many(q, z0s, 5.0, t_eval=np.linspace(0, 5, 51), threads=2)
     for f in b._fields:
         out[f"many_{f}"] = np.asarray(getattr(b, f))
+    # the columns STICK, SLIP, CROSS (issue 17 added FLANGE_ON, FLANGE_OFF,
+    # zero without a flange)
+    assert not b.event_counts[:, 3:].any()
+    out["many_event_counts"] = b.event_counts[:, :3]
     rng = np.random.default_rng(0)
     x, y = rng.normal(size=(2, 3000)) * 0.8
     for qt in (CASES[0][1], CASES[3][1], tuple(ws.Wheelset.default().normalized().values())):
