@@ -99,6 +99,7 @@ int ws_slip_roll_cycle(const ws_normalized *q, double x0, double y0, size_t n_st
     probe.z = malloc(4 * probe.cap * sizeof(double));
     probe.event = malloc(probe.cap * sizeof(long));
     int status = WS_OK;
+    size_t *ev = NULL;   /* the indices of the SLIP, STICK and CROSS events */
     if (!probe.t || !probe.z || !probe.event) {
         status = WS_ENOMEM;
         goto done;
@@ -110,32 +111,40 @@ int ws_slip_roll_cycle(const ws_normalized *q, double x0, double y0, size_t n_st
     if (status == WS_ENOMEM || status == WS_EPARAM || status == WS_EARG || status == WS_EINTR)
         goto done;
     status = WS_OK;
-    size_t found = 0, last = 0;
+    /* the model's transitions (the flange's events change no mode and need
+     * no saltation: the fields are continuous there) */
+    ev = malloc((tr->ne + 1) * sizeof(size_t));
+    if (ev == NULL) {
+        status = WS_ENOMEM;
+        goto done;
+    }
+    size_t found = 0, nev = 0;
     for (size_t i = 0; i < tr->ne && found < n_stick; i++) {
-        if (tr->ekind[i] == WS_EVENT_STICK) {
-            found++;
-            last = i;
-        }
+        if (tr->ekind[i] > WS_EVENT_CROSS) continue;
+        ev[nev++] = i;
+        if (tr->ekind[i] == WS_EVENT_STICK) found++;
     }
     out->n_stick = found;
     if (found < n_stick) goto done;
-    /* the events up to the n-th STICK must be SLIP, STICK, SLIP, STICK, ... */
-    if (last + 1 != 2 * n_stick) {
+    /* the transitions up to the n-th STICK must be SLIP, STICK, SLIP, STICK, ... */
+    if (nev != 2 * n_stick) {
         status = WS_ECYCLE;
         goto done;
     }
-    for (size_t i = 0; i <= last; i++) {
-        if (tr->ekind[i] != ((i % 2 == 0) ? WS_EVENT_SLIP : WS_EVENT_STICK)) {
+    for (size_t j = 0; j < nev; j++) {
+        if (tr->ekind[ev[j]] != ((j % 2 == 0) ? WS_EVENT_SLIP : WS_EVENT_STICK)) {
             status = WS_ECYCLE;
             goto done;
         }
     }
+    const size_t last = ev[nev - 1];
     const double u_arr = ws_layer_width(q, horizon, eps_arr);
     double X[4] = {1.0, 0.0, 0.0, 1.0};
     double t_roll = 0.0;   /* rolling since this time */
     size_t k = 0;          /* the probe record of the current departure */
-    for (size_t i = 0; i <= last; i += 2) {
-        const double ts = tr->et[i], t_stick = tr->et[i + 1];
+    for (size_t j = 0; j < nev; j += 2) {
+        const size_t i = ev[j];
+        const double ts = tr->et[i], t_stick = tr->et[ev[j + 1]];
         roll_on(q, ts - t_roll, X);
         while (k < probe.n && probe.event[k] < (long)i) k++;
         if (k >= probe.n || probe.event[k] != (long)i || !(probe.t[k] < t_stick)) {
@@ -162,6 +171,7 @@ int ws_slip_roll_cycle(const ws_normalized *q, double x0, double y0, size_t n_st
         out->dlevel = gx * (X[0] * ex + X[1] * ey) + gy * (X[2] * ex + X[3] * ey);
     }
 done:
+    free(ev);
     free(probe.t);
     free(probe.z);
     free(probe.event);

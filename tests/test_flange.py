@@ -144,14 +144,6 @@ def test_slip_gradient_with_the_flange(rng):
     np.testing.assert_allclose(gx, fd_x, rtol=1e-6, atol=1e-7 * np.abs(fd_x).max())
 
 
-@pytest.mark.parametrize("call", [
-    lambda: ws.study.outcome_map(PF, [30.0], [0.005], 0.1, progress=False),
-])
-def test_what_does_not_handle_the_flange_yet_says_so(call):
-    with pytest.raises(ValueError, match="flange"):
-        call()
-
-
 # ---- the smooth models in time: events on |y| = delta ---------------------
 
 @pytest.mark.slow
@@ -384,3 +376,62 @@ def test_simulate_many_with_the_flange_is_simulate_bit_for_bit():
         tr = ws.simulate(q, z, T, t_eval=te)
         np.testing.assert_array_equal(batch.z[i], tr.z)
         assert batch.n_events[i] == len(tr.events)
+
+
+# ---- slip-roll cycles of the Coulomb model with the flange -----------------
+
+def _level(q, x, y):
+    return np.hypot(q.lam * x, y)
+
+
+@pytest.mark.parametrize("fd_delta,fa", [(0.7, 1.0), (0.5, 3.0)])
+def test_slip_roll_cycle_with_the_flange(fd_delta, fa):
+    """The example's slip-roll cycle with a clearance inside its A_max: the
+    cycle touches the flange, closes under the reference event loop, and its
+    multiplier agrees with finite differences of the exact return map."""
+    import reference_sim
+    from wheelset.coulomb_orbits import EXAMPLE
+    a0 = float(ws.amplitude_limits(EXAMPLE)[2])
+    q = dataclasses.replace(EXAMPLE, delta=fd_delta * a0, alpha_f=fa * EXAMPLE.alpha_y)
+    a = float(ws.amplitude_limits(q)[2])
+    o = ws.periodic_orbit(q, [0.0, 0.0, 0.0, 1.5 * a])
+    tr = ws.simulate(q, o.state0, o.period)
+    assert tr.count(ws.EventKind.FLANGE_ON) >= 1 and o.stable
+    events, _ = reference_sim.simulate(q.values(), o.state0, o.period * (1 + 1e-9) + 1e-12)
+    model = [e for e in events if e[1] <= 3]
+    assert [e[1] for e in model] == [2, 1, 2, 1]   # SLIP, STICK, SLIP, STICK
+    t_last, _, x, y = model[-1]
+    assert abs(t_last - o.period) < 1e-8 * o.period
+    assert np.hypot(x - o.state0[2], y - o.state0[3]) < 1e-8 * np.abs(o.s[:, 2:]).max()
+    l0 = _level(q, *o.state0[2:])
+
+    def P(lv):
+        B = o.state0[2:] * lv / l0
+        ev = ws.simulate(q, [0, 0, *B], 2 * o.period, rtol=1e-12, atol=1e-14).events
+        st = ev[ev["kind"] == ws.EventKind.STICK]
+        return _level(q, st["x"][1], st["y"][1])
+
+    h = 1e-5
+    fd = (P(l0 * (1 + h)) - P(l0 * (1 - h))) / (2 * h * l0)
+    mu = o.multipliers
+    rest = np.delete(mu, np.argmin(np.abs(mu - 1)))
+    assert abs(rest[np.argmax(np.abs(rest))].real - fd) < 1e-6
+
+
+def test_default_wheelset_with_the_flange_has_no_slip_roll_cycle():
+    """Without a flange the default wheelset has no slip-roll cycle; with one
+    neither: the stick-level map lies below the diagonal wherever a second
+    STICK comes, and from rolling starts above A_max the stick levels fall
+    towards A_max (rolling on inside it, or creeping to the grazing orbit)."""
+    for v in (30.0, 60.0):
+        q = dataclasses.replace(PF, v=v).normalized()
+        a = float(ws.amplitude_limits(q)[2])
+        m = ws.stick_level_map(q, a * np.linspace(1.01, 1.6, 12))
+        ok = np.isfinite(m[:, 1])
+        assert np.all(m[ok, 1] < m[ok, 0])
+        for f in (1.05, 1.2, 1.4):
+            tr = ws.simulate(q, [0, 0, 0, f * a], 20 * 2 * np.pi / q.omega)
+            st = tr.events[tr.events["kind"] == ws.EventKind.STICK]
+            lv = _level(q, st["x"], st["y"])
+            assert len(lv) >= 1 and np.all(np.diff(lv) < 0) and lv[-1] < f * a
+            assert lv[-1] < 1.001 * a   # inside A_max, or within 0.1 % above it

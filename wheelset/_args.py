@@ -164,22 +164,6 @@ def normalized(q: Any, name: str = "q") -> Normalized:
     return q
 
 
-#: What honours the flange of MODEL.md section 9 so far (issue 17 brings the rest).
-FLANGE_READY = ("slip_function", "slipping_rhs", "creep_rhs", "limit_directions",
-                "repelling_direction", "udot_limit", "uphidot_limit", "linear_eigenvalues",
-                "critical_speed", "creep_jacobian", "slip_gradient", "simulate_creep",
-                "amplitude_limits", "rolling_exit", "simulate", "simulate_many", "periodic_orbit", "continue_orbits",
-                "hunting_branch")
-
-
-def without_flange(params: Any, what: str) -> None:
-    """A ValueError where ``params`` (Wheelset or Normalized) has a flange and
-    ``what`` does not handle it yet: never a silent answer without it."""
-    if getattr(params, "has_flange", False):
-        raise ValueError(f"{what} does not handle flange contact yet (delta = {params.delta!r}); "
-                         f"these do: {', '.join(FLANGE_READY)}")
-
-
 def normalized_vector(q: Any, name: str = "q") -> np.ndarray:
     """The (8,) parameter vector of Table 2 and the flange for ``q`` (Normalized or Wheelset)."""
     return np.array(normalized(q, name).values(), dtype=np.float64)

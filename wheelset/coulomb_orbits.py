@@ -60,10 +60,16 @@ def _run(q: Normalized, z0: np.ndarray, t_end: float, n_stick: int, t_eval: Any 
     """Simulate until n_stick STICK events (or t_end); the trajectory."""
     try:
         tr = simulate(q, z0, t_end, t_eval=t_eval, rtol=_RTOL, atol=_ATOL,
-                      max_events=4 * n_stick + 8)
+                      max_events=_max_events(q, n_stick))
     except SimulationError as exc:
         tr = exc.trajectory
     return tr
+
+
+def _max_events(q: Normalized, n_stick: int) -> int:
+    """The event cap of a run to n_stick STICKs: room for the flange's
+    crossings (up to four a rolling revolution, a few a slip phase)."""
+    return (4 * n_stick + 8) * (8 if q.has_flange else 1)
 
 
 def _sticks(tr) -> np.ndarray:
@@ -77,9 +83,10 @@ def _cycle(q: Normalized, B: np.ndarray, n_stick: int, horizon: float, eps_dep: 
     derivative of the level map and the period; None if the simulation does
     not stick n_stick times before ``horizon``."""
     r = _core.slip_roll_cycle(q.values(), float(B[0]), float(B[1]), n_stick, horizon, _RTOL,
-                              _ATOL, 4 * n_stick + 8, eps_dep, eps_arr)
+                              _ATOL, _max_events(q, n_stick), eps_dep, eps_arr)
     if r["status"] == _core.ECYCLE:
         kinds = r["events"]["kind"]
+        kinds = kinds[kinds <= EventKind.CROSS]   # the flange's events change no mode
         last = np.nonzero(kinds == EventKind.STICK)[0][n_stick - 1]
         raise OrbitError("the cycle near the guess is not a plain slip-roll cycle "
                          f"(events {[EventKind(k).name for k in kinds[:last + 1]]}); only "
@@ -113,7 +120,6 @@ def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30
     grazing orbit at ``A_max``, whose multiplier is 1).
     """
     q = _args.normalized(q)
-    _args.without_flange(q, "periodic_orbit (Coulomb)")
     z = _args.state(z_guess, "z_guess")
     tol = _args.positive_float(tol, "tol")
     max_iter = _args.positive_int(max_iter, "max_iter")
@@ -214,7 +220,6 @@ def stick_level_map(q: Any, levels: Any) -> np.ndarray:
     agree; the sign of their difference tells whether cycles grow or shrink.
     """
     q = _args.normalized(q)
-    _args.without_flange(q, "stick_level_map")
     lv = _args.positive_array(np.ravel(_args.as_float_array(levels, "levels")), "levels",
                               min_size=0)
     out = np.full((len(lv), 2), np.nan)
@@ -258,7 +263,6 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
     ``nan``.
     """
     q = _args.normalized(q)
-    _args.without_flange(q, "continue_orbits (Coulomb)")
     om = _args.positive_array(np.ravel(_args.as_float_array(omegas, "omegas")), "omegas")
     n = len(om)
     cols = {k: np.full(n, np.nan) for k in ("amplitude", "a_max", "period", "mu", "trivial",

@@ -200,12 +200,14 @@ def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end:
         mode = b.final_mode.astype(np.int8)
         # event_counts' columns are the EventKinds in order, from STICK
         slip_events = b.event_counts[:, EventKind.SLIP - EventKind.STICK].astype(np.int64)
+        contacts = b.event_counts[:, EventKind.FLANGE_ON - EventKind.STICK].astype(np.int64)
         status = b.status.astype(np.int32)
     else:
         # rolling at rest on Sigma: z = (0, 0, 0, A) in physical units
         s0s = to_physical_state(pv, np.column_stack([np.zeros((len(amps), 3)), amps]))
         z = np.full((len(amps), len(te), 4), np.nan)
         status = np.zeros(len(amps), dtype=np.int32)
+        contacts = np.zeros(len(amps), dtype=np.int64)
         for i, s0 in enumerate(s0s):
             try:
                 tr = simulate_creep(pv, s0, float(t_end), model=model, t_eval=te, **options)
@@ -213,8 +215,10 @@ def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end:
                 status[i] = exc.status
                 part = exc.trajectory
                 z[i, :len(part.s)] = to_normalized_state(pv, part.s)
+                contacts[i] = part.count(EventKind.FLANGE_ON)
                 continue
             z[i] = to_normalized_state(pv, tr.s)
+            contacts[i] = tr.count(EventKind.FLANGE_ON)
         mode = np.full(len(amps), -1, dtype=np.int8)   # no exact rolling in a smooth model
         slip_events = np.full(len(amps), -1, dtype=np.int64)
     u = np.hypot(z[:, :, 0], z[:, :, 1])
@@ -223,7 +227,7 @@ def _outcome_at_speed(p: Wheelset, v: float, amplitudes: Sequence[float], t_end:
     slipping = u > (0.0 if model == "coulomb" else 1e-3 * creep_scale)
     return {"final_mode": mode, "final_amplitude": final_amp, "slip_events": slip_events,
             "slip_fraction": slipping.mean(axis=1), "A_max": np.full(len(amps), a_max),
-            "status": status}
+            "flange_contacts": contacts, "status": status}
 
 
 def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
@@ -244,7 +248,9 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     ``sqrt(lam^2 x^2 + y^2)`` [m] at ``t_end``, ``slip_events`` (the SLIP
     events; -1 for smooth models), ``slip_fraction`` (of the ``samples``
     times at which ``u > 0``, or above 1e-3 of the creep scale ``C v / k``
-    for smooth models), ``A_max`` (eq 13) and ``status`` (0, or the
+    for smooth models), ``A_max`` (eq 13, with the flange if ``p`` has one),
+    ``flange_contacts`` (the FLANGE_ON events: ``|y|`` passing the
+    clearance outwards; 0 without a flange) and ``status`` (0, or the
     simulator's failure code, with NaN states from the failure on);
     the wheelset's fields are attributes.  ``max_steps`` is passed to the
     simulators (default: theirs).  A speed whose task fails as a whole is
@@ -253,7 +259,6 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     speeds per task (default: about four tasks per worker, see :func:`sweep`).
     """
     _args.wheelset(p)
-    _args.without_flange(p, "outcome_map")
     model = _args.creep_model(model, ("coulomb", "tanh", "linear"))
     v = _args.positive_array(speeds, "speeds")
     a = _args.positive_array(amplitudes, "amplitudes")
