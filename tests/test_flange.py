@@ -435,3 +435,28 @@ def test_default_wheelset_with_the_flange_has_no_slip_roll_cycle():
             lv = _level(q, st["x"], st["y"])
             assert len(lv) >= 1 and np.all(np.diff(lv) < 0) and lv[-1] < f * a
             assert lv[-1] < 1.001 * a   # inside A_max, or within 0.1 % above it
+
+
+def test_flange_friction_limit_is_where_A_max_meets_delta():
+    """At mu* the poster's A_max (eq 13, NumPy formula) with C = mu* N equals
+    delta; below it the wheelset slips inside the clearance."""
+    from reference import amplitudes
+    v = np.array([10.0, 30.0, 56.0, 80.0])
+    mu = ws.flange_friction_limit(PF, v, wheel_load=70e3)
+    assert mu.shape == v.shape and np.all(mu > 0)
+    for vi, mi in zip(v, mu):
+        for f, sign in ((1.0, 0), (0.9, -1), (1.1, 1)):
+            pv = dataclasses.replace(PF, v=float(vi), C=f * mi * 70e3)
+            q = table2(*pv.values())
+            a_max = amplitudes(q, q[0])[2]
+            if sign == 0:
+                assert abs(a_max - PF.delta) < 1e-12 * PF.delta
+            else:
+                assert np.sign(a_max - PF.delta) == sign
+    assert np.ndim(ws.flange_friction_limit(PF, 30.0)) == 0
+    with pytest.raises(ValueError, match="delta"):
+        ws.flange_friction_limit(P0, v)
+    with pytest.raises(ValueError, match="wheel_load"):
+        ws.flange_friction_limit(PF, v, wheel_load=-1.0)
+    with pytest.raises(TypeError, match="p must be"):
+        ws.flange_friction_limit(PF.normalized(), v)

@@ -5,9 +5,9 @@ discontinuous model of the contact forces"; equation numbers in docstrings
 are the poster's.  The numerics live in a C core (``wheelset._core``).
 """
 from .params import Normalized, Wheelset
-from .analysis import (amplitude_limits, crossover_frequencies, regime, rolling_exit,
-                       rolling_level, slip_ellipse, slip_function, slip_gradient, udot_limit,
-                       uphidot_limit)
+from .analysis import (amplitude_limits, crossover_frequencies, flange_friction_limit, regime,
+                       rolling_exit, rolling_level, slip_ellipse, slip_function, slip_gradient,
+                       udot_limit, uphidot_limit)
 from .directions import LimitDirections, limit_directions, repelling_direction
 from .fields import (creep_forces, creep_rhs, rolling_rhs, slipping_rhs, to_normalized_state,
                      to_physical_state)
@@ -25,7 +25,7 @@ __all__ = [
     "Wheelset", "Normalized",
     "slip_function", "amplitude_limits", "crossover_frequencies", "regime",
     "udot_limit", "uphidot_limit", "rolling_exit", "rolling_level", "slip_gradient",
-    "slip_ellipse",
+    "slip_ellipse", "flange_friction_limit",
     "LimitDirections", "limit_directions", "repelling_direction",
     "slipping_rhs", "rolling_rhs", "creep_rhs", "creep_forces", "to_normalized_state",
     "to_physical_state",

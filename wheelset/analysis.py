@@ -158,3 +158,37 @@ def slip_gradient(q: Any, x: ArrayLike, y: ArrayLike) -> tuple[Any, Any]:
 
 __all__ = ["slip_ellipse", "rolling_level", "slip_gradient", "slip_function", "amplitude_limits", "crossover_frequencies", "regime",
            "udot_limit", "uphidot_limit", "rolling_exit"]
+
+
+#: The wheel load [N] at which the default wheelset's ``C = 21 kN`` is a
+#: friction coefficient of 0.3 (:meth:`Wheelset.default`).
+DEFAULT_WHEEL_LOAD = 70e3
+
+
+def flange_friction_limit(p: Any, speeds: ArrayLike, *,
+                          wheel_load: float = DEFAULT_WHEEL_LOAD) -> np.ndarray:
+    """The friction coefficient below which the wheelset slips before its flange touches.
+
+    With ``C = mu N`` (``N`` = ``wheel_load`` [N]) the poster's ``A_max``
+    (13) is proportional to ``kappa = 2 C / m``, so at each speed [m/s]
+    ``A_max < delta`` (slip while ``|y|`` is still inside the clearance)
+    holds exactly for ``mu < mu* = (C / N) delta / A_max(v)``.  Returns
+    ``mu*`` over ``speeds`` (0 at a resonance, where ``A_max`` is infinite).
+    ``p`` is a :class:`~wheelset.Wheelset` with a finite clearance
+    ``delta`` (MODEL.md section 9).
+    """
+    import dataclasses
+    import math
+
+    p = _args.wheelset(p)
+    if not math.isfinite(p.delta):
+        raise ValueError("p.delta must be finite: the wheelset needs a flange clearance")
+    load = _args.positive_float(wheel_load, "wheel_load")
+    shape = np.shape(_args.as_float_array(speeds, "speeds"))
+    v = _args.positive_array(np.ravel(_args.as_float_array(speeds, "speeds")), "speeds")
+    free = dataclasses.replace(p, delta=math.inf, k_f=0.0)
+    a_max = np.array([float(amplitude_limits(dataclasses.replace(free, v=float(s))
+                                             .normalized())[2]) for s in v])
+    mu = p.C / load
+    with np.errstate(divide="ignore"):
+        return np.where(np.isfinite(a_max), mu * p.delta / a_max, 0.0).reshape(shape)

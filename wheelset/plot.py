@@ -33,6 +33,7 @@ COLORS = {
     "A_max": "#1a1a1a",
     "region": "#9ecae1",       # shaded rolling region (Figure 4)
     "speed": "#ff7f0e",
+    "flange": "#d62728",       # the flange clearance and what it changes
 }
 
 
@@ -60,7 +61,10 @@ def amplitude_limit_curves(
     region ``A <= A_max`` shaded, the crossover frequencies ``omega_I``,
     ``omega_II`` (14) and the resonances ``alpha_x``, ``alpha_y``.  With a
     ``wheelset``, a second x-axis gives the speed [m/s] and ``speeds`` are
-    marked.
+    marked.  With a flange (finite ``q.delta``, MODEL.md section 9) the
+    clearance is drawn as a horizontal line and, where the flange is stiff
+    (``alpha_f > 0``), ``A_max`` with the flange (red, dashed): the poster's
+    below the line, changed above it.
 
     Parameters
     ----------
@@ -77,7 +81,12 @@ def amplitude_limit_curves(
     q = normalized(q)
     top = 1.6 * max(q.alpha_x, q.alpha_y)
     w = np.linspace(0.0, top, 4001) if omega is None else np.asarray(omega, dtype=float)
-    a1, a2, am = analysis.amplitude_limits(q, w)
+    free = q
+    if np.isfinite(q.delta):   # the poster's curves, and the flange's A_max beside them
+        import dataclasses
+
+        free = dataclasses.replace(q, delta=np.inf, alpha_f=0.0)
+    a1, a2, am = analysis.amplitude_limits(free, w)
     finite = am[np.isfinite(am)]
     ymax = 1.25 * MM * float(finite.max()) if finite.size else 1.0
     ax.fill_between(w, 0.0, am * MM, color=COLORS["region"], alpha=0.6, lw=0,
@@ -85,6 +94,13 @@ def amplitude_limit_curves(
     ax.plot(w, a1 * MM, color=COLORS["A_1"], lw=1.0, ls="--", label=r"$A_1$")
     ax.plot(w, a2 * MM, color=COLORS["A_2"], lw=1.0, ls="--", label=r"$A_2$")
     ax.plot(w, am * MM, color=COLORS["A_max"], lw=2.0, label=r"$A_{\max}$")
+    if free is not q:
+        ax.axhline(q.delta * MM, color=COLORS["flange"], lw=1.2,
+                   label=rf"flange clearance $\delta$ = {q.delta * MM:.3g} mm")
+        if q.alpha_f > 0:
+            am_f = analysis.amplitude_limits(q, w)[2]
+            ax.plot(w, am_f * MM, color=COLORS["flange"], lw=1.6, ls="--",
+                    label=r"$A_{\max}$ with the flange")
     w_I, w_II = analysis.crossover_frequencies(q)
     for value, name in ((w_I, r"$\omega_I$"), (w_II, r"$\omega_{II}$")):
         if np.isfinite(value) and value <= w[-1]:
@@ -505,4 +521,57 @@ def stick_level_maps(level_maps: Sequence[tuple[float, np.ndarray, float]],
     ax.set_xlabel("stick level l / A_max [-]")
     ax.set_ylabel("(P(l) - l) / A_max [-]")
     ax.legend(fontsize=8)
+    return ax
+
+
+def flange_range_map(p: Wheelset, ax: Any = None, *, speeds: Optional[np.ndarray] = None,
+                     mu: Optional[np.ndarray] = None,
+                     wheel_load: float = analysis.DEFAULT_WHEEL_LOAD) -> Any:
+    """Where the wheelset slips before its flange touches, over speed and friction.
+
+    With ``C = mu N`` (``N`` = ``wheel_load`` [N]) the poster's ``A_max``
+    scales with ``mu``: shaded by ``A_max / delta`` (log scale) over speed
+    [m/s] and friction coefficient, with the boundary ``A_max = delta``
+    (:func:`wheelset.flange_friction_limit`) drawn thick: below it rolling
+    motion reaches the creep limit (slip) inside the clearance, above it the
+    flange is reached first.  The linear critical speed is marked.
+    """
+    import dataclasses
+    import math
+
+    from matplotlib.colors import LogNorm
+
+    ax = _axes(ax)
+    v = np.linspace(5.0, 100.0, 191) if speeds is None else np.asarray(speeds, dtype=float)
+    m = np.linspace(0.01, 0.5, 99) if mu is None else np.asarray(mu, dtype=float)
+    mu_star = analysis.flange_friction_limit(p, v, wheel_load=wheel_load)
+    mu_p = p.C / wheel_load
+    # A_max / delta = (mu / mu*) : the poster's A_max is proportional to mu
+    with np.errstate(divide="ignore"):
+        ratio = m[:, None] / mu_star[None, :]
+    ratio = np.clip(ratio, 1e-2, 1e2)
+    mesh = ax.pcolormesh(v, m, ratio, cmap="RdBu_r", norm=LogNorm(1e-2, 1e2), shading="auto")
+    cb = ax.figure.colorbar(mesh, ax=ax)
+    cb.set_label(r"$A_{\max} / \delta$ (poster's $A_{\max}$, eq 13)")
+    ax.plot(v, mu_star, color="k", lw=2.0, label=r"$A_{\max} = \delta$")
+    ax.annotate("slip before flange contact\n" + r"($A_{\max} < \delta$)", (0.97, 0.04),
+                xycoords="axes fraction", fontsize=8, va="bottom", ha="right", color="k",
+                backgroundcolor="white")
+    ax.annotate("flange contact first\n" + r"($A_{\max} > \delta$)", (0.03, 0.9),
+                xycoords="axes fraction", fontsize=8, va="top", color="k",
+                backgroundcolor="white")
+    ax.axhline(mu_p, color="0.3", lw=0.8, ls=":")
+    ax.annotate(f"the default's mu = {mu_p:.2g}", (v[-1], mu_p), ha="right", va="bottom",
+                fontsize=8, color="0.3")
+    free = dataclasses.replace(p, delta=math.inf, k_f=0.0)
+    v_crit = stability.linear_critical_speed(free)
+    if math.isfinite(v_crit) and v[0] <= v_crit <= v[-1]:
+        ax.axvline(v_crit, color=COLORS["speed"], lw=1.2,
+                   label=f"linear critical speed {v_crit:.3g} m/s")
+    ax.set_xlim(v[0], v[-1])
+    ax.set_ylim(m[0], m[-1])
+    ax.set_xlabel(r"speed $v$ [m/s]")
+    ax.set_ylabel(rf"friction coefficient $\mu$ = C / N  (N = {wheel_load / 1e3:g} kN)")
+    ax.set_title(rf"flange clearance $\delta$ = {p.delta * MM:.3g} mm", fontsize=10)
+    ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
     return ax

@@ -134,6 +134,59 @@ def figure_creep(p: Optional[Wheelset] = None) -> Any:
     return fig
 
 
+def figure_flange(p: Wheelset, branch: Any) -> Any:
+    """Flange contact (MODEL.md section 9): Figure 4 with the clearance drawn
+    in, where slip comes before flange contact over speed and friction, and
+    the hunting branch of the tanh model with the flange."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 3, figsize=(17.0, 4.8), constrained_layout=True)
+    q = p.normalized()
+    plot.amplitude_limit_curves(q, axes[0], wheelset=p, speeds=(p.v,),
+                                title="Figure 4 of the wheelset with its flange clearance")
+    plot.flange_range_map(p, axes[1])
+    plot.bifurcation(branch, axes[2])
+    axes[2].axhline(p.delta * plot.MM, color=plot.COLORS["flange"], lw=1.0,
+                    label=rf"$\delta$ = {p.delta * plot.MM:.3g} mm")
+    axes[2].legend(loc="best", fontsize=8)
+    axes[2].set_title("hunting branch (tanh model) with the flange", fontsize=10)
+    return fig
+
+
+def flange_summary(p: Wheelset, branch: Any, speeds: Sequence[float]) -> dict[str, Any]:
+    """The flange's figures for summary.json: A_max with and without the
+    flange, the friction coefficient below which slip comes first, and the
+    hunting branch with the flange."""
+    free = dataclasses.replace(p, delta=math.inf, k_f=0.0)
+    rows = []
+    for v in speeds:
+        pv = dataclasses.replace(p, v=float(v))
+        rows.append({"v": float(v),
+                     "A_max_poster": _finite_or_none(
+                         analysis.amplitude_limits(dataclasses.replace(free, v=float(v))
+                                                   .normalized())[2]),
+                     "A_max_with_flange": _finite_or_none(
+                         analysis.amplitude_limits(pv.normalized())[2]),
+                     "mu_slip_before_flange": float(analysis.flange_friction_limit(p, v))})
+    grid = np.linspace(5.0, 100.0, 96)
+    mu_star = analysis.flange_friction_limit(p, grid)
+    return {
+        "delta": p.delta, "k_f": p.k_f, "wheel_load": analysis.DEFAULT_WHEEL_LOAD,
+        "mu": p.C / analysis.DEFAULT_WHEEL_LOAD,
+        "at_speed": rows,
+        "mu_slip_before_flange_grid": {"v": grid.tolist(), "mu": mu_star.tolist()},
+        "mu_slip_before_flange_max_below_v_crit": float(
+            mu_star[grid <= branch.linear_critical_speed].max()),
+        "hunting": {"linear_critical_speed": branch.linear_critical_speed,
+                    "nonlinear_critical_speed": branch.nonlinear_critical_speed,
+                    "fold_v": branch.fold_v.tolist(),
+                    "fold_amplitude": branch.fold_amplitude.tolist(),
+                    "largest_amplitude": float(np.max(branch.amplitude)),
+                    "stable_cycles": int(np.count_nonzero(branch.stable)),
+                    "points": int(len(branch.v))},
+    }
+
+
 def figure_bifurcation(branch: Any) -> Any:
     """The bifurcation diagram with an inset-like zoom on the fold and Hopf point."""
     import matplotlib.pyplot as plt
@@ -270,7 +323,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     print_table(s, stream)
 
     files = []
-    n_stages = 7 + (len(speeds) if len(speeds) > 1 else 2)
+    n_stages = 8 + (len(speeds) if len(speeds) > 1 else 2)
     stage = [0]
 
     def step(what: str) -> None:
@@ -353,6 +406,23 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
                  f"(amplitude {', '.join(f'{a * 1e3:.4g}' for a in br.fold_amplitude)} mm): "
                  f"nonlinear critical speed {br.nonlinear_critical_speed:.5g} m/s\n")
     save(figure_bifurcation(br), "hunting_bifurcation.png")
+
+    # flange contact: the given wheelset's flange, or the example's clearance
+    step("flange contact: the physical range and hunting with the flange")
+    pf = p if math.isfinite(p.delta) and p.k_f > 0 else dataclasses.replace(
+        p, delta=Wheelset.with_flange().delta, k_f=Wheelset.with_flange().k_f)
+    br_f = hunting_branch(pf)
+    s["flange"] = flange_summary(pf, br_f, speeds)
+    fl = s["flange"]
+    stream.write(f"  flange (delta {pf.delta * 1e3:.3g} mm, k_f {pf.k_f:.4g} N/m): slip before "
+                 f"flange contact needs mu < " +
+                 ", ".join(f"{r['mu_slip_before_flange']:.3g} at {r['v']:g} m/s"
+                           for r in fl["at_speed"]) +
+                 f" (the wheelset's mu = {fl['mu']:.2g}); hunting with the flange: fold at "
+                 f"{', '.join(f'{v:.6g}' for v in br_f.fold_v)} m/s (linear critical speed "
+                 f"{br_f.linear_critical_speed:.6g} m/s), largest cycle "
+                 f"{fl['hunting']['largest_amplitude'] * 1e3:.4g} mm\n")
+    save(figure_flange(pf, br_f), "flange_contact.png")
 
     step("periodic orbits of the Coulomb model")
     maps = []
