@@ -89,7 +89,9 @@ def amplitude_limit_curves(
     a1, a2, am = analysis.amplitude_limits(free, w)
     finite = am[np.isfinite(am)]
     ymax = 1.25 * MM * float(finite.max()) if finite.size else 1.0
-    ax.fill_between(w, 0.0, am * MM, color=COLORS["region"], alpha=0.6, lw=0,
+    # the rolling region: below the poster's A_max, or the flange's if it has one
+    am_f = analysis.amplitude_limits(q, w)[2] if free is not q and q.alpha_f > 0 else am
+    ax.fill_between(w, 0.0, am_f * MM, color=COLORS["region"], alpha=0.6, lw=0,
                     label="rolling possible")
     ax.plot(w, a1 * MM, color=COLORS["A_1"], lw=1.0, ls="--", label=r"$A_1$")
     ax.plot(w, a2 * MM, color=COLORS["A_2"], lw=1.0, ls="--", label=r"$A_2$")
@@ -98,7 +100,6 @@ def amplitude_limit_curves(
         ax.axhline(q.delta * MM, color=COLORS["flange"], lw=1.2,
                    label=rf"flange clearance $\delta$ = {q.delta * MM:.3g} mm")
         if q.alpha_f > 0:
-            am_f = analysis.amplitude_limits(q, w)[2]
             ax.plot(w, am_f * MM, color=COLORS["flange"], lw=1.6, ls="--",
                     label=r"$A_{\max}$ with the flange")
     w_I, w_II = analysis.crossover_frequencies(q)
