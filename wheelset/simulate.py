@@ -60,7 +60,8 @@ class Trajectory:
     events : structured ndarray
         Fields ``t``, ``kind`` (:class:`EventKind`), ``x``, ``y`` and ``phi``
         [rad]: the arrival direction for STICK and CROSS, the departure
-        direction for SLIP.
+        direction for SLIP, the creep angle for FLANGE_ON and FLANGE_OFF
+        (NaN while rolling, where ``u = 0``; ``|y| = delta`` there exactly).
     steps : int
         Runge-Kutta steps taken (accepted and rejected; Dormand-Prince and,
         in the band next to Sigma, Radau IIA).
@@ -145,6 +146,15 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
         time scale ``u / kappa`` does not limit (default).  ``False``:
         Dormand-Prince 5(4) throughout, the method of wheelset 0.1 (about 5x
         the steps at ``rtol=1e-10``); the two agree to the tolerance.
+
+    With a flange (``q.delta`` finite; MODEL.md section 9) the slipping field
+    has the dead-band spring's term, and ``|y| = delta`` is a switching
+    surface: every slipping step that would cross it (Dormand-Prince, the
+    slaved layer, Radau in the band) is taken again to end on it (the time
+    from the dense output), a FLANGE_ON or FLANGE_OFF event is recorded, and
+    the integration goes on with the other side's field.  Rolling is
+    kinematic, so a rolling phase's crossings come in closed form; its exit
+    is the first root of (12) with the flange's ``Q`` along the orbit.
     max_samples : int
         Without ``t_eval``, the most samples kept (a sample at every step
         and event: 41 bytes each in C and as much again in the arrays
