@@ -455,6 +455,85 @@ static void test_slip_roll_cycle(void)
     ws_trajectory_free(&tr);
 }
 
+/* Flange contact (MODEL.md section 9): events on |y| = delta in both
+ * simulators, alternating, on the surface exactly; a slip-roll cycle that
+ * touches the flange; A_max with the flange above the clearance. */
+static void test_flange(void)
+{
+    ws_wheelset p = default_wheelset();
+    p.delta = 0.0091;
+    p.k_f = 1.823e7;
+    ws_normalized q;
+    CHECK(ws_normalize(&p, &q) == WS_OK, "normalize with the flange");
+    double a1, a2, am;
+    ws_amplitude_limits(&q, q.omega, &a1, &a2, &am);
+    CHECK(am > q.delta && am < a2, "A_max with the flange %g", am);
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    const double z0[4] = {0.3, 0.1, 0.0, 0.02};
+    ws_trajectory tr;
+    CHECK(ws_simulate(&q, z0, 1.5, NULL, 0, &opt, &tr) == WS_OK, "simulate with the flange");
+    int on = 0, off = 0, last = 0, stick = 0;
+    for (size_t i = 0; i < tr.ne; i++) {
+        const int k = tr.ekind[i];
+        if (k == WS_EVENT_STICK) stick++;
+        if (k < WS_EVENT_FLANGE_ON) continue;
+        on += k == WS_EVENT_FLANGE_ON;
+        off += k == WS_EVENT_FLANGE_OFF;
+        CHECK(fabs(tr.ey[i]) == q.delta, "flange event on the surface");
+        CHECK(k != last, "FLANGE_ON and FLANGE_OFF alternate");
+        last = k;
+    }
+    CHECK(stick == 1 && on >= 4 && off >= 4, "events: %d STICK, %d ON, %d OFF", stick, on, off);
+    ws_trajectory_free(&tr);
+    /* band off: the same events */
+    opt.band = 0;
+    ws_trajectory tb;
+    CHECK(ws_simulate(&q, z0, 1.5, NULL, 0, &opt, &tb) == WS_OK, "band off");
+    opt.band = 1;
+    ws_trajectory_free(&tb);
+    /* the tanh model with the flange */
+    ws_creep_trajectory ct;
+    const double s0[4] = {0.02, 0.0, 0.0, 0.0};
+    CHECK(ws_simulate_creep(&p, WS_CREEP_TANH, s0, 0.5, NULL, 0, 1e-10, 1e-14, 100000, NULL,
+                            &ct) == WS_OK,
+          "simulate_creep with the flange");
+    CHECK(ct.ne >= 2 && ct.ekind[0] == WS_EVENT_FLANGE_OFF, "creep events");
+    for (size_t i = 0; i < ct.ne; i++)
+        CHECK(fabs(ct.es[4 * i]) == p.delta, "creep event on the surface");
+    ws_creep_trajectory_free(&ct);
+    /* the flow with its monodromy through the contacts */
+    double sT[4], phi[16];
+    size_t steps;
+    CHECK(ws_creep_flow(&p, WS_CREEP_TANH, s0, 0.5, 1e-10, 1e-14, 100000, NULL, sT, phi, NULL,
+                        &steps) == WS_OK,
+          "creep flow with the flange");
+    /* the regime-1 example's slip-roll cycle with a clearance inside A_max */
+    ws_normalized qe = {6.648449201807155, 3.47694032254505, 1.5314835439222663,
+                        9.793708086673702, 1.4913015955221907, 0.40022546257124236, INFINITY,
+                        0.0};
+    ws_amplitude_limits(&qe, qe.omega, &a1, &a2, &am);
+    qe.delta = 0.7 * am;
+    qe.alpha_f = 3.0 * qe.alpha_y;
+    ws_amplitude_limits(&qe, qe.omega, &a1, &a2, &am);
+    opt.rtol = 1e-11;
+    opt.atol = 1e-13;
+    opt.max_events = 200;
+    const double horizon = 50.0 * 6.283185307179586 / qe.omega;
+    const double zs[4] = {0.0, 0.0, 0.0, 1.5 * am};
+    CHECK(ws_simulate(&qe, zs, horizon, NULL, 0, &opt, &tr) != WS_EARG, "example run");
+    size_t first = 0;
+    while (first < tr.ne && tr.ekind[first] != WS_EVENT_STICK) first++;
+    CHECK(first < tr.ne, "the example sticks");
+    const double x0 = first < tr.ne ? tr.ex[first] : 0.0, y0 = first < tr.ne ? tr.ey[first] : 0.0;
+    ws_trajectory_free(&tr);
+    ws_cycle cyc;
+    const int st = ws_slip_roll_cycle(&qe, x0, y0, 2, horizon, &opt, 1e-7, 1e-8, &tr, &cyc);
+    CHECK(st == WS_OK && cyc.n_stick == 2 && fabs(cyc.dlevel) < 1.0,
+          "cycle with the flange: status %d, dlevel %g", st, cyc.dlevel);
+    ws_trajectory_free(&tr);
+}
+
 /* The interrupt poll: fires on its n-th call (a counter, called from the
  * calling thread only). */
 static int fire_after(void *ctx)
@@ -681,6 +760,7 @@ int main(void)
     test_fuzz_regressions();
     test_helpers();
     test_slip_roll_cycle();
+    test_flange();
     test_interrupt();
     if (failures) {
         printf("%d failed\n", failures);
