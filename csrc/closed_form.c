@@ -76,10 +76,11 @@ static double flange_orbit_max(const flange_orbit *o, double A)
     return o->p * A * A + m - o->K2;
 }
 
-/* A_max with the flange, given the poster's A_max (eq 13) above delta: the
- * smallest level whose orbit reaches S = 0, by bisection to adjacent doubles
- * (flange_orbit_max is monotone); +inf if no orbit reaches it. */
-static double flange_amplitude(const flange_orbit *o, double a_poster)
+/* A_max with the flange, given the poster's A_max (eq 13) above delta and
+ * A_1: the smallest level whose orbit reaches S = 0, by bisection to
+ * adjacent doubles (flange_orbit_max is monotone); +inf if no orbit reaches
+ * it.  At most A_1 (the orbit's point on y = 0 is the flange's too). */
+static double flange_amplitude(const flange_orbit *o, double a_poster, double a_1)
 {
     double lo = o->delta, hi;
     if (o->p > 0.0) {
@@ -94,7 +95,7 @@ static double flange_amplitude(const flange_orbit *o, double a_poster)
         if (!(mid > lo && mid < hi)) break;
         if (flange_orbit_max(o, mid) >= 0.0) hi = mid; else lo = mid;
     }
-    return hi;
+    return fmin(hi, a_1);   /* hi's rounding against eq (13)'s */
 }
 
 void ws_amplitude_limits(const ws_normalized *q, double omega,
@@ -112,7 +113,11 @@ void ws_amplitude_limits(const ws_normalized *q, double omega,
      * the poster's while that lies within the clearance */
     if (*A_max > q->delta && q->alpha_f > 0.0 && isfinite(omega)) {
         const flange_orbit o = make_flange_orbit(q, omega);
-        *A_max = flange_amplitude(&o, *A_max);
+        const double b = o.ay + o.af2;
+        /* (where the orbit's slip function overflows a double, the poster's) */
+        const double top = isfinite(a1) ? a1 : q->delta;
+        if (isfinite(o.p) && isfinite(o.K2) && isfinite(o.e2 * b * b * top * top))
+            *A_max = flange_amplitude(&o, *A_max, a1);
     }
 }
 

@@ -54,8 +54,10 @@ static void read_q(reader *r, int raw, ws_normalized *q)
         v[WS_Q_AX] = fold(v[WS_Q_AX], 0.2, 5.0);
         v[WS_Q_AY] = fold(v[WS_Q_AY], 0.2, 5.0);
         v[WS_Q_KAPPA] = fold(v[WS_Q_KAPPA], 0.1, 5.0);
-        v[WS_Q_DELTA] = INFINITY;   /* no flange (yet) */
-        v[WS_Q_AF] = 0.0;
+        /* a flange in half the inputs: a clearance near the amplitudes */
+        const int flange = isfinite(v[WS_Q_DELTA]) && v[WS_Q_DELTA] > 0.0;
+        v[WS_Q_DELTA] = flange ? fold(v[WS_Q_DELTA], 0.02, 2.0) : INFINITY;
+        v[WS_Q_AF] = flange ? fold(v[WS_Q_AF], 0.0, 10.0) : 0.0;
     }
     ws_normalized_load(q, v);
 }
@@ -84,7 +86,11 @@ static void fuzz_closed_forms(reader *r, int raw)
     const double x = next_double(r), y = next_double(r), phi = next_double(r);
     double a1, a2, am, w1, w2;
     ws_amplitude_limits(&q, next_double(r), &a1, &a2, &am);
-    CHECK(isnan(am) || (am <= a1 && am <= a2));
+    /* the poster's min(A_1, A_2), or with the flange an orbit beyond the
+     * clearance and within A_1 */
+    const double poster = (isnan(a1) || isnan(a2)) ? NAN : (a1 < a2 ? a1 : a2);
+    CHECK(isnan(am) || am == poster ||
+          (poster > q.delta && q.alpha_f > 0.0 && am > q.delta && am <= a1));
     ws_crossover_frequencies(&q, &w1, &w2);
     CHECK(isnan(w1) || w1 > 0.0);
     (void)ws_slip_function(&q, x, y);
@@ -177,7 +183,7 @@ static void fuzz_simulate(reader *r, int raw)
         CHECK(tr.n > 0 && tr.t[tr.n - 1] == (with_eval ? te[7] : t_end));
         for (size_t i = 1; i < tr.n; i++) CHECK(tr.t[i] >= tr.t[i - 1]);
         for (size_t i = 0; i < tr.ne; i++)
-            CHECK(tr.ekind[i] >= WS_EVENT_STICK && tr.ekind[i] <= WS_EVENT_CROSS);
+            CHECK(tr.ekind[i] >= WS_EVENT_STICK && tr.ekind[i] <= WS_NEVENTKINDS);
     }
     ws_trajectory_free(&tr);
 }
@@ -195,8 +201,10 @@ static void read_p(reader *r, int raw, ws_wheelset *p)
     }
     if (!raw) {
         v[WS_P_V] = fold(v[WS_P_V], 1.0, 100.0);
-        v[WS_P_DELTA] = INFINITY;   /* no flange (yet) */
-        v[WS_P_KF] = 0.0;
+        /* a flange in half the inputs: a clearance of 2 to 50 mm */
+        const int flange = v[WS_P_DELTA] > typical[WS_P_DELTA];
+        v[WS_P_DELTA] = flange ? fold(v[WS_P_DELTA], 0.002, 0.05) : INFINITY;
+        v[WS_P_KF] = flange ? 1e7 * pow(10.0, fold(v[WS_P_KF], -1.0, 1.0)) : 0.0;
     }
     ws_wheelset_load(p, v);
 }
