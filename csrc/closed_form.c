@@ -88,7 +88,7 @@ static double flange_amplitude(const flange_orbit *o, double a_poster, double a_
     } else {
         hi = fmax(2.0 * o->delta, a_poster);
         while (isfinite(hi) && flange_orbit_max(o, hi) < 0.0) hi *= 2.0;
-        if (!isfinite(hi)) return INFINITY;
+        if (!isfinite(hi)) return a_1;   /* no orbit reaches S = 0: A_1 (+inf here) */
     }
     for (int it = 0; it < 2200; it++) {
         const double mid = lo + 0.5 * (hi - lo);

@@ -328,6 +328,19 @@ static void test_fuzz_regressions(void)
     double t, xe, ye;
     ws_rolling_exit(&bad, 0.01, 0.05, &t, &xe, &ye);
     CHECK(isnan(t), "rolling exit with omega < 0");
+    /* A_max with the flange: within A_1 where p underflows or overflows */
+    double a1, a2, am;
+    const ws_normalized under = {16.7, 4.6670715470522605e-62, -9.255963143553007e+61,
+                                 -1.1818212641762097e-125, 4.0474e-319, -1.0295843649173816e-86,
+                                 2.84933e-319, 3.785766995733679e-270};
+    ws_amplitude_limits(&under, 0.0, &a1, &a2, &am);
+    CHECK(am <= a1, "A_max with the flange within A_1 (p underflows)");
+    const ws_normalized over = {3.792046496854154e+146, 3.7920468181508463e+146,
+                                7.871257178118084e-62, 5.993757216664634e+145, 6.661792544e-315,
+                                8.431329184499854e+136, 1.95989195564e-312,
+                                4.200642505707963e-74};
+    ws_amplitude_limits(&over, 3.13151306251402e-294, &a1, &a2, &am);
+    CHECK(am == a1, "A_max with the flange: the poster's where p overflows");
     /* huge kappa forces rescaling, under which tiny P and Q become 0 */
     const ws_normalized huge = {1.0, 3.0, 4.0, 2.0, 1.5, 3e231, INFINITY, 0.0};
     ws_directions d;
