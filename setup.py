@@ -4,7 +4,7 @@ from setuptools import Extension, setup
 
 CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c",
                 "directions_simd.c", "rk.c", "radau.c", "coulomb.c",
-                "cycles.c", "batch.c", "creep.c"]
+                "cycles.c", "batch.c", "creep.c", "hopf.c"]
 BINDING_SOURCES = ["py/module.c", "py/module_ufuncs.c", "py/module_solvers.c"]
 
 setup(

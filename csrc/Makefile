@@ -7,7 +7,7 @@ SHELL := /bin/bash
 #   make tsan       the driver under ThreadSanitizer (simulate_many's threads)
 CC ?= cc
 CFLAGS ?= -std=c11 -O3 -g -Wall -Wextra -Wconversion -Werror -ffp-contract=off -fno-math-errno
-CORE = params.c closed_form.c fields.c directions.c directions_simd.c rk.c radau.c coulomb.c cycles.c batch.c creep.c
+CORE = params.c closed_form.c fields.c directions.c directions_simd.c rk.c radau.c coulomb.c cycles.c batch.c creep.c hopf.c
 
 tests/test_core: tests/test_core.c $(CORE) wheelset.h ws_internal.h directions.h dop853_tab.h
 	$(CC) $(CFLAGS) -pthread -I. -o $@ tests/test_core.c $(CORE) -lm

@@ -401,6 +401,26 @@ int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4]
                   double rtol, double atol, size_t max_steps, const ws_interrupt *intr,
                   double sT[4], double *phi, double *dsdv, size_t *steps);
 
+/* ---- the Hopf point (hopf.c) ------------------------------------------- */
+
+/* The Hopf point of the centred equilibrium s = 0 of eqs (1)-(4): the speed
+ * v [m/s] at which A(v) = J(0; v) has the eigenvalues +-i omega [rad/s],
+ * the eigenvectors (q with <q, q> = 1; p with A^T p = -i omega p and
+ * <p, q> = 1) and the first Lyapunov coefficient l1 of the model there
+ * (Kuznetsov's eq. 3.20 with q so normalised; > 0 subcritical; 0 for the
+ * linear model). */
+typedef struct {
+    double v, omega, l1;
+    double q_re[4], q_im[4], p_re[4], p_im[4];
+    int iterations;   /* Newton's, on the Hopf system */
+} ws_hopf;
+
+/* Newton's method on the Hopf system (A(v) - i omega) q = 0, q[k] = 1 (k
+ * the guess's largest component) from the guess (v0, omega0, q0), then p
+ * and l1.  WS_EDOMAIN if Newton fails, WS_EARG for a bad guess. */
+int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double omega0,
+                  const double q0r[4], const double q0i[4], ws_hopf *out);
+
 /* ---- many trajectories (batch.c) -------------------------------------- */
 
 /*

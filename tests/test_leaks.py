@@ -27,6 +27,9 @@ EX = ws.examples.SLIP_ROLL_EXAMPLE
 _B = ws.simulate(EX, [0, 0, 0, 1.5 * float(ws.amplitude_limits(EX)[2])], 20.0).events[0]
 B = (float(_B["x"]), float(_B["y"]))
 
+PF = np.array(ws.Wheelset.with_flange().values())
+QF = np.array(ws.Wheelset.with_flange().normalized().values())
+HQ = np.array([-0.03j, 0.015, 0.87, -0.02 + 0.49j])   # near the default's Hopf eigenvector
 SIM = (1e-8, 1e-10, 1000, 100000, 1e-6, True)     # rtol, atol, max_events, max_steps, layer, band
 LINEAR, TANH = _core.CREEP_LINEAR, _core.CREEP_TANH
 
@@ -67,6 +70,15 @@ CALLS = [
     ("creep_flow bad variational", lambda: _core.creep_flow(P, S0, 0.05, TANH, 1e-8, 1e-12,
                                                             10, 3), ValueError),
     ("creep_flow bad s0", lambda: _core.creep_flow(P, S0[:3], 0.05, TANH, 1e-8, 1e-12, 10, 0),
+     ValueError),
+    ("simulate_creep flange", lambda: _core.simulate_creep(PF, [0.02, 0, 0, 0], 0.1, TE * 0.2,
+                                                           TANH, 1e-8, 1e-12, 10**5), None),
+    ("simulate flange", lambda: _core.simulate(QF, [0.3, 0.1, 0.0, 0.02], 0.5, None, *SIM,
+                                               10**6), None),
+    ("hopf_point", lambda: _core.hopf_point(P, TANH, 55.0, 30.0, HQ.real, HQ.imag), None),
+    ("hopf_point bad q0", lambda: _core.hopf_point(P, TANH, 55.0, 30.0, [0, 0, 0], HQ.imag),
+     ValueError),
+    ("hopf_point bad guess", lambda: _core.hopf_point(P, TANH, -1.0, 30.0, HQ.real, HQ.imag),
      ValueError),
     ("slip_variational", lambda: _core.slip_variational(Q, Z0, 0.2, 0.0, 1e-8, 1e-10, 10**5),
      None),

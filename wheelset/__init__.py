@@ -13,7 +13,8 @@ from .fields import (creep_forces, creep_rhs, rolling_rhs, slipping_rhs, to_norm
                      to_physical_state)
 from .simulate import (Batch, CreepTrajectory, EventKind, Mode, SimulationError, Trajectory,
                        coulomb_limit, simulate, simulate_creep, simulate_many)
-from .stability import creep_jacobian, linear_critical_speed, linear_eigenvalues
+from .stability import (HopfPoint, creep_jacobian, hopf_point, linear_critical_speed,
+                        linear_eigenvalues)
 from .orbits import (OrbitBranch, OrbitError, PeriodicOrbit, continue_orbits, hunting_branch,
                      periodic_orbit)
 from .coulomb_orbits import CoulombFamily, coulomb_orbit_family, stick_level_map
@@ -31,7 +32,7 @@ __all__ = [
     "to_physical_state",
     "Mode", "EventKind", "Trajectory", "SimulationError", "simulate",
     "Batch", "simulate_many", "CreepTrajectory", "simulate_creep", "coulomb_limit",
-    "creep_jacobian", "linear_eigenvalues", "linear_critical_speed",
+    "creep_jacobian", "linear_eigenvalues", "linear_critical_speed", "HopfPoint", "hopf_point",
     "PeriodicOrbit", "OrbitBranch", "OrbitError", "periodic_orbit", "continue_orbits",
     "hunting_branch",
     "CoulombFamily", "coulomb_orbit_family", "stick_level_map",

@@ -84,6 +84,9 @@ def simulate_creep(p: Sequence[float], s0: Sequence[float], t_end: float,
                    t_eval: Optional[np.ndarray], model: int, rtol: float, atol: float,
                    max_steps: int) -> dict[str, Any]: ...
     # t, s, event_t, event_kind, event_s, steps, status, fail_t
+def hopf_point(p: Sequence[float], model: int, v0: float, omega0: float,
+               q0_re: Sequence[float], q0_im: Sequence[float]) -> dict[str, Any]: ...
+    # v, omega, l1, q (4,) complex, p (4,) complex, iterations, status
 def creep_flow(p: Sequence[float], s0: Sequence[float], T: float, model: int, rtol: float,
                atol: float, max_steps: int, variational: int) -> dict[str, Any]: ...
     # sT, phi (or None), dsdv (or None), steps, status

@@ -7,13 +7,16 @@ crosses 0.  ``A(v)`` is the analytic Jacobian computed by the C core.
 """
 from __future__ import annotations
 
+import dataclasses
+import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from . import _core
-from ._args import (call_ufunc, creep_model, positive_array, positive_float, wheelset,
-                    wheelset_vector)
+from ._args import (CREEP_MODELS, call_ufunc, creep_model, positive_array, positive_float,
+                    wheelset, wheelset_vector)
 from .params import Wheelset
 
 _CREEP_JACOBIAN = {"linear": _core.creep_jacobian_linear, "tanh": _core.creep_jacobian_tanh}
@@ -79,5 +82,74 @@ def linear_critical_speed(p: Any, *, v_max: float = 1e4, rtol: float = 1e-12) ->
     return 0.5 * (lo + hi)
 
 
-__all__ = ["creep_jacobian", "linear_eigenvalues", "linear_critical_speed"]
+@dataclass(frozen=True)
+class HopfPoint:
+    """The Hopf point of the centred equilibrium: where hunting sets in.
+
+    Attributes
+    ----------
+    v : float
+        The linear critical speed [m/s], from Newton's method on the Hopf
+        system ``(A(v) - i omega) q = 0``.
+    frequency : float
+        ``omega`` [rad/s], the imaginary part of the critical eigenvalues.
+    l1 : float
+        The first Lyapunov coefficient of ``model`` there (Kuznetsov's
+        eq. 3.20, with ``<q, q> = 1`` in SI state units): ``> 0``
+        subcritical (unstable small cycles below ``v``, hunting can start
+        below the linear critical speed), ``< 0`` supercritical; 0 for the
+        linear model, which has no cubic term.
+    q, p : ndarray (4,) complex
+        The right and left eigenvectors (``A q = i omega q``, ``A^T p =
+        -i omega p``, ``<q, q> = <p, q> = 1``).
+    model : str
+    params : Wheelset
+    """
+
+    v: float
+    frequency: float
+    l1: float
+    q: np.ndarray
+    p: np.ndarray
+    model: str
+    params: Wheelset
+
+    @property
+    def subcritical(self) -> bool:
+        """``l1 > 0``: the Hopf bifurcation is subcritical."""
+        return self.l1 > 0.0
+
+
+def hopf_point(p: Any, *, model: str = "tanh", v_max: float = 1e4) -> HopfPoint:
+    """The Hopf point of ``p``'s centred equilibrium and its first Lyapunov coefficient.
+
+    The linear critical speed (:func:`linear_critical_speed`, the same for
+    the tanh and the linear model: both are linear at zero creep) is the
+    start of Newton's method on the Hopf system in C; the eigenvectors and
+    the cubic part of the creep law (3) give ``l1`` (MODEL.md section 7;
+    the flange, acting only beyond ``|y| = delta``, does not enter).
+    Raises ``ValueError`` if the equilibrium is stable up to ``v_max`` [m/s].
+    """
+    wheelset(p)
+    model = creep_model(model)
+    v0 = linear_critical_speed(p, v_max=v_max)
+    if not math.isfinite(v0):
+        raise ValueError(f"p: the centred equilibrium is stable up to v_max = {v_max} m/s; "
+                         "there is no Hopf point")
+    jac = creep_jacobian(dataclasses.replace(p, v=v0), np.zeros(4), "linear")
+    lam, vec = np.linalg.eig(jac)
+    k = int(np.argmax(np.where(lam.imag > 0, lam.real, -np.inf)))
+    if not lam[k].imag > 0:
+        raise ValueError("p: the critical eigenvalues are not a complex pair (no Hopf point)")
+    r = _core.hopf_point(p.values(), CREEP_MODELS[model], v0, float(lam[k].imag),
+                         vec[:, k].real.copy(), vec[:, k].imag.copy())
+    if r["status"] != _core.OK:
+        raise ValueError(f"p: Newton's method on the Hopf system failed from v = {v0} m/s: "
+                         f"{_core.status_message(r['status'])}")
+    return HopfPoint(v=r["v"], frequency=r["omega"], l1=r["l1"], q=r["q"], p=r["p"],
+                     model=model, params=dataclasses.replace(p, v=r["v"]))
+
+
+__all__ = ["creep_jacobian", "linear_eigenvalues", "linear_critical_speed", "HopfPoint",
+           "hopf_point"]
 

@@ -456,6 +456,58 @@ static PyObject *py_creep_flow(PyObject *self, PyObject *args)
     return out;
 }
 
+/* A new (4,) complex128 array from real and imaginary parts. */
+static PyObject *copy_complex4(const double re[4], const double im[4])
+{
+    npy_intp dims[1] = {4};
+    PyObject *arr = PyArray_SimpleNew(1, dims, NPY_CDOUBLE);
+    if (arr == NULL) return NULL;
+    double *d = (double *)PyArray_DATA((PyArrayObject *)arr);
+    for (int i = 0; i < 4; i++) {
+        d[2 * i] = re[i];
+        d[2 * i + 1] = im[i];
+    }
+    return arr;
+}
+
+/*
+ * hopf_point(p, model, v0, omega0, q0_re, q0_im)
+ * -> {v, omega, l1, q, p, iterations, status}; see ws_hopf_point.
+ */
+static PyObject *py_hopf_point(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj = NULL, *qrobj = NULL, *qiobj = NULL, *out = NULL;
+    double pv[WS_NPHYS], qr[4], qi[4], v0, w0;
+    int code;
+    ws_creep_model model;
+    if (!PyArg_ParseTuple(args, "OiddOO:hopf_point", &pobj, &code, &v0, &w0, &qrobj, &qiobj))
+        return NULL;
+    if (get_smooth_model(code, &model, "hopf_point") < 0 ||
+        parse_vector(pobj, pv, WS_NPHYS, "hopf_point: p") < 0 ||
+        parse_vector(qrobj, qr, 4, "hopf_point: q0_re") < 0 ||
+        parse_vector(qiobj, qi, 4, "hopf_point: q0_im") < 0)
+        return NULL;
+    ws_wheelset p;
+    ws_wheelset_load(&p, pv);
+    ws_hopf h;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_hopf_point(&p, model, v0, w0, qr, qi, &h);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "hopf_point") < 0) return NULL;
+    if ((out = PyDict_New()) == NULL) return NULL;
+    if (put_item(out, "v", PyFloat_FromDouble(h.v)) < 0 ||
+        put_item(out, "omega", PyFloat_FromDouble(h.omega)) < 0 ||
+        put_item(out, "l1", PyFloat_FromDouble(h.l1)) < 0 ||
+        put_item(out, "q", copy_complex4(h.q_re, h.q_im)) < 0 ||
+        put_item(out, "p", copy_complex4(h.p_re, h.p_im)) < 0 ||
+        put_item(out, "iterations", PyLong_FromLong(h.iterations)) < 0 ||
+        put_item(out, "status", PyLong_FromLong(status)) < 0)
+        Py_CLEAR(out);
+    return out;
+}
+
 /*
  * slip_variational(q, z1, t_max, u_stop, rtol, atol, max_steps)
  * -> {z2, phi (4, 4), elapsed, steps, status}; see ws_slip_variational.
@@ -504,6 +556,9 @@ PyMethodDef ws_py_solver_methods[] = {
     {"slip_roll_cycle", py_slip_roll_cycle, METH_VARARGS,
      "slip_roll_cycle(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr)"
      " -> {events, n_stick, X, period, stick, status, sim_status}; see ws_slip_roll_cycle."},
+    {"hopf_point", py_hopf_point, METH_VARARGS,
+     "hopf_point(p, model, v0, omega0, q0_re, q0_im) -> {v, omega, l1, q, p, iterations, "
+     "status}; see wheelset.hopf_point."},
     {"simulate_creep", py_simulate_creep, METH_VARARGS,
      "simulate_creep(p, s0, t_end, t_eval, model, rtol, atol, max_steps) -> "
      "{t, s, event_t, event_kind, event_s, steps, status, fail_t}; see "

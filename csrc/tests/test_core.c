@@ -547,6 +547,39 @@ static void test_flange(void)
     ws_trajectory_free(&tr);
 }
 
+/* The Hopf point of the default wheelset from a rough guess: Newton's
+ * method lands on the eigenvalue +-i omega; bad guesses are refused. */
+static void test_hopf(void)
+{
+    const ws_wheelset p = default_wheelset();
+    const double qr[4] = {0.0, 0.015, 0.87, -0.02}, qi[4] = {-0.03, 0.0, 0.0, 0.49};
+    ws_hopf h;
+    CHECK(ws_hopf_point(&p, WS_CREEP_TANH, 55.0, 30.0, qr, qi, &h) == WS_OK, "hopf point");
+    CHECK(close_rel(h.v, 56.70204761862554, 1e-9), "hopf speed %.15g", h.v);
+    CHECK(h.l1 > 0.0 && h.omega > 0.0, "subcritical, omega %g", h.omega);
+    ws_wheelset pv = p;
+    pv.v = h.v;
+    double jac[16];
+    const double s0[4] = {0.0, 0.0, 0.0, 0.0};
+    ws_creep_jacobian(&pv, WS_CREEP_LINEAR, s0, jac);
+    double res = 0.0;
+    for (int i = 0; i < 4; i++) {   /* |A q - i omega q| */
+        double ar = 0.0, ai = 0.0;
+        for (int j = 0; j < 4; j++) {
+            ar += jac[4 * i + j] * h.q_re[j];
+            ai += jac[4 * i + j] * h.q_im[j];
+        }
+        res = fmax(res, hypot(ar + h.omega * h.q_im[i], ai - h.omega * h.q_re[i]));
+    }
+    CHECK(res < 1e-9 * h.omega, "hopf eigenvector residual %g", res);
+    CHECK(ws_hopf_point(&p, WS_CREEP_LINEAR, 55.0, 30.0, qr, qi, &h) == WS_OK && h.l1 == 0.0,
+          "linear model: l1 = 0");
+    const double zero[4] = {0.0, 0.0, 0.0, 0.0};
+    CHECK(ws_hopf_point(&p, WS_CREEP_TANH, 55.0, 30.0, zero, zero, &h) == WS_EARG, "q0 = 0");
+    CHECK(ws_hopf_point(&p, WS_CREEP_TANH, -1.0, 30.0, qr, qi, &h) == WS_EARG, "v0 < 0");
+    CHECK(ws_hopf_point(&p, WS_CREEP_COULOMB, 55.0, 30.0, qr, qi, &h) == WS_EARG, "Coulomb");
+}
+
 /* The interrupt poll: fires on its n-th call (a counter, called from the
  * calling thread only). */
 static int fire_after(void *ctx)
@@ -774,6 +807,7 @@ int main(void)
     test_helpers();
     test_slip_roll_cycle();
     test_flange();
+    test_hopf();
     test_interrupt();
     if (failures) {
         printf("%d failed\n", failures);

@@ -1,0 +1,261 @@
+/*
+ * hopf.c -- the Hopf point of the smooth creep models at the centred
+ * equilibrium s = 0 and its first Lyapunov coefficient.
+ *
+ * The Hopf system: at the speed v the Jacobian A(v) = J(0; v) has the
+ * eigenvalue i omega with the eigenvector q,
+ *     (A(v) - i omega I) q = 0,   c^T q = 1   (c real, fixing scale and phase),
+ * ten real equations in (Re q, Im q, omega, v), solved by Newton's method
+ * from a guess (dA/dv by central differences of the analytic Jacobian).
+ *
+ * The first Lyapunov coefficient (Kuznetsov, Elements of Applied Bifurcation
+ * Theory, eq. 3.20), with <q, q> = 1, A^T p = -i omega p, <p, q> = 1
+ * (<a, b> = conj(a)^T b):
+ *     l1 = Re( <p, C(q,q,conj q)> - 2 <p, B(q, A^-1 B(q, conj q))>
+ *              + <p, B(conj q, (2 i omega - A)^-1 B(q, q))> ) / (2 omega).
+ * The creep forces are odd in the creep velocity u, so B = 0 at s = 0 and
+ * only the third derivative enters: with tanh(g r) / r = g - g^3 r^2 / 3 + ...
+ * the cubic part of F_x = -(k_x / v) u_x tanhc(g_x |u|) is
+ * (k_x g_x^2 / (3 v)) |u|^2 u_x, whose symmetric third derivative is
+ *     D^3[a, b, c] = (2 k_x g_x^2 / (3 v)) ((a.b) c_x + (a.c) b_x + (b.c) a_x)
+ * (bilinear dots, no conjugation), likewise F_y.  The linear model has
+ * no cubic part: l1 = 0 there.  The flange acts only beyond |y| = delta > 0,
+ * so it does not enter.
+ *
+ * Complex vectors are kept as real and imaginary parts; the complex linear
+ * systems are solved in their real 2n x 2n form.
+ */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+
+#include "ws_internal.h"
+
+enum { HOPF_N = 10 };
+
+/* Solve the n x n system a x = b (row-major, overwritten) by Gaussian
+ * elimination with partial pivoting; b receives x.  WS_EDOMAIN if singular. */
+static int solve_dense(int n, double *a, double *b)
+{
+    for (int k = 0; k < n; k++) {
+        int piv = k;
+        for (int i = k + 1; i < n; i++)
+            if (fabs(a[i * n + k]) > fabs(a[piv * n + k])) piv = i;
+        if (!(fabs(a[piv * n + k]) > 0.0) || !isfinite(a[piv * n + k])) return WS_EDOMAIN;
+        if (piv != k) {
+            for (int j = 0; j < n; j++) {
+                const double t = a[k * n + j];
+                a[k * n + j] = a[piv * n + j];
+                a[piv * n + j] = t;
+            }
+            const double t = b[k];
+            b[k] = b[piv];
+            b[piv] = t;
+        }
+        for (int i = k + 1; i < n; i++) {
+            const double f = a[i * n + k] / a[k * n + k];
+            for (int j = k; j < n; j++) a[i * n + j] -= f * a[k * n + j];
+            b[i] -= f * b[k];
+        }
+    }
+    for (int k = n - 1; k >= 0; k--) {
+        double s = b[k];
+        for (int j = k + 1; j < n; j++) s -= a[k * n + j] * b[j];
+        b[k] = s / a[k * n + k];
+    }
+    return WS_OK;
+}
+
+/* A(v) = J(0; v) of the model (the same for both: the tanh law is linear at u = 0). */
+static void jacobian_at(const ws_wheelset *p, double v, double jac[16])
+{
+    ws_wheelset pv = *p;
+    pv.v = v;
+    const double s0[4] = {0.0, 0.0, 0.0, 0.0};
+    ws_creep_jacobian(&pv, WS_CREEP_LINEAR, s0, jac);
+}
+
+/* The symmetric third derivative of eqs (1)-(4) at s = 0 (tanh model) on
+ * complex vectors a, b, c (real parts ar.., imaginary ai..): out (re, im). */
+static void third_derivative(const ws_wheelset *p, const double ar[4], const double ai[4],
+                             const double br[4], const double bi[4], const double cr[4],
+                             const double ci[4], double outr[4], double outi[4])
+{
+    const double vhr = p->v * p->h / p->r;
+    /* u = L s: u_x = b dpsi + vhr y, u_y = dy - v psi */
+    const double ux[3][2] = {{p->b * ar[3] + vhr * ar[0], p->b * ai[3] + vhr * ai[0]},
+                             {p->b * br[3] + vhr * br[0], p->b * bi[3] + vhr * bi[0]},
+                             {p->b * cr[3] + vhr * cr[0], p->b * ci[3] + vhr * ci[0]}};
+    const double uy[3][2] = {{ar[2] - p->v * ar[1], ai[2] - p->v * ai[1]},
+                             {br[2] - p->v * br[1], bi[2] - p->v * bi[1]},
+                             {cr[2] - p->v * cr[1], ci[2] - p->v * ci[1]}};
+    /* complex products */
+#define CMUL(x, y, o) do { (o)[0] = (x)[0] * (y)[0] - (x)[1] * (y)[1]; \
+                           (o)[1] = (x)[0] * (y)[1] + (x)[1] * (y)[0]; } while (0)
+    double dot[3][2], t[2];   /* a.b, a.c, b.c */
+    const int pairs[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+    for (int k = 0; k < 3; k++) {
+        const int i = pairs[k][0], j = pairs[k][1];
+        CMUL(ux[i], ux[j], dot[k]);
+        CMUL(uy[i], uy[j], t);
+        dot[k][0] += t[0];
+        dot[k][1] += t[1];
+    }
+    /* (a.b) c_? + (a.c) b_? + (b.c) a_? for ? = x, y */
+    double sx[2] = {0.0, 0.0}, sy[2] = {0.0, 0.0};
+    const int other[3] = {2, 1, 0};
+    for (int k = 0; k < 3; k++) {
+        CMUL(dot[k], ux[other[k]], t);
+        sx[0] += t[0];
+        sx[1] += t[1];
+        CMUL(dot[k], uy[other[k]], t);
+        sy[0] += t[0];
+        sy[1] += t[1];
+    }
+#undef CMUL
+    const double gx = p->k_x / (p->C * p->v), gy = p->k_y / (p->C * p->v);
+    const double cx = 2.0 * p->k_x * gx * gx / (3.0 * p->v);
+    const double cy = 2.0 * p->k_y * gy * gy / (3.0 * p->v);
+    outr[0] = outr[1] = outi[0] = outi[1] = 0.0;
+    outr[2] = 2.0 / p->m * cy * sy[0];
+    outi[2] = 2.0 / p->m * cy * sy[1];
+    outr[3] = 2.0 * p->b / p->J * cx * sx[0];
+    outi[3] = 2.0 * p->b / p->J * cx * sx[1];
+}
+
+int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double omega0,
+                  const double q0r[4], const double q0i[4], ws_hopf *out)
+{
+    memset(out, 0, sizeof *out);
+    out->v = out->omega = out->l1 = NAN;
+    if (ws_wheelset_check(p, NULL) != WS_OK) return WS_EPARAM;
+    if (!(isfinite(v0) && v0 > 0.0) || !(isfinite(omega0) && omega0 > 0.0) ||
+        model == WS_CREEP_COULOMB)
+        return WS_EARG;
+    /* the normalising vector: the guess's largest component */
+    int kc = 0;
+    for (int i = 0; i < 4; i++) {
+        if (!(isfinite(q0r[i]) && isfinite(q0i[i]))) return WS_EARG;
+        if (hypot(q0r[i], q0i[i]) > hypot(q0r[kc], q0i[kc])) kc = i;
+    }
+    const double nk = q0r[kc] * q0r[kc] + q0i[kc] * q0i[kc];
+    if (!(nk > 0.0)) return WS_EARG;
+    /* X = (qr, qi, omega, v), q scaled so that q[kc] = 1 */
+    double X[HOPF_N];
+    for (int i = 0; i < 4; i++) {   /* q / q[kc] */
+        X[i] = (q0r[i] * q0r[kc] + q0i[i] * q0i[kc]) / nk;
+        X[4 + i] = (q0i[i] * q0r[kc] - q0r[i] * q0i[kc]) / nk;
+    }
+    X[8] = omega0;
+    X[9] = v0;
+    int converged = 0;
+    for (int it = 0; it < 50 && !converged; it++) {
+        const double v = X[9], w = X[8];
+        double A[16], Ap[16], Am[16], Av[16];
+        const double dv = 1e-6 * v;
+        jacobian_at(p, v, A);
+        jacobian_at(p, v + dv, Ap);
+        jacobian_at(p, v - dv, Am);
+        for (int i = 0; i < 16; i++) Av[i] = (Ap[i] - Am[i]) / (2.0 * dv);
+        const double *qr = X, *qi = X + 4;
+        double G[HOPF_N], M[HOPF_N * HOPF_N];
+        memset(M, 0, sizeof M);
+        for (int i = 0; i < 4; i++) {
+            double aqr = 0.0, aqi = 0.0, vqr = 0.0, vqi = 0.0;
+            for (int j = 0; j < 4; j++) {
+                aqr += A[4 * i + j] * qr[j];
+                aqi += A[4 * i + j] * qi[j];
+                vqr += Av[4 * i + j] * qr[j];
+                vqi += Av[4 * i + j] * qi[j];
+                M[i * HOPF_N + j] = A[4 * i + j];             /* d R1 / d qr */
+                M[(4 + i) * HOPF_N + 4 + j] = A[4 * i + j];   /* d R2 / d qi */
+            }
+            G[i] = aqr + w * qi[i];           /* R1 = A qr + w qi */
+            G[4 + i] = aqi - w * qr[i];       /* R2 = A qi - w qr */
+            M[i * HOPF_N + 4 + i] = w;
+            M[(4 + i) * HOPF_N + i] = -w;
+            M[i * HOPF_N + 8] = qi[i];
+            M[(4 + i) * HOPF_N + 8] = -qr[i];
+            M[i * HOPF_N + 9] = vqr;
+            M[(4 + i) * HOPF_N + 9] = vqi;
+        }
+        G[8] = qr[kc] - 1.0;
+        G[9] = qi[kc];
+        M[8 * HOPF_N + kc] = 1.0;
+        M[9 * HOPF_N + 4 + kc] = 1.0;
+        for (int i = 0; i < HOPF_N; i++) G[i] = -G[i];
+        if (solve_dense(HOPF_N, M, G) != WS_OK) return WS_EDOMAIN;
+        double step = 0.0;
+        for (int i = 0; i < HOPF_N; i++) {
+            X[i] += G[i];
+            if (!isfinite(X[i])) return WS_EDOMAIN;
+        }
+        step = fmax(fabs(G[9]) / X[9], fabs(G[8]) / X[8]);
+        for (int i = 0; i < 8; i++) step = fmax(step, fabs(G[i]));
+        if (!(X[9] > 0.0) || !(X[8] > 0.0)) return WS_EDOMAIN;
+        converged = step <= 1e-14;
+        out->iterations = it + 1;
+    }
+    if (!converged) return WS_EDOMAIN;
+    const double v = X[9], w = X[8];
+    ws_wheelset pv = *p;
+    pv.v = v;
+    /* q with <q, q> = 1 (and q[kc] real positive) */
+    double qr[4], qi[4], nq = 0.0;
+    for (int i = 0; i < 4; i++) nq += X[i] * X[i] + X[4 + i] * X[4 + i];
+    nq = sqrt(nq);
+    for (int i = 0; i < 4; i++) {
+        qr[i] = X[i] / nq;
+        qi[i] = X[4 + i] / nq;
+    }
+    /* p: A^T p = -i w p, <p, q> = 1, from the bordered system
+     * [[A^T + i w I, q], [conj(q)^T, 0]] (p, s) = (0, 1) in real form; the
+     * border q makes it regular, and s = 0 at the solution */
+    double A[16];
+    jacobian_at(p, v, A);
+    enum { NB = 10 };
+    double M[NB * NB], b[NB];
+    memset(M, 0, sizeof M);
+    memset(b, 0, sizeof b);
+    /* unknowns (pr (4), pi (4), sr, si); rows: re (4), im (4), the border (2) */
+    for (int i = 0; i < 4; i++) {
+        for (int j = 0; j < 4; j++) {
+            M[i * NB + j] = A[4 * j + i];             /* (A^T pr) */
+            M[(4 + i) * NB + 4 + j] = A[4 * j + i];   /* (A^T pi) */
+        }
+        M[i * NB + 4 + i] = -w;   /* re of i w p: -w pi */
+        M[(4 + i) * NB + i] = w;  /* im of i w p: w pr */
+        M[i * NB + 8] = qr[i];    /* + s q */
+        M[i * NB + 9] = -qi[i];
+        M[(4 + i) * NB + 8] = qi[i];
+        M[(4 + i) * NB + 9] = qr[i];
+        /* conj(q)^T p = sum (qr - i qi)(pr + i pi) */
+        M[8 * NB + i] = qr[i];
+        M[8 * NB + 4 + i] = qi[i];
+        M[9 * NB + i] = -qi[i];
+        M[9 * NB + 4 + i] = qr[i];
+    }
+    b[8] = 1.0;
+    if (solve_dense(NB, M, b) != WS_OK) return WS_EDOMAIN;
+    /* <p, q> = conj(p)^T q = 1: the system gave conj(q)^T p = 1, i.e. <q, p> = 1,
+     * whose conjugate is <p, q> = 1 */
+    const double *pr = b, *pim = b + 4;
+    double l1 = 0.0;
+    if (model == WS_CREEP_TANH) {
+        double cr[4], ci[4];
+        third_derivative(&pv, qr, qi, qr, qi, qr, (const double[4]){-qi[0], -qi[1], -qi[2], -qi[3]},
+                         cr, ci);
+        /* Re <p, C> = Re sum conj(p) C = sum (pr cr + pi ci) */
+        double re = 0.0;
+        for (int i = 0; i < 4; i++) re += pr[i] * cr[i] + pim[i] * ci[i];
+        l1 = re / (2.0 * w);
+    }
+    out->v = v;
+    out->omega = w;
+    out->l1 = l1;
+    memcpy(out->q_re, qr, sizeof qr);
+    memcpy(out->q_im, qi, sizeof qi);
+    memcpy(out->p_re, pr, 4 * sizeof(double));
+    memcpy(out->p_im, pim, 4 * sizeof(double));
+    return isfinite(l1) ? WS_OK : WS_EDOMAIN;
+}
