@@ -96,7 +96,10 @@ def test_arrival_at_the_start_of_a_long_layer_step():
           1.3283024966460975, 2.1462182892562525)
     z0 = np.array([0.31684541759793505, -0.33908504581281285, 0.1233794853649625,
                    0.1718293823045028])
-    events, z_end = rs.simulate(qt, z0, 8.0, eps=1e-8)
+    # the reference's arrivals extrapolated from u = 1e-6 of the velocity
+    # scale (its default): 75 s here, against 310 s from 1e-8, whose departures
+    # take 5x the steps; both agree with the package to the tolerances below
+    events, z_end = rs.simulate(qt, z0, 8.0, eps=1e-6)
     t_ref = np.array([e[0] for e in events])
     assert len(events) == 14
     # the 0.1 method (band=False) drifts to 1.1e-9 over the 14 events
