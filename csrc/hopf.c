@@ -148,7 +148,9 @@ int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double 
     }
     X[8] = omega0;
     X[9] = v0;
-    int converged = 0;
+    /* converged at a step below 1e-14, or two steps after one below 1e-9
+     * (quadratic convergence: rounding then sets the last digits) */
+    int converged = 0, small = 0;
     for (int it = 0; it < 50 && !converged; it++) {
         const double v = X[9], w = X[8];
         double A[16], Ap[16], Am[16], Av[16];
@@ -185,15 +187,15 @@ int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double 
         M[9 * HOPF_N + 4 + kc] = 1.0;
         for (int i = 0; i < HOPF_N; i++) G[i] = -G[i];
         if (solve_dense(HOPF_N, M, G) != WS_OK) return WS_EDOMAIN;
-        double step = 0.0;
         for (int i = 0; i < HOPF_N; i++) {
             X[i] += G[i];
             if (!isfinite(X[i])) return WS_EDOMAIN;
         }
-        step = fmax(fabs(G[9]) / X[9], fabs(G[8]) / X[8]);
+        double step = fmax(fabs(G[9]) / X[9], fabs(G[8]) / X[8]);
         for (int i = 0; i < 8; i++) step = fmax(step, fabs(G[i]));
         if (!(X[9] > 0.0) || !(X[8] > 0.0)) return WS_EDOMAIN;
-        converged = step <= 1e-14;
+        if (step <= 1e-9) small++;
+        converged = step <= 1e-14 || small >= 3;
         out->iterations = it + 1;
     }
     if (!converged) return WS_EDOMAIN;
