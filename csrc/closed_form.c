@@ -114,10 +114,13 @@ void ws_amplitude_limits(const ws_normalized *q, double omega,
     if (*A_max > q->delta && q->alpha_f > 0.0 && isfinite(omega)) {
         const flange_orbit o = make_flange_orbit(q, omega);
         const double b = o.ay + o.af2;
-        /* (where the orbit's slip function overflows a double, the poster's) */
+        /* (where the orbit's slip function over- or underflows a double, the poster's) */
         const double top = isfinite(a1) ? a1 : q->delta;
-        if (isfinite(o.p) && isfinite(o.K2) && isfinite(o.e2 * b * b * top * top))
-            *A_max = flange_amplitude(&o, *A_max, a1);
+        if (isfinite(o.p) && isfinite(o.K2) && o.K2 > 0.0 && isfinite(o.e2 * b * b * top * top)) {
+            /* the root lies above delta; rounding at the edge of the range may not agree */
+            const double a = flange_amplitude(&o, *A_max, a1);
+            if (a > q->delta) *A_max = a;
+        }
     }
 }
 

@@ -422,10 +422,7 @@ static void rk_dense_fn(const void *src, double t, double *out)
  * event, and the side the trajectory goes on with; y is set on the surface. */
 static int flange_event(sim *S, double t, double x, double *y, double phi)
 {
-    int kind;
-    const int side = S->side;
-    S->side = ws__flange_next_side(side, *y, &kind);
-    *y = (side ? side : S->side) * S->q->delta;
+    const int kind = ws__flange_cross(&S->side, y, S->q->delta);
     return push_event(S->tr, t, kind, x, *y, phi);
 }
 
@@ -1041,8 +1038,7 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
     double t = 0.0, x = z0[2], y = z0[3];
     const double u0 = ws__norm2(z0[0], z0[1]);
     /* the flange's side; on the surface, the one dy/dt points into */
-    S.side = ws__flange_side(y, q->delta);
-    if (fabs(y) == q->delta && y * (z0[1] + q->lam * q->omega * x) > 0.0) S.side = y > 0.0 ? 1 : -1;
+    S.side = ws__flange_start_side(y, z0[1] + q->lam * q->omega * x, q->delta);
     phase ph;
     layer_ctx lc = {q, 0.0, S.side};
     double yv[WS_RK_NMAX] = {0};
@@ -1281,9 +1277,7 @@ int ws_slip_variational(const ws_normalized *q, const double z1[4], double t_max
      * saltation (the field is continuous) */
     ws__slip_coef cf = ws__make_slip_coef(q);
     const int flange = isfinite(q->delta);
-    cf.side = ws__flange_side(z1[3], q->delta);
-    if (fabs(z1[3]) == q->delta && z1[3] * (z1[1] + q->lam * q->omega * z1[2]) > 0.0)
-        cf.side = z1[3] > 0.0 ? 1 : -1;
+    cf.side = ws__flange_start_side(z1[3], z1[1] + q->lam * q->omega * z1[2], q->delta);
     int pending = 0;
     double t_pend = 0.0, h_after = 0.0;
     double t = 0.0;
@@ -1331,10 +1325,7 @@ int ws_slip_variational(const ws_normalized *q, const double z1[4], double t_max
             memcpy(y, st.y1, sizeof y);
             memcpy(k1, st.k[st.kf], sizeof k1);
             if (pending) {   /* on the surface: the other side's field */
-                int kind;
-                const int side = cf.side;
-                cf.side = ws__flange_next_side(side, y[3], &kind);
-                y[3] = (side ? side : cf.side) * q->delta;
+                (void)ws__flange_cross(&cf.side, &y[3], q->delta);
                 pending = 0;
                 if (slip_var_rhs(t, y, k1, &cf)) {
                     status = WS_EDOMAIN;

@@ -368,8 +368,7 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
     const double delta = sys.p->delta;
     const int flange = isfinite(delta);
     if (flange) {   /* on the surface, the side the velocity points into */
-        sys.side = ws__flange_side(y[0], delta);
-        if (fabs(y[0]) == delta && y[0] * y[2] > 0.0) sys.side = y[0] > 0.0 ? 1 : -1;
+        sys.side = ws__flange_start_side(y[0], y[2], delta);
     }
     double t = 0.0, f[WS_FLOW_N], jac[16];
     sys_rhs(&sys, y, f);
@@ -392,8 +391,7 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
         }
         if (!(hh > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
             if (pending) {   /* the surface at the step's start: switch there */
-                int kind;
-                sys.side = ws__flange_next_side(sys.side, y[0], &kind);
+                const int kind = ws__flange_cross(&sys.side, &y[0], delta);
                 pending = 0;
                 if (hook) {
                     const int r = hook(ctx, NULL, t, y, t, y, kind);
@@ -434,9 +432,7 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
         int event = 0;
         if (pending) {   /* the step that ends on the surface */
             t1 = t_ev;
-            const int side = sys.side;
-            sys.side = ws__flange_next_side(side, ynew[0], &event);
-            ynew[0] = (side ? side : sys.side) * delta;
+            event = ws__flange_cross(&sys.side, &ynew[0], delta);
             pending = 0;
         } else if (flange && flange_crossing(&st, n, sys.side, delta, t, y, ynew, &t_ev)) {
             pending = 1;   /* take the step again, ending on the surface */

@@ -126,8 +126,10 @@ double ws__flange_locate(int side, double delta, double t0, double h, ws__dense_
     return INFINITY;   /* a false alarm of the screen */
 }
 
-int ws__flange_next_side(int side, double y, int *kind)
+int ws__flange_cross(int *side, double *y, double delta)
 {
-    *kind = side ? WS_EVENT_FLANGE_OFF : WS_EVENT_FLANGE_ON;
-    return side ? 0 : (y > 0.0 ? 1 : -1);
+    const int from = *side;
+    *side = from ? 0 : (*y > 0.0 ? 1 : -1);
+    *y = (from ? from : *side) * delta;
+    return from ? WS_EVENT_FLANGE_OFF : WS_EVENT_FLANGE_ON;
 }

@@ -65,9 +65,19 @@ int ws__flange_alarm(int side, double delta, double h, double y0, double d0, dou
 double ws__flange_locate(int side, double delta, double t0, double h, ws__dense_fn ev,
                          const void *src, int iy, double y_end);
 
-/* The side after reaching the surface from `side` at y, and the event:
- * FLANGE_ON leaving the dead band, FLANGE_OFF entering it. */
-int ws__flange_next_side(int side, double y, int *kind);
+/* A step ended on the surface, coming from *side at the lateral position
+ * *y: *side becomes the side beyond, *y is set on the surface exactly, and
+ * the event is returned: FLANGE_ON leaving the dead band, FLANGE_OFF
+ * entering it. */
+int ws__flange_cross(int *side, double *y, double delta);
+
+/* The side a trajectory starts on: that of y, and on the surface itself the
+ * one its lateral velocity dy points into. */
+static inline int ws__flange_start_side(double y, double dy, double delta)
+{
+    if (fabs(y) == delta && y * dy > 0.0) return y > 0.0 ? 1 : -1;
+    return ws__flange_side(y, delta);
+}
 
 /* The slipping field, eq (6): its constants (computed once a phase by the
  * simulator, per call by ws_slipping_rhs) and the field itself. */

@@ -186,9 +186,9 @@ def flange_friction_limit(p: Any, speeds: ArrayLike, *,
     load = _args.positive_float(wheel_load, "wheel_load")
     shape = np.shape(_args.as_float_array(speeds, "speeds"))
     v = _args.positive_array(np.ravel(_args.as_float_array(speeds, "speeds")), "speeds")
+    # the normalised parameters but omega do not depend on v: one ufunc call
     free = dataclasses.replace(p, delta=math.inf, k_f=0.0)
-    a_max = np.array([float(amplitude_limits(dataclasses.replace(free, v=float(s))
-                                             .normalized())[2]) for s in v])
+    a_max = np.asarray(amplitude_limits(free.normalized(), v * free.omega_per_speed())[2])
     mu = p.C / load
     with np.errstate(divide="ignore"):
         return np.where(np.isfinite(a_max), mu * p.delta / a_max, 0.0).reshape(shape)
