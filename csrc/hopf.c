@@ -123,6 +123,66 @@ static void third_derivative(const ws_wheelset *p, const double ar[4], const dou
     outi[3] = 2.0 * p->b / p->J * cx * sx[1];
 }
 
+/* The Hopf system F(X) = 0 at X = (Re q, Im q, omega, v) with q[kc] = 1,
+ * and its Jacobian dF/dX (row-major 10 x 10; dA/dv by central differences). */
+static void hopf_system(const ws_wheelset *p, const double X[HOPF_N], int kc, double G[HOPF_N],
+                        double M[HOPF_N * HOPF_N])
+{
+    const double v = X[9], w = X[8];
+    double A[16], Ap[16], Am[16], Av[16];
+    const double dv = 1e-6 * v;
+    jacobian_at(p, v, A);
+    jacobian_at(p, v + dv, Ap);
+    jacobian_at(p, v - dv, Am);
+    for (int i = 0; i < 16; i++) Av[i] = (Ap[i] - Am[i]) / (2.0 * dv);
+    const double *qr = X, *qi = X + 4;
+    memset(M, 0, HOPF_N * HOPF_N * sizeof *M);
+    for (int i = 0; i < 4; i++) {
+        double aqr = 0.0, aqi = 0.0, vqr = 0.0, vqi = 0.0;
+        for (int j = 0; j < 4; j++) {
+            aqr += A[4 * i + j] * qr[j];
+            aqi += A[4 * i + j] * qi[j];
+            vqr += Av[4 * i + j] * qr[j];
+            vqi += Av[4 * i + j] * qi[j];
+            M[i * HOPF_N + j] = A[4 * i + j];             /* d R1 / d qr */
+            M[(4 + i) * HOPF_N + 4 + j] = A[4 * i + j];   /* d R2 / d qi */
+        }
+        G[i] = aqr + w * qi[i];           /* R1 = A qr + w qi */
+        G[4 + i] = aqi - w * qr[i];       /* R2 = A qi - w qr */
+        M[i * HOPF_N + 4 + i] = w;
+        M[(4 + i) * HOPF_N + i] = -w;
+        M[i * HOPF_N + 8] = qi[i];
+        M[(4 + i) * HOPF_N + 8] = -qr[i];
+        M[i * HOPF_N + 9] = vqr;
+        M[(4 + i) * HOPF_N + 9] = vqi;
+    }
+    G[8] = qr[kc] - 1.0;
+    G[9] = qi[kc];
+    M[8 * HOPF_N + kc] = 1.0;
+    M[9 * HOPF_N + 4 + kc] = 1.0;
+}
+
+/* X = (q / q[kc], omega, v) with kc the largest component of q; kc, or -1
+ * if q is not finite or zero. */
+static int hopf_unknowns(double v, double omega, const double qr[4], const double qi[4],
+                         double X[HOPF_N])
+{
+    int kc = 0;
+    for (int i = 0; i < 4; i++) {
+        if (!(isfinite(qr[i]) && isfinite(qi[i]))) return -1;
+        if (hypot(qr[i], qi[i]) > hypot(qr[kc], qi[kc])) kc = i;
+    }
+    const double nk = qr[kc] * qr[kc] + qi[kc] * qi[kc];
+    if (!(nk > 0.0)) return -1;
+    for (int i = 0; i < 4; i++) {   /* q / q[kc] */
+        X[i] = (qr[i] * qr[kc] + qi[i] * qi[kc]) / nk;
+        X[4 + i] = (qi[i] * qr[kc] - qr[i] * qi[kc]) / nk;
+    }
+    X[8] = omega;
+    X[9] = v;
+    return kc;
+}
+
 int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double omega0,
                   const double q0r[4], const double q0i[4], ws_hopf *out)
 {
@@ -132,59 +192,16 @@ int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double 
     if (!(isfinite(v0) && v0 > 0.0) || !(isfinite(omega0) && omega0 > 0.0) ||
         model == WS_CREEP_COULOMB)
         return WS_EARG;
-    /* the normalising vector: the guess's largest component */
-    int kc = 0;
-    for (int i = 0; i < 4; i++) {
-        if (!(isfinite(q0r[i]) && isfinite(q0i[i]))) return WS_EARG;
-        if (hypot(q0r[i], q0i[i]) > hypot(q0r[kc], q0i[kc])) kc = i;
-    }
-    const double nk = q0r[kc] * q0r[kc] + q0i[kc] * q0i[kc];
-    if (!(nk > 0.0)) return WS_EARG;
-    /* X = (qr, qi, omega, v), q scaled so that q[kc] = 1 */
+    /* X = (qr, qi, omega, v), q scaled so that q[kc] = 1 (the guess's largest component) */
     double X[HOPF_N];
-    for (int i = 0; i < 4; i++) {   /* q / q[kc] */
-        X[i] = (q0r[i] * q0r[kc] + q0i[i] * q0i[kc]) / nk;
-        X[4 + i] = (q0i[i] * q0r[kc] - q0r[i] * q0i[kc]) / nk;
-    }
-    X[8] = omega0;
-    X[9] = v0;
+    const int kc = hopf_unknowns(v0, omega0, q0r, q0i, X);
+    if (kc < 0) return WS_EARG;
     /* converged at a step below 1e-14, or two steps after one below 1e-9
      * (quadratic convergence: rounding then sets the last digits) */
     int converged = 0, small = 0;
     for (int it = 0; it < 50 && !converged; it++) {
-        const double v = X[9], w = X[8];
-        double A[16], Ap[16], Am[16], Av[16];
-        const double dv = 1e-6 * v;
-        jacobian_at(p, v, A);
-        jacobian_at(p, v + dv, Ap);
-        jacobian_at(p, v - dv, Am);
-        for (int i = 0; i < 16; i++) Av[i] = (Ap[i] - Am[i]) / (2.0 * dv);
-        const double *qr = X, *qi = X + 4;
         double G[HOPF_N], M[HOPF_N * HOPF_N];
-        memset(M, 0, sizeof M);
-        for (int i = 0; i < 4; i++) {
-            double aqr = 0.0, aqi = 0.0, vqr = 0.0, vqi = 0.0;
-            for (int j = 0; j < 4; j++) {
-                aqr += A[4 * i + j] * qr[j];
-                aqi += A[4 * i + j] * qi[j];
-                vqr += Av[4 * i + j] * qr[j];
-                vqi += Av[4 * i + j] * qi[j];
-                M[i * HOPF_N + j] = A[4 * i + j];             /* d R1 / d qr */
-                M[(4 + i) * HOPF_N + 4 + j] = A[4 * i + j];   /* d R2 / d qi */
-            }
-            G[i] = aqr + w * qi[i];           /* R1 = A qr + w qi */
-            G[4 + i] = aqi - w * qr[i];       /* R2 = A qi - w qr */
-            M[i * HOPF_N + 4 + i] = w;
-            M[(4 + i) * HOPF_N + i] = -w;
-            M[i * HOPF_N + 8] = qi[i];
-            M[(4 + i) * HOPF_N + 8] = -qr[i];
-            M[i * HOPF_N + 9] = vqr;
-            M[(4 + i) * HOPF_N + 9] = vqi;
-        }
-        G[8] = qr[kc] - 1.0;
-        G[9] = qi[kc];
-        M[8 * HOPF_N + kc] = 1.0;
-        M[9 * HOPF_N + 4 + kc] = 1.0;
+        hopf_system(p, X, kc, G, M);
         for (int i = 0; i < HOPF_N; i++) G[i] = -G[i];
         if (solve_dense(HOPF_N, M, G) != WS_OK) return WS_EDOMAIN;
         for (int i = 0; i < HOPF_N; i++) {
@@ -260,4 +277,152 @@ int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double 
     memcpy(out->p_re, pr, 4 * sizeof(double));
     memcpy(out->p_im, pim, 4 * sizeof(double));
     return isfinite(l1) ? WS_OK : WS_EDOMAIN;
+}
+
+/* ---- the Hopf curve in a second parameter --------------------------------- */
+
+/* From the Hopf point h at the parameters pv (pv[field] = a) to the one at
+ * pv[field] = b: the tangent predictor dX/dpar = -(dF/dX)^-1 dF/dpar of the
+ * Hopf system (dA/dpar by central differences), then Newton's method.  A
+ * corrector that lands more than 5% from the predicted speed or frequency
+ * has jumped to another branch: WS_EDOMAIN. */
+static int hopf_predict_correct(const double pv[WS_NPHYS], ws_creep_model model, int field,
+                                double a, const ws_hopf *h, double b, ws_hopf *out)
+{
+    double pa[WS_NPHYS], pb[WS_NPHYS], X[HOPF_N], G[HOPF_N], M[HOPF_N * HOPF_N];
+    memcpy(pa, pv, sizeof pa);
+    memcpy(pb, pv, sizeof pb);
+    pa[field] = a;
+    pb[field] = b;
+    ws_wheelset p;
+    ws_wheelset_load(&p, pa);
+    const int kc = hopf_unknowns(h->v, h->omega, h->q_re, h->q_im, X);
+    if (kc < 0) return WS_EARG;
+    hopf_system(&p, X, kc, G, M);
+    /* dF/dpar = (dA/dpar Re q, dA/dpar Im q, 0, 0) */
+    const double d = 1e-6 * (fabs(a) > 0.0 ? fabs(a) : 1.0);
+    double Ap[16], Am[16];
+    ws_wheelset pp = p, pm = p;
+    double tmp[WS_NPHYS];
+    memcpy(tmp, pa, sizeof tmp);
+    tmp[field] = a + d;
+    ws_wheelset_load(&pp, tmp);
+    tmp[field] = a - d;
+    ws_wheelset_load(&pm, tmp);
+    jacobian_at(&pp, X[9], Ap);
+    jacobian_at(&pm, X[9], Am);
+    double r[HOPF_N] = {0.0};
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            const double dA = (Ap[4 * i + j] - Am[4 * i + j]) / (2.0 * d);
+            r[i] -= dA * X[j];
+            r[4 + i] -= dA * X[4 + j];
+        }
+    if (solve_dense(HOPF_N, M, r) != WS_OK) return WS_EDOMAIN;
+    double Y[HOPF_N];
+    for (int i = 0; i < HOPF_N; i++) Y[i] = X[i] + (b - a) * r[i];
+    ws_wheelset_load(&p, pb);
+    if (!(Y[9] > 0.0) || !(Y[8] > 0.0)) return WS_EDOMAIN;
+    const int st = ws_hopf_point(&p, model, Y[9], Y[8], Y, Y + 4, out);
+    if (st != WS_OK) return st;
+    if (!(fabs(out->v - Y[9]) <= 0.05 * Y[9] && fabs(out->omega - Y[8]) <= 0.05 * Y[8]))
+        return WS_EDOMAIN;
+    return WS_OK;
+}
+
+/* From (a, h) to target, in 1, 2, 4, ... 64 pieces until every piece's
+ * corrector converges; *out at target. */
+static int hopf_step(const double pv[WS_NPHYS], ws_creep_model model, int field, double a,
+                     const ws_hopf *h, double target, ws_hopf *out)
+{
+    int st = WS_EDOMAIN;
+    for (int pieces = 1; pieces <= 64; pieces *= 2) {
+        ws_hopf cur = *h;
+        double at = a;
+        st = WS_OK;
+        for (int j = 1; j <= pieces && st == WS_OK; j++) {
+            const double to = j == pieces ? target : a + (target - a) * j / pieces;
+            ws_hopf next;
+            st = hopf_predict_correct(pv, model, field, at, &cur, to, &next);
+            cur = next;
+            at = to;
+        }
+        if (st == WS_OK) {
+            *out = cur;
+            return WS_OK;
+        }
+        if (st == WS_EPARAM || st == WS_EARG) return st;
+    }
+    return st;
+}
+
+static int hopf_field_ok(int field)
+{
+    return field >= 0 && field < WS_NPHYS && field != WS_P_V;
+}
+
+int ws_hopf_curve(const double p0[WS_NPHYS], ws_creep_model model, int field,
+                  const double *values, size_t n, const ws_hopf *start,
+                  const ws_interrupt *intr, ws_hopf *out, int *status)
+{
+    if (!hopf_field_ok(field) || model == WS_CREEP_COULOMB) return WS_EARG;
+    for (size_t i = 0; i < n; i++) {
+        memset(&out[i], 0, sizeof out[i]);
+        out[i].v = out[i].omega = out[i].l1 = NAN;
+        status[i] = WS_EDOMAIN;
+    }
+    ws_hopf cur = *start;
+    double at = p0[field];
+    for (size_t i = 0; i < n; i++) {
+        if (intr != NULL && intr->poll != NULL && intr->poll(intr->ctx)) return WS_EINTR;
+        if (!isfinite(values[i])) {
+            status[i] = WS_EARG;
+            break;
+        }
+        ws_hopf next;
+        status[i] = hopf_step(p0, model, field, at, &cur, values[i], &next);
+        if (status[i] != WS_OK) break;
+        out[i] = cur = next;
+        at = values[i];
+    }
+    return WS_OK;
+}
+
+int ws_hopf_bautin(const double p0[WS_NPHYS], ws_creep_model model, int field, double a,
+                   double b, const ws_hopf *ha, const ws_hopf *hb, double *par, ws_hopf *out)
+{
+    *par = NAN;
+    memset(out, 0, sizeof *out);
+    out->v = out->omega = out->l1 = NAN;
+    if (!hopf_field_ok(field) || model == WS_CREEP_COULOMB || !isfinite(a) || !isfinite(b))
+        return WS_EARG;
+    double fa = ha->l1, fb = hb->l1;
+    if (!(fa * fb <= 0.0)) return WS_EARG;
+    ws_hopf ea = *ha, eb = *hb;
+    for (int it = 0; it < 200; it++) {
+        if (fa == 0.0 || fb == 0.0 || fabs(b - a) <= 4.0 * DBL_EPSILON * fmax(fabs(a), fabs(b)))
+            break;
+        double c = (a * fb - b * fa) / (fb - fa);
+        if (!(c > fmin(a, b) && c < fmax(a, b))) c = 0.5 * (a + b);
+        ws_hopf hc;
+        /* predict from the nearer end */
+        const int near_a = fabs(c - a) <= fabs(c - b);
+        const int st = hopf_step(p0, model, field, near_a ? a : b, near_a ? &ea : &eb, c, &hc);
+        if (st != WS_OK) return st;
+        const double fc = hc.l1;
+        if (fc * fb < 0.0) {   /* the root lies between b and c: a takes b's place */
+            a = b;
+            fa = fb;
+            ea = eb;
+        } else {
+            fa *= 0.5;   /* Illinois: the end kept has its value halved */
+        }
+        b = c;
+        fb = fc;
+        eb = hc;
+    }
+    const int pick_b = fabs(fb) <= fabs(fa);
+    *par = pick_b ? b : a;
+    *out = pick_b ? eb : ea;
+    return WS_OK;
 }

@@ -421,6 +421,23 @@ typedef struct {
 int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double omega0,
                   const double q0r[4], const double q0i[4], ws_hopf *out);
 
+/* The Hopf curve in (v, p[field]): from start, a Hopf point at the
+ * parameters p0 (any WS_P_* but WS_P_V), continued through values[0..n) in
+ * their order by a tangent predictor and Newton's method on the Hopf system
+ * (the step halved, up to 64 pieces, where Newton fails).  out[i] and
+ * status[i] for each value; after the first failure the rest are left NaN
+ * with WS_EDOMAIN.  Returns WS_OK, WS_EARG (bad field or model) or WS_EINTR. */
+int ws_hopf_curve(const double p0[WS_NPHYS], ws_creep_model model, int field,
+                  const double *values, size_t n, const ws_hopf *start,
+                  const ws_interrupt *intr, ws_hopf *out, int *status);
+
+/* The generalised Hopf (Bautin) point between p[field] = a and b, where the
+ * Hopf points ha and hb have first Lyapunov coefficients of opposite signs:
+ * l1 = 0 by the Illinois method along the curve, to adjacent doubles in
+ * p[field].  *par and *out there; WS_EARG if l1 does not change sign. */
+int ws_hopf_bautin(const double p0[WS_NPHYS], ws_creep_model model, int field, double a,
+                   double b, const ws_hopf *ha, const ws_hopf *hb, double *par, ws_hopf *out);
+
 /* ---- many trajectories (batch.c) -------------------------------------- */
 
 /*

@@ -132,6 +132,14 @@ def hopf_point(p: Any, *, model: str = "tanh", v_max: float = 1e4) -> HopfPoint:
     """
     wheelset(p)
     model = creep_model(model)
+    r = hopf_solve(p, model, v_max)
+    return HopfPoint(v=r["v"], frequency=r["omega"], l1=r["l1"], q=r["q"], p=r["p"],
+                     model=model, params=dataclasses.replace(p, v=r["v"]))
+
+
+def hopf_solve(p: Wheelset, model: str, v_max: float) -> dict:
+    """The C core's Hopf point of checked ``p`` and ``model`` (a dict), from
+    the linear critical speed and LAPACK's eigenvector there."""
     v0 = linear_critical_speed(p, v_max=v_max)
     if not math.isfinite(v0):
         raise ValueError(f"p: the centred equilibrium is stable up to v_max = {v_max} m/s; "
@@ -146,8 +154,7 @@ def hopf_point(p: Any, *, model: str = "tanh", v_max: float = 1e4) -> HopfPoint:
     if r["status"] != _core.OK:
         raise ValueError(f"p: Newton's method on the Hopf system failed from v = {v0} m/s: "
                          f"{_core.status_message(r['status'])}")
-    return HopfPoint(v=r["v"], frequency=r["omega"], l1=r["l1"], q=r["q"], p=r["p"],
-                     model=model, params=dataclasses.replace(p, v=r["v"]))
+    return r
 
 
 __all__ = ["creep_jacobian", "linear_eigenvalues", "linear_critical_speed", "HopfPoint",

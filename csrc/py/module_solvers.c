@@ -508,6 +508,173 @@ static PyObject *py_hopf_point(PyObject *self, PyObject *args)
     return out;
 }
 
+/* A dict {v, omega, l1, q, p} of one Hopf point (NULL on error). */
+static PyObject *hopf_dict(const ws_hopf *h)
+{
+    PyObject *out = PyDict_New();
+    if (out == NULL) return NULL;
+    if (put_item(out, "v", PyFloat_FromDouble(h->v)) < 0 ||
+        put_item(out, "omega", PyFloat_FromDouble(h->omega)) < 0 ||
+        put_item(out, "l1", PyFloat_FromDouble(h->l1)) < 0 ||
+        put_item(out, "q", copy_complex4(h->q_re, h->q_im)) < 0 ||
+        put_item(out, "p", copy_complex4(h->p_re, h->p_im)) < 0)
+        Py_CLEAR(out);
+    return out;
+}
+
+/* The parameter vector, the model and a converged start from a guess
+ * (v0, omega0, q0): shared by hopf_curve and hopf_bautin. */
+static int hopf_start(PyObject *pobj, int code, double v0, double w0, PyObject *qrobj,
+                      PyObject *qiobj, const char *fname, double pv[WS_NPHYS],
+                      ws_creep_model *model, ws_hopf *h)
+{
+    double qr[4], qi[4];
+    if (get_smooth_model(code, model, fname) < 0 ||
+        parse_vector(pobj, pv, WS_NPHYS, fname) < 0 ||
+        parse_vector(qrobj, qr, 4, fname) < 0 || parse_vector(qiobj, qi, 4, fname) < 0)
+        return -1;
+    ws_wheelset p;
+    ws_wheelset_load(&p, pv);
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_hopf_point(&p, *model, v0, w0, qr, qi, h);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, fname) < 0) return -1;
+    if (status != WS_OK) {
+        PyErr_Format(PyExc_ValueError, "%s: the start does not converge to a Hopf point (%s)",
+                     fname, ws_status_message(status));
+        return -1;
+    }
+    return 0;
+}
+
+/*
+ * hopf_curve(p, model, field, values, v0, omega0, q0_re, q0_im)
+ * -> {v, omega, l1 (n,), q (n, 4) complex, status (n,) int8}; see ws_hopf_curve.
+ * The start (v0, omega0, q0) is first converged at p.
+ */
+static PyObject *py_hopf_curve(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj, *vobj, *qrobj, *qiobj, *out = NULL;
+    double pv[WS_NPHYS], v0, w0;
+    int code, field;
+    ws_creep_model model;
+    ws_hopf start;
+    if (!PyArg_ParseTuple(args, "OiiOddOO:hopf_curve", &pobj, &code, &field, &vobj, &v0, &w0,
+                          &qrobj, &qiobj))
+        return NULL;
+    if (field < 0 || field >= WS_NPHYS || field == WS_P_V) {
+        PyErr_Format(PyExc_ValueError, "hopf_curve: field must index a parameter other "
+                     "than the speed, got %d", field);
+        return NULL;
+    }
+    if (hopf_start(pobj, code, v0, w0, qrobj, qiobj, "hopf_curve", pv, &model, &start) < 0)
+        return NULL;
+    PyArrayObject *arr = (PyArrayObject *)PyArray_FROM_OTF(vobj, NPY_DOUBLE,
+                                                           NPY_ARRAY_IN_ARRAY);
+    if (arr == NULL) return NULL;
+    if (PyArray_NDIM(arr) != 1) {
+        Py_DECREF(arr);
+        PyErr_SetString(PyExc_ValueError, "hopf_curve: values must be 1-D");
+        return NULL;
+    }
+    const size_t n = (size_t)PyArray_DIM(arr, 0);
+    const double *values = (const double *)PyArray_DATA(arr);
+    ws_hopf *h = PyMem_RawCalloc(n > 0 ? n : 1, sizeof *h);
+    int *st = PyMem_RawCalloc(n > 0 ? n : 1, sizeof *st);
+    double *buf = PyMem_RawCalloc(n > 0 ? 3 * n : 1, sizeof *buf);
+    signed char *st8 = PyMem_RawCalloc(n > 0 ? n : 1, 1);
+    if (h == NULL || st == NULL || buf == NULL || st8 == NULL) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_hopf_curve(pv, model, field, values, n, &start, &ws_py_interrupt, h, st);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "hopf_curve") < 0) goto done;
+    npy_intp dims[2] = {(npy_intp)n, 4};
+    PyObject *q = PyArray_SimpleNew(2, dims, NPY_CDOUBLE);
+    if (q == NULL) goto done;
+    double *qd = (double *)PyArray_DATA((PyArrayObject *)q);
+    for (size_t i = 0; i < n; i++) {
+        buf[i] = h[i].v;
+        buf[n + i] = h[i].omega;
+        buf[2 * n + i] = h[i].l1;
+        st8[i] = (signed char)st[i];
+        for (int k = 0; k < 4; k++) {
+            qd[8 * i + 2 * (size_t)k] = h[i].q_re[k];
+            qd[8 * i + 2 * (size_t)k + 1] = h[i].q_im[k];
+        }
+    }
+    if ((out = PyDict_New()) == NULL) {
+        Py_DECREF(q);
+        goto done;
+    }
+    if (put_item(out, "v", copy_doubles(buf, n, 0)) < 0 ||
+        put_item(out, "omega", copy_doubles(buf + n, n, 0)) < 0 ||
+        put_item(out, "l1", copy_doubles(buf + 2 * n, n, 0)) < 0 ||
+        put_item(out, "q", q) < 0 ||
+        put_item(out, "status", copy_int8(st8, n)) < 0)
+        Py_CLEAR(out);
+done:
+    Py_DECREF(arr);
+    PyMem_RawFree(h);
+    PyMem_RawFree(st);
+    PyMem_RawFree(buf);
+    PyMem_RawFree(st8);
+    return out;
+}
+
+/*
+ * hopf_bautin(p, model, field, a, b, (v_a, omega_a, q_re_a, q_im_a), (v_b, ...))
+ * -> {par, v, omega, l1, q, p}; the two ends are first converged at
+ * p[field] = a and b.  See ws_hopf_bautin.
+ */
+static PyObject *py_hopf_bautin(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj, *qra, *qia, *qrb, *qib;
+    double pv[WS_NPHYS], a, b, va, wa, vb, wb, par;
+    int code, field;
+    ws_creep_model model;
+    ws_hopf ha, hb, hc;
+    if (!PyArg_ParseTuple(args, "Oiidd(ddOO)(ddOO):hopf_bautin", &pobj, &code, &field, &a, &b,
+                          &va, &wa, &qra, &qia, &vb, &wb, &qrb, &qib))
+        return NULL;
+    if (field < 0 || field >= WS_NPHYS || field == WS_P_V) {
+        PyErr_Format(PyExc_ValueError, "hopf_bautin: field must index a parameter other "
+                     "than the speed, got %d", field);
+        return NULL;
+    }
+    if (parse_vector(pobj, pv, WS_NPHYS, "hopf_bautin: p") < 0) return NULL;
+    pv[field] = a;
+    PyObject *pa = copy_doubles(pv, WS_NPHYS, 0);
+    if (pa == NULL) return NULL;
+    int rc = hopf_start(pa, code, va, wa, qra, qia, "hopf_bautin", pv, &model, &ha);
+    Py_DECREF(pa);
+    if (rc < 0) return NULL;
+    pv[field] = b;
+    PyObject *pb = copy_doubles(pv, WS_NPHYS, 0);
+    if (pb == NULL) return NULL;
+    rc = hopf_start(pb, code, vb, wb, qrb, qib, "hopf_bautin", pv, &model, &hb);
+    Py_DECREF(pb);
+    if (rc < 0) return NULL;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_hopf_bautin(pv, model, field, a, b, &ha, &hb, &par, &hc);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "hopf_bautin") < 0) return NULL;
+    if (status != WS_OK) {
+        PyErr_Format(PyExc_ValueError, "hopf_bautin: %s", ws_status_message(status));
+        return NULL;
+    }
+    PyObject *out = hopf_dict(&hc);
+    if (out != NULL && put_item(out, "par", PyFloat_FromDouble(par)) < 0) Py_CLEAR(out);
+    return out;
+}
+
 /*
  * slip_variational(q, z1, t_max, u_stop, rtol, atol, max_steps)
  * -> {z2, phi (4, 4), elapsed, steps, status}; see ws_slip_variational.
@@ -556,6 +723,12 @@ PyMethodDef ws_py_solver_methods[] = {
     {"slip_roll_cycle", py_slip_roll_cycle, METH_VARARGS,
      "slip_roll_cycle(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr)"
      " -> {events, n_stick, X, period, stick, status, sim_status}; see ws_slip_roll_cycle."},
+    {"hopf_curve", py_hopf_curve, METH_VARARGS,
+     "hopf_curve(p, model, field, values, v0, omega0, q0_re, q0_im) -> {v, omega, l1, q, "
+     "status}; see wheelset.hopf_curve."},
+    {"hopf_bautin", py_hopf_bautin, METH_VARARGS,
+     "hopf_bautin(p, model, field, a, b, start_a, start_b) -> {par, v, omega, l1, q, p}; "
+     "see wheelset.hopf_curve."},
     {"hopf_point", py_hopf_point, METH_VARARGS,
      "hopf_point(p, model, v0, omega0, q0_re, q0_im) -> {v, omega, l1, q, p, iterations, "
      "status}; see wheelset.hopf_point."},

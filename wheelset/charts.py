@@ -1,0 +1,654 @@
+"""Stability charts: the critical speeds against a second parameter.
+
+Railway engineers read hunting off a chart of the critical speeds against a
+design parameter (conicity ``h``, friction ``C``, suspension stiffness
+``s_y``, ...).  Both curves of such a chart are continued here, not found
+afresh at each parameter value:
+
+* the **Hopf curve** ``v_H(param)``, where the centred equilibrium of
+  eqs (1)-(4) loses stability: Newton's method on the Hopf system
+  ``(A(v) - i omega) q = 0`` with a tangent predictor in the parameter, in
+  C (``ws_hopf_curve``); its first Lyapunov coefficient ``l1`` at each point,
+  and the generalised Hopf (Bautin) points where ``l1`` changes sign
+  (``ws_hopf_bautin``);
+* the **fold curve** of the hunting cycles (the nonlinear critical speed),
+  see :func:`fold_curve`;
+* for the Coulomb model, the **grazing curve** of the slip-roll cycles, see
+  :func:`grazing_curve`.
+
+:func:`stability_chart` puts them into an ``xarray.Dataset``.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any, Optional
+
+import numpy as np
+
+from . import _core
+from ._args import (CREEP_MODELS, as_float_array, creep_model, normalized, positive_float,
+                    wheelset)
+from .creep_orbits import _Continuation, _sample, hunting_branch
+from .orbit_types import OrbitError, sampled_amplitude
+from .analysis import amplitude_limits, crossover_frequencies
+from .coulomb_orbits import stick_level_map
+from .params import Normalized, Wheelset
+from .stability import hopf_solve, linear_critical_speed, linear_eigenvalues
+
+#: The Wheelset fields a chart can run over (every one but the speed).
+CHART_FIELDS = tuple(f.name for f in dataclasses.fields(Wheelset) if f.name != "v")
+_FIELD_INDEX = {f.name: i for i, f in enumerate(dataclasses.fields(Wheelset))}
+
+
+def chart_param(param: Any) -> str:
+    """Check a chart's parameter name (a Wheelset field other than ``v``)."""
+    if not isinstance(param, str):
+        raise TypeError(f"param must be a Wheelset field name (str), got {type(param).__name__}")
+    if param not in CHART_FIELDS:
+        raise ValueError(f"param must be one of the Wheelset fields {CHART_FIELDS} "
+                         f"(the speed v is the chart's other axis), got {param!r}")
+    return param
+
+
+def chart_values(p: Wheelset, param: str, values: Any) -> np.ndarray:
+    """The parameter values as a 1-D float array, each a valid ``param``
+    (checked by building the Wheelset: a bad value names the field)."""
+    vals = np.ravel(as_float_array(values, "values")).astype(float)
+    if len(vals) == 0:
+        raise ValueError("values must hold at least one parameter value")
+    if not np.isfinite(vals).all():
+        raise ValueError(f"values must be finite, got {vals[~np.isfinite(vals)][0]!r}")
+    for x in vals:
+        try:
+            dataclasses.replace(p, **{param: float(x)})
+        except ValueError as exc:
+            raise ValueError(f"values: {exc}") from None
+    return vals
+
+
+def _is_first_instability(p: Wheelset, param: str, x: float, v_h: float) -> bool:
+    """No eigenvalue of the linear model crosses into the right half plane
+    below ``v_h`` (on a 400-point logarithmic grid from 0.01 m/s): the
+    continued Hopf point is still the linear critical speed."""
+    if not v_h > 0.0101:
+        return True
+    grid = np.geomspace(0.01, v_h * (1.0 - 1e-7), 400)
+    growth = linear_eigenvalues(dataclasses.replace(p, **{param: x}), grid)[:, 0].real
+    return bool(np.all(growth < 0.0))
+
+
+@dataclass(frozen=True)
+class HopfCurve:
+    """The Hopf curve ``v_H(param)`` of a wheelset (the linear critical speed).
+
+    Attributes
+    ----------
+    param : str
+        The Wheelset field varied.
+    values : ndarray (n,)
+        Its values, in the caller's order [the field's unit].
+    v, frequency, l1 : ndarray (n,)
+        The linear critical speed [m/s], the Hopf frequency [rad/s] and the
+        first Lyapunov coefficient of ``model`` there (> 0 subcritical);
+        ``nan`` where the equilibrium is stable up to ``v_max``.
+    continued : ndarray (n,) bool
+        True where the point came from the continuation, False where it was
+        found afresh (the start, after a failed step, or where another mode
+        became the first to lose stability).
+    bautin : ndarray (k, 3)
+        The generalised Hopf points ``(param value, v [m/s], omega [rad/s])``
+        where ``l1 = 0`` between neighbouring values.
+    model : str
+    params : Wheelset
+    """
+
+    param: str
+    values: np.ndarray
+    v: np.ndarray
+    frequency: np.ndarray
+    l1: np.ndarray
+    continued: np.ndarray
+    bautin: np.ndarray
+    model: str
+    params: Wheelset
+
+
+def hopf_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
+               v_max: float = 1e4) -> HopfCurve:
+    """Continue the Hopf point of ``p`` in ``(v, param)`` over ``values``.
+
+    The start is :func:`wheelset.hopf_point` at the value nearest ``p``'s own;
+    from there the Hopf system (eigenvalue ``i omega`` of ``A(v)``, MODEL.md
+    section 7) is continued in C through the sorted values in both
+    directions, by the tangent predictor and Newton's method.  Each point is
+    checked to be the *first* loss of stability (no other eigenvalue
+    unstable at a lower speed); where it is not, or where a step fails, the
+    point is found afresh from the eigenvalues and the continuation goes on
+    from there.  Between neighbours with opposite signs of ``l1`` (on one
+    continued piece) the Bautin point is located to adjacent doubles.
+    """
+    wheelset(p)
+    param = chart_param(param)
+    vals = chart_values(p, param, values)
+    model = creep_model(model)
+    v_max = positive_float(v_max, "v_max")
+    field = _FIELD_INDEX[param]
+    code = CREEP_MODELS[model]
+    n = len(vals)
+    out = {k: np.full(n, np.nan) for k in ("v", "omega", "l1")}
+    q = np.full((n, 4), np.nan, complex)
+    continued = np.zeros(n, bool)
+    order = np.argsort(vals, kind="stable")
+    start = int(np.argmin(np.abs(vals[order] - getattr(p, param))))
+
+    def fresh(i: int) -> Optional[dict]:
+        try:
+            return hopf_solve(dataclasses.replace(p, **{param: float(vals[i])}), model, v_max)
+        except ValueError:
+            return None
+
+    def put(i: int, r: dict, j: Optional[int] = None) -> None:
+        for k in out:
+            out[k][i] = r[k][j] if j is not None else r[k]
+        q[i] = r["q"][j] if j is not None else r["q"]
+
+    piece = np.full(n, -1)   # points continued from one start share its number
+    first: dict = {}
+    for side in (order[start::-1], order[start:]):
+        side = list(side)
+        k = 0
+        while k < len(side):
+            i = side[k]
+            k += 1
+            r0 = first.get(i) or fresh(i)
+            if r0 is None:
+                continue
+            if i not in first:
+                first[i] = r0
+                piece[i] = len(first)
+            put(i, r0)
+            rest = side[k:]
+            if not rest:
+                break
+            pi = dataclasses.replace(p, **{param: float(vals[i])})
+            r = _core.hopf_curve(pi.values(), code, field, vals[rest], r0["v"], r0["omega"],
+                                 r0["q"].real.copy(), r0["q"].imag.copy())
+            for j, idx in enumerate(rest):
+                if r["status"][j] != _core.OK or not _is_first_instability(
+                        p, param, float(vals[idx]), float(r["v"][j])):
+                    break
+                put(idx, r, j)
+                continued[idx] = True
+                piece[idx] = piece[i]
+                k += 1
+    bautin = []
+    for a, b in zip(order[:-1], order[1:]):
+        if piece[a] < 0 or piece[a] != piece[b] or not out["l1"][a] * out["l1"][b] < 0:
+            continue
+        pa = dataclasses.replace(p, **{param: float(vals[a])})
+        r = _core.hopf_bautin(pa.values(), code, field, float(vals[a]), float(vals[b]),
+                              (out["v"][a], out["omega"][a], q[a].real.copy(), q[a].imag.copy()),
+                              (out["v"][b], out["omega"][b], q[b].real.copy(), q[b].imag.copy()))
+        bautin.append((r["par"], r["v"], r["omega"]))
+    return HopfCurve(param=param, values=vals, v=out["v"], frequency=out["omega"],
+                     l1=out["l1"], continued=continued,
+                     bautin=np.array(bautin, float).reshape(-1, 3), model=model, params=p)
+
+
+# ---- the fold of cycles in a second parameter --------------------------------
+
+def _march(vals: np.ndarray, order: np.ndarray, start: int, X0: np.ndarray,
+           solve) -> dict:
+    """Natural continuation of a solution ``X`` of ``solve(x, guess) -> X |
+    None`` through ``vals`` in both directions from ``vals[order[start]]``
+    (where ``X0`` solves), the guess extrapolated from the last two points
+    (secant), each step split into up to 8 pieces where ``solve`` fails.
+    Returns {index: X} of the values reached before the first failure on
+    each side."""
+    got = {int(order[start]): X0}
+    for side in (order[start::-1], order[start:]):
+        hist = [(float(vals[side[0]]), X0)]
+        for i in side[1:]:
+            x = float(vals[i])
+            done = None
+            for pieces in (1, 2, 4, 8):
+                h = list(hist)
+                for j in range(pieces):
+                    xj = x if j == pieces - 1 else h[-1][0] + (x - h[-1][0]) / (pieces - j)
+                    if len(h) >= 2:
+                        (xa, Xa), (xb, Xb) = h[-2], h[-1]
+                        guess = Xb + (Xb - Xa) * (xj - xb) / (xb - xa)
+                    else:
+                        guess = h[-1][1]
+                    X = solve(xj, guess)
+                    if X is None:
+                        break
+                    h.append((xj, X))
+                else:
+                    done = h
+                    break
+            if done is None:
+                break
+            hist = done[-2:]
+            got[int(i)] = done[-1][1]
+    return got
+
+
+class _CycleFold:
+    """The fold of hunting cycles at one parameter value, as a regular zero of
+    ``F(X) = (G(X), g(X))``: ``G = (phi_T(s0; v) - s0, dy0)`` the shooting
+    system in the scaled unknowns ``X = (s0, T, v) / D`` and ``g`` the
+    minimally augmented fold condition, the last component of the solution
+    of ``[[G_x, b], [c^T, 0]] (w, g) = (0, 1)`` with ``G_x`` the Jacobian in
+    ``(s0, T)``: ``g = 0`` where ``G_x`` is singular, a turning point in
+    ``v``.  ``b, c`` are the left and right singular vectors of ``G_x``'s
+    smallest singular value at the guess; ``dg/dX`` by forward differences
+    (six flows a Newton step)."""
+
+    def __init__(self, p: Wheelset, param: str, model: str, D: np.ndarray, tol: float = 1e-10):
+        self.p, self.param, self.model, self.D, self.tol = p, param, model, D, tol
+
+    def cont(self, x: float) -> _Continuation:
+        return _Continuation(dataclasses.replace(self.p, **{self.param: x}), self.model,
+                             self.D, self.tol)
+
+    @staticmethod
+    def _g(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
+        K = np.zeros((6, 6))
+        K[:5, :5] = A[:, :5]
+        K[:5, 5] = b
+        K[5, :5] = c
+        return float(np.linalg.solve(K, np.r_[np.zeros(5), 1.0])[5])
+
+    def solve(self, x: float, X: np.ndarray, max_iter: int = 15) -> Optional[np.ndarray]:
+        cont = self.cont(x)
+        X = X.copy()
+        b = c = None
+        try:
+            for _ in range(max_iter):
+                G, A, _, _ = cont.system(X)
+                if b is None:
+                    u, _, vt = np.linalg.svd(A[:, :5])
+                    b, c = u[:, -1], vt[-1]
+                g = self._g(A, b, c)
+                grad = np.empty(6)
+                for j in range(6):
+                    Xj = X.copy()
+                    Xj[j] += 1e-6
+                    grad[j] = (self._g(cont.system(Xj)[1], b, c) - g) / 1e-6
+                dX = np.linalg.solve(np.vstack([A, grad]), -np.r_[G, g])
+                if not np.all(np.isfinite(dX)) or np.max(np.abs(dX)) > 0.5:
+                    return None
+                X = X + dX
+                if np.max(np.abs(dX)) < self.tol:
+                    return X
+        except (OrbitError, ValueError, np.linalg.LinAlgError):
+            return None
+        return None
+
+
+class _Grazing(_CycleFold):
+    """The cycle of the flangeless model whose amplitude is the clearance:
+    ``(G(X), y0 - delta) = 0`` (the start on the section is the lateral
+    maximum).  With a stiff flange spring the flange-limited branch turns
+    there: its fold lies within ``(A - delta)^(3/2)`` terms of it (MODEL.md
+    section 9)."""
+
+    def __init__(self, p: Wheelset, param: str, model: str, D: np.ndarray, delta: float,
+                 tol: float = 1e-10):
+        super().__init__(p, param, model, D, tol)
+        self.delta = delta
+
+    def solve(self, x: float, X: np.ndarray, max_iter: int = 15) -> Optional[np.ndarray]:
+        cont = self.cont(x)
+        X = X.copy()
+        row = np.zeros(6)
+        row[0] = self.D[0]
+        try:
+            for _ in range(max_iter):
+                G, A, _, _ = cont.system(X)
+                F = np.r_[G, X[0] * self.D[0] - self.delta]
+                dX = np.linalg.solve(np.vstack([A, row]), -F)
+                if not np.all(np.isfinite(dX)) or np.max(np.abs(dX)) > 0.5:
+                    return None
+                X = X + dX
+                if np.max(np.abs(dX)) < self.tol:
+                    return X
+        except (OrbitError, ValueError, np.linalg.LinAlgError):
+            return None
+        return None
+
+
+@dataclass(frozen=True)
+class FoldCurve:
+    """The fold of the hunting cycles against a parameter: the nonlinear
+    critical speed of a subcritical Hopf bifurcation.
+
+    Attributes
+    ----------
+    param : str
+    values : ndarray (n,)
+    v : ndarray (n,)
+        The speed of the fold [m/s]; ``nan`` where none was found (where the
+        Hopf point is supercritical there is none near it).
+    amplitude, period : ndarray (n,)
+        The fold cycle's largest ``|y|`` [m] and period [s].
+    kind : ndarray (n,) of str
+        ``"fold"`` (a smooth turning point of the branch), ``"grazing"``
+        (with a flange: the branch turns where its cycle first touches
+        ``|y| = delta``) or ``""``.
+    continued : ndarray (n,) bool
+        False where the point started a continuation (found by
+        :func:`wheelset.hunting_branch`).
+    model : str
+    params : Wheelset
+    """
+
+    param: str
+    values: np.ndarray
+    v: np.ndarray
+    amplitude: np.ndarray
+    period: np.ndarray
+    kind: np.ndarray
+    continued: np.ndarray
+    model: str
+    params: Wheelset
+
+
+def _branch_start(p: Wheelset, model: str):
+    """The flangeless hunting branch at p over [0.3, 1.25] v_crit, or None."""
+    v_crit = linear_critical_speed(p)
+    if not math.isfinite(v_crit):
+        return None
+    try:
+        return hunting_branch(p, [0.3 * v_crit, 1.25 * v_crit], model=model)
+    except OrbitError:
+        return None
+
+
+def _unknowns(p: Wheelset, model: str, s0: np.ndarray, T: float, v: float):
+    """Scales D (the orbit's size, its period, its speed) and X = x / D."""
+    t, s = _sample(dataclasses.replace(p, v=v), model, s0, T, 201)
+    D = np.concatenate([np.maximum(np.max(np.abs(s), axis=0), 1e-12), [T, v]])
+    return D, np.concatenate([s0, [T, v]]) / D
+
+
+def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
+               hopf: Optional[HopfCurve] = None) -> FoldCurve:
+    """Continue the fold of the hunting cycles of ``p`` in ``(v, param)``.
+
+    At the value nearest ``p``'s own where the Hopf point is subcritical
+    (``l1 > 0``, from ``hopf`` or :func:`hopf_curve`), :func:`hunting_branch`
+    (without the flange) gives the fold; from there the extended system of
+    :class:`_CycleFold` (the shooting system of MODEL.md section 7 and the
+    minimally augmented fold condition) is continued through the values by
+    secant predictors and Newton's method.  Where the continuation fails a
+    new start is made at the next subcritical value.
+
+    With a flange (``p.delta`` finite, ``p.k_f > 0``), where the flangeless
+    fold cycle is wider than the clearance the unstable branch from the Hopf
+    point reaches ``|y| = delta`` first and the flange-limited branch turns
+    there; that grazing cycle is continued instead (``kind = "grazing"``).
+    """
+    wheelset(p)
+    param = chart_param(param)
+    vals = chart_values(p, param, values)
+    model = creep_model(model)
+    if model != "tanh":
+        raise ValueError(f"model: the fold of cycles needs the nonlinear tanh model, got {model!r}")
+    if hopf is None:
+        hopf = hopf_curve(p, param, vals, model=model)
+    elif not (isinstance(hopf, HopfCurve) and hopf.param == param
+              and np.array_equal(hopf.values, vals)):
+        raise ValueError("hopf must be the HopfCurve of the same param and values")
+    n = len(vals)
+    out = {k: np.full(n, np.nan) for k in ("v", "amplitude", "period")}
+    kind = np.full(n, "", dtype="<U8")
+    continued = np.zeros(n, bool)
+    flangeless = dataclasses.replace(p, delta=math.inf, k_f=0.0)
+    flange = math.isfinite(p.delta) and p.k_f > 0.0
+    order = np.argsort(vals, kind="stable")
+    x0 = getattr(p, param)
+    branches: dict = {}
+
+    def branch(i: int):
+        if i not in branches:
+            branches[i] = _branch_start(dataclasses.replace(flangeless, **{param: float(vals[i])}),
+                                        model)
+        return branches[i]
+
+    def record(i: int, X: np.ndarray, D: np.ndarray, how: str, cont: bool) -> None:
+        x = X * D
+        pv = dataclasses.replace(flangeless, **{param: float(vals[i])}, v=float(x[5]))
+        t, s = _sample(pv, model, x[:4], x[4], 401)
+        out["v"][i], out["period"][i] = x[5], x[4]
+        out["amplitude"][i] = sampled_amplitude(t, s)
+        kind[i], continued[i] = how, cont
+
+    def run(todo: np.ndarray, starter, how: str) -> None:
+        """March from fresh starts (starter(i) -> (D, X) | None) until every
+        index in todo (a subset of order) is reached or cannot start."""
+        left = [int(i) for i in order if i in set(todo.tolist())]
+        while left:
+            k = int(np.argmin([abs(vals[i] - x0) for i in left]))
+            i0 = left[k]
+            st = starter(i0)
+            if st is None:
+                left.remove(i0)
+                continue
+            D, X0, solver = st
+            sub = np.array(left)
+            got = _march(vals, sub, k, X0, solver.solve)
+            for i, X in got.items():
+                record(i, X, D, how, i != i0)
+            left = [i for i in left if i not in got]
+
+    def fold_start(i: int):
+        pi = dataclasses.replace(flangeless, **{param: float(vals[i])})
+        br = branch(i)
+        if br is None or len(br.fold_v) == 0:
+            return None
+        f = int(np.argmin(br.fold_v))
+        j = int(np.argmin(np.abs(br.amplitude - br.fold_amplitude[f]) +
+                          np.abs(br.v - br.fold_v[f]) / br.fold_v[f]))
+        D, X = _unknowns(pi, model, br.states[j], br.period[j], br.v[j])
+        solver = _CycleFold(flangeless, param, model, D)
+        X = solver.solve(float(vals[i]), X)
+        return None if X is None else (D, X, solver)
+
+    run(np.nonzero(hopf.l1 > 0)[0], fold_start, "fold")
+    if flange:
+        # where the fold cycle is wider than the clearance (or none was
+        # found), the branch from the Hopf point reaches the flange first
+        wide = np.nonzero((hopf.l1 > 0) & ~(out["amplitude"] < p.delta))[0]
+
+        def graze_start(i: int):
+            pi = dataclasses.replace(flangeless, **{param: float(vals[i])})
+            br = branch(i)
+            if br is None:
+                return None
+            # the unstable part: from the Hopf end (smallest amplitude) to the fold
+            j = int(np.argmin(np.abs(br.amplitude - p.delta) +
+                              (~(br.v < hopf.v[i])) * 1e9))
+            D, X = _unknowns(pi, model, br.states[j], br.period[j], br.v[j])
+            solver = _Grazing(flangeless, param, model, D, p.delta)
+            X = solver.solve(float(vals[i]), X)
+            return None if X is None else (D, X, solver)
+
+        for key in out:
+            out[key][wide] = np.nan
+        kind[wide] = ""
+        run(wide, graze_start, "grazing")
+    return FoldCurve(param=param, values=vals, v=out["v"], amplitude=out["amplitude"],
+                     period=out["period"], kind=kind, continued=continued, model=model,
+                     params=p)
+
+
+# ---- the grazing bifurcation of the Coulomb model's slip-roll cycles --------
+
+#: The Normalized fields a grazing curve can run over (every one but omega).
+GRAZING_FIELDS = tuple(f.name for f in dataclasses.fields(Normalized) if f.name != "omega")
+#: The offsets of the stick level above A_max at which the return map is probed.
+GRAZING_EPS = (1e-5, 1e-6)
+
+
+def _grows(q: Normalized, eps: float) -> bool:
+    """Whether slip-roll motion from the rolling level ``A_max (1 + eps)``
+    comes back to the rolling set at a higher stick level (the return map
+    of stick levels lies above the diagonal just above the grazing orbit);
+    False where it sticks below ``A_max`` and rolls for ever."""
+    a = float(amplitude_limits(q)[2])
+    first, second = stick_level_map(q, [a * (1.0 + eps)])[0]
+    return bool(second > first)
+
+
+def _grazing_omega(q: Normalized, lo: float, hi: float, eps: float) -> float:
+    """The edge of the region of growing stick levels (cycles) in omega at
+    the offset ``eps``, inside the bracket [lo, hi] of a sign change: by
+    bisection to 1e-13 relative, then checked at ``(1 +- k eps)`` for k up
+    to 32 on the cycles' side, and bisected again beyond any point there
+    that does not grow (near the crossover frequency, islands of width
+    ``O(eps)`` flip the sign; they vanish as ``eps -> 0``)."""
+    def grows(w: float) -> bool:
+        return _grows(dataclasses.replace(q, omega=w), eps)
+
+    up = grows(hi)   # cycles above the edge (else below)
+    for _ in range(20):
+        a, b = lo, hi   # grows(b) == up != grows(a)
+        while b - a > 1e-13 * b:
+            mid = 0.5 * (a + b)
+            if grows(mid) == up:
+                b = mid
+            else:
+                a = mid
+        w = 0.5 * (a + b)
+        sign = 1.0 if up else -1.0
+        bad = [w * (1 + sign * k * eps) for k in (0.25, 0.5, 1, 2, 4, 8, 16, 32)
+               if grows(w * (1 + sign * k * eps)) != up]
+        if not bad:
+            return w
+        lo, hi = (bad[-1], hi) if up else (lo, bad[-1])
+    return math.nan
+
+
+def _bracket(q: Normalized, w: float, eps: float, width: float) -> Optional[tuple]:
+    """A bracket of the sign change nearest omega = w: 17 points on
+    ``w (1 +- width)``, the width doubled up to 40% until two neighbours
+    differ.  (A scan, not one wide bisection: near the threshold the sign
+    can flip on islands narrower than the bracket.)"""
+    while width < 0.8:
+        grid = w * (1.0 + width * np.linspace(-1.0, 1.0, 17))
+        grid = grid[grid > 0]
+        g = np.array([_grows(dataclasses.replace(q, omega=float(x)), eps) for x in grid])
+        flips = np.nonzero(g[1:] != g[:-1])[0]
+        if len(flips):
+            k = flips[np.argmin(np.abs(0.5 * (grid[flips] + grid[flips + 1]) - w))]
+            return float(grid[k]), float(grid[k + 1])
+        width *= 2.0
+    return None
+
+
+@dataclass(frozen=True)
+class GrazingCurve:
+    """The grazing bifurcation of the Coulomb model's slip-roll cycles
+    against a parameter.
+
+    Attributes
+    ----------
+    param : str
+        The Normalized field varied.
+    values : ndarray (n,)
+    omega : ndarray (n,)
+        The frequency [rad/s] (normalised) where slip-roll cycles are born
+        from the grazing rolling orbit at ``A_max``; ``nan`` where none was
+        found.
+    cycles_above : ndarray (n,) bool
+        True where the cycles exist for ``omega`` above the curve (the return
+        map just above ``A_max`` lies above the diagonal there).
+    crossover : ndarray (n,)
+        The crossover frequency ``omega_I`` of eq (14) at each value, for
+        comparison.
+    params : Normalized
+    """
+
+    param: str
+    values: np.ndarray
+    omega: np.ndarray
+    cycles_above: np.ndarray
+    crossover: np.ndarray
+    params: Normalized
+
+
+def grazing_curve(q: Any, param: Any, values: Any, *,
+                  omega_guess: Optional[float] = None) -> GrazingCurve:
+    """Continue the grazing bifurcation of slip-roll cycles in ``(omega, param)``.
+
+    Slip-roll cycles are born from the rolling orbit of level ``A_max`` (eq
+    13) that touches the slip ellipse (12): where the return map of the
+    stick levels (:func:`wheelset.stick_level_map`) at the level
+    ``A_max (1 + eps)`` changes from below to above the diagonal.  That
+    ``omega`` depends linearly on ``eps`` (measured: slope 3.7331 for
+    :data:`wheelset.examples.SLIP_ROLL_EXAMPLE`, constant from 1e-4 to 1e-7),
+    so it is found by bisection at the two offsets :data:`GRAZING_EPS` and
+    extrapolated to ``eps = 0``.  The first value's bracket is searched from
+    ``omega_guess`` (default ``q.omega``) by widening steps; the next ones'
+    from the previous points' linear extrapolation.
+    """
+    q = normalized(q)
+    if not isinstance(param, str):
+        raise TypeError(f"param must be a Normalized field name (str), got "
+                        f"{type(param).__name__}")
+    if param not in GRAZING_FIELDS:
+        raise ValueError(f"param must be one of the Normalized fields {GRAZING_FIELDS} "
+                         f"(omega is the curve's other axis), got {param!r}")
+    vals = np.ravel(as_float_array(values, "values")).astype(float)
+    if len(vals) == 0 or not np.isfinite(vals).all():
+        raise ValueError("values must be a non-empty array of finite numbers")
+    for x in vals:
+        try:
+            dataclasses.replace(q, **{param: float(x)})
+        except ValueError as exc:
+            raise ValueError(f"values: {exc}") from None
+    w0 = q.omega if omega_guess is None else positive_float(omega_guess, "omega_guess")
+    n = len(vals)
+    omega = np.full(n, np.nan)
+    above = np.zeros(n, bool)
+    cross = np.array([crossover_frequencies(dataclasses.replace(q, **{param: float(x)}))[0]
+                      for x in vals])
+    order = np.argsort(vals, kind="stable")
+    start = int(np.argmin(np.abs(vals[order] - getattr(q, param))))
+    e1, e2 = GRAZING_EPS
+    for side in (order[start::-1], order[start:]):
+        hist: list = []
+        for i in side:
+            qi = dataclasses.replace(q, **{param: float(vals[i])})
+            if not np.isnan(omega[i]):
+                hist.append((vals[i], omega[i]))
+                continue
+            if len(hist) >= 2:
+                (xa, wa), (xb, wb) = hist[-2:]
+                guess, width = wb + (wb - wa) * (vals[i] - xb) / (xb - xa), 1e-3
+            elif hist:
+                guess, width = hist[-1][1], 1e-2
+            else:
+                guess, width = w0, 0.02
+            ws_ = []
+            for eps in (e1, e2):
+                br = _bracket(qi, guess if not ws_ else ws_[0], eps, width if not ws_ else 1e-4)
+                if br is None:
+                    break
+                ws_.append(_grazing_omega(qi, br[0], br[1], eps))
+            if len(ws_) < 2:
+                break
+            w = ws_[1] - e2 * (ws_[0] - ws_[1]) / (e1 - e2)
+            omega[i] = w
+            above[i] = _grows(dataclasses.replace(qi, omega=ws_[1] * (1 + 1e-4)), e2)
+            hist.append((vals[i], w))
+    return GrazingCurve(param=param, values=vals, omega=omega, cycles_above=above,
+                        crossover=cross, params=q)
+
+
+__all__ = ["HopfCurve", "hopf_curve", "FoldCurve", "fold_curve", "GrazingCurve",
+           "grazing_curve", "CHART_FIELDS", "GRAZING_FIELDS"]
