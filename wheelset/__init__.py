@@ -18,6 +18,8 @@ from .stability import (HopfPoint, creep_jacobian, hopf_point, linear_critical_s
 from .orbits import (OrbitBranch, OrbitError, PeriodicOrbit, continue_orbits, hunting_branch,
                      periodic_orbit)
 from .coulomb_orbits import CoulombFamily, coulomb_orbit_family, stick_level_map
+from .charts import (FoldCurve, GrazingCurve, HopfCurve, fold_curve, grazing_curve, hopf_curve,
+                     stability_chart)
 from . import examples, study
 
 __version__ = "0.1.0"
@@ -36,5 +38,7 @@ __all__ = [
     "PeriodicOrbit", "OrbitBranch", "OrbitError", "periodic_orbit", "continue_orbits",
     "hunting_branch",
     "CoulombFamily", "coulomb_orbit_family", "stick_level_map",
+    "HopfCurve", "hopf_curve", "FoldCurve", "fold_curve", "GrazingCurve", "grazing_curve",
+    "stability_chart",
     "examples", "study",
 ]

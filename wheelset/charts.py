@@ -22,6 +22,8 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
+from concurrent.futures import as_completed
 from dataclasses import dataclass
 from typing import Any, Optional
 
@@ -29,7 +31,7 @@ import numpy as np
 
 from . import _core
 from ._args import (CREEP_MODELS, as_float_array, creep_model, normalized, positive_float,
-                    wheelset)
+                    positive_int, wheelset)
 from .creep_orbits import _Continuation, _sample, hunting_branch
 from .orbit_types import OrbitError, sampled_amplitude
 from .analysis import amplitude_limits, crossover_frequencies
@@ -237,56 +239,66 @@ def _march(vals: np.ndarray, order: np.ndarray, start: int, X0: np.ndarray,
 
 
 class _CycleFold:
-    """The fold of hunting cycles at one parameter value, as a regular zero of
-    ``F(X) = (G(X), g(X))``: ``G = (phi_T(s0; v) - s0, dy0)`` the shooting
-    system in the scaled unknowns ``X = (s0, T, v) / D`` and ``g`` the
-    minimally augmented fold condition, the last component of the solution
-    of ``[[G_x, b], [c^T, 0]] (w, g) = (0, 1)`` with ``G_x`` the Jacobian in
-    ``(s0, T)``: ``g = 0`` where ``G_x`` is singular, a turning point in
-    ``v``.  ``b, c`` are the left and right singular vectors of ``G_x``'s
-    smallest singular value at the guess; ``dg/dX`` by forward differences
-    (six flows a Newton step)."""
+    """The fold of hunting cycles at one parameter value: the point of the
+    branch of zeros of the shooting system ``G(X) = (phi_T(s0; v) - s0,
+    dy0)`` (scaled unknowns ``X = (s0, T, v) / D``, MODEL.md section 7)
+    where the tangent's ``v`` component vanishes, a turning point in ``v``.
+
+    From a guess (the previous parameter value's fold, extrapolated) the
+    pseudo-arclength corrector along the previous fold's tangent lands on the
+    new branch (regular: the tangent is transversal to it); along the branch
+    a secant iteration on the tangent's ``v`` component in the arclength
+    (linear in it near a quadratic fold) finds the turning point.  Each
+    evaluation is one corrector, about three flows with their variational
+    equations.  (The minimally augmented system ``(G, g)``, with ``g`` from
+    a bordered solve, was tried first: its Newton steps with ``dg/dX`` by
+    differences of the flow diverged for steps of 4% in the conicity.)"""
 
     def __init__(self, p: Wheelset, param: str, model: str, D: np.ndarray, tol: float = 1e-10):
         self.p, self.param, self.model, self.D, self.tol = p, param, model, D, tol
+        self.tau: Optional[np.ndarray] = None
 
     def cont(self, x: float) -> _Continuation:
         return _Continuation(dataclasses.replace(self.p, **{self.param: x}), self.model,
                              self.D, self.tol)
 
-    @staticmethod
-    def _g(A: np.ndarray, b: np.ndarray, c: np.ndarray) -> float:
-        K = np.zeros((6, 6))
-        K[:5, :5] = A[:, :5]
-        K[:5, 5] = b
-        K[5, :5] = c
-        return float(np.linalg.solve(K, np.r_[np.zeros(5), 1.0])[5])
-
-    def solve(self, x: float, X: np.ndarray, max_iter: int = 15) -> Optional[np.ndarray]:
+    def solve(self, x: float, X: np.ndarray, max_iter: int = 30) -> Optional[np.ndarray]:
         cont = self.cont(x)
-        X = X.copy()
-        b = c = None
         try:
+            if self.tau is None:
+                A = cont.system(X)[1]
+                tau = cont.tangent(A, None)
+            else:
+                tau = self.tau
+            got = cont.correct(X, tau)
+            if got is None:
+                return None
+            Xa, Aa = got[0], got[1]
+            ta = cont.tangent(Aa, tau)
+            sa, fa = 0.0, ta[5]
+            sb = 1e-3
+            # secant in the arclength s from Xa along ta on f(s) = tangent_v
+            Xb, tb = Xa, ta
             for _ in range(max_iter):
-                G, A, _, _ = cont.system(X)
-                if b is None:
-                    u, _, vt = np.linalg.svd(A[:, :5])
-                    b, c = u[:, -1], vt[-1]
-                g = self._g(A, b, c)
-                grad = np.empty(6)
-                for j in range(6):
-                    Xj = X.copy()
-                    Xj[j] += 1e-6
-                    grad[j] = (self._g(cont.system(Xj)[1], b, c) - g) / 1e-6
-                dX = np.linalg.solve(np.vstack([A, grad]), -np.r_[G, g])
-                if not np.all(np.isfinite(dX)) or np.max(np.abs(dX)) > 0.5:
+                got = cont.correct(Xa + sb * ta, ta)
+                if got is None:
                     return None
-                X = X + dX
-                if np.max(np.abs(dX)) < self.tol:
-                    return X
+                Xb, Ab = got[0], got[1]
+                tb = cont.tangent(Ab, ta)
+                fb = tb[5]
+                if abs(fb) < 1e-12 or abs(sb - sa) < 1e-12:
+                    break
+                if fb == fa:
+                    return None
+                sa, fa, sb = sb, fb, sb - fb * (sb - sa) / (fb - fa)
+                if abs(sb) > 0.5:
+                    return None
+            else:
+                return None
+            self.tau = tb
+            return Xb
         except (OrbitError, ValueError, np.linalg.LinAlgError):
             return None
-        return None
 
 
 class _Grazing(_CycleFold):
@@ -650,5 +662,132 @@ def grazing_curve(q: Any, param: Any, values: Any, *,
                         crossover=cross, params=q)
 
 
-__all__ = ["HopfCurve", "hopf_curve", "FoldCurve", "fold_curve", "GrazingCurve",
+# ---- the chart ---------------------------------------------------------------
+
+def _chart_piece(p: Wheelset, param: str, vals: np.ndarray, model: str) -> dict:
+    """The Hopf and fold curves over one contiguous piece of the values,
+    started at its middle value (module level: it pickles to a worker)."""
+    mid = float(vals[len(vals) // 2])
+    pm = dataclasses.replace(p, **{param: mid})
+    hc = hopf_curve(pm, param, vals, model=model)
+    if model == "tanh" and np.any(hc.l1 > 0):
+        fc = fold_curve(pm, param, vals, model=model, hopf=hc)
+        v_fold, amp, kind = fc.v.copy(), fc.amplitude.copy(), fc.kind.copy()
+    else:
+        v_fold = np.full(len(vals), np.nan)
+        amp = np.full(len(vals), np.nan)
+        kind = np.full(len(vals), "", dtype="<U8")
+    # supercritical (or linear, l1 = 0): the cycles are born at the Hopf
+    # point and grow with the speed; the lowest speed with a cycle is v_H
+    sup = hc.l1 <= 0
+    v_fold[sup] = hc.v[sup]
+    amp[sup] = 0.0
+    kind[sup] = "hopf"
+    return dict(v_hopf=hc.v, frequency=hc.frequency, l1=hc.l1, v_fold=v_fold,
+                fold_amplitude=amp, fold_kind=kind, bautin=hc.bautin)
+
+
+def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
+                    executor: Any = None, progress: bool = True,
+                    pieces: Optional[int] = None) -> Any:
+    """The critical speeds of ``p`` against ``param``: an ``xarray.Dataset``.
+
+    Parameters
+    ----------
+    p : Wheelset
+        The wheelset; ``param`` takes each of ``values`` in turn.
+    param : str
+        Any :class:`Wheelset` field but ``v`` (``"h"``, ``"C"``, ``"s_y"``,
+        ...).
+    values : array_like
+        Its values [the field's unit].
+    model : {"tanh", "linear"}
+        The creep law; with ``"linear"`` there are no cycles off the Hopf
+        point (``l1 = 0``) and ``v_fold = v_hopf``.
+    executor : concurrent.futures.Executor, optional
+        Runs the pieces (threads, processes, dask's ``get_executor()``);
+        ``None`` serially.
+    progress : bool
+        A progress bar over the pieces (tqdm).
+    pieces : int, optional
+        How many contiguous pieces the sorted values are cut into, each
+        continued from its own start (default 1 serially, two per worker
+        with an executor).
+
+    Returns
+    -------
+    xarray.Dataset
+        Over the dimension ``param`` (coordinate: the values, in the
+        caller's order): ``v_hopf`` [m/s] (the linear critical speed, the
+        Hopf curve of :func:`hopf_curve`), ``frequency`` [rad/s], ``l1``
+        (first Lyapunov coefficient), ``v_fold`` [m/s] (the nonlinear
+        critical speed: the lowest speed with a hunting cycle, the fold of
+        :func:`fold_curve`, or ``v_hopf`` where the Hopf point is
+        supercritical), ``fold_amplitude`` [m] (0 there), ``fold_kind``
+        (``"fold"``, ``"grazing"``, ``"hopf"``); and the Bautin points on the
+        dimension ``bautin``: ``bautin_value`` [the field's unit],
+        ``bautin_v`` [m/s].
+    """
+    import xarray as xr   # an optional dependency (extra "study")
+
+    from .study import _progress_bar
+
+    wheelset(p)
+    param = chart_param(param)
+    vals = chart_values(p, param, values)
+    model = creep_model(model)
+    if model == "coulomb":
+        raise ValueError("model: a stability chart is of the smooth models ('tanh', "
+                         "'linear'); for the Coulomb model see grazing_curve")
+    if executor is not None and not hasattr(executor, "submit"):
+        raise TypeError("executor must be a concurrent.futures.Executor (or have submit)")
+    n = len(vals)
+    if pieces is None:
+        workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
+        pieces = 1 if executor is None else 2 * workers
+    pieces = max(1, min(positive_int(pieces, "pieces"), n))
+    order = np.argsort(vals, kind="stable")
+    parts = [idx for idx in np.array_split(order, pieces) if len(idx)]
+    bar = _progress_bar(len(parts), progress, f"chart in {param}")
+    results: list = [None] * len(parts)
+    try:
+        if executor is None:
+            for k, idx in enumerate(parts):
+                results[k] = _chart_piece(p, param, vals[idx], model)
+                if bar is not None:
+                    bar.update(1)
+        else:
+            futs = {executor.submit(_chart_piece, p, param, vals[idx], model): k
+                    for k, idx in enumerate(parts)}
+            for fut in as_completed(futs):
+                results[futs[fut]] = fut.result()
+                if bar is not None:
+                    bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+    cols: dict = {}
+    for key in ("v_hopf", "frequency", "l1", "v_fold", "fold_amplitude", "fold_kind"):
+        col = np.empty(n, dtype=results[0][key].dtype if key != "fold_kind" else "<U8")
+        for idx, r in zip(parts, results):
+            col[idx] = r[key]
+        cols[key] = col
+    bautin = np.concatenate([r["bautin"] for r in results]).reshape(-1, 3)
+    bautin = bautin[np.argsort(bautin[:, 0])]
+    units = {"v_hopf": "m/s", "frequency": "rad/s", "l1": "1 (SI state units)",
+             "v_fold": "m/s", "fold_amplitude": "m", "fold_kind": ""}
+    long = {"v_hopf": "linear critical speed (Hopf point)",
+            "frequency": "Hopf frequency", "l1": "first Lyapunov coefficient",
+            "v_fold": "nonlinear critical speed (lowest speed with a hunting cycle)",
+            "fold_amplitude": "amplitude of the cycle there",
+            "fold_kind": "what sets v_fold: fold, grazing (flange) or hopf"}
+    data = {k: (param, cols[k], {"units": units[k], "long_name": long[k]}) for k in cols}
+    data["bautin_value"] = ("bautin", bautin[:, 0], {"long_name": f"{param} at a Bautin point"})
+    data["bautin_v"] = ("bautin", bautin[:, 1], {"units": "m/s"})
+    return xr.Dataset(data, coords={param: vals},
+                      attrs={"model": model, "param": param,
+                             "params": repr(p), "pieces": len(parts)})
+
+
+__all__ = ["stability_chart", "HopfCurve", "hopf_curve", "FoldCurve", "fold_curve", "GrazingCurve",
            "grazing_curve", "CHART_FIELDS", "GRAZING_FIELDS"]
