@@ -71,6 +71,7 @@ def test_bautin_point_is_where_l1_changes_sign():
         assert lo * hi < 0
 
 
+@pytest.mark.slow
 def test_fold_curve_against_hunting_branch():
     vals = np.array([0.07, 0.1, 0.13, 0.16])
     fc = ws.fold_curve(P0, "h", vals)
@@ -84,6 +85,7 @@ def test_fold_curve_against_hunting_branch():
     assert np.all(fc.v < ws.hopf_curve(P0, "h", vals).v)
 
 
+@pytest.mark.slow
 def test_fold_curve_with_the_flange_is_the_grazing_cycle():
     """With the flange the branch turns where its cycle first touches the
     flange: the fold of hunting_branch with the flange, at A = delta."""
@@ -122,6 +124,7 @@ def test_grazing_curve_against_the_stick_level_map():
             assert (second > first) == above, (x, f, first, second)
 
 
+@pytest.mark.slow
 def test_stability_chart_dataset():
     xr = pytest.importorskip("xarray")
     vals = np.array([3e5, 1e6, 3e6])   # s_y across the Bautin point near 1.9e6

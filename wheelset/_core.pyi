@@ -87,6 +87,14 @@ def simulate_creep(p: Sequence[float], s0: Sequence[float], t_end: float,
 def hopf_point(p: Sequence[float], model: int, v0: float, omega0: float,
                q0_re: Sequence[float], q0_im: Sequence[float]) -> dict[str, Any]: ...
     # v, omega, l1, q (4,) complex, p (4,) complex, iterations, status
+def hopf_curve(p: Sequence[float], model: int, field: int, values: np.ndarray, v0: float,
+               omega0: float, q0_re: Sequence[float], q0_im: Sequence[float]) -> dict[str, Any]: ...
+    # v, omega, l1 (n,), q (n, 4) complex, status (n,) int8
+def hopf_bautin(p: Sequence[float], model: int, field: int, a: float, b: float,
+                start_a: tuple[float, float, Sequence[float], Sequence[float]],
+                start_b: tuple[float, float, Sequence[float], Sequence[float]]
+                ) -> dict[str, Any]: ...
+    # par, v, omega, l1, q, p
 def creep_flow(p: Sequence[float], s0: Sequence[float], T: float, model: int, rtol: float,
                atol: float, max_steps: int, variational: int) -> dict[str, Any]: ...
     # sT, phi (or None), dsdv (or None), steps, status

@@ -578,6 +578,29 @@ static void test_hopf(void)
     CHECK(ws_hopf_point(&p, WS_CREEP_TANH, 55.0, 30.0, zero, zero, &h) == WS_EARG, "q0 = 0");
     CHECK(ws_hopf_point(&p, WS_CREEP_TANH, -1.0, 30.0, qr, qi, &h) == WS_EARG, "v0 < 0");
     CHECK(ws_hopf_point(&p, WS_CREEP_COULOMB, 55.0, 30.0, qr, qi, &h) == WS_EARG, "Coulomb");
+    /* the curve in the conicity: each point as Newton finds it afresh */
+    CHECK(ws_hopf_point(&p, WS_CREEP_TANH, 55.0, 30.0, qr, qi, &h) == WS_OK, "hopf start");
+    double pv0[WS_NPHYS] = {p.m, p.J, p.b, p.r, p.h, p.s_y, p.s_psi, p.C, p.k_x, p.k_y, p.v,
+                            p.delta, p.k_f};
+    const double hs[3] = {0.12, 0.15, 0.2};
+    ws_hopf curve[3], fresh;
+    int st[3];
+    CHECK(ws_hopf_curve(pv0, WS_CREEP_TANH, WS_P_H, hs, 3, &h, NULL, curve, st) == WS_OK,
+          "hopf curve");
+    for (int i = 0; i < 3; i++) {
+        ws_wheelset ph = p;
+        ph.h = hs[i];
+        CHECK(st[i] == WS_OK && ws_hopf_point(&ph, WS_CREEP_TANH, curve[i].v * 0.9,
+                                              curve[i].omega, curve[i].q_re, curve[i].q_im,
+                                              &fresh) == WS_OK &&
+              close_rel(fresh.v, curve[i].v, 1e-12) && close_rel(fresh.l1, curve[i].l1, 1e-8),
+              "hopf curve point %d", i);
+    }
+    CHECK(ws_hopf_curve(pv0, WS_CREEP_TANH, WS_P_V, hs, 3, &h, NULL, curve, st) == WS_EARG,
+          "the speed is not a curve parameter");
+    double par;
+    CHECK(ws_hopf_bautin(pv0, WS_CREEP_TANH, WS_P_H, 0.12, 0.15, &curve[0], &curve[1], &par,
+                         &fresh) == WS_EARG, "no sign change of l1");
 }
 
 /* The interrupt poll: fires on its n-th call (a counter, called from the
