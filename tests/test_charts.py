@@ -185,3 +185,18 @@ def test_charts_bad_input():
     vals = np.array([0.1, 0.2])
     ws.hopf_curve(P0, "h", vals)
     np.testing.assert_array_equal(vals, [0.1, 0.2])   # not modified
+
+
+@pytest.mark.slow
+def test_fold_curve_in_the_friction_force_is_homogeneous():
+    """The tanh law C tanh(k u / (C v)) is homogeneous in C: s -> C s maps
+    the cycles onto each other at the same speed. So the fold's speed does
+    not depend on C, its amplitude is proportional to C and l1 to 1/C^2
+    (an exact scaling law, not a fitted one)."""
+    vals = np.array([10e3, 21e3, 35e3])
+    hc = ws.hopf_curve(P0, "C", vals)
+    fc = ws.fold_curve(P0, "C", vals, hopf=hc)
+    np.testing.assert_allclose(fc.v, fc.v[1], rtol=1e-9)
+    np.testing.assert_allclose(fc.amplitude / vals, fc.amplitude[1] / vals[1], rtol=1e-6)
+    np.testing.assert_allclose(hc.v, hc.v[1], rtol=1e-12)
+    np.testing.assert_allclose(hc.l1 * vals**2, hc.l1[1] * vals[1]**2, rtol=1e-9)

@@ -35,6 +35,19 @@ def test_report_command(tmp_path):
     np.testing.assert_allclose(s["v_I"] * qt[0] / p.v, s["omega_I"], rtol=1e-12)
     for word in ("omega_I", "omega_II", "A_max", "regime"):
         assert word in res.stdout
+    # the stability chart against the conicity: both critical speeds, the
+    # flange's fold at the grazing cycle, between the free fold and the Hopf point
+    assert (out / "stability_chart_conicity.png").stat().st_size > 10_000
+    ch = s["stability_chart"]["with_flange"]
+    free = s["stability_chart"]["without_flange"]
+    h = np.array(ch["values"])
+    assert ch["param"] == "h" and set(ch["fold_kind"]) == {"grazing"}
+    vh, vf, v0 = (np.array(c, float) for c in (ch["v_hopf"], ch["v_fold"], free["v_fold"]))
+    assert np.all(v0 < vf) and np.all(vf < vh)
+    # the linear critical speed from the NumPy matrix at h = 0.1 (the default's)
+    i = int(np.argmin(np.abs(h - 0.1)))
+    assert abs(h[i] - 0.1) < 1e-12
+    assert abs(vh[i] - s["linear_critical_speed"]) < 1e-9 * vh[i]
 
 
 @pytest.mark.slow

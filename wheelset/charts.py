@@ -354,6 +354,9 @@ class FoldCurve:
     continued : ndarray (n,) bool
         False where the point started a continuation (found by
         :func:`wheelset.hunting_branch`).
+    v_free, amplitude_free : ndarray (n,)
+        The fold of the branch without the flange (the same as ``v``,
+        ``amplitude`` for a wheelset without one).
     model : str
     params : Wheelset
     """
@@ -365,6 +368,8 @@ class FoldCurve:
     period: np.ndarray
     kind: np.ndarray
     continued: np.ndarray
+    v_free: np.ndarray
+    amplitude_free: np.ndarray
     model: str
     params: Wheelset
 
@@ -471,6 +476,7 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
         return None if X is None else (D, X, solver)
 
     run(np.nonzero(hopf.l1 > 0)[0], fold_start, "fold")
+    v_free, amplitude_free = out["v"].copy(), out["amplitude"].copy()
     if flange:
         # where the fold cycle is wider than the clearance (or none was
         # found), the branch from the Hopf point reaches the flange first
@@ -494,8 +500,8 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
         kind[wide] = ""
         run(wide, graze_start, "grazing")
     return FoldCurve(param=param, values=vals, v=out["v"], amplitude=out["amplitude"],
-                     period=out["period"], kind=kind, continued=continued, model=model,
-                     params=p)
+                     period=out["period"], kind=kind, continued=continued, v_free=v_free,
+                     amplitude_free=amplitude_free, model=model, params=p)
 
 
 # ---- the grazing bifurcation of the Coulomb model's slip-roll cycles --------
@@ -664,6 +670,22 @@ def grazing_curve(q: Any, param: Any, values: Any, *,
 
 # ---- the chart ---------------------------------------------------------------
 
+def chart_data(p: Any, param: Any, values: Any, *, model: str = "tanh") -> dict:
+    """The numbers of :func:`stability_chart` as a dict of arrays, in one
+    continuation and without xarray: ``param``, ``values``, ``v_hopf``,
+    ``frequency``, ``l1``, ``v_fold``, ``fold_amplitude``, ``fold_kind``,
+    ``v_fold_free``, ``fold_amplitude_free`` (the same as ``v_fold``,
+    ``fold_amplitude`` without a flange) and ``bautin`` ``(k, 3)``."""
+    wheelset(p)
+    param = chart_param(param)
+    vals = chart_values(p, param, values)
+    model = creep_model(model)
+    if model == "coulomb":
+        raise ValueError("model: a stability chart is of the smooth models ('tanh', "
+                         "'linear'); for the Coulomb model see grazing_curve")
+    return dict(param=param, values=vals, **_chart_piece(p, param, vals, model))
+
+
 def _chart_piece(p: Wheelset, param: str, vals: np.ndarray, model: str) -> dict:
     """The Hopf and fold curves over one contiguous piece of the values,
     started at its middle value (module level: it pickles to a worker)."""
@@ -673,18 +695,19 @@ def _chart_piece(p: Wheelset, param: str, vals: np.ndarray, model: str) -> dict:
     if model == "tanh" and np.any(hc.l1 > 0):
         fc = fold_curve(pm, param, vals, model=model, hopf=hc)
         v_fold, amp, kind = fc.v.copy(), fc.amplitude.copy(), fc.kind.copy()
+        v_free, amp_free = fc.v_free.copy(), fc.amplitude_free.copy()
     else:
-        v_fold = np.full(len(vals), np.nan)
-        amp = np.full(len(vals), np.nan)
+        v_fold, amp, v_free, amp_free = (np.full(len(vals), np.nan) for _ in range(4))
         kind = np.full(len(vals), "", dtype="<U8")
     # supercritical (or linear, l1 = 0): the cycles are born at the Hopf
     # point and grow with the speed; the lowest speed with a cycle is v_H
     sup = hc.l1 <= 0
-    v_fold[sup] = hc.v[sup]
-    amp[sup] = 0.0
+    v_fold[sup] = v_free[sup] = hc.v[sup]
+    amp[sup] = amp_free[sup] = 0.0
     kind[sup] = "hopf"
     return dict(v_hopf=hc.v, frequency=hc.frequency, l1=hc.l1, v_fold=v_fold,
-                fold_amplitude=amp, fold_kind=kind, bautin=hc.bautin)
+                fold_amplitude=amp, fold_kind=kind, v_fold_free=v_free,
+                fold_amplitude_free=amp_free, bautin=hc.bautin)
 
 
 def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
@@ -724,7 +747,9 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
         critical speed: the lowest speed with a hunting cycle, the fold of
         :func:`fold_curve`, or ``v_hopf`` where the Hopf point is
         supercritical), ``fold_amplitude`` [m] (0 there), ``fold_kind``
-        (``"fold"``, ``"grazing"``, ``"hopf"``); and the Bautin points on the
+        (``"fold"``, ``"grazing"``, ``"hopf"``); with a flange also
+        ``v_fold_free`` and ``fold_amplitude_free``, the same without it;
+        and the Bautin points on the
         dimension ``bautin``: ``bautin_value`` [the field's unit],
         ``bautin_v`` [m/s].
     """
@@ -767,7 +792,10 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
         if bar is not None:
             bar.close()
     cols: dict = {}
-    for key in ("v_hopf", "frequency", "l1", "v_fold", "fold_amplitude", "fold_kind"):
+    flange = math.isfinite(p.delta) and p.k_f > 0.0
+    keys = ["v_hopf", "frequency", "l1", "v_fold", "fold_amplitude", "fold_kind"]
+    keys += ["v_fold_free", "fold_amplitude_free"] if flange else []
+    for key in keys:
         col = np.empty(n, dtype=results[0][key].dtype if key != "fold_kind" else "<U8")
         for idx, r in zip(parts, results):
             col[idx] = r[key]
@@ -775,12 +803,15 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
     bautin = np.concatenate([r["bautin"] for r in results]).reshape(-1, 3)
     bautin = bautin[np.argsort(bautin[:, 0])]
     units = {"v_hopf": "m/s", "frequency": "rad/s", "l1": "1 (SI state units)",
-             "v_fold": "m/s", "fold_amplitude": "m", "fold_kind": ""}
+             "v_fold": "m/s", "fold_amplitude": "m", "fold_kind": "", "v_fold_free": "m/s",
+             "fold_amplitude_free": "m"}
     long = {"v_hopf": "linear critical speed (Hopf point)",
             "frequency": "Hopf frequency", "l1": "first Lyapunov coefficient",
             "v_fold": "nonlinear critical speed (lowest speed with a hunting cycle)",
             "fold_amplitude": "amplitude of the cycle there",
-            "fold_kind": "what sets v_fold: fold, grazing (flange) or hopf"}
+            "fold_kind": "what sets v_fold: fold, grazing (flange) or hopf",
+            "v_fold_free": "nonlinear critical speed without the flange",
+            "fold_amplitude_free": "amplitude of the cycle there, without the flange"}
     data = {k: (param, cols[k], {"units": units[k], "long_name": long[k]}) for k in cols}
     data["bautin_value"] = ("bautin", bautin[:, 0], {"long_name": f"{param} at a Bautin point"})
     data["bautin_v"] = ("bautin", bautin[:, 1], {"units": "m/s"})
@@ -789,5 +820,5 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
                              "params": repr(p), "pieces": len(parts)})
 
 
-__all__ = ["stability_chart", "HopfCurve", "hopf_curve", "FoldCurve", "fold_curve", "GrazingCurve",
+__all__ = ["stability_chart", "chart_data", "HopfCurve", "hopf_curve", "FoldCurve", "fold_curve", "GrazingCurve",
            "grazing_curve", "CHART_FIELDS", "GRAZING_FIELDS"]

@@ -576,3 +576,83 @@ def flange_range_map(p: Wheelset, ax: Any = None, *, speeds: Optional[np.ndarray
     ax.set_title(rf"flange clearance $\delta$ = {p.delta * MM:.3g} mm", fontsize=10)
     ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
     return ax
+
+
+#: Units of the Wheelset fields, for the axes of stability charts.
+FIELD_UNITS = {"m": "kg", "J": "kg m$^2$", "b": "m", "r": "m", "h": "-", "s_y": "N/m",
+               "s_psi": "N m/rad", "C": "N", "k_x": "N", "k_y": "N", "v": "m/s",
+               "delta": "m", "k_f": "N/m"}
+#: Readable names of the Wheelset fields.
+FIELD_NAMES = {"m": "mass", "J": "yaw inertia", "b": "half track width", "r": "rolling radius",
+               "h": "conicity", "s_y": "lateral stiffness", "s_psi": "yaw stiffness",
+               "C": "friction force", "k_x": "creep coefficient k_x",
+               "k_y": "creep coefficient k_y", "delta": "flange clearance",
+               "k_f": "flange stiffness"}
+
+
+def _chart_columns(chart: Any) -> dict:
+    """The columns of a chart: an ``xarray.Dataset`` from
+    :func:`wheelset.stability_chart`, or the dict of
+    :func:`wheelset.charts.chart_data`."""
+    if hasattr(chart, "attrs") and hasattr(chart, "data_vars"):
+        param = chart.attrs["param"]
+        out = {"param": param, "values": chart[param].values,
+               "bautin": np.column_stack([chart.bautin_value.values, chart.bautin_v.values])}
+        for k in ("v_hopf", "v_fold", "v_fold_free"):
+            if k in chart:
+                out[k] = chart[k].values
+        return out
+    return dict(chart)
+
+
+def stability_chart(chart: Any, ax: Any = None, *, label: str = "") -> Any:
+    """A stability chart (from :func:`wheelset.stability_chart` or
+    :func:`wheelset.charts.chart_data`): the linear critical speed (the Hopf
+    curve), the nonlinear one (the fold of the hunting cycles; with a flange
+    also the one without it) against the parameter, the band between them
+    shaded (subcritical: hunting starts there after a large enough
+    disturbance), Bautin points marked."""
+    ax = _axes(ax)
+    c = _chart_columns(chart)
+    param = c["param"]
+    x = np.asarray(c["values"], dtype=float)
+    order = np.argsort(x)
+    x = x[order]
+    vh = np.asarray(c["v_hopf"], dtype=float)[order]
+    vf = np.asarray(c["v_fold"], dtype=float)[order]
+    tag = f" {label}" if label else ""
+    ax.plot(x, vh, color="k", lw=1.6, label=f"linear critical speed (Hopf){tag}")
+    ax.plot(x, vf, color=COLORS["speed"], lw=1.6, ls="--",
+            label=f"nonlinear critical speed (fold){tag}")
+    if c.get("v_fold_free") is not None:
+        ax.plot(x, np.asarray(c["v_fold_free"], dtype=float)[order], color="0.5", lw=1.0,
+                ls=":", label="nonlinear critical speed without the flange")
+    ax.fill_between(x, vf, vh, where=vf < vh, color=COLORS["region"], alpha=0.6, lw=0,
+                    label="hunting after a large disturbance")
+    b = np.atleast_2d(np.asarray(c.get("bautin", np.zeros((0, 3))), dtype=float))
+    if b.size:
+        ax.plot(b[:, 0], b[:, 1], "o", mfc="white", mec="k", label="Bautin point (l1 = 0)")
+    unit = FIELD_UNITS.get(param, "")
+    ax.set_xlabel(f"{FIELD_NAMES.get(param, param)} {param} [{unit}]")
+    ax.set_ylabel(r"speed $v$ [m/s]")
+    ax.legend(loc="best", fontsize=8)
+    return ax
+
+
+def critical_speed_gap(charts: Sequence[tuple[Any, str]], ax: Any = None) -> Any:
+    """How far below the linear critical speed hunting can start:
+    ``v_hopf - v_fold`` [m/s] against the parameter, log scale, for each
+    ``(chart, label)`` (0 where the Hopf point is supercritical, not drawn)."""
+    ax = _axes(ax)
+    param = ""
+    for (chart, label), color in zip(charts, ("k", COLORS["flange"], COLORS["speed"], "0.5")):
+        c = _chart_columns(chart)
+        param = c["param"]
+        x = np.asarray(c["values"], dtype=float)
+        order = np.argsort(x)
+        gap = (np.asarray(c["v_hopf"], dtype=float) - np.asarray(c["v_fold"], dtype=float))[order]
+        ax.semilogy(x[order], np.where(gap > 0, gap, np.nan), color=color, lw=1.6, label=label)
+    ax.set_xlabel(f"{FIELD_NAMES.get(param, param)} {param} [{FIELD_UNITS.get(param, '')}]")
+    ax.set_ylabel(r"$v_{\rm Hopf} - v_{\rm fold}$ [m/s]")
+    ax.legend(loc="best", fontsize=8)
+    return ax

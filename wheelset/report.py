@@ -19,6 +19,7 @@ import numpy as np
 
 from . import analysis, plot
 from .coulomb_orbits import coulomb_orbit_family, stick_level_map
+from .charts import chart_data
 from .creep_orbits import hunting_branch
 from .examples import LARGE_ETA_EXAMPLE, REGIME_EXAMPLES, SLIP_ROLL_EXAMPLE, example_points
 from .params import Wheelset
@@ -187,6 +188,36 @@ def flange_summary(p: Wheelset, branch: Any, speeds: Sequence[float]) -> dict[st
     }
 
 
+def figure_stability_charts(free: Any, flange: Any, delta: float) -> Any:
+    """The stability chart against a parameter without and with the flange
+    (each from :func:`wheelset.charts.chart_data` or
+    :func:`wheelset.stability_chart`): the critical speeds, and how far
+    below the linear one hunting can start (log scale)."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12.4, 4.6), constrained_layout=True)
+    plot.stability_chart(flange, axes[0])
+    axes[0].set_title(f"critical speeds, with the flange (delta = {delta * 1e3:.3g} mm)",
+                      fontsize=10)
+    plot.critical_speed_gap([(free, "without a flange"),
+                             (flange, f"with the flange (delta = {delta * 1e3:.3g} mm)")],
+                            axes[1])
+    axes[1].set_title("how far below the linear critical speed hunting can start",
+                      fontsize=10)
+    return fig
+
+
+def chart_summary(c: dict) -> dict[str, Any]:
+    """A stability chart's numbers (:func:`wheelset.charts.chart_data`) for summary.json."""
+    out: dict[str, Any] = {"param": c["param"], "values": np.asarray(c["values"]).tolist()}
+    for k in ("v_hopf", "l1", "v_fold", "fold_amplitude", "v_fold_free"):
+        if c.get(k) is not None:
+            out[k] = [_finite_or_none(float(x)) for x in c[k]]
+    out["fold_kind"] = [str(x) for x in c["fold_kind"]]
+    out["bautin"] = [{"value": float(b[0]), "v": float(b[1])} for b in c["bautin"]]
+    return out
+
+
 def figure_bifurcation(branch: Any) -> Any:
     """The bifurcation diagram with an inset-like zoom on the fold and Hopf point."""
     import matplotlib.pyplot as plt
@@ -323,7 +354,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     print_table(s, stream)
 
     files = []
-    n_stages = 8 + (len(speeds) if len(speeds) > 1 else 2)
+    n_stages = 9 + (len(speeds) if len(speeds) > 1 else 2)
     stage = [0]
 
     def step(what: str) -> None:
@@ -423,6 +454,21 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
                  f"{br_f.linear_critical_speed:.6g} m/s), largest cycle "
                  f"{fl['hunting']['largest_amplitude'] * 1e3:.4g} mm\n")
     save(figure_flange(pf, br_f), "flange_contact.png")
+
+    step("stability charts: the critical speeds against the conicity")
+    h_grid = np.linspace(0.05, 0.4, 36)
+    # one continuation: the chart with the flange holds the one without it
+    # (the Hopf curve is the same, the fold without the flange is v_fold_free)
+    ch_f = chart_data(pf, "h", h_grid)
+    ch = dict(ch_f, v_fold=ch_f["v_fold_free"], fold_amplitude=ch_f["fold_amplitude_free"],
+              fold_kind=np.where(ch_f["fold_kind"] == "grazing", "fold", ch_f["fold_kind"]),
+              v_fold_free=None)
+    s["stability_chart"] = {"without_flange": chart_summary(ch), "with_flange": chart_summary(ch_f)}
+    at = [int(np.argmin(np.abs(h_grid - h))) for h in (0.1, 0.2, 0.3)]
+    stream.write("  stability chart against the conicity h: " + "; ".join(
+        f"h = {h_grid[i]:.3g}: Hopf {ch['v_hopf'][i]:.5g}, fold {ch['v_fold'][i]:.5g}, "
+        f"with the flange {ch_f['v_fold'][i]:.5g} m/s" for i in at) + "\n")
+    save(figure_stability_charts(ch, ch_f, pf.delta), "stability_chart_conicity.png")
 
     step("periodic orbits of the Coulomb model")
     maps = []
