@@ -32,12 +32,13 @@ import numpy as np
 from . import _core
 from ._args import (CREEP_MODELS, as_float_array, creep_model, normalized, positive_float,
                     positive_int, wheelset)
-from .creep_orbits import _Continuation, _sample, hunting_branch
+from .creep_orbits import ShootingContinuation, hunting_branch, sample_orbit
 from .orbit_types import OrbitError, sampled_amplitude
 from .analysis import amplitude_limits, crossover_frequencies
 from .coulomb_orbits import stick_level_map
 from .params import Normalized, Wheelset
 from .stability import hopf_solve, linear_critical_speed, linear_eigenvalues
+from .study import progress_bar
 
 #: The Wheelset fields a chart can run over (every one but the speed).
 CHART_FIELDS = tuple(f.name for f in dataclasses.fields(Wheelset) if f.name != "v")
@@ -258,8 +259,8 @@ class _CycleFold:
         self.p, self.param, self.model, self.D, self.tol = p, param, model, D, tol
         self.tau: Optional[np.ndarray] = None
 
-    def cont(self, x: float) -> _Continuation:
-        return _Continuation(dataclasses.replace(self.p, **{self.param: x}), self.model,
+    def cont(self, x: float) -> ShootingContinuation:
+        return ShootingContinuation(dataclasses.replace(self.p, **{self.param: x}), self.model,
                              self.D, self.tol)
 
     def solve(self, x: float, X: np.ndarray, max_iter: int = 30) -> Optional[np.ndarray]:
@@ -276,7 +277,14 @@ class _CycleFold:
             Xa, Aa = got[0], got[1]
             ta = cont.tangent(Aa, tau)
             sa, fa = 0.0, ta[5]
-            sb = 1e-3
+            if abs(fa) < 1e-10:   # on the fold already
+                self.tau = ta
+                return Xa
+            # the first step from the slope df/ds of the last solve
+            slope = getattr(self, "slope", None)
+            sb = -fa / slope if slope else 1e-3
+            if not abs(sb) <= 0.2:
+                sb = 1e-3
             # secant in the arclength s from Xa along ta on f(s) = tangent_v
             Xb, tb = Xa, ta
             for _ in range(max_iter):
@@ -286,7 +294,10 @@ class _CycleFold:
                 Xb, Ab = got[0], got[1]
                 tb = cont.tangent(Ab, ta)
                 fb = tb[5]
-                if abs(fb) < 1e-12 or abs(sb - sa) < 1e-12:
+                if fb != fa:
+                    self.slope = (fb - fa) / (sb - sa)
+                # |f| < 1e-10: the speed is off by O(f^2 / slope), far below the corrector's tol
+                if abs(fb) < 1e-10 or abs(sb - sa) < 1e-12:
                     break
                 if fb == fa:
                     return None
@@ -387,7 +398,7 @@ def _branch_start(p: Wheelset, model: str):
 
 def _unknowns(p: Wheelset, model: str, s0: np.ndarray, T: float, v: float):
     """Scales D (the orbit's size, its period, its speed) and X = x / D."""
-    t, s = _sample(dataclasses.replace(p, v=v), model, s0, T, 201)
+    t, s = sample_orbit(dataclasses.replace(p, v=v), model, s0, T, 201)
     D = np.concatenate([np.maximum(np.max(np.abs(s), axis=0), 1e-12), [T, v]])
     return D, np.concatenate([s0, [T, v]]) / D
 
@@ -439,7 +450,7 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
     def record(i: int, X: np.ndarray, D: np.ndarray, how: str, cont: bool) -> None:
         x = X * D
         pv = dataclasses.replace(flangeless, **{param: float(vals[i])}, v=float(x[5]))
-        t, s = _sample(pv, model, x[:4], x[4], 401)
+        t, s = sample_orbit(pv, model, x[:4], x[4], 401)
         out["v"][i], out["period"][i] = x[5], x[4]
         out["amplitude"][i] = sampled_amplitude(t, s)
         kind[i], continued[i] = how, cont
@@ -755,8 +766,6 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
     """
     import xarray as xr   # an optional dependency (extra "study")
 
-    from .study import _progress_bar
-
     wheelset(p)
     param = chart_param(param)
     vals = chart_values(p, param, values)
@@ -773,7 +782,7 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
     pieces = max(1, min(positive_int(pieces, "pieces"), n))
     order = np.argsort(vals, kind="stable")
     parts = [idx for idx in np.array_split(order, pieces) if len(idx)]
-    bar = _progress_bar(len(parts), progress, f"chart in {param}")
+    bar = progress_bar(len(parts), progress, f"chart in {param}")
     results: list = [None] * len(parts)
     try:
         if executor is None:

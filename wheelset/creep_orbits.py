@@ -50,7 +50,8 @@ def _flow(p: Wheelset, model: str, s0: np.ndarray, T: float, variational: int,
     return r["sT"], r["phi"], r["dsdv"]
 
 
-def _sample(p: Wheelset, model: str, s0: np.ndarray, T: float, n: int = 801):
+def sample_orbit(p: Wheelset, model: str, s0: np.ndarray, T: float, n: int = 801):
+    """``n`` samples ``(t [s], s)`` of the orbit from ``s0`` over one period ``T`` [s]."""
     te = np.linspace(0.0, T, n)
     tr = simulate_creep(p, s0, T, model=model, t_eval=te, rtol=_RTOL, atol=_ATOL,
                         max_steps=10_000_000)
@@ -125,7 +126,7 @@ def _newton_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, scale: np.
 
 def _finish_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, M: np.ndarray,
                    sT: np.ndarray, it: int) -> PeriodicOrbit:
-    t, s = _sample(p, model, s0, T)
+    t, s = sample_orbit(p, model, s0, T)
     scale = np.max(np.abs(s), axis=0)
     closure = float(np.max(np.abs(sT - s0) / scale))
     mu, stable = floquet(M)
@@ -170,7 +171,7 @@ def creep_orbit(p: Any, s_guess: Any, *, model: str = "tanh",
     for start in starts:
         try:
             s0, T = start()
-            t, samples = _sample(p, model, s0, T, 201)
+            t, samples = sample_orbit(p, model, s0, T, 201)
             scale = np.maximum(np.max(np.abs(samples), axis=0), 1e-12)
             s0, T, M, sT, it = _newton_smooth(p, model, s0, T, scale, tol, max_iter)
             return _finish_smooth(p, model, s0, T, M, sT, it)
@@ -182,8 +183,9 @@ def creep_orbit(p: Any, s_guess: Any, *, model: str = "tanh",
 
 # ---- continuation in the speed ---------------------------------------------
 
-class _Continuation:
-    """Pseudo-arclength continuation of G(s0, T, v) = 0 in scaled unknowns."""
+class ShootingContinuation:
+    """Pseudo-arclength continuation of G(s0, T, v) = 0 in scaled unknowns
+    (also the corrector of :mod:`wheelset.charts`' fold curve)."""
 
     def __init__(self, p: Wheelset, model: str, scale: np.ndarray, tol: float):
         self.p, self.model, self.tol = p, model, tol
@@ -271,7 +273,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     tol = _args.positive_float(tol, "tol")
 
     scale = np.concatenate([np.max(np.abs(orbit.s), axis=0), [orbit.period, p.v]])
-    cont = _Continuation(p, model, scale, tol)
+    cont = ShootingContinuation(p, model, scale, tol)
     X0 = np.concatenate([orbit.state0, [orbit.period, p.v]]) / scale
     got = cont.correct(X0, np.r_[np.zeros(5), 1.0])   # v fixed: polish the start
     if got is None:
@@ -282,7 +284,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     def record(X, M):
         x = X * scale
         pv = dataclasses.replace(p, v=float(x[5]))
-        t, s = _sample(pv, model, x[:4], x[4], 401)
+        t, s = sample_orbit(pv, model, x[:4], x[4], 401)
         mu, stable = floquet(M)
         return dict(v=x[5], amplitude=sampled_amplitude(t, s), period=x[4], mu=mu, stable=stable,
                     state=x[:4].copy())
@@ -337,7 +339,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
         model=model, params=p)
 
 
-def _locate_fold(cont: _Continuation, X: np.ndarray, tau: np.ndarray, ds: float,
+def _locate_fold(cont: ShootingContinuation, X: np.ndarray, tau: np.ndarray, ds: float,
                  scale: np.ndarray) -> tuple[float, float]:
     """Bisection in the arclength step from X for the point where the
     tangent's v component vanishes; returns (v, amplitude) there."""
@@ -361,7 +363,7 @@ def _locate_fold(cont: _Continuation, X: np.ndarray, tau: np.ndarray, ds: float,
         best = X
     x = best * scale
     pv = dataclasses.replace(cont.p, v=float(x[5]))
-    t, s = _sample(pv, cont.model, x[:4], x[4], 401)
+    t, s = sample_orbit(pv, cont.model, x[:4], x[4], 401)
     return float(x[5]), sampled_amplitude(t, s)
 
 

@@ -605,7 +605,7 @@ def _chart_columns(chart: Any) -> dict:
     return dict(chart)
 
 
-def stability_chart(chart: Any, ax: Any = None, *, label: str = "") -> Any:
+def critical_speed_chart(chart: Any, ax: Any = None, *, label: str = "") -> Any:
     """A stability chart (from :func:`wheelset.stability_chart` or
     :func:`wheelset.charts.chart_data`): the linear critical speed (the Hopf
     curve), the nonlinear one (the fold of the hunting cycles; with a flange

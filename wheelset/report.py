@@ -196,7 +196,7 @@ def figure_stability_charts(free: Any, flange: Any, delta: float) -> Any:
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(1, 2, figsize=(12.4, 4.6), constrained_layout=True)
-    plot.stability_chart(flange, axes[0])
+    plot.critical_speed_chart(flange, axes[0])
     axes[0].set_title(f"critical speeds, with the flange (delta = {delta * 1e3:.3g} mm)",
                       fontsize=10)
     plot.critical_speed_gap([(free, "without a flange"),

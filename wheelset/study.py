@@ -68,7 +68,7 @@ def _run_chunk(func: Callable[..., Any], points: Sequence[dict],
     return out
 
 
-def _progress_bar(total: int, enabled: bool, desc: str) -> Any:
+def progress_bar(total: int, enabled: bool, desc: str) -> Any:
     if not enabled:
         return None
     try:
@@ -143,7 +143,7 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
     m = max(1, math.ceil(n / chunksize))
     index = [list(range(k, n, m)) for k in range(m)]
     chunks = [[points[i] for i in idx] for idx in index]
-    bar = _progress_bar(n, progress, "sweep")
+    bar = progress_bar(n, progress, "sweep")
     results: list = [None] * len(chunks)
     try:
         if executor is None:
