@@ -139,6 +139,14 @@ def test_stability_chart_dataset():
     np.testing.assert_array_equal(ds.v_fold.values[sup], ds.v_hopf.values[sup])
     assert np.all(ds.v_fold.values[~sup] < ds.v_hopf.values[~sup])
     assert ds.sizes["bautin"] == 1 and 1e6 < float(ds.bautin_value[0]) < 3e6
+    # supercritical: the branch from the Hopf point goes up in speed (its
+    # folds, if any, lie above v_H), so the lowest speed with a cycle is v_H
+    k = int(np.nonzero(sup)[0][0])
+    ps = dataclasses.replace(P0, s_y=float(vals[k]))
+    br = ws.hunting_branch(ps, [0.5 * ds.v_hopf.values[k], 1.6 * ds.v_hopf.values[k]])
+    # (the branch stops at 1% of its largest amplitude, v - v_H ~ A^2 there)
+    assert 0 <= br.nonlinear_critical_speed - ds.v_fold.values[k] < 1e-5 * ds.v_fold.values[k]
+    assert np.all(br.fold_v > ds.v_hopf.values[k])
     # the same numbers from pieces on threads
     with ThreadPoolExecutor(2) as ex:
         ds2 = ws.stability_chart(P0, "s_y", vals[::-1], executor=ex, pieces=2, progress=False)
