@@ -52,8 +52,9 @@ def test_report_command(tmp_path):
 
 @pytest.mark.slow
 def test_report_speeds_and_bad_speed(tmp_path):
+    # --quick: the stages up to the creep models (the full report runs above)
     res = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out",
-                          str(tmp_path), "--speed", "20", "45", "--format", "svg"],
+                          str(tmp_path), "--speed", "20", "45", "--format", "svg", "--quick"],
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
     s = json.loads((tmp_path / "summary.json").read_text())
@@ -62,7 +63,8 @@ def test_report_speeds_and_bad_speed(tmp_path):
     for stem in ("fig2_limit_directions", "fig3_rolling_phase_portrait", "fig4_amplitude_limits",
                  "trajectory_v20", "trajectory_v45", "creep_and_stability", "coulomb_limit"):
         assert (tmp_path / f"{stem}.png").exists() and (tmp_path / f"{stem}.svg").exists()
-    assert "[1/" in res.stderr
+    assert "[1/7]" in res.stderr and "[7/7]" in res.stderr   # every stage counted, none more
+    assert "hunting" not in s and not (tmp_path / "hunting_bifurcation.png").exists()
     assert 50 < s["linear_critical_speed"] < 65
     assert {sim["v"] for sim in s["simulations"]} == {20.0, 45.0}
     bad = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out",

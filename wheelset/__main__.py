@@ -1,4 +1,4 @@
-"""Command line: ``python -m wheelset report [--out DIR] [--speed V ...]``."""
+"""Command line: ``python -m wheelset report [--out DIR] [--speed V ...] [--quick]``."""
 from __future__ import annotations
 
 import argparse
@@ -20,11 +20,15 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     rep.add_argument("--format", nargs="+", default=["png"], choices=["png", "svg", "pdf"],
                      help="figure formats besides PNG (default: png)")
     rep.add_argument("--quiet", action="store_true", help="no progress lines on stderr")
+    rep.add_argument("--quick", action="store_true",
+                     help="the poster's figures, the simulations and the creep models only: "
+                          "no periodic orbits, flange or stability charts (seconds, not a "
+                          "minute)")
     args = parser.parse_args(argv)
     if args.command == "report":
         try:
             run(out=args.out, speeds=args.speed, formats=args.format,
-                progress=None if args.quiet else sys.stderr)
+                progress=None if args.quiet else sys.stderr, quick=args.quick)
         except ValueError as exc:
             parser.error(str(exc))
     return 0

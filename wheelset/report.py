@@ -326,13 +326,15 @@ FORMATS = ("png", "svg", "pdf")
 
 def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
         wheelset: Optional[Wheelset] = None, stream: TextIO = sys.stdout,
-        formats: Sequence[str] = ("png",), progress: Optional[TextIO] = sys.stderr
-        ) -> dict[str, Any]:
+        formats: Sequence[str] = ("png",), progress: Optional[TextIO] = sys.stderr,
+        quick: bool = False) -> dict[str, Any]:
     """Write the report into directory ``out`` and return the summary.
 
     ``formats``: file formats of every figure (PNG always, SVG and PDF on
     request).  ``progress``: where to show a progress line per stage (None
-    for silence).
+    for silence).  ``quick``: stop after the creep models (the poster's
+    figures, the simulations, linear stability and the Coulomb limit): no
+    periodic orbits, flange contact or stability charts.
     """
     formats = list(dict.fromkeys(["png", *formats]))
     for fmt in formats:
@@ -354,7 +356,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     print_table(s, stream)
 
     files = []
-    n_stages = 9 + (len(speeds) if len(speeds) > 1 else 2)
+    n_stages = (5 if quick else 9) + (len(speeds) if len(speeds) > 1 else 2)
     stage = [0]
 
     def step(what: str) -> None:
@@ -412,6 +414,8 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
                  ", ".join(f"x{f:g}: {e * 1e3:.3g} mm"
                            for f, e in zip(limit["factor"], limit["error"])) + "\n")
     save(plot.coulomb_limit_convergence(limit).figure, "coulomb_limit.png")
+    if quick:
+        return _finish(s, files, out, stream, start)
 
     # periodic orbits: the hunting branch of the tanh model, and what the
     # Coulomb model has
@@ -502,6 +506,12 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
                  f"max closure {np.nanmax(fam.closure):.2g}\n")
     save(figure_coulomb_cycles(fam, maps), "coulomb_cycles.png")
 
+    return _finish(s, files, out, stream, start)
+
+
+def _finish(s: dict[str, Any], files: list, out: str, stream: TextIO,
+            start: float) -> dict[str, Any]:
+    """summary.json with the list of files; the closing line."""
     s["files"] = files
     with open(os.path.join(out, "summary.json"), "w") as fh:
         json.dump(s, fh, indent=2)
