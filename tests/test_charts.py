@@ -193,6 +193,9 @@ def test_charts_bad_input():
     vals = np.array([0.1, 0.2])
     ws.hopf_curve(P0, "h", vals)
     np.testing.assert_array_equal(vals, [0.1, 0.2])   # not modified
+    # repeated and unsorted values: the same point twice, in the caller's order
+    hc = ws.hopf_curve(P0, "h", [0.2, 0.1, 0.2])
+    assert abs(hc.v[0] - hc.v[2]) < 1e-13 * hc.v[0] and hc.v[1] > hc.v[0]
 
 
 @pytest.mark.slow

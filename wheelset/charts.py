@@ -220,11 +220,9 @@ def _march(vals: np.ndarray, order: np.ndarray, start: int, X0: np.ndarray,
                 h = list(hist)
                 for j in range(pieces):
                     xj = x if j == pieces - 1 else h[-1][0] + (x - h[-1][0]) / (pieces - j)
-                    if len(h) >= 2:
-                        (xa, Xa), (xb, Xb) = h[-2], h[-1]
-                        guess = Xb + (Xb - Xa) * (xj - xb) / (xb - xa)
-                    else:
-                        guess = h[-1][1]
+                    (xa, Xa), (xb, Xb) = h[-2] if len(h) >= 2 else h[-1], h[-1]
+                    # secant (a repeated value has nothing to extrapolate from)
+                    guess = Xb + (Xb - Xa) * (xj - xb) / (xb - xa) if xb != xa else Xb
                     X = solve(xj, guess)
                     if X is None:
                         break
@@ -656,7 +654,7 @@ def grazing_curve(q: Any, param: Any, values: Any, *,
             if not np.isnan(omega[i]):
                 hist.append((vals[i], omega[i]))
                 continue
-            if len(hist) >= 2:
+            if len(hist) >= 2 and hist[-2][0] != hist[-1][0]:
                 (xa, wa), (xb, wb) = hist[-2:]
                 guess, width = wb + (wb - wa) * (vals[i] - xb) / (xb - xa), 1e-3
             elif hist:
