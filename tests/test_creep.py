@@ -1,8 +1,8 @@
 """Smooth creep models: stiff integration, linear stability, the Coulomb limit.
 
 References: the exact matrix-exponential solution of the linear model;
-SciPy's Radau at rtol 1e-12 on the NumPy formula of eqs (1)-(3) in
-tests/reference.py; eigenvalues of a Jacobian assembled in the test; and
+SciPy's Radau (below 20 m/s, where it is stiff) or DOP853 at rtol 1e-12 on
+the NumPy formula of eqs (1)-(3) in tests/reference.py; eigenvalues of a Jacobian assembled in the test; and
 the package's own Coulomb simulator (validated in test_simulate.py) as the
 limit k -> infinity.
 """
@@ -45,16 +45,25 @@ def test_linear_model_is_its_matrix_exponential(v):
         assert np.array_equal(tr.t, te)
 
 
+def scipy_flow(p, s0, T, te):
+    """SciPy on the NumPy equations at rtol 1e-12: Radau where the creep
+    damping (k / (m v), up to 1.6e3 1/s at 2 m/s) makes the model stiff over
+    1 s, DOP853 from 30 m/s (rates below 600 1/s: its steps are set by the
+    accuracy, and it is 40x faster there)."""
+    method = "Radau" if p.v < 20.0 else "DOP853"
+    return solve_ivp(lambda t, s: creep(p.values(), s, "tanh"), (0, T), s0, method=method,
+                     rtol=1e-12, atol=1e-15, t_eval=te)
+
+
 @pytest.mark.parametrize("v", SPEEDS)
 @pytest.mark.slow
-def test_tanh_model_against_radau(v):
+def test_tanh_model_against_scipy(v):
     p = at_speed(v)
     s0 = np.array([4e-3, 1e-3, 0.0, 0.0])
     T = 1.0
     te = np.linspace(0, T, 21)
     tr = ws.simulate_creep(p, s0, T, model="tanh", t_eval=te, rtol=1e-10, atol=1e-14)
-    ref = solve_ivp(lambda t, s: creep(p.values(), s, "tanh"), (0, T), s0, method="Radau",
-                    rtol=1e-12, atol=1e-15, t_eval=te)
+    ref = scipy_flow(p, s0, T, te)
     scale = np.max(np.abs(ref.y), axis=1)
     assert np.max(np.abs(tr.s - ref.y.T) / scale) < 1e-7
 
@@ -72,8 +81,7 @@ def test_dense_output_between_steps(v):
     free = ws.simulate_creep(p, s0, T, model="tanh", rtol=1e-10, atol=1e-14)
     tr = ws.simulate_creep(p, s0, T, model="tanh", t_eval=te, rtol=1e-10, atol=1e-14)
     assert tr.steps == free.steps and len(free.t) < len(te) / 5
-    ref = solve_ivp(lambda t, s: creep(p.values(), s, "tanh"), (0, T), s0, method="Radau",
-                    rtol=1e-12, atol=1e-15, t_eval=te)
+    ref = scipy_flow(p, s0, T, te)
     scale = np.max(np.abs(ref.y), axis=1)
     assert np.max(np.abs(tr.s - ref.y.T) / scale) < 1e-7
     np.testing.assert_array_equal(tr.s[-1], free.s[-1])
