@@ -25,7 +25,7 @@ import math
 import os
 from concurrent.futures import as_completed
 from dataclasses import dataclass
-from typing import Any, Optional
+from typing import Any, Callable, Optional
 
 import numpy as np
 
@@ -402,7 +402,8 @@ def _unknowns(p: Wheelset, model: str, s0: np.ndarray, T: float, v: float):
 
 
 def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
-               hopf: Optional[HopfCurve] = None) -> FoldCurve:
+               hopf: Optional[HopfCurve] = None,
+               on_point: Optional[Callable[[], None]] = None) -> FoldCurve:
     """Continue the fold of the hunting cycles of ``p`` in ``(v, param)``.
 
     At the value nearest ``p``'s own where the Hopf point is subcritical
@@ -417,6 +418,8 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
     fold cycle is wider than the clearance the unstable branch from the Hopf
     point reaches ``|y| = delta`` first and the flange-limited branch turns
     there; that grazing cycle is continued instead (``kind = "grazing"``).
+    ``on_point()`` is called once for each value whose fold is found (a
+    progress bar's tick).
     """
     wheelset(p)
     param = chart_param(param)
@@ -445,7 +448,12 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
                                         model)
         return branches[i]
 
+    seen: set = set()
+
     def record(i: int, X: np.ndarray, D: np.ndarray, how: str, cont: bool) -> None:
+        if on_point is not None and i not in seen:
+            seen.add(i)
+            on_point()
         x = X * D
         pv = dataclasses.replace(flangeless, **{param: float(vals[i])}, v=float(x[5]))
         t, s = sample_orbit(pv, model, x[:4], x[4], 401)
@@ -695,14 +703,15 @@ def chart_data(p: Any, param: Any, values: Any, *, model: str = "tanh") -> dict:
     return dict(param=param, values=vals, **_chart_piece(p, param, vals, model))
 
 
-def _chart_piece(p: Wheelset, param: str, vals: np.ndarray, model: str) -> dict:
+def _chart_piece(p: Wheelset, param: str, vals: np.ndarray, model: str,
+                 on_point: Optional[Callable[[], None]] = None) -> dict:
     """The Hopf and fold curves over one contiguous piece of the values,
     started at its middle value (module level: it pickles to a worker)."""
     mid = float(vals[len(vals) // 2])
     pm = dataclasses.replace(p, **{param: mid})
     hc = hopf_curve(pm, param, vals, model=model)
     if model == "tanh" and np.any(hc.l1 > 0):
-        fc = fold_curve(pm, param, vals, model=model, hopf=hc)
+        fc = fold_curve(pm, param, vals, model=model, hopf=hc, on_point=on_point)
         v_fold, amp, kind = fc.v.copy(), fc.amplitude.copy(), fc.kind.copy()
         v_free, amp_free = fc.v_free.copy(), fc.amplitude_free.copy()
     else:
@@ -740,7 +749,8 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
         Runs the pieces (threads, processes, dask's ``get_executor()``);
         ``None`` serially.
     progress : bool
-        A progress bar over the pieces (tqdm).
+        A progress bar (tqdm) over the values: a tick as each value's fold is
+        found (serially), or a piece's values as it comes back.
     pieces : int, optional
         How many contiguous pieces the sorted values are cut into, each
         continued from its own start (default 1 serially, two per worker
@@ -780,21 +790,29 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
     pieces = max(1, min(positive_int(pieces, "pieces"), n))
     order = np.argsort(vals, kind="stable")
     parts = [idx for idx in np.array_split(order, pieces) if len(idx)]
-    bar = progress_bar(len(parts), progress, f"chart in {param}")
+    # serially a tick a value (as each fold is found), on an executor a piece's worth
+    bar = progress_bar(n, progress, f"chart in {param}")
     results: list = [None] * len(parts)
     try:
         if executor is None:
             for k, idx in enumerate(parts):
-                results[k] = _chart_piece(p, param, vals[idx], model)
-                if bar is not None:
+                done = [0]
+
+                def tick() -> None:
+                    done[0] += 1
                     bar.update(1)
+
+                results[k] = _chart_piece(p, param, vals[idx], model,
+                                          tick if bar is not None else None)
+                if bar is not None:
+                    bar.update(len(idx) - done[0])
         else:
             futs = {executor.submit(_chart_piece, p, param, vals[idx], model): k
                     for k, idx in enumerate(parts)}
             for fut in as_completed(futs):
                 results[futs[fut]] = fut.result()
                 if bar is not None:
-                    bar.update(1)
+                    bar.update(len(parts[futs[fut]]))
     finally:
         if bar is not None:
             bar.close()
