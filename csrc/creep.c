@@ -569,6 +569,64 @@ int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s
                               &tr->steps, &tr->fail_t);
 }
 
+/* The section dy/dt = 0 from above: each step that starts with dy > 0 and
+ * ends with dy <= 0 has the crossing located on its dense output. */
+typedef struct {
+    ws_creep_trajectory *tr;
+    double t_transient;
+    size_t max_points;
+} sectioner;
+
+static double lateral_velocity(const void *ctx, const double *out)
+{
+    (void)ctx;
+    return out[2];
+}
+
+static int section_step(void *ctx, const ws__stages *st, double t0, const double *y0,
+                        double t1, const double *y1, int event)
+{
+    sectioner *sc = (sectioner *)ctx;
+    if (event && push_creep_event(sc->tr, t1, event, y1)) return WS_ENOMEM;
+    if (st == NULL || !(y0[2] > 0.0 && y1[2] <= 0.0) || t1 < sc->t_transient) return WS_OK;
+    double s[4], tc = t1;
+    if (y1[2] == 0.0) {
+        memcpy(s, y1, sizeof s);
+    } else {
+        ws__dense dn;
+        dense_build(st, 4, t0, y0, y1, &dn);
+        tc = ws__dense_locate(t0, t1 - t0, creep_dense_eval, &dn, lateral_velocity, NULL,
+                              y1[2]);
+        if (!isfinite(tc)) tc = t1;   /* not reached: y1[2] < 0 is the last sample */
+        dense_eval(&dn, tc, s);
+    }
+    if (tc < sc->t_transient) return WS_OK;
+    if (push_creep(sc->tr, tc, s)) return WS_ENOMEM;
+    return sc->tr->n >= sc->max_points ? 1 : WS_OK;
+}
+
+int ws_creep_section(const ws_wheelset *p, ws_creep_model model, const double s0[4],
+                     double t_end, double t_transient, double rtol, double atol,
+                     size_t max_steps, size_t max_points, const ws_interrupt *intr,
+                     ws_creep_trajectory *tr)
+{
+    memset(tr, 0, sizeof *tr);
+    if (ws_wheelset_check(p, NULL) != WS_OK) return tr->status = WS_EPARAM;
+    if (!(isfinite(t_end) && t_end >= 0.0) || !(t_transient >= 0.0 && t_transient <= t_end) ||
+        !(rtol > 0.0) || !(atol > 0.0) || max_points == 0 ||
+        !(isfinite(s0[0]) && isfinite(s0[1]) && isfinite(s0[2]) && isfinite(s0[3])) ||
+        model == WS_CREEP_COULOMB)
+        return tr->status = WS_EARG;
+    double y[4];
+    memcpy(y, s0, sizeof y);
+    sectioner sc = {tr, t_transient, max_points};
+    ws__creep_coef cf;
+    ws__creep_coef_init(p, model, &cf);
+    const creep_sys sys = {&cf, p, model, 1, 0};
+    return tr->status = drive(&sys, 4, y, t_end, rtol, atol, max_steps, intr, section_step,
+                              &sc, &tr->steps, &tr->fail_t);
+}
+
 int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4], double T,
                   double rtol, double atol, size_t max_steps, const ws_interrupt *intr,
                   double sT[4], double *phi, double *dsdv, size_t *steps)

@@ -80,27 +80,27 @@ int ws__flange_alarm(int side, double delta, double h, double y0, double d0, dou
     return 0;
 }
 
-double ws__flange_locate(int side, double delta, double t0, double h, ws__dense_fn ev,
-                         const void *src, int iy, double y_end)
+double ws__dense_locate(double t0, double h, ws__dense_fn ev, const void *src,
+                        ws__level_fn g, const void *gctx, double g_end)
 {
     double out[WS__DENSE_NMAX];
     double a = t0;
     ev(src, t0, out);
-    double ga = fmax(ws__flange_gap(side, delta, out[iy]), 0.0);   /* on the side at t0 */
+    double ga = fmax(g(gctx, out), 0.0);   /* on the level's side at t0 */
     for (int i = 1; i <= 16; i++) {
         double b = (i == 16) ? t0 + h : t0 + h * i / 16.0, gb;
         if (i == 16) {
-            gb = ws__flange_gap(side, delta, y_end);
+            gb = g_end;
         } else {
             ev(src, b, out);
-            gb = ws__flange_gap(side, delta, out[iy]);
+            gb = g(gctx, out);
         }
         if (!(gb < 0.0)) {
             a = b;
             ga = gb;
             continue;
         }
-        /* Illinois on [a, b], gap(a) >= 0 > gap(b); bisection where the
+        /* Illinois on [a, b], g(a) >= 0 > g(b); bisection where the
          * secant point is not strictly inside */
         int last = 0;
         for (int it = 0; it < 200; it++) {
@@ -108,7 +108,7 @@ double ws__flange_locate(int side, double delta, double t0, double h, ws__dense_
             if (!(c > a && c < b)) c = 0.5 * (a + b);
             if (!(c > a && c < b)) break;
             ev(src, c, out);
-            const double gc = ws__flange_gap(side, delta, out[iy]);
+            const double gc = g(gctx, out);
             if (gc < 0.0) {
                 b = c;
                 gb = gc;
@@ -124,6 +124,26 @@ double ws__flange_locate(int side, double delta, double t0, double h, ws__dense_
         return a;
     }
     return INFINITY;   /* a false alarm of the screen */
+}
+
+/* The gap to the flange's surface of component iy of a dense output. */
+typedef struct {
+    int side, iy;
+    double delta;
+} flange_level;
+
+static double flange_gap_of(const void *ctx, const double *out)
+{
+    const flange_level *fl = (const flange_level *)ctx;
+    return ws__flange_gap(fl->side, fl->delta, out[fl->iy]);
+}
+
+double ws__flange_locate(int side, double delta, double t0, double h, ws__dense_fn ev,
+                         const void *src, int iy, double y_end)
+{
+    const flange_level fl = {side, iy, delta};
+    return ws__dense_locate(t0, h, ev, src, flange_gap_of, &fl,
+                            ws__flange_gap(side, delta, y_end));
 }
 
 int ws__flange_cross(int *side, double *y, double delta)

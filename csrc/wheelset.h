@@ -391,6 +391,18 @@ int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s
                       double atol, size_t max_steps, const ws_interrupt *intr,
                       ws_creep_trajectory *tr);
 
+/* The Poincare section dy/dt = 0 from above (a lateral maximum) of the
+ * trajectory of ws_simulate_creep from s0 over [0, t_end]: tr gets the
+ * crossing times and states at or after t_transient (located on the dense
+ * output of each step that starts with dy > 0 and ends with dy <= 0; a
+ * step whose dy goes down through 0 and up again is not seen), at most
+ * max_points of them (the integration stops there), and the flange's
+ * events.  Returns the status. */
+int ws_creep_section(const ws_wheelset *p, ws_creep_model model, const double s0[4],
+                     double t_end, double t_transient, double rtol, double atol,
+                     size_t max_steps, size_t max_points, const ws_interrupt *intr,
+                     ws_creep_trajectory *tr);
+
 /* The flow over [0, T] from s0 by the integrator of ws_simulate_creep:
  * sT = s(T); with phi (row-major 4 x 4) also the monodromy d sT / d s0 from
  * the variational equations integrated with the state; with dsdv (needs

@@ -57,6 +57,16 @@ typedef void (*ws__dense_fn)(const void *src, double t, double *out);
 int ws__flange_alarm(int side, double delta, double h, double y0, double d0, double y1,
                      double d1);
 
+/* A scalar level of a dense output's state (ctx: its parameters). */
+typedef double (*ws__level_fn)(const void *ctx, const double *out);
+
+/* The first time in (t0, t0 + h] at which the level g of the dense output
+ * ev falls below 0 (16 samples, g_end at the end, then Illinois on the
+ * dense output): the last time found with g >= 0, within rounding of the
+ * root (g at t0 counts as >= 0); INFINITY if it stays >= 0 at the samples. */
+double ws__dense_locate(double t0, double h, ws__dense_fn ev, const void *src,
+                        ws__level_fn g, const void *gctx, double g_end);
+
 /* The first time in (t0, t0 + h] at which component iy of the dense output
  * ev leaves the side (16 samples, y_end at the end, then Illinois on the
  * dense output): the last time found still on the side, within rounding of

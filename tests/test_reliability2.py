@@ -31,6 +31,7 @@ LONG_CALLS = {
     "continue_orbits": "ws.continue_orbits(P60, ORBIT, [1, 1e6], step=1e-4, max_points=10**6)",
     "study.sweep": "ws.study.sweep(lambda v: ws.simulate(Q, Z0, 1e7, t_eval=[0, 1e7],"
                    " max_events=10**9).z[-1], {'v': [1.0, 2.0]}, progress=False)",
+    "poincare_section": "ws.poincare_section(P60, [4e-3, 0, 0, 0], 1e6, max_steps=10**9)",
     "stability_chart": "ws.stability_chart(ws.Wheelset.default(), 'h', np.linspace(0.05, 0.4, "
                        "2000), progress=False)",
 }

@@ -87,6 +87,10 @@ def simulate_creep(p: Sequence[float], s0: Sequence[float], t_end: float,
 def hopf_point(p: Sequence[float], model: int, v0: float, omega0: float,
                q0_re: Sequence[float], q0_im: Sequence[float]) -> dict[str, Any]: ...
     # v, omega, l1, q (4,) complex, p (4,) complex, iterations, status
+def creep_section(p: Sequence[float], s0: Sequence[float], t_end: float, t_transient: float,
+                  model: int, rtol: float, atol: float, max_steps: int,
+                  max_points: int) -> dict[str, Any]: ...
+    # t, s (the section's points), event_t, event_kind, event_s, steps, status, fail_t
 def hopf_curve(p: Sequence[float], model: int, field: int, values: np.ndarray, v0: float,
                omega0: float, q0_re: Sequence[float], q0_im: Sequence[float]) -> dict[str, Any]: ...
     # v, omega, l1 (n,), q (n, 4) complex, status (n,) int8

@@ -363,6 +363,24 @@ fail:
 
 /* ---- the smooth creep models --------------------------------------------- */
 
+/* The dict {t, s, event_t, event_kind, event_s, steps, status, fail_t} of a
+ * smooth-model trajectory (NULL on error). */
+static PyObject *creep_result(const ws_creep_trajectory *tr)
+{
+    PyObject *out = PyDict_New();
+    if (out == NULL) return NULL;
+    if (put_item(out, "t", copy_doubles(tr->t, tr->n, 0)) < 0 ||
+        put_item(out, "s", copy_doubles(tr->s, tr->n, 4)) < 0 ||
+        put_item(out, "event_t", copy_doubles(tr->et, tr->ne, 0)) < 0 ||
+        put_item(out, "event_kind", copy_int8(tr->ekind, tr->ne)) < 0 ||
+        put_item(out, "event_s", copy_doubles(tr->es, tr->ne, 4)) < 0 ||
+        put_item(out, "steps", PyLong_FromSize_t(tr->steps)) < 0 ||
+        put_item(out, "status", PyLong_FromLong(tr->status)) < 0 ||
+        put_item(out, "fail_t", PyFloat_FromDouble(tr->fail_t)) < 0)
+        Py_CLEAR(out);
+    return out;
+}
+
 /*
  * simulate_creep(p, s0, t_end, t_eval, model, rtol, atol, max_steps)
  * -> {t, s, event_t, event_kind, event_s, steps, status, fail_t}; model:
@@ -397,18 +415,43 @@ static PyObject *py_simulate_creep(PyObject *self, PyObject *args)
                                &ws_py_interrupt, &tr);
     Py_END_ALLOW_THREADS
     if (ws_py_raise_status(status, "simulate_creep") < 0) goto fail;
-    if ((out = PyDict_New()) == NULL) goto fail;
-    if (put_item(out, "t", copy_doubles(tr.t, tr.n, 0)) < 0 ||
-        put_item(out, "s", copy_doubles(tr.s, tr.n, 4)) < 0 ||
-        put_item(out, "event_t", copy_doubles(tr.et, tr.ne, 0)) < 0 ||
-        put_item(out, "event_kind", copy_int8(tr.ekind, tr.ne)) < 0 ||
-        put_item(out, "event_s", copy_doubles(tr.es, tr.ne, 4)) < 0 ||
-        put_item(out, "steps", PyLong_FromSize_t(tr.steps)) < 0 ||
-        put_item(out, "status", PyLong_FromLong(tr.status)) < 0 ||
-        put_item(out, "fail_t", PyFloat_FromDouble(tr.fail_t)) < 0)
-        Py_CLEAR(out);
+    out = creep_result(&tr);
 fail:
     Py_XDECREF(teval);
+    ws_creep_trajectory_free(&tr);
+    return out;
+}
+
+/*
+ * creep_section(p, s0, t_end, t_transient, model, rtol, atol, max_steps, max_points)
+ * -> the dict of simulate_creep with the section's points as (t, s); see
+ * ws_creep_section.
+ */
+static PyObject *py_creep_section(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj = NULL, *s0obj = NULL, *out = NULL;
+    double pv[WS_NPHYS], s0[4], t_end, t_tr, rtol, atol;
+    int code;
+    ws_creep_model model;
+    unsigned long long max_steps, max_points;
+    ws_creep_trajectory tr;
+    memset(&tr, 0, sizeof tr);
+    if (!PyArg_ParseTuple(args, "OOddiddKK:creep_section", &pobj, &s0obj, &t_end, &t_tr,
+                          &code, &rtol, &atol, &max_steps, &max_points))
+        return NULL;
+    if (get_smooth_model(code, &model, "creep_section") < 0 ||
+        parse_vector(pobj, pv, WS_NPHYS, "creep_section: p") < 0 ||
+        parse_vector(s0obj, s0, 4, "creep_section: s0") < 0)
+        return NULL;
+    ws_wheelset p;
+    ws_wheelset_load(&p, pv);
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_creep_section(&p, model, s0, t_end, t_tr, rtol, atol, (size_t)max_steps,
+                              (size_t)max_points, &ws_py_interrupt, &tr);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "creep_section") == 0) out = creep_result(&tr);
     ws_creep_trajectory_free(&tr);
     return out;
 }
@@ -723,6 +766,10 @@ PyMethodDef ws_py_solver_methods[] = {
     {"slip_roll_cycle", py_slip_roll_cycle, METH_VARARGS,
      "slip_roll_cycle(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr)"
      " -> {events, n_stick, X, period, stick, status, sim_status}; see ws_slip_roll_cycle."},
+    {"creep_section", py_creep_section, METH_VARARGS,
+     "creep_section(p, s0, t_end, t_transient, model, rtol, atol, max_steps, max_points) -> "
+     "{t, s, event_t, event_kind, event_s, steps, status, fail_t}; see "
+     "wheelset.poincare_section."},
     {"hopf_curve", py_hopf_curve, METH_VARARGS,
      "hopf_curve(p, model, field, values, v0, omega0, q0_re, q0_im) -> {v, omega, l1, q, "
      "status}; see wheelset.hopf_curve."},

@@ -603,6 +603,25 @@ static void test_hopf(void)
                          &fresh) == WS_EARG, "no sign change of l1");
 }
 
+static void test_creep_section(void)
+{
+    ws_wheelset p = default_wheelset();
+    p.v = 60.0;
+    const double s0[4] = {2e-3, 0.0, 0.0, 0.0};
+    ws_creep_trajectory tr;
+    CHECK(ws_creep_section(&p, WS_CREEP_TANH, s0, 3.0, 0.5, 1e-10, 1e-13, 1000000, 1000, NULL,
+                           &tr) == WS_OK, "creep section");
+    /* about 31.6 rad/s: a lateral maximum every 0.19 s from 0.5 s to 3 s */
+    CHECK(tr.n >= 12 && tr.n <= 14, "section points %zu", tr.n);
+    for (size_t i = 0; i < tr.n; i++)
+        CHECK(tr.t[i] >= 0.5 && fabs(tr.s[4 * i + 2]) < 1e-9 && tr.s[4 * i] > 0.0,
+              "section point %zu: t %g dy %g", i, tr.t[i], tr.s[4 * i + 2]);
+    ws_creep_trajectory_free(&tr);
+    CHECK(ws_creep_section(&p, WS_CREEP_TANH, s0, 3.0, 4.0, 1e-10, 1e-13, 1000000, 1000, NULL,
+                           &tr) == WS_EARG, "t_transient beyond t_end");
+    ws_creep_trajectory_free(&tr);
+}
+
 /* The interrupt poll: fires on its n-th call (a counter, called from the
  * calling thread only). */
 static int fire_after(void *ctx)
@@ -831,6 +850,7 @@ int main(void)
     test_slip_roll_cycle();
     test_flange();
     test_hopf();
+    test_creep_section();
     test_interrupt();
     if (failures) {
         printf("%d failed\n", failures);

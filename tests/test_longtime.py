@@ -1,0 +1,76 @@
+"""Long-time dynamics (issue 19, item 1 so far): the Poincare section.
+
+Reference: SciPy's DOP853 at rtol 1e-12 on the NumPy equations
+(tests/reference.py) with the event dy/dt = 0 crossed downwards, located by
+SciPy's own root finder on its dense output; and the periodic orbit found by
+shooting, which a settled section must repeat.
+"""
+import dataclasses
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import wheelset as ws
+from reference import creep
+
+P60 = dataclasses.replace(ws.Wheelset.default(), v=60.0)
+
+
+def scipy_section(p, s0, t_end):
+    def ev(t, s):
+        return creep(p.values(), s, "tanh")[0]   # dy/dt
+    ev.direction = -1
+    sol = solve_ivp(lambda t, s: creep(p.values(), s, "tanh"), (0, t_end), s0,
+                    method="DOP853", rtol=1e-12, atol=1e-15, events=ev)
+    # SciPy counts the start itself (dy = 0 there, then falling); a start on
+    # the section is not a passage from above
+    keep = sol.t_events[0] > 0
+    return sol.t_events[0][keep], sol.y_events[0][keep]
+
+
+def test_section_against_scipy_events():
+    s0 = [2e-3, 0.0, 0.0, 0.0]
+    t, pts = ws.poincare_section(P60, s0, 3.0, return_times=True)
+    t_ref, ref = scipy_section(P60, s0, 3.0)
+    assert len(t) == len(t_ref) > 10
+    np.testing.assert_allclose(t, t_ref, rtol=0, atol=1e-9)
+    scale = np.max(np.abs(ref), axis=0)
+    scale[2] = np.max(np.abs(ref[:, 3]))   # dy = 0 there: the velocities' scale
+    assert np.max(np.abs(pts - ref) / scale) < 1e-7
+    assert np.all(np.abs(pts[:, 2]) < 1e-9 * scale[2])   # on the section
+    # only downward crossings: y is a maximum of each cycle
+    acc = creep(P60.values(), pts, "tanh")[:, 2]
+    assert np.all(acc < 0)
+
+
+def test_settled_section_is_the_stable_cycle():
+    o = ws.periodic_orbit(P60, ws.simulate_creep(P60, [1e-3, 0, 0, 0], 20.0).s[-1])
+    pts = ws.poincare_section(P60, [1e-3, 0, 0, 0], 40.0, t_transient=35.0)
+    assert len(pts) > 20
+    # a cycle has one lateral maximum: every point is the orbit's start (y > 0) ...
+    top = pts[pts[:, 0] > 0]
+    np.testing.assert_allclose(top, np.tile(o.state0, (len(top), 1)),
+                               atol=1e-8 * np.max(np.abs(o.s)))
+
+
+def test_max_points_transient_and_bad_input():
+    pts = ws.poincare_section(P60, [2e-3, 0, 0, 0], 3.0, max_points=5)
+    assert pts.shape == (5, 4)
+    t, _ = ws.poincare_section(P60, [2e-3, 0, 0, 0], 3.0, t_transient=2.0, return_times=True)
+    assert np.all(t >= 2.0)
+    assert ws.poincare_section(P60, [0, 0, 0, 0], 1.0).shape == (0, 4)   # at rest: none
+    with pytest.raises(ValueError, match="t_transient"):
+        ws.poincare_section(P60, [1e-3, 0, 0, 0], 1.0, t_transient=2.0)
+    with pytest.raises(ValueError, match="t_end"):
+        ws.poincare_section(P60, [1e-3, 0, 0, 0], np.inf)
+    with pytest.raises(ValueError, match="s0"):
+        ws.poincare_section(P60, [1e-3, 0, 0], 1.0)
+    with pytest.raises(ValueError, match="model"):
+        ws.poincare_section(P60, [1e-3, 0, 0, 0], 1.0, model="coulomb")
+    with pytest.raises(ValueError, match="max_points"):
+        ws.poincare_section(P60, [1e-3, 0, 0, 0], 1.0, max_points=0)
+    with pytest.raises(TypeError, match="p"):
+        ws.poincare_section(P60.normalized(), [1e-3, 0, 0, 0], 1.0)
+    with pytest.raises(ws.SimulationError):
+        ws.poincare_section(P60, [1e-3, 0, 0, 0], 10.0, max_steps=10)
