@@ -6,6 +6,7 @@ SciPy's own root finder on its dense output; and the periodic orbit found by
 shooting, which a settled section must repeat.
 """
 import dataclasses
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
@@ -74,3 +75,32 @@ def test_max_points_transient_and_bad_input():
         ws.poincare_section(P60.normalized(), [1e-3, 0, 0, 0], 1.0)
     with pytest.raises(ws.SimulationError):
         ws.poincare_section(P60, [1e-3, 0, 0, 0], 10.0, max_steps=10)
+
+
+def test_bifurcation_diagram():
+    """Below the fold (50 m/s) a 1 mm disturbance dies out; at 60 m/s it
+    settles on the hunting cycle, whose start on the section every point
+    after the transient repeats; the same numbers on threads."""
+    pytest.importorskip("xarray")
+    kw = dict(t_end=40.0, t_transient=35.0, n_points=40, progress=False)
+    ds = ws.bifurcation_diagram(ws.Wheelset.default(), [50.0, 60.0], **kw)
+    assert ds.section.dims == ("v", "point", "component")
+    assert list(ds.point_status.values) == [0, 0]
+    y = ds.section.sel(component="y").values
+    # (decayed to the tolerances, the steps outgrow the period and the section
+    # may record nothing at all)
+    assert int(ds["count"][0]) == 0 or np.nanmax(np.abs(y[0])) < 1e-6
+    o = ws.periodic_orbit(P60, ws.simulate_creep(P60, [1e-3, 0, 0, 0], 20.0).s[-1])
+    n = int(ds["count"][1])
+    assert 20 < n <= 40 and np.isnan(y[1, n:]).all()
+    np.testing.assert_allclose(ds.section.values[1, :n], np.tile(o.state0, (n, 1)),
+                               atol=1e-8 * np.max(np.abs(o.s)))
+    with ThreadPoolExecutor(2) as ex:
+        ds2 = ws.bifurcation_diagram(ws.Wheelset.default(), [50.0, 60.0], executor=ex, **kw)
+    np.testing.assert_array_equal(ds2.section.values, ds.section.values)
+    with pytest.raises(ValueError, match="speeds"):
+        ws.bifurcation_diagram(P60, [-1.0], **kw)
+    with pytest.raises(ValueError, match="t_transient"):
+        ws.bifurcation_diagram(P60, [60.0], t_end=1.0, t_transient=2.0)
+    with pytest.raises(ValueError, match="model"):
+        ws.bifurcation_diagram(P60, [60.0], model="coulomb")

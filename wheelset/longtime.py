@@ -9,14 +9,18 @@ keep the integrator's accuracy without sampling.
 """
 from __future__ import annotations
 
+import dataclasses
+import functools
 import math
-from typing import Any
+from typing import Any, Optional
 
 import numpy as np
 
 from . import _args, _core
+from .params import Wheelset
 from .params import real_number as real
 from .simulate import SimulationError, failure_reason
+from .study import sweep
 
 
 def poincare_section(p: Any, s0: Any, t_end: float, *, model: str = "tanh",
@@ -74,4 +78,51 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: str = "tanh",
     return (r["t"], r["s"]) if return_times else r["s"]
 
 
-__all__ = ["poincare_section"]
+
+def _section_at_speed(p: Wheelset, v: float, s0: tuple, t_end: float, t_transient: float,
+                      model: str, n_points: int) -> dict:
+    """The section at one speed, padded with NaN to n_points (a study's task)."""
+    pts = poincare_section(dataclasses.replace(p, v=float(v)), s0, t_end, model=model,
+                           t_transient=t_transient, max_points=n_points)
+    out = np.full((n_points, 4), np.nan)
+    out[:len(pts)] = pts
+    return {"section": out, "count": len(pts)}
+
+
+def bifurcation_diagram(p: Any, speeds: Any, *, s0: Any = (1e-3, 0.0, 0.0, 0.0),
+                        t_end: float = 100.0, t_transient: float = 50.0,
+                        n_points: int = 500, model: str = "tanh",
+                        executor: Optional[Any] = None, progress: bool = True) -> Any:
+    """A brute-force bifurcation diagram: the Poincare section at each speed.
+
+    At each speed [m/s] the trajectory from ``s0`` runs to ``t_end`` [s] and
+    its section points after ``t_transient`` [s] (at most ``n_points``) are
+    kept; one speed is one task of :func:`wheelset.study.sweep` (any
+    executor, a failed speed is recorded, not raised).
+
+    Returns an ``xarray.Dataset`` over ``(v, point, component)``:
+    ``section`` (the states, NaN past ``count``; ``component`` is ``y, psi,
+    dy, dpsi`` in m, rad, m/s, rad/s), ``count`` and the study's
+    ``point_status``/``point_error``.  The lateral maxima ``section[..., 0]``
+    against ``v`` are the diagram.
+    """
+    _args.wheelset(p)
+    model = _args.creep_model(model)
+    s = tuple(float(x) for x in _args.state(s0, "s0"))
+    sp = _args.positive_array(np.ravel(_args.as_float_array(speeds, "speeds")), "speeds")
+    t_end = real(t_end, "t_end")
+    t_tr = real(t_transient, "t_transient")
+    if not (math.isfinite(t_end) and 0.0 <= t_tr <= t_end):
+        raise ValueError(f"t_transient must lie in [0, t_end] and t_end be finite, got "
+                         f"{t_transient!r}, {t_end!r}")
+    n_points = _args.positive_int(n_points, "n_points")
+    task = functools.partial(_section_at_speed, p, s0=s, t_end=t_end, t_transient=t_tr,
+                             model=model, n_points=n_points)
+    ds = sweep(task, {"v": sp}, executor=executor, progress=progress,
+               attrs={"params": repr(p), "model": model, "t_end": t_end,
+                      "t_transient": t_tr})
+    ds = ds.rename({"section_dim0": "point", "section_dim1": "component"})
+    return ds.assign_coords(component=["y", "psi", "dy", "dpsi"])
+
+
+__all__ = ["poincare_section", "bifurcation_diagram"]
