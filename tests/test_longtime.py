@@ -104,3 +104,63 @@ def test_bifurcation_diagram():
         ws.bifurcation_diagram(P60, [60.0], t_end=1.0, t_transient=2.0)
     with pytest.raises(ValueError, match="model"):
         ws.bifurcation_diagram(P60, [60.0], model="coulomb")
+
+
+def test_lyapunov_exponents_of_a_stable_cycle_are_its_floquet_exponents():
+    """Averaged over whole periods from a start on the cycle: the trivial
+    exponent 0 and the real multiplier's log|mu|/T to 1e-6; the complex pair
+    of multipliers (|mu| 0.46) to 1e-6 in its mean (QR splits a rotating pair
+    unevenly, by a bounded factor: each alone within 1.5 / t, t the averaging
+    time)."""
+    o = ws.periodic_orbit(P60, ws.simulate_creep(P60, [1e-3, 0, 0, 0], 20.0).s[-1])
+    T = o.period
+    mu = o.multipliers
+    ref = np.sort(np.log(np.abs(mu)) / T)[::-1]
+    lam, t, run = ws.lyapunov_exponents(P60, o.state0, 220 * T, t_transient=20 * T,
+                                        tau=T / 4, return_history=True)
+    assert np.all(np.diff(lam) <= 0) and run.shape == (800, 4) and t[-1] == pytest.approx(220 * T)
+    assert abs(lam[0] - ref[0]) < 1e-6 and abs(lam[3] - ref[3]) < 1e-6 * abs(ref[3])
+    assert np.sum(np.abs(mu.imag) > 1e-9) == 2   # the pair
+    assert abs(lam[1] + lam[2] - ref[1] - ref[2]) < 1e-6
+    assert np.max(np.abs(lam[1:3] - ref[1:3])) < 1.5 / (200 * T)
+
+
+def test_lyapunov_exponents_at_the_equilibrium_and_the_divergence():
+    """At s = 0 below the critical speed: the real parts of the linear
+    eigenvalues (two complex pairs: the slow pair's mean to 1e-6, the fast
+    pair's, -350 1/s, to 1e-4: it decays by e^-17 an interval, to where the
+    absolute tolerance of the variational equations counts; each within 1%);
+    on a transient: the sum equals the time average of trace J, the Jacobian
+    by central differences of the NumPy equations along a sampled trajectory
+    (Simpson's rule)."""
+    from scipy.integrate import simpson
+
+    from reference import central_jacobian
+
+    p40 = dataclasses.replace(ws.Wheelset.default(), v=40.0)
+    ev = np.sort(ws.linear_eigenvalues(p40, [40.0])[0].real)[::-1]
+    lam = ws.lyapunov_exponents(p40, [0, 0, 0, 0], 20.0, t_transient=5.0)
+    assert abs(lam[:2].mean() / ev[:2].mean() - 1) < 1e-6
+    assert abs(lam[2:].mean() / ev[2:].mean() - 1) < 1e-4
+    np.testing.assert_allclose(lam, ev, rtol=1e-2)
+    p58 = dataclasses.replace(ws.Wheelset.default(), v=58.0)
+    s0 = [5e-3, 0, 0, 0]
+    lam = ws.lyapunov_exponents(p58, s0, 6.0, t_transient=1.0)
+    te = np.linspace(1.0, 6.0, 20001)
+    tr = ws.simulate_creep(p58, s0, 6.0, t_eval=np.r_[0.0, te], rtol=1e-11, atol=1e-14)
+    trace = [np.trace(central_jacobian(lambda s: creep(p58.values(), s, "tanh"), si))
+             for si in tr.s[1:]]
+    assert abs(lam.sum() / (simpson(trace, x=te) / 5.0) - 1) < 1e-6
+
+
+def test_lyapunov_bad_input():
+    with pytest.raises(ValueError, match="t_transient"):
+        ws.lyapunov_exponents(P60, [1e-3, 0, 0, 0], 1.0, t_transient=1.0)
+    with pytest.raises(ValueError, match="tau"):
+        ws.lyapunov_exponents(P60, [1e-3, 0, 0, 0], 1.0, tau=-1.0)
+    with pytest.raises(ValueError, match="s0"):
+        ws.lyapunov_exponents(P60, [1e-3, 0], 1.0)
+    with pytest.raises(TypeError, match="p"):
+        ws.lyapunov_exponents(P60.normalized(), [1e-3, 0, 0, 0], 1.0)
+    with pytest.raises(ValueError, match="model"):
+        ws.lyapunov_exponents(P60, [1e-3, 0, 0, 0], 1.0, model="coulomb")

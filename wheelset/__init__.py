@@ -20,7 +20,7 @@ from .orbits import (OrbitBranch, OrbitError, PeriodicOrbit, continue_orbits, hu
 from .coulomb_orbits import CoulombFamily, coulomb_orbit_family, stick_level_map
 from .charts import (FoldCurve, GrazingCurve, HopfCurve, fold_curve, grazing_curve, hopf_curve,
                      stability_chart)
-from .longtime import bifurcation_diagram, poincare_section
+from .longtime import bifurcation_diagram, lyapunov_exponents, poincare_section
 from . import examples, study
 
 __version__ = "0.1.0"
@@ -40,6 +40,6 @@ __all__ = [
     "hunting_branch",
     "CoulombFamily", "coulomb_orbit_family", "stick_level_map",
     "HopfCurve", "hopf_curve", "FoldCurve", "fold_curve", "GrazingCurve", "grazing_curve",
-    "stability_chart", "poincare_section", "bifurcation_diagram",
+    "stability_chart", "poincare_section", "bifurcation_diagram", "lyapunov_exponents",
     "examples", "study",
 ]

@@ -1,4 +1,4 @@
-"""Long-time dynamics: Poincare sections of the smooth creep models.
+"""Long-time dynamics: Poincare sections and Lyapunov exponents of the smooth creep models.
 
 The section is ``dy/dt = 0`` passed from above (a lateral maximum of the
 wheelset, one point a cycle), on eqs (1)-(4) with the tanh (3) or linear (4)
@@ -20,6 +20,7 @@ from . import _args, _core
 from .params import Wheelset
 from .params import real_number as real
 from .simulate import SimulationError, failure_reason
+from .stability import linear_eigenvalues
 from .study import sweep
 
 
@@ -79,6 +80,75 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: str = "tanh",
 
 
 
+def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: str = "tanh",
+                       t_transient: float = 0.0, tau: Optional[float] = None,
+                       rtol: float = 1e-10, atol: float = 1e-13,
+                       return_history: bool = False) -> Any:
+    """The Lyapunov spectrum of the smooth creep models from ``s0``.
+
+    The trajectory and its variational equations ``dPhi/dt = J(s) Phi`` (the
+    analytic Jacobian; with a flange the one-sided Jacobians, no saltation:
+    the field is continuous) are integrated in C over intervals of length
+    ``tau`` [s] (default: a quarter of the linear model's period at ``p.v``,
+    adjusted so that whole intervals fill ``[t_transient, t_end]``); after
+    each, the propagated basis is re-orthonormalised by QR (Benettin et al.),
+    and the exponents are the time averages of ``log |R_ii|`` over
+    ``[t_transient, t_end]`` [s].  During the transient the basis is
+    propagated and re-orthonormalised too, so it is aligned when the
+    averaging starts.
+
+    Returns the 4 exponents [1/s], descending; with ``return_history`` also
+    ``(t, running)``: the running averages after each interval, whose spread
+    over the last half is a convergence estimate.  Checks: on a stable cycle
+    they are ``log |mu_i| / T`` of the Floquet multipliers (averaging over
+    whole periods), at the equilibrium the real parts of the eigenvalues,
+    and their sum is the time average of the divergence ``trace J``.
+    """
+    _args.wheelset(p)
+    code = _args.creep_model_code(model)
+    s = _args.state(s0, "s0")
+    t_end = real(t_end, "t_end")
+    t_tr = real(t_transient, "t_transient")
+    if not (math.isfinite(t_end) and 0.0 <= t_tr < t_end):
+        raise ValueError(f"t_transient must lie in [0, t_end) and t_end be finite, got "
+                         f"{t_transient!r}, {t_end!r}")
+    rtol = _args.positive_float(rtol, "rtol")
+    atol = _args.positive_float(atol, "atol")
+    if tau is None:
+        w = float(np.max(np.abs(linear_eigenvalues(p, [p.v])[0].imag)))
+        tau = 0.25 * 2.0 * math.pi / w if w > 0 else 0.01 * (t_end - t_tr)
+    tau = _args.positive_float(tau, "tau")
+    n_tr = int(math.ceil(t_tr / tau)) if t_tr > 0 else 0
+    n_avg = max(1, int(math.ceil((t_end - t_tr) / tau)))
+    Q = np.eye(4)
+    state = s.copy()
+    sums = np.zeros(4)
+    running = np.empty((n_avg, 4))
+    times = np.empty(n_avg)
+    pv = p.values()
+    for k in range(n_tr + n_avg):
+        dt = t_tr / n_tr if k < n_tr else (t_end - t_tr) / n_avg
+        r = _core.creep_flow(pv, state, dt, code, rtol, atol, 100_000_000, 1)
+        if r["status"] != _core.OK:
+            raise SimulationError(f"lyapunov_exponents: the flow failed near t = "
+                                  f"{k * dt:.6g} s: {failure_reason(r['status'])}", k * dt,
+                                  state, r["status"], None)
+        state = r["sT"]
+        Q, R = np.linalg.qr(r["phi"] @ Q)
+        d = np.diag(R)
+        # a sign convention of QR: keep the basis' orientation (R_ii > 0)
+        Q = Q * np.sign(d)
+        if k >= n_tr:
+            j = k - n_tr
+            sums += np.log(np.abs(d))
+            times[j] = (j + 1) * dt
+            running[j] = sums / times[j]
+    lam = running[-1]
+    order = np.argsort(-lam, kind="stable")
+    lam = lam[order]
+    return (lam, t_tr + times, running[:, order]) if return_history else lam
+
+
 def _section_at_speed(p: Wheelset, v: float, s0: tuple, t_end: float, t_transient: float,
                       model: str, n_points: int) -> dict:
     """The section at one speed, padded with NaN to n_points (a study's task)."""
@@ -125,4 +195,4 @@ def bifurcation_diagram(p: Any, speeds: Any, *, s0: Any = (1e-3, 0.0, 0.0, 0.0),
     return ds.assign_coords(component=["y", "psi", "dy", "dpsi"])
 
 
-__all__ = ["poincare_section", "bifurcation_diagram"]
+__all__ = ["poincare_section", "bifurcation_diagram", "lyapunov_exponents"]
