@@ -18,11 +18,11 @@ from reference import creep
 P60 = dataclasses.replace(ws.Wheelset.default(), v=60.0)
 
 
-def scipy_section(p, s0, t_end):
+def scipy_section(p, s0, t_end, model="tanh"):
     def ev(t, s):
-        return creep(p.values(), s, "tanh")[0]   # dy/dt
+        return s[2]   # dy/dt
     ev.direction = -1
-    sol = solve_ivp(lambda t, s: creep(p.values(), s, "tanh"), (0, t_end), s0,
+    sol = solve_ivp(lambda t, s: creep(p.values(), s, model), (0, t_end), s0,
                     method="DOP853", rtol=1e-12, atol=1e-15, events=ev)
     # SciPy counts the start itself (dy = 0 there, then falling); a start on
     # the section is not a passage from above
@@ -43,6 +43,19 @@ def test_section_against_scipy_events():
     # only downward crossings: y is a maximum of each cycle
     acc = creep(P60.values(), pts, "tanh")[:, 2]
     assert np.all(acc < 0)
+
+
+def test_section_with_the_flange_against_scipy():
+    """Conicity 0.3 with the flange at 60 m/s, from 2 delta: a cycle on the
+    flange; DOP853 steps over the flange's kinks by rejecting steps, the
+    package stops on them."""
+    p = dataclasses.replace(ws.Wheelset.with_flange(), h=0.3, v=60.0)
+    s0 = [2 * p.delta, 0.0, 0.0, 0.0]
+    t, pts = ws.poincare_section(p, s0, 5.0, return_times=True)
+    t_ref, ref = scipy_section(p, s0, 5.0)
+    assert len(t) == len(t_ref) > 40 and np.all(pts[:, 0] > p.delta)   # on the flange
+    np.testing.assert_allclose(t, t_ref, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(pts[:, 0], ref[:, 0], rtol=0, atol=1e-10)
 
 
 def test_settled_section_is_the_stable_cycle():
