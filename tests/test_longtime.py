@@ -30,6 +30,7 @@ def scipy_section(p, s0, t_end, model="tanh"):
     return sol.t_events[0][keep], sol.y_events[0][keep]
 
 
+@pytest.mark.slow
 def test_section_against_scipy_events():
     s0 = [2e-3, 0.0, 0.0, 0.0]
     t, pts = ws.poincare_section(P60, s0, 3.0, return_times=True)
@@ -45,6 +46,7 @@ def test_section_against_scipy_events():
     assert np.all(acc < 0)
 
 
+@pytest.mark.slow
 def test_section_with_the_flange_against_scipy():
     """Conicity 0.3 with the flange at 60 m/s, from 2 delta: a cycle on the
     flange; DOP853 steps over the flange's kinks by rejecting steps, the
@@ -58,6 +60,7 @@ def test_section_with_the_flange_against_scipy():
     np.testing.assert_allclose(pts[:, 0], ref[:, 0], rtol=0, atol=1e-10)
 
 
+@pytest.mark.slow
 def test_settled_section_is_the_stable_cycle():
     o = ws.periodic_orbit(P60, ws.simulate_creep(P60, [1e-3, 0, 0, 0], 20.0).s[-1])
     pts = ws.poincare_section(P60, [1e-3, 0, 0, 0], 40.0, t_transient=35.0)
@@ -90,6 +93,7 @@ def test_max_points_transient_and_bad_input():
         ws.poincare_section(P60, [1e-3, 0, 0, 0], 10.0, max_steps=10)
 
 
+@pytest.mark.slow
 def test_bifurcation_diagram():
     """Below the fold (50 m/s) a 1 mm disturbance dies out; at 60 m/s it
     settles on the hunting cycle, whose start on the section every point
@@ -119,6 +123,7 @@ def test_bifurcation_diagram():
         ws.bifurcation_diagram(P60, [60.0], model="coulomb")
 
 
+@pytest.mark.slow
 def test_lyapunov_exponents_of_a_stable_cycle_are_its_floquet_exponents():
     """Averaged over whole periods from a start on the cycle: the trivial
     exponent 0 and the real multiplier's log|mu|/T to 1e-6; the complex pair
@@ -138,6 +143,7 @@ def test_lyapunov_exponents_of_a_stable_cycle_are_its_floquet_exponents():
     assert np.max(np.abs(lam[1:3] - ref[1:3])) < 1.5 / (200 * T)
 
 
+@pytest.mark.slow
 def test_lyapunov_exponents_at_the_equilibrium_and_the_divergence():
     """At s = 0 below the critical speed: the real parts of the linear
     eigenvalues (two complex pairs: the slow pair's mean to 1e-6, the fast
