@@ -687,19 +687,21 @@ def grazing_curve(q: Any, param: Any, values: Any, *,
 
 # ---- the chart ---------------------------------------------------------------
 
+def _chart_args(p: Any, param: Any, values: Any, model: Any) -> tuple:
+    """A chart's arguments checked: (param, values, model); the model is a
+    smooth one (creep_model rejects "coulomb": see grazing_curve for it)."""
+    wheelset(p)
+    param = chart_param(param)
+    return param, chart_values(p, param, values), creep_model(model)
+
+
 def chart_data(p: Any, param: Any, values: Any, *, model: str = "tanh") -> dict:
     """The numbers of :func:`stability_chart` as a dict of arrays, in one
     continuation and without xarray: ``param``, ``values``, ``v_hopf``,
     ``frequency``, ``l1``, ``v_fold``, ``fold_amplitude``, ``fold_kind``,
     ``v_fold_free``, ``fold_amplitude_free`` (the same as ``v_fold``,
     ``fold_amplitude`` without a flange) and ``bautin`` ``(k, 3)``."""
-    wheelset(p)
-    param = chart_param(param)
-    vals = chart_values(p, param, values)
-    model = creep_model(model)
-    if model == "coulomb":
-        raise ValueError("model: a stability chart is of the smooth models ('tanh', "
-                         "'linear'); for the Coulomb model see grazing_curve")
+    param, vals, model = _chart_args(p, param, values, model)
     return dict(param=param, values=vals, **_chart_piece(p, param, vals, model))
 
 
@@ -774,13 +776,7 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
     """
     import xarray as xr   # an optional dependency (extra "study")
 
-    wheelset(p)
-    param = chart_param(param)
-    vals = chart_values(p, param, values)
-    model = creep_model(model)
-    if model == "coulomb":
-        raise ValueError("model: a stability chart is of the smooth models ('tanh', "
-                         "'linear'); for the Coulomb model see grazing_curve")
+    param, vals, model = _chart_args(p, param, values, model)
     if executor is not None and not hasattr(executor, "submit"):
         raise TypeError("executor must be a concurrent.futures.Executor (or have submit)")
     n = len(vals)
