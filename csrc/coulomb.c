@@ -78,6 +78,8 @@ void ws_sim_options_default(ws_sim_options *opt)
     opt->layer = 1e-6;
     opt->max_samples = 10000000;
     opt->band = 1;
+    opt->section = 0;
+    opt->section_from = 0.0;
     opt->interrupt.poll = NULL;
     opt->interrupt.ctx = NULL;
 }
@@ -265,15 +267,72 @@ typedef struct {
     ws__probe *probe;           /* departures' level crossings, or NULL */
     int flange;                 /* a finite clearance: steps stop on |y| = delta */
     int side;                   /* the flange's side of the trajectory now */
+    int section;                /* samples only on the section (opt->section) */
+    double sec_from;            /* ... from this time on */
+    double g_prev;              /* y' at the end of the last stretch emitted */
 } sim;
 
 /* Emit the samples of a stretch [ta, tb] whose state at time t is given by
  * eval(t): the t_eval points in (ta, tb], or without t_eval the end point. */
 typedef void (*eval_fn)(const void *src, double t, double z[4]);
 
+/* y' of eq (6) (eq 7 on Sigma, where u_y = 0): the section's function. */
+static double lateral_rate(const void *ctx, const double *z)
+{
+    const ws_normalized *q = (const ws_normalized *)ctx;
+    return z[1] + q->lam * q->omega * z[2];
+}
+
+/* The section in a stretch: a passage of y' from > 0 to <= 0 between the
+ * last stretch's end and tb, located on eval (checked at 16 points). */
+static int emit_section(sim *S, eval_fn eval, const void *src, double ta, double tb, int mode)
+{
+    double z[4];
+    eval(src, tb, z);
+    const double ga = S->g_prev, gb = lateral_rate(S->q, z);
+    S->g_prev = gb;
+    if (!(ga > 0.0 && gb <= 0.0) || tb < S->sec_from) return WS_OK;
+    double tc = tb;
+    if (gb < 0.0) {
+        tc = ws__dense_locate(ta, tb - ta, eval, src, lateral_rate, S->q, gb);
+        if (!isfinite(tc)) tc = tb;
+        eval(src, tc, z);
+    }
+    return tc < S->sec_from ? WS_OK : push_sample(S->tr, tc, z, mode);
+}
+
+/* The section in a rolling stretch from (t, x, y) to tb: the maxima of
+ * y = A cos(omega s - theta) (eq 7), s = t' - t, in (t, tb]. */
+static int roll_section(sim *S, double t, double x, double y, double tb)
+{
+    const ws_normalized *q = S->q;
+    const double amp = hypot(y, q->lam * x), w = q->omega;
+    if (amp > 0.0 && w > 0.0) {
+        const double theta = atan2(q->lam * x, y);   /* in (-pi, pi] */
+        double k = (theta > 0.0) ? 0.0 : 1.0;
+        if (S->sec_from > t)   /* the first maximum not before sec_from */
+            k = fmax(k, floor(((S->sec_from - t) * w - theta) / WS_TWO_PI));
+        for (;; k += 1.0) {
+            const double tk = t + (theta + WS_TWO_PI * k) / w;
+            if (!(tk <= tb)) break;
+            if (tk < S->sec_from || !(tk > t)) continue;
+            double xk = x, yk = y;
+            ws_rolling_advance(q, tk - t, &xk, &yk);
+            const double z[4] = {0.0, 0.0, xk, yk};
+            const int e = push_sample(S->tr, tk, z, WS_MODE_ROLL);
+            if (e) return e;
+        }
+    }
+    double xb = x, yb = y;
+    ws_rolling_advance(q, tb - t, &xb, &yb);
+    S->g_prev = q->lam * q->omega * xb;
+    return WS_OK;
+}
+
 static int emit(sim *S, eval_fn eval, const void *src, double ta, double tb, int mode)
 {
     double z[4];
+    if (S->section) return emit_section(S, eval, src, ta, tb, mode);
     if (S->t_eval) {
         while (S->next_eval < S->n_eval && S->t_eval[S->next_eval] <= tb) {
             const double te = S->t_eval[S->next_eval];
@@ -461,7 +520,7 @@ static double friction_rate(const ws_normalized *q, const double *z)
  * interior points, u below 4 entry levels or a quarter of its smaller end). */
 static int step_needs_dense(const sim *S, const ws__rk_step *st, double level, double tb)
 {
-    if (st->dense_ready) return 1;
+    if (st->dense_ready || S->section) return 1;
     if (S->t_eval && S->next_eval < S->n_eval && S->t_eval[S->next_eval] <= tb) return 1;
     if (S->probe && S->probe->armed) return 1;
     const double ue = fmin(ws__norm2(st->y0[0], st->y0[1]), ws__norm2(st->y1[0], st->y1[1]));
@@ -1017,7 +1076,8 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
     if (ws_normalized_check(q, NULL) != WS_OK) return tr->status = WS_EPARAM;
     if (!(isfinite(t_end) && t_end >= 0.0) || !(opt->rtol > 0.0) || !(opt->atol > 0.0) ||
         !(opt->layer > 0.0) || !(isfinite(z0[0]) && isfinite(z0[1]) && isfinite(z0[2]) &&
-                                 isfinite(z0[3])))
+                                 isfinite(z0[3])) ||
+        (opt->section && (t_eval || !(opt->section_from >= 0.0 && opt->section_from <= t_end))))
         return tr->status = WS_EARG;
     if (t_eval) {
         /* the samples must be finite, ascending and within [0, t_end] */
@@ -1027,7 +1087,8 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
         }
     }
     sim S = {q,   opt, tr,  t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0, opt->band != 0, 0.0,
-             0.0, 0.0, probe, isfinite(q->delta), 0};
+             0.0, 0.0, probe, isfinite(q->delta), 0, opt->section != 0, opt->section_from,
+             z0[1] + q->lam * q->omega * z0[2]};
     /* the layer's velocity scale kappa / rate; the rate is at least 1/t_end
      * so that degenerate parameters (all frequencies ~ 0) keep it sane */
     S.width = ws_layer_width(q, t_end, opt->layer);
@@ -1060,7 +1121,9 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
     {
         double zs[4] = {z0[0], z0[1], z0[2], z0[3]};
         const int m = (ph == PH_ROLL) ? WS_MODE_ROLL : WS_MODE_SLIP;
-        if (!t_eval) {
+        if (S.section) {
+            /* a start on the section is not a passage */
+        } else if (!t_eval) {
             const int e = push_sample(tr, 0.0, zs, m);
             if (e) return fail(&S, e, 0.0, zs);
         } else {
@@ -1089,7 +1152,10 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
             ws_rolling_exit(q, x, y, &te, &xe, &ye);
             const double tb = (t + te < t_end) ? t + te : t_end;
             roll_src rs = {q, t, x, y};
-            if (S.t_eval) {
+            if (S.section) {
+                const int e = roll_section(&S, t, x, y, tb);
+                if (e) return fail(&S, e, t, NULL);
+            } else if (S.t_eval) {
                 int e = emit(&S, eval_roll, &rs, t, tb, WS_MODE_ROLL);
                 if (e) return fail(&S, e, t, NULL);
             } else {
@@ -1225,7 +1291,7 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
         }
     }
     /* always end at t_end */
-    if (!t_eval && tr->n > 0 && tr->t[tr->n - 1] < t_end) {
+    if (!t_eval && !S.section && tr->n > 0 && tr->t[tr->n - 1] < t_end) {
         double z[4];
         memcpy(z, tr->z + 4 * (tr->n - 1), sizeof z);
         /* only reachable when a phase ended exactly at t_end without a sample */

@@ -268,11 +268,18 @@ typedef struct {
     int band;              /* nonzero: Radau IIA steps in the stiff band next
                               to Sigma (u from the layer width to 0.05 of the
                               velocity scale); 0: Dormand-Prince throughout */
+    int section;           /* nonzero (no t_eval): the samples are the Poincare
+                              section y' = u_y + lam omega x = 0 passed from
+                              above (eq 6; y' = lam omega x rolling), located
+                              on each step's dense output (rolling: the exact
+                              maxima of eq 7), from time section_from on */
+    double section_from;
     ws_interrupt interrupt;   /* polled every 256 steps */
 } ws_sim_options;
 
 /* Fill *opt with the defaults: rtol 1e-10, atol 1e-12, 100000 events,
- * 10^7 steps, layer 1e-6, 10^7 samples, the band on, no interrupt poll. */
+ * 10^7 steps, layer 1e-6, 10^7 samples, the band on, no section, no
+ * interrupt poll. */
 void ws_sim_options_default(ws_sim_options *opt);
 
 /* A trajectory: samples (t, z, mode) and events, in arrays owned by the

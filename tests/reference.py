@@ -166,8 +166,9 @@ def creep_side(p, s, model, side):
     return ds
 
 
-def flange_reference(p, s0, t_end, model, rtol=1e-12, atol=1e-15, t_eval=None):
-    """SciPy Radau with terminal events at y = +-delta: one side's field at a
+def flange_reference(p, s0, t_end, model, rtol=1e-12, atol=1e-15, t_eval=None,
+                     method="Radau"):
+    """SciPy Radau (or ``method``) with terminal events at y = +-delta: one side's field at a
     time, restarted on the other side after each crossing.  Returns (events,
     final state, samples at t_eval): events as a list of (t, kind, state),
     kind 4 outwards (FLANGE_ON) and 5 inwards (FLANGE_OFF)."""
@@ -190,9 +191,10 @@ def flange_reference(p, s0, t_end, model, rtol=1e-12, atol=1e-15, t_eval=None):
             evs = [ev]
         sel = te[(te >= t) & (te <= t_end)]
         field = (lambda t, s, side=side: creep_side(p, s, model, side))
-        sol = solve_ivp(field, (t, t_end), s, method="Radau", rtol=rtol, atol=atol, events=evs,
-                        dense_output=True,
-                        jac=lambda t, s: central_jacobian(lambda x: field(t, x), s))
+        jac = ({"jac": lambda t, s: central_jacobian(lambda x: field(t, x), s)}
+               if method in ("Radau", "BDF", "LSODA") else {})
+        sol = solve_ivp(field, (t, t_end), s, method=method, rtol=rtol, atol=atol, events=evs,
+                        dense_output=True, **jac)
         assert sol.status >= 0, sol.message
         t_stop = sol.t[-1]
         for tt in sel[sel <= t_stop]:

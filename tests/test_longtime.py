@@ -13,7 +13,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import wheelset as ws
-from reference import creep
+from reference import creep, slipping
 
 P60 = dataclasses.replace(ws.Wheelset.default(), v=60.0)
 
@@ -88,9 +88,99 @@ def test_max_points_transient_and_bad_input():
     with pytest.raises(ValueError, match="max_points"):
         ws.poincare_section(P60, [1e-3, 0, 0, 0], 1.0, max_points=0)
     with pytest.raises(TypeError, match="p"):
-        ws.poincare_section(P60.normalized(), [1e-3, 0, 0, 0], 1.0)
+        ws.poincare_section("P60", [1e-3, 0, 0, 0], 1.0)
+    with pytest.raises(ValueError, match="model"):
+        ws.poincare_section(P60.normalized(), [1e-3, 0, 0, 0], 1.0, model="tanh")
     with pytest.raises(ws.SimulationError):
         ws.poincare_section(P60, [1e-3, 0, 0, 0], 10.0, max_steps=10)
+
+
+# ---- the Coulomb model's section --------------------------------------------
+
+Q_SR = ws.examples.SLIP_ROLL_EXAMPLE   # slip-roll cycles (MODEL.md section 7)
+
+
+def test_coulomb_section_of_a_rolling_orbit_is_exact():
+    """Inside A_max the wheelset rolls for ever on the ellipse (8): its
+    section points are the maxima of y(t) = y0 cos(omega t) + lam x0
+    sin(omega t) (eq 7): y = A, x = 0, at t = (theta + 2 pi k) / omega."""
+    q = Q_SR
+    a_max = ws.amplitude_limits(q)[2]
+    x0, y0 = 0.3 * a_max / q.lam, -0.4 * a_max
+    t, pts = ws.poincare_section(q, [0.0, 0.0, x0, y0], 40.0, return_times=True)
+    amp, theta = np.hypot(y0, q.lam * x0), np.arctan2(q.lam * x0, y0)
+    k = np.arange(0, 100)
+    t_ref = (theta + 2 * np.pi * k) / q.omega
+    t_ref = t_ref[(t_ref > 0) & (t_ref <= 40.0)]
+    np.testing.assert_allclose(t, t_ref, rtol=0, atol=1e-12 * 40)
+    np.testing.assert_allclose(pts[:, 3], amp, rtol=1e-13)
+    np.testing.assert_allclose(pts[:, :3], 0.0, atol=1e-13 * amp)
+    # the transient drops the early ones, max_points stops the run
+    t2, _ = ws.poincare_section(q, [0.0, 0.0, x0, y0], 40.0, t_transient=20.0,
+                                return_times=True, max_points=3)
+    np.testing.assert_array_equal(t2, t[t >= 20.0][:3])
+
+
+@pytest.mark.slow
+def test_coulomb_section_against_the_reference_simulator():
+    """A start rolling above A_max: slip, stick, ... onto the slip-roll
+    cycle.  The first two section points against the state of the
+    independent event-driven reference (tests/reference_sim.py, SciPy DOP853
+    in the slipping phases) at the same times, where its dy/dt vanishes."""
+    import reference_sim as rs
+    q = Q_SR
+    qt = tuple(q.values())
+    z0 = [0.0, 0.0, 0.0, 1.3 * ws.amplitude_limits(q)[2]]
+    t, pts = ws.poincare_section(q, z0, 2.5, return_times=True)
+    assert len(t) == 2
+    tr = ws.simulate(q, z0, 2.5)
+    assert len(tr.events) > 2                          # it has slipped and stuck
+    for tk, zk in zip(t, pts):
+        _, z_ref = rs.simulate(qt, z0, tk)
+        # (test_simulate's tolerance for the events and end states)
+        np.testing.assert_allclose(zk, z_ref, rtol=0, atol=1e-9)
+        assert abs(z_ref[1] + q.lam * q.omega * z_ref[2]) < 1e-9
+        # a maximum: dy/dt falls through 0 (eq 6's d(u_y)/dt + lam omega dx/dt < 0)
+        dz = slipping(qt, zk)
+        assert dz[1] + q.lam * q.omega * dz[2] < 0
+
+
+def test_coulomb_section_settles_on_the_slip_roll_cycle():
+    """After the transient one point a period of the cycle that
+    ws.periodic_orbit finds by Newton on the stick-level map (a second
+    method): the times one period apart, the points all alike."""
+    q = Q_SR
+    z0 = [0.0, 0.0, 0.0, 1.3 * ws.amplitude_limits(q)[2]]
+    t, pts = ws.poincare_section(q, z0, 60.0, t_transient=40.0, return_times=True)
+    orbit = ws.periodic_orbit(q, ws.simulate(q, z0, 40.0).z[-1])
+    assert len(t) > 10
+    np.testing.assert_allclose(np.diff(t), orbit.period, rtol=1e-8)
+    np.testing.assert_allclose(pts, np.tile(pts[-1], (len(pts), 1)), rtol=0, atol=1e-9)
+    np.testing.assert_allclose(np.max(pts[:, 3]), orbit.amplitude, rtol=1e-4)
+
+
+def test_coulomb_bifurcation_diagram_and_bad_input():
+    pytest.importorskip("xarray")
+    q = Q_SR
+    a_max = ws.amplitude_limits(q)[2]
+    ds = ws.bifurcation_diagram(q, [q.omega, 1.05 * q.omega], s0=[0, 0, 0, 1.3 * a_max],
+                                t_end=30.0, t_transient=20.0, n_points=20, progress=False)
+    assert ds.section.dims == ("omega", "point", "component")
+    assert list(ds.component.values) == ["u_x", "u_y", "x", "y"]
+    n = int(ds["count"][0])
+    ref = ws.poincare_section(q, [0, 0, 0, 1.3 * a_max], 30.0, t_transient=20.0,
+                              max_points=20)
+    np.testing.assert_array_equal(ds.section.values[0, :n], ref)
+    with pytest.raises(ValueError, match="model"):
+        ws.bifurcation_diagram(q, [1.0], model="tanh")
+    with pytest.raises(ValueError, match="model"):
+        ws.poincare_section(q, [0, 0, 0, 0.1], 1.0, model="linear")
+    with pytest.raises(ValueError, match="t_transient"):
+        ws.poincare_section(q, [0, 0, 0, 0.1], 1.0, t_transient=2.0)
+    with pytest.raises(ValueError, match="z0|s0"):
+        ws.poincare_section(q, [0, 0, 0.1], 1.0)
+    with pytest.raises(ws.SimulationError):
+        ws.poincare_section(q, [0.0, 0.0, 0.0, 1.3 * a_max], 30.0, max_steps=10)
 
 
 @pytest.mark.slow
@@ -180,6 +270,84 @@ def test_lyapunov_bad_input():
     with pytest.raises(ValueError, match="s0"):
         ws.lyapunov_exponents(P60, [1e-3, 0], 1.0)
     with pytest.raises(TypeError, match="p"):
-        ws.lyapunov_exponents(P60.normalized(), [1e-3, 0, 0, 0], 1.0)
+        ws.lyapunov_exponents("P60", [1e-3, 0, 0, 0], 1.0)
     with pytest.raises(ValueError, match="model"):
         ws.lyapunov_exponents(P60, [1e-3, 0, 0, 0], 1.0, model="coulomb")
+    q = Q_SR
+    with pytest.raises(ValueError, match="model"):
+        ws.lyapunov_exponents(q, [0, 0, 0, 0.01], 1.0, model="tanh")
+    with pytest.raises(ValueError, match="episodes"):
+        ws.lyapunov_exponents(q, [0, 0, 0, 0.01], 1.0, episodes=0)
+    with pytest.raises(ValueError, match="fewer than two STICK"):
+        ws.lyapunov_exponents(q, [0, 0, 0, 1.3 * ws.amplitude_limits(q)[2]], 0.5)
+
+
+# ---- the Coulomb model's exponents ------------------------------------------
+
+def test_coulomb_exponents_of_the_slip_roll_cycle():
+    """On the stable slip-roll cycle: -inf twice (the collapse onto Sigma at
+    each STICK), the flow direction's 0, and log|mu| / T with the
+    multiplier mu = d l_2 / d l_0 of the stick levels two STICKs on, from
+    central differences of plain simulations (no saltation, no variational
+    equations): to 1e-6 (the issue asks 1e-4)."""
+    q = Q_SR
+    z0 = [0.0, 0.0, 0.0, 1.3 * ws.amplitude_limits(q)[2]]
+    lam, t, run = ws.lyapunov_exponents(q, z0, 100.0, t_transient=40.0, return_history=True)
+    assert np.all(np.isneginf(lam[2:]))
+    # the cycle's stick point, from the settled simulation
+    st = ws.simulate(q, z0, 40.0).events
+    st = st[st["kind"] == ws.EventKind.STICK][-1]
+    x, y = st["x"], st["y"]
+    level = np.hypot(q.lam * x, y)
+    eps = 1e-5
+    out = []
+    for e in (-eps, eps):
+        tr = ws.simulate(q, [0, 0, x * (1 + e), y * (1 + e)], 5.0, rtol=1e-12, atol=1e-14)
+        s2 = tr.events[tr.events["kind"] == ws.EventKind.STICK][1]
+        out.append((np.hypot(q.lam * s2["x"], s2["y"]), s2["t"]))
+    mu = (out[1][0] - out[0][0]) / (2 * eps * level)
+    period = 0.5 * (out[0][1] + out[1][1])
+    assert 0 < mu < 1                                    # stable
+    assert abs(lam[0]) < 1e-6
+    np.testing.assert_allclose(lam[1], np.log(mu) / period, rtol=1e-6)
+    assert len(t) == len(run) > 3 and np.all(np.diff(t) > 0)
+
+
+def test_coulomb_exponents_rolling_and_slipping():
+    """Rolling inside A_max for ever: exactly (0, 0, -inf, -inf).  Slipping
+    without an event: the exponents of the tangent map over the window, whose
+    QR factor's diagonal comes from central differences of SciPy's DOP853
+    flow of the NumPy eq (6) (rtol 1e-12); their sum is the time average of
+    the divergence of eq (6), -(eta kappa u_y^2 + kappa u_x^2) / u^3."""
+    from scipy.integrate import quad, solve_ivp
+
+    q = Q_SR
+    qt = q.values()
+    a_max = ws.amplitude_limits(q)[2]
+    lam = ws.lyapunov_exponents(q, [0.0, 0.0, 0.2 * a_max / q.lam, 0.5 * a_max], 30.0)
+    np.testing.assert_array_equal(lam, [0.0, 0.0, -np.inf, -np.inf])
+    z0 = np.array([0.5, 0.3, 0.0, 0.1])
+    T = 0.3
+    tr = ws.simulate(q, z0, T)
+    assert len(tr.events) == 0 and np.all(tr.mode == ws.Mode.SLIP)
+    lam = ws.lyapunov_exponents(q, z0, T, tau=T / 7)
+
+    def flow(z):
+        sol = solve_ivp(lambda t, z: slipping(qt, z), (0, T), z, method="DOP853", rtol=1e-12,
+                        atol=1e-14, dense_output=True)
+        return sol
+
+    h = 1e-6
+    Phi = np.column_stack([(flow(z0 + h * e).y[:, -1] - flow(z0 - h * e).y[:, -1]) / (2 * h)
+                           for e in np.eye(4)])
+    ref = np.sort(np.log(np.abs(np.diag(np.linalg.qr(Phi)[1]))) / T)[::-1]
+    np.testing.assert_allclose(lam, ref, rtol=1e-5, atol=1e-6)
+    sol = flow(z0)
+
+    def div(t):
+        ux, uy = sol.sol(t)[:2]
+        u = np.hypot(ux, uy)
+        return -(q.eta * q.kappa * uy**2 + q.kappa * ux**2) / u**3
+
+    np.testing.assert_allclose(lam.sum(), quad(div, 0, T, epsabs=1e-12)[0] / T, rtol=1e-7)
+

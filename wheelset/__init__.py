@@ -15,8 +15,8 @@ from .simulate import (Batch, CreepTrajectory, EventKind, Mode, SimulationError,
                        coulomb_limit, simulate, simulate_creep, simulate_many)
 from .stability import (HopfPoint, creep_jacobian, hopf_point, linear_critical_speed,
                         linear_eigenvalues)
-from .orbits import (OrbitBranch, OrbitError, PeriodicOrbit, continue_orbits, hunting_branch,
-                     periodic_orbit)
+from .orbits import (OrbitBifurcation, OrbitBranch, OrbitError, PeriodicOrbit, continue_orbits,
+                     hunting_branch, periodic_orbit)
 from .coulomb_orbits import CoulombFamily, coulomb_orbit_family, stick_level_map
 from .charts import (FoldCurve, GrazingCurve, HopfCurve, fold_curve, grazing_curve, hopf_curve,
                      stability_chart)
@@ -36,7 +36,7 @@ __all__ = [
     "Mode", "EventKind", "Trajectory", "SimulationError", "simulate",
     "Batch", "simulate_many", "CreepTrajectory", "simulate_creep", "coulomb_limit",
     "creep_jacobian", "linear_eigenvalues", "linear_critical_speed", "HopfPoint", "hopf_point",
-    "PeriodicOrbit", "OrbitBranch", "OrbitError", "periodic_orbit", "continue_orbits",
+    "PeriodicOrbit", "OrbitBranch", "OrbitBifurcation", "OrbitError", "periodic_orbit", "continue_orbits",
     "hunting_branch",
     "CoulombFamily", "coulomb_orbit_family", "stick_level_map",
     "HopfCurve", "hopf_curve", "FoldCurve", "fold_curve", "GrazingCurve", "grazing_curve",

@@ -61,12 +61,12 @@ def as_float_array(value: Any, name: str) -> np.ndarray:
 MAX_COUNT = 2**63 - 1
 
 
-def positive_int(value: Any, name: str, maximum: int = MAX_COUNT) -> int:
-    """An integer in ``[1, maximum]`` (bools refused; no silent wrap-around)."""
+def positive_int(value: Any, name: str, maximum: int = MAX_COUNT, minimum: int = 1) -> int:
+    """An integer in ``[minimum, maximum]`` (bools refused; no silent wrap-around)."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):
         raise TypeError(f"{name} must be an integer, got {type(value).__name__}")
-    if value < 1:
-        raise ValueError(f"{name} must be at least 1, got {value}")
+    if value < minimum:
+        raise ValueError(f"{name} must be at least {minimum}, got {value}")
     if value > maximum:
         raise ValueError(f"{name} must be at most {maximum}, got {value}")
     return int(value)

@@ -76,7 +76,7 @@ def _sticks(tr) -> np.ndarray:
     return tr.events[tr.events["kind"] == EventKind.STICK]
 
 
-def _cycle(q: Normalized, B: np.ndarray, n_stick: int, horizon: float, eps_dep: float,
+def slip_roll_episodes(q: Normalized, B: np.ndarray, n_stick: int, horizon: float, eps_dep: float,
            eps_arr: float) -> Optional[dict]:
     """From the rolling state at B = (x, y), n_stick episodes (roll, SLIP,
     slip, STICK) by the core, with the monodromy X of (x, y) over them, its
@@ -141,7 +141,7 @@ def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30
         return _rolling_orbit(q, B)
     lev = _level(q, *B)
     for it in range(1, max_iter + 1):
-        cyc = _cycle(q, B, 2, horizon, eps_dep, eps_arr)
+        cyc = slip_roll_episodes(q, B, 2, horizon, eps_dep, eps_arr)
         if cyc is None:
             a_max = float(amplitude_limits(q)[2])
             why = (f" (at or below A_max = {a_max:.6g} m: it rolls for ever; near the "

@@ -28,7 +28,8 @@ import numpy as np
 
 from . import _args, _core
 from .fields import creep_rhs
-from .orbit_types import OrbitBranch, OrbitError, PeriodicOrbit, floquet, sampled_amplitude
+from .orbit_types import (OrbitBifurcation, OrbitBranch, OrbitError, PeriodicOrbit, floquet,
+                          sampled_amplitude, split_trivial)
 from .params import Wheelset
 from .simulate import failure_reason, simulate_creep
 from .stability import linear_critical_speed, linear_eigenvalues
@@ -236,8 +237,9 @@ class ShootingContinuation:
 
 def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optional[str] = None,
                     step: float = 0.01, max_points: int = 400,
-                    tol: float = 1e-9) -> OrbitBranch:
-    """Pseudo-arclength continuation of a periodic orbit's branch in the speed.
+                    tol: float = 1e-9, doublings: int = 1) -> OrbitBranch:
+    """Pseudo-arclength continuation of a periodic orbit's branch in the speed,
+    with its bifurcations located and period doublings followed.
 
     From ``orbit`` (from :func:`wheelset.periodic_orbit`; the branch starts at its
     speed, with the other parameters of ``p``) the branch of
@@ -249,8 +251,25 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     the branch or it passes through zero (it ends on the equilibrium at a
     Hopf point), or ``max_points`` points per direction.
     Each point's Floquet multipliers come from the variational equations.
-    Folds (sign changes of ``dv`` along the branch) are located by bisection
-    on the tangent's ``v`` component.
+
+    Between consecutive points the sign changes of four test functions are
+    located by an Illinois iteration in the arclength (each trial a corrected
+    point of the branch):
+
+    - fold: the tangent's ``v`` component (:attr:`OrbitBranch.fold_v`);
+    - period doubling: ``det(M + I)``, a real multiplier through -1;
+    - torus (Neimark-Sacker): ``|mu|^2 - 1`` of a complex pair of multipliers;
+    - branch point: ``det [dG/dX; tangent]``, a multiplier through +1 where
+      another branch crosses (for the symmetric wheelset, where cycles of
+      broken symmetry bifurcate; a fold, also a multiplier 1, keeps its sign).
+
+    They are listed in :attr:`OrbitBranch.bifurcations` (all but the folds).
+    At a period doubling the branch is switched onto the doubled cycles
+    (``doublings`` levels deep; 0 only locates them): from the critical
+    eigenvector ``w``, the cycle of period ``2T`` with ``w . (s0 - s0*) = 0.02``
+    (scaled) is found with ``v`` free, then continued both ways until it
+    collapses onto the single cycle (its halves agree to 1e-3) or ends as
+    above; the doubled branches are :attr:`OrbitBranch.doubled`.
 
     ``model`` defaults to the orbit's.  Raises :class:`OrbitError` if the
     start does not converge.
@@ -271,6 +290,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     step = _args.positive_float(step, "step")
     max_points = _args.positive_int(max_points, "max_points")
     tol = _args.positive_float(tol, "tol")
+    doublings = _args.positive_int(doublings, "doublings", maximum=8, minimum=0)
 
     scale = np.concatenate([np.max(np.abs(orbit.s), axis=0), [orbit.period, p.v]])
     cont = ShootingContinuation(p, model, scale, tol)
@@ -278,27 +298,99 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     got = cont.correct(X0, np.r_[np.zeros(5), 1.0])   # v fixed: polish the start
     if got is None:
         raise OrbitError("the start orbit does not converge at fixed v")
-    X0, A0, M0, sT0, _ = got
-    tau0 = cont.tangent(A0, None)
+    X0, A0, M0, _, _ = got
+    tracer = _Tracer(cont, step, max_points, v_lo, v_hi, doublings, halves=False)
+    return tracer.branch(X0, A0, M0)
 
-    def record(X, M):
-        x = X * scale
-        pv = dataclasses.replace(p, v=float(x[5]))
-        t, s = sample_orbit(pv, model, x[:4], x[4], 401)
+
+@dataclasses.dataclass
+class _Point:
+    """A corrected point of a branch with what its tests need."""
+    X: np.ndarray
+    A: np.ndarray
+    M: np.ndarray
+    tau: np.ndarray
+
+
+def _tests(pt: _Point) -> dict[str, float]:
+    """The test functions at a point (see :func:`continue_orbits`)."""
+    mu = np.linalg.eigvals(pt.M)
+    _, others = split_trivial(mu.astype(complex))
+    pair = others[np.abs(others.imag) > 1e-9 * np.maximum(1.0, np.abs(others))]
+    return {"fold": float(pt.tau[5]),
+            "period-doubling": float(np.real(np.prod(mu + 1.0))),
+            "torus": float(np.abs(pair[0]) ** 2 - 1.0) if len(pair) >= 2 else math.nan,
+            "branch-point": float(np.linalg.det(np.vstack([pt.A, pt.tau])))}
+
+
+class _Tracer:
+    """Follows one branch of G = 0 both ways from a start, locating the
+    sign changes of the test functions between points."""
+
+    def __init__(self, cont: ShootingContinuation, step: float, max_points: int,
+                 v_lo: float, v_hi: float, doublings: int, halves: bool):
+        self.cont, self.step, self.max_points = cont, step, max_points
+        self.v_lo, self.v_hi, self.doublings, self.halves = v_lo, v_hi, doublings, halves
+
+    def record(self, X: np.ndarray, M: np.ndarray) -> dict:
+        x = X * self.cont.D
+        pv = dataclasses.replace(self.cont.p, v=float(x[5]))
+        t, s = sample_orbit(pv, self.cont.model, x[:4], x[4], 401)
         mu, stable = floquet(M)
-        return dict(v=x[5], amplitude=sampled_amplitude(t, s), period=x[4], mu=mu, stable=stable,
-                    state=x[:4].copy())
+        # a doubled cycle whose halves agree has collapsed onto the single one
+        gap = float(np.max(np.abs(s[200] - s[0]) / self.cont.D[:4]))
+        return dict(v=x[5], amplitude=sampled_amplitude(t, s), period=x[4], mu=mu,
+                    stable=stable, state=x[:4].copy(), gap=gap)
 
-    start = record(X0, M0)
-    amp_max = start["amplitude"]
-    arms, folds = [], []
-    for sign in (-1.0, 1.0):
-        tau = sign * tau0
-        X, pts, ds = X0, [], step
-        for _ in range(max_points):
+    def locate(self, a: _Point, b: _Point, ds: float, kind: str, fa: float,
+               fb: float) -> tuple[_Point, bool]:
+        """Illinois iteration in the arclength from ``a`` (predictor
+        ``a.X + s a.tau``, 0 <= s <= ds) for the zero of test ``kind``; the
+        point, and whether the test passes through zero there (not a jump of
+        its sign, as at a corner of the branch where the cycle grazes the
+        flange's corner)."""
+        lo, hi, f_lo, f_hi, best = 0.0, ds, fa, fb, b
+        side, f_best = 0, min(abs(fa), abs(fb))
+        for _ in range(40):
+            s = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
+            if not lo < s < hi:
+                s = 0.5 * (lo + hi)
+            got = self.cont.correct(a.X + s * a.tau, a.tau)
+            if got is None:
+                break
+            X, A, M, _, _ = got
+            best = _Point(X, A, M, self.cont.tangent(A, a.tau))
+            f = _tests(best)[kind]
+            if not math.isfinite(f):
+                break
+            f_best = abs(f)
+            if f == 0.0:
+                break
+            if (f > 0) == (f_lo > 0):
+                lo, f_lo = s, f
+                if side == -1:
+                    f_hi *= 0.5
+                side = -1
+            else:
+                hi, f_hi = s, f
+                if side == 1:
+                    f_lo *= 0.5
+                side = 1
+            if hi - lo < 1e-10 * ds:
+                break
+        return best, f_best < 1e-3 * max(abs(fa), abs(fb))
+
+    def arm(self, start: _Point, sign: float, amp_max: float):
+        """One direction: the points, and the located bifurcations as
+        (kind, _Point) pairs."""
+        cont, step = self.cont, self.step
+        cur = _Point(start.X, start.A, start.M, sign * start.tau)
+        tests = _tests(cur)
+        pts, found, ds = [], [], step
+        for _ in range(self.max_points):
             got = None
             while ds >= 1e-6 * step:
-                got = cont.correct(X + ds * tau, tau)
+                got = cont.correct(cur.X + ds * cur.tau, cur.tau)
                 if got is not None:
                     break
                 ds *= 0.5
@@ -309,62 +401,90 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
             # image (the start on the section then has y < 0): the end
             if Xn[0] <= 0.0:
                 break
-            tau_n = cont.tangent(An, tau)
-            if tau_n[5] * tau[5] < 0:   # a fold between X and Xn
-                folds.append(_locate_fold(cont, X, tau, ds, scale))
-            X, tau = Xn, tau_n
-            pt = record(X, Mn)
-            if not (v_lo <= pt["v"] <= v_hi):
+            nxt = _Point(Xn, An, Mn, cont.tangent(An, cur.tau))
+            tests_n = _tests(nxt)
+            for kind, f in tests_n.items():
+                f0 = tests[kind]
+                if math.isfinite(f0) and math.isfinite(f) and (f0 > 0) != (f > 0):
+                    at, zero = self.locate(cur, nxt, ds, kind, f0, f)
+                    if zero or kind == "fold":
+                        found.append((kind, at))
+            cur, tests = nxt, tests_n
+            pt = self.record(cur.X, cur.M)
+            if not (self.v_lo <= pt["v"] <= self.v_hi):
+                break
+            if self.halves and pt["gap"] < 1e-3:
                 break
             pts.append(pt)
             amp_max = max(amp_max, pt["amplitude"])
             if pt["amplitude"] < 1e-2 * amp_max:
                 break
             ds = min(ds * (1.5 if it <= 3 else (1.0 if it <= 5 else 0.5)), 2 * step)
-        arms.append(pts)
-    points = arms[0][::-1] + [start] + arms[1]
-    fold_v = np.array([f[0] for f in folds])
-    fold_a = np.array([f[1] for f in folds])
-    v = np.array([q["v"] for q in points])
-    order = np.argsort(fold_v)
-    return OrbitBranch(
-        v=v, amplitude=np.array([q["amplitude"] for q in points]),
-        period=np.array([q["period"] for q in points]),
-        multipliers=np.array([q["mu"] for q in points]),
-        stable=np.array([q["stable"] for q in points]),
-        states=np.array([q["state"] for q in points]),
-        fold_v=fold_v[order], fold_amplitude=fold_a[order],
-        linear_critical_speed=float(linear_critical_speed(p)),
-        nonlinear_critical_speed=float(min(v.min(), fold_v.min() if len(fold_v) else np.inf)),
-        model=model, params=p)
+        return pts, found, amp_max
 
+    def branch(self, X0: np.ndarray, A0: np.ndarray, M0: np.ndarray) -> OrbitBranch:
+        cont = self.cont
+        start_pt = _Point(X0, A0, M0, cont.tangent(A0, None))
+        start = self.record(X0, M0)
+        amp_max = start["amplitude"]
+        arms, found = [], []
+        for sign in (-1.0, 1.0):
+            pts, f, amp_max = self.arm(start_pt, sign, amp_max)
+            arms.append(pts)
+            found += f
+        points = arms[0][::-1] + [start] + arms[1]
+        bifs, doubled = [], []
+        for kind, pt in found:
+            rec = self.record(pt.X, pt.M)
+            bifs.append(OrbitBifurcation(kind=kind, v=float(rec["v"]),
+                                         amplitude=rec["amplitude"], period=float(rec["period"]),
+                                         state=rec["state"], multipliers=rec["mu"]))
+            if kind == "period-doubling" and self.doublings > 0:
+                d = self.doubled(pt)
+                if d is not None:
+                    doubled.append(d)
+        bifs.sort(key=lambda b: b.v)
+        folds = [b for b in bifs if b.kind == "fold"]
+        v = np.array([q["v"] for q in points])
+        fold_v = np.array([b.v for b in folds])
+        return OrbitBranch(
+            v=v, amplitude=np.array([q["amplitude"] for q in points]),
+            period=np.array([q["period"] for q in points]),
+            multipliers=np.array([q["mu"] for q in points]),
+            stable=np.array([q["stable"] for q in points]),
+            states=np.array([q["state"] for q in points]),
+            fold_v=fold_v, fold_amplitude=np.array([b.amplitude for b in folds]),
+            linear_critical_speed=float(linear_critical_speed(cont.p)),
+            nonlinear_critical_speed=float(min(v.min(), fold_v.min() if len(fold_v) else np.inf)),
+            model=cont.model, params=cont.p,
+            bifurcations=tuple(b for b in bifs if b.kind != "fold"), doubled=tuple(doubled))
 
-def _locate_fold(cont: ShootingContinuation, X: np.ndarray, tau: np.ndarray, ds: float,
-                 scale: np.ndarray) -> tuple[float, float]:
-    """Bisection in the arclength step from X for the point where the
-    tangent's v component vanishes; returns (v, amplitude) there."""
-    lo, hi = 0.0, ds
-    best = None
-    for _ in range(40):
-        mid = 0.5 * (lo + hi)
-        got = cont.correct(X + mid * tau, tau)
+    def doubled(self, pd: _Point, eps: float = 0.02) -> Optional[OrbitBranch]:
+        """Switches at a period doubling onto the cycles of twice the period
+        and follows them; None where no doubled cycle is found."""
+        cont = self.cont
+        x = pd.X * cont.D
+        mu, V = np.linalg.eig(pd.M)
+        w = np.real(V[:, int(np.argmin(np.abs(mu + 1.0)))])
+        pv = dataclasses.replace(cont.p, v=float(x[5]))
+        f0 = creep_rhs(pv, x[:4], cont.model)
+        w = w - w[2] / f0[2] * f0        # along the flow back onto the section
+        D2 = cont.D.copy()
+        D2[4] *= 2.0
+        cont2 = ShootingContinuation(cont.p, cont.model, D2, cont.tol)
+        tw = np.r_[w / D2[:4], 0.0, 0.0]
+        tw /= np.linalg.norm(tw)
+        x2 = x.copy()
+        x2[4] *= 2.0         # the cycle twice round: the doubled cycle's guess
+        got = cont2.correct(x2 / D2 + eps * tw, tw)
         if got is None:
-            break
-        Xm, Am, Mm, _, _ = got
-        tm = cont.tangent(Am, tau)
-        best = Xm
-        if tm[5] * tau[5] > 0:
-            lo = mid
-        else:
-            hi = mid
-        if hi - lo < 1e-6 * ds:
-            break
-    if best is None:
-        best = X
-    x = best * scale
-    pv = dataclasses.replace(cont.p, v=float(x[5]))
-    t, s = sample_orbit(pv, cont.model, x[:4], x[4], 401)
-    return float(x[5]), sampled_amplitude(t, s)
+            return None
+        X2, A2, M2, _, _ = got
+        tracer = _Tracer(cont2, self.step, self.max_points, self.v_lo, self.v_hi,
+                         self.doublings - 1, halves=True)
+        if tracer.record(X2, M2)["gap"] < 1e-3:
+            return None      # Newton went back to the single cycle
+        return tracer.branch(X2, A2, M2)
 
 
 def hunting_branch(p: Any, speeds: Any = None, *, model: str = "tanh",

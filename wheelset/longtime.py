@@ -1,4 +1,4 @@
-"""Long-time dynamics: Poincare sections and Lyapunov exponents of the smooth creep models.
+"""Long-time dynamics: Poincare sections and Lyapunov exponents.
 
 The section is ``dy/dt = 0`` passed from above (a lateral maximum of the
 wheelset, one point a cycle), on eqs (1)-(4) with the tanh (3) or linear (4)
@@ -17,32 +17,46 @@ from typing import Any, Optional
 import numpy as np
 
 from . import _args, _core
-from .params import Wheelset
+from .params import Normalized, Wheelset
 from .params import real_number as real
-from .simulate import SimulationError, failure_reason
+from .coulomb_orbits import slip_roll_episodes
+from .simulate import EventKind, Mode, SimulationError, failure_reason, simulate
 from .stability import linear_eigenvalues
 from .study import sweep
 
 
-def poincare_section(p: Any, s0: Any, t_end: float, *, model: str = "tanh",
-                     t_transient: float = 0.0, rtol: float = 1e-10, atol: float = 1e-13,
-                     max_points: int = 1_000_000, max_steps: int = 100_000_000,
-                     return_times: bool = False) -> Any:
+def poincare_section(p: Any, s0: Any, t_end: float, *, model: Optional[str] = None,
+                     t_transient: float = 0.0, rtol: Optional[float] = None,
+                     atol: Optional[float] = None, max_points: int = 1_000_000,
+                     max_steps: int = 100_000_000, return_times: bool = False) -> Any:
     """The Poincare section ``dy/dt = 0`` from above of the trajectory from ``s0``.
+
+    Smooth creep models (``p`` a :class:`~wheelset.Wheelset`): eqs (1)-(4),
+    ``s0 = (y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s], time [s].
+    Coulomb model (``p`` a :class:`~wheelset.Normalized`): eqs (6)-(7) by the
+    event-driven simulator of :func:`wheelset.simulate` (its STICK, SLIP and
+    CROSS semantics), ``s0 = z0 = (u_x, u_y, x, y)`` normalised, where
+    ``dy/dt = u_y + lam omega x`` (eq 6; ``lam omega x`` while rolling), in
+    the normalised time.  Either way each crossing is located in C on the
+    dense output of the step that holds it (Illinois on 16 sub-intervals),
+    and a rolling phase's crossings are the exact maxima of eq (7).
 
     Parameters
     ----------
-    p : Wheelset
+    p : Wheelset or Normalized
     s0 : array_like (4,)
-        The start ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
+        The start.
     t_end : float
-        The end of the integration [s].
-    model : {"tanh", "linear"}
-        The creep law, eq (3) or (4).
+        The end of the integration [s] (normalised time for the Coulomb model).
+    model : {"tanh", "linear", "coulomb"}, optional
+        The creep law: eq (3) or (4) for a ``Wheelset`` (default ``"tanh"``);
+        ``"coulomb"`` (the default and only choice) for ``Normalized``.
     t_transient : float
-        Crossings before this time [s] are left out.
-    rtol, atol : float
-        The integrator's tolerances (as :func:`wheelset.simulate_creep`).
+        Crossings before this time are left out.
+    rtol, atol : float, optional
+        The integrator's tolerances (defaults 1e-10 and 1e-13, as for
+        :func:`wheelset.simulate_creep`; 1e-10 and 1e-12 for the Coulomb
+        model, as :func:`wheelset.simulate`).
     max_points : int
         The integration stops after this many section points.
     max_steps : int
@@ -58,8 +72,14 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: str = "tanh",
 
     Raises :class:`~wheelset.SimulationError` if the integration fails.
     """
-    _args.wheelset(p)
-    code = _args.creep_model_code(model)
+    coulomb = isinstance(p, Normalized)
+    if coulomb:
+        if model not in (None, "coulomb"):
+            raise ValueError(f"model must be 'coulomb' (or omitted) with Normalized "
+                             f"parameters, got {model!r}")
+    else:
+        _args.wheelset(p)
+        code = _args.creep_model_code("tanh" if model is None else model)
     s = _args.state(s0, "s0")
     t_end = real(t_end, "t_end")
     if not (math.isfinite(t_end) and t_end >= 0):
@@ -67,26 +87,74 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: str = "tanh",
     t_tr = real(t_transient, "t_transient")
     if not (0.0 <= t_tr <= t_end):
         raise ValueError(f"t_transient must lie in [0, t_end], got {t_transient!r}")
-    rtol = _args.positive_float(rtol, "rtol")
-    atol = _args.positive_float(atol, "atol")
+    rtol = _args.positive_float(1e-10 if rtol is None else rtol, "rtol")
+    atol = _args.positive_float((1e-12 if coulomb else 1e-13) if atol is None else atol, "atol")
     max_points = _args.positive_int(max_points, "max_points")
     max_steps = _args.positive_int(max_steps, "max_steps")
-    r = _core.creep_section(p.values(), s, t_end, t_tr, code, rtol, atol, max_steps, max_points)
+    if coulomb:
+        # events are bounded by the steps; the sample cap is the point cap
+        r = _core.simulate(_args.normalized_vector(p), s, t_end, None, rtol, atol,
+                           _args.MAX_COUNT, max_steps, 1e-6, True, max_points, t_tr)
+        points = r["z"]
+        if r["status"] == _core.EMAXSAMPLES:   # max_points reached: the stop asked for
+            r["status"] = _core.OK
+    else:
+        r = _core.creep_section(p.values(), s, t_end, t_tr, code, rtol, atol, max_steps,
+                                max_points)
+        points = r["s"]
     if r["status"] != _core.OK:
-        raise SimulationError(f"poincare_section stopped at t = {r['fail_t']:.17g} s: "
+        raise SimulationError(f"poincare_section stopped at t = {r['fail_t']:.17g}: "
                               f"{failure_reason(r['status'])}", r["fail_t"],
-                              r["s"][-1] if len(r["s"]) else s, r["status"], None)
-    return (r["t"], r["s"]) if return_times else r["s"]
+                              points[-1] if len(points) else s, r["status"], None)
+    return (r["t"], points) if return_times else points
 
 
+class _QRAverage:
+    """Benettin's QR re-orthonormalisation: the basis propagated by each
+    tangent map, the logs of ``R``'s diagonal summed over the averaging."""
 
-def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: str = "tanh",
+    def __init__(self, n: int, first: Optional[np.ndarray] = None):
+        self.Q = np.eye(n)
+        if first is not None:      # the basis' first vector along ``first``
+            self.Q = np.linalg.qr(np.column_stack([first, np.eye(n)[:, 1:]]))[0]
+        self.sums = np.zeros(n)
+        self.t = 0.0
+        self.times: list = []
+        self.running: list = []
+
+    def push(self, phi: np.ndarray, dt: float, average: bool = True) -> None:
+        Q, R = np.linalg.qr(phi @ self.Q)
+        d = np.diag(R)
+        # a sign convention of QR: keep the basis' orientation (R_ii > 0)
+        self.Q = Q * np.where(d < 0, -1.0, 1.0)
+        if average:
+            with np.errstate(divide="ignore"):
+                self.sums += np.log(np.abs(d))
+            self.t += dt
+            self.times.append(self.t)
+            self.running.append(self.sums / self.t)
+
+    def result(self, t0: float, extra: int = 0, return_history: bool = False) -> Any:
+        """The exponents, descending, padded with ``extra`` times -inf; with
+        the history ``(t0 + times, running)``."""
+        running = np.array(self.running).reshape(-1, len(self.sums))
+        running = np.hstack([running, np.full((len(running), extra), -np.inf)])
+        order = np.argsort(-running[-1], kind="stable")
+        lam = running[-1][order]
+        if return_history:
+            return lam, t0 + np.array(self.times), running[:, order]
+        return lam
+
+
+def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: Optional[str] = None,
                        t_transient: float = 0.0, tau: Optional[float] = None,
-                       rtol: float = 1e-10, atol: float = 1e-13,
-                       return_history: bool = False) -> Any:
-    """The Lyapunov spectrum of the smooth creep models from ``s0``.
+                       rtol: Optional[float] = None, atol: Optional[float] = None,
+                       episodes: int = 8, return_history: bool = False) -> Any:
+    """The Lyapunov spectrum from ``s0``: the smooth creep models or the Coulomb model.
 
-    The trajectory and its variational equations ``dPhi/dt = J(s) Phi`` (the
+    Smooth creep models (``p`` a :class:`~wheelset.Wheelset`, ``model``
+    ``"tanh"``, the default, or ``"linear"``; ``s0`` physical, times [s]):
+    the trajectory and its variational equations ``dPhi/dt = J(s) Phi`` (the
     analytic Jacobian; with a flange the one-sided Jacobians, no saltation:
     the field is continuous) are integrated in C over intervals of length
     ``tau`` [s] (default: a quarter of the linear model's period at ``p.v``,
@@ -95,36 +163,65 @@ def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: str = "tanh",
     and the exponents are the time averages of ``log |R_ii|`` over
     ``[t_transient, t_end]`` [s].  During the transient the basis is
     propagated and re-orthonormalised too, so it is aligned when the
-    averaging starts.
+    averaging starts.  Checks: on a stable cycle they are ``log |mu_i| / T``
+    of the Floquet multipliers (averaging over whole periods), at the
+    equilibrium the real parts of the eigenvalues, and their sum is the time
+    average of the divergence ``trace J``.
 
-    Returns the 4 exponents [1/s], descending; with ``return_history`` also
-    ``(t, running)``: the running averages after each interval, whose spread
-    over the last half is a convergence estimate.  Checks: on a stable cycle
-    they are ``log |mu_i| / T`` of the Floquet multipliers (averaging over
-    whole periods), at the equilibrium the real parts of the eigenvalues,
-    and their sum is the time average of the divergence ``trace J``.
+    Coulomb model (``p`` a :class:`~wheelset.Normalized`, ``s0 = z0``
+    normalised, normalised time; ``model`` omitted or ``"coulomb"``).  A
+    trajectory that sticks collapses onto the rolling set Sigma (dimension 2)
+    in finite time, so two exponents are ``-inf``; the other two are those
+    of the tangent map within Sigma from one STICK to the next, assembled in
+    C as for :func:`wheelset.periodic_orbit`'s slip-roll cycles: the exact
+    rolling flow (7), the saltation at SLIP, the slipping phase's
+    variational equations (6), the rank drop at STICK.  The averaging runs
+    from the first STICK after ``t_transient`` over whole episodes (QR after
+    every ``episodes`` of them) to the last STICK before ``t_end``; one
+    exponent is the flow direction's 0, the other the mean of
+    ``log |P'(l)|`` of the stick-level map per unit time.  A trajectory that
+    rolls on through the window (inside ``A_max``): exactly ``(0, 0, -inf,
+    -inf)`` (eq 7 is a rotation).  One that slips through the whole window
+    without an event: the 4 exponents of eq (6)'s variational equations
+    (intervals ``tau``, default a quarter of ``2 pi / max(omega, alpha_x,
+    alpha_y)``).  CROSS events in the window (the saltation through Sigma
+    is not implemented) and windows with transitions but fewer than two
+    STICKs raise ``ValueError``.
+
+    Returns the 4 exponents [1/s] (Coulomb: per unit normalised time),
+    descending; with ``return_history`` also ``(t, running)``: the running
+    averages after each interval (episode group), whose spread over the last
+    half is a convergence estimate.  ``rtol``/``atol`` default to 1e-10 and
+    1e-13 (Coulomb: 1e-11 and 1e-13, the slip-roll cycles' tolerances).
     """
-    _args.wheelset(p)
-    code = _args.creep_model_code(model)
+    coulomb = isinstance(p, Normalized)
+    if coulomb:
+        if model not in (None, "coulomb"):
+            raise ValueError(f"model must be 'coulomb' (or omitted) with Normalized "
+                             f"parameters, got {model!r}")
+    else:
+        _args.wheelset(p)
+        code = _args.creep_model_code("tanh" if model is None else model)
     s = _args.state(s0, "s0")
     t_end = real(t_end, "t_end")
     t_tr = real(t_transient, "t_transient")
     if not (math.isfinite(t_end) and 0.0 <= t_tr < t_end):
         raise ValueError(f"t_transient must lie in [0, t_end) and t_end be finite, got "
                          f"{t_transient!r}, {t_end!r}")
-    rtol = _args.positive_float(rtol, "rtol")
-    atol = _args.positive_float(atol, "atol")
+    rtol = _args.positive_float((1e-11 if coulomb else 1e-10) if rtol is None else rtol, "rtol")
+    atol = _args.positive_float(1e-13 if atol is None else atol, "atol")
+    episodes = _args.positive_int(episodes, "episodes")
+    if tau is not None:
+        tau = _args.positive_float(tau, "tau")
+    if coulomb:
+        return _coulomb_exponents(p, s, t_end, t_tr, tau, rtol, atol, episodes, return_history)
     if tau is None:
         w = float(np.max(np.abs(linear_eigenvalues(p, [p.v])[0].imag)))
         tau = 0.25 * 2.0 * math.pi / w if w > 0 else 0.01 * (t_end - t_tr)
-    tau = _args.positive_float(tau, "tau")
     n_tr = int(math.ceil(t_tr / tau)) if t_tr > 0 else 0
     n_avg = max(1, int(math.ceil((t_end - t_tr) / tau)))
-    Q = np.eye(4)
+    acc = _QRAverage(4)
     state = s.copy()
-    sums = np.zeros(4)
-    running = np.empty((n_avg, 4))
-    times = np.empty(n_avg)
     pv = p.values()
     for k in range(n_tr + n_avg):
         dt = t_tr / n_tr if k < n_tr else (t_end - t_tr) / n_avg
@@ -134,26 +231,81 @@ def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: str = "tanh",
                                   f"{k * dt:.6g} s: {failure_reason(r['status'])}", k * dt,
                                   state, r["status"], None)
         state = r["sT"]
-        Q, R = np.linalg.qr(r["phi"] @ Q)
-        d = np.diag(R)
-        # a sign convention of QR: keep the basis' orientation (R_ii > 0)
-        Q = Q * np.sign(d)
-        if k >= n_tr:
-            j = k - n_tr
-            sums += np.log(np.abs(d))
-            times[j] = (j + 1) * dt
-            running[j] = sums / times[j]
-    lam = running[-1]
-    order = np.argsort(-lam, kind="stable")
-    lam = lam[order]
-    return (lam, t_tr + times, running[:, order]) if return_history else lam
+        acc.push(r["phi"], dt, average=k >= n_tr)
+    return acc.result(t_tr, 0, return_history)
 
 
-def _section_at_speed(p: Wheelset, v: float, s0: tuple, t_end: float, t_transient: float,
-                      model: str, n_points: int) -> dict:
-    """The section at one speed, padded with NaN to n_points (a study's task)."""
-    pts = poincare_section(dataclasses.replace(p, v=float(v)), s0, t_end, model=model,
-                           t_transient=t_transient, max_points=n_points)
+def _coulomb_exponents(q: Normalized, z0: np.ndarray, t_end: float, t_tr: float,
+                       tau: Optional[float], rtol: float, atol: float, episodes: int,
+                       return_history: bool) -> Any:
+    """The Coulomb model's spectrum (see :func:`lyapunov_exponents`)."""
+    tr = simulate(q, z0, t_end, t_eval=[t_tr], rtol=rtol, atol=atol,
+                  max_events=_args.MAX_COUNT, max_steps=100_000_000)
+    ev = tr.events[(tr.events["kind"] <= EventKind.CROSS) & (tr.events["t"] >= t_tr)]
+    if np.any(ev["kind"] == EventKind.CROSS):
+        raise ValueError("the trajectory crosses Sigma (CROSS events) between t_transient and "
+                         "t_end: the saltation through Sigma is not implemented")
+    sticks = ev[ev["kind"] == EventKind.STICK]
+    if len(ev) == 0 or (len(sticks) == 1 and ev[-1]["kind"] == EventKind.STICK):
+        if len(ev) or tr.mode[0] == Mode.ROLL:
+            # rolling through the window: eq (7) is a rotation within Sigma
+            acc = _QRAverage(2)
+            acc.push(np.eye(2), t_end - max(t_tr, ev[-1]["t"] if len(ev) else t_tr))
+            return acc.result(t_end - acc.t, 2, return_history)
+        return _slipping_exponents(q, tr.z[0], t_tr, t_end, tau, rtol, atol, return_history)
+    if len(sticks) < 2:
+        raise ValueError("between t_transient and t_end the trajectory has transitions but "
+                         "fewer than two STICK events: lengthen the window")
+    B = np.array([sticks[0]["x"], sticks[0]["y"]])
+    # the first vector along the rolling flow (7), which the episodes map
+    # onto itself (X f(B_k) = f(B_k+1)): its exponent is 0 up to
+    # log(|f(B_n)| / |f(B_0)|) / t, the other the rest of log |det X| / t
+    acc = _QRAverage(2, np.array([-q.omega / q.lam * B[1], q.lam * q.omega * B[0]]))
+    k, last = 0, len(sticks) - 1
+    while k < last:
+        n = min(episodes, last - k)
+        horizon = 1.5 * (sticks[k + n]["t"] - sticks[k]["t"]) + 1.0
+        r = slip_roll_episodes(q, B, n, horizon, 1e-7, 1e-8)
+        if r is None:
+            break      # (drifted off the simulation's events: stop where it agrees)
+        acc.push(np.asarray(r["X"]).reshape(2, 2), r["period"])
+        B = np.array(r["stick"])
+        k += n
+    if not acc.times:
+        raise SimulationError("lyapunov_exponents: the episodes did not repeat the "
+                              "simulation's STICK events", float(sticks[0]["t"]), B,
+                              _core.ECYCLE, tr)
+    return acc.result(float(sticks[0]["t"]), 2, return_history)
+
+
+def _slipping_exponents(q: Normalized, z: np.ndarray, t_tr: float, t_end: float,
+                        tau: Optional[float], rtol: float, atol: float,
+                        return_history: bool) -> Any:
+    """Slipping through [t_tr, t_end] without an event: eq (6)'s variational
+    equations in intervals, with QR."""
+    if tau is None:
+        tau = 0.25 * 2.0 * math.pi / max(q.omega, q.alpha_x, q.alpha_y)
+    n = max(1, int(math.ceil((t_end - t_tr) / tau)))
+    dt = (t_end - t_tr) / n
+    acc = _QRAverage(4)
+    qv = q.values()
+    for k in range(n):
+        r = _core.slip_variational(qv, z, dt, 0.0, rtol, atol, 100_000_000)
+        if r["status"] != _core.OK or not r["elapsed"] == dt:
+            raise SimulationError(f"lyapunov_exponents: the slipping flow failed near t = "
+                                  f"{t_tr + k * dt:.6g}: {failure_reason(r['status'])}",
+                                  t_tr + k * dt, z, r["status"], None)
+        z = np.asarray(r["z2"])
+        acc.push(np.asarray(r["phi"]), dt)
+    return acc.result(t_tr, 0, return_history)
+
+
+def _section_at(p: Any, s0: tuple, t_end: float, t_transient: float, model: Optional[str],
+                n_points: int, **point: float) -> dict:
+    """The section at one speed (``v=`` or, Coulomb, ``omega=``), padded with
+    NaN to n_points (a study's task)."""
+    pts = poincare_section(dataclasses.replace(p, **{k: float(x) for k, x in point.items()}),
+                           s0, t_end, model=model, t_transient=t_transient, max_points=n_points)
     out = np.full((n_points, 4), np.nan)
     out[:len(pts)] = pts
     return {"section": out, "count": len(pts)}
@@ -161,23 +313,35 @@ def _section_at_speed(p: Wheelset, v: float, s0: tuple, t_end: float, t_transien
 
 def bifurcation_diagram(p: Any, speeds: Any, *, s0: Any = (1e-3, 0.0, 0.0, 0.0),
                         t_end: float = 100.0, t_transient: float = 50.0,
-                        n_points: int = 500, model: str = "tanh",
+                        n_points: int = 500, model: Optional[str] = None,
                         executor: Optional[Any] = None, progress: bool = True) -> Any:
     """A brute-force bifurcation diagram: the Poincare section at each speed.
 
-    At each speed [m/s] the trajectory from ``s0`` runs to ``t_end`` [s] and
-    its section points after ``t_transient`` [s] (at most ``n_points``) are
-    kept; one speed is one task of :func:`wheelset.study.sweep` (any
-    executor, a failed speed is recorded, not raised).
+    At each speed [m/s] (for the Coulomb model, ``p`` a
+    :class:`~wheelset.Normalized`: each normalised speed ``omega``, Table 2)
+    the trajectory from ``s0`` runs to ``t_end`` [s] and its section points
+    (:func:`poincare_section`) after ``t_transient`` [s] (at most
+    ``n_points``) are kept; one speed is one task of
+    :func:`wheelset.study.sweep` (any executor, a failed speed is recorded,
+    not raised).
 
-    Returns an ``xarray.Dataset`` over ``(v, point, component)``:
-    ``section`` (the states, NaN past ``count``; ``component`` is ``y, psi,
-    dy, dpsi`` in m, rad, m/s, rad/s), ``count`` and the study's
-    ``point_status``/``point_error``.  The lateral maxima ``section[..., 0]``
-    against ``v`` are the diagram.
+    Returns an ``xarray.Dataset`` over ``(v, point, component)`` (Coulomb:
+    ``(omega, point, component)``): ``section`` (the states, NaN past
+    ``count``; ``component`` is ``y, psi, dy, dpsi`` in m, rad, m/s, rad/s,
+    or the normalised ``u_x, u_y, x, y``), ``count`` and the study's
+    ``point_status``/``point_error``.  The lateral maxima (component ``y``)
+    against the speed are the diagram.
     """
-    _args.wheelset(p)
-    model = _args.creep_model(model)
+    coulomb = isinstance(p, Normalized)
+    if coulomb:
+        if model not in (None, "coulomb"):
+            raise ValueError(f"model must be 'coulomb' (or omitted) with Normalized "
+                             f"parameters, got {model!r}")
+        model, dim, components = "coulomb", "omega", ["u_x", "u_y", "x", "y"]
+    else:
+        _args.wheelset(p)
+        model = _args.creep_model("tanh" if model is None else model)
+        dim, components = "v", ["y", "psi", "dy", "dpsi"]
     s = tuple(float(x) for x in _args.state(s0, "s0"))
     sp = _args.positive_array(np.ravel(_args.as_float_array(speeds, "speeds")), "speeds")
     t_end = real(t_end, "t_end")
@@ -186,13 +350,13 @@ def bifurcation_diagram(p: Any, speeds: Any, *, s0: Any = (1e-3, 0.0, 0.0, 0.0),
         raise ValueError(f"t_transient must lie in [0, t_end] and t_end be finite, got "
                          f"{t_transient!r}, {t_end!r}")
     n_points = _args.positive_int(n_points, "n_points")
-    task = functools.partial(_section_at_speed, p, s0=s, t_end=t_end, t_transient=t_tr,
+    task = functools.partial(_section_at, p, s0=s, t_end=t_end, t_transient=t_tr,
                              model=model, n_points=n_points)
-    ds = sweep(task, {"v": sp}, executor=executor, progress=progress,
+    ds = sweep(task, {dim: sp}, executor=executor, progress=progress,
                attrs={"params": repr(p), "model": model, "t_end": t_end,
                       "t_transient": t_tr})
     ds = ds.rename({"section_dim0": "point", "section_dim1": "component"})
-    return ds.assign_coords(component=["y", "psi", "dy", "dpsi"])
+    return ds.assign_coords(component=components)
 
 
 __all__ = ["poincare_section", "bifurcation_diagram", "lyapunov_exponents"]

@@ -105,6 +105,35 @@ class PeriodicOrbit:
 
 
 @dataclass(frozen=True)
+class OrbitBifurcation:
+    """A bifurcation of periodic orbits located on a branch.
+
+    Attributes
+    ----------
+    kind : str
+        ``"period-doubling"`` (a multiplier through -1), ``"torus"``
+        (Neimark-Sacker: a complex pair through the unit circle) or
+        ``"branch-point"`` (a multiplier through +1 where another branch of
+        cycles crosses; not a fold).
+    v : float
+        Speed [m/s].
+    amplitude, period : float
+        Largest ``|y|`` [m] and period [s] of the cycle there.
+    state : ndarray (4,)
+        Its start on the section ``dy/dt = 0`` [m, rad, m/s, rad/s].
+    multipliers : ndarray (4,) complex
+        Its Floquet multipliers, largest modulus first.
+    """
+
+    kind: str
+    v: float
+    amplitude: float
+    period: float
+    state: np.ndarray
+    multipliers: np.ndarray
+
+
+@dataclass(frozen=True)
 class OrbitBranch:
     """A branch of periodic orbits against the speed, in the order along it.
 
@@ -130,6 +159,12 @@ class OrbitBranch:
     model : str
     params : Wheelset
         The parameters at the start (``v`` varies along the branch).
+    bifurcations : tuple of OrbitBifurcation
+        Period doublings, tori and branch points on the branch, by speed.
+    doubled : tuple of OrbitBranch
+        The branches of doubled cycles (period about ``2T``) switched onto
+        at the period doublings, in the order of :attr:`bifurcations`' period
+        doublings (where a switch found one).
     """
 
     v: np.ndarray
@@ -144,6 +179,8 @@ class OrbitBranch:
     nonlinear_critical_speed: float
     model: str
     params: Wheelset
+    bifurcations: tuple = ()
+    doubled: tuple = ()
 
     @property
     def folds(self) -> np.ndarray:
@@ -157,5 +194,5 @@ class OrbitBranch:
         return bool(self.nonlinear_critical_speed < self.linear_critical_speed)
 
 
-__all__ = ["OrbitError", "PeriodicOrbit", "OrbitBranch", "floquet", "split_trivial",
+__all__ = ["OrbitError", "PeriodicOrbit", "OrbitBifurcation", "OrbitBranch", "floquet", "split_trivial",
            "sampled_amplitude"]

@@ -16,7 +16,7 @@ from typing import Any, Optional
 
 from .coulomb_orbits import coulomb_orbit
 from .creep_orbits import continue_orbits, creep_orbit, hunting_branch
-from .orbit_types import OrbitBranch, OrbitError, PeriodicOrbit
+from .orbit_types import OrbitBifurcation, OrbitBranch, OrbitError, PeriodicOrbit
 from .params import Normalized
 
 
@@ -50,5 +50,5 @@ def periodic_orbit(p: Any, s_guess: Any, *, model: Optional[str] = None,
                        tol=tol, max_iter=max_iter)
 
 
-__all__ = ["PeriodicOrbit", "OrbitBranch", "OrbitError", "periodic_orbit", "continue_orbits",
+__all__ = ["PeriodicOrbit", "OrbitBranch", "OrbitBifurcation", "OrbitError", "periodic_orbit", "continue_orbits",
            "hunting_branch"]

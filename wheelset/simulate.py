@@ -181,7 +181,7 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     t_end, te = _args.times(t_end, t_eval)
     opts = _args.sim_options(rtol, atol, max_events, max_steps, layer, band)
     max_samples = _args.positive_int(max_samples, "max_samples")
-    r = _core.simulate(qv, z, t_end, te, *opts, max_samples)
+    r = _core.simulate(qv, z, t_end, te, *opts, max_samples, -1.0)
     traj = Trajectory(t=r["t"], z=r["z"], mode=r["mode"], events=r["events"],
                       steps=r["steps"], nfev=r["nfev"])
     if r["status"] != _core.OK:

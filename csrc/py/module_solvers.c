@@ -184,8 +184,10 @@ static PyObject *py_status_message(PyObject *self, PyObject *args)
 /* ---- the Coulomb simulator ------------------------------------------------ */
 
 /*
- * simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer, band, max_samples)
- * -> {t, z, mode, events, steps, nfev, status, fail_t, fail_z}
+ * simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer, band, max_samples,
+ *          section_from) -> {t, z, mode, events, steps, nfev, status, fail_t, fail_z}
+ * section_from >= 0 (t_eval None): the samples are the section y' = 0 passed
+ * from above, from that time on; negative: the usual samples.
  */
 static PyObject *py_simulate(PyObject *self, PyObject *args)
 {
@@ -199,10 +201,13 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
     ws_sim_options_default(&opt);
     opt.interrupt = ws_py_interrupt;
     unsigned long long max_samples;
-    if (!PyArg_ParseTuple(args, "OOdOddKKdpK:simulate", &qobj, &z0obj, &t_end, &tevalobj,
+    double section_from;
+    if (!PyArg_ParseTuple(args, "OOdOddKKdpKd:simulate", &qobj, &z0obj, &t_end, &tevalobj,
                           &opt.rtol, &opt.atol, &max_events, &max_steps, &opt.layer, &opt.band,
-                          &max_samples))
+                          &max_samples, &section_from))
         return NULL;
+    opt.section = section_from >= 0.0;
+    opt.section_from = opt.section ? section_from : 0.0;
     opt.max_events = (size_t)max_events;
     opt.max_steps = (size_t)max_steps;
     opt.max_samples = (size_t)max_samples;
