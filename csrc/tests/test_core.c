@@ -199,6 +199,32 @@ static void test_simulate(void)
     ws_trajectory tf;
     CHECK(ws_simulate(&q, z0, 15.0, NULL, 0, &opt, &tf) == WS_EMAXEVENTS, "max_events");
     CHECK(tf.status == WS_EMAXEVENTS && tf.fail_t > 0.0 && tf.ne == 3, "failure recorded");
+    /* the section y' = 0 from above: on the section, ascending, the same
+     * events; a rolling orbit's points at its exact maxima (eq 7) */
+    opt.max_events = 100000;
+    opt.section = 1;
+    opt.section_from = 1.0;
+    ws_trajectory ts;
+    CHECK(ws_simulate(&q, z0, 15.0, NULL, 0, &opt, &ts) == WS_OK && ts.n >= 3, "section");
+    CHECK(ts.ne == tr.ne, "section: same events");
+    for (size_t i = 0; i < ts.n; i++) {
+        const double *z = ts.z + 4 * i;
+        CHECK(fabs(z[1] + q.lam * q.omega * z[2]) < 1e-9, "on the section");
+        CHECK(ts.t[i] >= 1.0 && (i == 0 || ts.t[i] > ts.t[i - 1]), "ascending after 1.0");
+    }
+    ws_trajectory_free(&ts);
+    const double zr[4] = {0.0, 0.0, 0.0, 0.2};   /* inside A_max: rolls for ever */
+    CHECK(ws_simulate(&q, zr, 15.0, NULL, 0, &opt, &ts) == WS_OK && ts.ne == 0, "rolling");
+    for (size_t i = 0; i < ts.n; i++) {
+        const double tk = 6.283185307179586 * (double)(i + 1) / q.omega;
+        CHECK(fabs(ts.t[i] - tk) < 1e-12 && fabs(ts.z[4 * i + 3] - 0.2) < 1e-14,
+              "rolling maxima");
+    }
+    CHECK(ts.n == (size_t)(15.0 * q.omega / 6.283185307179586), "all the maxima");
+    ws_trajectory_free(&ts);
+    CHECK(ws_simulate(&q, zr, 15.0, te, 31, &opt, &ts) == WS_EARG, "section with t_eval");
+    ws_trajectory_free(&ts);
+    opt.section = 0;
     ws_trajectory_free(&tr);
     ws_trajectory_free(&tv);
     ws_trajectory_free(&tf);
