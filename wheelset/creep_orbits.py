@@ -266,10 +266,12 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     They are listed in :attr:`OrbitBranch.bifurcations` (all but the folds).
     At a period doubling the branch is switched onto the doubled cycles
     (``doublings`` levels deep; 0 only locates them): from the critical
-    eigenvector ``w``, the cycle of period ``2T`` with ``w . (s0 - s0*) = 0.02``
-    (scaled) is found with ``v`` free, then continued both ways until it
-    collapses onto the single cycle (its halves agree to 1e-3) or ends as
-    above; the doubled branches are :attr:`OrbitBranch.doubled`.
+    eigenvector ``w``, the cycle of period ``2T`` with ``w . (s0 - s0*) = 0.005``
+    (scaled) is found with ``v`` free, then continued both ways until it ends
+    as above, comes back to within ``w . (s0 - s0*) = 0.00125`` of the single
+    cycle (beyond lie the same cycles started half a period later) or
+    collapses onto it (its halves agree to 1e-3); the doubled branches are
+    :attr:`OrbitBranch.doubled`.
 
     ``model`` defaults to the orbit's.  Raises :class:`OrbitError` if the
     start does not converge.
@@ -331,6 +333,8 @@ class _Tracer:
                  v_lo: float, v_hi: float, doublings: int, halves: bool):
         self.cont, self.step, self.max_points = cont, step, max_points
         self.v_lo, self.v_hi, self.doublings, self.halves = v_lo, v_hi, doublings, halves
+        # (w, X*, a): an arm ends where w . (X - X*) falls below a
+        self.guard: Optional[tuple[np.ndarray, np.ndarray, float]] = None
 
     def record(self, X: np.ndarray, M: np.ndarray) -> dict:
         x = X * self.cont.D
@@ -401,6 +405,8 @@ class _Tracer:
             # image (the start on the section then has y < 0): the end
             if Xn[0] <= 0.0:
                 break
+            if self.guard is not None and self.guard[0] @ (Xn - self.guard[1]) < self.guard[2]:
+                break
             nxt = _Point(Xn, An, Mn, cont.tangent(An, cur.tau))
             tests_n = _tests(nxt)
             for kind, f in tests_n.items():
@@ -423,16 +429,17 @@ class _Tracer:
         return pts, found, amp_max
 
     def branch(self, X0: np.ndarray, A0: np.ndarray, M0: np.ndarray) -> OrbitBranch:
+        """Both directions from X0."""
         cont = self.cont
         start_pt = _Point(X0, A0, M0, cont.tangent(A0, None))
         start = self.record(X0, M0)
         amp_max = start["amplitude"]
-        arms, found = [], []
+        arms: dict[float, list] = {}
+        found = []
         for sign in (-1.0, 1.0):
-            pts, f, amp_max = self.arm(start_pt, sign, amp_max)
-            arms.append(pts)
+            arms[sign], f, amp_max = self.arm(start_pt, sign, amp_max)
             found += f
-        points = arms[0][::-1] + [start] + arms[1]
+        points = arms.get(-1.0, [])[::-1] + [start] + arms.get(1.0, [])
         bifs, doubled = [], []
         for kind, pt in found:
             rec = self.record(pt.X, pt.M)
@@ -459,7 +466,7 @@ class _Tracer:
             model=cont.model, params=cont.p,
             bifurcations=tuple(b for b in bifs if b.kind != "fold"), doubled=tuple(doubled))
 
-    def doubled(self, pd: _Point, eps: float = 0.02) -> Optional[OrbitBranch]:
+    def doubled(self, pd: _Point, eps: float = 0.005) -> Optional[OrbitBranch]:
         """Switches at a period doubling onto the cycles of twice the period
         and follows them; None where no doubled cycle is found."""
         cont = self.cont
@@ -484,6 +491,10 @@ class _Tracer:
                          self.doublings - 1, halves=True)
         if tracer.record(X2, M2)["gap"] < 1e-3:
             return None      # Newton went back to the single cycle
+        # towards the single cycle the arm stops a quarter of the way from
+        # the switch: through it lie the same cycles again, started half a
+        # period later (-w)
+        tracer.guard = (tw, x2 / D2, 0.25 * eps)
         return tracer.branch(X2, A2, M2)
 
 

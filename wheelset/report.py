@@ -20,7 +20,9 @@ import numpy as np
 from . import analysis, plot
 from .coulomb_orbits import coulomb_orbit_family, stick_level_map
 from .charts import chart_data
-from .creep_orbits import hunting_branch
+from .creep_orbits import continue_orbits, creep_orbit, hunting_branch
+from .longtime import lyapunov_exponents, poincare_section
+from .orbit_types import OrbitError
 from .examples import LARGE_ETA_EXAMPLE, REGIME_EXAMPLES, SLIP_ROLL_EXAMPLE, example_points
 from .params import Wheelset
 from .simulate import EventKind, Mode, coulomb_limit, simulate
@@ -254,6 +256,144 @@ def figure_coulomb_cycles(family: Any,
     return fig
 
 
+def _section_period(pts: np.ndarray, k_max: int = 12, tol: float = 1e-6) -> Optional[int]:
+    """The smallest k with the section points repeating every k (to ``tol``
+    of the largest |y|), or None (no period up to k_max: chaos or slow)."""
+    y = pts[:, 0]
+    for k in range(1, min(k_max, len(y) // 2) + 1):
+        if np.max(np.abs(y[k:] - y[:-k])) < tol * np.max(np.abs(y)):
+            return k
+    return None
+
+
+def long_time_study(pf: Wheelset, h: float = 0.3, quick: bool = False) -> dict[str, Any]:
+    """Issue 19's finding for the report: the wheelset with its flange at
+    conicity ``h`` from a start at twice the clearance.
+
+    The section's lateral maxima after 40 s over 76-114 m/s, the largest
+    Lyapunov exponent (30 s averaging after 40 s; its convergence the spread
+    of the running estimate over the last half) over 80-112 m/s, the period
+    doublings of the three-maxima cycle (the cycle at 88 m/s, continued over
+    86-96 m/s with its doubled branch), the return map at 104 m/s, and the
+    largest exponent of the wheelset at its own conicity at three speeds.
+    """
+    p3 = dataclasses.replace(pf, h=h)
+    s0 = [2.0 * pf.delta, 0.0, 0.0, 0.0]
+    out: dict[str, Any] = {"h": h, "linear_critical_speed": float(linear_critical_speed(p3)),
+                           "start": s0}
+    v_diag = np.linspace(76.0, 114.0, 20 if quick else 39)
+    diag = []
+    for v in v_diag:
+        pts = poincare_section(dataclasses.replace(p3, v=float(v)), s0, 58.0, t_transient=40.0,
+                               max_points=60)
+        diag.append((float(v), pts[:, 0], _section_period(pts)))
+    out["diagram"] = diag
+
+    def largest(p: Wheelset) -> tuple[float, float]:
+        lam, _, run = lyapunov_exponents(p, s0, 70.0, t_transient=40.0, tau=0.1,
+                                         return_history=True)
+        half = run[len(run) // 2:, 0]
+        return float(lam[0]), float(half.max() - half.min())
+
+    out["lyapunov"] = [(float(v), *largest(dataclasses.replace(p3, v=float(v))))
+                       for v in np.arange(80.0, 112.1, 8.0 if quick else 4.0)]
+    out["lyapunov_own"] = [(v, *largest(dataclasses.replace(pf, v=v)))
+                           for v in (60.0, 100.0, 150.0)]
+    # the three-maxima cycle and its period doublings
+    out["branch"] = None
+    p88 = dataclasses.replace(p3, v=88.0)
+    t, pts = poincare_section(p88, s0, 50.0, t_transient=40.0, return_times=True)
+    k = _section_period(pts)
+    if k is not None:
+        try:
+            orbit = creep_orbit(p88, pts[k], period=float(t[k] - t[0]))
+            out["branch"] = continue_orbits(p88, orbit, [86.0, 96.0], step=0.02)
+        except OrbitError:
+            pass
+    out["section_period_88"] = k
+    out["return_map"] = poincare_section(dataclasses.replace(p3, v=104.0), s0, 300.0,
+                                         t_transient=40.0)[:, 0]
+    return out
+
+
+def long_time_summary(d: dict[str, Any]) -> dict[str, Any]:
+    """The numbers of :func:`long_time_study` for summary.json."""
+    lyap = d["lyapunov"]
+    positive = [v for v, lam, spread in lyap if lam > 0.1 and lam > 2 * spread]
+    br = d["branch"]
+    pds = [] if br is None else [b.v for b in br.bifurcations if b.kind == "period-doubling"]
+    pds2 = [] if br is None else [b.v for dbl in br.doubled for b in dbl.bifurcations
+                                  if b.kind == "period-doubling"]
+    return {
+        "h": d["h"], "linear_critical_speed": d["linear_critical_speed"], "start": d["start"],
+        "section_period": {f"{v:g}": k for v, _, k in d["diagram"]},
+        "largest_exponent": [{"v": v, "exponent": lam, "spread_last_half": sp}
+                             for v, lam, sp in lyap],
+        "positive_exponent_speeds": positive,
+        "chaos_range": [min(positive), max(positive)] if positive else None,
+        "period_doubling_v": pds, "second_period_doubling_v": pds2,
+        "return_map_points": int(len(d["return_map"])),
+        "own_conicity_largest_exponent": [{"v": v, "exponent": lam, "spread_last_half": sp}
+                                          for v, lam, sp in d["lyapunov_own"]],
+    }
+
+
+def figure_long_time(d: dict[str, Any], delta: float) -> Any:
+    """Long-time dynamics with the flange: the bifurcation diagram, the
+    largest Lyapunov exponent, the continued branch with its doublings, the
+    return map in the chaotic range."""
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(12.5, 9.0), constrained_layout=True)
+    ax = axes[0, 0]
+    for v, y, _ in d["diagram"]:
+        y = y[y > 0]
+        ax.plot(np.full(len(y), v), y * plot.MM, "k.", ms=1.5)
+    ax.axhline(delta * plot.MM, color=plot.COLORS["flange"], lw=0.8,
+               label=rf"$\delta$ = {delta * plot.MM:.3g} mm")
+    br = d["branch"]
+    if br is not None:
+        for b in br.bifurcations:
+            if b.kind == "period-doubling":
+                ax.axvline(b.v, color="tab:red", lw=0.8, ls="--")
+    ax.set_xlabel("speed v [m/s]")
+    ax.set_ylabel("lateral maxima y [mm] (section after 40 s)")
+    ax.set_title(f"bifurcation diagram, conicity {d['h']:g} with the flange", fontsize=10)
+    ax.legend(loc="lower left", fontsize=8)
+    ax = axes[0, 1]
+    v, lam, sp = np.array(d["lyapunov"]).T
+    ax.errorbar(v, lam, yerr=sp, fmt="o-", ms=4, capsize=3,
+                label=f"conicity {d['h']:g}")
+    vo, lo, so = np.array(d["lyapunov_own"]).T
+    ax.errorbar(vo, lo, yerr=so, fmt="s", ms=4, capsize=3, label="the wheelset's own conicity")
+    ax.axhline(0.0, color="0.5", lw=0.8)
+    ax.set_xlabel("speed v [m/s]")
+    ax.set_ylabel("largest Lyapunov exponent [1/s]")
+    ax.set_title("largest exponent (bars: spread of the running estimate, last half)",
+                 fontsize=10)
+    ax.legend(fontsize=8)
+    ax = axes[1, 0]
+    if br is not None:
+        plot.bifurcation(br, ax)
+        for dbl in br.doubled:
+            ax.plot(dbl.v, dbl.amplitude * plot.MM, ".", ms=3, color="tab:purple",
+                    label="doubled cycles")
+        for b in br.bifurcations:
+            if b.kind == "period-doubling":
+                ax.axvline(b.v, color="tab:red", lw=0.8, ls="--", label="period doubling")
+        handles, labels = ax.get_legend_handles_labels()
+        keep = dict(zip(labels, handles))
+        ax.legend(keep.values(), keep.keys(), fontsize=8)
+    ax.set_title("the three-maxima cycle continued (continue_orbits)", fontsize=10)
+    ax = axes[1, 1]
+    y = d["return_map"]
+    ax.plot(y[:-1] * plot.MM, y[1:] * plot.MM, "k.", ms=2)
+    ax.set_xlabel(r"$y_n$ [mm]")
+    ax.set_ylabel(r"$y_{n+1}$ [mm]")
+    ax.set_title(f"return map of the lateral maxima at 104 m/s ({len(y)} points)", fontsize=10)
+    return fig
+
+
 # ---- the report ------------------------------------------------------------
 
 def _finite_or_none(x: float) -> Optional[float]:
@@ -356,7 +496,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     print_table(s, stream)
 
     files = []
-    n_stages = (5 if quick else 9) + (len(speeds) if len(speeds) > 1 else 2)
+    n_stages = (5 if quick else 10) + (len(speeds) if len(speeds) > 1 else 2)
     stage = [0]
 
     def step(what: str) -> None:
@@ -505,6 +645,22 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
                  f"[{fam.omega[fam.found].min():.3g}, {fam.omega[fam.found].max():.3g}] rad/s, "
                  f"max closure {np.nanmax(fam.closure):.2g}\n")
     save(figure_coulomb_cycles(fam, maps), "coulomb_cycles.png")
+
+    step("long-time dynamics with the flange: sections, Lyapunov exponents, period doubling")
+    lt = long_time_study(pf)
+    s["long_time"] = long_time_summary(lt)
+    lts = s["long_time"]
+    cr = lts["chaos_range"]
+    stream.write(f"  long-time dynamics, conicity {lt['h']:g} with the flange (linear critical "
+                 f"speed {lt['linear_critical_speed']:.4g} m/s): period doubling at "
+                 f"{', '.join(f'{v:.5g}' for v in lts['period_doubling_v']) or 'none'} m/s, "
+                 f"again at {', '.join(f'{v:.5g}' for v in lts['second_period_doubling_v']) or 'none'}"
+                 f" m/s; largest exponent positive at "
+                 f"{'no speed sampled' if cr is None else f'{cr[0]:g}-{cr[1]:g} m/s'}; the "
+                 f"wheelset's own conicity: " + ", ".join(
+                     f"{r['exponent']:.3g} 1/s at {r['v']:g} m/s"
+                     for r in lts["own_conicity_largest_exponent"]) + "\n")
+    save(figure_long_time(lt, pf.delta), "long_time_dynamics.png")
 
     return _finish(s, files, out, stream, start)
 
