@@ -48,6 +48,22 @@ def test_report_command(tmp_path):
     i = int(np.argmin(np.abs(h - 0.1)))
     assert abs(h[i] - 0.1) < 1e-12
     assert abs(vh[i] - s["linear_critical_speed"]) < 1e-9 * vh[i]
+    # long-time dynamics at conicity 0.3 with the flange: the doubling that
+    # continue_orbits locates lies between the speeds where the plain
+    # simulation's section repeats every 3 and every 6 points
+    assert (out / "long_time_dynamics.png").stat().st_size > 10_000
+    lt = s["long_time"]
+    per = {float(v): k for v, k in lt["section_period"].items()}
+    (v_pd,) = lt["period_doubling_v"]
+    below = max(v for v in per if v < v_pd)
+    above = min(v for v in per if v > v_pd)
+    assert per[below] == 3 and per[above] == 6
+    assert all(v > v_pd for v in lt["second_period_doubling_v"])
+    # chaos: positive exponents well above their spread, periodic motion around 0
+    ex = {r["v"]: r for r in lt["largest_exponent"]}
+    assert lt["chaos_range"] is not None and ex[100.0]["exponent"] > 1.0
+    assert abs(ex[88.0]["exponent"]) < 0.2 and per[88.0] == 3
+    assert all(abs(r["exponent"]) < 0.2 for r in lt["own_conicity_largest_exponent"])
 
 
 @pytest.mark.slow

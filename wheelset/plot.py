@@ -446,6 +446,45 @@ def coulomb_limit_convergence(result: dict, ax: Any = None) -> Any:
     return ax
 
 
+def _stability_runs(ax: Any, v: np.ndarray, a: np.ndarray, st: np.ndarray,
+                    colors: tuple[str, str] = ("ellipse", "exit"), lw: float = 2.0) -> None:
+    """A branch in runs of equal stability (stable solid, unstable dashed),
+    joined at the changes."""
+    start = 0
+    for k in range(1, len(v) + 1):
+        if k == len(v) or st[k] != st[start]:
+            end = min(k + 1, len(v))
+            ax.plot(v[start:end], a[start:end], "-" if st[start] else "--",
+                    color=COLORS[colors[0]] if st[start] else COLORS[colors[1]], lw=lw)
+            start = k
+
+
+def orbit_branches(branch: Any, ax: Any = None) -> Any:
+    """A branch of cycles from :func:`wheelset.continue_orbits` with the
+    doubled branches switched onto and the bifurcations located on them:
+    amplitude (largest ``|y|`` [mm]) against speed [m/s], stable solid,
+    unstable dashed; period doublings, tori and branch points marked."""
+    ax = _axes(ax)
+    marks = {"period-doubling": ("v", "tab:red"), "torus": ("D", "tab:green"),
+             "branch-point": ("^", "tab:orange")}
+    for k, br in enumerate((branch, *branch.doubled)):
+        _stability_runs(ax, br.v, br.amplitude * MM, br.stable,
+                        ("ellipse", "exit") if k == 0 else ("A_1", "A_2"), 2.0 if k == 0 else 1.5)
+        for b in br.bifurcations:
+            m, c = marks[b.kind]
+            ax.plot(b.v, b.amplitude * MM, m, color=c, ms=8, zorder=5,
+                    label=f"{b.kind} {b.v:.3f} m/s")
+    ax.plot([], [], "-", color=COLORS["ellipse"], lw=2, label="stable cycles")
+    ax.plot([], [], "--", color=COLORS["exit"], lw=2, label="unstable cycles")
+    if branch.doubled:
+        ax.plot([], [], "-", color=COLORS["A_1"], lw=1.5, label="doubled, stable")
+        ax.plot([], [], "--", color=COLORS["A_2"], lw=1.5, label="doubled, unstable")
+    ax.set_xlabel("speed v [m/s]")
+    ax.set_ylabel("amplitude max |y| [mm]")
+    ax.legend(loc="best", fontsize=8)
+    return ax
+
+
 def bifurcation(branch: Any, ax: Any = None) -> Any:
     """The hunting bifurcation diagram: amplitude of the periodic orbits
     (largest ``|y|`` [mm]) against speed [m/s], stable branches solid,
@@ -459,14 +498,7 @@ def bifurcation(branch: Any, ax: Any = None) -> Any:
     # the equilibrium
     ax.plot([lo - pad, v_c], [0, 0], "-", color=COLORS["rolling"], lw=2)
     ax.plot([v_c, hi + pad], [0, 0], "--", color=COLORS["rolling"], lw=1.2)
-    # the branch in runs of equal stability, joined at the changes
-    start = 0
-    for k in range(1, len(v) + 1):
-        if k == len(v) or st[k] != st[start]:
-            end = min(k + 1, len(v))
-            ax.plot(v[start:end], a[start:end], "-" if st[start] else "--",
-                    color=COLORS["ellipse"] if st[start] else COLORS["exit"], lw=2)
-            start = k
+    _stability_runs(ax, v, a, st)
     # close the unstable arm onto the Hopf point
     i_small = int(np.argmin(a))
     ax.plot([v[i_small], v_c], [a[i_small], 0.0], "--", color=COLORS["exit"], lw=2)

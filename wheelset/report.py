@@ -374,16 +374,7 @@ def figure_long_time(d: dict[str, Any], delta: float) -> Any:
     ax.legend(fontsize=8)
     ax = axes[1, 0]
     if br is not None:
-        plot.bifurcation(br, ax)
-        for dbl in br.doubled:
-            ax.plot(dbl.v, dbl.amplitude * plot.MM, ".", ms=3, color="tab:purple",
-                    label="doubled cycles")
-        for b in br.bifurcations:
-            if b.kind == "period-doubling":
-                ax.axvline(b.v, color="tab:red", lw=0.8, ls="--", label="period doubling")
-        handles, labels = ax.get_legend_handles_labels()
-        keep = dict(zip(labels, handles))
-        ax.legend(keep.values(), keep.keys(), fontsize=8)
+        plot.orbit_branches(br, ax)
     ax.set_title("the three-maxima cycle continued (continue_orbits)", fontsize=10)
     ax = axes[1, 1]
     y = d["return_map"]
