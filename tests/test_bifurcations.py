@@ -140,3 +140,38 @@ def test_detection_only(orbit):
     """doublings=0 locates the doubling without switching."""
     b = ws.continue_orbits(P3, orbit, [90.0, 92.0], step=0.02, doublings=0)
     assert [x.kind for x in b.bifurcations] == ["period-doubling"] and b.doubled == ()
+
+
+def test_the_test_functions_on_constructed_monodromies():
+    """The sign changes continue_orbits looks for, on monodromy matrices with
+    known multipliers (a block-diagonal M = V diag V^-1 with the trivial 1):
+    a real multiplier through -1 flips det(M + I) only; a complex pair through
+    the unit circle flips |mu|^2 - 1 only (also a pair near -1: det(M + I)
+    holds the factor |mu + 1|^2 > 0 and keeps its sign)."""
+    from wheelset.creep_orbits import _Point, _tests
+
+    rng = np.random.default_rng(3)
+    V = rng.normal(size=(4, 4))
+
+    def point(blocks):
+        D = np.zeros((4, 4))
+        D[0, 0] = 1.0
+        k = 1
+        for b in blocks:
+            b = np.atleast_2d(b)
+            D[k:k + len(b), k:k + len(b)] = b
+            k += len(b)
+        return _Point(np.zeros(6), np.eye(5, 6), V @ D @ np.linalg.inv(V), np.r_[np.zeros(5), 1.0])
+
+    def rot(r, th):
+        return r * np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+
+    def flips(a, b):
+        ta, tb = _tests(point(a)), _tests(point(b))
+        return {k for k in ta if np.isfinite(ta[k]) and np.isfinite(tb[k])
+                and (ta[k] > 0) != (tb[k] > 0)}
+
+    assert flips([[-0.9], [0.3], [0.1]], [[-1.1], [0.3], [0.1]]) == {"period-doubling"}
+    assert flips([rot(0.95, 1.0), [0.2]], [rot(1.05, 1.0), [0.2]]) == {"torus"}
+    assert flips([rot(0.95, 3.0), [0.2]], [rot(1.05, 3.0), [0.2]]) == {"torus"}
+    assert flips([[0.5], [0.3], [0.1]], [[0.6], [0.3], [0.1]]) == set()

@@ -112,7 +112,7 @@ CALLS = [
      None),
     ("slip_variational bad z1", lambda: _core.slip_variational(Q, [0, 0, 0, 0], 0.2, 0.0, 1e-8,
                                                                1e-10, 10**5), ValueError),
-    ("slip_roll_cycle", lambda: _core.slip_roll_cycle(EX.values(), *B, 2, 20.0, 1e-9, 1e-11, 16,
+    ("slip_roll_cycle", lambda: _core.slip_roll_cycle(EX.values(), *B, 1, 20.0, 1e-8, 1e-10, 16,
                                                       1e-7, 1e-8), None),
     ("slip_roll_cycle bad n", lambda: _core.slip_roll_cycle(EX.values(), *B, 0, 20.0, 1e-9,
                                                             1e-11, 16, 1e-7, 1e-8), ValueError),

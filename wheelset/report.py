@@ -25,7 +25,7 @@ from .longtime import lyapunov_exponents, poincare_section
 from .orbit_types import OrbitError
 from .examples import LARGE_ETA_EXAMPLE, REGIME_EXAMPLES, SLIP_ROLL_EXAMPLE, example_points
 from .params import Wheelset
-from .simulate import EventKind, Mode, coulomb_limit, simulate
+from .simulate import EventKind, Mode, coulomb_limit, simulate, simulate_creep
 from .stability import linear_critical_speed
 
 REGIME_NAMES = {
@@ -271,8 +271,9 @@ def long_time_study(pf: Wheelset, h: float = 0.3, quick: bool = False) -> dict[s
     conicity ``h`` from a start at twice the clearance.
 
     The section's lateral maxima after 40 s over 76-114 m/s, the largest
-    Lyapunov exponent (30 s averaging after 40 s; its convergence the spread
-    of the running estimate over the last half) over 80-112 m/s, the period
+    Lyapunov exponent (30 s averaging after 40 s, the last 5 of them with the
+    basis aligning; its convergence the spread of the running estimate over
+    the last half) over 80-112 m/s, the period
     doublings of the three-maxima cycle (the cycle at 88 m/s, continued over
     86-96 m/s with its doubled branch), the return map at 104 m/s, and the
     largest exponent of the wheelset at its own conicity at three speeds.
@@ -290,7 +291,10 @@ def long_time_study(pf: Wheelset, h: float = 0.3, quick: bool = False) -> dict[s
     out["diagram"] = diag
 
     def largest(p: Wheelset) -> tuple[float, float]:
-        lam, _, run = lyapunov_exponents(p, s0, 70.0, t_transient=40.0, tau=0.1,
+        # the transient without the variational equations, 5 s to align the basis
+        s40 = simulate_creep(p, s0, 35.0, t_eval=[35.0], rtol=1e-10, atol=1e-13,
+                             max_steps=10_000_000).s[-1]
+        lam, _, run = lyapunov_exponents(p, s40, 35.0, t_transient=5.0, tau=0.1,
                                          return_history=True)
         half = run[len(run) // 2:, 0]
         return float(lam[0]), float(half.max() - half.min())
