@@ -280,6 +280,11 @@ def test_lyapunov_bad_input():
         ws.lyapunov_exponents(q, [0, 0, 0, 0.01], 1.0, episodes=0)
     with pytest.raises(ValueError, match="fewer than two STICK"):
         ws.lyapunov_exponents(q, [0, 0, 0, 1.3 * ws.amplitude_limits(q)[2]], 0.5)
+    qx = ws.Normalized(2.0, 3.0, 4.0, 2.0, 1.5, 1.0)
+    with pytest.raises(ValueError, match="both crosses"):     # STICKs, then CROSSes
+        ws.lyapunov_exponents(qx, [0.5, 0.3, 0.0, 0.686], 15.6)
+    with pytest.raises(ValueError, match="fewer than three times"):
+        ws.lyapunov_exponents(qx, [0.5, 0.3, 0.0, 0.686], 10.0, t_transient=7.0)
 
 
 # ---- the Coulomb model's exponents ------------------------------------------
@@ -311,6 +316,37 @@ def test_coulomb_exponents_of_the_slip_roll_cycle():
     assert abs(lam[0]) < 1e-6
     np.testing.assert_allclose(lam[1], np.log(mu) / period, rtol=1e-6)
     assert len(t) == len(run) > 3 and np.all(np.diff(t) > 0)
+
+
+def test_coulomb_exponents_through_crossings():
+    """A stable slip-cross cycle (eta = 4.01: the motion crosses Sigma twice
+    a period, CROSS events only).  Against log|mu| / T of the multipliers of
+    its monodromy by central differences of plain simulations from a point
+    half-way between two crossings (the event-driven simulator at rtol
+    1e-12: no variational equations, no saltation): the three finite
+    exponents to 1e-4; the fourth is -inf (each crossing drops the arrival
+    angle: rank 3; the differences give a multiplier at their noise, 1e-5 of the
+    next)."""
+    q = ws.Normalized(2.8246955442269743, 3.4475606623645962, 4.010954000680592,
+                      2.6435106914689235, 0.5839639382636609, 1.0)
+    z0 = np.array([-0.62295547, -0.36613368, -0.27212949, -0.15815008])
+    ev = ws.simulate(q, z0, 100.0, rtol=1e-12, atol=1e-14).events
+    assert np.all(ev[ev["t"] > 40]["kind"] == ws.EventKind.CROSS)
+    tc = ev["t"][ev["kind"] == ws.EventKind.CROSS]
+    T = tc[-1] - tc[-3]
+    zm = ws.simulate(q, z0, 0.5 * (tc[-3] + tc[-2]), rtol=1e-12, atol=1e-14).z[-1]
+
+    def flow(z):
+        return ws.simulate(q, z, T, rtol=1e-12, atol=1e-14).z[-1]
+
+    h = 1e-6
+    M = np.column_stack([(flow(zm + h * e) - flow(zm - h * e)) / (2 * h) for e in np.eye(4)])
+    mu = np.sort(np.abs(np.linalg.eigvals(M)))[::-1]
+    assert abs(mu[0] - 1) < 1e-5 and mu[3] < 1e-4 * mu[2]
+    lam, t, run = ws.lyapunov_exponents(q, z0, 200.0, t_transient=60.0, return_history=True)
+    np.testing.assert_allclose(lam[1:3], np.log(mu[1:3]) / T, rtol=1e-4)
+    assert abs(lam[0]) < 1e-6
+    assert np.isneginf(lam[3]) and np.all(np.isneginf(run[:, 3]))
 
 
 def test_coulomb_exponents_rolling_and_slipping():

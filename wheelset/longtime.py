@@ -20,6 +20,7 @@ from . import _args, _core
 from .params import Normalized, Wheelset
 from .params import real_number as real
 from .coulomb_orbits import slip_roll_episodes
+from .fields import slipping_rhs
 from .simulate import EventKind, Mode, SimulationError, failure_reason, simulate
 from .stability import linear_eigenvalues
 from .study import sweep
@@ -134,15 +135,20 @@ class _QRAverage:
             self.times.append(self.t)
             self.running.append(self.sums / self.t)
 
-    def result(self, t0: float, extra: int = 0, return_history: bool = False) -> Any:
-        """The exponents, descending, padded with ``extra`` times -inf; with
+    def result(self, t0: float, extra: int = 0, return_history: bool = False,
+               rank: Optional[int] = None) -> Any:
+        """The exponents, descending, padded with ``extra`` times -inf (and
+        -inf beyond ``rank``, where the tangent maps have that rank); with
         the history ``(t0 + times, running)``."""
         running = np.array(self.running).reshape(-1, len(self.sums))
         running = np.hstack([running, np.full((len(running), extra), -np.inf)])
         order = np.argsort(-running[-1], kind="stable")
-        lam = running[-1][order]
+        running = running[:, order]
+        if rank is not None:
+            running[:, rank:] = -np.inf
+        lam = running[-1]
         if return_history:
-            return lam, t0 + np.array(self.times), running[:, order]
+            return lam, t0 + np.array(self.times), running
         return lam
 
 
@@ -177,16 +183,24 @@ def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: Optional[str] = 
     rolling flow (7), the saltation at SLIP, the slipping phase's
     variational equations (6), the rank drop at STICK.  The averaging runs
     from the first STICK after ``t_transient`` over whole episodes (QR after
-    every ``episodes`` of them) to the last STICK before ``t_end``; one
+    every ``episodes`` of them) to the last STICK before ``t_end``; the run
+    of episodes just before ``t_transient`` aligns the basis first.  One
     exponent is the flow direction's 0, the other the mean of
     ``log |P'(l)|`` of the stick-level map per unit time.  A trajectory that
     rolls on through the window (inside ``A_max``): exactly ``(0, 0, -inf,
     -inf)`` (eq 7 is a rotation).  One that slips through the whole window
     without an event: the 4 exponents of eq (6)'s variational equations
     (intervals ``tau``, default a quarter of ``2 pi / max(omega, alpha_x,
-    alpha_y)``).  CROSS events in the window (the saltation through Sigma
-    is not implemented) and windows with transitions but fewer than two
-    STICKs raise ``ValueError``.
+    alpha_y)``).  One that crosses Sigma again and again (CROSS events
+    only, large ``eta``): the slipping phases' variational equations from
+    just after each CROSS to just before the next (1e-6 of the phase away),
+    joined by the saltation through Sigma, which keeps the rolling
+    coordinates and the radial creep perturbation's shift of the crossing
+    time (``dt_c = -(f . du) / udot``, ``dz' = -(dz'/dt) dt_c``) and drops the
+    angular one (the arrival direction is slaved): rank 3, one exponent
+    ``-inf``; the crossings just before ``t_transient`` align the basis.
+    Windows with both STICK and CROSS events, or with transitions but fewer
+    than two STICKs (or three CROSSes), raise ``ValueError``.
 
     Returns the 4 exponents [1/s] (Coulomb: per unit normalised time),
     descending; with ``return_history`` also ``(t, running)``: the running
@@ -241,10 +255,27 @@ def _coulomb_exponents(q: Normalized, z0: np.ndarray, t_end: float, t_tr: float,
     """The Coulomb model's spectrum (see :func:`lyapunov_exponents`)."""
     tr = simulate(q, z0, t_end, t_eval=[t_tr], rtol=rtol, atol=atol,
                   max_events=_args.MAX_COUNT, max_steps=100_000_000)
-    ev = tr.events[(tr.events["kind"] <= EventKind.CROSS) & (tr.events["t"] >= t_tr)]
-    if np.any(ev["kind"] == EventKind.CROSS):
-        raise ValueError("the trajectory crosses Sigma (CROSS events) between t_transient and "
-                         "t_end: the saltation through Sigma is not implemented")
+    model = tr.events[tr.events["kind"] <= EventKind.CROSS]
+    first = int(np.searchsorted(model["t"], t_tr))     # the window's first event
+    ev = model[first:]
+
+    def before(kinds: tuple) -> np.ndarray:
+        """The run of such transitions just before the window: where the
+        basis aligns before the averaging starts."""
+        j = first
+        while j > 0 and model[j - 1]["kind"] in kinds:
+            j -= 1
+        return model[j:first]
+
+    crosses = ev["kind"] == EventKind.CROSS
+    if np.any(crosses):
+        if not np.all(crosses):
+            raise ValueError("between t_transient and t_end the trajectory both crosses "
+                             "Sigma and sticks: only one kind of transition at a time is "
+                             "supported (lengthen t_transient)")
+        pre = before((EventKind.CROSS,))
+        return _crossing_exponents(q, z0, np.r_[pre["t"], ev["t"]], len(pre), t_end, rtol,
+                                   atol, return_history)
     sticks = ev[ev["kind"] == EventKind.STICK]
     if len(ev) == 0 or (len(sticks) == 1 and ev[-1]["kind"] == EventKind.STICK):
         if len(ev) or tr.mode[0] == Mode.ROLL:
@@ -256,6 +287,16 @@ def _coulomb_exponents(q: Normalized, z0: np.ndarray, t_end: float, t_tr: float,
     if len(sticks) < 2:
         raise ValueError("between t_transient and t_end the trajectory has transitions but "
                          "fewer than two STICK events: lengthen the window")
+    pre = before((EventKind.STICK, EventKind.SLIP))
+    pre = pre[pre["kind"] == EventKind.STICK]
+    return _sticking_exponents(q, np.concatenate([pre, sticks]), len(pre), episodes, tr,
+                               return_history)
+
+
+def _sticking_exponents(q: Normalized, sticks: np.ndarray, n_align: int, episodes: int,
+                        tr: Any, return_history: bool) -> Any:
+    """Episodes from STICK to STICK (the first ``n_align`` only aligning
+    the basis), their tangent maps from the core, with QR."""
     B = np.array([sticks[0]["x"], sticks[0]["y"]])
     # the first vector along the rolling flow (7), which the episodes map
     # onto itself (X f(B_k) = f(B_k+1)): its exponent is 0 up to
@@ -263,19 +304,64 @@ def _coulomb_exponents(q: Normalized, z0: np.ndarray, t_end: float, t_tr: float,
     acc = _QRAverage(2, np.array([-q.omega / q.lam * B[1], q.lam * q.omega * B[0]]))
     k, last = 0, len(sticks) - 1
     while k < last:
-        n = min(episodes, last - k)
+        # episode groups end at the window's start
+        n = min(episodes, last - k, n_align - k if k < n_align else last)
         horizon = 1.5 * (sticks[k + n]["t"] - sticks[k]["t"]) + 1.0
         r = slip_roll_episodes(q, B, n, horizon, 1e-7, 1e-8)
         if r is None:
             break      # (drifted off the simulation's events: stop where it agrees)
-        acc.push(np.asarray(r["X"]).reshape(2, 2), r["period"])
+        acc.push(np.asarray(r["X"]).reshape(2, 2), r["period"], average=k >= n_align)
         B = np.array(r["stick"])
         k += n
     if not acc.times:
         raise SimulationError("lyapunov_exponents: the episodes did not repeat the "
                               "simulation's STICK events", float(sticks[0]["t"]), B,
                               _core.ECYCLE, tr)
-    return acc.result(float(sticks[0]["t"]), 2, return_history)
+    return acc.result(float(sticks[n_align]["t"]), 2, return_history)
+
+
+def _crossing_exponents(q: Normalized, z0: np.ndarray, t_cross: np.ndarray, n_align: int,
+                        t_end: float, rtol: float, atol: float, return_history: bool) -> Any:
+    """Slip phases from CROSS to CROSS, joined by the saltation through
+    Sigma (the first ``n_align`` phases only aligning the basis)."""
+    if len(t_cross) - n_align < 3:
+        raise ValueError("between t_transient and t_end the trajectory crosses Sigma fewer "
+                         "than three times: lengthen the window")
+    gap = 1e-6 * np.diff(t_cross)
+    t_after, t_before = t_cross[:-1] + gap, t_cross[1:] - gap
+    z_after = simulate(q, z0, t_end, t_eval=t_after, rtol=rtol, atol=atol,
+                       max_events=_args.MAX_COUNT, max_steps=100_000_000).z
+    qv = q.values()
+    # the basis' first vector along the flow (the crossings map it onto itself)
+    acc = _QRAverage(4, slipping_rhs(q, z_after[0]))
+    for k in range(len(t_after) - 1):
+        r = _core.slip_variational(qv, z_after[k], t_before[k] - t_after[k], 0.0, rtol, atol,
+                                   100_000_000)
+        if r["status"] != _core.OK:
+            raise SimulationError(f"lyapunov_exponents: the slipping flow failed after the "
+                                  f"CROSS at t = {t_cross[k]:.6g}: "
+                                  f"{failure_reason(r['status'])}", float(t_cross[k]),
+                                  z_after[k], r["status"], None)
+        acc.push(_cross_saltation(q, np.asarray(r["z2"]), z_after[k + 1]) @ np.asarray(r["phi"]),
+                 t_after[k + 1] - t_after[k], average=k >= n_align)
+    # each saltation has rank 3: the smallest exponent is -inf (the QR
+    # factor's last entry is rounding, e^-25 an interval and below)
+    return acc.result(float(t_after[n_align]), 0, return_history, rank=3)
+
+
+def _cross_saltation(q: Normalized, z2: np.ndarray, z1: np.ndarray) -> np.ndarray:
+    """The tangent map through a CROSS from the state z2 just before it to
+    z1 just after: the rolling coordinates carry over (their velocities agree
+    on Sigma), the crossing time moves by the radial creep perturbation over
+    the arrival rate, which shifts the departure along its own velocity."""
+    f2, f1 = slipping_rhs(q, z2), slipping_rhs(q, z1)
+    u2 = z2[:2] / np.hypot(z2[0], z2[1])
+    udot = u2 @ f2[:2]                       # < 0: arriving
+    dtc = np.r_[-u2 / udot, 0.0, 0.0]        # d t_c / d z2
+    S = np.zeros((4, 4))
+    S[2:, 2:] = np.eye(2)
+    S += np.outer(np.r_[0.0, 0.0, f2[2:]] - f1, dtc)
+    return S
 
 
 def _slipping_exponents(q: Normalized, z: np.ndarray, t_tr: float, t_end: float,
