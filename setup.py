@@ -1,13 +1,39 @@
 """Build of the compiled core, wheelset._core. Metadata lives in pyproject.toml."""
+import os
+from concurrent.futures import ThreadPoolExecutor
+
 import numpy
 from setuptools import Extension, setup
+from setuptools.command.build_ext import build_ext
 
 CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c",
                 "directions_simd.c", "rk.c", "radau.c", "coulomb.c",
                 "cycles.c", "batch.c", "creep.c", "hopf.c"]
 BINDING_SOURCES = ["py/module.c", "py/module_ufuncs.c", "py/module_solvers.c"]
 
+
+
+class ParallelBuildExt(build_ext):
+    """build_ext compiling the sources of an extension on every core (the
+    compiler class compiles them one after another)."""
+
+    def build_extension(self, ext):
+        serial = self.compiler.compile
+
+        def compile_all(sources, *args, **kwargs):
+            with ThreadPoolExecutor(max(1, os.cpu_count() or 1)) as pool:
+                groups = list(pool.map(lambda src: serial([src], *args, **kwargs), sources))
+            return [obj for group in groups for obj in group]
+
+        self.compiler.compile = compile_all
+        try:
+            super().build_extension(ext)
+        finally:
+            del self.compiler.compile   # the class's own method again
+
+
 setup(
+    cmdclass={"build_ext": ParallelBuildExt},
     ext_modules=[
         Extension(
             "wheelset._core",
