@@ -4,6 +4,8 @@ The model is Antali & Stepan's poster "Oscillations of railway wheelsets with
 discontinuous model of the contact forces"; equation numbers in docstrings
 are the poster's.  The numerics live in a C core (``wheelset._core``).
 """
+from importlib import metadata as _metadata
+
 from .params import Normalized, Wheelset
 from .analysis import (amplitude_limits, crossover_frequencies, flange_friction_limit, regime,
                        rolling_exit, rolling_level, slip_ellipse, slip_function, slip_gradient,
@@ -23,7 +25,10 @@ from .charts import (FoldCurve, GrazingCurve, HopfCurve, fold_curve, grazing_cur
 from .longtime import bifurcation_diagram, lyapunov_exponents, poincare_section
 from . import examples, study
 
-__version__ = "0.1.0"
+try:   # the version in one place: the package metadata (pyproject.toml)
+    __version__ = _metadata.version("wheelset")
+except _metadata.PackageNotFoundError:   # a source tree that was never installed
+    __version__ = "unknown"
 
 __all__ = [
     "Wheelset", "Normalized",

@@ -1,4 +1,5 @@
-"""Command line: ``python -m wheelset report [--out DIR] [--speed V ...] [--quick]``."""
+"""Command line: ``wheelset report [--out DIR] [--speed V ...] [--quick]`` (also
+``python -m wheelset report ...``)."""
 from __future__ import annotations
 
 import argparse
@@ -9,7 +10,9 @@ from .report import run
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m wheelset",
+    # the console script `wheelset`, or `python -m wheelset`
+    prog = "python -m wheelset" if sys.argv[0].endswith("__main__.py") else "wheelset"
+    parser = argparse.ArgumentParser(prog=prog,
                                      description="Nonsmooth railway wheelset dynamics.")
     sub = parser.add_subparsers(dest="command", required=True)
     rep = sub.add_parser("report", help="write the poster's figures and key numbers "

@@ -1,0 +1,66 @@
+"""Release-shaped packaging (issue 20, item 4): one version, the licence, the
+citation, the console script, and an sdist that holds what its tests need."""
+import re
+import subprocess
+import sys
+import tarfile
+from importlib import metadata
+from pathlib import Path
+
+import pytest
+
+import wheelset as ws
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _pyproject_version():
+    text = (ROOT / "pyproject.toml").read_text()
+    return re.search(r'^version = "([^"]+)"', text, re.M).group(1)
+
+
+def test_one_version():
+    v = _pyproject_version()
+    assert ws.__version__ == metadata.version("wheelset") == v
+    cff = (ROOT / "CITATION.cff").read_text()
+    assert re.findall(r'^\s*version: "([^"]+)"', cff, re.M) == [v, v]
+    assert "## Unreleased" in (ROOT / "CHANGELOG.md").read_text()
+
+
+def test_licence_and_citation():
+    lic = (ROOT / "LICENSE").read_text()
+    assert lic.startswith("BSD 3-Clause License") and "Neither the name" in lic
+    assert 'license = "BSD-3-Clause"' in (ROOT / "pyproject.toml").read_text()
+    cff = (ROOT / "CITATION.cff").read_text()
+    assert "Antali" in cff and "Stépán" in cff and "license: BSD-3-Clause" in cff
+
+
+def test_console_script():
+    exe = Path(sys.executable).parent / "wheelset"
+    if not exe.exists():
+        pytest.skip("the console script is made by pip install")
+    res = subprocess.run([str(exe), "report", "--help"], capture_output=True, text=True,
+                         timeout=60)
+    assert res.returncode == 0 and res.stdout.startswith("usage: wheelset report")
+    bad = subprocess.run([str(exe), "report", "--speed", "-3", "--out", "/nonexistent/x"],
+                         capture_output=True, text=True, timeout=60)
+    assert bad.returncode == 2 and "speed" in bad.stderr
+
+
+@pytest.mark.slow
+def test_sdist_holds_what_its_tests_need(tmp_path):
+    """python -m build --sdist (isolated, as a release builds it)."""
+    pytest.importorskip("build")
+    res = subprocess.run([sys.executable, "-m", "build", "--sdist", "--outdir", str(tmp_path),
+                          str(ROOT)], capture_output=True, text=True, timeout=600)
+    assert res.returncode == 0, res.stderr[-2000:]
+    (sdist,) = tmp_path.glob("wheelset-*.tar.gz")
+    with tarfile.open(sdist) as tar:
+        names = {n.split("/", 1)[1] for n in tar.getnames() if "/" in n}
+    for need in ("tests/reference.py", "tests/reference_sim.py", "tests/conftest.py",
+                 "tests/regression/record.py", "csrc/wheelset.h", "csrc/ws_internal.h",
+                 "csrc/py/binding.h", "csrc/Makefile", "LICENSE", "CITATION.cff",
+                 "CHANGELOG.md", "wheelset/_core.pyi", "wheelset/py.typed",
+                 "notebooks/01_poster_results.ipynb", "benchmarks/bench_simulate.py", ".ci/run"):
+        assert need in names, need
+    assert not any(n.endswith((".so", ".o", ".pyc")) for n in names)
