@@ -1,4 +1,6 @@
-"""The notebooks run top to bottom, show their plots, and are committed without outputs."""
+"""The notebooks run top to bottom, show their plots, and are committed without outputs.
+
+The executed copies are kept in build/notebooks for the documentation."""
 import pathlib
 
 import pytest
@@ -6,7 +8,10 @@ import pytest
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 
-NOTEBOOKS = sorted((pathlib.Path(__file__).parent.parent / "notebooks").glob("*.ipynb"))
+ROOT = pathlib.Path(__file__).parent.parent
+NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
+#: where the executed notebooks go, for the documentation (docs/conf.py)
+EXECUTED = ROOT / "build" / "notebooks"
 
 
 def test_there_are_notebooks():
@@ -33,3 +38,5 @@ def test_runs_and_shows_plots(path, tmp_path):
     errors = [out for cell in nb.cells if cell.cell_type == "code"
               for out in cell.get("outputs", []) if out.get("output_type") == "error"]
     assert not errors
+    EXECUTED.mkdir(parents=True, exist_ok=True)
+    nbformat.write(nb, EXECUTED / path.name)

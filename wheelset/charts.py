@@ -344,8 +344,10 @@ class _Grazing(_CycleFold):
 
 @dataclass(frozen=True)
 class FoldCurve:
-    """The fold of the hunting cycles against a parameter: the nonlinear
-    critical speed of a subcritical Hopf bifurcation.
+    """The fold of the hunting cycles against a parameter.
+
+    The fold is the nonlinear critical speed of a subcritical Hopf
+    bifurcation.
 
     Attributes
     ----------
@@ -587,8 +589,7 @@ def _bracket(q: Normalized, w: float, eps: float, width: float) -> Optional[tupl
 
 @dataclass(frozen=True)
 class GrazingCurve:
-    """The grazing bifurcation of the Coulomb model's slip-roll cycles
-    against a parameter.
+    """The grazing bifurcation of the Coulomb model's slip-roll cycles against a parameter.
 
     Attributes
     ----------

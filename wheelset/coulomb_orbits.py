@@ -239,7 +239,8 @@ class CoulombFamily:
     Arrays over ``omega`` [rad/s]: ``amplitude`` (largest ``|y|`` [m]),
     ``a_max`` (eq (13)'s ``A_max`` there), ``period``, ``mu`` (the
     nontrivial multiplier), ``trivial`` (the trivial one), ``closure`` and
-    ``stable``; ``nan`` / False where no cycle was found (``found``)."""
+    ``stable``; ``nan`` / False where no cycle was found (``found``).
+    """
 
     omega: np.ndarray
     amplitude: np.ndarray

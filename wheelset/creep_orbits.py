@@ -238,8 +238,9 @@ class ShootingContinuation:
 def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optional[str] = None,
                     step: float = 0.01, max_points: int = 400,
                     tol: float = 1e-9, doublings: int = 1) -> OrbitBranch:
-    """Pseudo-arclength continuation of a periodic orbit's branch in the speed,
-    with its bifurcations located and period doublings followed.
+    """Pseudo-arclength continuation of a periodic orbit's branch in the speed.
+
+    Its bifurcations are located and its period doublings followed.
 
     From ``orbit`` (from :func:`wheelset.periodic_orbit`; the branch starts at its
     speed, with the other parameters of ``p``) the branch of
@@ -500,8 +501,9 @@ class _Tracer:
 
 def hunting_branch(p: Any, speeds: Any = None, *, model: str = "tanh",
                    step: float = 0.01) -> OrbitBranch:
-    """The hunting branch of a wheelset: the limit cycle found just above the
-    linear critical speed and continued in speed.
+    """The hunting branch of a wheelset, continued in speed.
+
+    The limit cycle is found just above the linear critical speed.
 
     The cycle is found by a simulation at ``1.06 v_crit`` from a 1 mm
     disturbance, settled for 40 s, then polished by :func:`creep_orbit`

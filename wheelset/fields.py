@@ -40,9 +40,13 @@ def creep_rhs(p: Any, s: Any, model: str = "tanh", *, out: Any = None) -> Any:
     p : Wheelset
     s : array_like, shape ``(..., 4)``
         ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
-    model : ``"linear"`` (eq 4) or ``"tanh"`` (eq 3)
+    model : {"linear", "tanh"}
+        The creep law, eq (4) or eq (3).
 
-    Returns ``ds/dt`` [m/s, rad/s, m/s^2, rad/s^2].
+    Returns
+    -------
+    ndarray, shape ``(..., 4)``
+        ``ds/dt`` [m/s, rad/s, m/s^2, rad/s^2].
     """
     ufunc = _CREEP_RHS[creep_model(model)]
     return call_ufunc(ufunc, wheelset_vector(p), [("s", s, 4)], out)

@@ -66,12 +66,15 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: Optional[str] = No
 
     Returns
     -------
-    ndarray (n, 4)
+    ndarray, shape ``(n, 4)``
         The states where ``dy/dt`` passes 0 from above (``y`` there is the
         lateral maximum of that cycle), in time order; with ``return_times``
         the pair ``(t, states)``.
 
-    Raises :class:`~wheelset.SimulationError` if the integration fails.
+    Raises
+    ------
+    SimulationError
+        If the integration fails.
     """
     coulomb = isinstance(p, Normalized)
     if coulomb:

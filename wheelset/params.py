@@ -43,26 +43,38 @@ _RULES = {"delta": "positive (math.inf: no flange)", "k_f": "finite and >= 0",
 class Wheelset:
     """Physical parameters of the wheelset, SI units (the poster's Table 1).
 
-    Fields
-    ------
-    m : mass [kg]
-    J : yaw moment of inertia [kg m^2]
-    b : half track width (half the contact-point spacing) [m]
-    r : rolling radius [m]
-    h : equivalent conicity [-]
-    s_y : lateral suspension stiffness [N/m]
-    s_psi : yaw suspension stiffness [N m/rad]
-    C : Coulomb friction force per wheel, ``mu * N`` [N]
-    k_x, k_y : creep coefficients (Kalker's f11, f22) [N]
-    v : speed [m/s]
-    delta : flange clearance [m]; ``math.inf`` (the default) means no flange
-    k_f : flange stiffness of the dead-band spring of MODEL.md section 9
-        [N/m], ``>= 0`` (default 0: no flange force)
-
     All must be finite and positive, except ``delta > 0``, which may be
     ``math.inf``, and ``k_f >= 0``; a bad value raises ``ValueError`` (or
     ``TypeError`` for a non-number) naming the field.  :meth:`with_flange`
     gives the default wheelset with a published flange.
+
+    Parameters
+    ----------
+    m : float
+        Mass [kg].
+    J : float
+        Yaw moment of inertia [kg m^2].
+    b : float
+        Half track width (half the contact-point spacing) [m].
+    r : float
+        Rolling radius [m].
+    h : float
+        Equivalent conicity [-].
+    s_y : float
+        Lateral suspension stiffness [N/m].
+    s_psi : float
+        Yaw suspension stiffness [N m/rad].
+    C : float
+        Coulomb friction force per wheel, ``mu * N`` [N].
+    k_x, k_y : float
+        Creep coefficients (Kalker's f11, f22) [N].
+    v : float
+        Speed [m/s].
+    delta : float
+        Flange clearance [m]; ``math.inf`` (the default) means no flange.
+    k_f : float
+        Flange stiffness of the dead-band spring of MODEL.md section 9 [N/m],
+        ``>= 0`` (default 0: no flange force).
     """
 
     m: float
@@ -146,20 +158,28 @@ class Wheelset:
 class Normalized:
     """Normalised parameters of the Coulomb model, the poster's Table 2.
 
-    Fields
-    ------
-    omega : kinematic angular frequency ``v sqrt(h/(b r))`` [rad/s], >= 0
-    lam : geometric factor ``sqrt(r/(h b))`` [-]
-    eta : inertia factor ``m b^2 / J`` [-]
-    alpha_x : yaw natural frequency ``sqrt(s_psi/J)`` [rad/s]
-    alpha_y : lateral natural frequency ``sqrt(s_y/m)`` [rad/s]
-    kappa : normalised friction ``2 C / m`` [m/s^2]
-    delta : flange clearance [m]; ``math.inf`` (the default): no flange
-    alpha_f : flange frequency ``sqrt(k_f / m)`` [rad/s], ``>= 0`` (default 0)
-
     All finite, ``omega >= 0``, ``alpha_f >= 0``, ``delta > 0`` (may be
     ``math.inf``) and the others positive; a bad value raises
     ``ValueError`` (or ``TypeError``) naming the field.
+
+    Parameters
+    ----------
+    omega : float
+        Kinematic angular frequency ``v sqrt(h/(b r))`` [rad/s], >= 0.
+    lam : float
+        Geometric factor ``sqrt(r/(h b))`` [-].
+    eta : float
+        Inertia factor ``m b^2 / J`` [-].
+    alpha_x : float
+        Yaw natural frequency ``sqrt(s_psi/J)`` [rad/s].
+    alpha_y : float
+        Lateral natural frequency ``sqrt(s_y/m)`` [rad/s].
+    kappa : float
+        Normalised friction ``2 C / m`` [m/s^2].
+    delta : float
+        Flange clearance [m]; ``math.inf`` (the default): no flange.
+    alpha_f : float
+        Flange frequency ``sqrt(k_f / m)`` [rad/s], ``>= 0`` (default 0).
     """
 
     omega: float

@@ -36,8 +36,8 @@ class EventKind(enum.IntEnum):
     STICK = _core.EVENT_STICK   #: slipping reaches u = 0 inside (12): rolling from there
     SLIP = _core.EVENT_SLIP     #: a rolling orbit reaches (12): slipping begins
     CROSS = _core.EVENT_CROSS   #: slipping reaches u = 0 outside (12) and leaves at once
-    FLANGE_ON = _core.EVENT_FLANGE_ON     #: |y| passes the flange clearance delta outwards
-    FLANGE_OFF = _core.EVENT_FLANGE_OFF   #: |y| passes delta inwards (MODEL.md section 9)
+    FLANGE_ON = _core.EVENT_FLANGE_ON     #: ``|y|`` passes the flange clearance delta outwards
+    FLANGE_OFF = _core.EVENT_FLANGE_OFF   #: ``|y|`` passes delta inwards (MODEL.md section 9)
 
 
 #: The dtype of :attr:`Trajectory.events` (built by the binding).

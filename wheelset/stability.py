@@ -29,7 +29,7 @@ def creep_jacobian(p: Any, s: Any, model: str = "tanh") -> np.ndarray:
 
 
 def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
-    """Eigenvalues [1/s] of the linear creep model at each speed [m/s].
+    """The eigenvalues [1/s] of the linear creep model at each speed [m/s].
 
     Returns a complex array of shape ``(len(speeds), 4)``, each row sorted by
     real part, largest first.

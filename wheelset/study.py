@@ -120,6 +120,8 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
     Returns
     -------
     xarray.Dataset
+        One variable per result over the axes (see ``task``), with
+        ``point_status`` and ``point_error``.
     """
     import xarray as xr
 
