@@ -23,6 +23,7 @@ from .coulomb_orbits import CoulombFamily, coulomb_orbit_family, stick_level_map
 from .charts import (FoldCurve, GrazingCurve, HopfCurve, fold_curve, grazing_curve, hopf_curve,
                      stability_chart)
 from .longtime import bifurcation_diagram, lyapunov_exponents, poincare_section
+from .explorer import Explorer, explore
 from . import examples, study
 
 try:   # the version in one place: the package metadata (pyproject.toml)
@@ -41,10 +42,10 @@ __all__ = [
     "Mode", "EventKind", "Trajectory", "SimulationError", "simulate",
     "Batch", "simulate_many", "CreepTrajectory", "simulate_creep", "coulomb_limit",
     "creep_jacobian", "linear_eigenvalues", "linear_critical_speed", "HopfPoint", "hopf_point",
-    "PeriodicOrbit", "OrbitBranch", "OrbitBifurcation", "OrbitError", "periodic_orbit", "continue_orbits",
-    "hunting_branch",
+    "PeriodicOrbit", "OrbitBranch", "OrbitBifurcation", "OrbitError", "periodic_orbit",
+    "continue_orbits", "hunting_branch",
     "CoulombFamily", "coulomb_orbit_family", "stick_level_map",
     "HopfCurve", "hopf_curve", "FoldCurve", "fold_curve", "GrazingCurve", "grazing_curve",
     "stability_chart", "poincare_section", "bifurcation_diagram", "lyapunov_exponents",
-    "examples", "study",
+    "Explorer", "explore", "examples", "study",
 ]
