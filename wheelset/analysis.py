@@ -28,8 +28,17 @@ def slip_function(q: Any, x: ArrayLike, y: ArrayLike, *, out: Any = None) -> Any
     Parameters
     ----------
     q : Normalized
-    x : array_like, normalised yaw ``b psi`` [m]
-    y : array_like, lateral displacement [m]
+        The normalised parameters (Table 2).
+    x, y : array_like
+        A point of the rolling plane: ``x = b psi`` and ``y`` [m]; broadcast
+        together.
+    out : ndarray, optional
+        Where to write the result (as a NumPy ufunc's ``out``).
+
+    Returns
+    -------
+    ndarray
+        The slip function at each point, in units of ``(kappa eta)^2``.
     """
     return call_ufunc(_core.slip_function, normalized_vector(q),
                       [("x", x, 0), ("y", y, 0)], out)
@@ -53,9 +62,19 @@ def amplitude_limits(q: Any, omega: ArrayLike = None) -> tuple[Any, Any, Any]:
     Parameters
     ----------
     q : Normalized
+        The normalised parameters (Table 2).
     omega : array_like, optional
         Angular frequencies [rad/s] overriding ``q.omega``, so that one call
         gives the whole curve of Figure 4.
+
+    Returns
+    -------
+    A_1 : ndarray or float
+        ``kappa eta lam / |alpha_x^2 - omega^2|`` [m] at each frequency.
+    A_2 : ndarray or float
+        ``kappa / |alpha_y^2 - omega^2|`` [m].
+    A_max : ndarray or float
+        The largest amplitude that never slips [m].
     """
     vec = normalized_vector(q)
     if omega is None:
@@ -68,6 +87,18 @@ def crossover_frequencies(q: Any) -> tuple[float, float]:
 
     Where ``A_1 = A_2``; ``nan`` where one does not exist (``omega_II`` is
     absent when ``alpha_x^2 > eta lam alpha_y^2``).
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+
+    Returns
+    -------
+    omega_I : float
+        The first crossover frequency [rad/s].
+    omega_II : float
+        The second [rad/s], ``nan`` where absent.
     """
     w1, w2 = _core.crossover_frequencies(normalized_vector(q))
     return float(w1), float(w2)
@@ -78,6 +109,16 @@ def regime(q: Any) -> int:
 
     1: ``alpha_x^2 > eta lam alpha_y^2``; 2: ``eta lam alpha_y^2 >= alpha_x^2 >
     alpha_y^2``; 3: ``alpha_y^2 >= alpha_x^2``.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+
+    Returns
+    -------
+    int
+        1, 2 or 3.
     """
     return int(_core.regime(normalized_vector(q)))
 
@@ -90,6 +131,23 @@ def udot_limit(q: Any, phi: ArrayLike, x: ArrayLike, y: ArrayLike, *,
     with ``P = -(alpha_x^2 - omega^2) x``, ``Q = -(alpha_y^2 - omega^2) y``,
     approaching the rolling point ``(x, y)`` from direction ``phi`` [rad].
     Negative: attracting; positive: repelling.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+    phi : array_like
+        The direction of approach [rad].
+    x, y : array_like
+        A point of the rolling plane: ``x = b psi`` and ``y`` [m]; broadcast
+        together.
+    out : ndarray, optional
+        Where to write the result (as a NumPy ufunc's ``out``).
+
+    Returns
+    -------
+    ndarray
+        ``udot*`` [m/s^2], broadcast over ``phi``, ``x`` and ``y``.
     """
     return call_ufunc(_core.udot_limit, normalized_vector(q),
                       [("phi", phi, 0), ("x", x, 0), ("y", y, 0)], out)
@@ -101,6 +159,23 @@ def uphidot_limit(q: Any, phi: ArrayLike, x: ArrayLike, y: ArrayLike, *,
 
     ``uphidot*(phi) = Q cos phi - P sin phi + kappa (eta - 1) sin phi cos phi``;
     its roots are the invariant (limit) directions.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+    phi : array_like
+        The direction of approach [rad].
+    x, y : array_like
+        A point of the rolling plane: ``x = b psi`` and ``y`` [m]; broadcast
+        together.
+    out : ndarray, optional
+        Where to write the result (as a NumPy ufunc's ``out``).
+
+    Returns
+    -------
+    ndarray
+        ``u dphi/dt*`` [m/s^2], broadcast over ``phi``, ``x`` and ``y``.
     """
     return call_ufunc(_core.uphidot_limit, normalized_vector(q),
                       [("phi", phi, 0), ("x", x, 0), ("y", y, 0)], out)
@@ -117,6 +192,23 @@ def rolling_exit(q: Any, x: ArrayLike, y: ArrayLike) -> tuple[Any, Any, Any]:
     exit of an orbit that reaches ``|y| > delta`` is the first upward root
     of the slip function along it, a piecewise quadratic in ``y``: still
     closed form.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+    x, y : array_like
+        A point of the rolling plane: ``x = b psi`` and ``y`` [m]; broadcast
+        together.
+
+    Returns
+    -------
+    t : ndarray
+        The exit time [s] of each start.
+    x_exit : ndarray
+        The exit point's ``x`` [m].
+    y_exit : ndarray
+        The exit point's ``y`` [m].
     """
     return call_ufunc(_core.rolling_exit, normalized_vector(q),
                       [("x", x, 0), ("y", y, 0)])
@@ -128,6 +220,20 @@ def slip_ellipse(q: Any, n: int = 721) -> tuple[Any, Any]:
     Its semi-axes are ``A_1 / lam`` in ``x`` and ``A_2`` in ``y`` (eq 13):
     ``x = (A_1/lam) cos t``, ``y = A_2 sin t`` for ``t`` in ``[0, 2 pi]``;
     infinite at a resonance.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+    n : int
+        The number of points.
+
+    Returns
+    -------
+    x : ndarray, shape ``(n,)``
+        The points' ``x`` [m].
+    y : ndarray, shape ``(n,)``
+        The points' ``y`` [m].
     """
     qq = _args.normalized(q)
     n = _args.positive_int(n, "n")
@@ -142,6 +248,21 @@ def rolling_level(q: Any, x: ArrayLike, y: ArrayLike, *, out: Any = None) -> Any
 
     Pure rolling (7) conserves it: it is the amplitude ``A`` (the largest
     ``|y|``) of the rolling ellipse through ``(x, y)``.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+    x, y : array_like
+        A point of the rolling plane: ``x = b psi`` and ``y`` [m]; broadcast
+        together.
+    out : ndarray, optional
+        Where to write the result (as a NumPy ufunc's ``out``).
+
+    Returns
+    -------
+    ndarray
+        The level [m] at each point.
     """
     return call_ufunc(_core.rolling_level, normalized_vector(q),
                       [("x", x, 0), ("y", y, 0)], out)
@@ -151,6 +272,21 @@ def slip_gradient(q: Any, x: ArrayLike, y: ArrayLike) -> tuple[Any, Any]:
     """The gradient ``(dS/dx, dS/dy)`` of the slip function (12) [1/s^4 m ...].
 
     ``2 (alpha_x^2 - omega^2)^2 x`` and ``2 eta^2 (alpha_y^2 - omega^2)^2 y``.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+    x, y : array_like
+        A point of the rolling plane: ``x = b psi`` and ``y`` [m]; broadcast
+        together.
+
+    Returns
+    -------
+    dS_dx : ndarray
+        ``dS/dx`` at each point.
+    dS_dy : ndarray
+        ``dS/dy`` at each point.
     """
     return call_ufunc(_core.slip_gradient, normalized_vector(q),
                       [("x", x, 0), ("y", y, 0)])
@@ -176,6 +312,20 @@ def flange_friction_limit(p: Any, speeds: ArrayLike, *,
     ``mu*`` over ``speeds`` (0 at a resonance, where ``A_max`` is infinite).
     ``p`` is a :class:`~wheelset.Wheelset` with a finite clearance
     ``delta`` (MODEL.md section 9).
+
+    Parameters
+    ----------
+    p : Wheelset
+        The wheelset, with a finite flange clearance ``delta``.
+    speeds : array_like
+        Speeds [m/s].
+    wheel_load : float
+        The vertical load ``N`` of a wheel [N].
+
+    Returns
+    -------
+    ndarray
+        ``mu*`` [-] at each speed.
     """
     import dataclasses
     import math

@@ -131,6 +131,24 @@ def hopf_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
     point is found afresh from the eigenvalues and the continuation goes on
     from there.  Between neighbours with opposite signs of ``l1`` (on one
     continued piece) the Bautin point is located to adjacent doubles.
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters; ``v`` is the start's guess.
+    param : str
+        A field of :class:`~wheelset.Wheelset` other than ``v``.
+    values : array_like
+        The parameter's values [its SI unit].
+    model : {"tanh", "linear"}
+        The creep law whose ``l1`` is computed.
+    v_max : float
+        The highest speed searched for a fresh start [m/s].
+
+    Returns
+    -------
+    HopfCurve
+        The Hopf speed, frequency and ``l1`` over ``values``, the Bautin points.
     """
     wheelset(p)
     param = chart_param(param)
@@ -410,11 +428,11 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
 
     At the value nearest ``p``'s own where the Hopf point is subcritical
     (``l1 > 0``, from ``hopf`` or :func:`hopf_curve`), :func:`hunting_branch`
-    (without the flange) gives the fold; from there the extended system of
-    :class:`_CycleFold` (the shooting system of MODEL.md section 7 and the
-    minimally augmented fold condition) is continued through the values by
-    secant predictors and Newton's method.  Where the continuation fails a
-    new start is made at the next subcritical value.
+    (without the flange) gives the fold; from there it is continued through
+    the values by secant predictors, each fold located along the shooting
+    problem's branch (MODEL.md section 7) by a pseudo-arclength corrector
+    and a secant iteration on the tangent's ``v`` component.  Where the
+    continuation fails a new start is made at the next subcritical value.
 
     With a flange (``p.delta`` finite, ``p.k_f > 0``), where the flangeless
     fold cycle is wider than the clearance the unstable branch from the Hopf
@@ -422,6 +440,26 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
     there; that grazing cycle is continued instead (``kind = "grazing"``).
     ``on_point()`` is called once for each value whose fold is found (a
     progress bar's tick).
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters.
+    param : str
+        A field of :class:`~wheelset.Wheelset` other than ``v``.
+    values : array_like
+        The parameter's values [its SI unit].
+    model : {"tanh", "linear"}
+        The creep law.
+    hopf : HopfCurve, optional
+        The Hopf curve over the same values (computed if not given).
+    on_point : callable, optional
+        Called without arguments after each value.
+
+    Returns
+    -------
+    FoldCurve
+        The fold speed and amplitude over ``values``.
     """
     wheelset(p)
     param = chart_param(param)
@@ -631,6 +669,22 @@ def grazing_curve(q: Any, param: Any, values: Any, *,
     extrapolated to ``eps = 0``.  The first value's bracket is searched from
     ``omega_guess`` (default ``q.omega``) by widening steps; the next ones'
     from the previous points' linear extrapolation.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+    param : str
+        A field of :class:`~wheelset.Normalized` other than ``omega``.
+    values : array_like
+        The parameter's values.
+    omega_guess : float, optional
+        Where the first bracket is searched from [rad/s].
+
+    Returns
+    -------
+    GrazingCurve
+        The grazing ``omega`` over ``values``, with eq (14)'s crossover.
     """
     q = normalized(q)
     if not isinstance(param, str):

@@ -218,6 +218,18 @@ def stick_level_map(q: Any, levels: Any) -> np.ndarray:
     ``(n, 2)`` array of (argument, value), ``nan`` where the orbit does not
     leave (12) or does not stick again.  A slip-roll cycle is where the two
     agree; the sign of their difference tells whether cycles grow or shrink.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+    levels : array_like
+        The rolling starts' levels [m].
+
+    Returns
+    -------
+    ndarray, shape ``(n, 2)``
+        The first and second STICK's levels [m] of each start.
     """
     q = _args.normalized(q)
     lv = _args.positive_array(np.ravel(_args.as_float_array(levels, "levels")), "levels",
@@ -236,10 +248,28 @@ def stick_level_map(q: Any, levels: Any) -> np.ndarray:
 class CoulombFamily:
     """Slip-roll cycles of the Coulomb model against omega (the others fixed).
 
-    Arrays over ``omega`` [rad/s]: ``amplitude`` (largest ``|y|`` [m]),
-    ``a_max`` (eq (13)'s ``A_max`` there), ``period``, ``mu`` (the
-    nontrivial multiplier), ``trivial`` (the trivial one), ``closure`` and
-    ``stable``; ``nan`` / False where no cycle was found (``found``).
+    Arrays over ``omega``; ``nan`` / False where no cycle was found.
+
+    Attributes
+    ----------
+    omega : ndarray
+        The normalised speeds [rad/s].
+    amplitude : ndarray
+        The largest ``|y|`` of each cycle [m].
+    a_max : ndarray
+        Eq (13)'s ``A_max`` there [m].
+    period : ndarray
+        The period (normalised time).
+    mu : ndarray
+        The nontrivial multiplier.
+    trivial : ndarray
+        The trivial multiplier (1 for an exact cycle).
+    closure : ndarray
+        The scaled closure of the cycle.
+    stable : ndarray of bool
+        ``|mu| < 1``.
+    found : ndarray of bool
+        Where a cycle was found.
     """
 
     omega: np.ndarray
@@ -262,6 +292,22 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
     (the first from ``z_guess``; where Newton fails the step is halved, up
     to five times); where it still fails the rest of that side is left
     ``nan``.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2); ``omega`` varies.
+    omegas : array_like
+        The normalised speeds [rad/s].
+    z_guess : array_like, shape ``(4,)``
+        A state near the cycle at the ``omega`` nearest ``q.omega``.
+    tol : float
+        Newton's tolerance.
+
+    Returns
+    -------
+    CoulombFamily
+        The cycles over ``omegas``.
     """
     q = _args.normalized(q)
     om = _args.positive_array(np.ravel(_args.as_float_array(omegas, "omegas")), "omegas")

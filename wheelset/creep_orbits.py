@@ -276,6 +276,35 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
 
     ``model`` defaults to the orbit's.  Raises :class:`OrbitError` if the
     start does not converge.
+
+    Parameters
+    ----------
+    p : Wheelset
+        The parameters (``v`` varies along the branch; it starts at the orbit's).
+    orbit : PeriodicOrbit
+        A cycle of a smooth model, from :func:`wheelset.periodic_orbit`.
+    speeds : array_like
+        The range of speeds to cover [m/s] (its minimum and maximum).
+    model : {"tanh", "linear"}, optional
+        The creep law (default: the orbit's).
+    step : float
+        The arclength step in scaled unknowns.
+    max_points : int
+        The most points in each direction.
+    tol : float
+        Newton's tolerance in scaled unknowns.
+    doublings : int
+        How many levels of period doubling to follow (0 to 8).
+
+    Returns
+    -------
+    OrbitBranch
+        The branch in its order, with folds, bifurcations and doubled branches.
+
+    Raises
+    ------
+    OrbitError
+        If the start does not converge.
     """
     if not isinstance(orbit, PeriodicOrbit):
         raise TypeError(f"orbit must be a PeriodicOrbit, got {type(orbit).__name__}")
@@ -511,6 +540,27 @@ def hunting_branch(p: Any, speeds: Any = None, *, model: str = "tanh",
     ``[0.85, 1.25] v_crit``) [m/s].  Raises :class:`OrbitError` if the
     disturbance dies out there (no cycle above ``v_crit``) or the linear
     model is stable at all speeds.
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters (``v`` is not used).
+    speeds : array_like, optional
+        The range of speeds [m/s] (default ``[0.85, 1.25] v_crit``).
+    model : {"tanh", "linear"}
+        The creep law.
+    step : float
+        The continuation's arclength step, as for :func:`continue_orbits`.
+
+    Returns
+    -------
+    OrbitBranch
+        The hunting branch.
+
+    Raises
+    ------
+    OrbitError
+        If no cycle is found above the critical speed.
     """
     model = _check_model_params(p, model)
     v_crit = linear_critical_speed(p)

@@ -80,11 +80,17 @@ def limit_directions(q: Any, x: Any, y: Any, *, threads: Optional[int] = None) -
     Parameters
     ----------
     q : Normalized
+        The normalised parameters (Table 2).
     x, y : array_like
-        Normalised yaw ``b psi`` and lateral displacement [m]; broadcast.
+        Normalised yaw ``b psi`` and lateral displacement [m]; broadcast together.
     threads : int, optional
         Threads for large inputs (default: the CPU count; calls of fewer
         than 32768 points stay on one).  The numbers do not depend on it.
+
+    Returns
+    -------
+    LimitDirections
+        The directions at each point, with their ``udot*`` and count.
     """
     nt = thread_count(threads)
     phi, udot, dphi, count = call_ufunc(_core.limit_directions, normalized_vector(q),
@@ -103,6 +109,22 @@ def repelling_direction(q: Any, x: Any, y: Any, *, out: Any = None,
     equation.  On the ellipse ``mu_r = 0``; strictly inside the result is
     ``nan``.  ``threads`` as in :func:`limit_directions` (not used with
     ``out``).
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+    x, y : array_like
+        Normalised yaw ``b psi`` and lateral displacement [m]; broadcast together.
+    out : ndarray, optional
+        Where to write the result (as a NumPy ufunc's ``out``).
+    threads : int, optional
+        Threads for large inputs, as for :func:`limit_directions`.
+
+    Returns
+    -------
+    ndarray
+        ``f_r`` [rad] at each point, ``nan`` inside the ellipse.
     """
     nt = thread_count(threads)
     return call_ufunc(_core.repelling_direction, normalized_vector(q),

@@ -23,12 +23,41 @@ def slipping_rhs(q: Any, z: Any, *, out: Any = None) -> Any:
     ``z = (u_x, u_y, x, y)`` [m/s, m/s, m, m], shape ``(..., 4)``; returns
     ``dz/dt``.  On Sigma (``u_x = u_y = 0``) the force direction is undefined
     and the first two components are ``nan``.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+    z : array_like, shape ``(..., 4)``
+        States ``(u_x, u_y, x, y)`` [m/s, m/s, m, m].
+    out : ndarray, optional
+        Where to write the result (as a NumPy ufunc's ``out``).
+
+    Returns
+    -------
+    ndarray, shape ``(..., 4)``
+        ``dz/dt``.
     """
     return call_ufunc(_core.slipping_rhs, normalized_vector(q), [("z", z, 4)], out)
 
 
 def rolling_rhs(q: Any, z: Any, *, out: Any = None) -> Any:
-    """Pure-rolling dynamics, eq (7): ``(0, 0, -(omega/lam) y, lam omega x)``."""
+    """Pure-rolling dynamics, eq (7): ``(0, 0, -(omega/lam) y, lam omega x)``.
+
+    Parameters
+    ----------
+    q : Normalized
+        The normalised parameters (Table 2).
+    z : array_like, shape ``(..., 4)``
+        States ``(u_x, u_y, x, y)``; only ``x`` and ``y`` enter.
+    out : ndarray, optional
+        Where to write the result (as a NumPy ufunc's ``out``).
+
+    Returns
+    -------
+    ndarray, shape ``(..., 4)``
+        ``dz/dt``.
+    """
     return call_ufunc(_core.rolling_rhs, normalized_vector(q), [("z", z, 4)], out)
 
 
@@ -38,10 +67,13 @@ def creep_rhs(p: Any, s: Any, model: str = "tanh", *, out: Any = None) -> Any:
     Parameters
     ----------
     p : Wheelset
+        The physical parameters.
     s : array_like, shape ``(..., 4)``
         ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
-    model : {"linear", "tanh"}
-        The creep law, eq (4) or eq (3).
+    model : {"tanh", "linear"}
+        The creep law, eq (3) or eq (4).
+    out : ndarray, optional
+        Where to write the result (as a NumPy ufunc's ``out``).
 
     Returns
     -------
@@ -58,6 +90,22 @@ def creep_forces(p: Any, u_x: Any, u_y: Any, model: str = "tanh") -> tuple[Any, 
     ``model``: ``"linear"`` (eq 4, ``-k u/v``), ``"tanh"`` (eq 3) or
     ``"coulomb"`` (eq 5, ``-C u_i/u``; ``nan`` at ``u = 0``, where the law is
     set-valued).  Broadcasts like a ufunc.
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters.
+    u_x, u_y : array_like
+        Creep velocities [m/s]; broadcast together.
+    model : {"tanh", "linear", "coulomb"}
+        The creep law, eq (3), (4) or (5).
+
+    Returns
+    -------
+    F_x : ndarray
+        The longitudinal force [N] per wheel.
+    F_y : ndarray
+        The lateral force [N] per wheel.
     """
     ufunc = _CREEP_FORCES[creep_model(model, tuple(_CREEP_FORCES))]
     return call_ufunc(ufunc, wheelset_vector(p), [("u_x", u_x, 0), ("u_y", u_y, 0)])
@@ -68,6 +116,20 @@ def to_normalized_state(p: Any, s: Any, *, out: Any = None) -> Any:
 
     ``z = (b dpsi + v h/r y, dy - v psi, b psi, y)``; ``s`` has shape
     ``(..., 4)``.  Time is not rescaled.
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters.
+    s : array_like, shape ``(..., 4)``
+        Physical states ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
+    out : ndarray, optional
+        Where to write the result (as a NumPy ufunc's ``out``).
+
+    Returns
+    -------
+    ndarray, shape ``(..., 4)``
+        ``z = (u_x, u_y, x, y)`` [m/s, m/s, m, m].
     """
     return call_ufunc(_core.to_normalized_state, wheelset_vector(p), [("s", s, 4)], out)
 
@@ -77,6 +139,20 @@ def to_physical_state(p: Any, z: Any, *, out: Any = None) -> Any:
 
     ``s = (y, x/b, u_y + v x/b, (u_x - v h/r y)/b)``
     [m, rad, m/s, rad/s] from ``z = (u_x, u_y, x, y)``; shape ``(..., 4)``.
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters.
+    z : array_like, shape ``(..., 4)``
+        Normalised states ``(u_x, u_y, x, y)`` [m/s, m/s, m, m].
+    out : ndarray, optional
+        Where to write the result (as a NumPy ufunc's ``out``).
+
+    Returns
+    -------
+    ndarray, shape ``(..., 4)``
+        ``s = (y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
     """
     return call_ufunc(_core.to_physical_state, wheelset_vector(p), [("z", z, 4)], out)
 

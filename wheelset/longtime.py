@@ -45,7 +45,8 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: Optional[str] = No
     Parameters
     ----------
     p : Wheelset or Normalized
-    s0 : array_like (4,)
+        The model's parameters (``Normalized``: the Coulomb model).
+    s0 : array_like, shape ``(4,)``
         The start.
     t_end : float
         The end of the integration [s] (normalised time for the Coulomb model).
@@ -61,6 +62,7 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: Optional[str] = No
     max_points : int
         The integration stops after this many section points.
     max_steps : int
+        The integrator's cap; reaching it raises :class:`SimulationError`.
     return_times : bool
         Also return the crossing times.
 
@@ -210,6 +212,33 @@ def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: Optional[str] = 
     averages after each interval (episode group), whose spread over the last
     half is a convergence estimate.  ``rtol``/``atol`` default to 1e-10 and
     1e-13 (Coulomb: 1e-11 and 1e-13, the slip-roll cycles' tolerances).
+
+    Parameters
+    ----------
+    p : Wheelset or Normalized
+        The model's parameters (``Normalized``: the Coulomb model).
+    s0 : array_like, shape ``(4,)``
+        The start: physical, or normalised ``z0`` for the Coulomb model.
+    t_end : float
+        The end of the averaging [s].
+    model : {"tanh", "linear", "coulomb"}, optional
+        The creep law (default ``"tanh"``, or ``"coulomb"`` for ``Normalized``).
+    t_transient : float
+        The averaging starts here [s].
+    tau : float, optional
+        The interval between QR steps [s].
+    rtol, atol : float, optional
+        The integrators' tolerances.
+    episodes : int
+        Coulomb model: slip-roll episodes between QR steps.
+    return_history : bool
+        Also return the running averages.
+
+    Returns
+    -------
+    ndarray, shape ``(4,)``
+        The exponents [1/s], descending; with ``return_history`` the triple
+        ``(exponents, t, running)``.
     """
     coulomb = isinstance(p, Normalized)
     if coulomb:
@@ -420,6 +449,32 @@ def bifurcation_diagram(p: Any, speeds: Any, *, s0: Any = (1e-3, 0.0, 0.0, 0.0),
     or the normalised ``u_x, u_y, x, y``), ``count`` and the study's
     ``point_status``/``point_error``.  The lateral maxima (component ``y``)
     against the speed are the diagram.
+
+    Parameters
+    ----------
+    p : Wheelset or Normalized
+        The model's parameters (``Normalized``: the Coulomb model).
+    speeds : array_like
+        Speeds [m/s] (Coulomb: ``omega`` [rad/s]).
+    s0 : array_like, shape ``(4,)``
+        The start at every speed.
+    t_end : float
+        The end of each trajectory [s].
+    t_transient : float
+        The section points before it are dropped [s].
+    n_points : int
+        The most section points kept at a speed.
+    model : {"tanh", "linear", "coulomb"}, optional
+        The creep law (default ``"tanh"``, or ``"coulomb"`` for ``Normalized``).
+    executor : concurrent.futures.Executor, optional
+        Where the speeds run (default: serially), as for :func:`wheelset.study.sweep`.
+    progress : bool
+        A tqdm progress bar.
+
+    Returns
+    -------
+    xarray.Dataset
+        ``section`` and ``count`` over the speeds, as above.
     """
     coulomb = isinstance(p, Normalized)
     if coulomb:

@@ -38,8 +38,30 @@ def periodic_orbit(p: Any, s_guess: Any, *, model: Optional[str] = None,
     multipliers from the slipping phases' variational equations and the
     saltation at STICK and SLIP); ``period`` is not used.
 
-    Raises :class:`~wheelset.OrbitError` where Newton does not converge or
-    ends on the equilibrium.
+    Parameters
+    ----------
+    p : Wheelset or Normalized
+        The model's parameters (this chooses the model).
+    s_guess : array_like, shape ``(4,)``
+        A state near the orbit.
+    model : {"tanh", "linear", "coulomb"}, optional
+        The creep law (default ``"tanh"``; ``"coulomb"`` for ``Normalized``).
+    period : float, optional
+        A guess of the period [s] (smooth models).
+    tol : float
+        Newton's tolerance on the scaled closure.
+    max_iter : int
+        The most Newton iterations.
+
+    Returns
+    -------
+    PeriodicOrbit
+        The orbit, its period and Floquet multipliers.
+
+    Raises
+    ------
+    OrbitError
+        Where Newton does not converge or ends on the equilibrium.
     """
     if isinstance(p, Normalized):
         if model not in (None, "coulomb"):

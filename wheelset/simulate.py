@@ -89,8 +89,18 @@ class Trajectory:
 class SimulationError(RuntimeError):
     """A simulation that could not go on: where and when, and what was done.
 
-    Attributes: ``t`` [s] and ``z`` where it stopped, ``status`` (the core's
-    code) and ``trajectory``, the part computed before it stopped.
+    Parameters
+    ----------
+    message : str
+        What happened.
+    t : float
+        Where it stopped [s].
+    z : ndarray, shape ``(4,)``
+        The state there.
+    status : int
+        The core's status code.
+    trajectory : Trajectory or None
+        The part computed before it stopped.
     """
 
     def __init__(self, message: str, t: float, z: np.ndarray, status: int,
@@ -249,19 +259,25 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
     Parameters
     ----------
     p : Wheelset
-    s0 : array_like (4,)
+        The physical parameters.
+    s0 : array_like, shape ``(4,)``
         Initial state ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
     t_end : float
         Final time [s].
-    model : ``"tanh"`` (eq 3) or ``"linear"`` (eq 4)
+    model : {"tanh", "linear"}
+        The creep law, eq (3) or eq (4).
     t_eval : array_like, optional
         Ascending sample times in ``[0, t_end]``, by dense output (they do
-        not change the steps).
-        Without it, every step is a sample.
+        not change the steps).  Without it, every step is a sample.
     rtol, atol : float
         Error tolerances (atol in the units of each component).
     max_steps : int
         Limit; reaching it raises :class:`SimulationError`.
+
+    Returns
+    -------
+    CreepTrajectory
+        The samples, the flange's events, the steps taken.
     """
     _args.wheelset(p)
     code = _args.creep_model_code(model)
@@ -291,6 +307,24 @@ def coulomb_limit(p: Any, factors: Any = (10, 100, 1000), *, s0: Any = None, t_e
     (by default at rest with ``y = 1.3 A_max``, which slips at once), and
     returns ``{"factor": ..., "error": ...}``: the largest difference [m] of
     ``(x, y)`` over ``samples`` times in ``[0, t_end]``.
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters.
+    factors : sequence of float
+        The multipliers of ``k_x`` and ``k_y``.
+    s0 : array_like, optional
+        The common start, physical state [m, rad, m/s, rad/s].
+    t_end : float
+        The time compared [s].
+    samples : int
+        The sample times in ``[0, t_end]``.
+
+    Returns
+    -------
+    dict
+        ``{"factor": ndarray, "error": ndarray}``, the error in [m].
     """
     _args.wheelset(p)
     f = _args.positive_array(factors, "factors")
@@ -320,13 +354,21 @@ MAX_BATCH_BYTES = 4 * 2**30
 class Batch(NamedTuple):
     """Result of :func:`simulate_many` (unpacks as a tuple).
 
-    z : ndarray (N, len(t_eval), 4), the states at ``t_eval`` (``nan`` after
-    a failure); n_events : ndarray (N,) of int64; final_mode : ndarray (N,)
-    of int8 (:class:`Mode`); status : ndarray (N,) of int, 0 where the
-    trajectory finished (else the failure code of :class:`SimulationError`);
-    event_counts : ndarray (N, 5) of int64, the events by kind, one column
-    per :class:`EventKind` in order (STICK, SLIP, CROSS, FLANGE_ON,
-    FLANGE_OFF); the rows sum to ``n_events``.
+    Attributes
+    ----------
+    z : ndarray, shape ``(N, len(t_eval), 4)``
+        The states at ``t_eval`` (``nan`` after a failure).
+    n_events : ndarray, shape ``(N,)``, int64
+        The events of each trajectory.
+    final_mode : ndarray, shape ``(N,)``, int8
+        The last mode (:class:`Mode`).
+    status : ndarray, shape ``(N,)``, int
+        0 where the trajectory finished, else the failure code of
+        :class:`SimulationError`.
+    event_counts : ndarray, shape ``(N, 5)``, int64
+        The events by kind, one column per :class:`EventKind` in order
+        (STICK, SLIP, CROSS, FLANGE_ON, FLANGE_OFF); the rows sum to
+        ``n_events``.
     """
 
     z: np.ndarray
@@ -349,7 +391,8 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
     Parameters
     ----------
     q : Normalized
-    z0s : array_like (N, 4)
+        The normalised parameters (Table 2).
+    z0s : array_like, shape ``(N, 4)``
         Initial states ``(u_x, u_y, x, y)``.
     t_end : float
         Final time [s].
@@ -357,8 +400,19 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
         Ascending sample times in ``[0, t_end]`` (required).
     threads : int, optional
         Number of threads (default: the machine's CPU count).
-    rtol, atol, max_events, max_steps, layer, band
-        As for :func:`simulate`.
+    rtol, atol : float
+        The error tolerances, as for :func:`simulate`.
+    max_events, max_steps : int
+        The caps of each trajectory, as for :func:`simulate`.
+    layer : float
+        The slaved layer's width, as for :func:`simulate`.
+    band : bool
+        Radau IIA steps in the stiff band, as for :func:`simulate`.
+
+    Returns
+    -------
+    Batch
+        The states at ``t_eval``, event counts, final modes and statuses.
     """
     qv = _args.normalized_vector(q)
     z = _args.states(z0s, "z0s")

@@ -23,7 +23,22 @@ _CREEP_JACOBIAN = {"linear": _core.creep_jacobian_linear, "tanh": _core.creep_ja
 
 
 def creep_jacobian(p: Any, s: Any, model: str = "tanh") -> np.ndarray:
-    """The Jacobian ``d(ds/dt)/ds`` of eqs (1)-(4) at states ``s`` (..., 4) -> (..., 4, 4)."""
+    """The Jacobian ``d(ds/dt)/ds`` of eqs (1)-(4) at states ``s`` (..., 4) -> (..., 4, 4).
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters.
+    s : array_like, shape ``(..., 4)``
+        States ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
+    model : {"tanh", "linear"}
+        The creep law, eq (3) or eq (4).
+
+    Returns
+    -------
+    ndarray, shape ``(..., 4, 4)``
+        The Jacobians [SI units of ``ds/dt`` per unit of ``s``].
+    """
     ufunc = _CREEP_JACOBIAN[creep_model(model)]
     return call_ufunc(ufunc, wheelset_vector(p), [("s", s, 4)])
 
@@ -33,6 +48,19 @@ def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
 
     Returns a complex array of shape ``(len(speeds), 4)``, each row sorted by
     real part, largest first.
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters.
+    speeds : array_like
+        Speeds [m/s] (``p.v`` is not used).
+
+    Returns
+    -------
+    ndarray, shape ``(len(speeds), 4)``, complex
+        The eigenvalues [1/s] at each speed, sorted by real part, largest
+        first.
     """
     wheelset(p)
     v = positive_array(speeds, "speeds", min_size=0)
@@ -58,6 +86,20 @@ def linear_critical_speed(p: Any, *, v_max: float = 1e4, rtol: float = 1e-12) ->
     The largest real part of the eigenvalues crosses 0 there (the hunting
     speed).  Found on a logarithmic grid from 0.01 m/s to ``v_max`` and
     refined by bisection to ``rtol``; ``inf`` if it is stable up to ``v_max``.
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters.
+    v_max : float
+        The highest speed searched [m/s].
+    rtol : float
+        The bisection's relative tolerance.
+
+    Returns
+    -------
+    float
+        The critical speed [m/s], or ``inf``.
     """
     wheelset(p)
     v_max = positive_float(v_max, "v_max")
@@ -129,6 +171,21 @@ def hopf_point(p: Any, *, model: str = "tanh", v_max: float = 1e4) -> HopfPoint:
     the cubic part of the creep law (3) give ``l1`` (MODEL.md section 7;
     the flange, acting only beyond ``|y| = delta``, does not enter).
     Raises ``ValueError`` if the equilibrium is stable up to ``v_max`` [m/s].
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters.
+    model : {"tanh", "linear"}
+        The creep law whose ``l1`` is computed (eq 3 or eq 4; the linear
+        model's is 0).
+    v_max : float
+        The highest speed searched [m/s].
+
+    Returns
+    -------
+    HopfPoint
+        The speed, frequency, ``l1`` and critical eigenvector.
     """
     wheelset(p)
     model = creep_model(model)

@@ -259,6 +259,36 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     NaN, with ``point_status`` and ``point_error`` over ``v`` saying why
     (see :func:`sweep`; ``raise_errors=True`` raises instead).  ``chunksize``:
     speeds per task (default: about four tasks per worker, see :func:`sweep`).
+
+    Parameters
+    ----------
+    p : Wheelset
+        The physical parameters (``v`` is not used).
+    speeds : array_like
+        Speeds [m/s], one task each.
+    amplitudes : array_like
+        Rolling starts' amplitudes [m].
+    t_end : float
+        The end of each trajectory [s].
+    model : {"coulomb", "tanh", "linear"}
+        The model.
+    executor : concurrent.futures.Executor, optional
+        Where the tasks run (default: serially), as for :func:`sweep`.
+    progress : bool
+        A tqdm progress bar.
+    samples : int
+        The sample times for ``slip_fraction``.
+    max_steps : int, optional
+        The simulators' cap (default: theirs).
+    raise_errors : bool
+        Raise a failed task's exception instead of recording it.
+    chunksize : int, optional
+        Speeds per task.
+
+    Returns
+    -------
+    xarray.Dataset
+        The outcome over ``(v, amplitude)``, as above.
     """
     _args.wheelset(p)
     model = _args.creep_model(model, ("coulomb", "tanh", "linear"))
@@ -288,6 +318,13 @@ def save(ds: Any, path: str) -> None:
 
     Written as netCDF-3 through SciPy (no extra library needed), so 64-bit
     integers are stored as 32-bit ones.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        A study's result.
+    path : str
+        The file to write.
     """
     out = ds.copy()
     for name in list(out.variables):
@@ -297,7 +334,18 @@ def save(ds: Any, path: str) -> None:
 
 
 def load(path: str) -> Any:
-    """Read a study's Dataset written by :func:`save`."""
+    """Read a study's Dataset written by :func:`save`.
+
+    Parameters
+    ----------
+    path : str
+        A file written by :func:`save`.
+
+    Returns
+    -------
+    xarray.Dataset
+        The study's result.
+    """
     import xarray as xr
 
     with xr.open_dataset(path, engine="scipy") as ds:
