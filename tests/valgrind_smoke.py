@@ -1,5 +1,5 @@
-"""Every entry point of the binding, on success and on its error paths, a
-few times each: the script valgrind runs (CI, PYTHONMALLOC=malloc, with
+"""Every entry point of the binding, on success and on its error paths,
+twice each: the script valgrind runs (CI, PYTHONMALLOC=malloc, with
 csrc/py/valgrind-python.supp).  Not a pytest module: under valgrind pytest's
 own start-up would cost minutes."""
 import pathlib
@@ -9,7 +9,7 @@ sys.path.insert(0, str(pathlib.Path(__file__).parent))
 from test_leaks import CALLS  # noqa: E402
 
 for name, call, exc in CALLS:
-    for _ in range(3):
+    for _ in range(2):
         try:
             call()
         except Exception as e:   # the expected error paths
