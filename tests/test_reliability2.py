@@ -40,6 +40,10 @@ SCRIPT = """
 import dataclasses, os, signal, threading, time
 import numpy as np
 import wheelset as ws
+try:   # the studies and charts import xarray on their first call; imported here, before the
+    import xarray  # noqa: F401  timer: a signal during that import (over a second on a
+except ImportError:  # loaded machine) can be swallowed by a library's bare except
+    pass
 Q = ws.Normalized(1.5, 3.0, 1.5, 1.6, 1.0, 1.0)
 Z0 = [0.5, 0.3, 0.0, 0.96]
 P60 = dataclasses.replace(ws.Wheelset.default(), v=60.0)
