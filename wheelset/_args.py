@@ -272,6 +272,19 @@ def creep_model(model: Any, allowed: Sequence[str] = SMOOTH_MODELS) -> str:
     return model
 
 
+def model_of(p: Any, model: Any) -> str:
+    """The model a call on ``p`` runs: ``"coulomb"`` for Normalized parameters
+    (``model`` omitted or ``"coulomb"``), else a checked smooth creep model of
+    a Wheelset (default ``"tanh"``)."""
+    if isinstance(p, Normalized):
+        if model not in (None, "coulomb"):
+            raise ValueError(f"model must be 'coulomb' (or omitted) with Normalized "
+                             f"parameters, got {model!r}")
+        return "coulomb"
+    wheelset(p)
+    return creep_model("tanh" if model is None else model)
+
+
 def creep_model_code(model: Any, allowed: Sequence[str] = SMOOTH_MODELS) -> int:
     """A creep model name checked, as the core's enum value."""
     return CREEP_MODELS[creep_model(model, allowed)]

@@ -78,14 +78,9 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: Optional[str] = No
     SimulationError
         If the integration fails.
     """
-    coulomb = isinstance(p, Normalized)
-    if coulomb:
-        if model not in (None, "coulomb"):
-            raise ValueError(f"model must be 'coulomb' (or omitted) with Normalized "
-                             f"parameters, got {model!r}")
-    else:
-        _args.wheelset(p)
-        code = _args.creep_model_code("tanh" if model is None else model)
+    model = _args.model_of(p, model)
+    coulomb = model == "coulomb"
+    code = None if coulomb else _args.CREEP_MODELS[model]
     s = _args.state(s0, "s0")
     t_end = real(t_end, "t_end")
     if not (math.isfinite(t_end) and t_end >= 0):
@@ -240,14 +235,9 @@ def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: Optional[str] = 
         The exponents [1/s], descending; with ``return_history`` the triple
         ``(exponents, t, running)``.
     """
-    coulomb = isinstance(p, Normalized)
-    if coulomb:
-        if model not in (None, "coulomb"):
-            raise ValueError(f"model must be 'coulomb' (or omitted) with Normalized "
-                             f"parameters, got {model!r}")
-    else:
-        _args.wheelset(p)
-        code = _args.creep_model_code("tanh" if model is None else model)
+    model = _args.model_of(p, model)
+    coulomb = model == "coulomb"
+    code = None if coulomb else _args.CREEP_MODELS[model]
     s = _args.state(s0, "s0")
     t_end = real(t_end, "t_end")
     t_tr = real(t_transient, "t_transient")
@@ -476,16 +466,9 @@ def bifurcation_diagram(p: Any, speeds: Any, *, s0: Any = (1e-3, 0.0, 0.0, 0.0),
     xarray.Dataset
         ``section`` and ``count`` over the speeds, as above.
     """
-    coulomb = isinstance(p, Normalized)
-    if coulomb:
-        if model not in (None, "coulomb"):
-            raise ValueError(f"model must be 'coulomb' (or omitted) with Normalized "
-                             f"parameters, got {model!r}")
-        model, dim, components = "coulomb", "omega", ["u_x", "u_y", "x", "y"]
-    else:
-        _args.wheelset(p)
-        model = _args.creep_model("tanh" if model is None else model)
-        dim, components = "v", ["y", "psi", "dy", "dpsi"]
+    model = _args.model_of(p, model)
+    dim, components = (("omega", ["u_x", "u_y", "x", "y"]) if model == "coulomb"
+                       else ("v", ["y", "psi", "dy", "dpsi"]))
     s = tuple(float(x) for x in _args.state(s0, "s0"))
     sp = _args.positive_array(np.ravel(_args.as_float_array(speeds, "speeds")), "speeds")
     t_end = real(t_end, "t_end")

@@ -14,10 +14,10 @@ from __future__ import annotations
 
 from typing import Any, Optional
 
+from . import _args
 from .coulomb_orbits import coulomb_orbit
 from .creep_orbits import continue_orbits, creep_orbit, hunting_branch
 from .orbit_types import OrbitBifurcation, OrbitBranch, OrbitError, PeriodicOrbit
-from .params import Normalized
 
 
 def periodic_orbit(p: Any, s_guess: Any, *, model: Optional[str] = None,
@@ -63,13 +63,10 @@ def periodic_orbit(p: Any, s_guess: Any, *, model: Optional[str] = None,
     OrbitError
         Where Newton does not converge or ends on the equilibrium.
     """
-    if isinstance(p, Normalized):
-        if model not in (None, "coulomb"):
-            raise ValueError(f"model must be 'coulomb' (or omitted) with Normalized "
-                             f"parameters, got {model!r}")
+    model = _args.model_of(p, model)
+    if model == "coulomb":
         return coulomb_orbit(p, s_guess, tol=tol, max_iter=max_iter)
-    return creep_orbit(p, s_guess, model="tanh" if model is None else model, period=period,
-                       tol=tol, max_iter=max_iter)
+    return creep_orbit(p, s_guess, model=model, period=period, tol=tol, max_iter=max_iter)
 
 
 __all__ = ["PeriodicOrbit", "OrbitBranch", "OrbitBifurcation", "OrbitError", "periodic_orbit", "continue_orbits",
