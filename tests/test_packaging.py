@@ -1,10 +1,11 @@
 """Release-shaped packaging (issue 20, item 4): one version, the licence, the
-citation, the console script; the sdist and the wheel built as a release
-builds them, each installed in a fresh virtual environment and run there."""
+citation, the console script.  The sdist and the wheel themselves are built
+and checked in CI (.ci/run, stage "release"; .ci/check_dist.py): each is
+installed with its dependencies in a fresh environment and the sdist's tests
+and the main job run there."""
 import re
 import subprocess
 import sys
-import tarfile
 from importlib import metadata
 from pathlib import Path
 
@@ -46,67 +47,3 @@ def test_console_script():
     bad = subprocess.run([str(exe), "report", "--speed", "-3", "--out", "/nonexistent/x"],
                          capture_output=True, text=True, timeout=60)
     assert bad.returncode == 2 and "speed" in bad.stderr
-
-
-def _fresh_venv(where, deps_from):
-    """A virtual environment that sees ``deps_from``'s packages after its own
-    (a .pth line: the editable install's finder there is not run), so an
-    artefact installed with --no-deps is what ``import wheelset`` finds."""
-    import venv
-
-    venv.EnvBuilder(with_pip=True).create(where)
-    py = where / "bin" / "python"
-    site = subprocess.run([str(py), "-c",
-                           "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
-                          capture_output=True, text=True, check=True).stdout.strip()
-    Path(site, "test-deps.pth").write_text(deps_from + "\n")
-    return py
-
-
-@pytest.mark.slow
-def test_wheel_and_sdist_install_and_run(tmp_path):
-    """python -m build makes the sdist (as a release builds it, isolated) and
-    the wheel from it; the sdist holds what its tests need; each is installed
-    in a fresh virtual environment and runs tests from the sdist (closed
-    forms, fields, parameters, packaging) and the main job there."""
-    pytest.importorskip("build")
-    dist = tmp_path / "dist"
-    res = subprocess.run([sys.executable, "-m", "build", "--outdir", str(dist), str(ROOT)],
-                         capture_output=True, text=True, timeout=900)
-    assert res.returncode == 0, res.stderr[-2000:]
-    (sdist,) = dist.glob("wheelset-*.tar.gz")
-    (wheel,) = dist.glob("wheelset-*.whl")
-    with tarfile.open(sdist) as tar:
-        names = {n.split("/", 1)[1] for n in tar.getnames() if "/" in n}
-        tar.extractall(tmp_path / "src", filter="data")
-    # the sdist holds what its tests need
-    for need in ("tests/reference.py", "tests/reference_sim.py", "tests/conftest.py",
-                 "tests/regression/record.py", "csrc/wheelset.h", "csrc/ws_internal.h",
-                 "csrc/py/binding.h", "csrc/Makefile", "LICENSE", "CITATION.cff",
-                 "CHANGELOG.md", "wheelset/_core.pyi", "wheelset/py.typed",
-                 "notebooks/01_poster_results.ipynb", "benchmarks/bench_simulate.py", ".ci/run"):
-        assert need in names, need
-    assert not any(n.endswith((".so", ".o", ".pyc")) for n in names)
-    (src,) = (tmp_path / "src").iterdir()
-    deps = [p for p in sys.path if p.endswith("site-packages")][0]
-    for name, artefact in (("wheel", wheel), ("sdist", sdist)):
-        py = _fresh_venv(tmp_path / name, deps)
-        res = subprocess.run([str(py), "-m", "pip", "install", "-q", "--no-deps", str(artefact)],
-                             capture_output=True, text=True, timeout=900)
-        assert res.returncode == 0, res.stderr[-2000:]
-        where = subprocess.run([str(py), "-c", "import wheelset; print(wheelset.__file__, "
-                                "wheelset.__version__)"], cwd=tmp_path, capture_output=True,
-                               text=True, check=True).stdout
-        assert where.startswith(str(tmp_path / name)) and ws.__version__ in where
-        tests = [str(src / "tests" / f) for f in ("test_closed_forms.py", "test_fields.py",
-                                                  "test_params.py", "test_packaging.py")]
-        res = subprocess.run([str(py), "-m", "pytest", "-q", "-p", "no:cacheprovider",
-                              "-m", "not slow", *tests], cwd=tmp_path, capture_output=True,
-                             text=True, timeout=900)
-        assert res.returncode == 0, res.stdout[-3000:]
-        out = tmp_path / f"report_{name}"
-        res = subprocess.run([str(tmp_path / name / "bin" / "wheelset"), "report", "--quick",
-                              "--quiet", "--out", str(out)], cwd=tmp_path, capture_output=True,
-                             text=True, timeout=900)
-        assert res.returncode == 0, res.stderr[-2000:]
-        assert (out / "summary.json").exists() and (out / "fig4_amplitude_limits.png").exists()

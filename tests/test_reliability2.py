@@ -1,9 +1,10 @@
 """Reliability II: Ctrl-C, exceptions across processes, no wrap-around, step
 underflow at t_end, bounded memory.
 
-The SIGINT tests run each long call in a subprocess that sends itself SIGINT
-one second in and times the KeyboardInterrupt; the interpreter must stay
-usable afterwards (the same call then gives the numbers of a fresh process).
+The SIGINT tests run the long calls one after another in a subprocess that
+sends itself SIGINT half a second into each and times the KeyboardInterrupt;
+the interpreter must stay usable afterwards (a short run then gives the
+numbers of a fresh process), after one interrupt and after several.
 """
 import multiprocessing
 import pickle
@@ -37,11 +38,11 @@ LONG_CALLS = {
 }
 
 SCRIPT = """
-import dataclasses, os, signal, threading, time
+import dataclasses, os, signal, sys, threading, time
 import numpy as np
 import wheelset as ws
 try:   # the studies and charts import xarray on their first call; imported here, before the
-    import xarray  # noqa: F401  timer: a signal during that import (over a second on a
+    import xarray  # noqa: F401  timers: a signal during that import (over a second on a
 except ImportError:  # loaded machine) can be swallowed by a library's bare except
     pass
 Q = ws.Normalized(1.5, 3.0, 1.5, 1.6, 1.0, 1.0)
@@ -52,35 +53,52 @@ P60 = dataclasses.replace(ws.Wheelset.default(), v=60.0)
 # and an ignored or blocked SIGINT stays so across exec)
 signal.signal(signal.SIGINT, signal.default_int_handler)
 signal.pthread_sigmask(signal.SIG_UNBLOCK, [signal.SIGINT])
-{setup}
-sent = []
-def fire():
-    time.sleep(1.0)
-    sent.append(time.perf_counter())
-    os.kill(os.getpid(), signal.SIGINT)
-threading.Thread(target=fire, daemon=True).start()
-start = time.perf_counter()
-try:
-    {call}
-    print("FINISHED", time.perf_counter() - start)
-except KeyboardInterrupt:
-    print("LATENCY", time.perf_counter() - sent[0])
-# usable afterwards: a short run gives the numbers of a fresh process
-print("AFTER", repr(ws.simulate(Q, Z0, 3.0).z[-1].tolist()))
+CALLS = {calls!r}
+for name, (setup, call) in CALLS.items():
+    exec(setup)
+    sent = []
+    def fire():
+        time.sleep(0.5)
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+    timer = threading.Thread(target=fire, daemon=True)
+    timer.start()
+    start = time.perf_counter()
+    try:
+        exec(call)
+        print(name, "|FINISHED", time.perf_counter() - start)
+        timer.join()   # its signal must not land in the next call
+    except KeyboardInterrupt:
+        print(name, "|LATENCY", time.perf_counter() - sent[0])
+    # usable afterwards: a short run gives the numbers of a fresh process
+    print(name, "|AFTER", repr(ws.simulate(Q, Z0, 3.0).z[-1].tolist()))
+    sys.stdout.flush()
 """
 
 
+@pytest.fixture(scope="module")
+def interrupted():
+    """One subprocess interrupts every long call in turn (half a second into
+    each): {name: {"LATENCY" or "FINISHED": seconds, "AFTER": the short run}}."""
+    calls = {name: ("ORBIT = ws.periodic_orbit(P60, [0.13, 0, 0, 0])"
+                    if name == "continue_orbits" else "", call)
+             for name, call in LONG_CALLS.items()}
+    res = subprocess.run([sys.executable, "-c", SCRIPT.format(calls=calls)],
+                         capture_output=True, text=True, timeout=120)
+    out: dict = {name: {"stderr": res.stderr[-3000:]} for name in LONG_CALLS}
+    for line in res.stdout.splitlines():
+        if " |" in line:
+            name, rest = line.split(" |", 1)
+            key, value = rest.split(" ", 1)
+            out[name][key] = value
+    return out
+
+
 @pytest.mark.parametrize("name", list(LONG_CALLS))
-def test_sigint_stops_long_calls_quickly(name):
-    setup = ""
-    if name == "continue_orbits":
-        setup = "ORBIT = ws.periodic_orbit(P60, [0.13, 0, 0, 0])"
-    code = SCRIPT.format(setup=setup, call=LONG_CALLS[name])
-    res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                         timeout=120)
-    out = dict(line.split(" ", 1) for line in res.stdout.splitlines() if " " in line)
+def test_sigint_stops_long_calls_quickly(name, interrupted):
+    out = interrupted[name]
     assert "FINISHED" not in out, f"{name} ended by itself before the signal"
-    assert "LATENCY" in out, res.stdout + res.stderr
+    assert "LATENCY" in out, out
     assert float(out["LATENCY"]) < 0.1, f"{name}: {out['LATENCY']} s"
     fresh = repr(ws.simulate(Q, Z0, 3.0).z[-1].tolist())
     assert out["AFTER"] == fresh
