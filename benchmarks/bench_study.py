@@ -9,8 +9,10 @@ so that their costs match.  The machine's speed drifts by tens of per cent
 over minutes, so the three ways run in turn, R rounds, and each speed-up is
 against the serial time of its own round (median and range printed).
 Dask runs twice: a default LocalCluster, and one whose workers' statistical
-profiler (distributed.worker.profile, a stack sample every 10 ms) is off:
-inside default workers the same tasks take 12-20% more CPU time.  The
+profiler (distributed.worker.profile, a stack sample every 10 ms) is off.  In
+one experiment the same tasks took 12-20% more CPU time inside default
+workers than with the profiler off; a second one, minutes later, did not
+reproduce it (the machine's own drift was larger).  The
 workers are started before the rounds (start-up, printed apart, is not
 included: it is paid once a session).  The overhead is the time beyond half
 the serial time, per task.

@@ -122,14 +122,6 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
     xarray.Dataset
         One variable per result over the axes (see ``task``), with
         ``point_status`` and ``point_error``.
-
-    Notes
-    -----
-    On dask, each worker's statistical profiler samples its stacks every
-    10 ms; for compute-bound studies it cost 12-20% more CPU time per task
-    here (``benchmarks/bench_study.py``).  Workers started under
-    ``dask.config.set({"distributed.worker.profile.enabled": False})`` do
-    not sample.
     """
     import xarray as xr
 
