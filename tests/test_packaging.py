@@ -1,8 +1,10 @@
 """Release-shaped packaging (issue 20, item 4): one version, the licence, the
 citation, the console script.  The sdist and the wheel themselves are built
-and checked in CI (.ci/run, stage "release"; .ci/check_dist.py): each is
-installed with its dependencies in a fresh environment and the sdist's tests
-and the main job run there."""
+and checked in CI (.ci/run, stages "release" and "sanitizers and the sdist";
+.ci/check_dist.py): each is installed with its dependencies in a fresh
+environment, the wheel's runs the sdist's tests and the main job, the
+sdist's (built there with the sanitizers) the sanitizer selection of them
+and the main job."""
 import re
 import subprocess
 import sys
