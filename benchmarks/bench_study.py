@@ -29,7 +29,6 @@ import numpy as np
 import wheelset as ws
 
 
-
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--speeds", type=int, default=80)
