@@ -63,26 +63,21 @@ def uphidot(q, phi, x, y):
 def slipping(q, z):
     om, lam, eta, ax, ay, ka = q[:6]
     delta, af = flange(q)
-    if len(z) == 4 and np.ndim(z) == 1:
-        # one state (what SciPy's integrators ask for): the same equations in
-        # Python floats, several times faster than the array path below
+    one = len(z) == 4 and np.ndim(z) == 1
+    if one:   # one state (what SciPy's integrators ask for): Python floats, several times faster
         ux, uy, x, y = map(float, z)
-        u = math.hypot(ux, uy)
-        g = math.copysign(abs(y) - delta, y) if abs(y) > delta else 0.0
-        return np.array([
-            -(ax**2 - om**2) * x + om / lam * uy - eta * ka * ux / u,
-            -(ay**2 - om**2) * y - af**2 * g - lam * om * ux - ka * uy / u,
-            ux - om / lam * y,
-            uy + lam * om * x,
-        ])
-    ux, uy, x, y = np.moveaxis(np.asarray(z, dtype=float), -1, 0)
-    u = np.hypot(ux, uy)
-    return np.stack([
+        hypot, g = math.hypot, (math.copysign(abs(y) - delta, y) if abs(y) > delta else 0.0)
+    else:
+        ux, uy, x, y = np.moveaxis(np.asarray(z, dtype=float), -1, 0)
+        hypot, g = np.hypot, dead_band(y, delta)
+    u = hypot(ux, uy)
+    rows = [
         -(ax**2 - om**2) * x + om / lam * uy - eta * ka * ux / u,
-        -(ay**2 - om**2) * y - af**2 * dead_band(y, delta) - lam * om * ux - ka * uy / u,
+        -(ay**2 - om**2) * y - af**2 * g - lam * om * ux - ka * uy / u,
         ux - om / lam * y,
         uy + lam * om * x,
-    ], axis=-1)
+    ]
+    return np.array(rows) if one else np.stack(rows, axis=-1)
 
 
 def rolling(q, z):
@@ -103,32 +98,24 @@ def creep(p, s, model):
     section 9; p is the tuple of Wheelset fields (11, or 13 with delta, k_f)."""
     m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v = p[:11]
     delta, k_f = (p[11], p[12]) if len(p) > 11 else (np.inf, 0.0)
-    if len(s) == 4 and np.ndim(s) == 1:
-        # one state (SciPy's integrators): the same equations in Python floats
+    one = len(s) == 4 and np.ndim(s) == 1
+    if one:   # one state (SciPy's integrators): Python floats, several times faster
         y, psi, dy, dpsi = map(float, s)
-        ux = b * dpsi + v * h / r * y
-        uy = dy - v * psi
-        if model == "linear":
-            Fx, Fy = -k_x * ux / v, -k_y * uy / v
-        else:
-            u = math.hypot(ux, uy)
-            Fx = -C * ux / u * math.tanh(k_x * u / (C * v))
-            Fy = -C * uy / u * math.tanh(k_y * u / (C * v))
-        F_f = k_f * math.copysign(abs(y) - delta, y) if abs(y) > delta else 0.0
-        return np.array([dy, dpsi, (-s_y * y - F_f + 2 * Fy) / m,
-                         (-s_psi * psi + 2 * b * Fx) / J])
-    y, psi, dy, dpsi = np.moveaxis(np.asarray(s, dtype=float), -1, 0)
+        hypot, tanh = math.hypot, math.tanh
+        g = math.copysign(abs(y) - delta, y) if abs(y) > delta else 0.0
+    else:
+        y, psi, dy, dpsi = np.moveaxis(np.asarray(s, dtype=float), -1, 0)
+        hypot, tanh, g = np.hypot, np.tanh, dead_band(y, delta)
     ux = b * dpsi + v * h / r * y
     uy = dy - v * psi
     if model == "linear":
         Fx, Fy = -k_x * ux / v, -k_y * uy / v
     else:
-        u = np.hypot(ux, uy)
-        Fx = -C * ux / u * np.tanh(k_x * u / (C * v))
-        Fy = -C * uy / u * np.tanh(k_y * u / (C * v))
-    F_f = k_f * dead_band(y, delta)
-    return np.stack([dy, dpsi, (-s_y * y - F_f + 2 * Fy) / m, (-s_psi * psi + 2 * b * Fx) / J],
-                    axis=-1)
+        u = hypot(ux, uy)
+        Fx = -C * ux / u * tanh(k_x * u / (C * v))
+        Fy = -C * uy / u * tanh(k_y * u / (C * v))
+    rows = [dy, dpsi, (-s_y * y - k_f * g + 2 * Fy) / m, (-s_psi * psi + 2 * b * Fx) / J]
+    return np.array(rows) if one else np.stack(rows, axis=-1)
 
 
 def to_z(p, s):
