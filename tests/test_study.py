@@ -7,7 +7,7 @@ import pytest
 xr = pytest.importorskip("xarray")
 
 import wheelset as ws
-from study_funcs import quadratic, several
+from study_funcs import quadratic, several, simulate_or_fail
 
 P = ws.Wheelset.default()
 SPEEDS = np.linspace(20, 60, 5)
@@ -44,6 +44,41 @@ def test_sweep_bad_arguments():
         ws.study.sweep(quadratic, {"a": [[1, 2]], "b": [1]})
     with pytest.raises(ValueError, match="chunksize"):
         ws.study.sweep(quadratic, {"a": [1], "b": [1]}, chunksize=0)
+    with pytest.raises(TypeError, match="executor"):
+        ws.study.sweep(quadratic, {"a": [1], "b": [1]}, executor="processes")
+
+    class NotAnExecutor:   # submit returns something that is not a Future
+        def submit(self, fn, *args):
+            return fn(*args)
+
+    with pytest.raises(TypeError, match="executor.submit"):
+        ws.study.sweep(quadratic, {"a": [1], "b": [1]}, executor=NotAnExecutor())
+    with pytest.raises(ValueError, match="n_workers"):
+        ws.study.local_cluster(0)
+    with pytest.raises(TypeError, match="threads_per_worker"):
+        ws.study.local_cluster(1, threads_per_worker=1.5)
+
+
+def test_default_chunks_shrink_and_cover_every_point_once():
+    for n in (1, 2, 5, 80, 97, 1000):
+        for workers in (1, 2, 3, 8):
+            chunks = ws.study._default_chunks(n, workers)
+            assert sorted(i for c in chunks for i in c) == list(range(n)), (n, workers)
+            sizes = [len(c) for c in chunks]
+            assert sizes == sorted(sizes, reverse=True) and sizes[-1] == 1
+            # each round of one chunk a worker takes half of what is left
+            assert sizes[0] == -(-n // (2 * workers))
+    assert [len(c) for c in ws.study._default_chunks(80, 2)] == [20, 20, 10, 10, 5, 5, 3, 3,
+                                                                  1, 1, 1, 1]
+    # the first chunk spreads over the grid: every quarter of it holds a quarter
+    first = np.array(ws.study._default_chunks(80, 2)[0])
+    assert np.array_equal(np.bincount(first // 20, minlength=4), [5, 5, 5, 5])
+    assert ws.study._default_chunks(5, None) == [[0], [1], [2], [3], [4]]
+    # a user's chunksize: equal interleaved chunks, the same numbers
+    axes = {"a": np.arange(7.0), "b": np.linspace(0, 1, 5)}
+    with ThreadPoolExecutor(2) as ex:
+        assert ws.study.sweep(quadratic, axes, executor=ex, progress=False).identical(
+            ws.study.sweep(quadratic, axes, executor=ex, progress=False, chunksize=4))
 
 
 def test_outcome_map_against_simulate_and_closed_forms():
@@ -69,12 +104,32 @@ def test_outcome_map_processes_dask_and_saving(tmp_path):
         assert ws.study.outcome_map(P, SPEEDS, AMPS, 1.0, executor=ex,
                                     progress=False).identical(serial)
     distributed = pytest.importorskip("distributed")
+    import dask
+
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
         on_dask = ws.study.outcome_map(P, SPEEDS, AMPS, 1.0, executor=client.get_executor(),
                                        progress=False)
     assert on_dask.identical(serial)
+    # a Client itself: one submission of all the tasks, one gathering; the
+    # local cluster starts its workers with the compute-bound settings
+    with ws.study.local_cluster(2) as client:
+        settings = client.run(lambda: {k: dask.config.get(k) for k in ws.study.COMPUTE_BOUND_DASK})
+        assert len(settings) == 2
+        assert all(got == dict(ws.study.COMPUTE_BOUND_DASK) for got in settings.values())
+        assert ws.study.outcome_map(P, SPEEDS, AMPS, 1.0, executor=client,
+                                    progress=True).identical(serial)
+        axes = {"v": [1.0, 2.0, 3.0]}
+        failed = ws.study.sweep(simulate_or_fail, axes, executor=client, progress=False)
+        assert failed.identical(ws.study.sweep(simulate_or_fail, axes, progress=False))
+        with pytest.raises(ws.SimulationError) as info:   # whole, from the worker
+            ws.study.sweep(simulate_or_fail, {"v": [1.0, 2.0]}, executor=client,
+                           progress=False, raise_errors=True)
+        assert info.value.status == ws._core.EMAXSTEPS and len(info.value.trajectory.t) > 0
+        assert client.run(lambda: 1)   # the workers are still there
+        cluster = client.cluster
+    assert cluster.status.name == "closed"
     path = tmp_path / "map.nc"
     ws.study.save(serial, str(path))
     back = ws.study.load(str(path))

@@ -18,7 +18,8 @@ import functools
 import itertools
 import math
 import os
-from concurrent.futures import Executor, as_completed
+import types
+from concurrent.futures import Executor, Future, as_completed
 from typing import Any, Callable, Mapping, Optional, Sequence
 
 import numpy as np
@@ -78,6 +79,140 @@ def progress_bar(total: int, enabled: bool, desc: str) -> Any:
     return tqdm(total=total, desc=desc, unit="point")
 
 
+def _is_dask_client(executor: Any) -> bool:
+    return all(callable(getattr(executor, name, None))
+               for name in ("map", "gather", "nthreads", "get_executor"))
+
+
+def _as_executor(executor: Any) -> tuple[Any, int]:
+    """``executor`` checked, and how many tasks it runs at once (a dask
+    ``Client``: its workers' threads)."""
+    if executor is None:
+        return None, 1
+    workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
+    if isinstance(executor, Executor):
+        return executor, workers
+    if _is_dask_client(executor):
+        return executor, max(1, sum(executor.nthreads().values()))
+    if callable(getattr(executor, "submit", None)):
+        return executor, workers   # its futures are checked as they come
+    raise TypeError("executor must be a concurrent.futures.Executor or a dask Client, "
+                    f"got {type(executor).__name__}")
+
+
+#: The dask settings of :func:`local_cluster`: periodic work of the scheduler
+#: and the workers that a compute-bound study does not need, slowed or off.
+#: Measured on a 2-core machine with a 2-worker cluster at rest, in CPU
+#: seconds per 5 s: the default scheduler (in the calling process) 0.31-0.43
+#: and each worker 0.13-0.26; with these settings 0.06 and 0.02-0.03.
+COMPUTE_BOUND_DASK: Mapping[str, Any] = types.MappingProxyType({
+    # the workers' statistical profiler: a stack sample every 10 ms
+    "distributed.worker.profile.enabled": False,
+    # the event-loop responsiveness check, every 20 ms in every process
+    "distributed.admin.tick.interval": "1s",
+    # the resource sampling behind the dashboard, every 500 ms
+    "distributed.admin.system-monitor.interval": "2s",
+    # the workers' memory check, every 100 ms (a study's tasks hold little)
+    "distributed.worker.memory.monitor-interval": "1s",
+    # tasks are queued on the scheduler and handed out one at a time, so
+    # there is nothing to steal; its balancing pass runs every 100 ms
+    "distributed.scheduler.work-stealing": False,
+})
+
+
+def local_cluster(n_workers: Optional[int] = None, *, threads_per_worker: int = 1,
+                  **kwargs: Any) -> Any:
+    """A dask cluster on this machine, set up for compute-bound studies.
+
+    A :class:`distributed.LocalCluster` of ``n_workers`` worker processes
+    (default: one per core) of ``threads_per_worker`` threads, started with
+    the settings ``ws.study.COMPUTE_BOUND_DASK`` (the profiler off, the periodic
+    checks of the scheduler and the workers slowed: at rest a default
+    two-worker cluster costs about 0.15 of a core, which on a 2-core machine
+    is taken from the study's tasks), without a dashboard unless
+    ``dashboard_address`` is given.  Returns a :class:`distributed.Client`
+    that owns the cluster: closing the client (or leaving its ``with``
+    block) shuts the workers down.  Pass the client as ``executor`` to
+    :func:`sweep` or :func:`outcome_map`.
+
+    Parameters
+    ----------
+    n_workers : int, optional
+        Worker processes (default: ``os.cpu_count()``).
+    threads_per_worker : int
+        Threads in each worker (1: the study's tasks hold the GIL between
+        their C calls).
+    **kwargs
+        Passed to :class:`distributed.LocalCluster` (``memory_limit``,
+        ``dashboard_address``, ...).
+
+    Returns
+    -------
+    distributed.Client
+        The client of the new cluster.
+    """
+    n = (os.cpu_count() or 1) if n_workers is None else _args.positive_int(n_workers, "n_workers")
+    threads = _args.positive_int(threads_per_worker, "threads_per_worker")
+    import dask
+    import distributed
+
+    kwargs.setdefault("dashboard_address", None)
+    with dask.config.set(COMPUTE_BOUND_DASK):   # read by each process as it starts
+        return distributed.Client(n_workers=n, threads_per_worker=threads, processes=True,
+                                  **kwargs)
+
+
+def _default_chunks(n: int, workers: Optional[int]) -> list[list[int]]:
+    """The points of each task (indices into the grid, C order) when no
+    chunksize is given.
+
+    Serially (``workers`` None) each point is its own chunk, in order (the
+    progress bar moves with each).  Otherwise the chunks shrink (factoring):
+    rounds of ``workers`` equal chunks, each round taking half of what is
+    left, down to single points, so that the last tasks are short and no
+    worker waits long for another at the end (12 tasks for 80 points on 2
+    workers: 20, 20, 10, 10, 5, 5, 3, 3, 1, 1, 1, 1).  Each chunk takes a
+    consecutive run of the points in bit-reversed order, so it spreads
+    evenly over the grid: neighbouring points cost alike (a speed axis:
+    slipping grows with v) and a chunk's cost goes with its size.
+    """
+    if workers is None:
+        return [[i] for i in range(n)]
+    bits = max(1, (n - 1).bit_length())
+    order = [i for i in (int(format(k, f"0{bits}b")[::-1], 2) for k in range(1 << bits))
+             if i < n]
+    index, start = [], 0
+    while start < n:
+        size = max(1, math.ceil((n - start) / (2 * workers)))
+        for _ in range(workers):
+            if start < n:
+                index.append(order[start:start + size])
+                start += size
+    return index
+
+
+def _run_on_dask(client: Any, func: Callable[..., Any], chunks: list, raise_errors: bool,
+                 bar: Any) -> list:
+    """The chunks' results through a dask client: one submission of all the
+    tasks (``Client.map``, without reuse of identical tasks: ``pure=False``)
+    and one gathering at the end.  Fewer messages than a task at a time
+    through ``Client.get_executor()``: on 2 cores, where the scheduler shares
+    the cores with the workers, that is CPU time given back to the tasks."""
+    import distributed
+
+    futures = client.map(_run_chunk, [func] * len(chunks), chunks,
+                         [raise_errors] * len(chunks), pure=False)
+    try:
+        if bar is not None:
+            sizes = {fut.key: len(chunk) for fut, chunk in zip(futures, chunks)}
+            for fut in distributed.as_completed(futures):
+                bar.update(sizes[fut.key])
+        return client.gather(futures)
+    except BaseException:   # a failure or an interrupt: nothing left running
+        client.cancel(futures)
+        raise
+
+
 def _as_record(result: Any) -> dict:
     if isinstance(result, Mapping):
         return dict(result)
@@ -100,12 +235,21 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
         function, or a :func:`functools.partial` of one).
     axes : mapping of name to 1-D array_like
         The grid; the Dataset has these dimensions, in this order.
-    executor : concurrent.futures.Executor, optional
-        Where to run the chunks; ``None`` runs serially in this process.
+    executor : concurrent.futures.Executor or distributed.Client, optional
+        Where to run the chunks (a dask ``Client`` runs them on its
+        workers, see :func:`local_cluster`); ``None`` runs serially in this
+        process.
     progress : bool
         Show a progress bar (tqdm, automatic in Jupyter).
     chunksize : int, optional
-        Points per task (default: about four tasks per worker).
+        Points per task, in equal interleaved chunks (task k holds points
+        k, k + m, ... of m).  By default serially each point is a task (for
+        the progress bar), and on an executor the tasks shrink: rounds of
+        one task per worker, each round taking half of the points left,
+        down to single points, so that no worker is left waiting for
+        another at the end (12 tasks for 80 points on 2 workers; the
+        workers are the executor's ``_max_workers``, a dask client's
+        threads, or else the cores).
     attrs : mapping, optional
         Attributes of the Dataset (e.g. the parameters of the study).
     raise_errors : bool
@@ -127,8 +271,7 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
 
     if not callable(func):
         raise TypeError(f"func must be callable, got {type(func).__name__}")
-    if executor is not None and not isinstance(executor, Executor) and not hasattr(executor, "submit"):
-        raise TypeError("executor must be a concurrent.futures.Executor (or have submit)")
+    executor, workers = _as_executor(executor)
     names, values = _axes(axes)
     shape = tuple(len(v) for v in values)
     points = [{n: v[i].item() if hasattr(v[i], "item") else v[i]
@@ -136,14 +279,14 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
               for idx in itertools.product(*(range(s) for s in shape))]
     n = len(points)
     if chunksize is None:
-        workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
-        chunksize = n if executor is None else max(1, math.ceil(n / (4 * workers)))
-    chunksize = _args.positive_int(chunksize, "chunksize")
-    # chunk k holds the points k, k + m, k + 2m, ... (m chunks): neighbouring
-    # points cost alike (a speed axis: slipping grows with v), so interleaved
-    # chunks cost alike too and no worker is left with the dearest ones
-    m = max(1, math.ceil(n / chunksize))
-    index = [list(range(k, n, m)) for k in range(m)]
+        index = _default_chunks(n, None if executor is None else workers)
+    else:
+        chunksize = _args.positive_int(chunksize, "chunksize")
+        # chunk k holds the points k, k + m, k + 2m, ... (m chunks): neighbouring
+        # points cost alike (a speed axis: slipping grows with v), so interleaved
+        # chunks cost alike too and no worker is left with the dearest ones
+        m = max(1, math.ceil(n / chunksize))
+        index = [list(range(k, n, m)) for k in range(m)]
     chunks = [[points[i] for i in idx] for idx in index]
     bar = progress_bar(n, progress, "sweep")
     results: list = [None] * len(chunks)
@@ -153,9 +296,16 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
                 results[k] = _run_chunk(func, chunk, raise_errors)
                 if bar is not None:
                     bar.update(len(chunk))
+        elif _is_dask_client(executor):
+            results = _run_on_dask(executor, func, chunks, raise_errors, bar)
         else:
-            futures = {executor.submit(_run_chunk, func, chunk, raise_errors): k
-                       for k, chunk in enumerate(chunks)}
+            futures = {}
+            for k, chunk in enumerate(chunks):
+                fut = executor.submit(_run_chunk, func, chunk, raise_errors)
+                if not isinstance(fut, Future):
+                    raise TypeError("executor.submit must return a concurrent.futures.Future, "
+                                    f"got {type(fut).__name__}")
+                futures[fut] = k
             for fut in as_completed(futures):
                 k = futures[fut]
                 results[k] = fut.result()
@@ -258,7 +408,7 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     simulators (default: theirs).  A speed whose task fails as a whole is
     NaN, with ``point_status`` and ``point_error`` over ``v`` saying why
     (see :func:`sweep`; ``raise_errors=True`` raises instead).  ``chunksize``:
-    speeds per task (default: about four tasks per worker, see :func:`sweep`).
+    speeds per task (default: tasks of decreasing size, see :func:`sweep`).
 
     Parameters
     ----------
@@ -272,7 +422,7 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
         The end of each trajectory [s].
     model : {"coulomb", "tanh", "linear"}
         The model.
-    executor : concurrent.futures.Executor, optional
+    executor : concurrent.futures.Executor or distributed.Client, optional
         Where the tasks run (default: serially), as for :func:`sweep`.
     progress : bool
         A tqdm progress bar.
@@ -352,4 +502,4 @@ def load(path: str) -> Any:
         return ds.load()
 
 
-__all__ = ["sweep", "outcome_map", "save", "load"]
+__all__ = ["sweep", "outcome_map", "local_cluster", "save", "load"]
