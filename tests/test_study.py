@@ -127,6 +127,11 @@ def test_outcome_map_processes_dask_and_saving(tmp_path):
             ws.study.sweep(simulate_or_fail, {"v": [1.0, 2.0]}, executor=client,
                            progress=False, raise_errors=True)
         assert info.value.status == ws._core.EMAXSTEPS and len(info.value.trajectory.t) > 0
+        # the charts and the bifurcation diagram take the client too
+        chart = ws.stability_chart(P, "h", [0.1, 0.2], model="linear", executor=client,
+                                   pieces=2, progress=False)
+        assert chart.identical(ws.stability_chart(P, "h", [0.1, 0.2], model="linear",
+                                                  pieces=2, progress=False))
         assert client.run(lambda: 1)   # the workers are still there
         cluster = client.cluster
     assert cluster.status.name == "closed"

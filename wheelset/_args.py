@@ -11,7 +11,7 @@ import math
 import numbers
 import os
 import re
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Executor, ThreadPoolExecutor
 from typing import Any, Optional, Sequence
 
 import numpy as np
@@ -288,3 +288,28 @@ def model_of(p: Any, model: Any) -> str:
 def creep_model_code(model: Any, allowed: Sequence[str] = SMOOTH_MODELS) -> int:
     """A creep model name checked, as the core's enum value."""
     return CREEP_MODELS[creep_model(model, allowed)]
+
+
+def is_dask_client(executor: Any) -> bool:
+    """Whether ``executor`` is a dask ``Client`` (by what it can do)."""
+    return all(callable(getattr(executor, name, None))
+               for name in ("map", "gather", "nthreads", "get_executor"))
+
+
+def executor(value: Any) -> tuple[Any, int]:
+    """An ``executor`` argument checked: None (serial), a
+    :class:`concurrent.futures.Executor`, a dask ``Client``, or an object with
+    ``submit`` (its futures are checked as they come); and how many tasks it
+    runs at once (``_max_workers``, a client's worker threads, else the
+    cores)."""
+    if value is None:
+        return None, 1
+    workers = getattr(value, "_max_workers", None) or os.cpu_count() or 1
+    if isinstance(value, Executor):
+        return value, workers
+    if is_dask_client(value):
+        return value, max(1, sum(value.nthreads().values()))
+    if callable(getattr(value, "submit", None)):
+        return value, workers
+    raise TypeError("executor must be a concurrent.futures.Executor or a dask Client, "
+                    f"got {type(value).__name__}")

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import os
 from concurrent.futures import as_completed
 from dataclasses import dataclass
 from typing import Any, Callable, Optional
@@ -30,8 +29,9 @@ from typing import Any, Callable, Optional
 import numpy as np
 
 from . import _core
-from ._args import (CREEP_MODELS, as_float_array, creep_model, normalized, positive_float,
-                    positive_int, wheelset)
+from ._args import (CREEP_MODELS, as_float_array, creep_model, is_dask_client, normalized,
+                    positive_float, positive_int, wheelset)
+from ._args import executor as executor_arg
 from .creep_orbits import ShootingContinuation, hunting_branch, sample_orbit
 from .orbit_types import OrbitError, sampled_amplitude
 from .analysis import amplitude_limits, crossover_frequencies
@@ -802,9 +802,9 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
     model : {"tanh", "linear"}
         The creep law; with ``"linear"`` there are no cycles off the Hopf
         point (``l1 = 0``) and ``v_fold = v_hopf``.
-    executor : concurrent.futures.Executor, optional
-        Runs the pieces (threads, processes, dask's ``get_executor()``);
-        ``None`` serially.
+    executor : concurrent.futures.Executor or distributed.Client, optional
+        Runs the pieces (threads, processes, a dask client, see
+        :func:`wheelset.study.local_cluster`); ``None`` serially.
     progress : bool
         A progress bar (tqdm) over the values: a tick as each value's fold is
         found (serially), or a piece's values as it comes back.
@@ -832,11 +832,11 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
     import xarray as xr   # an optional dependency (extra "study")
 
     param, vals, model = _chart_args(p, param, values, model)
-    if executor is not None and not hasattr(executor, "submit"):
-        raise TypeError("executor must be a concurrent.futures.Executor (or have submit)")
+    executor, workers = executor_arg(executor)
+    if is_dask_client(executor):   # its concurrent.futures face, for the loop below
+        executor = executor.get_executor(pure=False)
     n = len(vals)
     if pieces is None:
-        workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
         pieces = 1 if executor is None else 2 * workers
     pieces = max(1, min(positive_int(pieces, "pieces"), n))
     order = np.argsort(vals, kind="stable")

@@ -456,7 +456,7 @@ def bifurcation_diagram(p: Any, speeds: Any, *, s0: Any = (1e-3, 0.0, 0.0, 0.0),
         The most section points kept at a speed.
     model : {"tanh", "linear", "coulomb"}, optional
         The creep law (default ``"tanh"``, or ``"coulomb"`` for ``Normalized``).
-    executor : concurrent.futures.Executor, optional
+    executor : concurrent.futures.Executor or distributed.Client, optional
         Where the speeds run (default: serially), as for :func:`wheelset.study.sweep`.
     progress : bool
         A tqdm progress bar.

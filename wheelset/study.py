@@ -79,27 +79,6 @@ def progress_bar(total: int, enabled: bool, desc: str) -> Any:
     return tqdm(total=total, desc=desc, unit="point")
 
 
-def _is_dask_client(executor: Any) -> bool:
-    return all(callable(getattr(executor, name, None))
-               for name in ("map", "gather", "nthreads", "get_executor"))
-
-
-def _as_executor(executor: Any) -> tuple[Any, int]:
-    """``executor`` checked, and how many tasks it runs at once (a dask
-    ``Client``: its workers' threads)."""
-    if executor is None:
-        return None, 1
-    workers = getattr(executor, "_max_workers", None) or os.cpu_count() or 1
-    if isinstance(executor, Executor):
-        return executor, workers
-    if _is_dask_client(executor):
-        return executor, max(1, sum(executor.nthreads().values()))
-    if callable(getattr(executor, "submit", None)):
-        return executor, workers   # its futures are checked as they come
-    raise TypeError("executor must be a concurrent.futures.Executor or a dask Client, "
-                    f"got {type(executor).__name__}")
-
-
 #: The dask settings of :func:`local_cluster`: periodic work of the scheduler
 #: and the workers that a compute-bound study does not need, slowed or off.
 #: Measured on a 2-core machine with a 2-worker cluster at rest, in CPU
@@ -271,7 +250,7 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
 
     if not callable(func):
         raise TypeError(f"func must be callable, got {type(func).__name__}")
-    executor, workers = _as_executor(executor)
+    executor, workers = _args.executor(executor)
     names, values = _axes(axes)
     shape = tuple(len(v) for v in values)
     points = [{n: v[i].item() if hasattr(v[i], "item") else v[i]
@@ -296,7 +275,7 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
                 results[k] = _run_chunk(func, chunk, raise_errors)
                 if bar is not None:
                     bar.update(len(chunk))
-        elif _is_dask_client(executor):
+        elif _args.is_dask_client(executor):
             results = _run_on_dask(executor, func, chunks, raise_errors, bar)
         else:
             futures = {}
