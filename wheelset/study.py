@@ -2,9 +2,9 @@
 
 :func:`sweep` evaluates a function over the Cartesian grid of named axes and
 returns an :class:`xarray.Dataset` with one dimension per axis.  The work is
-sent in chunks to ``executor`` (any :class:`concurrent.futures.Executor`:
-threads, processes, or dask's ``Client.get_executor()``), or run serially;
-the numbers do not depend on what runs them.  :func:`outcome_map` is the
+sent in chunks to ``executor`` (any :class:`concurrent.futures.Executor`,
+threads or processes, or a dask ``Client``: see :func:`local_cluster`), or
+run serially; the numbers do not depend on what runs them.  :func:`outcome_map` is the
 study of the wheelset itself: from a rolling start of each amplitude at each
 speed, where does the Coulomb (or tanh) model end up.
 
