@@ -19,7 +19,9 @@ def flange(q):
 
 
 def dead_band(y, delta):
-    """g(y) = (|y| - delta)_+ sign(y), MODEL.md section 9."""
+    """g(y) = (|y| - delta)_+ sign(y), MODEL.md section 9 (a Python float for a float)."""
+    if isinstance(y, float):
+        return math.copysign(abs(y) - delta, y) if abs(y) > delta else 0.0
     y = np.asarray(y, dtype=float)
     return np.maximum(np.abs(y) - delta, 0.0) * np.sign(y)
 
@@ -66,11 +68,11 @@ def slipping(q, z):
     one = len(z) == 4 and np.ndim(z) == 1
     if one:   # one state (what SciPy's integrators ask for): Python floats, several times faster
         ux, uy, x, y = map(float, z)
-        hypot, g = math.hypot, (math.copysign(abs(y) - delta, y) if abs(y) > delta else 0.0)
+        hypot = math.hypot
     else:
         ux, uy, x, y = np.moveaxis(np.asarray(z, dtype=float), -1, 0)
-        hypot, g = np.hypot, dead_band(y, delta)
-    u = hypot(ux, uy)
+        hypot = np.hypot
+    u, g = hypot(ux, uy), dead_band(y, delta)
     rows = [
         -(ax**2 - om**2) * x + om / lam * uy - eta * ka * ux / u,
         -(ay**2 - om**2) * y - af**2 * g - lam * om * ux - ka * uy / u,
@@ -102,10 +104,10 @@ def creep(p, s, model):
     if one:   # one state (SciPy's integrators): Python floats, several times faster
         y, psi, dy, dpsi = map(float, s)
         hypot, tanh = math.hypot, math.tanh
-        g = math.copysign(abs(y) - delta, y) if abs(y) > delta else 0.0
     else:
         y, psi, dy, dpsi = np.moveaxis(np.asarray(s, dtype=float), -1, 0)
-        hypot, tanh, g = np.hypot, np.tanh, dead_band(y, delta)
+        hypot, tanh = np.hypot, np.tanh
+    g = dead_band(y, delta)
     ux = b * dpsi + v * h / r * y
     uy = dy - v * psi
     if model == "linear":
