@@ -118,6 +118,8 @@ def test_outcome_map_processes_dask_and_saving(tmp_path):
         settings = client.run(lambda: {k: dask.config.get(k) for k in ws.study.COMPUTE_BOUND_DASK})
         assert len(settings) == 2
         assert all(got == dict(ws.study.COMPUTE_BOUND_DASK) for got in settings.values())
+        # the scheduler (in this process) hands a worker its next task only when it is free
+        assert client.cluster.scheduler.WORKER_SATURATION == 1.0
         assert ws.study.outcome_map(P, SPEEDS, AMPS, 1.0, executor=client,
                                     progress=True).identical(serial)
         axes = {"v": [1.0, 2.0, 3.0]}

@@ -18,6 +18,7 @@ import functools
 import itertools
 import math
 import os
+import pickle
 import types
 from concurrent.futures import Executor, Future, as_completed
 from typing import Any, Callable, Mapping, Optional, Sequence
@@ -69,6 +70,15 @@ def _run_chunk(func: Callable[..., Any], points: Sequence[dict],
     return out
 
 
+def _run_chunk_packed(func: Callable[..., Any], points: Sequence[dict],
+                      raise_errors: bool = False) -> bytes:
+    """:func:`_run_chunk`'s triples as one pickle (a dask task's result):
+    dask ships each NumPy array of a result as a frame of its own (a
+    speed of :func:`outcome_map` has seven), one bytes object is a single
+    frame, and the calling process, where the scheduler runs, unpacks it."""
+    return pickle.dumps(_run_chunk(func, points, raise_errors), protocol=pickle.HIGHEST_PROTOCOL)
+
+
 def progress_bar(total: int, enabled: bool, desc: str) -> Any:
     if not enabled:
         return None
@@ -93,8 +103,11 @@ COMPUTE_BOUND_DASK: Mapping[str, Any] = types.MappingProxyType({
     "distributed.admin.system-monitor.interval": "2s",
     # the workers' memory check, every 100 ms (a study's tasks hold little)
     "distributed.worker.memory.monitor-interval": "1s",
-    # tasks are queued on the scheduler and handed out one at a time, so
-    # there is nothing to steal; its balancing pass runs every 100 ms
+    # tasks wait on the scheduler and each worker gets its next one when it
+    # is done with the last (by default it holds one more in reserve, which
+    # at the end of a study can leave the other worker idle for that long)
+    "distributed.scheduler.worker-saturation": 1.0,
+    # so there is nothing to steal; the balancing pass runs every 100 ms
     "distributed.scheduler.work-stealing": False,
 })
 
@@ -108,7 +121,9 @@ def local_cluster(n_workers: Optional[int] = None, *, threads_per_worker: int = 
     the settings ``ws.study.COMPUTE_BOUND_DASK`` (the profiler off, the periodic
     checks of the scheduler and the workers slowed: at rest a default
     two-worker cluster costs about 0.15 of a core, which on a 2-core machine
-    is taken from the study's tasks), without a dashboard unless
+    is taken from the study's tasks; a worker gets its next task when it is
+    done with the last, so none waits at the end of a study for the task
+    another holds in reserve), without a dashboard unless
     ``dashboard_address`` is given.  Returns a :class:`distributed.Client`
     that owns the cluster: closing the client (or leaving its ``with``
     block) shuts the workers down.  Pass the client as ``executor`` to
@@ -174,19 +189,20 @@ def _run_on_dask(client: Any, func: Callable[..., Any], chunks: list, raise_erro
                  bar: Any) -> list:
     """The chunks' results through a dask client: one submission of all the
     tasks (``Client.map``, without reuse of identical tasks: ``pure=False``)
-    and one gathering at the end.  Fewer messages than a task at a time
-    through ``Client.get_executor()``: on 2 cores, where the scheduler shares
-    the cores with the workers, that is CPU time given back to the tasks."""
+    and one gathering at the end, each task's result packed in one pickle.
+    Fewer messages than a task at a time through ``Client.get_executor()``:
+    on 2 cores, where the scheduler shares the cores with the workers, that
+    is CPU time given back to the tasks."""
     import distributed
 
-    futures = client.map(_run_chunk, [func] * len(chunks), chunks,
+    futures = client.map(_run_chunk_packed, [func] * len(chunks), chunks,
                          [raise_errors] * len(chunks), pure=False)
     try:
         if bar is not None:
             sizes = {fut.key: len(chunk) for fut, chunk in zip(futures, chunks)}
             for fut in distributed.as_completed(futures):
                 bar.update(sizes[fut.key])
-        return client.gather(futures)
+        return [pickle.loads(packed) for packed in client.gather(futures)]
     except BaseException:   # a failure or an interrupt: nothing left running
         client.cancel(futures)
         raise
