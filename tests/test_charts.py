@@ -180,6 +180,14 @@ def test_charts_bad_input():
         ws.stability_chart(P0, "h", [0.1], model="coulomb", progress=False)
     with pytest.raises(TypeError, match="executor"):
         ws.stability_chart(P0, "h", [0.1], executor=3, progress=False)
+
+    class NotAnExecutor:   # submit returns something that is not a Future
+        def submit(self, fn, *args):
+            return 42
+
+    with pytest.raises(TypeError, match="executor.submit"):
+        ws.stability_chart(P0, "h", [0.1, 0.2], executor=NotAnExecutor(), pieces=2,
+                           progress=False)
     with pytest.raises(ValueError, match="pieces"):
         ws.stability_chart(P0, "h", [0.1], pieces=0, progress=False)
     with pytest.raises(ValueError, match="hopf"):

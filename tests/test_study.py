@@ -1,4 +1,5 @@
 """Parameter studies: the same Dataset serially, on processes and on dask."""
+import time
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
@@ -33,6 +34,24 @@ def test_sweep_executors_give_identical_datasets():
                               chunksize=3).identical(serial)
     with ProcessPoolExecutor(2) as ex:
         assert ws.study.sweep(quadratic, axes, executor=ex, progress=False).identical(serial)
+
+
+def test_sweep_failure_cancels_the_tasks_not_started():
+    calls = []
+
+    def slow_or_fail(a):
+        calls.append(a)
+        if a == 0.0:
+            raise ValueError("the first point fails")
+        time.sleep(0.05)
+        return a
+
+    with ThreadPoolExecutor(1) as ex:
+        with pytest.raises(ValueError, match="first point"):
+            ws.study.sweep(slow_or_fail, {"a": np.arange(20.0)}, executor=ex, chunksize=1,
+                           progress=False, raise_errors=True)
+    # the one worker had started at most the task after the failed one
+    assert calls[0] == 0.0 and len(calls) <= 2, calls
 
 
 def test_sweep_bad_arguments():

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from concurrent.futures import as_completed
 from dataclasses import dataclass
 from typing import Any, Callable, Optional
 
@@ -38,7 +37,7 @@ from .analysis import amplitude_limits, crossover_frequencies
 from .coulomb_orbits import stick_level_map
 from .params import Normalized, Wheelset
 from .stability import hopf_solve, linear_critical_speed, linear_eigenvalues
-from .study import progress_bar
+from .study import progress_bar, run_tasks
 
 #: The Wheelset fields a chart can run over (every one but the speed).
 CHART_FIELDS = tuple(f.name for f in dataclasses.fields(Wheelset) if f.name != "v")
@@ -858,12 +857,9 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
                 if bar is not None:
                     bar.update(len(idx) - done[0])
         else:
-            futs = {executor.submit(_chart_piece, p, param, vals[idx], model): k
-                    for k, idx in enumerate(parts)}
-            for fut in as_completed(futs):
-                results[futs[fut]] = fut.result()
-                if bar is not None:
-                    bar.update(len(parts[futs[fut]]))
+            results = run_tasks(executor, _chart_piece,
+                                [(p, param, vals[idx], model) for idx in parts],
+                                [len(idx) for idx in parts], bar)
     finally:
         if bar is not None:
             bar.close()

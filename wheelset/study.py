@@ -79,6 +79,34 @@ def _run_chunk_packed(func: Callable[..., Any], points: Sequence[dict],
     return pickle.dumps(_run_chunk(func, points, raise_errors), protocol=pickle.HIGHEST_PROTOCOL)
 
 
+def run_tasks(executor: Any, fn: Callable[..., Any], args: Sequence[tuple],
+              sizes: Sequence[int], bar: Any) -> list:
+    """``fn(*a)`` for each ``a`` of ``args`` through ``executor.submit``, the
+    results in the order of ``args``.  The progress bar (or None) moves by
+    ``sizes[k]`` as task k ends; a failure or an interrupt cancels the tasks
+    not started; a ``submit`` that returns no
+    :class:`concurrent.futures.Future` is a TypeError naming ``executor``."""
+    futures: dict = {}
+    results: list = [None] * len(args)
+    try:
+        for k, a in enumerate(args):
+            fut = executor.submit(fn, *a)
+            if not isinstance(fut, Future):
+                raise TypeError("executor.submit must return a concurrent.futures.Future, "
+                                f"got {type(fut).__name__}")
+            futures[fut] = k
+        for fut in as_completed(futures):
+            k = futures[fut]
+            results[k] = fut.result()
+            if bar is not None:
+                bar.update(sizes[k])
+    except BaseException:
+        for fut in futures:
+            fut.cancel()
+        raise
+    return results
+
+
 def progress_bar(total: int, enabled: bool, desc: str) -> Any:
     if not enabled:
         return None
@@ -294,18 +322,9 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
         elif _args.is_dask_client(executor):
             results = _run_on_dask(executor, func, chunks, raise_errors, bar)
         else:
-            futures = {}
-            for k, chunk in enumerate(chunks):
-                fut = executor.submit(_run_chunk, func, chunk, raise_errors)
-                if not isinstance(fut, Future):
-                    raise TypeError("executor.submit must return a concurrent.futures.Future, "
-                                    f"got {type(fut).__name__}")
-                futures[fut] = k
-            for fut in as_completed(futures):
-                k = futures[fut]
-                results[k] = fut.result()
-                if bar is not None:
-                    bar.update(len(chunks[k]))
+            results = run_tasks(executor, _run_chunk,
+                                [(func, chunk, raise_errors) for chunk in chunks],
+                                [len(chunk) for chunk in chunks], bar)
     finally:
         if bar is not None:
             bar.close()
