@@ -7,8 +7,8 @@ speed is M trajectories through simulate_many; sweep groups the speeds into
 tasks of decreasing size, each spread over the speeds (12 tasks on 2
 workers, from 20 speeds to 1, see ws.study.sweep's chunksize).  Three parallel ways: a process pool, a default
 dask LocalCluster (2 workers of 1 thread), and ws.study.local_cluster(2)
-(the same with the scheduler's and workers' periodic work slowed or off, see
-ws.study.COMPUTE_BOUND_DASK).  The machine's speed drifts by tens of per cent
+(the same with the scheduler's and workers' periodic work slowed or off and no
+task held in reserve by a worker, see ws.study.COMPUTE_BOUND_DASK).  The machine's speed drifts by tens of per cent
 over seconds to minutes, so each round runs the serial study, then the three
 parallel ways in a rotating order; each parallel time is compared with the
 mean of the serial times before and after its round (R + 1 serial runs).
