@@ -1,4 +1,5 @@
 """Parameter studies: the same Dataset serially, on processes and on dask."""
+import pickle
 import time
 from concurrent.futures import ProcessPoolExecutor, ThreadPoolExecutor
 
@@ -52,6 +53,23 @@ def test_sweep_failure_cancels_the_tasks_not_started():
                            progress=False, raise_errors=True)
     # the one worker had started at most the task after the failed one
     assert calls[0] == 0.0 and len(calls) <= 2, calls
+
+
+def test_dask_results_travel_as_dask_would_ship_them():
+    # a dask task's results are packed in one pickle, by cloudpickle as dask
+    # itself would: a class made where pickle cannot find it still travels
+    pytest.importorskip("cloudpickle")
+
+    class Local:
+        def __init__(self, a):
+            self.a = a
+
+    packed = ws.study._run_chunk_packed(lambda a: {"obj": Local(a), "x": np.arange(3.0) * a},
+                                        [{"a": 1.0}, {"a": 2.0}])
+    (s1, e1, r1), (s2, e2, r2) = pickle.loads(packed)
+    assert (s1, e1, s2, e2) == (0, "", 0, "")
+    assert type(r2["obj"]).__name__ == "Local" and r2["obj"].a == 2.0
+    np.testing.assert_array_equal(r2["x"], [0.0, 2.0, 4.0])
 
 
 def test_sweep_bad_arguments():

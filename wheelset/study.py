@@ -75,8 +75,13 @@ def _run_chunk_packed(func: Callable[..., Any], points: Sequence[dict],
     """:func:`_run_chunk`'s triples as one pickle (a dask task's result):
     dask ships each NumPy array of a result as a frame of its own (a
     speed of :func:`outcome_map` has seven), one bytes object is a single
-    frame, and the calling process, where the scheduler runs, unpacks it."""
-    return pickle.dumps(_run_chunk(func, points, raise_errors), protocol=pickle.HIGHEST_PROTOCOL)
+    frame, and the calling process, where the scheduler runs, unpacks it.
+    By cloudpickle, as dask would (a class defined in ``__main__`` travels
+    by value); ``pickle.loads`` reads it."""
+    import cloudpickle   # a dependency of distributed
+
+    return cloudpickle.dumps(_run_chunk(func, points, raise_errors),
+                             protocol=pickle.HIGHEST_PROTOCOL)
 
 
 def run_tasks(executor: Any, fn: Callable[..., Any], args: Sequence[tuple],
