@@ -5,18 +5,19 @@
 The default is 80 speeds x 50 amplitudes: 4000 one-second trajectories.  Each
 speed is M trajectories through simulate_many; sweep groups the speeds into
 tasks of decreasing size, each spread over the speeds (12 tasks on 2
-workers, from 20 speeds to 1, see ws.study.sweep's chunksize).  Three parallel ways: a process pool, a default
-dask LocalCluster (2 workers of 1 thread), and ws.study.local_cluster(2)
-(the same with the scheduler's and workers' periodic work slowed or off and no
-task held in reserve by a worker, see ws.study.COMPUTE_BOUND_DASK).  The machine's speed drifts by tens of per cent
-over seconds to minutes, so each round runs the serial study, then the three
-parallel ways in a rotating order; each parallel time is compared with the
-mean of the serial times before and after its round (R + 1 serial runs).
-A cluster at rest costs CPU (a default one about 0.15 of a core), taken from
-whatever else runs, so each cluster is started for its own run only, before
-the clock starts, and closed after it; the process pool lives throughout (at
-rest it costs nothing).  Start-up, printed apart, is not included: it is paid
-once a session.  Also printed: the CPU time the
+workers, from 20 speeds to 1, see ws.study.sweep's chunksize).  Three
+parallel ways: a process pool, a default dask LocalCluster (2 workers of 1
+thread), and ws.study.local_cluster(2) (the same with the scheduler's and
+workers' periodic work slowed or off and no task held in reserve by a
+worker, see ws.study.COMPUTE_BOUND_DASK).  The machine's speed drifts by
+tens of per cent over seconds to minutes, so each round runs the serial
+study, then the three parallel ways in a rotating order; each parallel time
+is compared with the mean of the serial times before and after its round
+(R + 1 serial runs).  A cluster at rest costs CPU (a default one about 0.15
+of a core), taken from whatever else runs, so each cluster is started for
+its own run only, before the clock starts, and closed after it; the process
+pool lives throughout (at rest it costs nothing).  Start-up, printed apart,
+is not included: it is paid once a session.  Also printed: the CPU time the
 calling process (where a LocalCluster's scheduler runs) spends during each
 parallel run, and the overhead: the time beyond half the serial time, per
 task.
@@ -24,7 +25,6 @@ task.
 from __future__ import annotations
 
 import argparse
-import math
 import time
 from concurrent.futures import ProcessPoolExecutor
 

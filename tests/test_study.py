@@ -44,7 +44,7 @@ def test_sweep_failure_cancels_the_tasks_not_started():
         calls.append(a)
         if a == 0.0:
             raise ValueError("the first point fails")
-        time.sleep(0.05)
+        time.sleep(0.2)   # ample time for the caller to cancel the rest
         return a
 
     with ThreadPoolExecutor(1) as ex:
