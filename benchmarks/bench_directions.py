@@ -28,7 +28,7 @@ from _timing import best_time  # noqa: E402
 
 
 def numpy_directions(q: ws.Normalized, x: np.ndarray, y: np.ndarray):
-    om, lam, eta, ax, ay, ka = q.values()
+    om, lam, eta, ax, ay, ka = q.omega, q.lam, q.eta, q.alpha_x, q.alpha_y, q.kappa
     P = -(ax**2 - om**2) * x
     Q = -(ay**2 - om**2) * y
     k = ka * (eta - 1)
