@@ -207,13 +207,17 @@ double ws_layer_width(const ws_normalized *q, double t_end, double rel)
     return rel * q->kappa / rate;
 }
 
-/* ds/dy of the orbit's slip function s(y) of flange_orbit (odd in y). */
-static double flange_ds(const flange_orbit *o, double y)
+/* ds/dy of the orbit's slip function s(y) of flange_orbit (odd in y); at
+ * |y| = delta, where the slope jumps, the one of the side the orbit enters
+ * (outward: |y| grows). */
+static double flange_ds(const flange_orbit *o, double y, int outward)
 {
     const double a = fabs(y);
     const double qm = o->ay * a + o->af2 * fmax(a - o->delta, 0.0);
-    const double dqm = o->ay + (a > o->delta ? o->af2 : 0.0);
-    return copysign(2.0 * (o->e2 * qm * dqm - o->p * a), y);
+    const int in_contact = a > o->delta || (a == o->delta && outward);
+    const double dqm = o->ay + (in_contact ? o->af2 : 0.0);
+    const double ds = 2.0 * (o->e2 * qm * dqm - o->p * a);   /* ds/d|y|, either sign */
+    return y < 0.0 ? -ds : ds;   /* (not copysign: that would drop ds's own sign) */
 }
 
 /* The roots y >= 0 of the orbit's s(y) at level A (at most 3), from the
@@ -262,7 +266,8 @@ static void flange_rolling_exit(const ws_normalized *q, double x0, double y0, do
     const double X0 = q->lam * x0;
     const double S0 = ws_slip_function(q, x0, y0);
     /* dS/dth = s'(y) A cos th = s'(y) X */
-    const double dS0 = flange_ds(&o, y0) * X0 * q->omega;
+    /* (|y| grows along the orbit where y dy/dth = y X > 0) */
+    const double dS0 = flange_ds(&o, y0, y0 * X0 > 0.0) * X0 * q->omega;
     if (S0 > 0.0 || (S0 == 0.0 && dS0 > 0.0)) {
         *t_exit = 0.0;
         *x_exit = x0;
@@ -280,7 +285,8 @@ static void flange_rolling_exit(const ws_normalized *q, double x0, double y0, do
             const double th1 = asin(fmax(-1.0, fmin(1.0, yr / A)));
             const double ths[2] = {th1, WS_PI - th1};
             for (int k = 0; k < 2; k++) {
-                if (!(flange_ds(&o, yr) * cos(ths[k]) > 0.0)) continue;   /* upward only */
+                const double ck = cos(ths[k]);
+                if (!(flange_ds(&o, yr, yr * ck > 0.0) * ck > 0.0)) continue;   /* upward only */
                 double d = fmod(ths[k] - th0, 2.0 * WS_PI);
                 if (d < 0.0) d += 2.0 * WS_PI;
                 if (d > 0.0 && d < best) best = d;

@@ -281,3 +281,78 @@ def rolling_exit_scan(q, x0, y0, n=200001):
     if len(k) == 0:
         return np.inf
     return brentq(S, t[k[0]], t[k[0] + 1], xtol=1e-15, rtol=1e-15)
+
+
+def slip_rows(qs, x, y):
+    """The slip function (12) with the flange's Q (section 9) for parameter rows
+    qs (N, 8) against points x, y of shape (N, ...): one row a parameter set."""
+    qs = np.asarray(qs, dtype=float)
+    col = [qs[:, k].reshape((-1,) + (1,) * (np.ndim(x) - 1)) for k in range(8)]
+    om, lam, eta, ax, ay, ka, delta, af = col
+    P = (ax**2 - om**2) * x
+    Q = (ay**2 - om**2) * y + af**2 * np.maximum(np.abs(y) - delta, 0.0) * np.sign(y)
+    return P**2 + eta**2 * Q**2 - (ka * eta) ** 2
+
+
+def rolling_exit_scan_rows(qs, x0, y0, n=20001, chunk=200):
+    """The first upward crossing of S = 0 along the rolling orbit (7) from each
+    (x0[i], y0[i]) under the parameter row qs[i]: a dense scan of the exact orbit
+    over one revolution (n points), refined by Brent's method; where S rises above
+    0 between two samples that are both below it (an orbit that only grazes (12)),
+    the sampled local maxima are refined by a bounded scalar search first.  t = 0
+    where the start is outside (12) (S > 0), inf where the orbit stays inside;
+    returns (t, x_exit, y_exit)."""
+    from scipy.optimize import brentq, minimize_scalar
+    qs = np.asarray(qs, dtype=float)
+    x0 = np.asarray(x0, dtype=float)
+    y0 = np.asarray(y0, dtype=float)
+    N = len(qs)
+    t_out = np.full(N, np.inf)
+    for lo in range(0, N, chunk):
+        sl = slice(lo, min(lo + chunk, N))
+        om, lam = qs[sl, 0:1], qs[sl, 1:2]
+        X0, Y0 = lam * x0[sl, None], y0[sl, None]
+        # the samples include the orbit's four times at |y| = delta (y = A sin(th0 + om t)),
+        # where S has a kink and an orbit can graze (12) at a corner
+        A, th0 = np.hypot(X0, Y0), np.arctan2(Y0, X0)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            a = np.arcsin(np.clip(qs[sl, 6:7] / A, -1.0, 1.0))
+        kink = np.concatenate([a, np.pi - a, -a, np.pi + a], axis=1) - th0
+        kink = np.where(np.isfinite(kink), np.mod(kink, 2 * np.pi), 0.0)
+        t = np.sort(np.concatenate([np.linspace(0.0, 2 * np.pi, n)[None, :].repeat(len(om), 0),
+                                    kink], axis=1), axis=1) / om
+        c, sn = np.cos(om * t), np.sin(om * t)
+        S = slip_rows(qs[sl], (X0 * c - Y0 * sn) / lam, Y0 * c + X0 * sn)
+        up = (S[:, :-1] <= 0) & (S[:, 1:] > 0)
+        peak = np.zeros_like(S, dtype=bool)
+        peak[:, 1:-1] = (S[:, 1:-1] >= S[:, :-2]) & (S[:, 1:-1] >= S[:, 2:]) & (S[:, 1:-1] <= 0)
+        for j in range(sl.stop - sl.start):
+            i = lo + j
+            if S[j, 0] > 0:
+                t_out[i] = 0.0
+                continue
+            q1 = qs[i:i + 1]
+            o, L, xa, ya = qs[i, 0], qs[i, 1], x0[i], y0[i]
+
+            def f(tt):
+                cc, ss = math.cos(o * tt), math.sin(o * tt)
+                return float(slip_rows(q1, np.array([xa * cc - ya / L * ss]),
+                                       np.array([ya * cc + L * xa * ss]))[0])
+            brackets = [(float(t[j, k]), float(t[j, k + 1])) for k in np.flatnonzero(up[j])[:1]]
+            for k in np.flatnonzero(peak[j]):
+                if brackets and t[j, k - 1] >= brackets[0][0]:
+                    break
+                r = minimize_scalar(lambda tt: -f(tt), bounds=(t[j, k - 1], t[j, k + 1]),
+                                    method="bounded", options={"xatol": 1e-14 * t[j, -1]})
+                if -r.fun > 0:
+                    brackets.insert(0, (float(t[j, k - 1]), float(r.x)))
+                    break
+            if brackets:
+                ta, tb = min(brackets)
+                t_out[i] = brentq(f, ta, tb, xtol=1e-15, rtol=1e-15)
+    om, lam = qs[:, 0], qs[:, 1]
+    fin = np.isfinite(t_out)
+    c, sn = np.cos(np.where(fin, om * t_out, 0)), np.sin(np.where(fin, om * t_out, 0))
+    xe = np.where(fin, x0 * c - y0 / lam * sn, np.nan)
+    ye = np.where(fin, y0 * c + lam * x0 * sn, np.nan)
+    return t_out, xe, ye
