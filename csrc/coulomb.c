@@ -364,6 +364,17 @@ static void eval_layer(const void *src, double t, double z[4])
     layer_to_z(ls->lc, v, z);
 }
 
+/* the layer's dense output with u held at 0 from below (a departure that did
+ * not take hold, run_ode_phase) */
+static void eval_layer_on_sigma(const void *src, double t, double z[4])
+{
+    const layer_src *ls = (const layer_src *)src;
+    double v[3];
+    ws__rk_dense(ls->st, t, v);
+    if (!(v[0] > 0.0)) v[0] = 0.0;
+    layer_to_z(ls->lc, v, z);
+}
+
 typedef struct { const ws_normalized *q; double t0, x0, y0; } roll_src;
 static void eval_roll(const void *src, double t, double z[4])
 {
@@ -534,6 +545,12 @@ static int step_needs_dense(const sim *S, const ws__rk_step *st, double level, d
     return 0;
 }
 
+static double departure_direction(const ws_normalized *q, double x, double y);
+
+/* the lowest level of u, relative to the layer's width, that a slip phase
+ * integrates down to before it counts as on Sigma (see the main loop) */
+#define WS_SNAP 1e-2
+
 static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
                          layer_ctx *lc, double enter_level, int departing,
                          double h0, phase_end *pe)
@@ -576,6 +593,21 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             return WS_OK;
         }
         if (pending) h = t_pend - t;
+        if (pending && !(h > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
+            /* the surface within rounding of t (a start a few ulps from it):
+             * crossed here, without a step */
+            pending = 0;
+            const double phi = is_layer ? lc->phi : atan2(y[1], y[0]);
+            if (flange_event(S, t, y[iy - 1], &y[iy], phi)) return fail(S, WS_ENOMEM, t, NULL);
+            sc.side = S->side;
+            if (is_layer) lc->side = S->side;
+            if (f(t, y, k1, ctx)) {
+                if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
+                return fail(S, WS_EDOMAIN, t, zf);
+            }
+            h = h_after;
+            continue;
+        }
         if (h > S->t_end - t) h = S->t_end - t;
         /* a step to t_end is taken however short (t_end a few ulps after an
          * event, or a tiny t_end); only a step shrunk by the error control
@@ -655,6 +687,38 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
         const full_src fs = {&st};
         const void *src = is_layer ? (const void *)&ls : (const void *)&fs;
         eval_fn ev = is_layer ? eval_layer : eval_full;
+        /* A departure from a point of (12) starts with udot = 0 (mu_r = 0 on
+         * the ellipse); where the rolling orbit only just leaves (12) (it
+         * grazes it) u need not grow at all.  u is held at 0 then (|u| cannot
+         * be negative): the phase goes on from the step's end with u = 0 along
+         * the repelling direction there, and ends on Sigma (a STICK, below)
+         * once the point is inside (12) again. */
+        if (is_layer && departing && !seen_positive && !(st.y1[0] > 0.0) && te > t + h &&
+            !pending) {
+            const double tb = (h >= S->t_end - t) ? S->t_end : t + h;
+            memcpy(y, st.y1, (size_t)n * sizeof(double));
+            y[0] = 0.0;
+            /* the samples of the step: on Sigma, the rolling mode's state */
+            const layer_src lz = {&st, lc};
+            int e = emit(S, eval_layer_on_sigma, &lz, t, tb, WS_MODE_SLIP);
+            if (e) return fail(S, e, tb, NULL);
+            probe_step(S, &st, is_layer, ev, src, tb);
+            t = tb;
+            if (t < S->t_end && ws_slip_function(S->q, y[1], y[2]) < 0.0) {
+                memcpy(pe->y, y, (size_t)n * sizeof(double));
+                pe->t = t;
+                pe->next = PH_ROLL;
+                pe->event = -1;
+                return WS_OK;
+            }
+            lc->phi = departure_direction(S->q, y[1], y[2]);
+            if (f(t, y, k1, ctx)) {
+                layer_to_z(lc, y, zf);
+                return fail(S, WS_EDOMAIN, t, zf);
+            }
+            h = ws__rk_next_h(h, err, st.order);
+            continue;
+        }
         probe_step(S, &st, is_layer, ev, src, te <= t + h ? te : t + h);
         if (te <= t + h) {
             pending = 0;
@@ -868,6 +932,17 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
             return WS_OK;
         }
         if (pending) h = t_pend - t;
+        if (pending && !(h > 16.0 * DBL_EPSILON * fabs(t) && h > 0.0)) {
+            /* the surface within rounding of t: crossed here, without a step */
+            pending = 0;
+            if (flange_event(S, t, z[2], &z[3], atan2(z[1], z[0])))
+                return fail(S, WS_ENOMEM, t, NULL);
+            sc.side = S->side;
+            have_prev = 0;
+            if (full_rhs(t, z, f0, ctx) || slip_jacobian(&sc, z, J)) return fail(S, WS_EDOMAIN, t, z);
+            h = h_after;
+            continue;
+        }
         if (h > S->t_end - t) h = S->t_end - t;
         /* a step that would pass a t_eval sample ends on it (unless that is
          * within a hundredth of the step): a sample inside a step would cost
@@ -1040,6 +1115,15 @@ static int roll_flange_events(sim *S, double t0, double x0, double y0, double tb
         d[k] = fmod(th[k] - th0, WS_TWO_PI);
         if (d[k] < 0.0) d[k] += WS_TWO_PI;
     }
+    if (fabs(y0) == q->delta) {
+        /* a start on the surface: the point of the four nearest th0 is the
+         * start itself (its angle differs from th0 by rounding only), met
+         * again a whole revolution later */
+        int k0 = 0;
+        for (int k = 1; k < 4; k++)
+            if (fmin(d[k], WS_TWO_PI - d[k]) < fmin(d[k0], WS_TWO_PI - d[k0])) k0 = k;
+        d[k0] = 0.0;
+    }
     for (int i = 1; i < 4; i++)   /* ascending */
         for (int j = i; j > 0 && d[j] < d[j - 1]; j--) {
             const double tmp = d[j];
@@ -1105,7 +1189,10 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
     double yv[WS_RK_NMAX] = {0};
     int departing = 0, departed_layer = 0;
     double enter_level = S.width;
-    if (u0 > 0.0) {
+    /* a start within WS_SNAP of the layer's width of Sigma starts on it (the
+     * error is O(u0) in the velocity; integrating eq (6) from there would
+     * need steps below the rounding of t, the angle turning at kappa/u0) */
+    if (u0 > WS_SNAP * S.width) {
         ph = PH_FULL;
         memcpy(yv, z0, 4 * sizeof(double));
         if (enter_level > 0.5 * u0) enter_level = 0.5 * u0;
@@ -1246,7 +1333,16 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
                            u <= 1e-3 * S.width;
             }
             if (!straight) {
-                enter_level = enter_level_now / 8.0;
+                /* Far below the layer's width (WS_SNAP of it) the creep
+                 * velocity is taken as 0 here: explicit steps there resolve an
+                 * angle turning at kappa/u (they can chatter at u ~ 1e-11 for
+                 * millions of steps); the error is O(u) in the velocity. */
+                if (enter_level_now <= WS_SNAP * S.width) {
+                    lc.phi = phi;
+                    pe.next = PH_ROLL;   /* decided as for the layer's arrival below */
+                    goto reached_sigma;
+                }
+                enter_level = fmax(enter_level_now / 8.0, WS_SNAP * S.width);
                 memcpy(yv, pe.y, 4 * sizeof(double));
                 continue;
             }

@@ -12,6 +12,24 @@ from reference import amplitudes, table2
 pytest.importorskip("matplotlib")
 
 
+def _strict(text):
+    """json.loads that refuses NaN and Infinity, as JSON.parse and RFC 8259 do."""
+    def refuse(name):
+        raise ValueError(f"not strict JSON: {name}")
+    return json.loads(text, parse_constant=refuse)
+
+
+def _walk(obj):
+    if isinstance(obj, dict):
+        for v in obj.values():
+            yield from _walk(v)
+    elif isinstance(obj, list):
+        for v in obj:
+            yield from _walk(v)
+    else:
+        yield obj
+
+
 @pytest.mark.slow
 def test_report_command(tmp_path):
     out = tmp_path / "rep"
@@ -20,7 +38,22 @@ def test_report_command(tmp_path):
     assert res.returncode == 0, res.stderr
     for name in ("fig4_amplitude_limits.png", "fig3_rolling_phase_portrait.png"):
         assert (out / name).stat().st_size > 10_000
-    s = json.loads((out / "summary.json").read_text())
+    s = _strict((out / "summary.json").read_text())
+    assert all(not isinstance(v, float) or np.isfinite(v) for v in _walk(s))
+    # one convention for "no flange": a null clearance, in every parameter set
+    assert s["coulomb_orbits"]["example"]["normalized"]["delta"] is None
+    assert "null" in s["null_means"]
+    # a --quick report into the same folder removes the full report's figures it does not
+    # write, and names them; files no report listed stay
+    (out / "notes.txt").write_text("mine")
+    quick = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out", str(out),
+                            "--quick", "--quiet"], capture_output=True, text=True, timeout=300)
+    assert quick.returncode == 0, quick.stderr
+    sq = _strict((out / "summary.json").read_text())
+    assert "hunting_bifurcation.png" in sq["removed_stale"]
+    assert not (out / "hunting_bifurcation.png").exists() and (out / "notes.txt").exists()
+    assert sorted(p.name for p in out.iterdir()) == sorted(sq["files"] + ["summary.json",
+                                                                           "notes.txt"])
     p = ws.Wheelset.default()
     qt = table2(*p.values())
     # the poster's six; no flange: delta is null (JSON has no infinity), alpha_f 0
@@ -73,7 +106,7 @@ def test_report_speeds_and_bad_speed(tmp_path):
                           str(tmp_path), "--speed", "20", "45", "--format", "svg", "--quick"],
                          capture_output=True, text=True, timeout=300)
     assert res.returncode == 0, res.stderr
-    s = json.loads((tmp_path / "summary.json").read_text())
+    s = _strict((tmp_path / "summary.json").read_text())
     assert [r["v"] for r in s["at_speed"]] == [20.0, 45.0]
     # every figure in PNG and SVG, the poster's figures by name, progress on stderr
     for stem in ("fig2_limit_directions", "fig3_rolling_phase_portrait", "fig4_amplitude_limits",
@@ -86,3 +119,27 @@ def test_report_speeds_and_bad_speed(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out",
                           str(tmp_path), "--speed", "-3"], capture_output=True, text=True)
     assert bad.returncode == 2 and "speed" in bad.stderr
+
+
+def _cli(*args, **kw):
+    return subprocess.run([sys.executable, "-m", "wheelset", *args], capture_output=True,
+                          text=True, timeout=120, **kw)
+
+
+def test_command_line_version_help_and_bad_outputs(tmp_path):
+    res = _cli("--version")
+    assert res.returncode == 0 and res.stdout.strip() == f"wheelset {ws.__version__}"
+    bare = _cli()
+    assert bare.returncode == 0 and "report" in bare.stdout and not bare.stderr
+    # an existing file as --out, a directory below a file, absurd speeds: a usage
+    # error naming the argument, no traceback
+    f = tmp_path / "a_file"
+    f.write_text("x")
+    for args, word in ((["--out", str(f)], "out"), (["--out", str(f / "sub")], "out"),
+                       (["--speed", "1e10"], "speed"), (["--speed", "1e300"], "speed"),
+                       (["--speed", "nan"], "speed"), (["--speed", "0"], "speed")):
+        out = args if args[0] == "--out" else ["--out", str(tmp_path / "r"), *args]
+        res = _cli("report", "--quick", *out)
+        assert res.returncode == 2, (args, res.stderr)
+        assert word in res.stderr and "Traceback" not in res.stderr, (args, res.stderr)
+    assert f.read_text() == "x"

@@ -6,6 +6,7 @@ import argparse
 import sys
 from typing import Optional, Sequence
 
+from . import __version__
 from .report import run
 
 
@@ -14,7 +15,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     prog = "python -m wheelset" if sys.argv[0].endswith("__main__.py") else "wheelset"
     parser = argparse.ArgumentParser(prog=prog,
                                      description="Nonsmooth railway wheelset dynamics.")
-    sub = parser.add_subparsers(dest="command", required=True)
+    parser.add_argument("--version", action="version", version=f"wheelset {__version__}")
+    sub = parser.add_subparsers(dest="command")
     rep = sub.add_parser("report", help="write the poster's figures and key numbers "
                                         "for the default wheelset")
     rep.add_argument("--out", default="report", help="output directory (default: report)")
@@ -28,12 +30,18 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                           "no periodic orbits, flange or stability charts (seconds, not a "
                           "minute)")
     args = parser.parse_args(argv)
+    if args.command is None:   # a bare `wheelset`: what it can do
+        parser.print_help()
+        return 0
     if args.command == "report":
         try:
             run(out=args.out, speeds=args.speed, formats=args.format,
                 progress=None if args.quiet else sys.stderr, quick=args.quick)
         except ValueError as exc:
-            parser.error(str(exc))
+            rep.error(str(exc))
+        except OSError as exc:   # the disk filled, a file vanished: no traceback
+            print(f"{prog} report: error: {exc}", file=sys.stderr)
+            return 1
     return 0
 
 

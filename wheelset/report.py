@@ -483,9 +483,17 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     p = Wheelset.default() if wheelset is None else wheelset
     speeds = [p.v] if not speeds else [float(v) for v in speeds]
     for v in speeds:
-        if not (math.isfinite(v) and v > 0):
-            raise ValueError(f"speed must be finite and positive, got {v!r}")
-    os.makedirs(out, exist_ok=True)
+        if not (math.isfinite(v) and 0 < v <= MAX_SPEED):
+            raise ValueError(f"speed must be positive and at most {MAX_SPEED:g} m/s "
+                             f"(three times the fastest trains), got {v!r}")
+    if os.path.exists(out) and not os.path.isdir(out):
+        raise ValueError(f"out must be a directory, but {out!r} is a file")
+    try:
+        os.makedirs(out, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"out: cannot create the directory {out!r}: {exc.strerror}") from exc
+    if not os.access(out, os.W_OK | os.X_OK):
+        raise ValueError(f"out: the directory {out!r} is not writable")
     start = time.perf_counter()
     s = summary(p, speeds)
     print_table(s, stream)
@@ -628,7 +636,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
                               "next_over_A_max": (m[:, 1] / a).tolist(),
                               "fixed_point_between_samples": c}
                              for (v, m, a), c in zip(maps, crossings)],
-        "example": {"normalized": dataclasses.asdict(SLIP_ROLL_EXAMPLE),
+        "example": {"normalized": _json_fields(SLIP_ROLL_EXAMPLE),
                     "omega": fam.omega[fam.found].tolist(),
                     "amplitude_over_A_max": (fam.amplitude / fam.a_max)[fam.found].tolist(),
                     "mu": fam.mu[fam.found].tolist(), "trivial": fam.trivial[fam.found].tolist(),
@@ -660,12 +668,66 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     return _finish(s, files, out, stream, start)
 
 
+#: The highest speed [m/s] the report takes: its figures and studies are scaled for
+#: railway speeds (at 1e10 m/s the simulations' time scale is below 1e-9 s).
+MAX_SPEED = 300.0
+
+#: What a ``null`` in summary.json stands for (written into it as ``"null_means"``).
+NULL_MEANS = ("null: a number that does not exist or is not finite: no flange (a clearance "
+              "delta of null, with k_f and alpha_f 0), no crossover frequency, an amplitude "
+              "limit or speed that is infinite (a resonance), no critical speed below the "
+              "search's top, a point of a chart or study where no cycle was found")
+
+
+def strict_json(obj: Any) -> Any:
+    """``obj`` with every non-finite float (NaN, +-inf) replaced by ``None`` and
+    NumPy scalars and arrays turned into Python numbers and lists, so that
+    ``json.dump(..., allow_nan=False)`` writes strict JSON (RFC 8259 has no
+    NaN or Infinity; ``JSON.parse`` refuses them)."""
+    if isinstance(obj, dict):
+        return {str(k): strict_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [strict_json(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return strict_json(obj.tolist())
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        return float(obj) if math.isfinite(obj) else None
+    return obj
+
+
+def _stale_files(out: str, files: list) -> list:
+    """The files an earlier report listed in ``out``'s summary.json that this
+    one does not write (a --quick report over a full one): only names the
+    earlier summary gave, plain file names in ``out``."""
+    try:
+        with open(os.path.join(out, "summary.json")) as fh:
+            old = json.load(fh).get("files", [])
+    except (OSError, ValueError, AttributeError):
+        return []
+    keep = set(files)
+    return [f for f in old if isinstance(f, str) and f not in keep and
+            os.path.basename(f) == f and f not in ("", ".", "..", "summary.json") and
+            os.path.isfile(os.path.join(out, f))]
+
+
 def _finish(s: dict[str, Any], files: list, out: str, stream: TextIO,
             start: float) -> dict[str, Any]:
-    """summary.json with the list of files; the closing line."""
+    """summary.json (strict JSON) with the list of files; the figures of an
+    earlier report in ``out`` that this one does not replace are removed (and
+    named); the closing line."""
+    stale = _stale_files(out, files)
+    for f in stale:
+        os.remove(os.path.join(out, f))
+        stream.write(f"  removed {os.path.join(out, f)} (an earlier report's, not written now)\n")
     s["files"] = files
+    s["removed_stale"] = stale
+    s["null_means"] = NULL_MEANS
     with open(os.path.join(out, "summary.json"), "w") as fh:
-        json.dump(s, fh, indent=2)
+        json.dump(strict_json(s), fh, indent=2, allow_nan=False)
     stream.write(f"  wrote {os.path.join(out, 'summary.json')}\n")
     stream.write(f"done in {time.perf_counter() - start:.1f} s\n")
     return s
