@@ -39,6 +39,8 @@ from .stability import linear_critical_speed, linear_eigenvalues
 
 _RTOL = 1e-11
 _ATOL = 1e-14
+#: Newton's residual at the flow's noise floor: this many times _RTOL (_newton_smooth)
+_NOISE = 100.0
 
 
 def _flow(p: Wheelset, model: str, s0: np.ndarray, T: float, variational: int,
@@ -96,8 +98,16 @@ def _linear_period(p: Wheelset) -> float:
 
 def _newton_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, scale: np.ndarray,
                    tol: float, max_iter: int):
-    """Newton on G(s0, T) = (phi_T(s0) - s0, dy0); returns s0, T, M, iterations."""
+    """Newton on G(s0, T) = (phi_T(s0) - s0, dy0); returns s0, T, M, iterations.
+
+    Converged when the update is below ``tol``, or when Newton has stalled on
+    the flow's own error: the residual within ``_NOISE`` times the flow's
+    ``rtol`` of the orbit's size and the update no longer shrinking (next to
+    a Hopf point the shooting matrix's condition number is ~1e8, so the
+    updates cannot fall below ~1e8 times the flow's error).
+    """
     D = np.concatenate([scale, [T]])
+    last_step = math.inf
     for it in range(1, max_iter + 1):
         sT, M, _ = _flow(p, model, s0, T, 1)
         f_T = creep_rhs(p, sT, model)
@@ -119,9 +129,13 @@ def _newton_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, scale: np.
         T = T + dx[4]
         if np.max(np.abs(s0) / scale) < 1e-8:
             raise OrbitError("Newton converged to the equilibrium s = 0, not to an orbit")
-        if np.max(np.abs(dx[:4]) / scale) < tol and abs(dx[4]) < tol * T:
+        step = max(float(np.max(np.abs(dx[:4]) / scale)), abs(dx[4]) / T)
+        stalled = (it >= 3 and step > 0.5 * last_step and step < math.sqrt(tol) and
+                   np.max(np.abs(G[:4]) / scale) < _NOISE * _RTOL)
+        if (np.max(np.abs(dx[:4]) / scale) < tol and abs(dx[4]) < tol * T) or stalled:
             sT, M, _ = _flow(p, model, s0, T, 1)
             return s0, T, M, sT, it
+        last_step = step
     raise OrbitError(f"Newton did not converge in {max_iter} iterations")
 
 
@@ -151,7 +165,11 @@ def creep_orbit(p: Any, s_guess: Any, *, model: str = "tanh",
     ``period``, ``s_guess`` is used as it is.  Newton's method on the flow
     map of eqs (1)-(3), with the monodromy matrix from the variational
     equations, stops when the update is below ``tol`` (relative to the
-    orbit's size in each component, and to the period).
+    orbit's size in each component, and to the period), or when it stalls
+    with the residual at the flow's own error (100 times its ``rtol`` of
+    1e-11) and the update below ``sqrt(tol)``: next to a Hopf point the
+    shooting matrix is ill-conditioned (condition ~1e8), and updates below
+    that floor say nothing.
 
     Raises :class:`OrbitError` where Newton does not converge or ends on the
     equilibrium.
