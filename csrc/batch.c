@@ -84,7 +84,7 @@ static void run_one(batch_job *job, size_t i, const ws_sim_options *opt)
             if (tr.ekind[k] >= WS_EVENT_STICK && tr.ekind[k] <= WS_NEVENTKINDS)
                 c[tr.ekind[k] - WS_EVENT_STICK]++;
     }
-    job->final_mode[i] = tr.n > 0 ? tr.mode[tr.n - 1] : (signed char)-1;
+    job->final_mode[i] = (signed char)tr.final_mode;   /* at t_end; -1 if not reached */
     job->status[i] = st;
     if (st == WS_ENOMEM) atomic_store(&job->nomem, 1);
     ws_trajectory_free(&tr);

@@ -84,7 +84,11 @@ void ws_sim_options_default(ws_sim_options *opt)
     opt->interrupt.ctx = NULL;
 }
 
-void ws_trajectory_init(ws_trajectory *tr) { memset(tr, 0, sizeof *tr); }
+void ws_trajectory_init(ws_trajectory *tr)
+{
+    memset(tr, 0, sizeof *tr);
+    tr->final_mode = -1;
+}
 
 void ws_trajectory_free(ws_trajectory *tr)
 {
@@ -109,15 +113,24 @@ static int grow(void **p, size_t newcap, size_t elem)
     return WS_OK;
 }
 
+/* A sample that cannot be kept is where the run stopped: its time and state. */
+static int sample_lost(ws_trajectory *tr, double t, const double z[4], int status)
+{
+    tr->fail_t = t;
+    memcpy(tr->fail_z, z, 4 * sizeof(double));
+    tr->fail_set = 1;
+    return status;
+}
+
 static int push_sample(ws_trajectory *tr, double t, const double z[4], int mode)
 {
-    if (tr->n >= tr->max_n) return WS_EMAXSAMPLES;
+    if (tr->n >= tr->max_n) return sample_lost(tr, t, z, WS_EMAXSAMPLES);
     if (tr->n == tr->cap) {
         const size_t nc = tr->cap ? 2 * tr->cap : 256;
         if (grow((void **)&tr->t, nc, sizeof(double)) ||
             grow((void **)&tr->z, 4 * nc, sizeof(double)) ||
             grow((void **)&tr->mode, nc, sizeof(signed char)))
-            return WS_ENOMEM;
+            return sample_lost(tr, t, z, WS_ENOMEM);
         tr->cap = nc;
     }
     tr->t[tr->n] = t;
@@ -496,11 +509,22 @@ static int flange_event(sim *S, double t, double x, double *y, double phi)
     return push_event(S->tr, t, kind, x, *y, phi);
 }
 
+/* The run stops with status at (t, z); with z NULL, where a lost sample
+ * said (push_sample), else at the last sample kept. */
 static int fail(sim *S, int status, double t, const double z[4])
 {
-    S->tr->status = status;
-    S->tr->fail_t = t;
-    if (z) memcpy(S->tr->fail_z, z, 4 * sizeof(double));
+    ws_trajectory *tr = S->tr;
+    tr->status = status;
+    if (z) {
+        tr->fail_t = t;
+        memcpy(tr->fail_z, z, 4 * sizeof(double));
+    } else if (!tr->fail_set) {
+        tr->fail_t = t;
+        if (tr->n > 0) {
+            tr->fail_t = tr->t[tr->n - 1];
+            memcpy(tr->fail_z, tr->z + 4 * (tr->n - 1), 4 * sizeof(double));
+        }
+    }
     return status;
 }
 
@@ -1270,7 +1294,10 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
                 const int e = roll_flange_events(&S, t, x, y, tb);
                 if (e) return fail(&S, e, t, NULL);
             }
-            if (tb >= t_end) break;
+            if (tb >= t_end) {
+                tr->final_mode = WS_MODE_ROLL;
+                break;
+            }
             t = tb;
             x = xe;
             y = ye;
@@ -1294,7 +1321,10 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
         if (rc != WS_OK) return rc;
         enter_level = S.width;
         t = pe.t;
-        if (pe.next == PH_DONE) break;
+        if (pe.next == PH_DONE) {
+            tr->final_mode = WS_MODE_SLIP;
+            break;
+        }
         if (ph == PH_FULL) {
             /* Into the layer, slaving phi to the direction it arrives along,
              * once it has relaxed onto an angle-stable one.  Near the birth

@@ -284,7 +284,8 @@ void ws_sim_options_default(ws_sim_options *opt);
 
 /* A trajectory: samples (t, z, mode) and events, in arrays owned by the
  * struct (free them with ws_trajectory_free).  On failure `status` holds
- * the code and fail_t, fail_z where it happened; the samples so far stay. */
+ * the code and fail_t, fail_z where it happened (a sample that could not be
+ * kept: its own time and state); the samples so far stay. */
 typedef struct {
     size_t n, cap, max_n;   /* samples, capacity, the cap (max_samples) */
     double *t, *z;          /* n times, n x 4 states (u_x, u_y, x, y) */
@@ -296,6 +297,8 @@ typedef struct {
     size_t nfev;            /* evaluations of eq (6) (also inside the layer) */
     int status;
     double fail_t, fail_z[4];
+    int fail_set;           /* fail_t, fail_z written where the failure arose */
+    int final_mode;         /* WS_MODE_* at t_end; -1 until the run reaches it */
 } ws_trajectory;
 
 void ws_trajectory_init(ws_trajectory *tr);

@@ -35,6 +35,11 @@ def as_float_array(value: Any, name: str) -> np.ndarray:
     element by element. Complex, string, datetime and other dtypes raise
     ``TypeError``; ragged nested sequences raise ``ValueError``.
     """
+    if isinstance(value, np.ma.MaskedArray):
+        raise TypeError(f"{name} must not be a masked array (its mask would be ignored); "
+                        "pass np.ma.filled(...) or the unmasked values")
+    if value is None:
+        raise TypeError(f"{name} must be a real number or an array of them, got None")
     try:
         arr = np.asarray(value)
     except (ValueError, TypeError, OverflowError) as exc:
@@ -46,6 +51,8 @@ def as_float_array(value: Any, name: str) -> np.ndarray:
     if kind in "biuf":
         return arr
     if kind == "O":
+        if any(v is None for v in arr.flat):   # astype would read None as NaN
+            raise TypeError(f"{name} holds None; give NaN explicitly where it is meant")
         try:
             return arr.astype(np.float64)
         except OverflowError:
@@ -112,9 +119,16 @@ def times(t_end: Any, t_eval: Any) -> tuple[float, Optional[np.ndarray]]:
         as_float_array(t_eval, "t_eval").astype(np.float64)
     if te.ndim != 1:
         raise ValueError(f"t_eval must be 1-D, got shape {te.shape}")
-    # ascending and within [0, t_end] (NaN fails the comparisons): then finite
-    if te.size and not (te[0] >= 0 and te[-1] <= t_end
-                        and (te.size == 1 or bool((te[1:] >= te[:-1]).all()))):
+    # ascending and within [0, t_end] (NaN fails the comparisons): then finite;
+    # compared in pieces, so that a huge (broadcast) t_eval builds no huge temporary
+    ok = te.size == 0 or (te[0] >= 0 and te[-1] <= t_end)
+    step = 1 << 20
+    for i in range(0, max(te.size - 1, 0), step):
+        if not ok:
+            break
+        piece = te[i:i + step + 1]
+        ok = bool((piece[1:] >= piece[:-1]).all())
+    if not ok:
         raise ValueError("t_eval must be finite, ascending and within [0, t_end]")
     return t_end, te
 
@@ -126,10 +140,33 @@ def flag(value: Any, name: str) -> bool:
     return bool(value)
 
 
+#: The relative tolerances the integrators honour: below RTOL_MIN the steps' own
+#: rounding (~1e-16 of the state, summed over many steps) exceeds the target and the step
+#: control shrinks the steps to nothing; above RTOL_MAX the error estimates (asymptotic in
+#: the step) no longer bound the error and an event can be stepped over.
+RTOL_MIN, RTOL_MAX = 1e-14, 1e-2
+#: The largest absolute tolerance: the states are metres and metres per second of
+#: millimetre-sized motion, and an atol above a millimetre switches the error control off.
+ATOL_MAX = 1e-3
+
+
+def tolerances(rtol: Any, atol: Any) -> tuple[float, float]:
+    """An integrator's ``(rtol, atol)``: ``rtol`` in ``[RTOL_MIN, RTOL_MAX]``,
+    ``atol`` in ``(0, ATOL_MAX]``, else the ValueError naming the one outside."""
+    rtol = positive_float(rtol, "rtol")
+    atol = positive_float(atol, "atol")
+    if not RTOL_MIN <= rtol <= RTOL_MAX:
+        raise ValueError(f"rtol must lie in [{RTOL_MIN:g}, {RTOL_MAX:g}] (what the "
+                         f"integrators can honour), got {rtol!r}")
+    if not atol <= ATOL_MAX:
+        raise ValueError(f"atol must be at most {ATOL_MAX:g} (m or m/s), got {atol!r}")
+    return rtol, atol
+
+
 def sim_options(rtol: Any, atol: Any, max_events: Any, max_steps: Any, layer: Any,
                 band: Any) -> tuple[float, float, int, int, float, bool]:
     """The Coulomb simulator's options, checked, in the core's order."""
-    return (positive_float(rtol, "rtol"), positive_float(atol, "atol"),
+    return (*tolerances(rtol, atol),
             positive_int(max_events, "max_events"), positive_int(max_steps, "max_steps"),
             positive_float(layer, "layer"), flag(band, "band"))
 

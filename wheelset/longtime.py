@@ -88,8 +88,8 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: Optional[str] = No
     t_tr = real(t_transient, "t_transient")
     if not (0.0 <= t_tr <= t_end):
         raise ValueError(f"t_transient must lie in [0, t_end], got {t_transient!r}")
-    rtol = _args.positive_float(1e-10 if rtol is None else rtol, "rtol")
-    atol = _args.positive_float((1e-12 if coulomb else 1e-13) if atol is None else atol, "atol")
+    rtol, atol = _args.tolerances(1e-10 if rtol is None else rtol,
+                                  (1e-12 if coulomb else 1e-13) if atol is None else atol)
     max_points = _args.positive_int(max_points, "max_points")
     max_steps = _args.positive_int(max_steps, "max_steps")
     if coulomb:
@@ -150,6 +150,10 @@ class _QRAverage:
         if return_history:
             return lam, t0 + np.array(self.times), running
         return lam
+
+
+#: The most QR renormalisations one call of lyapunov_exponents makes (t_end / tau).
+MAX_RENORMALIZATIONS = 10_000_000
 
 
 def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: Optional[str] = None,
@@ -244,11 +248,15 @@ def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: Optional[str] = 
     if not (math.isfinite(t_end) and 0.0 <= t_tr < t_end):
         raise ValueError(f"t_transient must lie in [0, t_end) and t_end be finite, got "
                          f"{t_transient!r}, {t_end!r}")
-    rtol = _args.positive_float((1e-11 if coulomb else 1e-10) if rtol is None else rtol, "rtol")
-    atol = _args.positive_float(1e-13 if atol is None else atol, "atol")
+    rtol, atol = _args.tolerances((1e-11 if coulomb else 1e-10) if rtol is None else rtol,
+                                  1e-13 if atol is None else atol)
     episodes = _args.positive_int(episodes, "episodes")
     if tau is not None:
         tau = _args.positive_float(tau, "tau")
+        n_qr = t_end / tau
+        if not n_qr <= MAX_RENORMALIZATIONS:
+            raise ValueError(f"tau must be at least t_end / {MAX_RENORMALIZATIONS:g} "
+                             f"(one QR step each tau [s]): tau = {tau!r} asks for {n_qr:.3g}")
     if coulomb:
         return _coulomb_exponents(p, s, t_end, t_tr, tau, rtol, atol, episodes, return_history)
     if tau is None:
@@ -482,7 +490,11 @@ def bifurcation_diagram(p: Any, speeds: Any, *, s0: Any = (1e-3, 0.0, 0.0, 0.0),
     ds = sweep(task, {dim: sp}, executor=executor, progress=progress,
                attrs={"params": repr(p), "model": model, "t_end": t_end,
                       "t_transient": t_tr})
-    ds = ds.rename({"section_dim0": "point", "section_dim1": "component"})
+    if "section" not in ds:   # every speed failed: NaN sections beside point_status
+        ds["section"] = ((dim, "point", "component"), np.full((len(sp), n_points, 4), np.nan))
+        ds["count"] = (dim, np.zeros(len(sp), dtype=np.int64))
+    else:
+        ds = ds.rename({"section_dim0": "point", "section_dim1": "component"})
     return ds.assign_coords(component=components)
 
 

@@ -39,8 +39,22 @@ _RULES = {"delta": "positive (math.inf: no flange)", "k_f": "finite and >= 0",
           "alpha_f": "finite and >= 0"}
 
 
+class _Validated:
+    """Pickling through the constructor, so that an unpickled parameter set is
+    checked like a new one (a pickle is data from elsewhere)."""
+
+    def __reduce__(self) -> tuple:
+        return (type(self), self.values())   # type: ignore[attr-defined]
+
+    def __setstate__(self, state: dict) -> None:
+        # pickles written before __reduce__ (by field): set and check them
+        for name, value in state.items():
+            object.__setattr__(self, name, value)
+        self.__post_init__()   # type: ignore[attr-defined]
+
+
 @dataclass(frozen=True)
-class Wheelset:
+class Wheelset(_Validated):
     """Physical parameters of the wheelset, SI units (the poster's Table 1).
 
     All must be finite and positive, except ``delta > 0``, which may be
@@ -155,7 +169,7 @@ class Wheelset:
 
 
 @dataclass(frozen=True)
-class Normalized:
+class Normalized(_Validated):
     """Normalised parameters of the Coulomb model, the poster's Table 2.
 
     All finite, ``omega >= 0``, ``alpha_f >= 0``, ``delta > 0`` (may be

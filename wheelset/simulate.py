@@ -283,8 +283,7 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
     code = _args.creep_model_code(model)
     s = _args.state(s0, "s0")
     t_end, te = _args.times(t_end, t_eval)
-    rtol = _args.positive_float(rtol, "rtol")
-    atol = _args.positive_float(atol, "atol")
+    rtol, atol = _args.tolerances(rtol, atol)
     max_steps = _args.positive_int(max_steps, "max_steps")
     r = _core.simulate_creep(p.values(), s, t_end, te, code, rtol, atol, max_steps)
     events = np.zeros(len(r["event_t"]), dtype=CREEP_EVENT_DTYPE)
@@ -361,7 +360,8 @@ class Batch(NamedTuple):
     n_events : ndarray, shape ``(N,)``, int64
         The events of each trajectory.
     final_mode : ndarray, shape ``(N,)``, int8
-        The last mode (:class:`Mode`).
+        The mode (:class:`Mode`) at ``t_end`` (whatever the last of ``t_eval``);
+        -1 where the trajectory failed before it.
     status : ndarray, shape ``(N,)``, int
         0 where the trajectory finished, else the failure code of
         :class:`SimulationError`.
@@ -418,10 +418,15 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
     z = _args.states(z0s, "z0s")
     if t_eval is None:
         raise TypeError("t_eval is required (the common sample times)")
-    t_end, te = _args.times(t_end, t_eval)
-    size = 32 * len(z) * len(te)
+    # the cap before t_eval is read (a broadcast view can be far larger than memory)
+    n_te = int(np.size(t_eval)) if isinstance(t_eval, np.ndarray) else None
+    size = 32 * len(z) * (n_te or 0)
+    if size <= MAX_BATCH_BYTES:
+        t_end, te = _args.times(t_end, t_eval)
+        n_te = len(te)
+        size = 32 * len(z) * n_te
     if size > MAX_BATCH_BYTES:
-        raise ValueError(f"z0s and t_eval ask for {len(z)} x {len(te)} samples "
+        raise ValueError(f"z0s and t_eval ask for {len(z)} x {n_te} samples "
                          f"({size / 2**30:.3g} GiB), above the cap of "
                          f"{MAX_BATCH_BYTES / 2**30:g} GiB (wheelset.simulate.MAX_BATCH_BYTES); "
                          "split the batch or sample fewer times")

@@ -94,7 +94,8 @@ def linear_critical_speed(p: Any, *, v_max: float = 1e4, rtol: float = 1e-12) ->
     v_max : float
         The highest speed searched [m/s].
     rtol : float
-        The bisection's relative tolerance.
+        The bisection's relative tolerance (below an ulp it ends on adjacent
+        doubles).
 
     Returns
     -------
@@ -115,8 +116,13 @@ def linear_critical_speed(p: Any, *, v_max: float = 1e4, rtol: float = 1e-12) ->
     if i == 0:
         return float(grid[0])
     lo, hi = float(grid[i - 1]), float(grid[i])
-    while hi - lo > rtol * hi:
+    # at most 64 halvings: the bracket is then below an ulp of hi for any rtol
+    for _ in range(64):
+        if not hi - lo > rtol * hi:
+            break
         mid = 0.5 * (lo + hi)
+        if not lo < mid < hi:   # adjacent doubles: as fine as a double can be
+            break
         if _growth(p, mid) > 0:
             hi = mid
         else:

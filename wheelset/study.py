@@ -247,6 +247,10 @@ def _as_record(result: Any) -> dict:
     return {"result": result}
 
 
+#: The most grid points one sweep takes: each is a dict in memory before any task runs.
+MAX_SWEEP_POINTS = 10_000_000
+
+
 def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
           executor: Optional[Executor] = None, progress: bool = True,
           chunksize: Optional[int] = None, attrs: Optional[Mapping[str, Any]] = None,
@@ -294,6 +298,20 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
     xarray.Dataset
         One variable per result over the axes (see ``task``), with
         ``point_status`` and ``point_error``.
+
+    Notes
+    -----
+    Stopping a study: Ctrl-C (``KeyboardInterrupt``), or a failure with
+    ``raise_errors``, raises at once and cancels every chunk not yet started,
+    on any executor.  A chunk already running in another thread or process
+    runs on to its end, since Python cannot stop a call from outside it; two
+    ways bound that time.  A smaller ``chunksize`` makes each chunk shorter.
+    In a terminal, Ctrl-C reaches a process pool's workers too (they share
+    the terminal's process group) and interrupts them as it does the caller;
+    from a notebook it reaches only the kernel, so shut the pool down with
+    ``executor.shutdown(wait=False, cancel_futures=True)`` and end its
+    workers (``kill`` them, or restart the kernel), or call
+    ``client.restart()`` on a dask Client.
     """
     import xarray as xr
 
@@ -302,6 +320,11 @@ def sweep(func: Callable[..., Any], axes: Mapping[str, Any], *,
     executor, workers = _args.executor(executor)
     names, values = _axes(axes)
     shape = tuple(len(v) for v in values)
+    n = math.prod(shape)
+    if n > MAX_SWEEP_POINTS:
+        raise ValueError(f"axes span {' x '.join(map(str, shape))} = {n} points, above the cap "
+                         f"of {MAX_SWEEP_POINTS} (wheelset.study.MAX_SWEEP_POINTS): split the "
+                         "study")
     points = [{n: v[i].item() if hasattr(v[i], "item") else v[i]
                for n, v, i in zip(names, values, idx)}
               for idx in itertools.product(*(range(s) for s in shape))]
@@ -446,7 +469,8 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     progress : bool
         A tqdm progress bar.
     samples : int
-        The sample times for ``slip_fraction``.
+        The sample times for ``slip_fraction``, from 0 to ``t_end`` (at least
+        2: ``final_amplitude`` is the one at ``t_end``).
     max_steps : int, optional
         The simulators' cap (default: theirs).
     raise_errors : bool
@@ -464,7 +488,7 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
     v = _args.positive_array(speeds, "speeds")
     a = _args.positive_array(amplitudes, "amplitudes")
     t_end = _args.positive_float(t_end, "t_end")
-    samples = _args.positive_int(samples, "samples")
+    samples = _args.positive_int(samples, "samples", minimum=2)
     # the simulators' own default unless given
     options = {} if max_steps is None else {"max_steps": _args.positive_int(max_steps,
                                                                            "max_steps")}
@@ -485,20 +509,48 @@ def outcome_map(p: Wheelset, speeds: Any, amplitudes: Any, t_end: float, *,
 def save(ds: Any, path: str) -> None:
     """Write a study's Dataset to netCDF (attributes, the parameters, kept).
 
-    Written as netCDF-3 through SciPy (no extra library needed), so 64-bit
-    integers are stored as 32-bit ones.
+    Written as netCDF-3 through SciPy (no extra library needed), which has no
+    64-bit integers: an int64 variable is stored as int32 where its values fit,
+    else as float64 (exact up to 2**53), and :func:`load` gives it back as
+    int64; one with a value beyond 2**53 is a ValueError naming it.
 
     Parameters
     ----------
     ds : xarray.Dataset
         A study's result.
-    path : str
+    path : str or os.PathLike
         The file to write.
+
+    Raises
+    ------
+    TypeError
+        If ``ds`` is not a Dataset or ``path`` not a path.
+    ValueError
+        If an integer variable cannot be stored exactly.
     """
+    import xarray as xr
+
+    if not isinstance(ds, xr.Dataset):
+        raise TypeError(f"ds must be an xarray.Dataset, got {type(ds).__name__}")
+    if not isinstance(path, (str, os.PathLike)):
+        raise TypeError(f"path must be a file path (str or os.PathLike), got "
+                        f"{type(path).__name__}")
     out = ds.copy()
+    i32 = np.iinfo(np.int32)
     for name in list(out.variables):
-        if out[name].dtype == np.int64:
+        dt = out[name].dtype
+        if dt.kind not in "iu" or dt.itemsize < 8 and dt != np.uint32:
+            continue
+        v = out[name].values
+        attrs = dict(out[name].attrs, wheelset_dtype=str(dt))
+        if v.size == 0 or (v.min() >= i32.min and v.max() <= i32.max):
             out[name] = out[name].astype(np.int32)
+        elif np.all(np.abs(v.astype(object)) <= 2**53):
+            out[name] = out[name].astype(np.float64)
+        else:
+            raise ValueError(f"ds[{name!r}] holds integers beyond 2**53, which netCDF-3 "
+                             "cannot store exactly")
+        out[name].attrs.update(attrs)
     out.to_netcdf(path, engine="scipy")
 
 
@@ -518,7 +570,14 @@ def load(path: str) -> Any:
     import xarray as xr
 
     with xr.open_dataset(path, engine="scipy") as ds:
-        return ds.load()
+        ds = ds.load()
+    for name in list(ds.variables):   # the integers save() had to narrow
+        dt = ds[name].attrs.get("wheelset_dtype")
+        if dt is not None:
+            attrs = {k: v for k, v in ds[name].attrs.items() if k != "wheelset_dtype"}
+            ds[name] = ds[name].astype(np.dtype(dt))
+            ds[name].attrs = attrs
+    return ds
 
 
 __all__ = ["sweep", "outcome_map", "local_cluster", "save", "load"]
