@@ -1,4 +1,4 @@
-"""The cost of flange contact (MODEL.md section 9), against peers, in one run.
+"""The cost of flange contact (docs/model.md section 9), against peers, in one run.
 
 For the default wheelset and the same wheelset with its flange
 (``Wheelset.with_flange()``), side by side:

@@ -4,7 +4,7 @@ Peers, on the same starts over 15 time units in three regimes and a CROSS case:
   1. scipy solve_ivp(method="Radau") on the tanh-regularised model (width 1e-4,
      rtol 1e-8): the usual way to simulate dry friction, and far less accurate;
   2. a Python event loop around solve_ivp doing the same job (the semantics of
-     MODEL.md 6) with the same method and tolerances as wheelset (RK45, i.e.
+     docs/model.md section 6) with the same method and tolerances as wheelset (RK45, i.e.
      Dormand-Prince 5(4), rtol 1e-10) and arrivals extrapolated from u = 1e-7
      of the velocity scale, which makes it about as accurate as wheelset;
   3. the strongest Python peer: the same event loop with DOP853 at rtol 1e-12

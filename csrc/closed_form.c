@@ -30,7 +30,7 @@ static double ratio_abs(double c, double d)
     return ad == 0.0 ? (double)INFINITY : c / ad;
 }
 
-/* ---- the flange along a rolling orbit (MODEL.md section 9) ---------------
+/* ---- the flange along a rolling orbit (docs/model.md section 9) ---------------
  * On the rolling orbit of level A (X = lam x = A cos th, y = A sin th) the
  * slip function (12) with the flange's Q is a function of y alone,
  *     S = p (A^2 - y^2) + eta^2 Qm(y)^2 - K^2,

@@ -1,7 +1,7 @@
 /*
  * coulomb.c -- the event-driven simulator of the Coulomb model.
  *
- * Three phases (MODEL.md section 6):
+ * Three phases (docs/model.md section 6):
  *   FULL   slipping, eq (6) in z = (u_x, u_y, x, y): Dormand-Prince 5(4)
  *          steps (8(5,3) above the band at rtol <= WS_DP8_RTOL), and Radau
  *          IIA steps (radau.c) in the stiff band next to Sigma (below); all
@@ -1112,7 +1112,7 @@ static double nearest_direction(const ws_normalized *q, double x, double y, doub
 }
 
 /* The departing direction at a point on or outside (12): the repelling one;
- * on the ellipse itself f_r = (P/(kappa eta), Q/kappa), MODEL.md 4. */
+ * on the ellipse itself f_r = (P/(kappa eta), Q/kappa), docs/model.md section 4. */
 static double departure_direction(const ws_normalized *q, double x, double y)
 {
     const double phi = ws_repelling_direction(q, x, y);

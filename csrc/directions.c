@@ -4,7 +4,7 @@
  * With P = -(alpha_x^2 - omega^2) x, Q = -(alpha_y^2 - omega^2) y,
  * a = kappa eta and b = kappa, a direction f = (cos phi, sin phi) is
  * invariant when (P, Q) = (mu I + diag(a, b)) f, where mu = udot*(phi)
- * (MODEL.md section 4).  So the invariant directions are the real roots of
+ * (docs/model.md section 4).  So the invariant directions are the real roots of
  * the secular equation
  *
  *     F(mu) = P^2/(mu + a)^2 + Q^2/(mu + b)^2 = 1,

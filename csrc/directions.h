@@ -59,7 +59,7 @@ static const double ws__atan_eighths[9] = {
 /* ---- points and branches -------------------------------------------------- */
 
 typedef struct {
-    double P, Q;   /* (P, Q) of MODEL.md section 4 */
+    double P, Q;   /* (P, Q) of docs/model.md section 4 */
     double k;      /* a - b = kappa (eta - 1), the coefficient in eq (10) */
 } ws__sigma_point;
 

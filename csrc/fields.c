@@ -65,7 +65,7 @@ void ws_to_physical_state(const ws_wheelset *p, const double z[4], double s[4])
     s[3] = (u_x - p->v * p->h / p->r * y) / p->b;
 }
 
-/* ---- the flange's switching surface |y| = delta (MODEL.md section 9) ---- */
+/* ---- the flange's switching surface |y| = delta (docs/model.md section 9) ---- */
 
 int ws__flange_alarm(int side, double delta, double h, double y0, double d0, double y1,
                      double d1)

@@ -2,7 +2,7 @@
  * wheelset.h -- the public C API of the wheelset core.
  *
  * The model is Antali & Stepan's railway wheelset on straight track with
- * Coulomb friction (see MODEL.md; equation numbers are the poster's).
+ * Coulomb friction (see docs/model.md; equation numbers are the poster's).
  * Everything here is pure C11: no Python, no global state, every function
  * reentrant.  All exported symbols start with "ws_".
  *
@@ -78,7 +78,7 @@ typedef struct {
     double k_x;    /* longitudinal creep coefficient (Kalker f11) [N] */
     double k_y;    /* lateral creep coefficient (Kalker f22) [N] */
     double v;      /* speed [m/s] */
-    double delta;  /* flange clearance [m] (INFINITY: no flange, MODEL.md 9) */
+    double delta;  /* flange clearance [m] (INFINITY: no flange, docs/model.md section 9) */
     double k_f;    /* flange stiffness of the dead-band spring [N/m] (>= 0) */
 } ws_wheelset;
 
@@ -128,7 +128,7 @@ double ws_slip_function(const ws_normalized *q, double x, double y);
  * q->omega):  A_1 = kappa eta lam / |alpha_x^2 - omega^2|,
  *             A_2 = kappa / |alpha_y^2 - omega^2|,  A_max = min(A_1, A_2).
  * A resonance (zero denominator) gives +inf without raising FP flags.
- * With a flange (MODEL.md section 9) A_max is the largest rolling orbit (8)
+ * With a flange (docs/model.md section 9) A_max is the largest rolling orbit (8)
  * inside the rolling region of the flange's Q: the poster's while that is
  * at most delta, else the root of a monotone function of the level, found
  * by bisection to adjacent doubles (A_1, A_2 stay the poster's). */
@@ -185,7 +185,7 @@ double ws_layer_width(const ws_normalized *q, double t_end, double rel);
 /* ---- limit directions (directions.c) ---------------------------------- */
 
 /* The invariant directions at a point (x, y) of Sigma: the roots of eq (10)
- * on [0, 2 pi), MODEL.md section 4. */
+ * on [0, 2 pi), docs/model.md section 4. */
 typedef struct {
     int count;        /* 2 or 4; 0 if every direction is invariant
                          (P = Q = 0 with eta = 1) or the input is not finite */
@@ -208,7 +208,7 @@ void ws_limit_directions_many(const ws_normalized *q, size_t n, const double *x,
                               const double *y, ws_directions *out);
 
 /* The unique repelling direction [rad, in [0, 2 pi)] at (x, y) outside or on
- * the slip ellipse (12) (MODEL.md section 4, fact 3); NaN strictly inside. */
+ * the slip ellipse (12) (docs/model.md section 4, fact 3); NaN strictly inside. */
 double ws_repelling_direction(const ws_normalized *q, double x, double y);
 
 /* ---- vector fields (fields.c) ----------------------------------------- */
@@ -244,7 +244,7 @@ void ws_to_physical_state(const ws_wheelset *p, const double z[4], double s[4]);
 /* Modes and event kinds, as in the Python API (ws.Mode, ws.EventKind). */
 enum { WS_MODE_SLIP = 0, WS_MODE_ROLL = 1 };
 /* Events; FLANGE_ON / FLANGE_OFF: |y| passes the flange clearance delta
- * outwards / inwards (MODEL.md section 9). */
+ * outwards / inwards (docs/model.md section 9). */
 enum {
     WS_EVENT_STICK = 1,
     WS_EVENT_SLIP = 2,
@@ -306,7 +306,7 @@ void ws_trajectory_free(ws_trajectory *tr);
 
 /*
  * Simulate the Coulomb model from z0 over [0, t_end] with the semantics of
- * MODEL.md section 6: SLIP phases integrate eq (6) (Dormand-Prince pairs,
+ * docs/model.md section 6: SLIP phases integrate eq (6) (Dormand-Prince pairs,
  * Radau IIA in the stiff band next to Sigma),
  * ROLL phases follow the exact solution of (7), and the transitions STICK,
  * SLIP and CROSS are located and logged.  Next to Sigma (u below the layer

@@ -17,7 +17,7 @@ static inline double ws__norm2(double a, double b)
     return hypot(a, b);
 }
 
-/* The flange's dead band, MODEL.md section 9: g(y) = (|y| - delta)_+ sign(y);
+/* The flange's dead band, docs/model.md section 9: g(y) = (|y| - delta)_+ sign(y);
  * the callers add its term only where |y| > delta, so that without a flange
  * (delta = INFINITY) every number is what it was without these lines. */
 static inline double ws__dead_band(double y, double delta)
@@ -123,7 +123,7 @@ static inline void ws__slip_field(const ws__slip_coef *c, const double z[4], dou
     dz[3] = uy + c->lw * x;
 }
 
-/* (P, Q) of MODEL.md section 4 at the rolling point (x, y), with the
+/* (P, Q) of docs/model.md section 4 at the rolling point (x, y), with the
  * flange's term of section 9 in Q on the given side (ws__flange_side, or
  * WS__SIDE_AUTO: where |y| > delta). */
 static inline void ws__pq_side(const ws_normalized *q, int side, double x, double y,

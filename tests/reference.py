@@ -1,4 +1,4 @@
-"""Independent NumPy formulas of the model, written from MODEL.md / the poster.
+"""Independent NumPy formulas of the model, written from docs/model.md / the poster.
 
 These are the test oracles: none of them calls the package's numerics.
 """
@@ -19,7 +19,7 @@ def flange(q):
 
 
 def dead_band(y, delta):
-    """g(y) = (|y| - delta)_+ sign(y), MODEL.md section 9 (a Python float for a float)."""
+    """g(y) = (|y| - delta)_+ sign(y), docs/model.md section 9 (a Python float for a float)."""
     if isinstance(y, float):
         return math.copysign(abs(y) - delta, y) if abs(y) > delta else 0.0
     y = np.asarray(y, dtype=float)
@@ -89,14 +89,14 @@ def rolling(q, z):
 
 
 def rolling_solution(q, x0, y0, t):
-    """Exact solution of eq (7) (MODEL.md section 3)."""
+    """Exact solution of eq (7) (docs/model.md section 3)."""
     om, lam = q[0], q[1]
     c, s = np.cos(om * t), np.sin(om * t)
     return x0 * c - y0 / lam * s, y0 * c + lam * x0 * s
 
 
 def creep(p, s, model):
-    """Eqs (1)-(4) in physical units, with the flange spring of MODEL.md
+    """Eqs (1)-(4) in physical units, with the flange spring of docs/model.md
     section 9; p is the tuple of Wheelset fields (11, or 13 with delta, k_f)."""
     m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v = p[:11]
     delta, k_f = (p[11], p[12]) if len(p) > 11 else (np.inf, 0.0)

@@ -1,7 +1,7 @@
-"""An independent reference simulation of the Coulomb model (MODEL.md 6).
+"""An independent reference simulation of the Coulomb model (docs/model.md section 6).
 
 A Python event loop around SciPy's DOP853 at tight tolerances, written from
-MODEL.md without any of the package's numerics or its method:
+docs/model.md without any of the package's numerics or its method:
 
 - SLIP: the full eq (6) in Cartesian z, down to u = EPS (a terminal event);
   the rest of the way to u = 0 by a second-order Taylor extrapolation along
@@ -10,8 +10,8 @@ MODEL.md without any of the package's numerics or its method:
   along the orbit and bisection.
 - Departure from u = 0 (SLIP from rolling, or CROSS): a Taylor start along
   the repelling direction, found by bisection of the secular equation
-  (MODEL.md 4, fact 3), up to u ~ EPS; then the full eq (6).
-- The flange (MODEL.md 9), when the parameter tuple has one: in SLIP one
+  (docs/model.md section 4, fact 3), up to u ~ EPS; then the full eq (6).
+- The flange (docs/model.md section 9), when the parameter tuple has one: in SLIP one
   side's field at a time with terminal events at y = +-delta (kinds 4
   outwards, 5 inwards); in ROLL the crossings of the exact orbit found by a
   scan and bisection.

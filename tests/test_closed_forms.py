@@ -72,7 +72,7 @@ def test_amplitude_resonances_are_infinite():
 
 @pytest.mark.parametrize("regime", [1, 2, 3])
 def test_a_max_is_largest_rolling_ellipse_inside_12(rng, regime):
-    """MODEL.md 5: the rolling ellipse (8) of amplitude A_max touches (12) from inside."""
+    """docs/model.md section 5: the rolling ellipse (8) of amplitude A_max touches (12) from inside."""
     th = np.linspace(0, 2 * np.pi, 20001)
     for _ in range(30):
         qt = random_normalized(rng, regime)
@@ -171,7 +171,7 @@ def test_rolling_exit_below_a_max_never(rng):
 
 
 def test_rolling_exit_at_exactly_a_max_is_never(rng):
-    """The orbit of amplitude A_max touches (12) and rolls on (MODEL.md 6)."""
+    """The orbit of amplitude A_max touches (12) and rolls on (docs/model.md section 6)."""
     for _ in range(200):
         qt = random_normalized(rng)
         q = ws.Normalized(*qt)

@@ -122,13 +122,13 @@ def test_linear_eigenvalues_and_critical_speed():
     v_ref = brentq(growth, first - (grid[1] - grid[0]), first, xtol=1e-13, rtol=1e-14)
     v_crit = ws.linear_critical_speed(P)
     assert abs(v_crit - v_ref) <= 1e-6 * v_ref
-    assert 50 < v_crit < 65        # MODEL.md 8: near 57 m/s
+    assert 50 < v_crit < 65        # docs/model.md section 8: near 57 m/s
     # a wheelset without conicity-driven instability in range: inf
     assert ws.linear_critical_speed(P, v_max=20.0) == np.inf
 
 
 def test_coulomb_limit_converges_monotonically():
-    """k_x, k_y x 10, 100, 1000 at fixed C: tanh -> Coulomb (MODEL.md 1)."""
+    """k_x, k_y x 10, 100, 1000 at fixed C: tanh -> Coulomb (docs/model.md section 1)."""
     q = P.normalized()
     a_max = ws.amplitude_limits(q)[2]
     s0 = np.array([1.3 * a_max, 0.0, 0.0, 0.0])   # at rest, y = 1.3 A_max: slips at once

@@ -1,4 +1,4 @@
-"""Limit directions on Sigma (MODEL.md section 4) against independent references.
+"""Limit directions on Sigma (docs/model.md section 4) against independent references.
 
 The poster's claims are tested, not assumed: on 1e5 random points per regime
 of Figure 4, a repelling direction exists exactly outside (12), it is unique
@@ -25,7 +25,7 @@ def random_points(rng, qt, n):
 
 
 def mu_repelling(qt, x, y):
-    """Root mu_r > 0 of F(mu) = 1 by bisection (MODEL.md 4, fact 3)."""
+    """Root mu_r > 0 of F(mu) = 1 by bisection (docs/model.md section 4, fact 3)."""
     P, Q = PQ(qt, x, y)
     a, b = qt[5] * qt[2], qt[5]
     lo = np.zeros_like(P)
@@ -234,7 +234,7 @@ def test_nan_and_shapes():
 
 
 def test_on_the_ellipse_mu_r_is_zero():
-    """MODEL.md 4: on (12), mu_r = 0 and f_r = (P/(kappa eta), Q/kappa)."""
+    """docs/model.md section 4: on (12), mu_r = 0 and f_r = (P/(kappa eta), Q/kappa)."""
     q = ws.Wheelset.default().normalized()
     qt = q.values()
     for th in np.linspace(0.1, 6.2, 9):

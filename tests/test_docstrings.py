@@ -45,3 +45,36 @@ def test_docstring_passes_numpydoc(name):
 
 def test_every_public_name_is_checked():
     assert len(NAMES) == len(set(NAMES)) > 60
+
+
+#: The main entry points: each has a short Examples section, run here as doctests.
+ENTRY_POINTS = ["simulate", "simulate_many", "simulate_creep", "limit_directions",
+                "amplitude_limits", "periodic_orbit", "continue_orbits", "hunting_branch",
+                "stability_chart", "lyapunov_exponents", "poincare_section"]
+
+
+@pytest.mark.parametrize("name", ENTRY_POINTS)
+def test_entry_point_examples_run(name):
+    import doctest
+
+    obj = getattr(ws, name)
+    assert "Examples\n" in obj.__doc__, f"{name} has no Examples section"
+    tests = doctest.DocTestFinder(recurse=False).find(obj, name, globs={})
+    assert tests and tests[0].examples, name
+    runner = doctest.DocTestRunner(optionflags=doctest.NORMALIZE_WHITESPACE)
+    for t in tests:
+        runner.run(t)
+    assert runner.failures == 0 and runner.tries > 0, f"{name}: {runner.failures} failed"
+
+
+@pytest.mark.parametrize("name", ENTRY_POINTS)
+def test_every_parameter_entry_is_a_parameter(name):
+    """numpydoc reads an unindented line under Parameters as a parameter (a
+    paragraph there renders as a bold block): every entry must be one."""
+    from numpydoc.docscrape import FunctionDoc
+
+    obj = getattr(ws, name)
+    sig = set(inspect.signature(obj).parameters)
+    for item in FunctionDoc(obj)["Parameters"]:
+        for n in item.name.split(","):
+            assert n.strip().lstrip("*") in sig, f"{name}: {item.name!r} is not a parameter"

@@ -1,4 +1,4 @@
-"""Flange contact (MODEL.md section 9): parameters and the pointwise fields.
+"""Flange contact (docs/model.md section 9): parameters and the pointwise fields.
 
 The references are the NumPy formulas of tests/reference.py with the
 dead-band spring written from section 9; the one-sided Jacobians are

@@ -97,7 +97,7 @@ def test_max_points_transient_and_bad_input():
 
 # ---- the Coulomb model's section --------------------------------------------
 
-Q_SR = ws.examples.SLIP_ROLL_EXAMPLE   # slip-roll cycles (MODEL.md section 7)
+Q_SR = ws.examples.SLIP_ROLL_EXAMPLE   # slip-roll cycles (docs/model.md section 7)
 
 
 def test_coulomb_section_of_a_rolling_orbit_is_exact():

@@ -43,17 +43,6 @@ def test_report_command(tmp_path):
     # one convention for "no flange": a null clearance, in every parameter set
     assert s["coulomb_orbits"]["example"]["normalized"]["delta"] is None
     assert "null" in s["null_means"]
-    # a --quick report into the same folder removes the full report's figures it does not
-    # write, and names them; files no report listed stay
-    (out / "notes.txt").write_text("mine")
-    quick = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out", str(out),
-                            "--quick", "--quiet"], capture_output=True, text=True, timeout=300)
-    assert quick.returncode == 0, quick.stderr
-    sq = _strict((out / "summary.json").read_text())
-    assert "hunting_bifurcation.png" in sq["removed_stale"]
-    assert not (out / "hunting_bifurcation.png").exists() and (out / "notes.txt").exists()
-    assert sorted(p.name for p in out.iterdir()) == sorted(sq["files"] + ["summary.json",
-                                                                           "notes.txt"])
     p = ws.Wheelset.default()
     qt = table2(*p.values())
     # the poster's six; no flange: delta is null (JSON has no infinity), alpha_f 0
@@ -97,6 +86,17 @@ def test_report_command(tmp_path):
     assert lt["chaos_range"] is not None and ex[100.0]["exponent"] > 1.0
     assert abs(ex[88.0]["exponent"]) < 0.2 and per[88.0] == 3
     assert all(abs(r["exponent"]) < 0.2 for r in lt["own_conicity_largest_exponent"])
+    # a --quick report into the same folder removes the full report's figures it does not
+    # write, and names them; files no report listed stay
+    (out / "notes.txt").write_text("mine")
+    quick = subprocess.run([sys.executable, "-m", "wheelset", "report", "--out", str(out),
+                            "--quick", "--quiet"], capture_output=True, text=True, timeout=300)
+    assert quick.returncode == 0, quick.stderr
+    sq = _strict((out / "summary.json").read_text())
+    assert "hunting_bifurcation.png" in sq["removed_stale"]
+    assert not (out / "hunting_bifurcation.png").exists() and (out / "notes.txt").exists()
+    assert sorted(p.name for p in out.iterdir()) == sorted(sq["files"] + ["summary.json",
+                                                                           "notes.txt"])
 
 
 @pytest.mark.slow

@@ -1,5 +1,5 @@
 """The exit of a rolling orbit (7) from the rolling region (12), with and without
-the flange (MODEL.md sections 3, 6 and 9), against a dense scan of the exact orbit.
+the flange (docs/model.md sections 3, 6 and 9), against a dense scan of the exact orbit.
 
 The reference (tests/reference.py, rolling_exit_scan_rows) samples the slip function
 along the closed-form rolling orbit over one revolution, the orbit's times at

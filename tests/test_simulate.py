@@ -1,4 +1,4 @@
-"""ws.simulate against independent references (issue: MODEL.md section 6).
+"""ws.simulate against independent references (issue: docs/model.md section 6).
 
 - a SciPy DOP853 event loop with the same semantics (reference_sim.py);
 - a Moreau-type time-stepping scheme (implicit Coulomb law, no events),

@@ -131,7 +131,7 @@ def test_outcome_map_against_simulate_and_closed_forms():
             assert ds["final_mode"].values[i, j] == tr.mode[-1]
             amp = np.hypot(q.lam * tr.z[-1, 2], tr.z[-1, 3])
             np.testing.assert_allclose(ds["final_amplitude"].values[i, j], amp, rtol=1e-9)
-            if A <= a_max:   # below A_max the wheelset rolls for ever (MODEL.md 6)
+            if A <= a_max:   # below A_max the wheelset rolls for ever (docs/model.md section 6)
                 assert ds["slip_fraction"].values[i, j] == 0 and ds["final_mode"].values[i, j] == 1
 
 

@@ -52,7 +52,7 @@ def amplitude_limits(q: Any, omega: ArrayLike = None) -> tuple[Any, Any, Any]:
     rolling orbit (8) of amplitude ``A <= A_max`` never slips.  ``+inf`` at
     the resonances ``omega = alpha_x`` (A_1) and ``omega = alpha_y`` (A_2).
 
-    With a flange (``q.delta`` finite, ``q.alpha_f > 0``; MODEL.md section 9)
+    With a flange (``q.delta`` finite, ``q.alpha_f > 0``; docs/model.md section 9)
     ``A_max`` is the largest rolling orbit (8) inside the rolling region of
     the flange's ``Q``: the poster's value while that is at most ``delta``,
     smaller above (computed in C: the root of the orbit's largest slip
@@ -75,6 +75,18 @@ def amplitude_limits(q: Any, omega: ArrayLike = None) -> tuple[Any, Any, Any]:
         ``kappa / |alpha_y^2 - omega^2|`` [m].
     A_max : ndarray or float
         The largest amplitude that never slips [m].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wheelset as ws
+    >>> q = ws.Wheelset.default().normalized()
+    >>> A_1, A_2, A_max = ws.amplitude_limits(q)           # at q.omega
+    >>> round(float(A_max) * 1e3, 2)                        # mm
+    69.78
+    >>> A = ws.amplitude_limits(q, np.linspace(0.0, 60.0, 601))   # Figure 4
+    >>> A[2].shape
+    (601,)
     """
     vec = normalized_vector(q)
     if omega is None:
@@ -311,7 +323,7 @@ def flange_friction_limit(p: Any, speeds: ArrayLike, *,
     holds exactly for ``mu < mu* = (C / N) delta / A_max(v)``.  Returns
     ``mu*`` over ``speeds`` (0 at a resonance, where ``A_max`` is infinite).
     ``p`` is a :class:`~wheelset.Wheelset` with a finite clearance
-    ``delta`` (MODEL.md section 9).
+    ``delta`` (docs/model.md section 9).
 
     Parameters
     ----------

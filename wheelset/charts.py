@@ -122,7 +122,7 @@ def hopf_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
     """Continue the Hopf point of ``p`` in ``(v, param)`` over ``values``.
 
     The start is :func:`wheelset.hopf_point` at the value nearest ``p``'s own;
-    from there the Hopf system (eigenvalue ``i omega`` of ``A(v)``, MODEL.md
+    from there the Hopf system (eigenvalue ``i omega`` of ``A(v)``, docs/model.md
     section 7) is continued in C through the sorted values in both
     directions, by the tangent predictor and Newton's method.  Each point is
     checked to be the *first* loss of stability (no other eigenvalue
@@ -257,7 +257,7 @@ def _march(vals: np.ndarray, order: np.ndarray, start: int, X0: np.ndarray,
 class _CycleFold:
     """The fold of hunting cycles at one parameter value: the point of the
     branch of zeros of the shooting system ``G(X) = (phi_T(s0; v) - s0,
-    dy0)`` (scaled unknowns ``X = (s0, T, v) / D``, MODEL.md section 7)
+    dy0)`` (scaled unknowns ``X = (s0, T, v) / D``, docs/model.md section 7)
     where the tangent's ``v`` component vanishes, a turning point in ``v``.
 
     From a guess (the previous parameter value's fold, extrapolated) the
@@ -331,7 +331,7 @@ class _Grazing(_CycleFold):
     """The cycle of the flangeless model whose amplitude is the clearance:
     ``(G(X), y0 - delta) = 0`` (the start on the section is the lateral
     maximum).  With a stiff flange spring the flange-limited branch turns
-    there: its fold lies within ``(A - delta)^(3/2)`` terms of it (MODEL.md
+    there: its fold lies within ``(A - delta)^(3/2)`` terms of it (docs/model.md
     section 9)."""
 
     def __init__(self, p: Wheelset, param: str, model: str, D: np.ndarray, delta: float,
@@ -429,7 +429,7 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
     (``l1 > 0``, from ``hopf`` or :func:`hopf_curve`), :func:`hunting_branch`
     (without the flange) gives the fold; from there it is continued through
     the values by secant predictors, each fold located along the shooting
-    problem's branch (MODEL.md section 7) by a pseudo-arclength corrector
+    problem's branch (docs/model.md section 7) by a pseudo-arclength corrector
     and a secant iteration on the tangent's ``v`` component.  Where the
     continuation fails a new start is made at the next subcritical value.
 
@@ -827,6 +827,13 @@ def stability_chart(p: Any, param: Any, values: Any, *, model: str = "tanh",
         and the Bautin points on the
         dimension ``bautin``: ``bautin_value`` [the field's unit],
         ``bautin_v`` [m/s].
+
+    Examples
+    --------
+    >>> import wheelset as ws
+    >>> ch = ws.stability_chart(ws.Wheelset.default(), "h", [0.1, 0.2], progress=False)
+    >>> ch["v_hopf"].values.round(2).tolist(), ch["v_fold"].values.round(2).tolist()   # m/s
+    ([56.7, 40.08], [55.76, 39.6])
     """
     import xarray as xr   # an optional dependency (extra "study")
 

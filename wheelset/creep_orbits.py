@@ -1,6 +1,6 @@
 """Periodic orbits of the smooth creep models: shooting, Floquet, continuation.
 
-MODEL.md section 7.  For the smooth creep models (eqs 1-2 with the tanh law
+docs/model.md section 7.  For the smooth creep models (eqs 1-2 with the tanh law
 (3) or the linear law (4)) a periodic orbit is a zero of
 
     G(s0, T) = (phi_T(s0) - s0,  dy0),
@@ -323,6 +323,16 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     ------
     OrbitError
         If the start does not converge.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> import wheelset as ws
+    >>> p = dataclasses.replace(ws.Wheelset.default(), v=60.0)
+    >>> orb = ws.periodic_orbit(p, [0.005, 0.0, 0.0, 0.0])
+    >>> br = ws.continue_orbits(p, orb, [60.0, 55.0])   # down in speed, through the fold
+    >>> [round(float(v), 2) for v in br.fold_v]          # the nonlinear critical speed [m/s]
+    [55.76]
     """
     if not isinstance(orbit, PeriodicOrbit):
         raise TypeError(f"orbit must be a PeriodicOrbit, got {type(orbit).__name__}")
@@ -579,6 +589,13 @@ def hunting_branch(p: Any, speeds: Any = None, *, model: str = "tanh",
     ------
     OrbitError
         If no cycle is found above the critical speed.
+
+    Examples
+    --------
+    >>> import wheelset as ws
+    >>> br = ws.hunting_branch(ws.Wheelset.default())
+    >>> round(br.linear_critical_speed, 2), round(br.nonlinear_critical_speed, 2)   # m/s
+    (56.7, 55.76)
     """
     model = _check_model_params(p, model)
     v_crit = linear_critical_speed(p)

@@ -1,4 +1,4 @@
-"""Limit directions on the rolling set Sigma, MODEL.md section 4, eqs (9)-(11).
+"""Limit directions on the rolling set Sigma, docs/model.md section 4, eqs (9)-(11).
 
 At a rolling point ``(x, y)`` (``u_x = u_y = 0``) a trajectory can reach or
 leave Sigma only along an invariant direction ``phi``, a root of
@@ -91,6 +91,16 @@ def limit_directions(q: Any, x: Any, y: Any, *, threads: Optional[int] = None) -
     -------
     LimitDirections
         The directions at each point, with their ``udot*`` and count.
+
+    Examples
+    --------
+    >>> import wheelset as ws
+    >>> q = ws.Wheelset.default().normalized()
+    >>> d = ws.limit_directions(q, x=0.0, y=0.06)
+    >>> int(d.count), d.phi[:2].round(4).tolist()
+    (2, [1.5708, 4.7124])
+    >>> d.attracting[:2].tolist(), d.angle_stable[:2].tolist()
+    ([True, True], [False, True])
     """
     nt = thread_count(threads)
     phi, udot, dphi, count = call_ufunc(_core.limit_directions, normalized_vector(q),
@@ -104,7 +114,7 @@ def repelling_direction(q: Any, x: Any, y: Any, *, out: Any = None,
     """The unique repelling direction ``f_r`` [rad, in ``[0, 2 pi)``].
 
     Outside the slip ellipse (12) exactly one invariant direction repels
-    (MODEL.md section 4, fact 3): ``f_r = (P/(mu_r + kappa eta),
+    (docs/model.md section 4, fact 3): ``f_r = (P/(mu_r + kappa eta),
     Q/(mu_r + kappa))`` with ``mu_r > 0`` the root of the monotone secular
     equation.  On the ellipse ``mu_r = 0``; strictly inside the result is
     ``nan``.  ``threads`` as in :func:`limit_directions` (not used with

@@ -2,7 +2,7 @@
 
 The section is ``dy/dt = 0`` passed from above (a lateral maximum of the
 wheelset, one point a cycle), on eqs (1)-(4) with the tanh (3) or linear (4)
-creep law and the flange of MODEL.md section 9.  The C core integrates with
+creep law and the flange of docs/model.md section 9.  The C core integrates with
 the stiff integrator of :func:`wheelset.simulate_creep` and locates each
 crossing on the dense output of its step (``ws_creep_section``), so the points
 keep the integrator's accuracy without sampling.
@@ -77,6 +77,16 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: Optional[str] = No
     ------
     SimulationError
         If the integration fails.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> import wheelset as ws
+    >>> p = dataclasses.replace(ws.Wheelset.default(), v=60.0)
+    >>> orb = ws.periodic_orbit(p, [0.005, 0.0, 0.0, 0.0])
+    >>> pts = ws.poincare_section(p, orb.state0, 3.0, t_transient=1.0)
+    >>> pts.shape[1], bool(abs(pts[:, 0] - orb.amplitude).max() < 1e-6)   # one point, repeated
+    (4, True)
     """
     model = _args.model_of(p, model)
     coulomb = model == "coulomb"
@@ -238,6 +248,16 @@ def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: Optional[str] = 
     ndarray, shape ``(4,)``
         The exponents [1/s], descending; with ``return_history`` the triple
         ``(exponents, t, running)``.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> import wheelset as ws
+    >>> p = dataclasses.replace(ws.Wheelset.default(), v=60.0)
+    >>> orb = ws.periodic_orbit(p, [0.005, 0.0, 0.0, 0.0])
+    >>> lam = ws.lyapunov_exponents(p, orb.state0, 5.0, t_transient=1.0)   # 1/s
+    >>> bool(abs(lam[0]) < 0.01), bool(lam[1] < 0)        # a stable cycle: 0, then negative
+    (True, True)
     """
     model = _args.model_of(p, model)
     coulomb = model == "coulomb"

@@ -8,7 +8,7 @@
   cycles as fixed points of the return map of stick levels, with saltation
   matrices, :func:`wheelset.coulomb_orbits.coulomb_orbit`.
 
-MODEL.md section 7.  The result types are in :mod:`wheelset.orbit_types`.
+docs/model.md section 7.  The result types are in :mod:`wheelset.orbit_types`.
 """
 from __future__ import annotations
 
@@ -62,6 +62,15 @@ def periodic_orbit(p: Any, s_guess: Any, *, model: Optional[str] = None,
     ------
     OrbitError
         Where Newton does not converge or ends on the equilibrium.
+
+    Examples
+    --------
+    >>> import dataclasses
+    >>> import wheelset as ws
+    >>> p = dataclasses.replace(ws.Wheelset.default(), v=60.0)   # above the critical speed
+    >>> orb = ws.periodic_orbit(p, [0.005, 0.0, 0.0, 0.0])
+    >>> round(orb.period, 4), round(orb.amplitude * 1e3, 1), orb.stable   # s, mm
+    (0.203, 136.6, True)
     """
     model = _args.model_of(p, model)
     if model == "coulomb":

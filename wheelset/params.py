@@ -87,7 +87,7 @@ class Wheelset(_Validated):
     delta : float
         Flange clearance [m]; ``math.inf`` (the default) means no flange.
     k_f : float
-        Flange stiffness of the dead-band spring of MODEL.md section 9 [N/m],
+        Flange stiffness of the dead-band spring of docs/model.md section 9 [N/m],
         ``>= 0`` (default 0: no flange force).
     """
 
@@ -114,7 +114,7 @@ class Wheelset(_Validated):
 
     @classmethod
     def default(cls) -> "Wheelset":
-        """The default wheelset of MODEL.md section 8.
+        """The default wheelset of docs/model.md section 8.
 
         Sources (figures only):
 
@@ -138,7 +138,7 @@ class Wheelset(_Validated):
 
     @classmethod
     def with_flange(cls) -> "Wheelset":
-        """The default wheelset with flange contact (MODEL.md section 9).
+        """The default wheelset with flange contact (docs/model.md section 9).
 
         ``delta = 9.1 mm``, ``k_f = 1.823e7 N/m``: the flange clearance and
         the stiffness of the dead-band flange spring of the Cooperrider

@@ -61,7 +61,7 @@ def amplitude_limit_curves(
     region ``A <= A_max`` shaded, the crossover frequencies ``omega_I``,
     ``omega_II`` (14) and the resonances ``alpha_x``, ``alpha_y``.  With a
     ``wheelset``, a second x-axis gives the speed [m/s] and ``speeds`` are
-    marked.  With a flange (finite ``q.delta``, MODEL.md section 9) the
+    marked.  With a flange (finite ``q.delta``, docs/model.md section 9) the
     clearance is drawn as a horizontal line and, where the flange is stiff
     (``alpha_f > 0``), ``A_max`` with the flange (red, dashed): the poster's
     below the line, changed above it.

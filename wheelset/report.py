@@ -138,7 +138,7 @@ def figure_creep(p: Optional[Wheelset] = None) -> Any:
 
 
 def figure_flange(p: Wheelset, branch: Any) -> Any:
-    """Flange contact (MODEL.md section 9): Figure 4 with the clearance drawn
+    """Flange contact (docs/model.md section 9): Figure 4 with the clearance drawn
     in, where slip comes before flange contact over speed and friction, and
     the hunting branch of the tanh model with the flange."""
     import matplotlib.pyplot as plt

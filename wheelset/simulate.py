@@ -1,4 +1,4 @@
-"""Simulation of the Coulomb model, event by event (MODEL.md section 6).
+"""Simulation of the Coulomb model, event by event (docs/model.md section 6).
 
 :func:`simulate` integrates the slipping dynamics (6) with explicit
 Dormand-Prince pairs (5(4), and 8(5,3) at tight tolerances) and L-stable
@@ -31,13 +31,13 @@ class Mode(enum.IntEnum):
 
 
 class EventKind(enum.IntEnum):
-    """Kind of a transition, MODEL.md section 6."""
+    """Kind of a transition, docs/model.md section 6."""
 
     STICK = _core.EVENT_STICK   #: slipping reaches u = 0 inside (12): rolling from there
     SLIP = _core.EVENT_SLIP     #: a rolling orbit reaches (12): slipping begins
     CROSS = _core.EVENT_CROSS   #: slipping reaches u = 0 outside (12) and leaves at once
     FLANGE_ON = _core.EVENT_FLANGE_ON     #: ``|y|`` passes the flange clearance delta outwards
-    FLANGE_OFF = _core.EVENT_FLANGE_OFF   #: ``|y|`` passes delta inwards (MODEL.md section 9)
+    FLANGE_OFF = _core.EVENT_FLANGE_OFF   #: ``|y|`` passes delta inwards (docs/model.md section 9)
 
 
 #: The dtype of :attr:`Trajectory.events` (built by the binding).
@@ -139,7 +139,8 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     t_eval : array_like, optional
         Ascending times in ``[0, t_end]`` at which to sample (dense output).
     rtol, atol : float
-        Error tolerances of the steps: Dormand-Prince away from Sigma (the
+        Error tolerances of the steps, ``rtol`` in ``[1e-14, 1e-2]`` and
+        ``atol`` at most ``1e-3``: Dormand-Prince away from Sigma (the
         8(5,3) pair above the band when ``rtol <= 1e-9`` and ``band``, else
         5(4)); Radau IIA in the band next to Sigma, whose error estimate (of
         order 3 for a method of order 5) is held to ``rtol**0.9``.
@@ -157,14 +158,6 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
         Dormand-Prince 5(4) throughout, the method of wheelset 0.1 (about 5x
         the steps at ``rtol=1e-10``); the two agree to the tolerance.
 
-    With a flange (``q.delta`` finite; MODEL.md section 9) the slipping field
-    has the dead-band spring's term, and ``|y| = delta`` is a switching
-    surface: every slipping step that would cross it (Dormand-Prince, the
-    slaved layer, Radau in the band) is taken again to end on it (the time
-    from the dense output), a FLANGE_ON or FLANGE_OFF event is recorded, and
-    the integration goes on with the other side's field.  Rolling is
-    kinematic, so a rolling phase's crossings come in closed form; its exit
-    is the first root of (12) with the flange's ``Q`` along the orbit.
     max_samples : int
         Without ``t_eval``, the most samples kept (a sample at every step
         and event: 41 bytes each in C and as much again in the arrays
@@ -185,6 +178,33 @@ def simulate(q: Any, z0: Any, t_end: float, *, t_eval: Any = None, rtol: float =
     KeyboardInterrupt
         On Ctrl-C (SIGINT), within about a millisecond: the C loop polls
         Python's signal handlers every 256 steps.
+
+    Notes
+    -----
+    With a flange (``q.delta`` finite; docs/model.md section 9) the slipping
+    field has the dead-band spring's term, and ``|y| = delta`` is a switching
+    surface: every slipping step that would cross it (Dormand-Prince, the
+    slaved layer, Radau in the band) is taken again to end on it (the time
+    from the dense output), a FLANGE_ON or FLANGE_OFF event is recorded, and
+    the integration goes on with the other side's field.  Rolling is
+    kinematic, so a rolling phase's crossings come in closed form; its exit
+    is the first root of (12) with the flange's ``Q`` along the orbit.
+
+    A start whose creep speed is below a hundredth of the layer's width
+    starts on Sigma, and a departure from (12) whose creep speed does not
+    grow (an orbit that only touches (12)) sticks again: docs/model.md
+    section 6.
+
+    Examples
+    --------
+    >>> import wheelset as ws
+    >>> q = ws.Wheelset.default().normalized()
+    >>> tr = ws.simulate(q, [0.0, 0.0, 0.0, 0.09], 1.0)   # at rest on Sigma, outside (12)
+    >>> ev = tr.events[0]
+    >>> ws.EventKind(ev["kind"]).name, round(float(ev["t"]), 4)
+    ('STICK', 0.1174)
+    >>> ws.Mode(tr.mode[-1]).name, float(tr.t[-1])
+    ('ROLL', 1.0)
     """
     qv = _args.normalized_vector(q)
     z = _args.state(z0)
@@ -225,7 +245,7 @@ class CreepTrajectory:
         Steps taken (accepted and rejected).
     events : structured ndarray (:data:`CREEP_EVENT_DTYPE`)
         Where ``|y|`` passes the flange clearance: ``FLANGE_ON`` outwards,
-        ``FLANGE_OFF`` inwards (MODEL.md section 9); empty without a flange.
+        ``FLANGE_OFF`` inwards (docs/model.md section 9); empty without a flange.
     """
 
     t: np.ndarray
@@ -249,7 +269,7 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
     samples between steps come from its dense output (error O(h^8), built from
     the damped internal stages, so stiff components are not amplified).
 
-    With a flange (``p.delta`` finite; MODEL.md section 9) the dead-band
+    With a flange (``p.delta`` finite; docs/model.md section 9) the dead-band
     spring acts in the lateral equation, and ``|y| = delta`` is a switching
     surface: a step that crosses it is taken again to end on it (the time
     from the dense output), the crossing is recorded in ``.events``, and
@@ -278,6 +298,16 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
     -------
     CreepTrajectory
         The samples, the flange's events, the steps taken.
+
+    Examples
+    --------
+    >>> import wheelset as ws
+    >>> p = ws.Wheelset.default()            # 30 m/s: below the critical speed
+    >>> tr = ws.simulate_creep(p, [1e-3, 0.0, 0.0, 0.0], 2.0, model="tanh")
+    >>> tr.s.shape[1], float(tr.t[-1])
+    (4, 2.0)
+    >>> bool(abs(tr.s[-1, 0]) < 1e-3)          # the lateral motion [m] decays
+    True
     """
     _args.wheelset(p)
     code = _args.creep_model_code(model)
@@ -413,6 +443,18 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
     -------
     Batch
         The states at ``t_eval``, event counts, final modes and statuses.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> import wheelset as ws
+    >>> q = ws.Wheelset.default().normalized()
+    >>> b = ws.simulate_many(q, [[0, 0, 0, 0.09], [0, 0, 0, 0.01]], 1.0,
+    ...                      t_eval=np.linspace(0.0, 1.0, 11))
+    >>> b.z.shape
+    (2, 11, 4)
+    >>> [ws.Mode(m).name for m in b.final_mode], b.status.tolist()
+    (['ROLL', 'ROLL'], [0, 0])
     """
     qv = _args.normalized_vector(q)
     z = _args.states(z0s, "z0s")

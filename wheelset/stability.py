@@ -1,7 +1,7 @@
 """Linear stability of the linear creep model: eigenvalues and the critical speed.
 
 With the linear creep law (4) the wheelset is the linear 4-D system
-``ds/dt = A(v) s`` (MODEL.md section 7); its eigenvalues against the speed
+``ds/dt = A(v) s`` (docs/model.md section 7); its eigenvalues against the speed
 ``v`` give the linear critical (hunting) speed where the largest real part
 crosses 0.  ``A(v)`` is the analytic Jacobian computed by the C core.
 """
@@ -174,7 +174,7 @@ def hopf_point(p: Any, *, model: str = "tanh", v_max: float = 1e4) -> HopfPoint:
     The linear critical speed (:func:`linear_critical_speed`, the same for
     the tanh and the linear model: both are linear at zero creep) is the
     start of Newton's method on the Hopf system in C; the eigenvectors and
-    the cubic part of the creep law (3) give ``l1`` (MODEL.md section 7;
+    the cubic part of the creep law (3) give ``l1`` (docs/model.md section 7;
     the flange, acting only beyond ``|y| = delta``, does not enter).
     Raises ``ValueError`` if the equilibrium is stable up to ``v_max`` [m/s].
 

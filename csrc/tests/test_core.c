@@ -494,7 +494,7 @@ static void test_slip_roll_cycle(void)
     ws_trajectory_free(&tr);
 }
 
-/* Flange contact (MODEL.md section 9): events on |y| = delta in both
+/* Flange contact (docs/model.md section 9): events on |y| = delta in both
  * simulators, alternating, on the surface exactly; a slip-roll cycle that
  * touches the flange; A_max with the flange above the clearance. */
 static void test_flange(void)
