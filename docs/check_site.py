@@ -9,6 +9,33 @@ from pathlib import Path
 import wheelset as ws
 
 
+#: A script, style sheet, font or frame that a page would fetch from another host
+#: (http:, https: or protocol-relative //); links a reader follows are not loads.
+_LOAD = re.compile(r"""<(?:script|link|img|iframe|source)\b[^>]*?\b(?:src|href)\s*=\s*["']"""
+                   r"""((?:https?:)?//[^"']+)""", re.I)
+_CSS_LOAD = re.compile(r"""(?:@import\s+(?:url\()?|url\()\s*["']?((?:https?:)?//[^"')\s]+)""",
+                       re.I)
+
+
+def network_loads(html: Path) -> list:
+    """Every reference in the built site that a browser would fetch from the
+    network to show a page (scripts, styles, fonts, images), as 'file: url'."""
+    found = []
+    for page in sorted(html.rglob("*.html")):
+        text = page.read_text(errors="replace")
+        for tag in re.findall(r"<(?:script|link|img|iframe|source)\b[^>]*>", text, re.I):
+            if tag.lower().startswith("<link") and not re.search(
+                    r"rel\s*=\s*[\"']?[^\"'>]*(stylesheet|preload|icon|modulepreload)", tag, re.I):
+                continue   # <link rel="canonical"> and the like are not loaded
+            m = _LOAD.search(tag)
+            if m:
+                found.append(f"{page.relative_to(html)}: {m.group(1)}")
+    for css in sorted(html.rglob("*.css")):
+        for m in _CSS_LOAD.finditer(css.read_text(errors="replace")):
+            found.append(f"{css.relative_to(html)}: {m.group(1)}")
+    return found
+
+
 def main(site: str = "docs/_build/html") -> int:
     html = Path(site)
     root = Path(__file__).resolve().parent.parent
@@ -27,13 +54,19 @@ def main(site: str = "docs/_build/html") -> int:
         figures = len(re.findall(r"<img [^>]*src=\"[^\"]+\.png\"", page.read_text()))
         if figures < 2:
             thin.append(f"{nb.name}: {figures} figures")
+    remote = network_loads(html)
+    for r in remote:
+        print(f"loads from the network: {r}")
+    if not (html / "_static" / "mathjax" / "tex-chtml.js").exists():
+        missing.append("_static/mathjax/tex-chtml.js (the local MathJax)")
     for m in missing:
         print(f"missing: {m}")
     for t in thin:
         print(f"no figures: {t}")
     print(f"{len(names)} public names, {len(list((root / 'notebooks').glob('*.ipynb')))} "
-          f"notebooks checked: {'ok' if not (missing or thin) else 'FAILED'}")
-    return 1 if missing or thin else 0
+          f"notebooks checked, {len(list(html.rglob('*.html')))} pages read for network "
+          f"loads: {'ok' if not (missing or thin or remote) else 'FAILED'}")
+    return 1 if missing or thin or remote else 0
 
 
 if __name__ == "__main__":

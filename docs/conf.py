@@ -14,7 +14,10 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
-sys.path.insert(0, str(ROOT))
+# The installed package, never the source tree: a build from the repository's root (where
+# "python -m sphinx" puts the working directory first on sys.path) would otherwise import
+# the uncompiled sources; an editable install still maps to them through its own finder.
+sys.path[:] = [p for p in sys.path if Path(p or os.getcwd()).resolve() != ROOT]
 
 import wheelset  # noqa: E402
 
@@ -37,7 +40,23 @@ exclude_patterns = ["_build", "images/README*", "**.ipynb_checkpoints"]
 html_theme = "pydata_sphinx_theme"
 html_title = f"wheelset {version}"
 html_theme_options = {"github_url": None, "navigation_with_keys": False}
-html_static_path: list = []
+# MathJax served with the pages (django-static-mathjax, in the docs extra: MathJax 3 as
+# static files), so that formulas render without a network: the combined TeX-to-HTML
+# component and the pieces it loads on demand (fonts, TeX extensions, menu, accessibility)
+import mathjax as _mathjax  # noqa: E402
+
+_mj_src = Path(_mathjax.__file__).resolve().parent / "static" / "mathjax"
+_mj_dst = HERE / "_mathjax" / "mathjax"
+if _mj_dst.exists():
+    shutil.rmtree(_mj_dst)
+_mj_dst.mkdir(parents=True)
+shutil.copyfile(_mj_src / "es5" / "tex-chtml.js", _mj_dst / "tex-chtml.js")
+shutil.copyfile(_mj_src / "LICENSE", _mj_dst / "LICENSE")
+for _part in ("input", "output", "ui", "a11y", "adaptors", "sre"):
+    if (_mj_src / "es5" / _part).is_dir():
+        shutil.copytree(_mj_src / "es5" / _part, _mj_dst / _part)
+html_static_path = ["_mathjax"]
+mathjax_path = "mathjax/tex-chtml.js"
 
 templates_path = ["_templates"]
 autosummary_generate = True

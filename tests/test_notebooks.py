@@ -26,6 +26,7 @@ def test_committed_without_outputs(path):
             assert cell.outputs == [] and cell.execution_count is None, "strip outputs"
 
 
+@pytest.mark.slow   # a whole notebook's run: the slow stage (pytest -m slow)
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.name for p in NOTEBOOKS])
 def test_runs_and_shows_plots(path, tmp_path):
     nb = nbformat.read(path, as_version=4)
