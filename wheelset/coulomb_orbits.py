@@ -260,14 +260,15 @@ class CoulombFamily:
         Eq (13)'s ``A_max`` there [m].
     period : ndarray
         The period (normalised time).
-    mu : ndarray
-        The nontrivial multiplier.
+    multiplier : ndarray
+        The nontrivial Floquet multiplier (``mu`` is the same array, kept for
+        older code; "mu" is also the friction coefficient elsewhere).
     trivial : ndarray
         The trivial multiplier (1 for an exact cycle).
     closure : ndarray
         The scaled closure of the cycle.
     stable : ndarray of bool
-        ``|mu| < 1``.
+        ``|multiplier| < 1``.
     found : ndarray of bool
         Where a cycle was found.
     """
@@ -276,11 +277,16 @@ class CoulombFamily:
     amplitude: np.ndarray
     a_max: np.ndarray
     period: np.ndarray
-    mu: np.ndarray
+    multiplier: np.ndarray
     trivial: np.ndarray
     closure: np.ndarray
     stable: np.ndarray
     found: np.ndarray
+
+    @property
+    def mu(self) -> np.ndarray:
+        """The nontrivial multiplier, :attr:`multiplier` (its former name)."""
+        return self.multiplier
 
 
 def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
@@ -312,7 +318,7 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
     q = _args.normalized(q)
     om = _args.positive_array(np.ravel(_args.as_float_array(omegas, "omegas")), "omegas")
     n = len(om)
-    cols = {k: np.full(n, np.nan) for k in ("amplitude", "a_max", "period", "mu", "trivial",
+    cols = {k: np.full(n, np.nan) for k in ("amplitude", "a_max", "period", "multiplier", "trivial",
                                              "closure")}
     found = np.zeros(n, bool)
     stable = np.zeros(n, bool)
@@ -364,7 +370,7 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
             cols["amplitude"][i] = o.amplitude
             cols["period"][i] = o.period
             cols["trivial"][i] = trivial.real
-            cols["mu"][i] = rest[np.argmax(np.abs(rest))].real
+            cols["multiplier"][i] = rest[np.argmax(np.abs(rest))].real
             cols["closure"][i] = o.closure
             guess = o.state0
     return CoulombFamily(omega=om, stable=stable, found=found, **cols)

@@ -415,10 +415,13 @@ def stability_diagram(p: Optional[Wheelset] = None, ax: Any = None, *,
     p = Wheelset.default() if p is None else p
     v = np.linspace(1.0, 100.0, 500) if speeds is None else np.asarray(speeds, dtype=float)
     lam = st.linear_eigenvalues(p, v)
-    for k in range(4):
-        ax.plot(v, lam[:, k].real, color=COLORS["rolling"] if k == 0 else "0.6",
-                lw=1.8 if k == 0 else 0.9, label="largest real part" if k == 0 else
-                ("other eigenvalues" if k == 1 else None))
+    # the others first, the largest on top: its complex conjugate (column 1)
+    # has the same real part and would otherwise be drawn over it
+    for k in (1, 2, 3):
+        ax.plot(v, lam[:, k].real, color="0.6", lw=0.9,
+                label="other eigenvalues" if k == 2 else None)
+    ax.plot(v, lam[:, 0].real, color=COLORS["rolling"], lw=1.8, zorder=3,
+            label="largest real part")
     vc = st.linear_critical_speed(p)
     ax.axhline(0, color="0.3", lw=0.8)
     if np.isfinite(vc) and vc <= v[-1]:
@@ -530,9 +533,9 @@ def slip_roll_family(family: Any, ax: Any = None) -> Any:
     ax.set_xlabel(r"$\omega$ [rad/s]")
     ax.set_ylabel("cycle amplitude max |y| / A_max [-]")
     ax2 = ax.twinx()
-    ax2.semilogy(family.omega[f], np.abs(family.mu[f]), "s--", color=COLORS["exit"],
-                 label="nontrivial multiplier |mu|")
-    ax2.set_ylabel("|mu| [-]")
+    ax2.semilogy(family.omega[f], np.abs(family.multiplier[f]), "s--", color=COLORS["exit"],
+                 label="nontrivial Floquet multiplier")
+    ax2.set_ylabel("|Floquet multiplier| [-]")
     h1, l1 = ax.get_legend_handles_labels()
     h2, l2 = ax2.get_legend_handles_labels()
     ax.legend(h1 + h2, l1 + l2, fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.13),
@@ -659,8 +662,18 @@ def critical_speed_chart(chart: Any, ax: Any = None, *, label: str = "") -> Any:
     if c.get("v_fold_free") is not None:
         ax.plot(x, np.asarray(c["v_fold_free"], dtype=float)[order], color="0.5", lw=1.0,
                 ls=":", label="nonlinear critical speed without the flange")
-    ax.fill_between(x, vf, vh, where=vf < vh, color=COLORS["region"], alpha=0.6, lw=0,
-                    label="hunting after a large disturbance")
+    # the band where hunting needs a large disturbance, shaded where it can be seen; a band
+    # narrower than 2% of the speeds drawn is said in the legend instead (with a flange it is
+    # millimetres per second wide)
+    with np.errstate(invalid="ignore"):
+        width = float(np.nanmax(np.where(vf < vh, vh - vf, 0.0))) if len(x) else 0.0
+        span = float(np.nanmax(vh) - np.nanmin(vf)) if len(x) else 0.0
+    if width >= 0.02 * span:
+        ax.fill_between(x, vf, vh, where=vf < vh, color=COLORS["region"], alpha=0.6, lw=0,
+                        label="hunting after a large disturbance")
+    elif width > 0:
+        ax.plot([], [], " ", label=f"hunting after a large disturbance: between fold and "
+                                   f"Hopf,\nat most {width:.2g} m/s wide (too narrow to shade)")
     b = np.atleast_2d(np.asarray(c.get("bautin", np.zeros((0, 3))), dtype=float))
     if b.size:
         ax.plot(b[:, 0], b[:, 1], "o", mfc="white", mec="k", label="Bautin point (l1 = 0)")

@@ -103,8 +103,27 @@ def figure2(wheelset: Optional[Wheelset] = None) -> Any:
     plot.direction_map(q, axes[1, 0])
     axes[1, 0].set_title(f"the given wheelset at v = {p.v:g} m/s (eta = {q.eta:.3g})",
                          fontsize=10)
-    for point, marker in ((inside, "o"), (outside, "s")):
-        axes[1, 0].plot(point[0] * plot.MM, point[1] * plot.MM, marker, color="k", ms=5)
+    for point, marker, label in ((inside, "o", "point of the top left panel"),
+                                 (outside, "s", "point of the top right panel")):
+        axes[1, 0].plot(point[0] * plot.MM, point[1] * plot.MM, marker, color="k", ms=5,
+                        label=label)
+    # the legend with the markers; the four-direction region round the origin (an astroid
+    # of about (eta - 1) / eta of the ellipse's size) is drawn enlarged in an inset
+    leg = axes[1, 0].get_legend()
+    handles = list(leg.legend_handles) + axes[1, 0].get_lines()[-2:]
+    axes[1, 0].legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.9)
+    zoom = max(2.0 * (q.eta - 1.0) / q.eta, 0.02)
+    inset = axes[1, 0].inset_axes([0.03, 0.03, 0.34, 0.34])
+    plot.direction_map(q, inset, extent=zoom, n=201)
+    inset.get_legend().remove()
+    ex, ey = analysis.slip_ellipse(q)
+    inset.set_xlim(-zoom * np.nanmax(np.abs(ex)) * plot.MM, zoom * np.nanmax(np.abs(ex)) * plot.MM)
+    inset.set_ylim(-zoom * np.nanmax(np.abs(ey)) * plot.MM, zoom * np.nanmax(np.abs(ey)) * plot.MM)
+    inset.plot(inside[0] * plot.MM, inside[1] * plot.MM, "o", color="k", ms=4)
+    inset.set_xlabel("")
+    inset.set_ylabel("")
+    inset.tick_params(labelsize=6)
+    inset.set_title(f"near the origin, enlarged {1.0 / zoom:.3g}x [mm]", fontsize=7)
     plot.direction_map(LARGE_ETA_EXAMPLE, axes[1, 1])
     axes[1, 1].set_title("example with eta = 4: four directions reach outside (12)",
                          fontsize=10)
@@ -147,6 +166,9 @@ def figure_flange(p: Wheelset, branch: Any) -> Any:
     q = p.normalized()
     plot.amplitude_limit_curves(q, axes[0], wheelset=p, speeds=(p.v,),
                                 title="Figure 4 of the wheelset with its flange clearance")
+    # the legend below the panel: inside it would cover A_1 and A_2 near omega_I
+    axes[0].legend(loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=3, fontsize=7,
+                   frameon=False)
     plot.flange_range_map(p, axes[1])
     plot.bifurcation(branch, axes[2])
     axes[2].axhline(p.delta * plot.MM, color=plot.COLORS["flange"], lw=1.0,
@@ -170,15 +192,16 @@ def flange_summary(p: Wheelset, branch: Any, speeds: Sequence[float]) -> dict[st
                                                    .normalized())[2]),
                      "A_max_with_flange": _finite_or_none(
                          analysis.amplitude_limits(pv.normalized())[2]),
-                     "mu_slip_before_flange": float(analysis.flange_friction_limit(p, v))})
+                     "friction_for_slip_before_flange": float(analysis.flange_friction_limit(p, v))})
     grid = np.linspace(5.0, 100.0, 96)
     mu_star = analysis.flange_friction_limit(p, grid)
     return {
         "delta": p.delta, "k_f": p.k_f, "wheel_load": analysis.DEFAULT_WHEEL_LOAD,
-        "mu": p.C / analysis.DEFAULT_WHEEL_LOAD,
+        "friction_coefficient": p.C / analysis.DEFAULT_WHEEL_LOAD,
         "at_speed": rows,
-        "mu_slip_before_flange_grid": {"v": grid.tolist(), "mu": mu_star.tolist()},
-        "mu_slip_before_flange_max_below_v_crit": float(
+        "friction_for_slip_before_flange_grid": {"v": grid.tolist(),
+                                                  "friction_coefficient": mu_star.tolist()},
+        "friction_for_slip_before_flange_max_below_v_crit": float(
             mu_star[grid <= branch.linear_critical_speed].max()),
         "hunting": {"linear_critical_speed": branch.linear_critical_speed,
                     "nonlinear_critical_speed": branch.nonlinear_critical_speed,
@@ -283,12 +306,18 @@ def long_time_study(pf: Wheelset, h: float = 0.3, quick: bool = False) -> dict[s
     out: dict[str, Any] = {"h": h, "linear_critical_speed": float(linear_critical_speed(p3)),
                            "start": s0}
     v_diag = np.linspace(76.0, 114.0, 20 if quick else 39)
-    diag = []
+    diag, mirror = [], []
     for v in v_diag:
-        pts = poincare_section(dataclasses.replace(p3, v=float(v)), s0, 58.0, t_transient=40.0,
-                               max_points=60)
+        pv = dataclasses.replace(p3, v=float(v))
+        pts = poincare_section(pv, s0, 58.0, t_transient=40.0, max_points=60)
         diag.append((float(v), pts[:, 0], _section_period(pts)))
+        # the mirror image's maxima (the model is symmetric under s -> -s): minus the minima
+        # of the run from s0, so that the diagram of |y| at the extrema does not jump where
+        # the run settles on the other of two mirror-image cycles
+        mirror.append(-poincare_section(pv, [-x for x in s0], 58.0, t_transient=40.0,
+                                        max_points=60)[:, 0])
     out["diagram"] = diag
+    out["diagram_minima"] = mirror
 
     def largest(p: Wheelset) -> tuple[float, float]:
         # the transient without the variational equations, 5 s to align the basis
@@ -350,8 +379,11 @@ def figure_long_time(d: dict[str, Any], delta: float) -> Any:
 
     fig, axes = plt.subplots(2, 2, figsize=(12.5, 9.0), constrained_layout=True)
     ax = axes[0, 0]
-    for v, y, _ in d["diagram"]:
-        y = y[y > 0]
+    minima = d.get("diagram_minima", [np.zeros(0)] * len(d["diagram"]))
+    for (v, y, _), ymin in zip(d["diagram"], minima):
+        # |y| at the extrema: the maxima above 0 and the minima below it, so that a cycle
+        # and its mirror image (s -> -s) draw the same points
+        y = np.abs(np.concatenate([y[y > 0], ymin[ymin < 0]]))
         ax.plot(np.full(len(y), v), y * plot.MM, "k.", ms=1.5)
     ax.axhline(delta * plot.MM, color=plot.COLORS["flange"], lw=0.8,
                label=rf"$\delta$ = {delta * plot.MM:.3g} mm")
@@ -361,7 +393,7 @@ def figure_long_time(d: dict[str, Any], delta: float) -> Any:
             if b.kind == "period-doubling":
                 ax.axvline(b.v, color="tab:red", lw=0.8, ls="--")
     ax.set_xlabel("speed v [m/s]")
-    ax.set_ylabel("lateral maxima y [mm] (section after 40 s)")
+    ax.set_ylabel("|y| at the lateral maxima and minima [mm] (after 40 s)")
     ax.set_title(f"bifurcation diagram, conicity {d['h']:g} with the flange", fontsize=10)
     ax.legend(loc="lower left", fontsize=8)
     ax = axes[0, 1]
@@ -593,10 +625,11 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     s["flange"] = flange_summary(pf, br_f, speeds)
     fl = s["flange"]
     stream.write(f"  flange (delta {pf.delta * 1e3:.3g} mm, k_f {pf.k_f:.4g} N/m): slip before "
-                 f"flange contact needs mu < " +
-                 ", ".join(f"{r['mu_slip_before_flange']:.3g} at {r['v']:g} m/s"
+                 f"flange contact needs a friction coefficient below " +
+                 ", ".join(f"{r['friction_for_slip_before_flange']:.3g} at {r['v']:g} m/s"
                            for r in fl["at_speed"]) +
-                 f" (the wheelset's mu = {fl['mu']:.2g}); hunting with the flange: fold at "
+                 f" (the wheelset's: {fl['friction_coefficient']:.2g}); hunting with the "
+                 f"flange: fold at "
                  f"{', '.join(f'{v:.6g}' for v in br_f.fold_v)} m/s (linear critical speed "
                  f"{br_f.linear_critical_speed:.6g} m/s), largest cycle "
                  f"{fl['hunting']['largest_amplitude'] * 1e3:.4g} mm\n")
@@ -639,7 +672,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
         "example": {"normalized": _json_fields(SLIP_ROLL_EXAMPLE),
                     "omega": fam.omega[fam.found].tolist(),
                     "amplitude_over_A_max": (fam.amplitude / fam.a_max)[fam.found].tolist(),
-                    "mu": fam.mu[fam.found].tolist(), "trivial": fam.trivial[fam.found].tolist(),
+                    "floquet_multiplier": fam.multiplier[fam.found].tolist(), "trivial": fam.trivial[fam.found].tolist(),
                     "closure": fam.closure[fam.found].tolist()},
     }
     stream.write("  Coulomb model, default wheelset: stick-level map sign change (a cycle) "
