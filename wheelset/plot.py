@@ -597,7 +597,7 @@ def flange_range_map(p: Wheelset, ax: Any = None, *, speeds: Optional[np.ndarray
                 xycoords="axes fraction", fontsize=8, va="top", color="k",
                 backgroundcolor="white")
     ax.axhline(mu_p, color="0.3", lw=0.8, ls=":")
-    ax.annotate(f"the default's mu = {mu_p:.2g}", (v[-1], mu_p), ha="right", va="bottom",
+    ax.annotate(f"the default's friction coefficient {mu_p:.2g}", (v[-1], mu_p), ha="right", va="bottom",
                 fontsize=8, color="0.3")
     free = dataclasses.replace(p, delta=math.inf, k_f=0.0)
     v_crit = stability.linear_critical_speed(free)

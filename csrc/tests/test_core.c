@@ -130,6 +130,23 @@ static void test_rolling_exit(void)
     x = x0; y = y0;
     ws_rolling_advance(&q, t * (1.0 - 1e-6), &x, &y);
     CHECK(t == 0.0 || ws_slip_function(&q, x, y) < 0.0, "inside before exit");
+
+    /* With the flange, from rest in flange contact (issue 30): the slip
+     * function along the orbit first turns positive at t = 0.959861 (its
+     * slope there is negative in |y|, which copysign once turned positive);
+     * a scan of the exact orbit finds no sample outside (12) before it. */
+    const ws_normalized qf = {1.5, 1.6, 0.75, 3.4, 1.7, 2.0, 0.16, 1.9};
+    ws_rolling_exit(&qf, 0.0, 0.26, &t, &xe, &ye);
+    const double Kf = qf.kappa * qf.eta;
+    CHECK(fabs(t - 0.959861) < 1e-6 && ye > 0.0, "flange: the first root, t = %.9g", t);
+    CHECK(fabs(ws_slip_function(&qf, xe, ye)) < 1e-12 * Kf * Kf, "flange: exit on (12)");
+    int outside_before = 0;
+    for (int k = 0; k < 100000; k++) {
+        double xs = 0.0, ys = 0.26;
+        ws_rolling_advance(&qf, t * k / 100000.0, &xs, &ys);
+        outside_before |= ws_slip_function(&qf, xs, ys) > 0.0;
+    }
+    CHECK(!outside_before, "flange: inside (12) until the exit");
 }
 
 static void test_fields(void)
