@@ -571,6 +571,24 @@ static int step_needs_dense(const sim *S, const ws__rk_step *st, double level, d
 
 static double departure_direction(const ws_normalized *q, double x, double y);
 
+/* A slipping step of run_ode_phase ended on the flange's surface |y| = delta
+ * at t: the event, the other side's field (for the phase's coefficients sc
+ * and the layer's lc), and the field's value k1 there. */
+static int cross_surface(sim *S, int is_layer, layer_ctx *lc, ws__slip_coef *sc,
+                         ws__rhs_fn f, void *ctx, double t, double *y, int iy, double *k1)
+{
+    const double phi = is_layer ? lc->phi : atan2(y[1], y[0]);
+    if (flange_event(S, t, y[iy - 1], &y[iy], phi)) return fail(S, WS_ENOMEM, t, NULL);
+    sc->side = S->side;
+    if (is_layer) lc->side = S->side;
+    if (f(t, y, k1, ctx)) {
+        double zf[4];
+        if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
+        return fail(S, WS_EDOMAIN, t, zf);
+    }
+    return WS_OK;
+}
+
 /* the lowest level of u, relative to the layer's width, that a slip phase
  * integrates down to before it counts as on Sigma (see the main loop) */
 #define WS_SNAP 1e-2
@@ -621,14 +639,8 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             /* the surface within rounding of t (a start a few ulps from it):
              * crossed here, without a step */
             pending = 0;
-            const double phi = is_layer ? lc->phi : atan2(y[1], y[0]);
-            if (flange_event(S, t, y[iy - 1], &y[iy], phi)) return fail(S, WS_ENOMEM, t, NULL);
-            sc.side = S->side;
-            if (is_layer) lc->side = S->side;
-            if (f(t, y, k1, ctx)) {
-                if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
-                return fail(S, WS_EDOMAIN, t, zf);
-            }
+            const int rc_side = cross_surface(S, is_layer, lc, &sc, f, ctx, t, y, iy, k1);
+            if (rc_side != WS_OK) return rc_side;
             h = h_after;
             continue;
         }
@@ -771,14 +783,8 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
         memcpy(k1, st.k[st.kf], (size_t)n * sizeof(double));
         if (pending) {   /* on the flange's surface: the other side's field from here */
             pending = 0;
-            const double phi = is_layer ? lc->phi : atan2(y[1], y[0]);
-            if (flange_event(S, t, y[iy - 1], &y[iy], phi)) return fail(S, WS_ENOMEM, t, NULL);
-            sc.side = S->side;
-            if (is_layer) lc->side = S->side;
-            if (f(t, y, k1, ctx)) {
-                if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
-                return fail(S, WS_EDOMAIN, t, zf);
-            }
+            const int rc_side = cross_surface(S, is_layer, lc, &sc, f, ctx, t, y, iy, k1);
+            if (rc_side != WS_OK) return rc_side;
             h = fmax(h_after, ws__rk_next_h(h, err, st.order));
             if (is_layer) {
                 double phi_s;
