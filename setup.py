@@ -6,11 +6,21 @@ import numpy
 from setuptools import Extension, setup
 from setuptools.command.build_ext import build_ext
 
-CORE_SOURCES = ["params.c", "closed_form.c", "fields.c", "directions.c",
-                "directions_simd.c", "rk.c", "radau.c", "coulomb.c",
-                "cycles.c", "batch.c", "creep.c", "hopf.c"]
-BINDING_SOURCES = ["py/module.c", "py/module_ufuncs.c", "py/module_solvers.c"]
 
+
+def _source_lists(path="csrc/sources.mk"):
+    """The C sources by group, from the one list csrc/Makefile includes too."""
+    groups = {}
+    with open(os.path.join(os.path.dirname(os.path.abspath(__file__)), path)) as fh:
+        for line in fh:
+            line = line.split("#", 1)[0]
+            if "=" in line:
+                name, files = line.split("=", 1)
+                groups[name.strip()] = files.split()
+    return groups
+
+
+SOURCES = _source_lists()
 
 
 class ParallelBuildExt(build_ext):
@@ -37,8 +47,9 @@ setup(
     ext_modules=[
         Extension(
             "wheelset._core",
-            sources=[f"csrc/{name}" for name in BINDING_SOURCES + CORE_SOURCES],
-            depends=["csrc/wheelset.h", "csrc/ws_internal.h", "csrc/directions.h", "csrc/dop853_tab.h", "csrc/py/binding.h"],
+            sources=[f"csrc/{name}" for name in SOURCES["BINDING"] + SOURCES["CORE"]],
+            depends=[f"csrc/{name}" for name in
+                     SOURCES["HEADERS"] + SOURCES["BINDING_HEADERS"] + ["sources.mk"]],
             include_dirs=["csrc", numpy.get_include()],
             define_macros=[("NPY_TARGET_VERSION", "NPY_1_23_API_VERSION")],
             # -ffp-contract=off: no FMA contraction, so event times are reproducible

@@ -18,7 +18,7 @@ from pathlib import Path
 SDIST_NEEDS = (
     "pyproject.toml", "setup.py", "MANIFEST.in", "README.md", "LICENSE", "CITATION.cff",
     "CHANGELOG.md", "csrc/wheelset.h", "csrc/ws_internal.h", "csrc/py/binding.h",
-    "csrc/Makefile", "csrc/tests/test_core.c", "csrc/fuzz/fuzz_core.c", "tests/conftest.py", "tests/reference.py",
+    "csrc/Makefile", "csrc/sources.mk", "csrc/tests/test_core.c", "csrc/fuzz/fuzz_core.c", "tests/conftest.py", "tests/reference.py",
     "tests/reference_sim.py", "tests/regression/record.py", "wheelset/_core.pyi",
     "wheelset/py.typed", "notebooks/01_poster_results.ipynb", "benchmarks/bench_simulate.py",
     "docs/conf.py", ".ci/run", ".ci/check_dist.py",

@@ -7,9 +7,9 @@ SHELL := /bin/bash
 #   make tsan       the driver under ThreadSanitizer (simulate_many's threads)
 CC ?= cc
 CFLAGS ?= -std=c11 -O3 -g -Wall -Wextra -Wconversion -Werror -ffp-contract=off -fno-math-errno
-CORE = params.c closed_form.c fields.c directions.c directions_simd.c rk.c radau.c coulomb.c cycles.c batch.c creep.c hopf.c
+include sources.mk
 
-tests/test_core: tests/test_core.c $(CORE) wheelset.h ws_internal.h directions.h dop853_tab.h
+tests/test_core: tests/test_core.c $(CORE) $(HEADERS)
 	$(CC) $(CFLAGS) -pthread -I. -o $@ tests/test_core.c $(CORE) -lm
 
 test: tests/test_core
@@ -21,7 +21,7 @@ valgrind: tests/test_core
 # ThreadSanitizer: the driver (ws_simulate_many on two threads, and its
 # interrupt flag) built without target_clones, whose ifunc resolver runs
 # before TSan's runtime is ready
-tests/test_core_tsan: tests/test_core.c $(CORE) wheelset.h ws_internal.h directions.h dop853_tab.h
+tests/test_core_tsan: tests/test_core.c $(CORE) $(HEADERS)
 	$(CC) -std=c11 -O1 -g -Wall -Wextra -Werror -ffp-contract=off -fno-math-errno \
 	    -fsanitize=thread -DWS_NO_CLONES -pthread -I. -o $@ tests/test_core.c $(CORE) -lm
 
