@@ -16,6 +16,9 @@ import pytest
 import wheelset as ws
 from reference import flange_reference
 
+# not in the sanitizer pass: Python continuation loops over creep_flow, which test_leaks drives with their error paths
+pytestmark = pytest.mark.no_sanitizer
+
 P3 = dataclasses.replace(ws.Wheelset.with_flange(), h=0.3, v=88.0)
 
 

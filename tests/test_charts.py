@@ -20,6 +20,9 @@ import reference as ref
 import wheelset as ws
 from wheelset.coulomb_orbits import EXAMPLE
 
+# not in the sanitizer pass: Python continuation loops over creep_flow and hopf_curve, which test_leaks drives with their error paths
+pytestmark = pytest.mark.no_sanitizer
+
 P0 = ws.Wheelset.default()
 
 

@@ -13,6 +13,9 @@ import pytest
 
 import wheelset as ws
 
+# not in the sanitizer pass: reads docstrings only (and runs their examples, the same calls as the rest)
+pytestmark = pytest.mark.no_sanitizer
+
 validate = pytest.importorskip("numpydoc.validate").validate
 ClassDoc = pytest.importorskip("numpydoc.docscrape").ClassDoc
 

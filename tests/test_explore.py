@@ -13,6 +13,9 @@ matplotlib.use("Agg")
 import wheelset as ws  # noqa: E402
 from reference import amplitudes, table2  # noqa: E402
 
+# not in the sanitizer pass: the explorer's widgets (Python callbacks)
+pytestmark = pytest.mark.no_sanitizer
+
 
 def _a_max_line(ax):
     (line,) = [ln for ln in ax.get_lines() if ln.get_label() == r"$A_{\max}$"]

@@ -7,6 +7,9 @@ import pytest
 
 import wheelset as ws
 
+# not in the sanitizer pass: reads the source
+pytestmark = pytest.mark.no_sanitizer
+
 P = ws.Wheelset.default()
 Q = P.normalized()
 

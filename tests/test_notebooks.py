@@ -5,6 +5,9 @@ import pathlib
 
 import pytest
 
+# not in the sanitizer pass: whole notebooks in kernels of their own
+pytestmark = pytest.mark.no_sanitizer
+
 nbformat = pytest.importorskip("nbformat")
 nbclient = pytest.importorskip("nbclient")
 

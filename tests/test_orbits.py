@@ -14,6 +14,9 @@ from scipy.integrate import solve_ivp
 import wheelset as ws
 from reference import creep
 
+# not in the sanitizer pass: Python continuation loops over creep_flow, which test_leaks drives with their error paths
+pytestmark = pytest.mark.no_sanitizer
+
 P = ws.Wheelset.default()
 
 

@@ -15,6 +15,9 @@ import pytest
 
 import wheelset as ws
 
+# not in the sanitizer pass: reads the source and the metadata
+pytestmark = pytest.mark.no_sanitizer
+
 ROOT = Path(__file__).resolve().parents[1]
 
 

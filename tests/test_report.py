@@ -9,6 +9,9 @@ import pytest
 import wheelset as ws
 from reference import amplitudes, table2
 
+# not in the sanitizer pass: the report as a subprocess (its --quick run is a CI step under the sanitizers)
+pytestmark = pytest.mark.no_sanitizer
+
 pytest.importorskip("matplotlib")
 
 

@@ -15,6 +15,9 @@ import pytest
 import wheelset as ws
 from reference import random_normalized, random_wheelset, rolling_solution, slip, to_z
 
+# not in the sanitizer pass: reads the source
+pytestmark = pytest.mark.no_sanitizer
+
 PKG = pathlib.Path(ws.__file__).parent
 
 

@@ -135,6 +135,7 @@ def test_outcome_map_against_simulate_and_closed_forms():
                 assert ds["slip_fraction"].values[i, j] == 0 and ds["final_mode"].values[i, j] == 1
 
 
+@pytest.mark.no_sanitizer   # worker processes that start slowly under the sanitizers
 def test_outcome_map_processes_dask_and_saving(tmp_path):
     serial = ws.study.outcome_map(P, SPEEDS, AMPS, 1.0, progress=False)
     with ProcessPoolExecutor(2) as ex:
