@@ -1,5 +1,4 @@
-"""Bifurcations of periodic orbits along continue_orbits' branches (issue 19,
-item 3): period doubling located and switched onto, on the conicity-0.3
+"""Bifurcations of periodic orbits along continue_orbits' branches: period doubling located and switched onto, on the conicity-0.3
 wheelset with its flange (the three-maxima cycle above 85 m/s).
 
 References: SciPy (Radau at rtol 1e-12 with the flange's kinks as events,

@@ -1,4 +1,4 @@
-"""Stability charts (issue 18 items 2-6): the Hopf, fold and grazing curves
+"""Stability charts: the Hopf, fold and grazing curves
 continued in a second parameter, and the chart that holds them.
 
 References: the Hopf curve against bisection on the eigenvalues of the

@@ -1,4 +1,4 @@
-"""numpydoc's validation of every public docstring (issue 20, item 3).
+"""numpydoc's validation of every public docstring, and the entry points' examples.
 
 Every public function and class of ``wheelset`` and ``ws.study`` passes all
 of numpydoc's checks but three that the project does not ask for (SA01 "See

@@ -1,4 +1,4 @@
-"""ws.explore (issue 20, item 5): the sliders' callbacks redraw Figure 4 and
+"""ws.explore: the sliders' callbacks redraw Figure 4 and
 the direction map at the sliders' values, without a browser.  Reference: eq
 (13) and the speed's omega written in NumPy (tests/reference.py)."""
 import dataclasses

@@ -1,4 +1,4 @@
-"""The Hopf point and its first Lyapunov coefficient (issue 18 item 1).
+"""The Hopf point and its first Lyapunov coefficient.
 
 References: the eigenvalues of the linear model from NumPy/LAPACK (the
 critical speed, the eigenvectors), and the amplitude-speed relation of the

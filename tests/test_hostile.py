@@ -1,4 +1,4 @@
-"""Hostile but plausible inputs (issue 30, item 7): each was a silent wrong answer,
+"""Hostile but plausible inputs: each was a silent wrong answer,
 a failure at a valid start, a hang or a lost number before; each test here failed
 on the code before the change."""
 import math

@@ -1,4 +1,4 @@
-"""Long-time dynamics (issue 19, item 1 so far): the Poincare section.
+"""Long-time dynamics: Poincare sections, bifurcation diagrams and Lyapunov exponents.
 
 Reference: SciPy's DOP853 at rtol 1e-12 on the NumPy equations
 (tests/reference.py) with the event dy/dt = 0 crossed downwards, located by

@@ -1,4 +1,4 @@
-"""Release-shaped packaging (issue 20, item 4): one version, the licence, the
+"""Release-shaped packaging: one version, the licence, the
 citation, the console script.  The sdist and the wheel themselves are built
 and checked in CI (.ci/run, stages "release" and "sanitizers and the sdist";
 .ci/check_dist.py): each is installed with its dependencies in a fresh

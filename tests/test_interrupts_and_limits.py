@@ -1,4 +1,4 @@
-"""Reliability II: Ctrl-C, exceptions across processes, no wrap-around, step
+"""Interrupts and limits: Ctrl-C, exceptions across processes, no wrap-around, step
 underflow at t_end, bounded memory.
 
 The SIGINT tests run the long calls one after another in a subprocess that
