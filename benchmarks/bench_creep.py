@@ -10,16 +10,13 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-import os
-import sys
 
 import numpy as np
 from scipy.integrate import solve_ivp
 
 import wheelset as ws
 
-sys.path.insert(0, os.path.dirname(__file__))
-from _timing import best_time  # noqa: E402
+from _peers import best_time  # noqa: E402
 
 
 def main() -> None:

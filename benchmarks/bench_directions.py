@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 
 # OpenBLAS's idle worker threads would compete with the measured threads on a
 # small machine; the NumPy peer's 4 x 4 eigvals run on one thread either way.
@@ -23,8 +22,7 @@ import numpy as np  # noqa: E402
 
 import wheelset as ws  # noqa: E402
 
-sys.path.insert(0, os.path.dirname(__file__))
-from _timing import best_time  # noqa: E402
+from _peers import best_time  # noqa: E402
 
 
 def numpy_directions(q: ws.Normalized, x: np.ndarray, y: np.ndarray):

@@ -19,17 +19,15 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import numpy as np  # noqa: E402
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
-sys.path.insert(0, os.path.dirname(__file__))
-import reference_sim  # noqa: E402  (the tests' independent event loop)
-from _timing import best_time as timed  # noqa: E402
-from reference import flange_reference  # noqa: E402
+from _peers import best_time as timed  # noqa: E402
+from _peers import reference, reference_sim  # noqa: E402  (the tests' references)
+
+flange_reference = reference.flange_reference
 
 import wheelset as ws  # noqa: E402
 

@@ -18,7 +18,6 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
-import sys
 import time
 from concurrent.futures import ProcessPoolExecutor
 
@@ -27,8 +26,9 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
-from reference import creep  # noqa: E402
+from _peers import reference  # noqa: E402  (the tests' NumPy equations)
+
+creep = reference.creep
 
 import wheelset as ws  # noqa: E402
 

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 
 # OpenBLAS's idle worker threads (woken by the peers' small LU solves) would
 # compete with the measured code on a small machine; 4 x 4 systems run on
@@ -34,11 +33,10 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import numpy as np  # noqa: E402
 from scipy.integrate import solve_ivp  # noqa: E402
 
-sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "tests"))
-sys.path.insert(0, os.path.dirname(__file__))
-import reference_sim  # noqa: E402  (the tests' independent event loop)
-from _timing import best_time as timed  # noqa: E402
-from reference_sim import tanh_rhs  # noqa: E402
+from _peers import best_time as timed  # noqa: E402
+from _peers import reference_sim  # noqa: E402  (the tests' independent event loop)
+
+tanh_rhs = reference_sim.tanh_rhs
 
 import wheelset as ws  # noqa: E402
 
