@@ -73,3 +73,12 @@ def test_frozen_replace_pickle():
     assert pickle.loads(pickle.dumps(p40)) == p40
     assert pickle.loads(pickle.dumps(q)) == q
     assert math.isclose(p40.omega_per_speed() * 40.0, q.omega, rel_tol=1e-15)
+
+
+def test_without_flange_is_the_flange_free_copy():
+    pf = ws.Wheelset.with_flange()
+    free = pf.without_flange()
+    assert free == ws.Wheelset.default() and not free.has_flange and pf.has_flange
+    qf = pf.normalized()
+    assert qf.without_flange() == ws.Wheelset.default().normalized()
+    assert type(qf.without_flange()) is ws.Normalized

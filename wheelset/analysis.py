@@ -349,7 +349,7 @@ def flange_friction_limit(p: Any, speeds: ArrayLike, *,
     shape = np.shape(_args.as_float_array(speeds, "speeds"))
     v = _args.positive_array(np.ravel(_args.as_float_array(speeds, "speeds")), "speeds")
     # the normalised parameters but omega do not depend on v: one ufunc call
-    free = dataclasses.replace(p, delta=math.inf, k_f=0.0)
+    free = p.without_flange()
     a_max = np.asarray(amplitude_limits(free.normalized(), v * free.omega_per_speed())[2])
     mu = p.C / load
     with np.errstate(divide="ignore"):

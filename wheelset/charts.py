@@ -475,7 +475,7 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
     out = {k: np.full(n, np.nan) for k in ("v", "amplitude", "period")}
     kind = np.full(n, "", dtype="<U8")
     continued = np.zeros(n, bool)
-    flangeless = dataclasses.replace(p, delta=math.inf, k_f=0.0)
+    flangeless = p.without_flange()
     flange = math.isfinite(p.delta) and p.k_f > 0.0
     order = np.argsort(vals, kind="stable")
     x0 = getattr(p, param)

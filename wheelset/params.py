@@ -41,7 +41,23 @@ _RULES = {"delta": "positive (math.inf: no flange)", "k_f": "finite and >= 0",
 
 class _Validated:
     """Pickling through the constructor, so that an unpickled parameter set is
-    checked like a new one (a pickle is data from elsewhere)."""
+    checked like a new one (a pickle is data from elsewhere); and the one way
+    to drop the flange."""
+
+    #: The field that holds the flange's stiffness (k_f, or alpha_f normalised).
+    _FLANGE_FIELD = ""
+
+    def without_flange(self) -> Any:
+        """The same parameters with no flange (``delta = inf`` and a zero
+        flange stiffness), docs/model.md section 9.
+
+        Returns
+        -------
+        Wheelset or Normalized
+            A copy of the same type.
+        """
+        return dataclasses.replace(self, delta=math.inf,   # type: ignore[type-var]
+                                   **{self._FLANGE_FIELD: 0.0})
 
     def __reduce__(self) -> tuple:
         return (type(self), self.values())   # type: ignore[attr-defined]
@@ -104,6 +120,7 @@ class Wheelset(_Validated):
     v: float
     delta: float = math.inf
     k_f: float = 0.0
+    _FLANGE_FIELD = "k_f"
 
     def __post_init__(self) -> None:
         _coerce_fields(self)
@@ -204,6 +221,7 @@ class Normalized(_Validated):
     kappa: float
     delta: float = math.inf
     alpha_f: float = 0.0
+    _FLANGE_FIELD = "alpha_f"
 
     def __post_init__(self) -> None:
         _coerce_fields(self)

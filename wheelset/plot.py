@@ -83,9 +83,7 @@ def amplitude_limit_curves(
     w = np.linspace(0.0, top, 4001) if omega is None else np.asarray(omega, dtype=float)
     free = q
     if np.isfinite(q.delta):   # the poster's curves, and the flange's A_max beside them
-        import dataclasses
-
-        free = dataclasses.replace(q, delta=np.inf, alpha_f=0.0)
+        free = q.without_flange()
     a1, a2, am = analysis.amplitude_limits(free, w)
     finite = am[np.isfinite(am)]
     ymax = 1.25 * MM * float(finite.max()) if finite.size else 1.0
@@ -599,7 +597,7 @@ def flange_range_map(p: Wheelset, ax: Any = None, *, speeds: Optional[np.ndarray
     ax.axhline(mu_p, color="0.3", lw=0.8, ls=":")
     ax.annotate(f"the default's friction coefficient {mu_p:.2g}", (v[-1], mu_p), ha="right", va="bottom",
                 fontsize=8, color="0.3")
-    free = dataclasses.replace(p, delta=math.inf, k_f=0.0)
+    free = p.without_flange()
     v_crit = stability.linear_critical_speed(free)
     if math.isfinite(v_crit) and v[0] <= v_crit <= v[-1]:
         ax.axvline(v_crit, color=COLORS["speed"], lw=1.2,

@@ -182,7 +182,7 @@ def flange_summary(p: Wheelset, branch: Any, speeds: Sequence[float]) -> dict[st
     """The flange's figures for summary.json: A_max with and without the
     flange, the friction coefficient below which slip comes first, and the
     hunting branch with the flange."""
-    free = dataclasses.replace(p, delta=math.inf, k_f=0.0)
+    free = p.without_flange()
     rows = []
     for v in speeds:
         pv = dataclasses.replace(p, v=float(v))
