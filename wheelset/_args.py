@@ -133,6 +133,21 @@ def times(t_end: Any, t_eval: Any) -> tuple[float, Optional[np.ndarray]]:
     return t_end, te
 
 
+def window(t_end: Any, t_transient: Any, *, open_end: bool = False) -> tuple[float, float]:
+    """``(t_end, t_transient)`` [s] of a long run: ``t_end`` finite and >= 0,
+    ``t_transient`` in ``[0, t_end]`` (``[0, t_end)`` with ``open_end``, for an
+    average over the window that needs it non-empty)."""
+    t_end = real(t_end, "t_end")
+    if not (math.isfinite(t_end) and t_end >= 0):
+        raise ValueError(f"t_end must be finite and >= 0, got {t_end!r}")
+    t_tr = real(t_transient, "t_transient")
+    inside = 0.0 <= t_tr < t_end if open_end else 0.0 <= t_tr <= t_end
+    if not inside:
+        raise ValueError(f"t_transient must lie in [0, t_end{')' if open_end else ']'} "
+                         f"(t_end = {t_end!r}), got {t_transient!r}")
+    return t_end, t_tr
+
+
 def flag(value: Any, name: str) -> bool:
     """A bool (Python's or NumPy's); anything else is a TypeError."""
     if not isinstance(value, (bool, np.bool_)):

@@ -18,7 +18,6 @@ import numpy as np
 
 from . import _args, _core
 from .params import Normalized, Wheelset
-from .params import real_number as real
 from .coulomb_orbits import slip_roll_episodes
 from .fields import slipping_rhs
 from .simulate import EventKind, Mode, SimulationError, failure_reason, simulate
@@ -92,12 +91,7 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: Optional[str] = No
     coulomb = model == "coulomb"
     code = None if coulomb else _args.CREEP_MODELS[model]
     s = _args.state(s0, "s0")
-    t_end = real(t_end, "t_end")
-    if not (math.isfinite(t_end) and t_end >= 0):
-        raise ValueError(f"t_end must be finite and >= 0, got {t_end!r}")
-    t_tr = real(t_transient, "t_transient")
-    if not (0.0 <= t_tr <= t_end):
-        raise ValueError(f"t_transient must lie in [0, t_end], got {t_transient!r}")
+    t_end, t_tr = _args.window(t_end, t_transient)
     rtol, atol = _args.tolerances(1e-10 if rtol is None else rtol,
                                   (1e-12 if coulomb else 1e-13) if atol is None else atol)
     max_points = _args.positive_int(max_points, "max_points")
@@ -263,11 +257,7 @@ def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: Optional[str] = 
     coulomb = model == "coulomb"
     code = None if coulomb else _args.CREEP_MODELS[model]
     s = _args.state(s0, "s0")
-    t_end = real(t_end, "t_end")
-    t_tr = real(t_transient, "t_transient")
-    if not (math.isfinite(t_end) and 0.0 <= t_tr < t_end):
-        raise ValueError(f"t_transient must lie in [0, t_end) and t_end be finite, got "
-                         f"{t_transient!r}, {t_end!r}")
+    t_end, t_tr = _args.window(t_end, t_transient, open_end=True)
     rtol, atol = _args.tolerances((1e-11 if coulomb else 1e-10) if rtol is None else rtol,
                                   1e-13 if atol is None else atol)
     episodes = _args.positive_int(episodes, "episodes")
@@ -499,11 +489,7 @@ def bifurcation_diagram(p: Any, speeds: Any, *, s0: Any = (1e-3, 0.0, 0.0, 0.0),
                        else ("v", ["y", "psi", "dy", "dpsi"]))
     s = tuple(float(x) for x in _args.state(s0, "s0"))
     sp = _args.positive_array(np.ravel(_args.as_float_array(speeds, "speeds")), "speeds")
-    t_end = real(t_end, "t_end")
-    t_tr = real(t_transient, "t_transient")
-    if not (math.isfinite(t_end) and 0.0 <= t_tr <= t_end):
-        raise ValueError(f"t_transient must lie in [0, t_end] and t_end be finite, got "
-                         f"{t_transient!r}, {t_end!r}")
+    t_end, t_tr = _args.window(t_end, t_transient)
     n_points = _args.positive_int(n_points, "n_points")
     task = functools.partial(_section_at, p, s0=s, t_end=t_end, t_transient=t_tr,
                              model=model, n_points=n_points)
