@@ -148,6 +148,37 @@ def window(t_end: Any, t_transient: Any, *, open_end: bool = False) -> tuple[flo
     return t_end, t_tr
 
 
+def field_name(param: Any, allowed: Sequence[str], owner: str, other_axis: str) -> str:
+    """A parameter name for a chart or curve: one of ``allowed`` (fields of
+    ``owner``, the class named in the message), ``other_axis`` being the
+    curve's other axis; a TypeError for a non-string, a ValueError else."""
+    if not isinstance(param, str):
+        raise TypeError(f"param must be a {owner} field name (str), got {type(param).__name__}")
+    if param not in allowed:
+        raise ValueError(f"param must be one of the {owner} fields {tuple(allowed)} "
+                         f"({other_axis} is the other axis), got {param!r}")
+    return param
+
+
+def field_values(params: Any, param: str, values: Any) -> np.ndarray:
+    """The values of ``param`` a chart or curve runs over: a non-empty 1-D float
+    array of finite numbers, each a valid ``param`` of ``params`` (a Wheelset
+    or Normalized, checked by building one: a bad value names the field)."""
+    import dataclasses
+
+    vals = np.ravel(as_float_array(values, "values")).astype(float)
+    if len(vals) == 0:
+        raise ValueError("values must hold at least one parameter value")
+    if not np.isfinite(vals).all():
+        raise ValueError(f"values must be finite, got {vals[~np.isfinite(vals)][0]!r}")
+    for x in vals:
+        try:
+            dataclasses.replace(params, **{param: float(x)})
+        except ValueError as exc:
+            raise ValueError(f"values: {exc}") from None
+    return vals
+
+
 def flag(value: Any, name: str) -> bool:
     """A bool (Python's or NumPy's); anything else is a TypeError."""
     if not isinstance(value, (bool, np.bool_)):

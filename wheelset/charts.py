@@ -28,8 +28,8 @@ from typing import Any, Callable, Optional
 import numpy as np
 
 from . import _core
-from ._args import (CREEP_MODELS, as_float_array, creep_model, is_dask_client, normalized,
-                    positive_float, positive_int, wheelset)
+from ._args import (CREEP_MODELS, as_float_array, creep_model, field_name, field_values,
+                    is_dask_client, normalized, positive_float, positive_int, wheelset)
 from ._args import executor as executor_arg
 from .creep_orbits import ShootingContinuation, hunting_branch, sample_orbit
 from .orbit_types import OrbitError, sampled_amplitude
@@ -46,28 +46,12 @@ _FIELD_INDEX = {f.name: i for i, f in enumerate(dataclasses.fields(Wheelset))}
 
 def chart_param(param: Any) -> str:
     """Check a chart's parameter name (a Wheelset field other than ``v``)."""
-    if not isinstance(param, str):
-        raise TypeError(f"param must be a Wheelset field name (str), got {type(param).__name__}")
-    if param not in CHART_FIELDS:
-        raise ValueError(f"param must be one of the Wheelset fields {CHART_FIELDS} "
-                         f"(the speed v is the chart's other axis), got {param!r}")
-    return param
+    return field_name(param, CHART_FIELDS, "Wheelset", "the speed v")
 
 
 def chart_values(p: Wheelset, param: str, values: Any) -> np.ndarray:
-    """The parameter values as a 1-D float array, each a valid ``param``
-    (checked by building the Wheelset: a bad value names the field)."""
-    vals = np.ravel(as_float_array(values, "values")).astype(float)
-    if len(vals) == 0:
-        raise ValueError("values must hold at least one parameter value")
-    if not np.isfinite(vals).all():
-        raise ValueError(f"values must be finite, got {vals[~np.isfinite(vals)][0]!r}")
-    for x in vals:
-        try:
-            dataclasses.replace(p, **{param: float(x)})
-        except ValueError as exc:
-            raise ValueError(f"values: {exc}") from None
-    return vals
+    """The parameter values as a 1-D float array, each a valid ``param``."""
+    return field_values(p, param, values)
 
 
 def _is_first_instability(p: Wheelset, param: str, x: float, v_h: float) -> bool:
@@ -686,20 +670,8 @@ def grazing_curve(q: Any, param: Any, values: Any, *,
         The grazing ``omega`` over ``values``, with eq (14)'s crossover.
     """
     q = normalized(q)
-    if not isinstance(param, str):
-        raise TypeError(f"param must be a Normalized field name (str), got "
-                        f"{type(param).__name__}")
-    if param not in GRAZING_FIELDS:
-        raise ValueError(f"param must be one of the Normalized fields {GRAZING_FIELDS} "
-                         f"(omega is the curve's other axis), got {param!r}")
-    vals = np.ravel(as_float_array(values, "values")).astype(float)
-    if len(vals) == 0 or not np.isfinite(vals).all():
-        raise ValueError("values must be a non-empty array of finite numbers")
-    for x in vals:
-        try:
-            dataclasses.replace(q, **{param: float(x)})
-        except ValueError as exc:
-            raise ValueError(f"values: {exc}") from None
+    param = field_name(param, GRAZING_FIELDS, "Normalized", "omega")
+    vals = field_values(q, param, values)
     w0 = q.omega if omega_guess is None else positive_float(omega_guess, "omega_guess")
     n = len(vals)
     omega = np.full(n, np.nan)
