@@ -75,6 +75,70 @@ static void jacobian_at(const ws_wheelset *p, double v, double jac[16])
     ws_creep_jacobian(&pv, WS_CREEP_LINEAR, s0, jac);
 }
 
+/* Whether the linear model at speed v has an eigenvalue with a positive real
+ * part: 1 where the Routh-Hurwitz conditions fail, 0 where they hold, -1
+ * where the polynomial is not finite.  Eqs (1)-(2) with the linear law (4)
+ * at s = 0 (the flange's dead band is closed there) give the characteristic
+ * polynomial directly,
+ *   det [J l^2 + c_psi l + s_psi,  2 b k_x h / r;  -2 k_y,  m l^2 + c_y l + s_y]
+ *   = a0 l^4 + a1 l^3 + a2 l^2 + a3 l + a4,
+ * c_psi = 2 b^2 k_x / v, c_y = 2 k_y / v: every coefficient a sum of positive
+ * terms, exact to rounding even where the eigenvalues spread over ten
+ * decades (at 0.01 m/s the creep damping is 1e9 times the slow pair's rate;
+ * the coefficients of the Jacobian's polynomial lose the slow pair there). */
+static int linear_unstable(const ws_wheelset *p, double v)
+{
+    const double cpsi = 2.0 * p->b * p->b * p->k_x / v, cy = 2.0 * p->k_y / v;
+    const double a0 = p->J * p->m;
+    const double a1 = p->J * cy + p->m * cpsi;
+    const double a2 = p->J * p->s_y + cpsi * cy + p->m * p->s_psi;
+    const double a3 = cpsi * p->s_y + cy * p->s_psi;
+    const double a4 = p->s_psi * p->s_y + 4.0 * p->b * p->k_x * p->h * p->k_y / p->r;
+    const double d2 = a1 * a2 - a0 * a3;
+    const double d3 = a1 * a2 * a3 - a1 * a1 * a4 - a0 * a3 * a3;
+    if (!(isfinite(a0) && isfinite(a1) && isfinite(a2) && isfinite(a3) && isfinite(a4) &&
+          isfinite(d2) && isfinite(d3)))
+        return -1;
+    const int stable = a0 > 0.0 && a1 > 0.0 && a3 > 0.0 && a4 > 0.0 && d2 > 0.0 && d3 > 0.0;
+    return !stable;
+}
+
+int ws_linear_critical_speed(const ws_wheelset *p, double v_max, double rtol, double *v_crit)
+{
+    *v_crit = NAN;
+    if (!(isfinite(v_max) && v_max > 0.01) || !(rtol > 0.0)) return WS_EARG;
+    enum { GRID = 2001 };
+    const double la = log10(0.01), lb = log10(v_max);
+    double lo = 0.01;
+    for (int i = 0; i < GRID; i++) {
+        /* the grid of np.geomspace(0.01, v_max, 2001), its ends exact */
+        const double v = (i == 0) ? 0.01 : (i == GRID - 1) ? v_max
+                         : pow(10.0, la + (lb - la) * (double)i / (GRID - 1));
+        const int u = linear_unstable(p, v);
+        if (u < 0) return WS_EDOMAIN;
+        if (!u) {
+            lo = v;
+            continue;
+        }
+        if (i == 0) {
+            *v_crit = 0.01;
+            return WS_OK;
+        }
+        double hi = v;
+        for (int it = 0; it < 64 && hi - lo > rtol * hi; it++) {
+            const double mid = 0.5 * (lo + hi);
+            if (!(lo < mid && mid < hi)) break;   /* adjacent doubles */
+            const int um = linear_unstable(p, mid);
+            if (um < 0) return WS_EDOMAIN;
+            if (um) hi = mid; else lo = mid;
+        }
+        *v_crit = 0.5 * (lo + hi);
+        return WS_OK;
+    }
+    *v_crit = INFINITY;
+    return WS_OK;
+}
+
 /* The symmetric third derivative of eqs (1)-(4) at s = 0 (tanh model) on
  * complex vectors a, b, c (real parts ar.., imaginary ai..): out (re, im). */
 static void third_derivative(const ws_wheelset *p, const double ar[4], const double ai[4],

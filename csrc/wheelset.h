@@ -437,6 +437,18 @@ typedef struct {
     int iterations;   /* Newton's, on the Hopf system */
 } ws_hopf;
 
+/* The linear critical speed: the lowest speed in [0.01, v_max] [m/s] at which
+ * the linear creep model ds/dt = A(v) s has an eigenvalue with a positive
+ * real part, from a logarithmic grid of 2001 speeds and bisection to a
+ * bracket of rtol relative width (at most 64 halvings: adjacent doubles end
+ * it for any rtol); the test at each speed is the Routh-Hurwitz conditions on
+ * the model's characteristic quartic, whose coefficients come in closed form
+ * from the parameters.  *v_crit is INFINITY if the model is stable up to v_max, 0.01 if
+ * unstable there already.  WS_EARG for v_max <= 0.01 or rtol <= 0,
+ * WS_EDOMAIN where A(v) is not finite (parameters outside any physical
+ * range). */
+int ws_linear_critical_speed(const ws_wheelset *p, double v_max, double rtol, double *v_crit);
+
 /* Newton's method on the Hopf system (A(v) - i omega) q = 0, q[k] = 1 (k
  * the guess's largest component) from the guess (v0, omega0, q0), then p
  * and l1.  WS_EDOMAIN if Newton fails, WS_EARG for a bad guess. */

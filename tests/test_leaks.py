@@ -78,6 +78,13 @@ CALLS = [
                                                            TANH, 1e-8, 1e-12, 10**5), None),
     ("simulate flange", lambda: _core.simulate(QF, [0.3, 0.1, 0.0, 0.02], 0.5, None, *SIM,
                                                10**6, -1.0), None),
+    ("linear_critical_speed", lambda: _core.linear_critical_speed(P, 1e4, 1e-12), None),
+    ("linear_critical_speed bad v_max", lambda: _core.linear_critical_speed(P, 0.001, 1e-12),
+     ValueError),
+    ("linear_critical_speed overflow", lambda: _core.linear_critical_speed(
+        [1e-300, *P[1:5], 1e300, *P[6:]], 1e4, 1e-12), ValueError),
+    ("linear_critical_speed bad p", lambda: _core.linear_critical_speed(P[:5], 1e4, 1e-12),
+     ValueError),
     ("hopf_point", lambda: _core.hopf_point(P, TANH, 55.0, 30.0, HQ.real, HQ.imag), None),
     ("hopf_point bad q0", lambda: _core.hopf_point(P, TANH, 55.0, 30.0, [0, 0, 0], HQ.imag),
      ValueError),

@@ -28,7 +28,7 @@ from typing import Any, Callable, Optional
 import numpy as np
 
 from . import _core
-from ._args import (CREEP_MODELS, as_float_array, creep_model, field_name, field_values,
+from ._args import (CREEP_MODELS, creep_model, field_name, field_values,
                     is_dask_client, normalized, positive_float, positive_int, wheelset)
 from ._args import executor as executor_arg
 from .creep_orbits import ShootingContinuation, hunting_branch, sample_orbit

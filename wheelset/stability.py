@@ -76,16 +76,14 @@ def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
     return np.take_along_axis(lam, order, axis=-1)
 
 
-def _growth(p: Wheelset, v: float) -> float:
-    return float(linear_eigenvalues(p, [v])[0, 0].real)
-
-
 def linear_critical_speed(p: Any, *, v_max: float = 1e4, rtol: float = 1e-12) -> float:
     """The lowest speed [m/s] at which the linear creep model loses stability.
 
     The largest real part of the eigenvalues crosses 0 there (the hunting
-    speed).  Found on a logarithmic grid from 0.01 m/s to ``v_max`` and
-    refined by bisection to ``rtol``; ``inf`` if it is stable up to ``v_max``.
+    speed).  Found in C on a logarithmic grid from 0.01 m/s to ``v_max``, by
+    the Routh-Hurwitz conditions of the characteristic polynomial at each
+    speed, and refined by bisection to ``rtol``; ``inf`` if it is stable up
+    to ``v_max``.
 
     Parameters
     ----------
@@ -107,27 +105,7 @@ def linear_critical_speed(p: Any, *, v_max: float = 1e4, rtol: float = 1e-12) ->
     rtol = positive_float(rtol, "rtol")
     if not v_max > 0.01:
         raise ValueError(f"v_max must exceed 0.01 m/s, got {v_max!r}")
-    grid = np.geomspace(0.01, float(v_max), 2001)
-    growth = linear_eigenvalues(p, grid)[:, 0].real
-    unstable = np.nonzero(growth > 0)[0]
-    if len(unstable) == 0:
-        return float("inf")
-    i = unstable[0]
-    if i == 0:
-        return float(grid[0])
-    lo, hi = float(grid[i - 1]), float(grid[i])
-    # at most 64 halvings: the bracket is then below an ulp of hi for any rtol
-    for _ in range(64):
-        if not hi - lo > rtol * hi:
-            break
-        mid = 0.5 * (lo + hi)
-        if not lo < mid < hi:   # adjacent doubles: as fine as a double can be
-            break
-        if _growth(p, mid) > 0:
-            hi = mid
-        else:
-            lo = mid
-    return 0.5 * (lo + hi)
+    return _core.linear_critical_speed(p.values(), v_max, rtol)
 
 
 @dataclass(frozen=True)

@@ -519,6 +519,33 @@ static PyObject *copy_complex4(const double re[4], const double im[4])
 }
 
 /*
+ * linear_critical_speed(p, v_max, rtol) -> float; see ws_linear_critical_speed
+ * (ValueError naming p where the linear model's matrix is not finite).
+ */
+static PyObject *py_linear_critical_speed(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj = NULL;
+    double pv[WS_NPHYS], v_max, rtol, v_crit;
+    if (!PyArg_ParseTuple(args, "Odd:linear_critical_speed", &pobj, &v_max, &rtol)) return NULL;
+    if (parse_vector(pobj, pv, WS_NPHYS, "linear_critical_speed: p") < 0) return NULL;
+    ws_wheelset p;
+    ws_wheelset_load(&p, pv);
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_linear_critical_speed(&p, v_max, rtol, &v_crit);
+    Py_END_ALLOW_THREADS
+    if (status == WS_EDOMAIN) {
+        PyErr_SetString(PyExc_ValueError,
+                        "p: the linear model's matrix overflows (is not finite) at these "
+                        "parameters and speeds; they are outside any physical range");
+        return NULL;
+    }
+    if (ws_py_raise_status(status, "linear_critical_speed") < 0) return NULL;
+    return PyFloat_FromDouble(v_crit);
+}
+
+/*
  * hopf_point(p, model, v0, omega0, q0_re, q0_im)
  * -> {v, omega, l1, q, p, iterations, status}; see ws_hopf_point.
  */
@@ -781,6 +808,8 @@ PyMethodDef ws_py_solver_methods[] = {
     {"hopf_bautin", py_hopf_bautin, METH_VARARGS,
      "hopf_bautin(p, model, field, a, b, start_a, start_b) -> {par, v, omega, l1, q, p}; "
      "see wheelset.hopf_curve."},
+    {"linear_critical_speed", py_linear_critical_speed, METH_VARARGS,
+     "linear_critical_speed(p, v_max, rtol) -> float; see wheelset.linear_critical_speed."},
     {"hopf_point", py_hopf_point, METH_VARARGS,
      "hopf_point(p, model, v0, omega0, q0_re, q0_im) -> {v, omega, l1, q, p, iterations, "
      "status}; see wheelset.hopf_point."},

@@ -617,6 +617,19 @@ static void test_hopf(void)
     CHECK(res < 1e-9 * h.omega, "hopf eigenvector residual %g", res);
     CHECK(ws_hopf_point(&p, WS_CREEP_LINEAR, 55.0, 30.0, qr, qi, &h) == WS_OK && h.l1 == 0.0,
           "linear model: l1 = 0");
+    /* the critical-speed search (Routh-Hurwitz on the closed-form quartic)
+     * meets Newton's Hopf point on the Jacobian's eigenproblem */
+    double vc;
+    CHECK(ws_linear_critical_speed(&p, 1e4, 1e-12, &vc) == WS_OK && close_rel(vc, h.v, 1e-11),
+          "critical speed %.15g against the Hopf point %.15g", vc, h.v);
+    CHECK(ws_linear_critical_speed(&p, 1e4, 1e-300, &vc) == WS_OK && close_rel(vc, h.v, 1e-11),
+          "any rtol ends");
+    CHECK(ws_linear_critical_speed(&p, 50.0, 1e-12, &vc) == WS_OK && isinf(vc), "stable to 50");
+    CHECK(ws_linear_critical_speed(&p, 0.005, 1e-12, &vc) == WS_EARG && isnan(vc), "v_max");
+    ws_wheelset huge = p;
+    huge.s_y = 1e300;
+    huge.m = 1e-300;
+    CHECK(ws_linear_critical_speed(&huge, 1e4, 1e-12, &vc) == WS_EDOMAIN, "overflow named");
     const double zero[4] = {0.0, 0.0, 0.0, 0.0};
     CHECK(ws_hopf_point(&p, WS_CREEP_TANH, 55.0, 30.0, zero, zero, &h) == WS_EARG, "q0 = 0");
     CHECK(ws_hopf_point(&p, WS_CREEP_TANH, -1.0, 30.0, qr, qi, &h) == WS_EARG, "v0 < 0");
