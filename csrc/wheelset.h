@@ -423,6 +423,22 @@ int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4]
                   double rtol, double atol, size_t max_steps, const ws_interrupt *intr,
                   double sT[4], double *phi, double *dsdv, size_t *steps);
 
+/* ---- Lyapunov spectra of the smooth models (lyapunov.c) ------------------ */
+
+/* Benettin's method from s0: n_transient intervals over [0, t_transient] (the
+ * basis aligning, nothing summed), then n_average intervals over
+ * [t_transient, t_end], each the flow of ws_creep_flow with its monodromy
+ * Phi, the basis Q <- Q' of Phi Q = Q' R (Householder, R's diagonal >= 0),
+ * sums[i] += log R_ii over the averaging.  With running (n_average x 4,
+ * row-major) the running means sums / (t - t_transient) after each interval.
+ * On a failed flow, the status, with *fail_t and fail_s where the interval
+ * began.  WS_EARG for the Coulomb model, no averaging interval, or a
+ * transient without intervals. */
+int ws_creep_lyapunov(const ws_wheelset *p, ws_creep_model model, const double s0[4],
+                      double t_transient, double t_end, size_t n_transient, size_t n_average,
+                      double rtol, double atol, size_t max_steps, const ws_interrupt *intr,
+                      double sums[4], double *running, double *fail_t, double fail_s[4]);
+
 /* ---- the Hopf point (hopf.c) ------------------------------------------- */
 
 /* The Hopf point of the centred equilibrium s = 0 of eqs (1)-(4): the speed

@@ -349,4 +349,8 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
                         const double *t_eval, size_t n_eval, const ws_sim_options *opt,
                         ws_trajectory *tr, ws__probe *probe);
 
+/* QR of a 4 x 4 row-major matrix by Householder reflections: q orthogonal,
+ * the diagonal of r made >= 0 (lyapunov.c). */
+void ws__qr4(const double a[16], double q[16], double rdiag[4]);
+
 #endif /* WS_INTERNAL_H */

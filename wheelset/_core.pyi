@@ -86,6 +86,10 @@ def simulate_creep(p: Sequence[float], s0: Sequence[float], t_end: float,
                    t_eval: Optional[np.ndarray], model: int, rtol: float, atol: float,
                    max_steps: int) -> dict[str, Any]: ...
     # t, s, event_t, event_kind, event_s, steps, status, fail_t
+def creep_lyapunov(p: Sequence[float], s0: Sequence[float], model: int, t_transient: float,
+                   t_end: float, n_transient: int, n_average: int, rtol: float, atol: float,
+                   max_steps: int, history: bool) -> dict[str, Any]: ...
+    # sums (4,) of log R_ii, running (n_average, 4) or None, status, fail_t, fail_s
 def linear_critical_speed(p: Sequence[float], v_max: float, rtol: float) -> float: ...
     # the lowest unstable speed [m/s] (inf if none up to v_max); ValueError: p overflows
 def hopf_point(p: Sequence[float], model: int, v0: float, omega0: float,

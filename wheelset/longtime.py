@@ -274,19 +274,20 @@ def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: Optional[str] = 
         tau = 0.25 * 2.0 * math.pi / w if w > 0 else 0.01 * (t_end - t_tr)
     n_tr = int(math.ceil(t_tr / tau)) if t_tr > 0 else 0
     n_avg = max(1, int(math.ceil((t_end - t_tr) / tau)))
-    acc = _QRAverage(4)
-    state = s.copy()
-    pv = p.values()
-    for k in range(n_tr + n_avg):
-        dt = t_tr / n_tr if k < n_tr else (t_end - t_tr) / n_avg
-        r = _core.creep_flow(pv, state, dt, code, rtol, atol, 100_000_000, 1)
-        if r["status"] != _core.OK:
-            raise SimulationError(f"lyapunov_exponents: the flow failed near t = "
-                                  f"{k * dt:.6g} s: {failure_reason(r['status'])}", k * dt,
-                                  state, r["status"], None)
-        state = r["sT"]
-        acc.push(r["phi"], dt, average=k >= n_tr)
-    return acc.result(t_tr, 0, return_history)
+    # the intervals, their tangent maps and the QR steps: one call into C
+    r = _core.creep_lyapunov(p.values(), s, code, t_tr, t_end, n_tr, n_avg, rtol, atol,
+                             100_000_000, bool(return_history))
+    if r["status"] != _core.OK:
+        raise SimulationError(f"lyapunov_exponents: the flow failed near t = "
+                              f"{r['fail_t']:.6g} s: {failure_reason(r['status'])}",
+                              r["fail_t"], np.array(r["fail_s"]), r["status"], None)
+    lam = np.asarray(r["sums"]) / (t_end - t_tr)
+    order = np.argsort(-lam, kind="stable")
+    if return_history:
+        dt = (t_end - t_tr) / n_avg
+        times = t_tr + dt * np.arange(1, n_avg + 1)
+        return lam[order], times, r["running"][:, order]
+    return lam[order]
 
 
 def _coulomb_exponents(q: Normalized, z0: np.ndarray, t_end: float, t_tr: float,

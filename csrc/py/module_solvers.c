@@ -519,6 +519,62 @@ static PyObject *copy_complex4(const double re[4], const double im[4])
 }
 
 /*
+ * creep_lyapunov(p, s0, model, t_transient, t_end, n_transient, n_average, rtol, atol,
+ *                max_steps, history) -> {sums, running, status, fail_t, fail_s};
+ * see ws_creep_lyapunov (running: (n_average, 4) with history, else None).
+ */
+static PyObject *py_creep_lyapunov(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj = NULL, *s0obj = NULL, *out = NULL, *running = NULL;
+    double pv[WS_NPHYS], s0[4], t_tr, t_end, rtol, atol, sums[4], fail_t, fail_s[4] = {0.0};
+    int code, history;
+    unsigned long long n_tr, n_avg, max_steps;
+    ws_creep_model model;
+    if (!PyArg_ParseTuple(args, "OOiddKKddKp:creep_lyapunov", &pobj, &s0obj, &code, &t_tr,
+                          &t_end, &n_tr, &n_avg, &rtol, &atol, &max_steps, &history))
+        return NULL;
+    if (get_smooth_model(code, &model, "creep_lyapunov") < 0 ||
+        parse_vector(pobj, pv, WS_NPHYS, "creep_lyapunov: p") < 0 ||
+        parse_vector(s0obj, s0, 4, "creep_lyapunov: s0") < 0)
+        return NULL;
+    if (n_avg == 0 || n_avg > (unsigned long long)(NPY_MAX_INTP / 4) || n_tr > SIZE_MAX - n_avg) {
+        PyErr_SetString(PyExc_ValueError, "creep_lyapunov: n_average must be in [1, 2**61)");
+        return NULL;
+    }
+    double *rows = NULL;
+    if (history) {
+        npy_intp dims[2] = {(npy_intp)n_avg, 4};
+        if ((running = PyArray_SimpleNew(2, dims, NPY_DOUBLE)) == NULL) return NULL;
+        rows = (double *)PyArray_DATA((PyArrayObject *)running);
+    }
+    ws_wheelset p;
+    ws_wheelset_load(&p, pv);
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_creep_lyapunov(&p, model, s0, t_tr, t_end, (size_t)n_tr, (size_t)n_avg, rtol,
+                               atol, (size_t)max_steps, &ws_py_interrupt, sums, rows, &fail_t,
+                               fail_s);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "creep_lyapunov") < 0) {
+        Py_XDECREF(running);
+        return NULL;
+    }
+    if ((out = PyDict_New()) == NULL) {
+        Py_XDECREF(running);
+        return NULL;
+    }
+    /* running first: put_item takes the reference whatever happens */
+    if (put_item(out, "running", running ? running : Py_NewRef(Py_None)) < 0 ||
+        put_item(out, "sums", copy_doubles(sums, 4, 0)) < 0 ||
+        put_item(out, "status", PyLong_FromLong(status)) < 0 ||
+        put_item(out, "fail_t", PyFloat_FromDouble(fail_t)) < 0 ||
+        put_item(out, "fail_s", copy_doubles(fail_s, 4, 0)) < 0)
+        Py_CLEAR(out);
+    return out;
+}
+
+/*
  * linear_critical_speed(p, v_max, rtol) -> float; see ws_linear_critical_speed
  * (ValueError naming p where the linear model's matrix is not finite).
  */
@@ -808,6 +864,9 @@ PyMethodDef ws_py_solver_methods[] = {
     {"hopf_bautin", py_hopf_bautin, METH_VARARGS,
      "hopf_bautin(p, model, field, a, b, start_a, start_b) -> {par, v, omega, l1, q, p}; "
      "see wheelset.hopf_curve."},
+    {"creep_lyapunov", py_creep_lyapunov, METH_VARARGS,
+     "creep_lyapunov(p, s0, model, t_transient, t_end, n_transient, n_average, rtol, atol, "
+     "max_steps, history) -> {sums, running, status, fail_t, fail_s}."},
     {"linear_critical_speed", py_linear_critical_speed, METH_VARARGS,
      "linear_critical_speed(p, v_max, rtol) -> float; see wheelset.linear_critical_speed."},
     {"hopf_point", py_hopf_point, METH_VARARGS,
