@@ -592,6 +592,32 @@ static void test_flange(void)
 
 /* The Hopf point of the default wheelset from a rough guess: Newton's
  * method lands on the eigenvalue +-i omega; bad guesses are refused. */
+static void test_qr4(void)
+{
+    /* Householder QR: Q orthogonal, diag(R) >= 0, and Q^T A upper triangular
+     * with that diagonal; a graded matrix (columns 1e6 apart) as in the
+     * Lyapunov basis */
+    const double a[16] = {1.0, 2e-6, -3e-12, 4e-18, -2.0, 1e-6, 5e-12, -1e-18,
+                          0.5, -4e-6, 1e-12, 2e-18, 3.0, 1e-6, -2e-12, 3e-18};
+    double q[16], d[4];
+    ws__qr4(a, q, d);
+    double orth = 0.0, lower = 0.0, diag = 0.0;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double qq = 0.0, r = 0.0;
+            for (int k = 0; k < 4; k++) {
+                qq += q[4 * k + i] * q[4 * k + j];
+                r += q[4 * k + i] * a[4 * k + j];   /* (Q^T A)_ij */
+            }
+            orth = fmax(orth, fabs(qq - (i == j)));
+            const double col = fabs(a[j]) + fabs(a[4 + j]) + fabs(a[8 + j]) + fabs(a[12 + j]);
+            if (i > j) lower = fmax(lower, fabs(r) / col);
+            if (i == j) diag = fmax(diag, fabs(r - d[i]) / col);
+        }
+    CHECK(orth < 1e-15 && lower < 1e-15 && diag < 1e-15, "qr4: %g %g %g", orth, lower, diag);
+    CHECK(d[0] >= 0.0 && d[1] >= 0.0 && d[2] >= 0.0 && d[3] >= 0.0, "qr4: diag(R) >= 0");
+}
+
 static void test_hopf(void)
 {
     const ws_wheelset p = default_wheelset();
@@ -897,6 +923,7 @@ int main(void)
     test_closed_forms();
     test_limits();
     test_rolling_exit();
+    test_qr4();
     test_fields();
     test_simulate();
     test_variational();
