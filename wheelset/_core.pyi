@@ -90,6 +90,8 @@ def creep_lyapunov(p: Sequence[float], s0: Sequence[float], model: int, t_transi
                    t_end: float, n_transient: int, n_average: int, rtol: float, atol: float,
                    max_steps: int, history: bool) -> dict[str, Any]: ...
     # sums (4,) of log R_ii, running (n_average, 4) or None, status, fail_t, fail_s
+PHYS_FIELDS: tuple[str, ...]   # the Wheelset fields in the order of the core's vectors
+NORM_FIELDS: tuple[str, ...]   # the Normalized fields likewise
 def linear_critical_speed(p: Sequence[float], v_max: float, rtol: float) -> float: ...
     # the lowest unstable speed [m/s] (inf if none up to v_max); ValueError: p overflows
 def hopf_point(p: Sequence[float], model: int, v0: float, omega0: float,

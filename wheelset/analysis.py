@@ -14,6 +14,7 @@ import numpy as np
 
 from . import _args, _core
 from ._args import call_ufunc, normalized_vector
+from .params import NORM_INDEX
 
 ArrayLike = Any
 
@@ -90,7 +91,7 @@ def amplitude_limits(q: Any, omega: ArrayLike = None) -> tuple[Any, Any, Any]:
     """
     vec = normalized_vector(q)
     if omega is None:
-        omega = vec[0]
+        omega = vec[NORM_INDEX["omega"]]
     return call_ufunc(_core.amplitude_limits, vec, [("omega", omega, 0)])
 
 

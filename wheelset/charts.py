@@ -35,13 +35,12 @@ from .creep_orbits import ShootingContinuation, hunting_branch, sample_orbit
 from .orbit_types import OrbitError, sampled_amplitude
 from .analysis import amplitude_limits, crossover_frequencies
 from .coulomb_orbits import stick_level_map
-from .params import Normalized, Wheelset
+from .params import PHYS_INDEX, Normalized, Wheelset
 from .stability import hopf_solve, linear_critical_speed, linear_eigenvalues
 from .study import progress_bar, run_tasks
 
 #: The Wheelset fields a chart can run over (every one but the speed).
 CHART_FIELDS = tuple(f.name for f in dataclasses.fields(Wheelset) if f.name != "v")
-_FIELD_INDEX = {f.name: i for i, f in enumerate(dataclasses.fields(Wheelset))}
 
 
 def chart_param(param: Any) -> str:
@@ -138,7 +137,7 @@ def hopf_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
     vals = chart_values(p, param, values)
     model = creep_model(model)
     v_max = positive_float(v_max, "v_max")
-    field = _FIELD_INDEX[param]
+    field = PHYS_INDEX[param]
     code = CREEP_MODELS[model]
     n = len(vals)
     out = {k: np.full(n, np.nan) for k in ("v", "omega", "l1")}

@@ -241,5 +241,16 @@ class Normalized(_Validated):
         return math.isfinite(self.delta) and self.alpha_f > 0.0
 
 
-__all__ = ["Wheelset", "Normalized"]
+# the parameter vectors the core reads are the fields in this order (the core's WS_P_*
+# and WS_Q_* indices): one check here, so that no module types an index of its own
+if (tuple(f.name for f in fields(Wheelset)) != _core.PHYS_FIELDS or
+        tuple(f.name for f in fields(Normalized)) != _core.NORM_FIELDS):   # pragma: no cover
+    raise ImportError("wheelset: the parameter dataclasses and the C core disagree on the "
+                      f"parameter layout: {_core.PHYS_FIELDS}, {_core.NORM_FIELDS}")
 
+#: The index of each field in a Wheelset's parameter vector (Wheelset.values()).
+PHYS_INDEX = {name: i for i, name in enumerate(_core.PHYS_FIELDS)}
+#: The index of each field in a Normalized's parameter vector (Normalized.values()).
+NORM_INDEX = {name: i for i, name in enumerate(_core.NORM_FIELDS)}
+
+__all__ = ["Wheelset", "Normalized"]

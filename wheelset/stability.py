@@ -17,7 +17,7 @@ import numpy as np
 from . import _core
 from ._args import (CREEP_MODELS, call_ufunc, creep_model, positive_array, positive_float,
                     wheelset, wheelset_vector)
-from .params import Wheelset
+from .params import PHYS_INDEX, Wheelset
 
 _CREEP_JACOBIAN = {"linear": _core.creep_jacobian_linear, "tanh": _core.creep_jacobian_tanh}
 
@@ -65,7 +65,7 @@ def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
     wheelset(p)
     v = positive_array(speeds, "speeds", min_size=0)
     vecs = np.tile(np.array(p.values()), (len(v), 1))
-    vecs[:, 10] = v
+    vecs[:, PHYS_INDEX["v"]] = v
     with np.errstate(over="ignore", invalid="ignore"):   # checked just below
         jac = _core.creep_jacobian_linear(vecs, np.zeros(4))
     if not np.isfinite(jac).all():

@@ -84,7 +84,33 @@ static int core_exec(PyObject *module)
         if (PyModule_AddIntConstant(module, constants[i].name, constants[i].value) < 0)
             return -1;
     }
-    return 0;
+    /* the parameter vectors' layouts, by the core's indices: the names of the
+     * fields of Wheelset and Normalized in the order the core reads them */
+    static const char *phys[WS_NPHYS] = {
+        [WS_P_M] = "m", [WS_P_J] = "J", [WS_P_B] = "b", [WS_P_R] = "r", [WS_P_H] = "h",
+        [WS_P_SY] = "s_y", [WS_P_SPSI] = "s_psi", [WS_P_C] = "C", [WS_P_KX] = "k_x",
+        [WS_P_KY] = "k_y", [WS_P_V] = "v", [WS_P_DELTA] = "delta", [WS_P_KF] = "k_f"};
+    static const char *norm[WS_NNORM] = {
+        [WS_Q_OMEGA] = "omega", [WS_Q_LAM] = "lam", [WS_Q_ETA] = "eta", [WS_Q_AX] = "alpha_x",
+        [WS_Q_AY] = "alpha_y", [WS_Q_KAPPA] = "kappa", [WS_Q_DELTA] = "delta",
+        [WS_Q_AF] = "alpha_f"};
+    PyObject *tp = PyTuple_New(WS_NPHYS), *tq = PyTuple_New(WS_NNORM);
+    int bad = tp == NULL || tq == NULL;
+    for (int i = 0; !bad && i < WS_NPHYS; i++) {
+        PyObject *name = PyUnicode_FromString(phys[i]);
+        bad = name == NULL;
+        if (!bad) PyTuple_SET_ITEM(tp, i, name);
+    }
+    for (int i = 0; !bad && i < WS_NNORM; i++) {
+        PyObject *name = PyUnicode_FromString(norm[i]);
+        bad = name == NULL;
+        if (!bad) PyTuple_SET_ITEM(tq, i, name);
+    }
+    if (!bad) bad = PyModule_AddObjectRef(module, "PHYS_FIELDS", tp) < 0 ||
+                    PyModule_AddObjectRef(module, "NORM_FIELDS", tq) < 0;
+    Py_XDECREF(tp);
+    Py_XDECREF(tq);
+    return bad ? -1 : 0;
 }
 
 static int core_traverse(PyObject *module, visitproc visit, void *arg)
