@@ -177,3 +177,73 @@ done:
     free(probe.event);
     return status;
 }
+
+/* The level of the rolling point (x, y), eq (8). */
+static double cycle_level(const ws_normalized *q, double x, double y)
+{
+    return ws_rolling_level(q, x, y);
+}
+
+int ws_slip_roll_newton(const ws_normalized *q, double x0, double y0, size_t n_stick,
+                        double horizon, const ws_sim_options *opt, double eps_dep,
+                        double eps_arr, double tol, int max_iter, ws_trajectory *tr,
+                        ws_cycle_newton *out)
+{
+    ws_trajectory_init(tr);
+    memset(out, 0, sizeof *out);
+    out->reason = WS_NEWTON_MAXITER;
+    double bx = x0, by = y0;
+    double lev = cycle_level(q, bx, by), lev2 = NAN;
+    out->level = lev;
+    out->level_next = NAN;
+    if (!(tol > 0.0) || max_iter < 1) return WS_EARG;
+    for (int it = 1; it <= max_iter; it++) {
+        ws_trajectory_free(tr);
+        const int st = ws_slip_roll_cycle(q, bx, by, n_stick, horizon, opt, eps_dep, eps_arr,
+                                          tr, &out->cyc);
+        out->iterations = it;
+        out->x = bx;
+        out->y = by;
+        out->level = lev;
+        if (st != WS_OK) return st;   /* tr keeps the events (WS_ECYCLE's message) */
+        if (out->cyc.n_stick < n_stick) {
+            out->reason = WS_NEWTON_NO_RETURN;
+            return WS_OK;
+        }
+        const double b2x = out->cyc.stick_x, b2y = out->cyc.stick_y;
+        lev2 = cycle_level(q, b2x, b2y);
+        out->level_next = lev2;
+        const double dP = out->cyc.dlevel;   /* d lev2 / d lev along the ray of B */
+        const double gap = lev2 - lev;
+        if (fabs(gap) <= tol * lev) {
+            if (sqrt((b2x - bx) * (b2x - bx) + (b2y - by) * (b2y - by)) <= 10.0 * tol * lev) {
+                out->reason = WS_NEWTON_OK;
+                return WS_OK;
+            }
+            /* the level is the cycle's, but B (a scaled start) need not lie
+             * on it: its own stick point does; one more round from there */
+            bx = b2x;
+            by = b2y;
+            lev = lev2;
+            continue;
+        }
+        if (!(fabs(dP - 1.0) > 1e-12)) {
+            out->reason = WS_NEWTON_DERIVATIVE_ONE;
+            return WS_OK;
+        }
+        double step = -gap / (dP - 1.0);
+        step = fmax(-0.2 * lev, fmin(0.2 * lev, step));
+        const double lev_new = lev + step;
+        if (!(lev_new > 0.0)) {
+            out->reason = WS_NEWTON_NONPOSITIVE;
+            return WS_OK;
+        }
+        bx = b2x * (lev_new / lev2);   /* on the ray of the cycle's stick point */
+        by = b2y * (lev_new / lev2);
+        lev = lev_new;
+    }
+    out->x = bx;
+    out->y = by;
+    out->level = lev;
+    return WS_OK;
+}

@@ -362,6 +362,38 @@ int ws_slip_roll_cycle(const ws_normalized *q, double x0, double y0, size_t n_st
                        double horizon, const ws_sim_options *opt, double eps_dep,
                        double eps_arr, ws_trajectory *tr, ws_cycle *out);
 
+/* Why ws_slip_roll_newton ended. */
+enum {
+    WS_NEWTON_OK,               /* converged: the cycle through (x, y) */
+    WS_NEWTON_NO_RETURN,        /* from (x, y) it does not stick n_stick times */
+    WS_NEWTON_DERIVATIVE_ONE,   /* the map's derivative is 1 (grazing, degenerate) */
+    WS_NEWTON_NONPOSITIVE,      /* a step left the positive levels */
+    WS_NEWTON_MAXITER           /* no convergence in max_iter iterations */
+};
+
+/* The last iterate of ws_slip_roll_newton: the rolling start (x, y), its
+ * level and the level of its n-th stick point, the iterations, the reason
+ * (WS_NEWTON_*) and that start's cycle map. */
+typedef struct {
+    double x, y, level, level_next;
+    int iterations, reason;
+    ws_cycle cyc;
+} ws_cycle_newton;
+
+/*
+ * A slip-roll cycle: Newton's method on the return map of the rolling levels
+ * over n_stick STICK events (ws_slip_roll_cycle, its derivative dlevel), from
+ * the rolling start (x0, y0), steps clamped to 0.2 of the level, each new
+ * start on the ray of the last stick point, until the level returns to tol
+ * relative and the start to 10 tol.  The reason says how it ended; the
+ * status is that of a failed ws_slip_roll_cycle (tr then holds its events)
+ * or WS_EARG for tol <= 0 or max_iter < 1.  Free tr with ws_trajectory_free.
+ */
+int ws_slip_roll_newton(const ws_normalized *q, double x0, double y0, size_t n_stick,
+                        double horizon, const ws_sim_options *opt, double eps_dep,
+                        double eps_arr, double tol, int max_iter, ws_trajectory *tr,
+                        ws_cycle_newton *out);
+
 /* ---- smooth creep models (creep.c) ------------------------------------ */
 
 /* The Jacobian d(ds/dt)/ds of ws_creep_rhs, row-major 4 x 4, analytic.

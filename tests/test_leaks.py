@@ -134,6 +134,14 @@ CALLS = [
                                                       1e-7, 1e-8), None),
     ("slip_roll_cycle bad n", lambda: _core.slip_roll_cycle(EX.values(), *B, 0, 20.0, 1e-9,
                                                             1e-11, 16, 1e-7, 1e-8), ValueError),
+    ("slip_roll_newton", lambda: _core.slip_roll_newton(EX.values(), *B, 2, 20.0, 1e-8, 1e-10,
+                                                        16, 1e-7, 1e-8, 1e-9, 30), None),
+    ("slip_roll_newton one iteration", lambda: _core.slip_roll_newton(
+        EX.values(), *B, 2, 20.0, 1e-8, 1e-10, 16, 1e-7, 1e-8, 1e-9, 1), None),
+    ("slip_roll_newton bad tol", lambda: _core.slip_roll_newton(
+        EX.values(), *B, 2, 20.0, 1e-8, 1e-10, 16, 1e-7, 1e-8, 0.0, 30), ValueError),
+    ("slip_roll_newton bad n", lambda: _core.slip_roll_newton(
+        EX.values(), *B, 0, 20.0, 1e-8, 1e-10, 16, 1e-7, 1e-8, 1e-9, 30), ValueError),
     ("check_wheelset", lambda: _core.check_wheelset(P), None),
     ("check_wheelset bad", lambda: _core.check_wheelset(-P), None),
     ("check_wheelset short", lambda: _core.check_wheelset(P[:3]), ValueError),

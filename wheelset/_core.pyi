@@ -82,6 +82,16 @@ def slip_roll_cycle(q: Sequence[float], x0: float, y0: float, n_stick: int, hori
                     rtol: float, atol: float, max_events: int, eps_dep: float,
                     eps_arr: float) -> dict[str, Any]: ...
     # events, n_stick, X, period, stick, dlevel, status, sim_status
+def slip_roll_newton(q: Sequence[float], x0: float, y0: float, n_stick: int, horizon: float,
+                     rtol: float, atol: float, max_events: int, eps_dep: float, eps_arr: float,
+                     tol: float, max_iter: int) -> dict[str, Any]: ...
+    # events, status, reason (NEWTON_*), iterations, B, level, level_next, n_stick, X, period,
+    # stick, dlevel
+NEWTON_OK: int
+NEWTON_NO_RETURN: int
+NEWTON_DERIVATIVE_ONE: int
+NEWTON_NONPOSITIVE: int
+NEWTON_MAXITER: int
 def simulate_creep(p: Sequence[float], s0: Sequence[float], t_end: float,
                    t_eval: Optional[np.ndarray], model: int, rtol: float, atol: float,
                    max_steps: int) -> dict[str, Any]: ...

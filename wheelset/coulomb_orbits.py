@@ -84,6 +84,13 @@ def slip_roll_episodes(q: Normalized, B: np.ndarray, n_stick: int, horizon: floa
     not stick n_stick times before ``horizon``."""
     r = _core.slip_roll_cycle(q.values(), float(B[0]), float(B[1]), n_stick, horizon, _RTOL,
                               _ATOL, _max_events(q, n_stick), eps_dep, eps_arr)
+    _raise_cycle_status(r, n_stick)
+    return r if r["n_stick"] >= n_stick else None
+
+
+def _raise_cycle_status(r: dict, n_stick: int) -> None:
+    """The OrbitError of a failed run of the cycle map (slip_roll_cycle or
+    slip_roll_newton): not a plain slip-roll cycle, or a failed monodromy."""
     if r["status"] == _core.ECYCLE:
         kinds = r["events"]["kind"]
         kinds = kinds[kinds <= EventKind.CROSS]   # the flange's events change no mode
@@ -94,7 +101,6 @@ def slip_roll_episodes(q: Normalized, B: np.ndarray, n_stick: int, horizon: floa
     if r["status"] != _core.OK:
         raise OrbitError(f"the monodromy of the slip-roll cycle failed: "
                          f"{failure_reason(r['status'])}")
-    return r if r["n_stick"] >= n_stick else None
 
 
 def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30,
@@ -139,37 +145,26 @@ def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30
     after = tr.events[tr.events["t"] > st["t"][0]]
     if len(after) == 0:
         return _rolling_orbit(q, B)
-    lev = _level(q, *B)
-    for it in range(1, max_iter + 1):
-        cyc = slip_roll_episodes(q, B, 2, horizon, eps_dep, eps_arr)
-        if cyc is None:
-            a_max = float(amplitude_limits(q)[2])
-            why = (f" (at or below A_max = {a_max:.6g} m: it rolls for ever; near the "
-                   "grazing orbit at A_max the return map's derivative tends to 1 and the "
-                   "levels creep towards it)") if lev <= a_max * (1 + 1e-9) else ""
-            raise OrbitError(f"from the stick level {lev:.6g} m the cycle does not come "
-                             f"back to the rolling set twice{why}")
-        B2 = np.array(cyc["stick"])
-        lev2 = _level(q, *B2)
-        dP = cyc["dlevel"]   # d lev2 / d lev: a radial perturbation of B
-        gap = lev2 - lev
-        if abs(gap) <= tol * lev:
-            if np.linalg.norm(B2 - B) <= 10 * tol * lev:
-                return _finish(q, B, cyc, it)
-            # the level is that of the cycle, but B (a scaled start) need not
-            # lie on it: its own stick point does; one more round from there
-            B, lev = B2, lev2
-            continue
-        if not abs(dP - 1.0) > 1e-12:
-            raise OrbitError("the return map's derivative is 1: a grazing or "
-                             "degenerate orbit, Newton cannot go on")
-        step = -gap / (dP - 1.0)
-        step = max(-0.2 * lev, min(0.2 * lev, step))
-        lev_new = lev + step
-        if not lev_new > 0:
-            raise OrbitError("Newton left the positive stick levels")
-        B = B2 * (lev_new / lev2)   # on the ray of the cycle's stick point
-        lev = lev_new
+    # Newton on the return map of the stick levels, in C (ws_slip_roll_newton)
+    r = _core.slip_roll_newton(q.values(), float(B[0]), float(B[1]), 2, horizon, _RTOL, _ATOL,
+                               _max_events(q, 2), eps_dep, eps_arr, tol, max_iter)
+    _raise_cycle_status(r, 2)
+    lev, lev2 = r["level"], r["level_next"]
+    reason = r["reason"]
+    if reason == _core.NEWTON_OK:
+        return _finish(q, np.array(r["B"]), r, r["iterations"])
+    if reason == _core.NEWTON_NO_RETURN:
+        a_max = float(amplitude_limits(q)[2])
+        why = (f" (at or below A_max = {a_max:.6g} m: it rolls for ever; near the "
+               "grazing orbit at A_max the return map's derivative tends to 1 and the "
+               "levels creep towards it)") if lev <= a_max * (1 + 1e-9) else ""
+        raise OrbitError(f"from the stick level {lev:.6g} m the cycle does not come "
+                         f"back to the rolling set twice{why}")
+    if reason == _core.NEWTON_DERIVATIVE_ONE:
+        raise OrbitError("the return map's derivative is 1: a grazing or "
+                         "degenerate orbit, Newton cannot go on")
+    if reason == _core.NEWTON_NONPOSITIVE:
+        raise OrbitError("Newton left the positive stick levels")
     raise OrbitError(f"no slip-roll cycle near the guess: Newton did not converge in "
                      f"{max_iter} iterations (last levels {lev:.8g} -> {lev2:.8g} m)")
 

@@ -79,6 +79,9 @@ static int core_exec(PyObject *module)
         {"EVENT_STICK", WS_EVENT_STICK}, {"EVENT_SLIP", WS_EVENT_SLIP},
         {"EVENT_CROSS", WS_EVENT_CROSS}, {"EVENT_FLANGE_ON", WS_EVENT_FLANGE_ON},
         {"EVENT_FLANGE_OFF", WS_EVENT_FLANGE_OFF},
+        {"NEWTON_OK", WS_NEWTON_OK}, {"NEWTON_NO_RETURN", WS_NEWTON_NO_RETURN},
+        {"NEWTON_DERIVATIVE_ONE", WS_NEWTON_DERIVATIVE_ONE},
+        {"NEWTON_NONPOSITIVE", WS_NEWTON_NONPOSITIVE}, {"NEWTON_MAXITER", WS_NEWTON_MAXITER},
     };
     for (size_t i = 0; i < sizeof constants / sizeof constants[0]; i++) {
         if (PyModule_AddIntConstant(module, constants[i].name, constants[i].value) < 0)

@@ -366,6 +366,56 @@ fail:
     return out;
 }
 
+/*
+ * slip_roll_newton(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr,
+ *                  tol, max_iter) -> {events, status, reason, iterations, B, level,
+ *                  level_next, n_stick, X, period, stick, dlevel}; see ws_slip_roll_newton
+ * (the map's fields are those of the last iterate; events those of its run).
+ */
+static PyObject *py_slip_roll_newton(PyObject *self, PyObject *args)
+{
+    PyObject *qobj = NULL, *out = NULL;
+    double qv[WS_NNORM], x0, y0, horizon, eps_dep, eps_arr, tol;
+    unsigned long long n_stick, max_events;
+    int max_iter;
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.interrupt = ws_py_interrupt;
+    if (!PyArg_ParseTuple(args, "OddKdddKdddi:slip_roll_newton", &qobj, &x0, &y0, &n_stick,
+                          &horizon, &opt.rtol, &opt.atol, &max_events, &eps_dep, &eps_arr,
+                          &tol, &max_iter))
+        return NULL;
+    opt.max_events = (size_t)max_events;
+    if (parse_vector(qobj, qv, WS_NNORM, "slip_roll_newton: q") < 0) return NULL;
+    ws_normalized q;
+    ws_normalized_load(&q, qv);
+    ws_trajectory tr;
+    ws_cycle_newton nw;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_slip_roll_newton(&q, x0, y0, (size_t)n_stick, horizon, &opt, eps_dep, eps_arr,
+                                 tol, max_iter, &tr, &nw);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "slip_roll_newton") < 0) goto fail;
+    if ((out = PyDict_New()) == NULL) goto fail;
+    if (put_item(out, "events", events_array(self, &tr, tr.ne)) < 0 ||
+        put_item(out, "status", PyLong_FromLong(status)) < 0 ||
+        put_item(out, "reason", PyLong_FromLong(nw.reason)) < 0 ||
+        put_item(out, "iterations", PyLong_FromLong(nw.iterations)) < 0 ||
+        put_item(out, "B", Py_BuildValue("(dd)", nw.x, nw.y)) < 0 ||
+        put_item(out, "level", PyFloat_FromDouble(nw.level)) < 0 ||
+        put_item(out, "level_next", PyFloat_FromDouble(nw.level_next)) < 0 ||
+        put_item(out, "n_stick", PyLong_FromSize_t(nw.cyc.n_stick)) < 0 ||
+        put_item(out, "X", copy_doubles(nw.cyc.X, 2, 2)) < 0 ||
+        put_item(out, "period", PyFloat_FromDouble(nw.cyc.period)) < 0 ||
+        put_item(out, "stick", Py_BuildValue("(dd)", nw.cyc.stick_x, nw.cyc.stick_y)) < 0 ||
+        put_item(out, "dlevel", PyFloat_FromDouble(nw.cyc.dlevel)) < 0)
+        Py_CLEAR(out);
+fail:
+    ws_trajectory_free(&tr);
+    return out;
+}
+
 /* ---- the smooth creep models --------------------------------------------- */
 
 /* The dict {t, s, event_t, event_kind, event_s, steps, status, fail_t} of a
@@ -851,6 +901,9 @@ PyMethodDef ws_py_solver_methods[] = {
     {"slip_variational", py_slip_variational, METH_VARARGS,
      "slip_variational(q, z1, t_max, u_stop, rtol, atol, max_steps) -> "
      "{z2, phi, elapsed, steps, status}; eq (6) with its variational equations."},
+    {"slip_roll_newton", py_slip_roll_newton, METH_VARARGS,
+     "slip_roll_newton(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr, "
+     "tol, max_iter) -> dict; see wheelset.coulomb_orbit."},
     {"slip_roll_cycle", py_slip_roll_cycle, METH_VARARGS,
      "slip_roll_cycle(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr)"
      " -> {events, n_stick, X, period, stick, status, sim_status}; see ws_slip_roll_cycle."},
