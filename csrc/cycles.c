@@ -23,6 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "directions.h"
 #include "ws_internal.h"
 
 static void mat2_mul(const double a[4], const double b[4], double out[4])
@@ -246,4 +247,213 @@ int ws_slip_roll_newton(const ws_normalized *q, double x0, double y0, size_t n_s
     out->y = by;
     out->level = lev;
     return WS_OK;
+}
+
+/* ---- the grazing bifurcation of slip-roll cycles (wheelset.grazing_curve) ---- */
+
+/* The first two STICK levels of the rolling start (0, level) (NaN unless two
+ * are reached), the simulation run as wheelset.stick_level_map runs it:
+ * rtol 1e-11, atol 1e-13, 50 rolling periods, an event cap with room for
+ * the flange's crossings, the samples kept (the same steps as there). */
+static int stick_levels(const ws_normalized *q, double level, const ws_interrupt *intr,
+                        double out[2])
+{
+    out[0] = out[1] = NAN;
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.rtol = 1e-11;
+    opt.atol = 1e-13;
+    opt.max_events = (4 * 2 + 8) * (isfinite(q->delta) && q->alpha_f > 0.0 ? 8 : 1);
+    if (intr) opt.interrupt = *intr;
+    const double horizon = q->omega > 0.0 ? 50.0 * 2.0 * WS_PI / q->omega : 1.0;
+    const double z0[4] = {0.0, 0.0, 0.0, level};
+    ws_trajectory tr;
+    const int st = ws_simulate(q, z0, horizon, NULL, 0, &opt, &tr);
+    double lv[2];
+    int k = 0;
+    for (size_t i = 0; i < tr.ne && k < 2; i++)
+        if (tr.ekind[i] == WS_EVENT_STICK) lv[k++] = ws_rolling_level(q, tr.ex[i], tr.ey[i]);
+    ws_trajectory_free(&tr);
+    if (st == WS_EINTR || st == WS_ENOMEM) return st;   /* other failures keep their events */
+    if (k == 2) {
+        out[0] = lv[0];
+        out[1] = lv[1];
+    }
+    return WS_OK;
+}
+
+/* Whether the return map of stick levels lies above the diagonal at the
+ * level A_max (1 + eps): slip-roll cycles grow there (wheelset.charts._grows). */
+static int grazing_grows(const ws_normalized *q, double eps, const ws_interrupt *intr, int *up)
+{
+    double a1, a2, am, lv[2];
+    ws_amplitude_limits(q, q->omega, &a1, &a2, &am);
+    const int st = stick_levels(q, am * (1.0 + eps), intr, lv);
+    *up = lv[1] > lv[0];
+    return st;
+}
+
+static int grows_at(const ws_normalized *q, double omega, double eps, const ws_interrupt *intr,
+                    int *up)
+{
+    ws_normalized qw = *q;
+    qw.omega = omega;
+    return grazing_grows(&qw, eps, intr, up);
+}
+
+/* The edge of the growing region in omega inside the bracket [lo, hi]:
+ * bisection to 1e-13 relative, then checked at (1 +- k eps) for k up to 32
+ * on the cycles' side and bisected again beyond a point there that does not
+ * grow (islands of width O(eps) near the crossover); NaN after 20 rounds. */
+static int grazing_omega(const ws_normalized *q, double lo, double hi, double eps,
+                         const ws_interrupt *intr, double *w_out)
+{
+    *w_out = NAN;
+    int up, g, st;
+    if ((st = grows_at(q, hi, eps, intr, &up)) != WS_OK) return st;
+    static const double ks[8] = {0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0};
+    for (int round = 0; round < 20; round++) {
+        double a = lo, b = hi;
+        while (b - a > 1e-13 * b) {
+            const double mid = 0.5 * (a + b);
+            if ((st = grows_at(q, mid, eps, intr, &g)) != WS_OK) return st;
+            if (g == up) b = mid; else a = mid;
+        }
+        const double w = 0.5 * (a + b), sign = up ? 1.0 : -1.0;
+        double last_bad = NAN;
+        for (int k = 0; k < 8; k++) {
+            const double x = w * (1.0 + sign * ks[k] * eps);
+            if ((st = grows_at(q, x, eps, intr, &g)) != WS_OK) return st;
+            if (g != up) last_bad = x;
+        }
+        if (isnan(last_bad)) {
+            *w_out = w;
+            return WS_OK;
+        }
+        if (up) lo = last_bad; else hi = last_bad;
+    }
+    return WS_OK;
+}
+
+/* A bracket of the sign change nearest omega = w: 17 points on w (1 +- width),
+ * the width doubled below 0.8 until two neighbours differ; *found 0 if none. */
+static int grazing_bracket(const ws_normalized *q, double w, double eps, double width,
+                           const ws_interrupt *intr, double *lo, double *hi, int *found)
+{
+    *found = 0;
+    while (width < 0.8) {
+        double grid[17];
+        int g[17], n = 0, st;
+        for (int i = 0; i < 17; i++) {
+            const double x = w * (1.0 + width * (-1.0 + 2.0 * i / 16.0));
+            if (x > 0.0) grid[n++] = x;
+        }
+        for (int i = 0; i < n; i++)
+            if ((st = grows_at(q, grid[i], eps, intr, &g[i])) != WS_OK) return st;
+        double best = INFINITY;
+        for (int i = 0; i + 1 < n; i++)
+            if (g[i + 1] != g[i]) {
+                const double d = fabs(0.5 * (grid[i] + grid[i + 1]) - w);
+                if (d < best) {   /* the first of equally near flips, as argmin */
+                    best = d;
+                    *lo = grid[i];
+                    *hi = grid[i + 1];
+                    *found = 1;
+                }
+            }
+        if (*found) return WS_OK;
+        width *= 2.0;
+    }
+    return WS_OK;
+}
+
+int ws_grazing_curve(const ws_normalized *q, int field, const double *values, size_t n,
+                     double omega_guess, const ws_interrupt *intr, double *omega,
+                     unsigned char *above)
+{
+    static const double e1 = 1e-5, e2 = 1e-6;   /* the offsets above A_max probed */
+    if (field <= WS_Q_OMEGA || field >= WS_NNORM || !(omega_guess > 0.0)) return WS_EARG;
+    for (size_t i = 0; i < n; i++) {
+        omega[i] = NAN;
+        above[i] = 0;
+    }
+    if (n == 0) return WS_OK;
+    double qv[WS_NNORM];
+    const double q0[WS_NNORM] = {q->omega, q->lam, q->eta, q->alpha_x, q->alpha_y, q->kappa,
+                                 q->delta, q->alpha_f};
+    /* the values in ascending order (stable), the walk from the one nearest q's */
+    size_t *order = malloc(n * sizeof *order);
+    if (order == NULL) return WS_ENOMEM;
+    for (size_t i = 0; i < n; i++) {
+        size_t j = i;
+        while (j > 0 && values[order[j - 1]] > values[i]) {
+            order[j] = order[j - 1];
+            j--;
+        }
+        order[j] = i;
+    }
+    size_t start = 0;
+    for (size_t k = 1; k < n; k++)
+        if (fabs(values[order[k]] - q0[field]) < fabs(values[order[start]] - q0[field]))
+            start = k;
+    int status = WS_OK;
+    for (int side = 0; side < 2 && status == WS_OK; side++) {
+        double hx[2] = {NAN, NAN}, hw[2] = {NAN, NAN};   /* the last two (value, omega) */
+        int nh = 0;
+        for (size_t step = 0;; step++) {
+            size_t k;
+            if (side == 0) {
+                if (step > start) break;
+                k = start - step;
+            } else {
+                if (start + step >= n) break;
+                k = start + step;
+            }
+            const size_t i = order[k];
+            if (!isnan(omega[i])) {   /* the start, solved on the first side */
+                hx[0] = hx[1]; hw[0] = hw[1];
+                hx[1] = values[i]; hw[1] = omega[i];
+                nh = nh < 2 ? nh + 1 : 2;
+                continue;
+            }
+            memcpy(qv, q0, sizeof qv);
+            qv[field] = values[i];
+            ws_normalized qi;
+            ws_normalized_load(&qi, qv);
+            double guess, width;
+            if (nh >= 2 && hx[0] != hx[1]) {
+                guess = hw[1] + (hw[1] - hw[0]) * (values[i] - hx[1]) / (hx[1] - hx[0]);
+                width = 1e-3;
+            } else if (nh >= 1) {
+                guess = hw[1];
+                width = 1e-2;
+            } else {
+                guess = omega_guess;
+                width = 0.02;
+            }
+            double ws_[2], lo, hi;
+            int found, got = 0;
+            for (int e = 0; e < 2; e++) {
+                const double eps = e == 0 ? e1 : e2;
+                status = grazing_bracket(&qi, got ? ws_[0] : guess, eps, got ? 1e-4 : width,
+                                         intr, &lo, &hi, &found);
+                if (status != WS_OK || !found) break;
+                status = grazing_omega(&qi, lo, hi, eps, intr, &ws_[got]);
+                if (status != WS_OK) break;
+                got++;
+            }
+            if (status != WS_OK || got < 2) break;
+            const double w = ws_[1] - e2 * (ws_[0] - ws_[1]) / (e1 - e2);   /* to eps = 0 */
+            omega[i] = w;
+            int up;
+            status = grows_at(&qi, ws_[1] * (1.0 + 1e-4), e2, intr, &up);
+            if (status != WS_OK) break;
+            above[i] = (unsigned char)up;
+            hx[0] = hx[1]; hw[0] = hw[1];
+            hx[1] = values[i]; hw[1] = w;
+            nh = nh < 2 ? nh + 1 : 2;
+        }
+    }
+    free(order);
+    return status;
 }

@@ -394,6 +394,21 @@ int ws_slip_roll_newton(const ws_normalized *q, double x0, double y0, size_t n_s
                         double eps_arr, double tol, int max_iter, ws_trajectory *tr,
                         ws_cycle_newton *out);
 
+/*
+ * The grazing bifurcation of slip-roll cycles against the normalised field
+ * `field` (a WS_Q_* but WS_Q_OMEGA): for each of values[0..n) the omega where
+ * the return map of stick levels just above A_max crosses the diagonal,
+ * bracketed by a scan and bisected at the offsets 1e-5 and 1e-6 above A_max
+ * and extrapolated to 0 (Richardson), walking from the value nearest q's own
+ * down and up with each start extrapolated from the last two; above[i]: the
+ * cycles lie at omega above it.  omega[i] NaN where none was found (the rest
+ * of that side too).  WS_EARG for a bad field or omega_guess, WS_EINTR,
+ * WS_ENOMEM.
+ */
+int ws_grazing_curve(const ws_normalized *q, int field, const double *values, size_t n,
+                     double omega_guess, const ws_interrupt *intr, double *omega,
+                     unsigned char *above);
+
 /* ---- smooth creep models (creep.c) ------------------------------------ */
 
 /* The Jacobian d(ds/dt)/ds of ws_creep_rhs, row-major 4 x 4, analytic.

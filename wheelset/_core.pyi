@@ -82,6 +82,9 @@ def slip_roll_cycle(q: Sequence[float], x0: float, y0: float, n_stick: int, hori
                     rtol: float, atol: float, max_events: int, eps_dep: float,
                     eps_arr: float) -> dict[str, Any]: ...
     # events, n_stick, X, period, stick, dlevel, status, sim_status
+def grazing_curve(q: Sequence[float], field: int, values: Any,
+                  omega_guess: float) -> dict[str, Any]: ...
+    # omega (n,) (NaN where none was found), above (n,) bool
 def slip_roll_newton(q: Sequence[float], x0: float, y0: float, n_stick: int, horizon: float,
                      rtol: float, atol: float, max_events: int, eps_dep: float, eps_arr: float,
                      tol: float, max_iter: int) -> dict[str, Any]: ...

@@ -34,8 +34,7 @@ from ._args import executor as executor_arg
 from .creep_orbits import ShootingContinuation, hunting_branch, sample_orbit
 from .orbit_types import OrbitError, sampled_amplitude
 from .analysis import amplitude_limits, crossover_frequencies
-from .coulomb_orbits import stick_level_map
-from .params import PHYS_INDEX, Normalized, Wheelset
+from .params import NORM_INDEX, PHYS_INDEX, Normalized, Wheelset
 from .stability import hopf_solve, linear_critical_speed, linear_eigenvalues
 from .study import progress_bar, run_tasks
 
@@ -547,64 +546,9 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
 
 #: The Normalized fields a grazing curve can run over (every one but omega).
 GRAZING_FIELDS = tuple(f.name for f in dataclasses.fields(Normalized) if f.name != "omega")
-#: The offsets of the stick level above A_max at which the return map is probed.
+#: The offsets of the stick level above A_max at which the return map is probed
+#: (the C core's, ws_grazing_curve).
 GRAZING_EPS = (1e-5, 1e-6)
-
-
-def _grows(q: Normalized, eps: float) -> bool:
-    """Whether slip-roll motion from the rolling level ``A_max (1 + eps)``
-    comes back to the rolling set at a higher stick level (the return map
-    of stick levels lies above the diagonal just above the grazing orbit);
-    False where it sticks below ``A_max`` and rolls for ever."""
-    a = float(amplitude_limits(q)[2])
-    first, second = stick_level_map(q, [a * (1.0 + eps)])[0]
-    return bool(second > first)
-
-
-def _grazing_omega(q: Normalized, lo: float, hi: float, eps: float) -> float:
-    """The edge of the region of growing stick levels (cycles) in omega at
-    the offset ``eps``, inside the bracket [lo, hi] of a sign change: by
-    bisection to 1e-13 relative, then checked at ``(1 +- k eps)`` for k up
-    to 32 on the cycles' side, and bisected again beyond any point there
-    that does not grow (near the crossover frequency, islands of width
-    ``O(eps)`` flip the sign; they vanish as ``eps -> 0``)."""
-    def grows(w: float) -> bool:
-        return _grows(dataclasses.replace(q, omega=w), eps)
-
-    up = grows(hi)   # cycles above the edge (else below)
-    for _ in range(20):
-        a, b = lo, hi   # grows(b) == up != grows(a)
-        while b - a > 1e-13 * b:
-            mid = 0.5 * (a + b)
-            if grows(mid) == up:
-                b = mid
-            else:
-                a = mid
-        w = 0.5 * (a + b)
-        sign = 1.0 if up else -1.0
-        bad = [w * (1 + sign * k * eps) for k in (0.25, 0.5, 1, 2, 4, 8, 16, 32)
-               if grows(w * (1 + sign * k * eps)) != up]
-        if not bad:
-            return w
-        lo, hi = (bad[-1], hi) if up else (lo, bad[-1])
-    return math.nan
-
-
-def _bracket(q: Normalized, w: float, eps: float, width: float) -> Optional[tuple]:
-    """A bracket of the sign change nearest omega = w: 17 points on
-    ``w (1 +- width)``, the width doubled up to 40% until two neighbours
-    differ.  (A scan, not one wide bisection: near the threshold the sign
-    can flip on islands narrower than the bracket.)"""
-    while width < 0.8:
-        grid = w * (1.0 + width * np.linspace(-1.0, 1.0, 17))
-        grid = grid[grid > 0]
-        g = np.array([_grows(dataclasses.replace(q, omega=float(x)), eps) for x in grid])
-        flips = np.nonzero(g[1:] != g[:-1])[0]
-        if len(flips):
-            k = flips[np.argmin(np.abs(0.5 * (grid[flips] + grid[flips + 1]) - w))]
-            return float(grid[k]), float(grid[k + 1])
-        width *= 2.0
-    return None
 
 
 @dataclass(frozen=True)
@@ -672,40 +616,12 @@ def grazing_curve(q: Any, param: Any, values: Any, *,
     param = field_name(param, GRAZING_FIELDS, "Normalized", "omega")
     vals = field_values(q, param, values)
     w0 = q.omega if omega_guess is None else positive_float(omega_guess, "omega_guess")
-    n = len(vals)
-    omega = np.full(n, np.nan)
-    above = np.zeros(n, bool)
     cross = np.array([crossover_frequencies(dataclasses.replace(q, **{param: float(x)}))[0]
                       for x in vals])
-    order = np.argsort(vals, kind="stable")
-    start = int(np.argmin(np.abs(vals[order] - getattr(q, param))))
-    e1, e2 = GRAZING_EPS
-    for side in (order[start::-1], order[start:]):
-        hist: list = []
-        for i in side:
-            qi = dataclasses.replace(q, **{param: float(vals[i])})
-            if not np.isnan(omega[i]):
-                hist.append((vals[i], omega[i]))
-                continue
-            if len(hist) >= 2 and hist[-2][0] != hist[-1][0]:
-                (xa, wa), (xb, wb) = hist[-2:]
-                guess, width = wb + (wb - wa) * (vals[i] - xb) / (xb - xa), 1e-3
-            elif hist:
-                guess, width = hist[-1][1], 1e-2
-            else:
-                guess, width = w0, 0.02
-            ws_ = []
-            for eps in (e1, e2):
-                br = _bracket(qi, guess if not ws_ else ws_[0], eps, width if not ws_ else 1e-4)
-                if br is None:
-                    break
-                ws_.append(_grazing_omega(qi, br[0], br[1], eps))
-            if len(ws_) < 2:
-                break
-            w = ws_[1] - e2 * (ws_[0] - ws_[1]) / (e1 - e2)
-            omega[i] = w
-            above[i] = _grows(dataclasses.replace(qi, omega=ws_[1] * (1 + 1e-4)), e2)
-            hist.append((vals[i], w))
+    # the scans, bisections and the walk over the values: one call into C
+    # (ws_grazing_curve, the offsets GRAZING_EPS)
+    r = _core.grazing_curve(q.values(), NORM_INDEX[param], vals, w0)
+    omega, above = r["omega"], r["above"]
     return GrazingCurve(param=param, values=vals, omega=omega, cycles_above=above,
                         crossover=cross, params=q)
 

@@ -416,6 +416,56 @@ fail:
     return out;
 }
 
+/*
+ * grazing_curve(q, field, values, omega_guess) -> {omega, above}; see
+ * ws_grazing_curve (field: a normalised index other than omega).
+ */
+static PyObject *py_grazing_curve(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *qobj = NULL, *vobj = NULL, *out = NULL, *om = NULL, *ab = NULL;
+    double qv[WS_NNORM], w0;
+    int field;
+    if (!PyArg_ParseTuple(args, "OiOd:grazing_curve", &qobj, &field, &vobj, &w0)) return NULL;
+    if (field <= WS_Q_OMEGA || field >= WS_NNORM) {
+        PyErr_Format(PyExc_ValueError, "grazing_curve: field must index a normalised "
+                     "parameter other than omega, got %d", field);
+        return NULL;
+    }
+    if (parse_vector(qobj, qv, WS_NNORM, "grazing_curve: q") < 0) return NULL;
+    PyArrayObject *arr = (PyArrayObject *)PyArray_FROM_OTF(vobj, NPY_DOUBLE,
+                                                           NPY_ARRAY_IN_ARRAY);
+    if (arr == NULL) return NULL;
+    if (PyArray_NDIM(arr) != 1) {
+        Py_DECREF(arr);
+        PyErr_SetString(PyExc_ValueError, "grazing_curve: values must be 1-D");
+        return NULL;
+    }
+    npy_intp dims[1] = {PyArray_DIM(arr, 0)};
+    om = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+    ab = PyArray_SimpleNew(1, dims, NPY_BOOL);
+    if (om == NULL || ab == NULL) goto done;
+    ws_normalized q;
+    ws_normalized_load(&q, qv);
+    const double *values = (const double *)PyArray_DATA(arr);
+    double *omega = (double *)PyArray_DATA((PyArrayObject *)om);
+    unsigned char *above = (unsigned char *)PyArray_DATA((PyArrayObject *)ab);
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_grazing_curve(&q, field, values, (size_t)dims[0], w0, &ws_py_interrupt, omega,
+                              above);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "grazing_curve") < 0) goto done;
+    if ((out = PyDict_New()) == NULL) goto done;
+    if (put_item(out, "omega", Py_NewRef(om)) < 0 || put_item(out, "above", Py_NewRef(ab)) < 0)
+        Py_CLEAR(out);
+done:
+    Py_DECREF(arr);
+    Py_XDECREF(om);
+    Py_XDECREF(ab);
+    return out;
+}
+
 /* ---- the smooth creep models --------------------------------------------- */
 
 /* The dict {t, s, event_t, event_kind, event_s, steps, status, fail_t} of a
@@ -901,6 +951,9 @@ PyMethodDef ws_py_solver_methods[] = {
     {"slip_variational", py_slip_variational, METH_VARARGS,
      "slip_variational(q, z1, t_max, u_stop, rtol, atol, max_steps) -> "
      "{z2, phi, elapsed, steps, status}; eq (6) with its variational equations."},
+    {"grazing_curve", py_grazing_curve, METH_VARARGS,
+     "grazing_curve(q, field, values, omega_guess) -> {omega, above}; see "
+     "wheelset.grazing_curve."},
     {"slip_roll_newton", py_slip_roll_newton, METH_VARARGS,
      "slip_roll_newton(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr, "
      "tol, max_iter) -> dict; see wheelset.coulomb_orbit."},
