@@ -322,6 +322,17 @@ fail:
     return result;
 }
 
+/* The fields of a cycle map (ws_cycle) into the dict d: n_stick, X, period,
+ * stick, dlevel; -1 on error. */
+static int put_cycle(PyObject *d, const ws_cycle *cyc)
+{
+    return (put_item(d, "n_stick", PyLong_FromSize_t(cyc->n_stick)) < 0 ||
+            put_item(d, "X", copy_doubles(cyc->X, 2, 2)) < 0 ||
+            put_item(d, "period", PyFloat_FromDouble(cyc->period)) < 0 ||
+            put_item(d, "stick", Py_BuildValue("(dd)", cyc->stick_x, cyc->stick_y)) < 0 ||
+            put_item(d, "dlevel", PyFloat_FromDouble(cyc->dlevel)) < 0) ? -1 : 0;
+}
+
 /*
  * slip_roll_cycle(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr)
  * -> {events, n_stick, X (2, 2), period, stick (x, y), dlevel, status, sim_status}
@@ -353,12 +364,7 @@ static PyObject *py_slip_roll_cycle(PyObject *self, PyObject *args)
     if (ws_py_raise_status(status, "slip_roll_cycle") < 0) goto fail;
     if ((out = PyDict_New()) == NULL) goto fail;
     if (put_item(out, "events", events_array(self, &tr, tr.ne)) < 0 ||
-        put_item(out, "n_stick", PyLong_FromSize_t(cyc.n_stick)) < 0 ||
-        put_item(out, "X", copy_doubles(cyc.X, 2, 2)) < 0 ||
-        put_item(out, "period", PyFloat_FromDouble(cyc.period)) < 0 ||
-        put_item(out, "stick", Py_BuildValue("(dd)", cyc.stick_x, cyc.stick_y)) < 0 ||
-        put_item(out, "dlevel", PyFloat_FromDouble(cyc.dlevel)) < 0 ||
-        put_item(out, "status", PyLong_FromLong(status)) < 0 ||
+        put_cycle(out, &cyc) < 0 || put_item(out, "status", PyLong_FromLong(status)) < 0 ||
         put_item(out, "sim_status", PyLong_FromLong(tr.status)) < 0)
         Py_CLEAR(out);
 fail:
@@ -405,11 +411,7 @@ static PyObject *py_slip_roll_newton(PyObject *self, PyObject *args)
         put_item(out, "B", Py_BuildValue("(dd)", nw.x, nw.y)) < 0 ||
         put_item(out, "level", PyFloat_FromDouble(nw.level)) < 0 ||
         put_item(out, "level_next", PyFloat_FromDouble(nw.level_next)) < 0 ||
-        put_item(out, "n_stick", PyLong_FromSize_t(nw.cyc.n_stick)) < 0 ||
-        put_item(out, "X", copy_doubles(nw.cyc.X, 2, 2)) < 0 ||
-        put_item(out, "period", PyFloat_FromDouble(nw.cyc.period)) < 0 ||
-        put_item(out, "stick", Py_BuildValue("(dd)", nw.cyc.stick_x, nw.cyc.stick_y)) < 0 ||
-        put_item(out, "dlevel", PyFloat_FromDouble(nw.cyc.dlevel)) < 0)
+        put_cycle(out, &nw.cyc) < 0)
         Py_CLEAR(out);
 fail:
     ws_trajectory_free(&tr);
