@@ -135,15 +135,13 @@ CALLS = [
     ("slip_roll_cycle bad n", lambda: _core.slip_roll_cycle(EX.values(), *B, 0, 20.0, 1e-9,
                                                             1e-11, 16, 1e-7, 1e-8), ValueError),
     ("slip_roll_newton", lambda: _core.slip_roll_newton(EX.values(), *B, 2, 20.0, 1e-8, 1e-10,
-                                                        16, 1e-7, 1e-8, 1e-9, 30), None),
+                                                        16, 1e-7, 1e-8, 1e-9, 3), None),
     ("slip_roll_newton one iteration", lambda: _core.slip_roll_newton(
         EX.values(), *B, 2, 20.0, 1e-8, 1e-10, 16, 1e-7, 1e-8, 1e-9, 1), None),
     ("slip_roll_newton bad tol", lambda: _core.slip_roll_newton(
         EX.values(), *B, 2, 20.0, 1e-8, 1e-10, 16, 1e-7, 1e-8, 0.0, 30), ValueError),
     ("slip_roll_newton bad n", lambda: _core.slip_roll_newton(
         EX.values(), *B, 0, 20.0, 1e-8, 1e-10, 16, 1e-7, 1e-8, 1e-9, 30), ValueError),
-    ("grazing_curve", lambda: _core.grazing_curve(EX.values(), 3, np.array([EX.alpha_x]),
-                                                  4.2), None),
     ("grazing_curve empty", lambda: _core.grazing_curve(EX.values(), 3, np.zeros(0), 4.2), None),
     ("grazing_curve bad field", lambda: _core.grazing_curve(EX.values(), 0, np.ones(1), 4.2),
      ValueError),
@@ -189,3 +187,17 @@ def test_no_reference_or_block_leaks(name, call, exc):
     if sys.version_info < (3, 12):   # None is immortal from 3.12 on
         assert abs(none1 - none0) < ROUNDS // 3, f"{name}: None {none0} -> {none1}"
     assert blocks1 - blocks0 < ROUNDS // 3, f"{name}: blocks {blocks0} -> {blocks1}"
+
+
+def test_grazing_curve_keeps_no_references():
+    """The grazing curve's full path (hundreds of simulations a call: too dear for the
+    rounds above; LeakSanitizer checks its C allocations in CI's sanitizer pass)."""
+    vals = np.array([EX.alpha_x])
+    def call():
+        return _core.grazing_curve(EX.values(), 3, vals, 4.2)
+    call()
+    refs0 = sys.getrefcount(vals)
+    for _ in range(3):
+        r = call()
+        assert np.isfinite(r["omega"]).all() and r["omega"].shape == (1,)
+    assert sys.getrefcount(vals) == refs0

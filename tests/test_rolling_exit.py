@@ -94,7 +94,18 @@ def _coulomb_events(tr):
 
 
 def test_simulate_rolls_from_rest_until_the_scanned_exit(rng):
-    rows, x0, y0, kind = _cases(rng, 400)
+    assert _check_rest_starts(rng, 400) > 100
+
+
+@pytest.mark.slow
+def test_simulate_rolls_from_rest_until_the_scanned_exit_many():
+    assert _check_rest_starts(np.random.default_rng(31), 3000) > 750
+
+
+def _check_rest_starts(rng, n):
+    """Starts at rest on Sigma: the first SLIP (no STICK or CROSS before it) at
+    the scanned exit time; none where the scan finds none within t_end."""
+    rows, x0, y0, kind = _cases(rng, n)
     t_ref, _, _ = rolling_exit_scan_rows(rows, x0, y0)
     n_checked = 0
     for r, a, b, tr_ref, k in zip(rows, x0, y0, t_ref, kind):
@@ -109,13 +120,22 @@ def test_simulate_rolls_from_rest_until_the_scanned_exit(rng):
         assert ev["kind"][0] == ws.EventKind.SLIP, (r, a, b)
         assert abs(ev["t"][0] - tr_ref) < 1e-9 * t_end, (r, a, b, ev["t"][0], tr_ref)
         n_checked += 1
-    assert n_checked > 100
+    return n_checked
 
 
 def test_simulate_after_a_stick_rolls_until_the_scanned_exit(rng):
     """Moving starts: a slipping trajectory sticks; from the stick point the
     rolling phase must end at the reference's exit time."""
-    rows, _, _, kind = _cases(rng, 300)
+    assert _check_moving_starts(rng, 300) > 50
+
+
+@pytest.mark.slow
+def test_simulate_after_a_stick_rolls_until_the_scanned_exit_many():
+    assert _check_moving_starts(np.random.default_rng(32), 2000) > 350
+
+
+def _check_moving_starts(rng, n):
+    rows, _, _, kind = _cases(rng, n)
     n_checked = 0
     for r, k in zip(rows, kind):
         q = ws.Normalized(*r)
@@ -139,4 +159,4 @@ def test_simulate_after_a_stick_rolls_until_the_scanned_exit(rng):
         assert after["kind"][0] == ws.EventKind.SLIP
         assert abs(after["t"][0] - (s["t"] + t_ref[0])) < 1e-9 * t_end
         n_checked += 1
-    assert n_checked > 50
+    return n_checked
