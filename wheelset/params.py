@@ -17,6 +17,8 @@ def real_number(value: Any, name: str) -> float:
     one (bools, complex, long double, which would be rounded silently), a
     ValueError where float would overflow.  (The one coercion of a scalar;
     :mod:`wheelset._args` uses it too.)"""
+    if type(value) is float:   # the common case, without the ABC checks below
+        return value
     if isinstance(value, bool) or not isinstance(value, numbers.Real) or (
             isinstance(value, np.floating) and value.dtype.itemsize > 8):
         raise TypeError(f"{name} must be a real number (float64 or narrower), "
