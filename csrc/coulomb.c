@@ -510,7 +510,8 @@ static int flange_event(sim *S, double t, double x, double *y, double phi)
 }
 
 /* The run stops with status at (t, z); with z NULL, where a lost sample
- * said (push_sample), else at the last sample kept. */
+ * said (push_sample), else at t with the state of a sample kept at t (zeros
+ * where there is none). */
 static int fail(sim *S, int status, double t, const double z[4])
 {
     ws_trajectory *tr = S->tr;
@@ -520,12 +521,17 @@ static int fail(sim *S, int status, double t, const double z[4])
         memcpy(tr->fail_z, z, 4 * sizeof(double));
     } else if (!tr->fail_set) {
         tr->fail_t = t;
-        if (tr->n > 0) {
-            tr->fail_t = tr->t[tr->n - 1];
+        if (tr->n > 0 && tr->t[tr->n - 1] == t)
             memcpy(tr->fail_z, tr->z + 4 * (tr->n - 1), 4 * sizeof(double));
-        }
     }
     return status;
+}
+
+/* fail() on Sigma at (x, y): the creep velocity is 0 there */
+static int fail_on_sigma(sim *S, int status, double t, double x, double y)
+{
+    const double z[4] = {0.0, 0.0, x, y};
+    return fail(S, status, t, z);
 }
 
 /* Advance one phase of the ODE kind (FULL or LAYER) from time *t, state y
@@ -734,7 +740,7 @@ static int run_ode_phase(sim *S, int is_layer, double t, const double *y0,
             const double tb = (h >= S->t_end - t) ? S->t_end : t + h;
             memcpy(y, st.y1, (size_t)n * sizeof(double));
             y[0] = 0.0;
-            /* the samples of the step: on Sigma, the rolling mode's state */
+            /* the samples of the step: its (x, y) with u held at 0, still slipping */
             const layer_src lz = {&st, lc};
             int e = emit(S, eval_layer_on_sigma, &lz, t, tb, WS_MODE_SLIP);
             if (e) return fail(S, e, tb, NULL);
@@ -1298,7 +1304,7 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
             }
             if (S.flange) {
                 const int e = roll_flange_events(&S, t, x, y, tb);
-                if (e) return fail(&S, e, t, NULL);
+                if (e) return fail_on_sigma(&S, e, t, x, y);   /* where the phase began */
             }
             if (tb >= t_end) {
                 tr->final_mode = WS_MODE_ROLL;
@@ -1308,7 +1314,8 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
             x = xe;
             y = ye;
             lc.phi = departure_direction(q, x, y);
-            if (push_event(tr, t, WS_EVENT_SLIP, x, y, lc.phi)) return fail(&S, WS_ENOMEM, t, NULL);
+            if (push_event(tr, t, WS_EVENT_SLIP, x, y, lc.phi))
+                return fail_on_sigma(&S, WS_ENOMEM, t, x, y);
             yv[0] = 0.0; yv[1] = x; yv[2] = y;
             departing = 1;
             probe_arm(&S, (long)tr->ne - 1);
@@ -1407,14 +1414,16 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
         /* a flange crossing in the last O(u) straight stretch */
         if (S.flange && ws__flange_side(y, q->delta) != S.side) {
             double ys = y;
-            if (flange_event(&S, t, x, &ys, lc.phi)) return fail(&S, WS_ENOMEM, t, NULL);
+            if (flange_event(&S, t, x, &ys, lc.phi)) return fail_on_sigma(&S, WS_ENOMEM, t, x, y);
         }
         /* u reached 0: STICK inside (12), CROSS outside */
         if (ws_slip_function(q, x, y) < 0.0) {
-            if (push_event(tr, t, WS_EVENT_STICK, x, y, lc.phi)) return fail(&S, WS_ENOMEM, t, NULL);
+            if (push_event(tr, t, WS_EVENT_STICK, x, y, lc.phi))
+                return fail_on_sigma(&S, WS_ENOMEM, t, x, y);
             ph = PH_ROLL;
         } else {
-            if (push_event(tr, t, WS_EVENT_CROSS, x, y, lc.phi)) return fail(&S, WS_ENOMEM, t, NULL);
+            if (push_event(tr, t, WS_EVENT_CROSS, x, y, lc.phi))
+                return fail_on_sigma(&S, WS_ENOMEM, t, x, y);
             lc.phi = departure_direction(q, x, y);
             yv[0] = 0.0; yv[1] = x; yv[2] = y;
             departing = 1;

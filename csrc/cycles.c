@@ -179,26 +179,20 @@ done:
     return status;
 }
 
-/* The level of the rolling point (x, y), eq (8). */
-static double cycle_level(const ws_normalized *q, double x, double y)
-{
-    return ws_rolling_level(q, x, y);
-}
-
 int ws_slip_roll_newton(const ws_normalized *q, double x0, double y0, size_t n_stick,
                         double horizon, const ws_sim_options *opt, double eps_dep,
-                        double eps_arr, double tol, int max_iter, ws_trajectory *tr,
+                        double eps_arr, double tol, size_t max_iter, ws_trajectory *tr,
                         ws_cycle_newton *out)
 {
     ws_trajectory_init(tr);
     memset(out, 0, sizeof *out);
     out->reason = WS_NEWTON_MAXITER;
     double bx = x0, by = y0;
-    double lev = cycle_level(q, bx, by), lev2 = NAN;
+    double lev = ws_rolling_level(q, bx, by), lev2 = NAN;
     out->level = lev;
     out->level_next = NAN;
-    if (!(tol > 0.0) || max_iter < 1) return WS_EARG;
-    for (int it = 1; it <= max_iter; it++) {
+    if (!(tol > 0.0) || max_iter == 0) return WS_EARG;
+    for (size_t it = 1; it <= max_iter; it++) {
         ws_trajectory_free(tr);
         const int st = ws_slip_roll_cycle(q, bx, by, n_stick, horizon, opt, eps_dep, eps_arr,
                                           tr, &out->cyc);
@@ -212,7 +206,7 @@ int ws_slip_roll_newton(const ws_normalized *q, double x0, double y0, size_t n_s
             return WS_OK;
         }
         const double b2x = out->cyc.stick_x, b2y = out->cyc.stick_y;
-        lev2 = cycle_level(q, b2x, b2y);
+        lev2 = ws_rolling_level(q, b2x, b2y);
         out->level_next = lev2;
         const double dP = out->cyc.dlevel;   /* d lev2 / d lev along the ray of B */
         const double gap = lev2 - lev;
@@ -282,23 +276,33 @@ static int stick_levels(const ws_normalized *q, double level, const ws_interrupt
     return WS_OK;
 }
 
-/* Whether the return map of stick levels lies above the diagonal at the
- * level A_max (1 + eps): slip-roll cycles grow there (wheelset.charts._grows). */
-static int grazing_grows(const ws_normalized *q, double eps, const ws_interrupt *intr, int *up)
-{
-    double a1, a2, am, lv[2];
-    ws_amplitude_limits(q, q->omega, &a1, &a2, &am);
-    const int st = stick_levels(q, am * (1.0 + eps), intr, lv);
-    *up = lv[1] > lv[0];
-    return st;
-}
-
+/* Whether, at the speed omega, the return map of stick levels lies above the
+ * diagonal at the level A_max (1 + eps): slip-roll cycles grow there. */
 static int grows_at(const ws_normalized *q, double omega, double eps, const ws_interrupt *intr,
                     int *up)
 {
     ws_normalized qw = *q;
     qw.omega = omega;
-    return grazing_grows(&qw, eps, intr, up);
+    double a1, a2, am, lv[2];
+    ws_amplitude_limits(&qw, omega, &a1, &a2, &am);
+    const int st = stick_levels(&qw, am * (1.0 + eps), intr, lv);
+    *up = lv[1] > lv[0];
+    return st;
+}
+
+/* The walk's last two solved (value, omega), oldest first. */
+typedef struct {
+    double x[2], w[2];
+    int n;
+} grazing_history;
+
+static void history_push(grazing_history *h, double x, double w)
+{
+    h->x[0] = h->x[1];
+    h->w[0] = h->w[1];
+    h->x[1] = x;
+    h->w[1] = w;
+    if (h->n < 2) h->n++;
 }
 
 /* The edge of the growing region in omega inside the bracket [lo, hi]:
@@ -371,7 +375,7 @@ int ws_grazing_curve(const ws_normalized *q, int field, const double *values, si
                      double omega_guess, const ws_interrupt *intr, double *omega,
                      unsigned char *above)
 {
-    static const double e1 = 1e-5, e2 = 1e-6;   /* the offsets above A_max probed */
+    const double e1 = WS_GRAZING_EPS1, e2 = WS_GRAZING_EPS2;
     if (field <= WS_Q_OMEGA || field >= WS_NNORM || !(omega_guess > 0.0)) return WS_EARG;
     for (size_t i = 0; i < n; i++) {
         omega[i] = NAN;
@@ -398,8 +402,7 @@ int ws_grazing_curve(const ws_normalized *q, int field, const double *values, si
             start = k;
     int status = WS_OK;
     for (int side = 0; side < 2 && status == WS_OK; side++) {
-        double hx[2] = {NAN, NAN}, hw[2] = {NAN, NAN};   /* the last two (value, omega) */
-        int nh = 0;
+        grazing_history h = {{NAN, NAN}, {NAN, NAN}, 0};
         for (size_t step = 0;; step++) {
             size_t k;
             if (side == 0) {
@@ -411,9 +414,7 @@ int ws_grazing_curve(const ws_normalized *q, int field, const double *values, si
             }
             const size_t i = order[k];
             if (!isnan(omega[i])) {   /* the start, solved on the first side */
-                hx[0] = hx[1]; hw[0] = hw[1];
-                hx[1] = values[i]; hw[1] = omega[i];
-                nh = nh < 2 ? nh + 1 : 2;
+                history_push(&h, values[i], omega[i]);
                 continue;
             }
             memcpy(qv, q0, sizeof qv);
@@ -421,11 +422,11 @@ int ws_grazing_curve(const ws_normalized *q, int field, const double *values, si
             ws_normalized qi;
             ws_normalized_load(&qi, qv);
             double guess, width;
-            if (nh >= 2 && hx[0] != hx[1]) {
-                guess = hw[1] + (hw[1] - hw[0]) * (values[i] - hx[1]) / (hx[1] - hx[0]);
+            if (h.n >= 2 && h.x[0] != h.x[1]) {
+                guess = h.w[1] + (h.w[1] - h.w[0]) * (values[i] - h.x[1]) / (h.x[1] - h.x[0]);
                 width = 1e-3;
-            } else if (nh >= 1) {
-                guess = hw[1];
+            } else if (h.n >= 1) {
+                guess = h.w[1];
                 width = 1e-2;
             } else {
                 guess = omega_guess;
@@ -449,9 +450,7 @@ int ws_grazing_curve(const ws_normalized *q, int field, const double *values, si
             status = grows_at(&qi, ws_[1] * (1.0 + 1e-4), e2, intr, &up);
             if (status != WS_OK) break;
             above[i] = (unsigned char)up;
-            hx[0] = hx[1]; hw[0] = hw[1];
-            hx[1] = values[i]; hw[1] = w;
-            nh = nh < 2 ? nh + 1 : 2;
+            history_push(&h, values[i], w);
         }
     }
     free(order);

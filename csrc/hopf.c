@@ -106,6 +106,7 @@ static int linear_unstable(const ws_wheelset *p, double v)
 int ws_linear_critical_speed(const ws_wheelset *p, double v_max, double rtol, double *v_crit)
 {
     *v_crit = NAN;
+    if (ws_wheelset_check(p, NULL) != WS_OK) return WS_EPARAM;
     if (!(isfinite(v_max) && v_max > 0.01) || !(rtol > 0.0)) return WS_EARG;
     enum { GRID = 2001 };
     const double la = log10(0.01), lb = log10(v_max);

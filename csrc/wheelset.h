@@ -376,7 +376,8 @@ enum {
  * (WS_NEWTON_*) and that start's cycle map. */
 typedef struct {
     double x, y, level, level_next;
-    int iterations, reason;
+    size_t iterations;
+    int reason;
     ws_cycle cyc;
 } ws_cycle_newton;
 
@@ -387,11 +388,11 @@ typedef struct {
  * start on the ray of the last stick point, until the level returns to tol
  * relative and the start to 10 tol.  The reason says how it ended; the
  * status is that of a failed ws_slip_roll_cycle (tr then holds its events)
- * or WS_EARG for tol <= 0 or max_iter < 1.  Free tr with ws_trajectory_free.
+ * or WS_EARG for tol <= 0 or max_iter 0.  Free tr with ws_trajectory_free.
  */
 int ws_slip_roll_newton(const ws_normalized *q, double x0, double y0, size_t n_stick,
                         double horizon, const ws_sim_options *opt, double eps_dep,
-                        double eps_arr, double tol, int max_iter, ws_trajectory *tr,
+                        double eps_arr, double tol, size_t max_iter, ws_trajectory *tr,
                         ws_cycle_newton *out);
 
 /*
@@ -405,6 +406,8 @@ int ws_slip_roll_newton(const ws_normalized *q, double x0, double y0, size_t n_s
  * of that side too).  WS_EARG for a bad field or omega_guess, WS_EINTR,
  * WS_ENOMEM.
  */
+#define WS_GRAZING_EPS1 1e-5   /* the offsets above A_max at which ws_grazing_curve */
+#define WS_GRAZING_EPS2 1e-6   /* probes the return map of stick levels */
 int ws_grazing_curve(const ws_normalized *q, int field, const double *values, size_t n,
                      double omega_guess, const ws_interrupt *intr, double *omega,
                      unsigned char *above);
@@ -507,7 +510,8 @@ typedef struct {
  * it for any rtol); the test at each speed is the Routh-Hurwitz conditions on
  * the model's characteristic quartic, whose coefficients come in closed form
  * from the parameters.  *v_crit is INFINITY if the model is stable up to v_max, 0.01 if
- * unstable there already.  WS_EARG for v_max <= 0.01 or rtol <= 0,
+ * unstable there already.  WS_EPARAM for invalid parameters, WS_EARG for
+ * v_max <= 0.01 or rtol <= 0,
  * WS_EDOMAIN where A(v) is not finite (parameters outside any physical
  * range). */
 int ws_linear_critical_speed(const ws_wheelset *p, double v_max, double rtol, double *v_crit);

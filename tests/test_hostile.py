@@ -44,10 +44,12 @@ def test_tolerances_the_integrators_cannot_honour_are_refused(kw, name):
 
 
 def test_the_edges_of_the_tolerance_range_work():
+    # the stick time (0.1174 s) against a tight run: measured 1.1e-13 s at rtol 1e-14
+    # and 1.9e-5 s at rtol 1e-2
     ref = ws.simulate(Q, [0, 0, 0, 0.09], 0.3, rtol=1e-12, atol=1e-14).events[0]
-    for rtol in (1e-14, 1e-2):
+    for rtol, err in ((1e-14, 1e-11), (1e-2, 1e-3)):
         ev = ws.simulate(Q, [0, 0, 0, 0.09], 0.3, rtol=rtol).events[0]
-        assert ev["kind"] == ws.EventKind.STICK and abs(ev["t"] - ref["t"]) < 1e3 * rtol
+        assert ev["kind"] == ws.EventKind.STICK and abs(ev["t"] - ref["t"]) < err
 
 
 def test_starts_a_hair_off_sigma_are_valid():

@@ -7,6 +7,7 @@ loops, or a solver.  Nothing here computes the model.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import numbers
 import os
@@ -164,8 +165,6 @@ def field_values(params: Any, param: str, values: Any) -> np.ndarray:
     """The values of ``param`` a chart or curve runs over: a non-empty 1-D float
     array of finite numbers, each a valid ``param`` of ``params`` (a Wheelset
     or Normalized, checked by building one: a bad value names the field)."""
-    import dataclasses
-
     vals = np.ravel(as_float_array(values, "values")).astype(float)
     if len(vals) == 0:
         raise ValueError("values must hold at least one parameter value")

@@ -105,6 +105,7 @@ def creep_lyapunov(p: Sequence[float], s0: Sequence[float], model: int, t_transi
     # sums (4,) of log R_ii, running (n_average, 4) or None, status, fail_t, fail_s
 PHYS_FIELDS: tuple[str, ...]   # the Wheelset fields in the order of the core's vectors
 NORM_FIELDS: tuple[str, ...]   # the Normalized fields likewise
+GRAZING_EPS: tuple[float, float]   # ws_grazing_curve's offsets above A_max
 def linear_critical_speed(p: Sequence[float], v_max: float, rtol: float) -> float: ...
     # the lowest unstable speed [m/s] (inf if none up to v_max); ValueError: p overflows
 def hopf_point(p: Sequence[float], model: int, v0: float, omega0: float,

@@ -548,7 +548,7 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
 GRAZING_FIELDS = tuple(f.name for f in dataclasses.fields(Normalized) if f.name != "omega")
 #: The offsets of the stick level above A_max at which the return map is probed
 #: (the C core's, ws_grazing_curve).
-GRAZING_EPS = (1e-5, 1e-6)
+GRAZING_EPS = _core.GRAZING_EPS
 
 
 @dataclass(frozen=True)

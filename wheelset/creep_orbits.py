@@ -129,10 +129,11 @@ def _newton_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, scale: np.
         T = T + dx[4]
         if np.max(np.abs(s0) / scale) < 1e-8:
             raise OrbitError("Newton converged to the equilibrium s = 0, not to an orbit")
-        step = max(float(np.max(np.abs(dx[:4]) / scale)), abs(dx[4]) / T)
+        d_state, d_period = float(np.max(np.abs(dx[:4]) / scale)), abs(dx[4]) / T
+        step = max(d_state, d_period)
         stalled = (it >= 3 and step > 0.5 * last_step and step < math.sqrt(tol) and
                    np.max(np.abs(G[:4]) / scale) < _NOISE * _RTOL)
-        if (np.max(np.abs(dx[:4]) / scale) < tol and abs(dx[4]) < tol * T) or stalled:
+        if (d_state < tol and d_period < tol) or stalled:
             sT, M, _ = _flow(p, model, s0, T, 1)
             return s0, T, M, sT, it
         last_step = step

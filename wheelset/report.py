@@ -110,15 +110,16 @@ def figure2(wheelset: Optional[Wheelset] = None) -> Any:
     # the legend with the markers; the four-direction region round the origin (an astroid
     # of about (eta - 1) / eta of the ellipse's size) is drawn enlarged in an inset
     leg = axes[1, 0].get_legend()
-    handles = list(leg.legend_handles) + axes[1, 0].get_lines()[-2:]
+    shown = getattr(leg, "legend_handles", None) or leg.legendHandles   # matplotlib < 3.7
+    handles = list(shown) + axes[1, 0].get_lines()[-2:]
     axes[1, 0].legend(handles=handles, loc="upper right", fontsize=7, framealpha=0.9)
     zoom = max(2.0 * (q.eta - 1.0) / q.eta, 0.02)
     inset = axes[1, 0].inset_axes([0.03, 0.03, 0.34, 0.34])
     plot.direction_map(q, inset, extent=zoom, n=201)
     inset.get_legend().remove()
-    ex, ey = analysis.slip_ellipse(q)
-    inset.set_xlim(-zoom * np.nanmax(np.abs(ex)) * plot.MM, zoom * np.nanmax(np.abs(ex)) * plot.MM)
-    inset.set_ylim(-zoom * np.nanmax(np.abs(ey)) * plot.MM, zoom * np.nanmax(np.abs(ey)) * plot.MM)
+    hx, hy = (zoom * np.nanmax(np.abs(e)) * plot.MM for e in analysis.slip_ellipse(q))
+    inset.set_xlim(-hx, hx)
+    inset.set_ylim(-hy, hy)
     inset.plot(inside[0] * plot.MM, inside[1] * plot.MM, "o", color="k", ms=4)
     inset.set_xlabel("")
     inset.set_ylabel("")

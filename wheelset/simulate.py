@@ -408,6 +408,17 @@ class Batch(NamedTuple):
     event_counts: np.ndarray
 
 
+def _batch_cap(n_traj: int, n_eval: int) -> None:
+    """The ValueError of a batch whose samples (32 bytes each, in C and in the
+    array returned) would pass MAX_BATCH_BYTES."""
+    size = 32 * n_traj * n_eval
+    if size > MAX_BATCH_BYTES:
+        raise ValueError(f"z0s and t_eval ask for {n_traj} x {n_eval} samples "
+                         f"({size / 2**30:.3g} GiB), above the cap of "
+                         f"{MAX_BATCH_BYTES / 2**30:g} GiB (wheelset.simulate.MAX_BATCH_BYTES); "
+                         "split the batch or sample fewer times")
+
+
 def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optional[int] = None,
                   rtol: float = 1e-10, atol: float = 1e-12, max_events: int = 100_000,
                   max_steps: int = 10_000_000, layer: float = 1e-6, band: bool = True) -> Batch:
@@ -460,18 +471,11 @@ def simulate_many(q: Any, z0s: Any, t_end: float, *, t_eval: Any, threads: Optio
     z = _args.states(z0s, "z0s")
     if t_eval is None:
         raise TypeError("t_eval is required (the common sample times)")
-    # the cap before t_eval is read (a broadcast view can be far larger than memory)
-    n_te = int(np.size(t_eval)) if isinstance(t_eval, np.ndarray) else None
-    size = 32 * len(z) * (n_te or 0)
-    if size <= MAX_BATCH_BYTES:
-        t_end, te = _args.times(t_end, t_eval)
-        n_te = len(te)
-        size = 32 * len(z) * n_te
-    if size > MAX_BATCH_BYTES:
-        raise ValueError(f"z0s and t_eval ask for {len(z)} x {n_te} samples "
-                         f"({size / 2**30:.3g} GiB), above the cap of "
-                         f"{MAX_BATCH_BYTES / 2**30:g} GiB (wheelset.simulate.MAX_BATCH_BYTES); "
-                         "split the batch or sample fewer times")
+    # the cap first where t_eval is an array (a broadcast view can dwarf memory)
+    if isinstance(t_eval, np.ndarray):
+        _batch_cap(len(z), t_eval.size)
+    t_end, te = _args.times(t_end, t_eval)
+    _batch_cap(len(z), len(te))
     opts = _args.sim_options(rtol, atol, max_events, max_steps, layer, band)
     threads = _args.thread_count(threads)
     r = _core.simulate_many(qv, z, t_end, te, *opts, threads)

@@ -539,13 +539,13 @@ def save(ds: Any, path: str) -> None:
     i32 = np.iinfo(np.int32)
     for name in list(out.variables):
         dt = out[name].dtype
-        if dt.kind not in "iu" or dt.itemsize < 8 and dt != np.uint32:
-            continue
+        if not (dt.kind in "iu" and (dt.itemsize == 8 or dt == np.uint32)):
+            continue   # the integers netCDF-3 holds as they are
         v = out[name].values
         attrs = dict(out[name].attrs, wheelset_dtype=str(dt))
         if v.size == 0 or (v.min() >= i32.min and v.max() <= i32.max):
             out[name] = out[name].astype(np.int32)
-        elif np.all(np.abs(v.astype(object)) <= 2**53):
+        elif v.min() >= -2**53 and v.max() <= 2**53:   # exact as float64
             out[name] = out[name].astype(np.float64)
         else:
             raise ValueError(f"ds[{name!r}] holds integers beyond 2**53, which netCDF-3 "

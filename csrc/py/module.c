@@ -111,6 +111,11 @@ static int core_exec(PyObject *module)
     }
     if (!bad) bad = PyModule_AddObjectRef(module, "PHYS_FIELDS", tp) < 0 ||
                     PyModule_AddObjectRef(module, "NORM_FIELDS", tq) < 0;
+    if (!bad) {   /* the grazing curve's offsets above A_max (ws_grazing_curve) */
+        PyObject *eps = Py_BuildValue("(dd)", WS_GRAZING_EPS1, WS_GRAZING_EPS2);
+        bad = eps == NULL || PyModule_AddObjectRef(module, "GRAZING_EPS", eps) < 0;
+        Py_XDECREF(eps);
+    }
     Py_XDECREF(tp);
     Py_XDECREF(tq);
     return bad ? -1 : 0;

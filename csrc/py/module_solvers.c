@@ -382,12 +382,11 @@ static PyObject *py_slip_roll_newton(PyObject *self, PyObject *args)
 {
     PyObject *qobj = NULL, *out = NULL;
     double qv[WS_NNORM], x0, y0, horizon, eps_dep, eps_arr, tol;
-    unsigned long long n_stick, max_events;
-    int max_iter;
+    unsigned long long n_stick, max_events, max_iter;
     ws_sim_options opt;
     ws_sim_options_default(&opt);
     opt.interrupt = ws_py_interrupt;
-    if (!PyArg_ParseTuple(args, "OddKdddKdddi:slip_roll_newton", &qobj, &x0, &y0, &n_stick,
+    if (!PyArg_ParseTuple(args, "OddKdddKdddK:slip_roll_newton", &qobj, &x0, &y0, &n_stick,
                           &horizon, &opt.rtol, &opt.atol, &max_events, &eps_dep, &eps_arr,
                           &tol, &max_iter))
         return NULL;
@@ -400,14 +399,14 @@ static PyObject *py_slip_roll_newton(PyObject *self, PyObject *args)
     int status;
     Py_BEGIN_ALLOW_THREADS
     status = ws_slip_roll_newton(&q, x0, y0, (size_t)n_stick, horizon, &opt, eps_dep, eps_arr,
-                                 tol, max_iter, &tr, &nw);
+                                 tol, (size_t)max_iter, &tr, &nw);
     Py_END_ALLOW_THREADS
     if (ws_py_raise_status(status, "slip_roll_newton") < 0) goto fail;
     if ((out = PyDict_New()) == NULL) goto fail;
     if (put_item(out, "events", events_array(self, &tr, tr.ne)) < 0 ||
         put_item(out, "status", PyLong_FromLong(status)) < 0 ||
         put_item(out, "reason", PyLong_FromLong(nw.reason)) < 0 ||
-        put_item(out, "iterations", PyLong_FromLong(nw.iterations)) < 0 ||
+        put_item(out, "iterations", PyLong_FromSize_t(nw.iterations)) < 0 ||
         put_item(out, "B", Py_BuildValue("(dd)", nw.x, nw.y)) < 0 ||
         put_item(out, "level", PyFloat_FromDouble(nw.level)) < 0 ||
         put_item(out, "level_next", PyFloat_FromDouble(nw.level_next)) < 0 ||

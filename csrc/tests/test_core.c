@@ -656,6 +656,9 @@ static void test_hopf(void)
     huge.s_y = 1e300;
     huge.m = 1e-300;
     CHECK(ws_linear_critical_speed(&huge, 1e4, 1e-12, &vc) == WS_EDOMAIN, "overflow named");
+    ws_wheelset bad = p;
+    bad.J = -1.0;
+    CHECK(ws_linear_critical_speed(&bad, 1e4, 1e-12, &vc) == WS_EPARAM, "parameters checked");
     const double zero[4] = {0.0, 0.0, 0.0, 0.0};
     CHECK(ws_hopf_point(&p, WS_CREEP_TANH, 55.0, 30.0, zero, zero, &h) == WS_EARG, "q0 = 0");
     CHECK(ws_hopf_point(&p, WS_CREEP_TANH, -1.0, 30.0, qr, qi, &h) == WS_EARG, "v0 < 0");
