@@ -21,24 +21,31 @@
 
 #include "ws_internal.h"
 
-/* tanh(s)/s and (sech^2 s - tanh(s)/s) / s^2, both even, with series at 0. */
-static void tanh_parts(double s, double *tc, double *d)
+/* tanh(s)/s and (sech^2 s - tanh(s)/s) / s^2, both even, with series at 0;
+ * with sech2 (may be NULL) also sech^2 s. */
+static void tanh_parts(double s, double *tc, double *d, double *sech2)
 {
     const double a = fabs(s), s2 = s * s;
     if (a < 1e-3) {
         *tc = 1.0 - s2 / 3.0 + 2.0 * s2 * s2 / 15.0;
         *d = -2.0 / 3.0 + 8.0 * s2 / 15.0;
+        if (sech2) {
+            const double th = tanh(a);
+            *sech2 = (1.0 - th) * (1.0 + th);
+        }
         return;
     }
     const double th = tanh(a);
     *tc = th / a;
     *d = ((1.0 - th * th) - *tc) / s2;
+    if (sech2) *sech2 = (1.0 - th) * (1.0 + th);
 }
 
 /* dF/du of eqs (3)/(4) at the creep velocity (u_x, u_y): the 2 x 2 matrix
- * [[fxx, fxy], [fyx, fyy]] for (F_x, F_y) against (u_x, u_y). */
+ * [[fxx, fxy], [fyx, fyy]] for (F_x, F_y) against (u_x, u_y); with sech2
+ * (may be NULL; tanh model) also sech^2(g_x u), sech^2(g_y u). */
 static void creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, double u_y,
-                       double d[4])
+                       double d[4], double *sech2)
 {
     if (model == WS_CREEP_LINEAR) {
         d[0] = -p->k_x / p->v;
@@ -50,24 +57,19 @@ static void creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, d
     const double u = ws__norm2(u_x, u_y);
     const double gx = p->k_x / (p->C * p->v), gy = p->k_y / (p->C * p->v);
     double tcx, dx, tcy, dyy;
-    tanh_parts(gx * u, &tcx, &dx);
-    tanh_parts(gy * u, &tcy, &dyy);
+    tanh_parts(gx * u, &tcx, &dx, sech2);
+    tanh_parts(gy * u, &tcy, &dyy, sech2 ? sech2 + 1 : NULL);
     d[0] = -p->C * gx * (tcx + gx * gx * u_x * u_x * dx);
     d[1] = -p->C * gx * gx * gx * u_x * u_y * dx;
     d[3] = -p->C * gy * (tcy + gy * gy * u_y * u_y * dyy);
     d[2] = -p->C * gy * gy * gy * u_x * u_y * dyy;
 }
 
-/* The Jacobian of eqs (1)-(4) with the flange's slope of the given side
- * (ws__flange_side): the one-sided Jacobian on the surface |y| = delta. */
-static void creep_jacobian_side(const ws_wheelset *p, ws_creep_model model, int side,
-                                const double s[4], double jac[16])
+/* The Jacobian of eqs (1)-(4) from dF/du (creep_dFdu) with the flange's
+ * slope of the given side. */
+static void jacobian_from(const ws_wheelset *p, int side, const double d[4], double jac[16])
 {
     const double vhr = p->v * p->h / p->r;
-    const double u_x = p->b * s[3] + vhr * s[0];
-    const double u_y = s[2] - p->v * s[1];
-    double d[4];
-    creep_dFdu(p, model, u_x, u_y, d);
     /* du/ds: u_x = b dpsi + (v h/r) y, u_y = dy - v psi */
     const double dux[4] = {vhr, 0.0, 0.0, p->b};
     const double duy[4] = {0.0, -p->v, 1.0, 0.0};
@@ -83,6 +85,40 @@ static void creep_jacobian_side(const ws_wheelset *p, ws_creep_model model, int 
     if (side) jac[2 * 4 + 0] -= p->k_f / p->m;   /* the flange's slope */
 }
 
+/* The Jacobian of eqs (1)-(4) with the flange's slope of the given side
+ * (ws__flange_side): the one-sided Jacobian on the surface |y| = delta. */
+static void creep_jacobian_side(const ws_wheelset *p, ws_creep_model model, int side,
+                                const double s[4], double jac[16])
+{
+    const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
+    const double u_y = s[2] - p->v * s[1];
+    double d[4];
+    creep_dFdu(p, model, u_x, u_y, d, NULL);
+    jacobian_from(p, side, d, jac);
+}
+
+/* d(ds/dt)/dv at fixed state from dF/du and, for the tanh model, the
+ * sech^2 of both creep directions (creep_dFdu). */
+static void dfdv_from(const ws_wheelset *p, ws_creep_model model, const double s[4],
+                      const double d[4], const double sech2[2], double out[4])
+{
+    const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
+    const double u_y = s[2] - p->v * s[1];
+    /* through u: du_x/dv = (h/r) y, du_y/dv = -psi */
+    const double dux = p->h / p->r * s[0], duy = -s[1];
+    double dFx = d[0] * dux + d[1] * duy, dFy = d[2] * dux + d[3] * duy;
+    /* and explicitly, at fixed u: d/dv of -(k/v) u_i is (k/v^2) u_i; for the
+     * tanh model, d/dg [g tanhc(g u)] = sech^2(g u) with dg/dv = -g/v */
+    const double sx = model == WS_CREEP_TANH ? sech2[0] : 1.0;
+    const double sy = model == WS_CREEP_TANH ? sech2[1] : 1.0;
+    dFx += p->k_x / (p->v * p->v) * u_x * sx;
+    dFy += p->k_y / (p->v * p->v) * u_y * sy;
+    out[0] = 0.0;
+    out[1] = 0.0;
+    out[2] = 2.0 / p->m * dFy;
+    out[3] = 2.0 * p->b / p->J * dFx;
+}
+
 void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double s[4],
                        double jac[16])
 {
@@ -94,27 +130,9 @@ void ws_creep_dfdv(const ws_wheelset *p, ws_creep_model model, const double s[4]
 {
     const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
     const double u_y = s[2] - p->v * s[1];
-    double d[4];
-    creep_dFdu(p, model, u_x, u_y, d);
-    /* through u: du_x/dv = (h/r) y, du_y/dv = -psi */
-    const double dux = p->h / p->r * s[0], duy = -s[1];
-    double dFx = d[0] * dux + d[1] * duy, dFy = d[2] * dux + d[3] * duy;
-    /* and explicitly, at fixed u: d/dv of -(k/v) u_i is (k/v^2) u_i; for the
-     * tanh model, d/dg [g tanhc(g u)] = sech^2(g u) with dg/dv = -g/v */
-    double sx = 1.0, sy = 1.0;
-    if (model == WS_CREEP_TANH) {
-        const double u = ws__norm2(u_x, u_y);
-        const double tx = tanh(p->k_x * u / (p->C * p->v));
-        const double ty = tanh(p->k_y * u / (p->C * p->v));
-        sx = (1.0 - tx) * (1.0 + tx);
-        sy = (1.0 - ty) * (1.0 + ty);
-    }
-    dFx += p->k_x / (p->v * p->v) * u_x * sx;
-    dFy += p->k_y / (p->v * p->v) * u_y * sy;
-    out[0] = 0.0;
-    out[1] = 0.0;
-    out[2] = 2.0 / p->m * dFy;
-    out[3] = 2.0 * p->b / p->J * dFx;
+    double d[4], sech2[2] = {1.0, 1.0};
+    creep_dFdu(p, model, u_x, u_y, d, model == WS_CREEP_TANH ? sech2 : NULL);
+    dfdv_from(p, model, s, d, sech2, out);
 }
 
 /* ---- the linear systems (I - hs J) d = b ---------------------------------
@@ -184,19 +202,26 @@ static void sys_rhs(const creep_sys *sys, const double *y, double *f)
 {
     ws__creep_rhs_side(sys->cf, sys->side, y, f);
     if (sys->nb == 1) return;
-    double jac[16];
-    creep_jacobian_side(sys->p, sys->model, sys->side, y, jac);
+    double jac[16], dv[4];
+    if (sys->nb == WS_FLOW_NB) {   /* J and df/dv from one evaluation of dF/du */
+        const ws_wheelset *p = sys->p;
+        const double u_x = p->b * y[3] + p->v * p->h / p->r * y[0];
+        const double u_y = y[2] - p->v * y[1];
+        double d[4], sech2[2] = {1.0, 1.0};
+        creep_dFdu(p, sys->model, u_x, u_y, d, sys->model == WS_CREEP_TANH ? sech2 : NULL);
+        jacobian_from(p, sys->side, d, jac);
+        dfdv_from(p, sys->model, y, d, sech2, dv);
+    } else {
+        creep_jacobian_side(sys->p, sys->model, sys->side, y, jac);
+    }
     for (int b = 1; b < sys->nb; b++) {
         const double *x = y + 4 * b;
         for (int i = 0; i < 4; i++)
             f[4 * b + i] = jac[4 * i] * x[0] + jac[4 * i + 1] * x[1] + jac[4 * i + 2] * x[2] +
                            jac[4 * i + 3] * x[3];
     }
-    if (sys->nb == WS_FLOW_NB) {
-        double dv[4];
-        ws_creep_dfdv(sys->p, sys->model, y, dv);
+    if (sys->nb == WS_FLOW_NB)
         for (int i = 0; i < 4; i++) f[20 + i] += dv[i];
-    }
 }
 
 /* Internal values of one step: row j (j + 1 substeps) holds j + 2 states

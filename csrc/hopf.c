@@ -33,39 +33,6 @@
 
 enum { HOPF_N = 10 };
 
-/* Solve the n x n system a x = b (row-major, overwritten) by Gaussian
- * elimination with partial pivoting; b receives x.  WS_EDOMAIN if singular. */
-static int solve_dense(int n, double *a, double *b)
-{
-    for (int k = 0; k < n; k++) {
-        int piv = k;
-        for (int i = k + 1; i < n; i++)
-            if (fabs(a[i * n + k]) > fabs(a[piv * n + k])) piv = i;
-        if (!(fabs(a[piv * n + k]) > 0.0) || !isfinite(a[piv * n + k])) return WS_EDOMAIN;
-        if (piv != k) {
-            for (int j = 0; j < n; j++) {
-                const double t = a[k * n + j];
-                a[k * n + j] = a[piv * n + j];
-                a[piv * n + j] = t;
-            }
-            const double t = b[k];
-            b[k] = b[piv];
-            b[piv] = t;
-        }
-        for (int i = k + 1; i < n; i++) {
-            const double f = a[i * n + k] / a[k * n + k];
-            for (int j = k; j < n; j++) a[i * n + j] -= f * a[k * n + j];
-            b[i] -= f * b[k];
-        }
-    }
-    for (int k = n - 1; k >= 0; k--) {
-        double s = b[k];
-        for (int j = k + 1; j < n; j++) s -= a[k * n + j] * b[j];
-        b[k] = s / a[k * n + k];
-    }
-    return WS_OK;
-}
-
 /* A(v) = J(0; v) of the model (the same for both: the tanh law is linear at u = 0). */
 static void jacobian_at(const ws_wheelset *p, double v, double jac[16])
 {
@@ -268,7 +235,7 @@ int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double 
         double G[HOPF_N], M[HOPF_N * HOPF_N];
         hopf_system(p, X, kc, G, M);
         for (int i = 0; i < HOPF_N; i++) G[i] = -G[i];
-        if (solve_dense(HOPF_N, M, G) != WS_OK) return WS_EDOMAIN;
+        if (ws__solve(HOPF_N, M, G) != WS_OK) return WS_EDOMAIN;
         for (int i = 0; i < HOPF_N; i++) {
             X[i] += G[i];
             if (!isfinite(X[i])) return WS_EDOMAIN;
@@ -320,7 +287,7 @@ int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double 
         M[9 * NB + 4 + i] = qr[i];
     }
     b[8] = 1.0;
-    if (solve_dense(NB, M, b) != WS_OK) return WS_EDOMAIN;
+    if (ws__solve(NB, M, b) != WS_OK) return WS_EDOMAIN;
     /* <p, q> = conj(p)^T q = 1: the system gave conj(q)^T p = 1, i.e. <q, p> = 1,
      * whose conjugate is <p, q> = 1 */
     const double *pr = b, *pim = b + 4;
@@ -383,7 +350,7 @@ static int hopf_predict_correct(const double pv[WS_NPHYS], ws_creep_model model,
             r[i] -= dA * X[j];
             r[4 + i] -= dA * X[4 + j];
         }
-    if (solve_dense(HOPF_N, M, r) != WS_OK) return WS_EDOMAIN;
+    if (ws__solve(HOPF_N, M, r) != WS_OK) return WS_EDOMAIN;
     double Y[HOPF_N];
     for (int i = 0; i < HOPF_N; i++) Y[i] = X[i] + (b - a) * r[i];
     ws_wheelset_load(&p, pb);

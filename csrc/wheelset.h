@@ -539,6 +539,153 @@ int ws_hopf_curve(const double p0[WS_NPHYS], ws_creep_model model, int field,
 int ws_hopf_bautin(const double p0[WS_NPHYS], ws_creep_model model, int field, double a,
                    double b, const ws_hopf *ha, const ws_hopf *hb, double *par, ws_hopf *out);
 
+/* ---- pseudo-arclength continuation (continuation.c) --------------------- */
+
+/*
+ * The branch of zeros of G(X) = 0, G: R^n -> R^(n-1) (the last unknown the
+ * parameter), in scaled unknowns, by a predictor-corrector method: from a
+ * point X with unit tangent tau the next is the zero of
+ *     H(X') = (G(X'), tau . (X' - X - ds tau)),
+ * found by Newton's method on the bordered system [dG/dX; tau] dX = -H
+ * from a cubic Hermite extrapolation through the last two points and their
+ * tangents (the tangent predictor X + ds tau at an arm's first step); the
+ * hyperplane, and so the point, is that of the tangent predictor whatever
+ * the guess.  The tangent is the solution of [dG/dX; tau_prev] tau = e_n,
+ * normalised (it keeps the orientation); at a start the null vector of
+ * dG/dX with a positive last component.  Test functions are evaluated at
+ * each point; a change of sign between two points is located by the
+ * Illinois method in the arclength, each trial a corrected point.
+ */
+enum { WS_CONT_NMAX = 8, WS_CONT_TMAX = 6 };
+/* what a problem's check says of a new point */
+enum { WS_CONT_GO = 0, WS_CONT_DROP = 1, WS_CONT_LAST = 2 };
+
+typedef struct {
+    int n;          /* unknowns (2 .. WS_CONT_NMAX); n - 1 equations */
+    int n_aux;      /* doubles the system returns beside G and dG/dX, kept per point */
+    int n_rec;      /* doubles the record of a point holds */
+    int n_tests;    /* test functions (0 .. WS_CONT_TMAX) */
+    unsigned keep_jumps;   /* bit i: a sign change of test i is kept also where
+                              it is a jump, not a zero (a fold: the tangent's
+                              last component) */
+    void *ctx;
+    /* G (n - 1), dG/dX (row-major (n - 1) x n) and aux at X: WS_OK, or a
+     * status where the point cannot be evaluated (the step is shortened) */
+    int (*system)(void *ctx, const double *X, double *G, double *A, double *aux);
+    /* the test functions at a corrected point (NaN where not defined) */
+    void (*tests)(void *ctx, const double *X, const double *A, const double *tau,
+                  const double *aux, double *f);
+    /* the record of a corrected point (n_rec doubles): a status */
+    int (*record)(void *ctx, const double *X, const double *aux, double *rec);
+    /* whether the arm goes on: with rec NULL before the point's tests (the
+     * point's X only), then with its record; WS_CONT_GO, _DROP (the arm ends
+     * before the point) or _LAST (the point is the arm's last) */
+    int (*check)(void *ctx, const double *X, const double *rec);
+} ws_cont_problem;
+
+typedef struct {
+    double step;        /* the arclength step in scaled unknowns (> 0) */
+    double tol;         /* Newton's: the largest component of the update */
+    size_t max_points;  /* points per arm */
+    int max_iter;       /* Newton iterations per corrector */
+    ws_interrupt interrupt;   /* polled before each corrector */
+} ws_cont_options;
+
+/* Points (or located zeros of the tests): X, tau, dG/dX, aux and record of
+ * each, and for located zeros the test's index and whether the test passed
+ * through zero there (not a jump of its sign). */
+typedef struct {
+    size_t n, cap;
+    int nx, naux, nrec;
+    double *X, *tau, *A, *aux, *rec;
+    int *kind, *zero, *iters;
+} ws_cont_list;
+
+void ws_cont_list_init(ws_cont_list *l, const ws_cont_problem *pb);
+void ws_cont_list_free(ws_cont_list *l);
+
+/* The unit tangent at a point with Jacobian A ((n - 1) x n): with prev, the
+ * solution of [A; prev] tau = e_n normalised; without, the null vector of A
+ * with tau[n - 1] > 0 (or, where that is 0, its first nonzero component).
+ * WS_EDOMAIN where singular. */
+int ws_cont_tangent(int n, const double *A, const double *prev, double *tau);
+
+/* Newton's method on (G(X), tau . (X - anchor)) = 0 from guess: X, its A and
+ * aux, the iterations.  The iteration stops when the update is below tol
+ * (the point then X + the update, A and aux evaluated there again unless
+ * the update was below 1e-2 tol: then those before it); it fails (WS_EDOMAIN) where an update
+ * is not finite or above 0.5, a system evaluation fails, or max_iter pass. */
+int ws_cont_correct(const ws_cont_problem *pb, const ws_cont_options *opt, const double *guess,
+                    const double *anchor, const double *tau, double *X, double *A, double *aux,
+                    int *iters);
+
+/* The branch both ways from the corrected start (X0, A0, aux0, its record
+ * rec0): the arm against the start tangent first, then along it.  pts gets
+ * the points in the branch's order (the first arm reversed, the start, the
+ * second arm), events the located sign changes of the tests (the first
+ * arm's, then the second's, each in its order).  An arm ends where the step
+ * falls below 1e-6 of opt->step, where check ends it, or after max_points.
+ * The step grows by 1.5 after a corrector of at most 3 iterations, stays
+ * after 4-5, halves after more (at most 2 opt->step), and halves where a
+ * corrector fails.  Returns WS_OK, WS_ENOMEM, WS_EINTR, or the status of a
+ * failed record. */
+int ws_cont_branch(const ws_cont_problem *pb, const ws_cont_options *opt, const double *X0,
+                   const double *A0, const double *aux0, const double *rec0, ws_cont_list *pts,
+                   ws_cont_list *events);
+
+/* ---- periodic orbits of the creep models continued in v (shooting.c) ---- */
+
+/* The unknowns of a shooting point: the start (y, psi, dy/dt, dpsi/dt) on
+ * the section dy/dt = 0, the period T [s] and the speed v [m/s]. */
+enum { WS_ORBIT_NX = 6, WS_ORBIT_T = 4, WS_ORBIT_V = 5 };
+/* The test functions, in the order they are watched. */
+enum { WS_ORBIT_TEST_FOLD = 0, WS_ORBIT_TEST_PD = 1, WS_ORBIT_TEST_TORUS = 2,
+       WS_ORBIT_TEST_BP = 3, WS_ORBIT_NTESTS = 4 };
+/* The flows' tolerances and step limit. */
+#define WS_ORBIT_RTOL 1e-11
+#define WS_ORBIT_ATOL 1e-14
+#define WS_ORBIT_MAX_STEPS ((size_t)10000000)
+
+/* The tests at a point: A = dG/dX (5 x 6, scaled), tau its tangent, M the
+ * monodromy (4 x 4): the tangent's v component, Re prod (mu + 1), |mu|^2 - 1
+ * of a complex pair among the non-trivial multipliers (NaN without one) and
+ * det [A; tau] (shooting.c's header). */
+void ws_orbit_tests(const double *A, const double *tau, const double *M,
+                    double f[WS_ORBIT_NTESTS]);
+
+/* One branch of the tree: points (aux: M row-major; rec: amplitude [m] and
+ * the halves' gap), located test zeros (kind: WS_ORBIT_TEST_*), and where it
+ * was switched from (parent branch and its event; -1 for the first). */
+typedef struct {
+    ws_cont_list points, events;
+    double D[WS_ORBIT_NX];   /* the scales of its unknowns */
+    int parent, parent_event;
+} ws_orbit_arc;
+
+typedef struct {
+    size_t n, cap;
+    ws_orbit_arc *b;
+    int start_failed;   /* the start did not converge at fixed v */
+} ws_orbit_branches;
+
+void ws_orbit_branches_free(ws_orbit_branches *out);
+
+/* The branch of the cycle through x0 = (s0, T, v) continued in v with the
+ * unknowns scaled by D, the arclength step, max_points per arm, Newton's tol,
+ * inside [v_lo, v_hi]; an arm also ends on the mirror image (y0 <= 0) or
+ * where the amplitude falls below 1e-2 of the largest.  The start is
+ * polished at fixed v first (start_failed if that fails: WS_EDOMAIN).  At
+ * each period doubling (doublings levels deep) the cycles of twice the
+ * period are followed as branches of their own (a doubled arm also ends
+ * where its halves agree to 1e-3, or a quarter of the way back to the
+ * switch).  X and the tangents in out are scaled (times D to unscale: D of
+ * a doubled branch has 2 D_T).  Returns WS_OK, WS_EPARAM, WS_EARG,
+ * WS_EDOMAIN, WS_ENOMEM or WS_EINTR; out is empty unless WS_OK. */
+int ws_orbit_branch(const ws_wheelset *p, ws_creep_model model, const double x0[WS_ORBIT_NX],
+                    const double D[WS_ORBIT_NX], double step, size_t max_points, double tol,
+                    double v_lo, double v_hi, int doublings, const ws_interrupt *intr,
+                    ws_orbit_branches *out);
+
 /* ---- many trajectories (batch.c) -------------------------------------- */
 
 /*

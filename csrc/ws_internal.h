@@ -353,4 +353,25 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
  * the diagonal of r made >= 0 (lyapunov.c). */
 void ws__qr4(const double a[16], double q[16], double rdiag[4]);
 
+/* ---- small dense linear algebra (linalg.c) ------------------------------ */
+
+enum { WS__LA_NMAX = 12 };
+
+/* Solve the n x n system a x = b (row-major, a overwritten) by Gaussian
+ * elimination with partial pivoting; b receives x.  WS_EDOMAIN if singular. */
+int ws__solve(int n, double *a, double *b);
+
+/* The determinant of the n x n matrix a (row-major), by elimination. */
+double ws__det(int n, const double *a);
+
+/* A unit null vector x (n) of the m x n matrix a (m = n - 1, full rank), by
+ * elimination with complete pivoting.  WS_EDOMAIN where the rank is short. */
+int ws__null_vector(int m, int n, const double *a, double *x);
+
+/* The eigenvalues wr + i wi of the real n x n matrix a (row-major), by
+ * Hessenberg reduction and Francis' double-shift QR; complex pairs adjacent,
+ * in no particular order.  WS_EDOMAIN for a non-finite matrix or no
+ * convergence in 100 steps for one eigenvalue. */
+int ws__eig(int n, const double *a, double *wr, double *wi);
+
 #endif /* WS_INTERNAL_H */

@@ -15,7 +15,7 @@ import pytest
 import wheelset as ws
 from reference import flange_reference
 
-# not in the sanitizer pass: Python continuation loops over creep_flow, which test_leaks drives with their error paths
+# not in the sanitizer pass: long continuations (minutes under the sanitizers)
 pytestmark = pytest.mark.no_sanitizer
 
 P3 = dataclasses.replace(ws.Wheelset.with_flange(), h=0.3, v=88.0)
@@ -150,7 +150,8 @@ def test_the_test_functions_on_constructed_monodromies():
     a real multiplier through -1 flips det(M + I) only; a complex pair through
     the unit circle flips |mu|^2 - 1 only (also a pair near -1: det(M + I)
     holds the factor |mu + 1|^2 > 0 and keeps its sign)."""
-    from wheelset.creep_orbits import _Point, _tests
+    from wheelset import _core
+    from wheelset.creep_orbits import TEST_KINDS
 
     rng = np.random.default_rng(3)
     V = rng.normal(size=(4, 4))
@@ -163,13 +164,15 @@ def test_the_test_functions_on_constructed_monodromies():
             b = np.atleast_2d(b)
             D[k:k + len(b), k:k + len(b)] = b
             k += len(b)
-        return _Point(np.zeros(6), np.eye(5, 6), V @ D @ np.linalg.inv(V), np.r_[np.zeros(5), 1.0])
+        f = _core.orbit_tests(np.eye(5, 6).ravel(), np.r_[np.zeros(5), 1.0],
+                              (V @ D @ np.linalg.inv(V)).ravel())
+        return dict(zip(TEST_KINDS, f))
 
     def rot(r, th):
         return r * np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
 
     def flips(a, b):
-        ta, tb = _tests(point(a)), _tests(point(b))
+        ta, tb = point(a), point(b)
         return {k for k in ta if np.isfinite(ta[k]) and np.isfinite(tb[k])
                 and (ta[k] > 0) != (tb[k] > 0)}
 

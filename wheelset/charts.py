@@ -31,7 +31,8 @@ from . import _core
 from ._args import (CREEP_MODELS, creep_model, field_name, field_values,
                     is_dask_client, normalized, positive_float, positive_int, wheelset)
 from ._args import executor as executor_arg
-from .creep_orbits import ShootingContinuation, hunting_branch, sample_orbit
+from .creep_orbits import _flow, hunting_branch, sample_orbit
+from .fields import creep_rhs
 from .orbit_types import OrbitError, sampled_amplitude
 from .analysis import amplitude_limits, crossover_frequencies
 from .params import NORM_INDEX, PHYS_INDEX, Normalized, Wheelset
@@ -40,6 +41,57 @@ from .study import progress_bar, run_tasks
 
 #: The Wheelset fields a chart can run over (every one but the speed).
 CHART_FIELDS = tuple(f.name for f in dataclasses.fields(Wheelset) if f.name != "v")
+
+
+class ShootingContinuation:
+    """Pseudo-arclength continuation of G(s0, T, v) = 0 in scaled unknowns
+    (also the corrector of :mod:`wheelset.charts`' fold curve)."""
+
+    def __init__(self, p: Wheelset, model: str, scale: np.ndarray, tol: float):
+        self.p, self.model, self.tol = p, model, tol
+        self.D = scale   # scales of (s0 (4), T, v)
+
+    def system(self, X: np.ndarray):
+        """G and its Jacobian at the scaled point X."""
+        x = X * self.D
+        p = dataclasses.replace(self.p, v=float(x[5]))
+        s0, T = x[:4], x[4]
+        sT, M, dv = _flow(p, self.model, s0, T, 2)
+        f_T = creep_rhs(p, sT, self.model)
+        G = np.concatenate([sT - s0, [s0[2]]])
+        A = np.zeros((5, 6))
+        A[:4, :4] = M - np.eye(4)
+        A[:4, 4] = f_T
+        A[:4, 5] = dv
+        A[4, 2] = 1.0
+        return G, A * self.D, M, sT
+
+    @staticmethod
+    def tangent(A: np.ndarray, prev: Optional[np.ndarray]) -> np.ndarray:
+        if prev is None:
+            tau = np.linalg.svd(A)[2][-1]
+        else:
+            tau = np.linalg.solve(np.vstack([A, prev]), np.r_[np.zeros(5), 1.0])
+        return tau / np.linalg.norm(tau)
+
+    def correct(self, Y: np.ndarray, tau: np.ndarray, max_iter: int = 8):
+        """Newton on (G(X), tau . (X - Y)) = 0 from the predictor Y."""
+        X = Y.copy()
+        try:
+            for it in range(1, max_iter + 1):
+                G, A, M, sT = self.system(X)
+                H = np.concatenate([G, [tau @ (X - Y)]])
+                dX = np.linalg.solve(np.vstack([A, tau]), -H)
+                # a corrector that runs far from the predictor has lost the branch
+                if not np.all(np.isfinite(dX)) or np.max(np.abs(dX)) > 0.5:
+                    return None
+                X = X + dX
+                if np.max(np.abs(dX)) < self.tol:
+                    G, A, M, sT = self.system(X)
+                    return X, A, M, sT, it
+        except (OrbitError, ValueError, np.linalg.LinAlgError):
+            return None   # a speed <= 0 or a failed flow: a shorter step may do
+        return None
 
 
 def chart_param(param: Any) -> str:

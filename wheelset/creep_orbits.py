@@ -203,55 +203,38 @@ def creep_orbit(p: Any, s_guess: Any, *, model: str = "tanh",
 
 # ---- continuation in the speed ---------------------------------------------
 
-class ShootingContinuation:
-    """Pseudo-arclength continuation of G(s0, T, v) = 0 in scaled unknowns
-    (also the corrector of :mod:`wheelset.charts`' fold curve)."""
+#: the test functions of the core's continuation, by their index (WS_ORBIT_TEST_*)
+TEST_KINDS = ("fold", "period-doubling", "torus", "branch-point")
 
-    def __init__(self, p: Wheelset, model: str, scale: np.ndarray, tol: float):
-        self.p, self.model, self.tol = p, model, tol
-        self.D = scale   # scales of (s0 (4), T, v)
 
-    def system(self, X: np.ndarray):
-        """G and its Jacobian at the scaled point X."""
-        x = X * self.D
-        p = dataclasses.replace(self.p, v=float(x[5]))
-        s0, T = x[:4], x[4]
-        sT, M, dv = _flow(p, self.model, s0, T, 2)
-        f_T = creep_rhs(p, sT, self.model)
-        G = np.concatenate([sT - s0, [s0[2]]])
-        A = np.zeros((5, 6))
-        A[:4, :4] = M - np.eye(4)
-        A[:4, 4] = f_T
-        A[:4, 5] = dv
-        A[4, 2] = 1.0
-        return G, A * self.D, M, sT
-
-    @staticmethod
-    def tangent(A: np.ndarray, prev: Optional[np.ndarray]) -> np.ndarray:
-        if prev is None:
-            tau = np.linalg.svd(A)[2][-1]
-        else:
-            tau = np.linalg.solve(np.vstack([A, prev]), np.r_[np.zeros(5), 1.0])
-        return tau / np.linalg.norm(tau)
-
-    def correct(self, Y: np.ndarray, tau: np.ndarray, max_iter: int = 8):
-        """Newton on (G(X), tau . (X - Y)) = 0 from the predictor Y."""
-        X = Y.copy()
-        try:
-            for it in range(1, max_iter + 1):
-                G, A, M, sT = self.system(X)
-                H = np.concatenate([G, [tau @ (X - Y)]])
-                dX = np.linalg.solve(np.vstack([A, tau]), -H)
-                # a corrector that runs far from the predictor has lost the branch
-                if not np.all(np.isfinite(dX)) or np.max(np.abs(dX)) > 0.5:
-                    return None
-                X = X + dX
-                if np.max(np.abs(dX)) < self.tol:
-                    G, A, M, sT = self.system(X)
-                    return X, A, M, sT, it
-        except (OrbitError, ValueError, np.linalg.LinAlgError):
-            return None   # a speed <= 0 or a failed flow: a shorter step may do
-        return None
+def _wrap_branch(tree: list, k: int, p: Wheelset, model: str, v_crit: float) -> OrbitBranch:
+    """The OrbitBranch of branch ``k`` of the core's tree (its doubled
+    branches those whose parent is ``k``, in the order of their events)."""
+    b = tree[k]
+    x, M = b["x"], b["M"]
+    fl = [floquet(m) for m in M]
+    bifs = []
+    for i, kind in enumerate(b["event_kind"]):
+        ex = b["event_x"][i]
+        bifs.append(OrbitBifurcation(kind=TEST_KINDS[kind], v=float(ex[5]),
+                                     amplitude=float(b["event_amplitude"][i]),
+                                     period=float(ex[4]), state=ex[:4].copy(),
+                                     multipliers=floquet(b["event_M"][i])[0]))
+    doubled = tuple(_wrap_branch(tree, j, p, model, v_crit)
+                    for j in range(len(tree)) if tree[j]["parent"] == k)
+    bifs.sort(key=lambda q: q.v)
+    folds = [q for q in bifs if q.kind == "fold"]
+    v = x[:, 5].copy()
+    fold_v = np.array([q.v for q in folds])
+    return OrbitBranch(
+        v=v, amplitude=b["amplitude"], period=x[:, 4].copy(),
+        multipliers=np.array([f[0] for f in fl]), stable=np.array([f[1] for f in fl]),
+        states=x[:, :4].copy(), fold_v=fold_v,
+        fold_amplitude=np.array([q.amplitude for q in folds]),
+        linear_critical_speed=v_crit,
+        nonlinear_critical_speed=float(min(v.min(), fold_v.min() if len(fold_v) else np.inf)),
+        model=model, params=p,
+        bifurcations=tuple(q for q in bifs if q.kind != "fold"), doubled=doubled)
 
 
 def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optional[str] = None,
@@ -354,207 +337,14 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     doublings = _args.positive_int(doublings, "doublings", maximum=8, minimum=0)
 
     scale = np.concatenate([np.max(np.abs(orbit.s), axis=0), [orbit.period, p.v]])
-    cont = ShootingContinuation(p, model, scale, tol)
-    X0 = np.concatenate([orbit.state0, [orbit.period, p.v]]) / scale
-    got = cont.correct(X0, np.r_[np.zeros(5), 1.0])   # v fixed: polish the start
-    if got is None:
+    x0 = np.concatenate([orbit.state0, [orbit.period, p.v]])
+    r = _core.orbit_branch(p.values(), x0, scale, _args.CREEP_MODELS[model], step, max_points,
+                           tol, v_lo, v_hi, doublings)
+    if r["start_failed"]:
         raise OrbitError("the start orbit does not converge at fixed v")
-    X0, A0, M0, _, _ = got
-    tracer = _Tracer(cont, step, max_points, v_lo, v_hi, doublings, halves=False)
-    return tracer.branch(X0, A0, M0)
-
-
-@dataclasses.dataclass
-class _Point:
-    """A corrected point of a branch with what its tests need."""
-    X: np.ndarray
-    A: np.ndarray
-    M: np.ndarray
-    tau: np.ndarray
-
-
-def _tests(pt: _Point) -> dict[str, float]:
-    """The test functions at a point (see :func:`continue_orbits`)."""
-    mu = np.linalg.eigvals(pt.M)
-    _, others = split_trivial(mu.astype(complex))
-    pair = others[np.abs(others.imag) > 1e-9 * np.maximum(1.0, np.abs(others))]
-    return {"fold": float(pt.tau[5]),
-            "period-doubling": float(np.real(np.prod(mu + 1.0))),
-            "torus": float(np.abs(pair[0]) ** 2 - 1.0) if len(pair) >= 2 else math.nan,
-            "branch-point": float(np.linalg.det(np.vstack([pt.A, pt.tau])))}
-
-
-class _Tracer:
-    """Follows one branch of G = 0 both ways from a start, locating the
-    sign changes of the test functions between points."""
-
-    def __init__(self, cont: ShootingContinuation, step: float, max_points: int,
-                 v_lo: float, v_hi: float, doublings: int, halves: bool):
-        self.cont, self.step, self.max_points = cont, step, max_points
-        self.v_lo, self.v_hi, self.doublings, self.halves = v_lo, v_hi, doublings, halves
-        # (w, X*, a): an arm ends where w . (X - X*) falls below a
-        self.guard: Optional[tuple[np.ndarray, np.ndarray, float]] = None
-
-    def record(self, X: np.ndarray, M: np.ndarray) -> dict:
-        x = X * self.cont.D
-        pv = dataclasses.replace(self.cont.p, v=float(x[5]))
-        t, s = sample_orbit(pv, self.cont.model, x[:4], x[4], 401)
-        mu, stable = floquet(M)
-        # a doubled cycle whose halves agree has collapsed onto the single one
-        gap = float(np.max(np.abs(s[200] - s[0]) / self.cont.D[:4]))
-        return dict(v=x[5], amplitude=sampled_amplitude(t, s), period=x[4], mu=mu,
-                    stable=stable, state=x[:4].copy(), gap=gap)
-
-    def locate(self, a: _Point, b: _Point, ds: float, kind: str, fa: float,
-               fb: float) -> tuple[_Point, bool]:
-        """Illinois iteration in the arclength from ``a`` (predictor
-        ``a.X + s a.tau``, 0 <= s <= ds) for the zero of test ``kind``; the
-        point, and whether the test passes through zero there (not a jump of
-        its sign, as at a corner of the branch where the cycle grazes the
-        flange's corner)."""
-        lo, hi, f_lo, f_hi, best = 0.0, ds, fa, fb, b
-        side, f_best = 0, min(abs(fa), abs(fb))
-        for _ in range(40):
-            s = (lo * f_hi - hi * f_lo) / (f_hi - f_lo)
-            if not lo < s < hi:
-                s = 0.5 * (lo + hi)
-            got = self.cont.correct(a.X + s * a.tau, a.tau)
-            if got is None:
-                break
-            X, A, M, _, _ = got
-            best = _Point(X, A, M, self.cont.tangent(A, a.tau))
-            f = _tests(best)[kind]
-            if not math.isfinite(f):
-                break
-            f_best = abs(f)
-            if f == 0.0:
-                break
-            if (f > 0) == (f_lo > 0):
-                lo, f_lo = s, f
-                if side == -1:
-                    f_hi *= 0.5
-                side = -1
-            else:
-                hi, f_hi = s, f
-                if side == 1:
-                    f_lo *= 0.5
-                side = 1
-            if hi - lo < 1e-10 * ds:
-                break
-        return best, f_best < 1e-3 * max(abs(fa), abs(fb))
-
-    def arm(self, start: _Point, sign: float, amp_max: float):
-        """One direction: the points, and the located bifurcations as
-        (kind, _Point) pairs."""
-        cont, step = self.cont, self.step
-        cur = _Point(start.X, start.A, start.M, sign * start.tau)
-        tests = _tests(cur)
-        pts, found, ds = [], [], step
-        for _ in range(self.max_points):
-            got = None
-            while ds >= 1e-6 * step:
-                got = cont.correct(cur.X + ds * cur.tau, cur.tau)
-                if got is not None:
-                    break
-                ds *= 0.5
-            if got is None:
-                break
-            Xn, An, Mn, _, it = got
-            # through the Hopf point the branch comes back as its own mirror
-            # image (the start on the section then has y < 0): the end
-            if Xn[0] <= 0.0:
-                break
-            if self.guard is not None and self.guard[0] @ (Xn - self.guard[1]) < self.guard[2]:
-                break
-            nxt = _Point(Xn, An, Mn, cont.tangent(An, cur.tau))
-            tests_n = _tests(nxt)
-            for kind, f in tests_n.items():
-                f0 = tests[kind]
-                if math.isfinite(f0) and math.isfinite(f) and (f0 > 0) != (f > 0):
-                    at, zero = self.locate(cur, nxt, ds, kind, f0, f)
-                    if zero or kind == "fold":
-                        found.append((kind, at))
-            cur, tests = nxt, tests_n
-            pt = self.record(cur.X, cur.M)
-            if not (self.v_lo <= pt["v"] <= self.v_hi):
-                break
-            if self.halves and pt["gap"] < 1e-3:
-                break
-            pts.append(pt)
-            amp_max = max(amp_max, pt["amplitude"])
-            if pt["amplitude"] < 1e-2 * amp_max:
-                break
-            ds = min(ds * (1.5 if it <= 3 else (1.0 if it <= 5 else 0.5)), 2 * step)
-        return pts, found, amp_max
-
-    def branch(self, X0: np.ndarray, A0: np.ndarray, M0: np.ndarray) -> OrbitBranch:
-        """Both directions from X0."""
-        cont = self.cont
-        start_pt = _Point(X0, A0, M0, cont.tangent(A0, None))
-        start = self.record(X0, M0)
-        amp_max = start["amplitude"]
-        arms: dict[float, list] = {}
-        found = []
-        for sign in (-1.0, 1.0):
-            arms[sign], f, amp_max = self.arm(start_pt, sign, amp_max)
-            found += f
-        points = arms.get(-1.0, [])[::-1] + [start] + arms.get(1.0, [])
-        bifs, doubled = [], []
-        for kind, pt in found:
-            rec = self.record(pt.X, pt.M)
-            bifs.append(OrbitBifurcation(kind=kind, v=float(rec["v"]),
-                                         amplitude=rec["amplitude"], period=float(rec["period"]),
-                                         state=rec["state"], multipliers=rec["mu"]))
-            if kind == "period-doubling" and self.doublings > 0:
-                d = self.doubled(pt)
-                if d is not None:
-                    doubled.append(d)
-        bifs.sort(key=lambda b: b.v)
-        folds = [b for b in bifs if b.kind == "fold"]
-        v = np.array([q["v"] for q in points])
-        fold_v = np.array([b.v for b in folds])
-        return OrbitBranch(
-            v=v, amplitude=np.array([q["amplitude"] for q in points]),
-            period=np.array([q["period"] for q in points]),
-            multipliers=np.array([q["mu"] for q in points]),
-            stable=np.array([q["stable"] for q in points]),
-            states=np.array([q["state"] for q in points]),
-            fold_v=fold_v, fold_amplitude=np.array([b.amplitude for b in folds]),
-            linear_critical_speed=float(linear_critical_speed(cont.p)),
-            nonlinear_critical_speed=float(min(v.min(), fold_v.min() if len(fold_v) else np.inf)),
-            model=cont.model, params=cont.p,
-            bifurcations=tuple(b for b in bifs if b.kind != "fold"), doubled=tuple(doubled))
-
-    def doubled(self, pd: _Point, eps: float = 0.005) -> Optional[OrbitBranch]:
-        """Switches at a period doubling onto the cycles of twice the period
-        and follows them; None where no doubled cycle is found."""
-        cont = self.cont
-        x = pd.X * cont.D
-        mu, V = np.linalg.eig(pd.M)
-        w = np.real(V[:, int(np.argmin(np.abs(mu + 1.0)))])
-        pv = dataclasses.replace(cont.p, v=float(x[5]))
-        f0 = creep_rhs(pv, x[:4], cont.model)
-        w = w - w[2] / f0[2] * f0        # along the flow back onto the section
-        D2 = cont.D.copy()
-        D2[4] *= 2.0
-        cont2 = ShootingContinuation(cont.p, cont.model, D2, cont.tol)
-        tw = np.r_[w / D2[:4], 0.0, 0.0]
-        tw /= np.linalg.norm(tw)
-        x2 = x.copy()
-        x2[4] *= 2.0         # the cycle twice round: the doubled cycle's guess
-        got = cont2.correct(x2 / D2 + eps * tw, tw)
-        if got is None:
-            return None
-        X2, A2, M2, _, _ = got
-        tracer = _Tracer(cont2, self.step, self.max_points, self.v_lo, self.v_hi,
-                         self.doublings - 1, halves=True)
-        if tracer.record(X2, M2)["gap"] < 1e-3:
-            return None      # Newton went back to the single cycle
-        # towards the single cycle the arm stops a quarter of the way from
-        # the switch: through it lie the same cycles again, started half a
-        # period later (-w)
-        tracer.guard = (tw, x2 / D2, 0.25 * eps)
-        return tracer.branch(X2, A2, M2)
+    if r["status"] != _core.OK:
+        raise OrbitError(f"the continuation failed: {failure_reason(r['status'])}")
+    return _wrap_branch(r["branches"], 0, p, model, float(linear_critical_speed(p)))
 
 
 def hunting_branch(p: Any, speeds: Any = None, *, model: str = "tanh",

@@ -945,7 +945,145 @@ static PyObject *py_slip_variational(PyObject *self, PyObject *args)
     return out;
 }
 
+/* ---- the continuation of periodic orbits (shooting.c) ------------------- */
+
+/* A new float64 array of shape (n, d1[, d2]) holding a copy of the data. */
+static PyObject *copy_shaped(const double *src, size_t n, npy_intp d1, npy_intp d2)
+{
+    npy_intp dims[3] = {(npy_intp)n, d1, d2};
+    PyObject *arr = PyArray_SimpleNew(d2 > 0 ? 3 : 2, dims, NPY_DOUBLE);
+    if (arr == NULL) return NULL;
+    if (n > 0) memcpy(PyArray_DATA((PyArrayObject *)arr), src,
+                      n * (size_t)(d1 * (d2 > 0 ? d2 : 1)) * sizeof(double));
+    return arr;
+}
+
+static PyObject *copy_ints(const int *src, size_t n)
+{
+    npy_intp dims[1] = {(npy_intp)n};
+    PyObject *arr = PyArray_SimpleNew(1, dims, NPY_INT32);
+    if (arr == NULL) return NULL;
+    int32_t *d = (int32_t *)PyArray_DATA((PyArrayObject *)arr);
+    for (size_t i = 0; i < n; i++) d[i] = (int32_t)src[i];
+    return arr;
+}
+
+/* The unknowns x = X D (n x 6), the records' column k, of a list. */
+static PyObject *unscaled(const ws_cont_list *l, const double *D)
+{
+    npy_intp dims[2] = {(npy_intp)l->n, WS_ORBIT_NX};
+    PyObject *arr = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+    if (arr == NULL) return NULL;
+    double *x = (double *)PyArray_DATA((PyArrayObject *)arr);
+    for (size_t i = 0; i < l->n * WS_ORBIT_NX; i++) x[i] = l->X[i] * D[i % WS_ORBIT_NX];
+    return arr;
+}
+
+static PyObject *rec_column(const ws_cont_list *l, int k)
+{
+    npy_intp dims[1] = {(npy_intp)l->n};
+    PyObject *arr = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+    if (arr == NULL) return NULL;
+    double *x = (double *)PyArray_DATA((PyArrayObject *)arr);
+    for (size_t i = 0; i < l->n; i++) x[i] = l->rec[i * l->nrec + k];
+    return arr;
+}
+
+static PyObject *arc_dict(const ws_orbit_arc *b)
+{
+    PyObject *d = PyDict_New();
+    if (d == NULL) return NULL;
+    const ws_cont_list *P = &b->points, *E = &b->events;
+    if (put_item(d, "x", unscaled(P, b->D)) < 0 ||
+        put_item(d, "M", copy_shaped(P->aux, P->n, 4, 4)) < 0 ||
+        put_item(d, "amplitude", rec_column(P, 0)) < 0 ||
+        put_item(d, "iterations", copy_ints(P->iters, P->n)) < 0 ||
+        put_item(d, "event_kind", copy_ints(E->kind, E->n)) < 0 ||
+        put_item(d, "event_zero", copy_ints(E->zero, E->n)) < 0 ||
+        put_item(d, "event_x", unscaled(E, b->D)) < 0 ||
+        put_item(d, "event_M", copy_shaped(E->aux, E->n, 4, 4)) < 0 ||
+        put_item(d, "event_amplitude", rec_column(E, 0)) < 0 ||
+        put_item(d, "scale", copy_doubles(b->D, WS_ORBIT_NX, 0)) < 0 ||
+        put_item(d, "parent", PyLong_FromLong(b->parent)) < 0 ||
+        put_item(d, "parent_event", PyLong_FromLong(b->parent_event)) < 0)
+        Py_CLEAR(d);
+    return d;
+}
+
+/*
+ * orbit_branch(p, x0, D, model, step, max_points, tol, v_lo, v_hi, doublings)
+ * -> {status, start_failed, branches: [dict per branch, the first the
+ * start's, each with its parent branch and event]}; ws_orbit_branch.
+ */
+static PyObject *py_orbit_branch(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj, *xobj, *dobj, *out = NULL, *list = NULL;
+    double pv[WS_NPHYS], x0[WS_ORBIT_NX], D[WS_ORBIT_NX], step, tol, v_lo, v_hi;
+    int code, doublings;
+    Py_ssize_t max_points;
+    ws_creep_model model;
+    if (!PyArg_ParseTuple(args, "OOOidndddi:orbit_branch", &pobj, &xobj, &dobj, &code, &step,
+                          &max_points, &tol, &v_lo, &v_hi, &doublings))
+        return NULL;
+    if (get_smooth_model(code, &model, "orbit_branch") < 0 ||
+        parse_vector(pobj, pv, WS_NPHYS, "orbit_branch: p") < 0 ||
+        parse_vector(xobj, x0, WS_ORBIT_NX, "orbit_branch: x0") < 0 ||
+        parse_vector(dobj, D, WS_ORBIT_NX, "orbit_branch: D") < 0)
+        return NULL;
+    if (max_points < 1) {
+        PyErr_SetString(PyExc_ValueError, "orbit_branch: max_points must be >= 1");
+        return NULL;
+    }
+    ws_wheelset p;
+    ws_wheelset_load(&p, pv);
+    ws_orbit_branches br;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_orbit_branch(&p, model, x0, D, step, (size_t)max_points, tol, v_lo, v_hi,
+                             doublings, &ws_py_interrupt, &br);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "orbit_branch") < 0) goto done;
+    if ((list = PyList_New(0)) == NULL) goto done;
+    for (size_t i = 0; i < br.n; i++) {
+        PyObject *d = arc_dict(&br.b[i]);
+        if (d == NULL || PyList_Append(list, d) < 0) {
+            Py_XDECREF(d);
+            goto done;
+        }
+        Py_DECREF(d);
+    }
+    if ((out = PyDict_New()) == NULL) goto done;
+    if (put_item(out, "status", PyLong_FromLong(status)) < 0 ||
+        put_item(out, "start_failed", PyBool_FromLong(br.start_failed)) < 0 ||
+        put_item(out, "branches", Py_NewRef(list)) < 0)
+        Py_CLEAR(out);
+done:
+    Py_XDECREF(list);
+    ws_orbit_branches_free(&br);
+    return out;
+}
+
+/* orbit_tests(A (5, 6), tau (6,), M (4, 4)) -> (4,) the test functions. */
+static PyObject *py_orbit_tests(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *aobj, *tobj, *mobj;
+    double A[5 * WS_ORBIT_NX], tau[WS_ORBIT_NX], M[16], f[WS_ORBIT_NTESTS];
+    if (!PyArg_ParseTuple(args, "OOO:orbit_tests", &aobj, &tobj, &mobj) ||
+        parse_vector(aobj, A, 5 * WS_ORBIT_NX, "orbit_tests: A") < 0 ||
+        parse_vector(tobj, tau, WS_ORBIT_NX, "orbit_tests: tau") < 0 ||
+        parse_vector(mobj, M, 16, "orbit_tests: M") < 0)
+        return NULL;
+    ws_orbit_tests(A, tau, M, f);
+    return copy_doubles(f, WS_ORBIT_NTESTS, 0);
+}
+
 PyMethodDef ws_py_solver_methods[] = {
+    {"orbit_branch", py_orbit_branch, METH_VARARGS,
+     PyDoc_STR("The branch tree of a creep-model cycle continued in v (ws_orbit_branch).")},
+    {"orbit_tests", py_orbit_tests, METH_VARARGS,
+     PyDoc_STR("The four test functions of a shooting point (ws_orbit_tests).")},
     {"creep_flow", py_creep_flow, METH_VARARGS,
      "creep_flow(p, s0, T, model, rtol, atol, max_steps, variational) -> "
      "{sT, phi, dsdv, steps, status}; the flow map and its derivatives."},

@@ -1,6 +1,7 @@
 /* test_core.c -- the C core's own test driver (no Python involved). */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "wheelset.h"
@@ -918,8 +919,163 @@ static void test_explicit_pairs(void)
     CHECK(fabs(yd[0] - 1.0) < 1e-15, "8(5,3) dense output at the step start");
 }
 
+/* ---- linalg.c and continuation.c ---------------------------------------- */
+
+static int cmp_complex(const void *a, const void *b)
+{
+    const double *x = (const double *)a, *y = (const double *)b;
+    if (x[0] != y[0]) return x[0] < y[0] ? -1 : 1;
+    return (x[1] > y[1]) - (x[1] < y[1]);
+}
+
+static void test_linalg(void)
+{
+    /* A = V B V^-1 with B block diagonal of known eigenvalues: a rotation
+     * pair r e^{+-i th}, reals; sorted eigenvalues to 1e-12 */
+    enum { N = 6 };
+    const double V[N * N] = {1.0, 0.3, -0.2, 0.5, 0.1, 0.0,   0.2, 1.1, 0.4, -0.3, 0.0, 0.2,
+                             -0.1, 0.2, 0.9, 0.1, 0.3, -0.4, 0.4, 0.0, -0.2, 1.2, 0.2, 0.1,
+                             0.0, 0.5, 0.1, -0.1, 0.8, 0.3,   0.3, -0.2, 0.0, 0.2, -0.1, 1.0};
+    const double r = 1.05, th = 2.0, lam[3] = {-0.97, 0.3, 1.0};
+    double B[N * N] = {0.0};
+    B[0] = r * cos(th);
+    B[1] = -r * sin(th);
+    B[N] = r * sin(th);
+    B[N + 1] = r * cos(th);
+    B[2 * N + 2] = lam[0];
+    B[3 * N + 3] = lam[1];
+    B[4 * N + 4] = lam[2];
+    B[4 * N + 5] = 0.7;     /* a Jordan-free upper entry: eigenvalues 1.0 and -2.0 */
+    B[5 * N + 5] = -2.0;
+    /* Vinv by columns, A = V B Vinv */
+    double Vinv[N * N], A[N * N], VB[N * N];
+    for (int j = 0; j < N; j++) {
+        double m[N * N], e[N] = {0.0};
+        memcpy(m, V, sizeof m);
+        e[j] = 1.0;
+        CHECK(ws__solve(N, m, e) == WS_OK, "solve");
+        for (int i = 0; i < N; i++) Vinv[i * N + j] = e[i];
+    }
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < N; j++) {
+            VB[i * N + j] = 0.0;
+            for (int k = 0; k < N; k++) VB[i * N + j] += V[i * N + k] * B[k * N + j];
+        }
+    for (int i = 0; i < N; i++)
+        for (int j = 0; j < N; j++) {
+            A[i * N + j] = 0.0;
+            for (int k = 0; k < N; k++) A[i * N + j] += VB[i * N + k] * Vinv[k * N + j];
+        }
+    double wr[N], wi[N], got[N][2], want[N][2] = {{r * cos(th), -r * sin(th)},
+                                                   {r * cos(th), r * sin(th)}, {lam[0], 0.0},
+                                                   {lam[1], 0.0}, {lam[2], 0.0}, {-2.0, 0.0}};
+    CHECK(ws__eig(N, A, wr, wi) == WS_OK, "eig: status");
+    for (int i = 0; i < N; i++) {
+        got[i][0] = wr[i];
+        got[i][1] = wi[i];
+    }
+    qsort(got, N, sizeof got[0], cmp_complex);
+    qsort(want, N, sizeof want[0], cmp_complex);
+    double err = 0.0, prod_re = 1.0, prod_im = 0.0;
+    for (int i = 0; i < N; i++) {
+        err = fmax(err, hypot(got[i][0] - want[i][0], got[i][1] - want[i][1]));
+        const double a = prod_re * want[i][0] - prod_im * want[i][1];
+        prod_im = prod_re * want[i][1] + prod_im * want[i][0];
+        prod_re = a;
+    }
+    CHECK(err < 1e-12, "eig: error %g", err);
+    CHECK(close_rel(ws__det(N, A), prod_re, 1e-12), "det %g vs %g", ws__det(N, A), prod_re);
+    /* a null vector of the first 5 rows of A */
+    double x[N], res = 0.0;
+    CHECK(ws__null_vector(N - 1, N, A, x) == WS_OK, "null vector");
+    for (int i = 0; i < N - 1; i++) {
+        double s = 0.0;
+        for (int j = 0; j < N; j++) s += A[i * N + j] * x[j];
+        res = fmax(res, fabs(s));
+    }
+    CHECK(res < 1e-14, "null vector residual %g", res);
+    const double bad[4] = {1.0, NAN, 0.0, 1.0};
+    CHECK(ws__eig(2, bad, wr, wi) == WS_EDOMAIN, "eig of NaN");
+}
+
+/* the unit circle x^2 + lambda^2 = 1 continued in lambda, with a user test
+ * x - 0.9 and the fold (the tangent's lambda component) */
+static int circle_system(void *ctx, const double *X, double *G, double *A, double *aux)
+{
+    (void)ctx;
+    G[0] = X[0] * X[0] + X[1] * X[1] - 1.0;
+    A[0] = 2.0 * X[0];
+    A[1] = 2.0 * X[1];
+    aux[0] = X[0];
+    return WS_OK;
+}
+
+static void circle_tests(void *ctx, const double *X, const double *A, const double *tau,
+                         const double *aux, double *f)
+{
+    (void)ctx;
+    (void)A;
+    (void)aux;
+    f[0] = tau[1];
+    f[1] = X[0] - 0.9;
+}
+
+static int circle_record(void *ctx, const double *X, const double *aux, double *rec)
+{
+    (void)ctx;
+    (void)aux;
+    rec[0] = hypot(X[0], X[1]);
+    return WS_OK;
+}
+
+static int circle_check(void *ctx, const double *X, const double *rec)
+{
+    (void)ctx;
+    (void)rec;
+    return X[0] < -0.5 ? WS_CONT_DROP : WS_CONT_GO;
+}
+
+static void test_continuation(void)
+{
+    ws_cont_problem pb = {2, 1, 1, 2, 1u, NULL, circle_system, circle_tests, circle_record,
+                          circle_check};
+    ws_cont_options opt = {0.05, 1e-12, 500, 8, {NULL, NULL}};
+    const double X0[2] = {0.6, 0.8}, A0[2] = {1.2, 1.6}, aux0[1] = {0.6}, rec0[1] = {1.0};
+    ws_cont_list pts, ev;
+    ws_cont_list_init(&pts, &pb);
+    ws_cont_list_init(&ev, &pb);
+    CHECK(ws_cont_branch(&pb, &opt, X0, A0, aux0, rec0, &pts, &ev) == WS_OK, "branch");
+    double worst = 0.0;
+    for (size_t i = 0; i < pts.n; i++) worst = fmax(worst, fabs(pts.rec[i] - 1.0));
+    CHECK(pts.n > 30 && worst < 1e-12, "circle: %zu points, off by %g", pts.n, worst);
+    /* the start tangent has lambda rising: the first arm (against it) runs
+     * through (1, 0) and the fold at (0, -1) towards x = -0.5 (the last point
+     * before it kept), the second through
+     * the fold at (0, 1); in the branch's order the ends are those */
+    CHECK(pts.X[0] < -0.3 && pts.X[1] < 0.0 && pts.X[2 * (pts.n - 1)] < -0.3 &&
+          pts.X[2 * (pts.n - 1) + 1] > 0.0, "circle: ends (%g %g) (%g %g)", pts.X[0], pts.X[1],
+          pts.X[2 * (pts.n - 1)], pts.X[2 * (pts.n - 1) + 1]);
+    int folds = 0, graze = 0;
+    for (size_t i = 0; i < ev.n; i++) {
+        const double *x = ev.X + 2 * i;
+        if (ev.kind[i] == 0) {
+            folds++;
+            CHECK(fabs(x[0]) < 1e-9 && fabs(fabs(x[1]) - 1.0) < 1e-12, "fold at %g %g", x[0], x[1]);
+        } else {
+            graze++;
+            CHECK(ev.zero[i] && fabs(x[0] - 0.9) < 1e-10 &&
+                  fabs(fabs(x[1]) - sqrt(0.19)) < 1e-9, "x = 0.9 at %g %g", x[0], x[1]);
+        }
+    }
+    CHECK(folds == 2 && graze == 2, "circle: %d folds, %d zeros of x - 0.9", folds, graze);
+    ws_cont_list_free(&pts);
+    ws_cont_list_free(&ev);
+}
+
 int main(void)
 {
+    test_linalg();
+    test_continuation();
     test_explicit_pairs();
     test_radau();
     test_params();

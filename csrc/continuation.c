@@ -1,0 +1,363 @@
+/*
+ * continuation.c -- the core's one continuation engine: pseudo-arclength
+ * predictor-corrector with step control, bordered Newton solves, test
+ * functions watched between points and their zeros located by the Illinois
+ * method (wheelset.h describes the method).  A problem supplies its
+ * residual G, Jacobian and per-point data through ws_cont_problem;
+ * shooting.c (periodic orbits of the creep models) is one.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ws_internal.h"
+
+/* ---- lists of points -------------------------------------------------- */
+
+void ws_cont_list_init(ws_cont_list *l, const ws_cont_problem *pb)
+{
+    memset(l, 0, sizeof *l);
+    l->nx = pb->n;
+    l->naux = pb->n_aux;
+    l->nrec = pb->n_rec;
+}
+
+void ws_cont_list_free(ws_cont_list *l)
+{
+    free(l->X);
+    free(l->tau);
+    free(l->A);
+    free(l->aux);
+    free(l->rec);
+    free(l->kind);
+    free(l->zero);
+    free(l->iters);
+    l->X = l->tau = l->A = l->aux = l->rec = NULL;
+    l->kind = l->zero = l->iters = NULL;
+    l->n = l->cap = 0;
+}
+
+static int grow(void **p, size_t count, size_t size)
+{
+    void *q = realloc(*p, count * size + 1);   /* + 1: no zero-size request */
+    if (q == NULL) return WS_ENOMEM;
+    *p = q;
+    return WS_OK;
+}
+
+/* A point of a branch or a located zero, as the engine carries it. */
+typedef struct {
+    double X[WS_CONT_NMAX], tau[WS_CONT_NMAX];
+    double A[WS_CONT_NMAX * WS_CONT_NMAX];
+    double *aux, *rec;   /* the problem's n_aux and n_rec doubles */
+    double f[WS_CONT_TMAX];
+    int iters;
+} cpoint;
+
+static int list_push(ws_cont_list *l, const cpoint *p, int kind, int zero)
+{
+    const size_t n = (size_t)l->nx, naux = (size_t)l->naux, nrec = (size_t)l->nrec;
+    if (l->n == l->cap) {
+        const size_t c = l->cap ? 2 * l->cap : 64;
+        if (grow((void **)&l->X, c * n, sizeof(double)) ||
+            grow((void **)&l->tau, c * n, sizeof(double)) ||
+            grow((void **)&l->A, c * (n - 1) * n, sizeof(double)) ||
+            grow((void **)&l->aux, c * naux, sizeof(double)) ||
+            grow((void **)&l->rec, c * nrec, sizeof(double)) ||
+            grow((void **)&l->kind, c, sizeof(int)) || grow((void **)&l->zero, c, sizeof(int)) ||
+            grow((void **)&l->iters, c, sizeof(int)))
+            return WS_ENOMEM;
+        l->cap = c;
+    }
+    const size_t i = l->n++;
+    memcpy(l->X + i * n, p->X, (size_t)n * sizeof(double));
+    memcpy(l->tau + i * n, p->tau, (size_t)n * sizeof(double));
+    memcpy(l->A + i * (n - 1) * n, p->A, (n - 1) * (size_t)n * sizeof(double));
+    memcpy(l->aux + i * naux, p->aux, naux * sizeof(double));
+    if (p->rec)
+        memcpy(l->rec + i * nrec, p->rec, nrec * sizeof(double));
+    else
+        for (size_t k = 0; k < nrec; k++) l->rec[i * nrec + k] = NAN;
+    l->kind[i] = kind;
+    l->zero[i] = zero;
+    l->iters[i] = p->iters;
+    return WS_OK;
+}
+
+/* ---- tangent and corrector -------------------------------------------- */
+
+int ws_cont_tangent(int n, const double *A, const double *prev, double *tau)
+{
+    if (n < 2 || n > WS_CONT_NMAX) return WS_EARG;
+    if (prev == NULL) {
+        if (ws__null_vector(n - 1, n, A, tau) != WS_OK) return WS_EDOMAIN;
+        int k = n - 1;   /* the sign: the last component positive, or the first nonzero */
+        if (tau[k] == 0.0)
+            for (k = 0; k < n - 1 && tau[k] == 0.0; k++) {}
+        if (tau[k] < 0.0)
+            for (int j = 0; j < n; j++) tau[j] = -tau[j];
+        return WS_OK;
+    }
+    double M[WS_CONT_NMAX * WS_CONT_NMAX];
+    memcpy(M, A, (size_t)((n - 1) * n) * sizeof(double));
+    memcpy(M + (n - 1) * n, prev, (size_t)n * sizeof(double));
+    for (int j = 0; j < n; j++) tau[j] = (j == n - 1) ? 1.0 : 0.0;
+    if (ws__solve(n, M, tau) != WS_OK) return WS_EDOMAIN;
+    double norm = 0.0;
+    for (int j = 0; j < n; j++) norm = hypot(norm, tau[j]);
+    if (!(norm > 0.0) || !isfinite(norm)) return WS_EDOMAIN;
+    for (int j = 0; j < n; j++) tau[j] /= norm;
+    return WS_OK;
+}
+
+static double max_abs(int n, const double *x)
+{
+    double m = 0.0;
+    for (int j = 0; j < n; j++) m = fmax(m, fabs(x[j]));
+    return m;
+}
+
+int ws_cont_correct(const ws_cont_problem *pb, const ws_cont_options *opt, const double *guess,
+                    const double *anchor, const double *tau, double *X, double *A, double *aux,
+                    int *iters)
+{
+    const int n = pb->n;
+    double G[WS_CONT_NMAX], M[WS_CONT_NMAX * WS_CONT_NMAX], d[WS_CONT_NMAX];
+    memcpy(X, guess, (size_t)n * sizeof(double));
+    *iters = 0;
+    for (int it = 1; it <= opt->max_iter; it++) {
+        int st = pb->system(pb->ctx, X, G, A, aux);
+        if (st != WS_OK) return (st == WS_EINTR || st == WS_ENOMEM) ? st : WS_EDOMAIN;
+        double c = 0.0;
+        for (int j = 0; j < n; j++) c += tau[j] * (X[j] - anchor[j]);
+        for (int i = 0; i < n - 1; i++) d[i] = -G[i];
+        d[n - 1] = -c;
+        memcpy(M, A, (size_t)((n - 1) * n) * sizeof(double));
+        memcpy(M + (n - 1) * n, tau, (size_t)n * sizeof(double));
+        if (ws__solve(n, M, d) != WS_OK) return WS_EDOMAIN;
+        const double step = max_abs(n, d);
+        /* a corrector that runs far from the predictor has lost the branch */
+        if (!isfinite(step) || step > 0.5) return WS_EDOMAIN;
+        for (int j = 0; j < n; j++) X[j] += d[j];
+        if (step < opt->tol) {
+            *iters = it;
+            /* A and aux at the final X; after an update below 1e-2 tol those
+             * of the point before it (the change is below the
+             * reproducibility of a zero of G computed by adaptive flows) */
+            if (step >= 1e-2 * opt->tol &&
+                (st = pb->system(pb->ctx, X, G, A, aux)) != WS_OK)
+                return (st == WS_EINTR || st == WS_ENOMEM) ? st : WS_EDOMAIN;
+            return WS_OK;
+        }
+    }
+    return WS_EDOMAIN;
+}
+
+/* ---- the arms ------------------------------------------------------------ */
+
+typedef struct {
+    const ws_cont_problem *pb;
+    const ws_cont_options *opt;
+    ws_cont_list *pts, *events;
+    double *work;   /* aux and rec of the engine's scratch points */
+} engine;
+
+/* The cubic Hermite curve through p0 (parameter 0) and p1 (parameter h,
+ * both tangents of unit length in the arclength) at the parameter t h. */
+static void hermite(int n, const cpoint *p0, const cpoint *p1, double h, double t, double *out)
+{
+    const double t2 = t * t, t3 = t2 * t;
+    const double h00 = 2 * t3 - 3 * t2 + 1, h10 = t3 - 2 * t2 + t;
+    const double h01 = -2 * t3 + 3 * t2, h11 = t3 - t2;
+    for (int j = 0; j < n; j++)
+        out[j] = h00 * p0->X[j] + h10 * h * p0->tau[j] + h01 * p1->X[j] + h11 * h * p1->tau[j];
+}
+
+/* A corrected point at the arclength ds from a on the hyperplane of a's
+ * tangent predictor, from the guess (the predictor where NULL): X, A, aux,
+ * tangent (oriented by a's) and tests.  WS_EDOMAIN where the corrector
+ * fails, WS_EINTR / WS_ENOMEM from the system. */
+static int point_at(const engine *E, const cpoint *a, const double *guess, double ds,
+                    cpoint *out)
+{
+    const ws_cont_problem *pb = E->pb;
+    double Y[WS_CONT_NMAX];
+    for (int j = 0; j < pb->n; j++) Y[j] = a->X[j] + ds * a->tau[j];
+    const int st = ws_cont_correct(pb, E->opt, guess ? guess : Y, Y, a->tau, out->X, out->A,
+                                   out->aux, &out->iters);
+    if (st != WS_OK) return st;
+    if (ws_cont_tangent(pb->n, out->A, a->tau, out->tau) != WS_OK) return WS_EDOMAIN;
+    if (pb->n_tests) pb->tests(pb->ctx, out->X, out->A, out->tau, out->aux, out->f);
+    return WS_OK;
+}
+
+static void copy_point(const ws_cont_problem *pb, cpoint *dst, const cpoint *src)
+{
+    double *aux = dst->aux, *rec = dst->rec;
+    memcpy(dst, src, sizeof *dst);
+    dst->aux = aux;
+    dst->rec = rec;
+    memcpy(aux, src->aux, (size_t)pb->n_aux * sizeof(double));
+    if (rec && src->rec) memcpy(rec, src->rec, (size_t)pb->n_rec * sizeof(double));
+}
+
+/* The zero of test k between a (value fa) and b (fb, the step ds from a) by
+ * the Illinois method in the arclength, each trial corrected from a's
+ * predictor; *at the best point found, *zero whether the test's value
+ * there is below 1e-3 of its values at the ends (a zero, not a jump). */
+static int locate(const engine *E, const cpoint *a, const cpoint *b, double ds, int k,
+                  cpoint *at, cpoint *trial, int *zero)
+{
+    double lo = 0.0, hi = ds, f_lo = a->f[k], f_hi = b->f[k];
+    double f_best = fmin(fabs(f_lo), fabs(f_hi));
+    int side = 0;
+    copy_point(E->pb, at, b);
+    for (int it = 0; it < 40; it++) {
+        double s = (lo * f_hi - hi * f_lo) / (f_hi - f_lo);
+        if (!(lo < s && s < hi)) s = 0.5 * (lo + hi);
+        double guess[WS_CONT_NMAX];
+        hermite(E->pb->n, a, b, ds, s / ds, guess);
+        const int st = point_at(E, a, guess, s, trial);
+        if (st == WS_EINTR || st == WS_ENOMEM) return st;
+        if (st != WS_OK) break;
+        copy_point(E->pb, at, trial);
+        const double f = trial->f[k];
+        if (!isfinite(f)) break;
+        f_best = fabs(f);
+        if (f == 0.0) break;
+        if ((f > 0.0) == (f_lo > 0.0)) {
+            lo = s;
+            f_lo = f;
+            if (side == -1) f_hi *= 0.5;
+            side = -1;
+        } else {
+            hi = s;
+            f_hi = f;
+            if (side == 1) f_lo *= 0.5;
+            side = 1;
+        }
+        if (hi - lo < 1e-10 * ds) break;
+    }
+    *zero = f_best < 1e-3 * fmax(fabs(a->f[k]), fabs(b->f[k]));
+    return WS_OK;
+}
+
+/* One arm from start along sign * its tangent into pts (in order) and events. */
+static int arm(const engine *E, const cpoint *start, double sign, ws_cont_list *pts)
+{
+    const ws_cont_problem *pb = E->pb;
+    const ws_cont_options *opt = E->opt;
+    const int n = pb->n;
+    /* five scratch points: current, previous, next, located, trial */
+    cpoint P[5];
+    for (int i = 0; i < 5; i++) {
+        P[i].aux = E->work + (size_t)i * (size_t)(pb->n_aux + pb->n_rec);
+        P[i].rec = P[i].aux + pb->n_aux;
+    }
+    cpoint *cur = &P[0], *prev = &P[1], *nxt = &P[2];
+    copy_point(pb, cur, start);
+    for (int j = 0; j < n; j++) cur->tau[j] = sign * start->tau[j];
+    if (pb->n_tests) pb->tests(pb->ctx, cur->X, cur->A, cur->tau, cur->aux, cur->f);
+    int have_prev = 0;
+    double h_prev = 0.0, ds = opt->step;
+    for (size_t count = 0; count < opt->max_points; count++) {
+        if (ws__interrupted(&opt->interrupt, 0, 0)) return WS_EINTR;
+        int got = 0;
+        while (ds >= 1e-6 * opt->step) {
+            double guess[WS_CONT_NMAX];
+            if (have_prev) hermite(n, prev, cur, h_prev, 1.0 + ds / h_prev, guess);
+            const int st = point_at(E, cur, have_prev ? guess : NULL, ds, nxt);
+            if (st == WS_EINTR || st == WS_ENOMEM) return st;
+            if (st == WS_OK) {
+                got = 1;
+                break;
+            }
+            ds *= 0.5;
+        }
+        if (!got) break;
+        if (pb->check && pb->check(pb->ctx, nxt->X, NULL) != WS_CONT_GO) break;
+        for (int k = 0; k < pb->n_tests; k++) {
+            const double f0 = cur->f[k], f1 = nxt->f[k];
+            if (isfinite(f0) && isfinite(f1) && (f0 > 0.0) != (f1 > 0.0)) {
+                int zero;
+                const int st = locate(E, cur, nxt, ds, k, &P[3], &P[4], &zero);
+                if (st != WS_OK) return st;
+                if (zero || (pb->keep_jumps >> k & 1u)) {
+                    P[3].rec = NULL;
+                    const int st = list_push(E->events, &P[3], k, zero);
+                    P[3].rec = P[3].aux + pb->n_aux;
+                    if (st != WS_OK) return st;
+                }
+            }
+        }
+        cpoint *t = prev;
+        prev = cur;
+        cur = nxt;
+        nxt = t;
+        have_prev = 1;
+        h_prev = ds;
+        int st = pb->record(pb->ctx, cur->X, cur->aux, cur->rec);
+        if (st != WS_OK) return st;
+        const int verdict = pb->check ? pb->check(pb->ctx, cur->X, cur->rec) : WS_CONT_GO;
+        if (verdict == WS_CONT_DROP) break;
+        if ((st = list_push(pts, cur, -1, 0)) != WS_OK) return st;
+        if (verdict == WS_CONT_LAST) break;
+        const int it = cur->iters;
+        ds = fmin(ds * (it <= 3 ? 1.5 : (it <= 5 ? 1.0 : 0.5)), 2.0 * opt->step);
+    }
+    return WS_OK;
+}
+
+static int append_reversed(ws_cont_list *dst, const ws_cont_list *src, const ws_cont_problem *pb,
+                           double *work)
+{
+    const size_t n = (size_t)src->nx, naux = (size_t)src->naux, nrec = (size_t)src->nrec;
+    for (size_t r = src->n; r-- > 0;) {
+        cpoint p;
+        p.aux = work;
+        p.rec = work + pb->n_aux;
+        memcpy(p.X, src->X + r * n, n * sizeof(double));
+        memcpy(p.tau, src->tau + r * n, n * sizeof(double));
+        memcpy(p.A, src->A + r * (n - 1) * n, (n - 1) * n * sizeof(double));
+        memcpy(p.aux, src->aux + r * naux, naux * sizeof(double));
+        memcpy(p.rec, src->rec + r * nrec, nrec * sizeof(double));
+        p.iters = src->iters[r];
+        const int st = list_push(dst, &p, src->kind[r], src->zero[r]);
+        if (st != WS_OK) return st;
+    }
+    return WS_OK;
+}
+
+int ws_cont_branch(const ws_cont_problem *pb, const ws_cont_options *opt, const double *X0,
+                   const double *A0, const double *aux0, const double *rec0, ws_cont_list *pts,
+                   ws_cont_list *events)
+{
+    const int n = pb->n;
+    if (n < 2 || n > WS_CONT_NMAX || pb->n_tests < 0 || pb->n_tests > WS_CONT_TMAX ||
+        pb->n_aux < 0 || pb->n_rec < 0 || !(opt->step > 0.0) || !(opt->tol > 0.0) ||
+        opt->max_iter < 1 || pb->system == NULL || pb->record == NULL ||
+        (pb->n_tests && pb->tests == NULL))
+        return WS_EARG;
+    const size_t per = (size_t)(pb->n_aux + pb->n_rec);
+    double *work = malloc((6 * per + 1) * sizeof(double));
+    if (work == NULL) return WS_ENOMEM;
+    cpoint start;
+    start.aux = work + 5 * per;
+    start.rec = start.aux + pb->n_aux;
+    memcpy(start.X, X0, (size_t)n * sizeof(double));
+    memcpy(start.A, A0, (size_t)((n - 1) * n) * sizeof(double));
+    memcpy(start.aux, aux0, (size_t)pb->n_aux * sizeof(double));
+    memcpy(start.rec, rec0, (size_t)pb->n_rec * sizeof(double));
+    start.iters = 0;
+    engine E = {pb, opt, pts, events, work};
+    ws_cont_list back;
+    ws_cont_list_init(&back, pb);
+    int st = ws_cont_tangent(n, A0, NULL, start.tau);
+    if (st == WS_OK) st = arm(&E, &start, -1.0, &back);
+    if (st == WS_OK) st = append_reversed(pts, &back, pb, work);
+    if (st == WS_OK) st = list_push(pts, &start, -1, 0);
+    if (st == WS_OK) st = arm(&E, &start, 1.0, pts);
+    ws_cont_list_free(&back);
+    free(work);
+    return st;
+}

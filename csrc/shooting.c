@@ -1,0 +1,379 @@
+/*
+ * shooting.c -- periodic orbits of the smooth creep models continued in the
+ * speed on the engine of continuation.c (docs/model.md section 7).
+ *
+ * The unknowns X = x / D are the start s0 (4) on the section dy/dt = 0, the
+ * period T and the speed v, scaled by D; the residual is
+ *     G(X) = (phi_T(s0; v) - s0, dy0),
+ * its Jacobian [M - I, f(phi_T), d phi_T / dv; e_3] (times D by columns)
+ * from the variational equations of ws_creep_flow.  Each point keeps its
+ * monodromy matrix M; its record is the orbit's amplitude (401 samples of
+ * one period, refined by a parabola) and, for the doubled cycles, the gap
+ * between its halves.  The tests: fold (the tangent's v component), period
+ * doubling (Re prod (mu + 1) = det(M + I)), torus (|mu|^2 - 1 of a complex
+ * pair of the non-trivial multipliers), branch point (det [dG/dX; tau]).
+ * At a period doubling the branch is switched onto the cycles of twice the
+ * period (ws_orbit_branch).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ws_internal.h"
+
+enum { NX = WS_ORBIT_NX, NAUX = 16, NREC = 2, NSAMPLES = 401 };
+
+typedef struct {
+    ws_wheelset p;
+    ws_creep_model model;
+    double D[NX];
+    const ws_interrupt *intr;
+    double v_lo, v_hi;
+    int halves;
+    int guarded;             /* an arm ends where gw . (X - gX) < ga */
+    double gw[NX], gX[NX], ga;
+    double amp_max;
+    double *t_eval, *samples;   /* NSAMPLES each: the record's times, lateral
+                                   positions of the last sampled orbit */
+    ws_creep_trajectory tr;
+} shoot;
+
+static void unscale(const shoot *c, const double *X, double *x)
+{
+    for (int j = 0; j < NX; j++) x[j] = X[j] * c->D[j];
+}
+
+static int shoot_system(void *ctx, const double *X, double *G, double *A, double *aux)
+{
+    shoot *c = (shoot *)ctx;
+    double x[NX], sT[4], dv[4], fT[4];
+    size_t steps;
+    unscale(c, X, x);
+    ws_wheelset pv = c->p;
+    pv.v = x[WS_ORBIT_V];
+    const int st = ws_creep_flow(&pv, c->model, x, x[WS_ORBIT_T], WS_ORBIT_RTOL, WS_ORBIT_ATOL,
+                                 WS_ORBIT_MAX_STEPS, c->intr, sT, aux, dv, &steps);
+    if (st != WS_OK) return st;
+    ws_creep_rhs(&pv, c->model, sT, fT);
+    for (int i = 0; i < 4; i++) {
+        G[i] = sT[i] - x[i];
+        for (int j = 0; j < 4; j++)
+            A[i * NX + j] = (aux[4 * i + j] - (i == j ? 1.0 : 0.0)) * c->D[j];
+        A[i * NX + 4] = fT[i] * c->D[4];
+        A[i * NX + 5] = dv[i] * c->D[5];
+    }
+    G[4] = x[2];
+    for (int j = 0; j < NX; j++) A[4 * NX + j] = (j == 2) ? c->D[2] : 0.0;
+    for (int i = 0; i < 5 * NX; i++)
+        if (!isfinite(A[i])) return WS_EDOMAIN;
+    return WS_OK;
+}
+
+/* The multipliers (eigenvalues of M) and the index of the trivial one (nearest 1). */
+static int multipliers(const double *M, double wr[4], double wi[4], int *trivial)
+{
+    if (ws__eig(4, M, wr, wi) != WS_OK) return WS_EDOMAIN;
+    *trivial = 0;
+    for (int k = 1; k < 4; k++)
+        if (hypot(wr[k] - 1.0, wi[k]) < hypot(wr[*trivial] - 1.0, wi[*trivial])) *trivial = k;
+    return WS_OK;
+}
+
+void ws_orbit_tests(const double *A, const double *tau, const double *M, double f[WS_ORBIT_NTESTS])
+{
+    double wr[4], wi[4];
+    int triv;
+    f[WS_ORBIT_TEST_FOLD] = tau[WS_ORBIT_V];
+    f[WS_ORBIT_TEST_PD] = f[WS_ORBIT_TEST_TORUS] = NAN;
+    if (multipliers(M, wr, wi, &triv) == WS_OK) {
+        double re = 1.0, im = 0.0;   /* prod (mu + 1) */
+        for (int k = 0; k < 4; k++) {
+            const double a = wr[k] + 1.0, b = wi[k];
+            const double r = re * a - im * b;
+            im = re * b + im * a;
+            re = r;
+        }
+        f[WS_ORBIT_TEST_PD] = re;
+        for (int k = 0; k < 4; k++) {
+            const double m = hypot(wr[k], wi[k]);
+            if (k != triv && fabs(wi[k]) > 1e-9 * fmax(1.0, m)) {
+                f[WS_ORBIT_TEST_TORUS] = m * m - 1.0;
+                break;
+            }
+        }
+    }
+    double B[NX * NX];
+    memcpy(B, A, 5 * NX * sizeof(double));
+    memcpy(B + 5 * NX, tau, NX * sizeof(double));
+    f[WS_ORBIT_TEST_BP] = ws__det(NX, B);
+}
+
+static void shoot_tests(void *ctx, const double *X, const double *A, const double *tau,
+                        const double *aux, double *f)
+{
+    (void)ctx;
+    (void)X;
+    ws_orbit_tests(A, tau, aux, f);
+}
+
+/* The largest |y| of the samples, refined by a parabola through the best three. */
+static double sampled_amplitude(const double *y, int n)
+{
+    int k = 0;
+    for (int i = 1; i < n; i++)
+        if (fabs(y[i]) > fabs(y[k])) k = i;
+    double best = fabs(y[k]);
+    if (k > 0 && k < n - 1) {
+        const double y0 = fabs(y[k - 1]), y1 = fabs(y[k]), y2 = fabs(y[k + 1]);
+        const double den = y0 - 2 * y1 + y2;
+        if (den < 0.0) best = fmax(best, y1 - 0.125 * ((y2 - y0) * (y2 - y0)) / den);
+    }
+    return best;
+}
+
+static int shoot_record(void *ctx, const double *X, const double *aux, double *rec)
+{
+    (void)aux;
+    shoot *c = (shoot *)ctx;
+    double x[NX];
+    unscale(c, X, x);
+    ws_wheelset pv = c->p;
+    pv.v = x[WS_ORBIT_V];
+    const double T = x[WS_ORBIT_T], dt = T / (NSAMPLES - 1);
+    for (int i = 0; i < NSAMPLES; i++) c->t_eval[i] = i * dt;
+    c->t_eval[NSAMPLES - 1] = T;
+    ws_creep_trajectory_free(&c->tr);
+    const int st = ws_simulate_creep(&pv, c->model, x, T, c->t_eval, NSAMPLES, WS_ORBIT_RTOL,
+                                     WS_ORBIT_ATOL, WS_ORBIT_MAX_STEPS, c->intr, &c->tr);
+    if (st != WS_OK) return st;
+    if (c->tr.n != NSAMPLES) return WS_EDOMAIN;
+    for (int i = 0; i < NSAMPLES; i++) c->samples[i] = c->tr.s[4 * i];
+    rec[0] = sampled_amplitude(c->samples, NSAMPLES);
+    double gap = 0.0;   /* a doubled cycle whose halves agree is the single one */
+    const int half = (NSAMPLES - 1) / 2;
+    for (int j = 0; j < 4; j++)
+        gap = fmax(gap, fabs(c->tr.s[4 * half + j] - c->tr.s[j]) / c->D[j]);
+    rec[1] = gap;
+    return WS_OK;
+}
+
+static int shoot_check(void *ctx, const double *X, const double *rec)
+{
+    shoot *c = (shoot *)ctx;
+    if (rec == NULL) {
+        /* through the Hopf point the branch comes back as its own mirror
+         * image (the start on the section then has y < 0): the end */
+        if (X[0] <= 0.0) return WS_CONT_DROP;
+        if (c->guarded) {
+            double g = 0.0;
+            for (int j = 0; j < NX; j++) g += c->gw[j] * (X[j] - c->gX[j]);
+            if (g < c->ga) return WS_CONT_DROP;
+        }
+        return WS_CONT_GO;
+    }
+    const double v = X[WS_ORBIT_V] * c->D[WS_ORBIT_V];
+    if (!(c->v_lo <= v && v <= c->v_hi)) return WS_CONT_DROP;
+    if (c->halves && rec[1] < 1e-3) return WS_CONT_DROP;
+    c->amp_max = fmax(c->amp_max, rec[0]);
+    return rec[0] < 1e-2 * c->amp_max ? WS_CONT_LAST : WS_CONT_GO;
+}
+
+static ws_cont_problem problem_of(shoot *c)
+{
+    ws_cont_problem pb = {NX, NAUX, NREC, WS_ORBIT_NTESTS, 1u << WS_ORBIT_TEST_FOLD, c,
+                          shoot_system, shoot_tests, shoot_record, shoot_check};
+    return pb;
+}
+
+/* ---- the tree of branches --------------------------------------------- */
+
+static int push_branch(ws_orbit_branches *out, int parent, int parent_event, size_t *index)
+{
+    if (out->n == out->cap) {
+        const size_t c = out->cap ? 2 * out->cap : 4;
+        ws_orbit_arc *b = realloc(out->b, c * sizeof *b);
+        if (b == NULL) return WS_ENOMEM;
+        out->b = b;
+        out->cap = c;
+    }
+    *index = out->n++;
+    ws_orbit_arc *b = &out->b[*index];
+    memset(b, 0, sizeof *b);
+    b->parent = parent;
+    b->parent_event = parent_event;
+    return WS_OK;
+}
+
+void ws_orbit_branches_free(ws_orbit_branches *out)
+{
+    for (size_t i = 0; i < out->n; i++) {
+        ws_cont_list_free(&out->b[i].points);
+        ws_cont_list_free(&out->b[i].events);
+    }
+    free(out->b);
+    memset(out, 0, sizeof *out);
+}
+
+/* The eigenvector of M for its real eigenvalue mu by inverse iteration, unit length. */
+static int real_eigenvector(const double *M, double mu, double w[4])
+{
+    const double shift = mu + 1e-10 * fmax(1.0, fabs(mu));
+    for (int j = 0; j < 4; j++) w[j] = 0.5;
+    for (int it = 0; it < 3; it++) {
+        double B[16];
+        for (int i = 0; i < 16; i++) B[i] = M[i] - (i % 5 == 0 ? shift : 0.0);
+        if (ws__solve(4, B, w) != WS_OK) return WS_EDOMAIN;
+        double norm = 0.0;
+        for (int j = 0; j < 4; j++) norm = hypot(norm, w[j]);
+        if (!(norm > 0.0) || !isfinite(norm)) return WS_EDOMAIN;
+        for (int j = 0; j < 4; j++) w[j] /= norm;
+    }
+    return WS_OK;
+}
+
+static int trace(shoot *c, const ws_cont_options *opt, const double *X0, const double *A0,
+                 const double *M0, int doublings, int parent, int parent_event,
+                 ws_orbit_branches *out);
+
+/* At the period doubling (X, M) of c's branch: the cycle of twice the period
+ * with w . (X2 - X2*) = eps along the critical eigenvector w (moved along the
+ * flow back onto the section, scaled, the largest component positive), its
+ * speed free, then its branch.  *found 0 where Newton does not find it or
+ * goes back to the single cycle. */
+static int doubled(shoot *c, const ws_cont_options *opt, const double *X, const double *M,
+                   int doublings, int parent, int parent_event, ws_orbit_branches *out)
+{
+    const double eps = 0.005;
+    double wr[4], wi[4], w[4], x[NX], f0[4];
+    int triv;
+    if (multipliers(M, wr, wi, &triv) != WS_OK) return WS_OK;
+    int k = -1;
+    for (int j = 0; j < 4; j++)
+        if (wi[j] == 0.0 && (k < 0 || fabs(wr[j] + 1.0) < fabs(wr[k] + 1.0))) k = j;
+    if (k < 0 || real_eigenvector(M, wr[k], w) != WS_OK) return WS_OK;
+    unscale(c, X, x);
+    ws_wheelset pv = c->p;
+    pv.v = x[WS_ORBIT_V];
+    ws_creep_rhs(&pv, c->model, x, f0);
+    const double along = w[2] / f0[2];
+    for (int j = 0; j < 4; j++) w[j] -= along * f0[j];
+    shoot c2 = *c;
+    memset(&c2.tr, 0, sizeof c2.tr);
+    c2.D[WS_ORBIT_T] *= 2.0;
+    c2.halves = 1;
+    double tw[NX] = {0.0}, norm = 0.0;
+    for (int j = 0; j < 4; j++) {
+        tw[j] = w[j] / c2.D[j];
+        norm = hypot(norm, tw[j]);
+    }
+    int big = 0;
+    for (int j = 0; j < 4; j++) {
+        tw[j] /= norm;
+        if (fabs(tw[j]) > fabs(tw[big])) big = j;
+    }
+    if (tw[big] < 0.0)
+        for (int j = 0; j < 4; j++) tw[j] = -tw[j];
+    double X2s[NX], guess[NX], X2[NX], A2[5 * NX], M2[NAUX], rec[NREC];
+    x[WS_ORBIT_T] *= 2.0;   /* the cycle twice round: the doubled cycle's guess */
+    for (int j = 0; j < NX; j++) {
+        X2s[j] = x[j] / c2.D[j];
+        guess[j] = X2s[j] + eps * tw[j];
+    }
+    ws_cont_problem pb = problem_of(&c2);
+    int iters, st = ws_cont_correct(&pb, opt, guess, guess, tw, X2, A2, M2, &iters);
+    if (st == WS_EINTR || st == WS_ENOMEM) return st;
+    if (st != WS_OK) return WS_OK;
+    st = shoot_record(&c2, X2, M2, rec);
+    ws_creep_trajectory_free(&c2.tr);
+    if (st == WS_EINTR || st == WS_ENOMEM) return st;
+    if (st != WS_OK || rec[1] < 1e-3) return WS_OK;   /* Newton went back to the single cycle */
+    /* towards the single cycle the arm stops a quarter of the way from the
+     * switch: through it lie the same cycles again, started half a period
+     * later (-w) */
+    c2.guarded = 1;
+    memcpy(c2.gw, tw, sizeof c2.gw);
+    memcpy(c2.gX, X2s, sizeof c2.gX);
+    c2.ga = 0.25 * eps;
+    st = trace(&c2, opt, X2, A2, M2, doublings, parent, parent_event, out);
+    ws_creep_trajectory_free(&c2.tr);
+    return st;
+}
+
+/* c's branch from the corrected start (X0, A0, M0) into a new entry of out,
+ * then the doubled branches at its period doublings. */
+static int trace(shoot *c, const ws_cont_options *opt, const double *X0, const double *A0,
+                 const double *M0, int doublings, int parent, int parent_event,
+                 ws_orbit_branches *out)
+{
+    size_t me;
+    int st = push_branch(out, parent, parent_event, &me);
+    if (st != WS_OK) return st;
+    ws_cont_problem pb = problem_of(c);
+    memcpy(out->b[me].D, c->D, sizeof c->D);
+    ws_cont_list_init(&out->b[me].points, &pb);
+    ws_cont_list_init(&out->b[me].events, &pb);
+    double rec0[NREC];
+    st = shoot_record(c, X0, M0, rec0);
+    if (st != WS_OK) return st;
+    c->amp_max = rec0[0];
+    st = ws_cont_branch(&pb, opt, X0, A0, M0, rec0, &out->b[me].points, &out->b[me].events);
+    if (st != WS_OK) return st;
+    ws_cont_list *ev = &out->b[me].events;
+    for (size_t i = 0; i < ev->n; i++) {   /* the records of the located points */
+        st = shoot_record(c, ev->X + i * NX, ev->aux + i * NAUX, ev->rec + i * NREC);
+        if (st != WS_OK) return st;
+    }
+    for (size_t i = 0; i < ev->n && doublings > 0; i++) {
+        if (ev->kind[i] != WS_ORBIT_TEST_PD) continue;
+        /* (out->b may move as branches are added: the event's data copied) */
+        double X[NX], M[NAUX];
+        memcpy(X, out->b[me].events.X + i * NX, sizeof X);
+        memcpy(M, out->b[me].events.aux + i * NAUX, sizeof M);
+        st = doubled(c, opt, X, M, doublings - 1, (int)me, (int)i, out);
+        if (st != WS_OK) return st;
+        ev = &out->b[me].events;
+    }
+    return WS_OK;
+}
+
+int ws_orbit_branch(const ws_wheelset *p, ws_creep_model model, const double x0[WS_ORBIT_NX],
+                    const double D[WS_ORBIT_NX], double step, size_t max_points, double tol,
+                    double v_lo, double v_hi, int doublings, const ws_interrupt *intr,
+                    ws_orbit_branches *out)
+{
+    memset(out, 0, sizeof *out);
+    if (ws_wheelset_check(p, NULL) != WS_OK) return WS_EPARAM;
+    if (model == WS_CREEP_COULOMB || !(step > 0.0) || !(tol > 0.0) || max_points == 0 ||
+        !(v_lo <= v_hi) || doublings < 0 || doublings > 8)
+        return WS_EARG;
+    for (int j = 0; j < NX; j++)
+        if (!isfinite(x0[j]) || !(D[j] > 0.0) || !isfinite(D[j])) return WS_EARG;
+    shoot c;
+    memset(&c, 0, sizeof c);
+    c.p = *p;
+    c.model = model;
+    memcpy(c.D, D, sizeof c.D);
+    c.intr = intr;
+    c.v_lo = v_lo;
+    c.v_hi = v_hi;
+    double *buf = malloc(2 * NSAMPLES * sizeof(double));
+    if (buf == NULL) return WS_ENOMEM;
+    c.t_eval = buf;
+    c.samples = buf + NSAMPLES;
+    ws_cont_options opt = {step, tol, max_points, 8, {NULL, NULL}};
+    if (intr) opt.interrupt = *intr;
+    double X0[NX], tau[NX] = {0.0}, X[NX], A[5 * NX], M[NAUX];
+    for (int j = 0; j < NX; j++) X0[j] = x0[j] / D[j];
+    tau[WS_ORBIT_V] = 1.0;   /* v fixed: polish the start */
+    ws_cont_problem pb = problem_of(&c);
+    int iters, st = ws_cont_correct(&pb, &opt, X0, X0, tau, X, A, M, &iters);
+    if (st == WS_OK) {
+        st = trace(&c, &opt, X, A, M, doublings, -1, -1, out);
+    } else if (st == WS_EDOMAIN) {
+        out->start_failed = 1;
+    }
+    ws_creep_trajectory_free(&c.tr);
+    free(buf);
+    if (st != WS_OK) ws_orbit_branches_free(out);
+    return st;
+}
