@@ -7,6 +7,7 @@ reference counts of the arguments and of ``None`` (not immortal before
 Python 3.12) and ``sys.getallocatedblocks()`` must come back to where they
 were.  A single leaked reference or array a call shows up as hundreds.
 """
+import dataclasses
 import gc
 import sys
 
@@ -32,6 +33,10 @@ QF = np.array(ws.Wheelset.with_flange().normalized().values())
 HQ = np.array([-0.03j, 0.015, 0.87, -0.02 + 0.49j])   # near the default's Hopf eigenvector
 SIM = (1e-8, 1e-10, 1000, 100000, 1e-6, True)     # rtol, atol, max_events, max_steps, layer, band
 LINEAR, TANH = _core.CREEP_LINEAR, _core.CREEP_TANH
+# a hunting cycle of the default wheelset at 60 m/s (s0, T, v) and its scales
+_O = ws.periodic_orbit(dataclasses.replace(ws.Wheelset.default(), v=60.0), [5e-3, 0.0, 0.0, 0.0])
+X0 = np.r_[_O.state0, _O.period, 60.0]
+XD = np.r_[np.max(np.abs(_O.s), axis=0), _O.period, 60.0]
 
 # (name, call, exception or None): every entry point, then its error paths
 CALLS = [
@@ -157,6 +162,27 @@ CALLS = [
     ("status_message", lambda: _core.status_message(5), None),
     ("ufunc", lambda: _core.limit_directions(Q, Z0, Z0), None),
     ("ufunc bad shape", lambda: _core.slipping_rhs(Q, Z0[:3]), ValueError),
+    # the continuation of creep cycles: its argument and start failures (the
+    # full path below, a few hundred flows a call)
+    ("orbit_branch bad model", lambda: _core.orbit_branch(P, X0, XD, 7, 0.05, 2, 1e-9, 55.0, 65.0,
+                                                          1), ValueError),
+    ("orbit_branch bad x0", lambda: _core.orbit_branch(P, X0[:5], XD, TANH, 0.05, 2, 1e-9, 55.0,
+                                                       65.0, 1), ValueError),
+    ("orbit_branch bad scale", lambda: _core.orbit_branch(P, X0, 0 * XD, TANH, 0.05, 2, 1e-9,
+                                                          55.0, 65.0, 1), ValueError),
+    ("orbit_branch bad doublings", lambda: _core.orbit_branch(P, X0, XD, TANH, 0.05, 2, 1e-9,
+                                                              55.0, 65.0, 9), ValueError),
+    ("orbit_branch no points", lambda: _core.orbit_branch(P, X0, XD, TANH, 0.05, 0, 1e-9, 55.0,
+                                                          65.0, 1), ValueError),
+    ("orbit_branch p values", lambda: _core.orbit_branch(-P, X0, XD, TANH, 0.05, 2, 1e-9, 55.0,
+                                                         65.0, 1), ValueError),
+    ("orbit_branch start fails", lambda: _core.orbit_branch(P, X0 * [1, 1, 1, 1, 1e-3, 1], XD,
+                                                            TANH, 0.05, 2, 1e-9, 55.0, 65.0, 1),
+     None),
+    ("orbit_tests", lambda: _core.orbit_tests(np.eye(5, 6).ravel(), np.eye(6)[5],
+                                              np.eye(4).ravel()), None),
+    ("orbit_tests bad M", lambda: _core.orbit_tests(np.eye(5, 6).ravel(), np.eye(6)[5],
+                                                    np.eye(3).ravel()), ValueError),
 ]
 
 ARGS = (Q, P, Z0, S0, TE)
@@ -201,3 +227,21 @@ def test_grazing_curve_keeps_no_references():
         r = call()
         assert np.isfinite(r["omega"]).all() and r["omega"].shape == (1,)
     assert sys.getrefcount(vals) == refs0
+
+
+def test_orbit_branch_keeps_no_references():
+    """The continuation's full path (a short branch with its tests and
+    records; LeakSanitizer checks its C allocations in CI's sanitizer pass)."""
+    def call():
+        return _core.orbit_branch(P.copy(), X0, XD, TANH, 0.05, 2, 1e-9, 55.0, 65.0, 1)
+    call()
+    refs0 = sys.getrefcount(X0), sys.getrefcount(XD)
+    blocks0 = sys.getallocatedblocks()
+    for _ in range(5):
+        r = call()
+        assert r["status"] == 0 and len(r["branches"]) == 1
+        assert r["branches"][0]["x"].shape == (5, 6)
+    del r
+    gc.collect()
+    assert (sys.getrefcount(X0), sys.getrefcount(XD)) == refs0
+    assert sys.getallocatedblocks() - blocks0 < 50

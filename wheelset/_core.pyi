@@ -126,6 +126,21 @@ def hopf_bautin(p: Sequence[float], model: int, field: int, a: float, b: float,
 def creep_flow(p: Sequence[float], s0: Sequence[float], T: float, model: int, rtol: float,
                atol: float, max_steps: int, variational: int) -> dict[str, Any]: ...
     # sT, phi (or None), dsdv (or None), steps, status
+ORBIT_NX: int
+ORBIT_T: int
+ORBIT_V: int
+ORBIT_TESTS: tuple[str, str, str, str]
+
+
+def orbit_branch(p: Sequence[float], x0: Sequence[float], D: Sequence[float], model: int,
+                 step: float, max_points: int, tol: float, v_lo: float, v_hi: float,
+                 doublings: int) -> dict[str, Any]: ...
+    # status, start_failed, branches: [{x (n, 6), M (n, 4, 4), amplitude, iterations,
+    # event_kind, event_zero, event_x, event_M, event_amplitude, scale, parent,
+    # parent_event}]; x = (s0, T, v) of each point, the first branch the start's
+def orbit_tests(A: Sequence[float], tau: Sequence[float], M: Sequence[float]) -> np.ndarray: ...
+    # (fold, period doubling, torus, branch point) at a shooting point: A (5 x 6), tau (6,),
+    # M (4 x 4), flattened row-major
 def slip_variational(q: Sequence[float], z1: Sequence[float], t_max: float, u_stop: float,
                      rtol: float, atol: float, max_steps: int) -> dict[str, Any]: ...
     # z2, phi, elapsed, steps, status

@@ -31,7 +31,7 @@ from . import _core
 from ._args import (CREEP_MODELS, creep_model, field_name, field_values,
                     is_dask_client, normalized, positive_float, positive_int, wheelset)
 from ._args import executor as executor_arg
-from .creep_orbits import _flow, hunting_branch, sample_orbit
+from .creep_orbits import flow_map, hunting_branch, sample_orbit
 from .fields import creep_rhs
 from .orbit_types import OrbitError, sampled_amplitude
 from .analysis import amplitude_limits, crossover_frequencies
@@ -56,7 +56,7 @@ class ShootingContinuation:
         x = X * self.D
         p = dataclasses.replace(self.p, v=float(x[5]))
         s0, T = x[:4], x[4]
-        sT, M, dv = _flow(p, self.model, s0, T, 2)
+        sT, M, dv = flow_map(p, self.model, s0, T, 2)
         f_T = creep_rhs(p, sT, self.model)
         G = np.concatenate([sT - s0, [s0[2]]])
         A = np.zeros((5, 6))

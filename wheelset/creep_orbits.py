@@ -43,8 +43,10 @@ _ATOL = 1e-14
 _NOISE = 100.0
 
 
-def _flow(p: Wheelset, model: str, s0: np.ndarray, T: float, variational: int,
-          rtol: float = _RTOL, atol: float = _ATOL, max_steps: int = 10_000_000):
+def flow_map(p: Wheelset, model: str, s0: np.ndarray, T: float, variational: int,
+             rtol: float = _RTOL, atol: float = _ATOL, max_steps: int = 10_000_000):
+    """The flow over ``T`` [s] from ``s0``: ``(sT, monodromy or None, d sT / dv
+    or None)`` for ``variational`` 0, 1, 2 (docs/model.md section 7)."""
     r = _core.creep_flow(p.values(), s0, float(T), _args.CREEP_MODELS[model], rtol, atol,
                          max_steps, variational)
     if r["status"] != _core.OK:
@@ -77,7 +79,7 @@ def _section_guess(p: Wheelset, model: str, s: np.ndarray, T_lin: float, periods
                          "s_guess; give period= and a state on the section dy/dt = 0")
     pick = idx[-2:] if last else idx[:2]
     times = [te[i] + (te[i + 1] - te[i]) * dy[i] / (dy[i] - dy[i + 1]) for i in pick]
-    s_sec = _flow(p, model, s, times[0], 0, 1e-10, 1e-14)[0] if times[0] > 0 else s
+    s_sec = flow_map(p, model, s, times[0], 0, 1e-10, 1e-14)[0] if times[0] > 0 else s
     return s_sec, times[1] - times[0]
 
 
@@ -109,7 +111,7 @@ def _newton_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, scale: np.
     D = np.concatenate([scale, [T]])
     last_step = math.inf
     for it in range(1, max_iter + 1):
-        sT, M, _ = _flow(p, model, s0, T, 1)
+        sT, M, _ = flow_map(p, model, s0, T, 1)
         f_T = creep_rhs(p, sT, model)
         G = np.concatenate([sT - s0, [s0[2]]])
         A = np.zeros((5, 5))
@@ -134,7 +136,7 @@ def _newton_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, scale: np.
         stalled = (it >= 3 and step > 0.5 * last_step and step < math.sqrt(tol) and
                    np.max(np.abs(G[:4]) / scale) < _NOISE * _RTOL)
         if (d_state < tol and d_period < tol) or stalled:
-            sT, M, _ = _flow(p, model, s0, T, 1)
+            sT, M, _ = flow_map(p, model, s0, T, 1)
             return s0, T, M, sT, it
         last_step = step
     raise OrbitError(f"Newton did not converge in {max_iter} iterations")
@@ -203,8 +205,10 @@ def creep_orbit(p: Any, s_guess: Any, *, model: str = "tanh",
 
 # ---- continuation in the speed ---------------------------------------------
 
-#: the test functions of the core's continuation, by their index (WS_ORBIT_TEST_*)
-TEST_KINDS = ("fold", "period-doubling", "torus", "branch-point")
+#: the test functions of the core's continuation, by their index
+TEST_KINDS = _core.ORBIT_TESTS
+#: a shooting point's unknowns (s0 (4), T, v): the period's and the speed's columns
+_T, _V = _core.ORBIT_T, _core.ORBIT_V
 
 
 def _wrap_branch(tree: list, k: int, p: Wheelset, model: str, v_crit: float) -> OrbitBranch:
@@ -216,20 +220,20 @@ def _wrap_branch(tree: list, k: int, p: Wheelset, model: str, v_crit: float) -> 
     bifs = []
     for i, kind in enumerate(b["event_kind"]):
         ex = b["event_x"][i]
-        bifs.append(OrbitBifurcation(kind=TEST_KINDS[kind], v=float(ex[5]),
+        bifs.append(OrbitBifurcation(kind=TEST_KINDS[kind], v=float(ex[_V]),
                                      amplitude=float(b["event_amplitude"][i]),
-                                     period=float(ex[4]), state=ex[:4].copy(),
+                                     period=float(ex[_T]), state=ex[:_T].copy(),
                                      multipliers=floquet(b["event_M"][i])[0]))
     doubled = tuple(_wrap_branch(tree, j, p, model, v_crit)
                     for j in range(len(tree)) if tree[j]["parent"] == k)
     bifs.sort(key=lambda q: q.v)
     folds = [q for q in bifs if q.kind == "fold"]
-    v = x[:, 5].copy()
+    v = x[:, _V].copy()
     fold_v = np.array([q.v for q in folds])
     return OrbitBranch(
-        v=v, amplitude=b["amplitude"], period=x[:, 4].copy(),
+        v=v, amplitude=b["amplitude"], period=x[:, _T].copy(),
         multipliers=np.array([f[0] for f in fl]), stable=np.array([f[1] for f in fl]),
-        states=x[:, :4].copy(), fold_v=fold_v,
+        states=x[:, :_T].copy(), fold_v=fold_v,
         fold_amplitude=np.array([q.amplitude for q in folds]),
         linear_critical_speed=v_crit,
         nonlinear_critical_speed=float(min(v.min(), fold_v.min() if len(fold_v) else np.inf)),

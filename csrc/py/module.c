@@ -82,6 +82,7 @@ static int core_exec(PyObject *module)
         {"NEWTON_OK", WS_NEWTON_OK}, {"NEWTON_NO_RETURN", WS_NEWTON_NO_RETURN},
         {"NEWTON_DERIVATIVE_ONE", WS_NEWTON_DERIVATIVE_ONE},
         {"NEWTON_NONPOSITIVE", WS_NEWTON_NONPOSITIVE}, {"NEWTON_MAXITER", WS_NEWTON_MAXITER},
+        {"ORBIT_NX", WS_ORBIT_NX}, {"ORBIT_T", WS_ORBIT_T}, {"ORBIT_V", WS_ORBIT_V},
     };
     for (size_t i = 0; i < sizeof constants / sizeof constants[0]; i++) {
         if (PyModule_AddIntConstant(module, constants[i].name, constants[i].value) < 0)
@@ -115,6 +116,12 @@ static int core_exec(PyObject *module)
         PyObject *eps = Py_BuildValue("(dd)", WS_GRAZING_EPS1, WS_GRAZING_EPS2);
         bad = eps == NULL || PyModule_AddObjectRef(module, "GRAZING_EPS", eps) < 0;
         Py_XDECREF(eps);
+    }
+    if (!bad) {   /* the continuation's test functions by their index (WS_ORBIT_TEST_*) */
+        PyObject *kinds = Py_BuildValue("(ssss)", "fold", "period-doubling", "torus",
+                                        "branch-point");
+        bad = kinds == NULL || PyModule_AddObjectRef(module, "ORBIT_TESTS", kinds) < 0;
+        Py_XDECREF(kinds);
     }
     Py_XDECREF(tp);
     Py_XDECREF(tq);
