@@ -377,3 +377,38 @@ int ws_orbit_branch(const ws_wheelset *p, ws_creep_model model, const double x0[
     if (st != WS_OK) ws_orbit_branches_free(out);
     return st;
 }
+
+int ws_orbit_correct(const ws_wheelset *p, ws_creep_model model, const double D[WS_ORBIT_NX],
+                     const double guess[WS_ORBIT_NX], const double anchor[WS_ORBIT_NX],
+                     const double *tau, double tol, int max_iter, const ws_interrupt *intr,
+                     double X[WS_ORBIT_NX], double A[5 * WS_ORBIT_NX], double M[16],
+                     double tangent[WS_ORBIT_NX], int *iters)
+{
+    *iters = 0;
+    if (ws_wheelset_check(p, NULL) != WS_OK) return WS_EPARAM;
+    if (model == WS_CREEP_COULOMB || !(tol > 0.0) || max_iter < 1) return WS_EARG;
+    for (int j = 0; j < NX; j++)
+        if (!isfinite(guess[j]) || !isfinite(anchor[j]) || !(D[j] > 0.0) || !isfinite(D[j]) ||
+            (tau && !isfinite(tau[j])))
+            return WS_EARG;
+    shoot c;
+    memset(&c, 0, sizeof c);
+    c.p = *p;
+    c.model = model;
+    memcpy(c.D, D, sizeof c.D);
+    c.intr = intr;
+    ws_cont_problem pb = problem_of(&c);
+    int st;
+    if (tau == NULL) {   /* the system at the guess and its start tangent */
+        double G[5];
+        memcpy(X, guess, NX * sizeof(double));
+        st = shoot_system(&c, X, G, A, M);
+        if (st != WS_OK && st != WS_EINTR && st != WS_ENOMEM) st = WS_EDOMAIN;
+    } else {
+        ws_cont_options opt = {1.0, tol, 1, max_iter, {NULL, NULL}};
+        if (intr) opt.interrupt = *intr;
+        st = ws_cont_correct(&pb, &opt, guess, anchor, tau, X, A, M, iters);
+    }
+    if (st != WS_OK) return st;
+    return ws_cont_tangent(NX, A, tau, tangent);
+}

@@ -686,6 +686,18 @@ int ws_orbit_branch(const ws_wheelset *p, ws_creep_model model, const double x0[
                     double v_lo, double v_hi, int doublings, const ws_interrupt *intr,
                     ws_orbit_branches *out);
 
+/* One corrector of the shooting problem (unknowns scaled by D): Newton on
+ * (G(X), tau . (X - anchor)) = 0 from guess (ws_cont_correct) and the
+ * tangent there oriented by tau; with tau NULL, G's Jacobian at the guess
+ * and its start tangent (ws_cont_tangent) without a correction.  X, A
+ * (5 x 6), M, the tangent and the iterations; WS_EDOMAIN where the
+ * corrector or the tangent fails. */
+int ws_orbit_correct(const ws_wheelset *p, ws_creep_model model, const double D[WS_ORBIT_NX],
+                     const double guess[WS_ORBIT_NX], const double anchor[WS_ORBIT_NX],
+                     const double *tau, double tol, int max_iter, const ws_interrupt *intr,
+                     double X[WS_ORBIT_NX], double A[5 * WS_ORBIT_NX], double M[16],
+                     double tangent[WS_ORBIT_NX], int *iters);
+
 /* ---- many trajectories (batch.c) -------------------------------------- */
 
 /*

@@ -31,8 +31,7 @@ from . import _core
 from ._args import (CREEP_MODELS, creep_model, field_name, field_values,
                     is_dask_client, normalized, positive_float, positive_int, wheelset)
 from ._args import executor as executor_arg
-from .creep_orbits import flow_map, hunting_branch, sample_orbit
-from .fields import creep_rhs
+from .creep_orbits import hunting_branch, sample_orbit
 from .orbit_types import OrbitError, sampled_amplitude
 from .analysis import amplitude_limits, crossover_frequencies
 from .params import NORM_INDEX, PHYS_INDEX, Normalized, Wheelset
@@ -43,55 +42,26 @@ from .study import progress_bar, run_tasks
 CHART_FIELDS = tuple(f.name for f in dataclasses.fields(Wheelset) if f.name != "v")
 
 
-class ShootingContinuation:
-    """Pseudo-arclength continuation of G(s0, T, v) = 0 in scaled unknowns
-    (also the corrector of :mod:`wheelset.charts`' fold curve)."""
+class _Corrector:
+    """The core's shooting corrector at one parameter set (``ws_orbit_correct``:
+    Newton on ``(G(X), tau . (X - anchor)) = 0`` in unknowns scaled by ``D``,
+    and the tangent there oriented by ``tau``)."""
 
-    def __init__(self, p: Wheelset, model: str, scale: np.ndarray, tol: float):
-        self.p, self.model, self.tol = p, model, tol
-        self.D = scale   # scales of (s0 (4), T, v)
+    def __init__(self, p: Wheelset, model: str, D: np.ndarray, tol: float):
+        self.args = (p.values(), D, CREEP_MODELS[model])
+        self.tol = tol
 
-    def system(self, X: np.ndarray):
-        """G and its Jacobian at the scaled point X."""
-        x = X * self.D
-        p = dataclasses.replace(self.p, v=float(x[5]))
-        s0, T = x[:4], x[4]
-        sT, M, dv = flow_map(p, self.model, s0, T, 2)
-        f_T = creep_rhs(p, sT, self.model)
-        G = np.concatenate([sT - s0, [s0[2]]])
-        A = np.zeros((5, 6))
-        A[:4, :4] = M - np.eye(4)
-        A[:4, 4] = f_T
-        A[:4, 5] = dv
-        A[4, 2] = 1.0
-        return G, A * self.D, M, sT
+    def correct(self, guess: np.ndarray, tau: np.ndarray, anchor: Optional[np.ndarray] = None,
+                max_iter: int = 8) -> Optional[tuple[np.ndarray, np.ndarray]]:
+        """The corrected point and its tangent, or None where Newton fails."""
+        r = _core.orbit_correct(*self.args, guess, guess if anchor is None else anchor, tau,
+                                self.tol, max_iter)
+        return None if r is None else (r["X"], r["tangent"])
 
-    @staticmethod
-    def tangent(A: np.ndarray, prev: Optional[np.ndarray]) -> np.ndarray:
-        if prev is None:
-            tau = np.linalg.svd(A)[2][-1]
-        else:
-            tau = np.linalg.solve(np.vstack([A, prev]), np.r_[np.zeros(5), 1.0])
-        return tau / np.linalg.norm(tau)
-
-    def correct(self, Y: np.ndarray, tau: np.ndarray, max_iter: int = 8):
-        """Newton on (G(X), tau . (X - Y)) = 0 from the predictor Y."""
-        X = Y.copy()
-        try:
-            for it in range(1, max_iter + 1):
-                G, A, M, sT = self.system(X)
-                H = np.concatenate([G, [tau @ (X - Y)]])
-                dX = np.linalg.solve(np.vstack([A, tau]), -H)
-                # a corrector that runs far from the predictor has lost the branch
-                if not np.all(np.isfinite(dX)) or np.max(np.abs(dX)) > 0.5:
-                    return None
-                X = X + dX
-                if np.max(np.abs(dX)) < self.tol:
-                    G, A, M, sT = self.system(X)
-                    return X, A, M, sT, it
-        except (OrbitError, ValueError, np.linalg.LinAlgError):
-            return None   # a speed <= 0 or a failed flow: a shorter step may do
-        return None
+    def start_tangent(self, X: np.ndarray) -> Optional[np.ndarray]:
+        """The tangent at X without a correction (the null vector's sign: v rising)."""
+        r = _core.orbit_correct(*self.args, X, X, None, self.tol, 1)
+        return None if r is None else r["tangent"]
 
 
 def chart_param(param: Any) -> str:
@@ -308,23 +278,20 @@ class _CycleFold:
         self.p, self.param, self.model, self.D, self.tol = p, param, model, D, tol
         self.tau: Optional[np.ndarray] = None
 
-    def cont(self, x: float) -> ShootingContinuation:
-        return ShootingContinuation(dataclasses.replace(self.p, **{self.param: x}), self.model,
-                             self.D, self.tol)
+    def cont(self, x: float) -> _Corrector:
+        return _Corrector(dataclasses.replace(self.p, **{self.param: x}), self.model, self.D,
+                          self.tol)
 
     def solve(self, x: float, X: np.ndarray, max_iter: int = 30) -> Optional[np.ndarray]:
         cont = self.cont(x)
         try:
-            if self.tau is None:
-                A = cont.system(X)[1]
-                tau = cont.tangent(A, None)
-            else:
-                tau = self.tau
+            tau = cont.start_tangent(X) if self.tau is None else self.tau
+            if tau is None:
+                return None
             got = cont.correct(X, tau)
             if got is None:
                 return None
-            Xa, Aa = got[0], got[1]
-            ta = cont.tangent(Aa, tau)
+            Xa, ta = got
             sa, fa = 0.0, ta[5]
             if abs(fa) < 1e-10:   # on the fold already
                 self.tau = ta
@@ -340,8 +307,7 @@ class _CycleFold:
                 got = cont.correct(Xa + sb * ta, ta)
                 if got is None:
                     return None
-                Xb, Ab = got[0], got[1]
-                tb = cont.tangent(Ab, ta)
+                Xb, tb = got
                 fb = tb[5]
                 if fb != fa:
                     self.slope = (fb - fa) / (sb - sa)
@@ -357,7 +323,7 @@ class _CycleFold:
                 return None
             self.tau = tb
             return Xb
-        except (OrbitError, ValueError, np.linalg.LinAlgError):
+        except ValueError:
             return None
 
 
@@ -374,23 +340,16 @@ class _Grazing(_CycleFold):
         self.delta = delta
 
     def solve(self, x: float, X: np.ndarray, max_iter: int = 15) -> Optional[np.ndarray]:
-        cont = self.cont(x)
-        X = X.copy()
-        row = np.zeros(6)
-        row[0] = self.D[0]
+        # the bordering row e_0: (G, X_0 - delta / D_0) = 0 by the core's corrector
+        e0 = np.zeros(6)
+        e0[0] = 1.0
+        anchor = X.copy()
+        anchor[0] = self.delta / self.D[0]
         try:
-            for _ in range(max_iter):
-                G, A, _, _ = cont.system(X)
-                F = np.r_[G, X[0] * self.D[0] - self.delta]
-                dX = np.linalg.solve(np.vstack([A, row]), -F)
-                if not np.all(np.isfinite(dX)) or np.max(np.abs(dX)) > 0.5:
-                    return None
-                X = X + dX
-                if np.max(np.abs(dX)) < self.tol:
-                    return X
-        except (OrbitError, ValueError, np.linalg.LinAlgError):
+            got = self.cont(x).correct(X, e0, anchor=anchor, max_iter=max_iter)
+        except ValueError:
             return None
-        return None
+        return None if got is None else got[0]
 
 
 @dataclass(frozen=True)

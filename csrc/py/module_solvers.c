@@ -1079,7 +1079,51 @@ static PyObject *py_orbit_tests(PyObject *self, PyObject *args)
     return copy_doubles(f, WS_ORBIT_NTESTS, 0);
 }
 
+/*
+ * orbit_correct(p, D, model, guess, anchor, tau or None, tol, max_iter)
+ * -> {X, A (5, 6), M (4, 4), tangent, iterations, status} (scaled unknowns;
+ * ws_orbit_correct); None where the corrector fails.
+ */
+static PyObject *py_orbit_correct(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj, *dobj, *gobj, *aobj, *tobj, *out = NULL;
+    double pv[WS_NPHYS], D[WS_ORBIT_NX], guess[WS_ORBIT_NX], anchor[WS_ORBIT_NX];
+    double tau[WS_ORBIT_NX], X[WS_ORBIT_NX], A[5 * WS_ORBIT_NX], M[16], tg[WS_ORBIT_NX], tol;
+    int code, max_iter, iters = 0;
+    ws_creep_model model;
+    if (!PyArg_ParseTuple(args, "OOiOOOdi:orbit_correct", &pobj, &dobj, &code, &gobj, &aobj,
+                          &tobj, &tol, &max_iter))
+        return NULL;
+    if (get_smooth_model(code, &model, "orbit_correct") < 0 ||
+        parse_vector(pobj, pv, WS_NPHYS, "orbit_correct: p") < 0 ||
+        parse_vector(dobj, D, WS_ORBIT_NX, "orbit_correct: D") < 0 ||
+        parse_vector(gobj, guess, WS_ORBIT_NX, "orbit_correct: guess") < 0 ||
+        parse_vector(aobj, anchor, WS_ORBIT_NX, "orbit_correct: anchor") < 0 ||
+        (tobj != Py_None && parse_vector(tobj, tau, WS_ORBIT_NX, "orbit_correct: tau") < 0))
+        return NULL;
+    ws_wheelset p;
+    ws_wheelset_load(&p, pv);
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_orbit_correct(&p, model, D, guess, anchor, tobj == Py_None ? NULL : tau, tol,
+                              max_iter, &ws_py_interrupt, X, A, M, tg, &iters);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "orbit_correct") < 0) return NULL;
+    if (status != WS_OK) Py_RETURN_NONE;   /* the corrector failed: a shorter step may do */
+    if ((out = PyDict_New()) == NULL) return NULL;
+    if (put_item(out, "X", copy_doubles(X, WS_ORBIT_NX, 0)) < 0 ||
+        put_item(out, "A", copy_doubles(A, 5, WS_ORBIT_NX)) < 0 ||
+        put_item(out, "M", copy_doubles(M, 4, 4)) < 0 ||
+        put_item(out, "tangent", copy_doubles(tg, WS_ORBIT_NX, 0)) < 0 ||
+        put_item(out, "iterations", PyLong_FromLong(iters)) < 0)
+        Py_CLEAR(out);
+    return out;
+}
+
 PyMethodDef ws_py_solver_methods[] = {
+    {"orbit_correct", py_orbit_correct, METH_VARARGS,
+     PyDoc_STR("One corrector of the shooting problem and its tangent (ws_orbit_correct).")},
     {"orbit_branch", py_orbit_branch, METH_VARARGS,
      PyDoc_STR("The branch tree of a creep-model cycle continued in v (ws_orbit_branch).")},
     {"orbit_tests", py_orbit_tests, METH_VARARGS,
