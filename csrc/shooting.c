@@ -178,6 +178,17 @@ static int shoot_check(void *ctx, const double *X, const double *rec)
     return rec[0] < 1e-2 * c->amp_max ? WS_CONT_LAST : WS_CONT_GO;
 }
 
+/* A problem's context for the parameters p (v from the unknowns), scales D. */
+static void shoot_init(shoot *c, const ws_wheelset *p, ws_creep_model model, const double *D,
+                       const ws_interrupt *intr)
+{
+    memset(c, 0, sizeof *c);
+    c->p = *p;
+    c->model = model;
+    memcpy(c->D, D, sizeof c->D);
+    c->intr = intr;
+}
+
 static ws_cont_problem problem_of(shoot *c)
 {
     ws_cont_problem pb = {NX, NAUX, NREC, WS_ORBIT_NTESTS, 1u << WS_ORBIT_TEST_FOLD, c,
@@ -349,11 +360,7 @@ int ws_orbit_branch(const ws_wheelset *p, ws_creep_model model, const double x0[
     for (int j = 0; j < NX; j++)
         if (!isfinite(x0[j]) || !(D[j] > 0.0) || !isfinite(D[j])) return WS_EARG;
     shoot c;
-    memset(&c, 0, sizeof c);
-    c.p = *p;
-    c.model = model;
-    memcpy(c.D, D, sizeof c.D);
-    c.intr = intr;
+    shoot_init(&c, p, model, D, intr);
     c.v_lo = v_lo;
     c.v_hi = v_hi;
     double *buf = malloc(2 * NSAMPLES * sizeof(double));
@@ -392,11 +399,7 @@ int ws_orbit_correct(const ws_wheelset *p, ws_creep_model model, const double D[
             (tau && !isfinite(tau[j])))
             return WS_EARG;
     shoot c;
-    memset(&c, 0, sizeof c);
-    c.p = *p;
-    c.model = model;
-    memcpy(c.D, D, sizeof c.D);
-    c.intr = intr;
+    shoot_init(&c, p, model, D, intr);
     ws_cont_problem pb = problem_of(&c);
     int st;
     if (tau == NULL) {   /* the system at the guess and its start tangent */
