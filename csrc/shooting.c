@@ -415,3 +415,178 @@ int ws_orbit_correct(const ws_wheelset *p, ws_creep_model model, const double D[
     if (st != WS_OK) return st;
     return ws_cont_tangent(NX, A, tau, tangent);
 }
+
+/* ---- the fold and grazing cycles over a chart's parameter -------------- */
+
+typedef struct {
+    double pv[WS_NPHYS];     /* the parameters (pv[field] varies) */
+    int field, kind;
+    ws_creep_model model;
+    double D[NX], delta, tol;
+    const ws_interrupt *intr;
+    double tau[NX];          /* the fold's solver state between values: the last
+                                fold tangent and the secant's slope */
+    int have_tau;
+    double slope;
+} folder;
+
+static int fold_correct(const folder *f, const ws_wheelset *p, const double *guess,
+                        const double *anchor, const double *tau, int max_iter, double *X,
+                        double *tangent)
+{
+    double A[5 * NX], M[16];
+    int iters;
+    return ws_orbit_correct(p, f->model, f->D, guess, anchor, tau, f->tol, max_iter, f->intr,
+                            X, A, M, tangent, &iters);
+}
+
+/* The fold at pv[field] = x from the guess X: the corrector along the last
+ * fold's tangent (or X's own) onto the branch, then a secant iteration on
+ * the tangent's v component in the arclength (charts.fold_curve).  WS_OK
+ * with out, WS_EDOMAIN where it fails (out untouched), or EINTR/ENOMEM. */
+static int fold_solve(folder *f, double x, const double *X, double *out)
+{
+    double pv[WS_NPHYS];
+    memcpy(pv, f->pv, sizeof pv);
+    pv[f->field] = x;
+    ws_wheelset p;
+    ws_wheelset_load(&p, pv);
+    if (ws_wheelset_check(&p, NULL) != WS_OK) return WS_EDOMAIN;
+    double Xa[NX], ta[NX], Xb[NX], tb[NX], guess[NX], tau[NX];
+    int st;
+    if (f->kind == WS_ORBIT_GRAZING) {
+        /* (G, X_0 - delta / D_0) = 0: the corrector with the row e_0 */
+        double e0[NX] = {1.0, 0.0, 0.0, 0.0, 0.0, 0.0}, anchor[NX];
+        memcpy(anchor, X, sizeof anchor);
+        anchor[0] = f->delta / f->D[0];
+        st = fold_correct(f, &p, X, anchor, e0, 15, Xa, ta);
+        if (st == WS_OK) memcpy(out, Xa, sizeof Xa);
+        return st;
+    }
+    if (f->have_tau) {
+        memcpy(tau, f->tau, sizeof tau);
+    } else if ((st = fold_correct(f, &p, X, X, NULL, 1, Xa, tau)) != WS_OK) {
+        return st;
+    }
+    if ((st = fold_correct(f, &p, X, X, tau, 8, Xa, ta)) != WS_OK) return st;
+    double sa = 0.0, fa = ta[WS_ORBIT_V];
+    if (fabs(fa) < 1e-10) {   /* on the fold already */
+        memcpy(f->tau, ta, sizeof ta);
+        f->have_tau = 1;
+        memcpy(out, Xa, sizeof Xa);
+        return WS_OK;
+    }
+    /* the first step from the slope df/ds of the last solve */
+    double sb = f->slope != 0.0 ? -fa / f->slope : 1e-3;
+    if (!(fabs(sb) <= 0.2)) sb = 1e-3;
+    int it;
+    for (it = 0; it < 30; it++) {
+        for (int j = 0; j < NX; j++) guess[j] = Xa[j] + sb * ta[j];
+        if ((st = fold_correct(f, &p, guess, guess, ta, 8, Xb, tb)) != WS_OK) return st;
+        const double fb = tb[WS_ORBIT_V];
+        if (fb != fa) f->slope = (fb - fa) / (sb - sa);
+        /* |f| < 1e-10: the speed is off by O(f^2 / slope), far below the corrector's tol */
+        if (fabs(fb) < 1e-10 || fabs(sb - sa) < 1e-12) break;
+        if (fb == fa) return WS_EDOMAIN;
+        const double next = sb - fb * (sb - sa) / (fb - fa);
+        sa = sb;
+        fa = fb;
+        sb = next;
+        if (fabs(sb) > 0.5) return WS_EDOMAIN;
+    }
+    if (it == 30) return WS_EDOMAIN;
+    memcpy(f->tau, tb, sizeof tb);
+    f->have_tau = 1;
+    memcpy(out, Xb, sizeof Xb);
+    return WS_OK;
+}
+
+int ws_orbit_fold_march(const double p0[WS_NPHYS], ws_creep_model model, int field, int kind,
+                        double delta, const double *values, const size_t *order, size_t n,
+                        size_t start, const double D[WS_ORBIT_NX], const double X0[WS_ORBIT_NX],
+                        double tol, const ws_interrupt *intr, double *X, unsigned char *reached)
+{
+    if (field < 0 || field >= WS_NPHYS || field == WS_P_V || model == WS_CREEP_COULOMB ||
+        (kind != WS_ORBIT_FOLD && kind != WS_ORBIT_GRAZING) || start >= n || !(tol > 0.0) ||
+        (kind == WS_ORBIT_GRAZING && !(delta > 0.0 && isfinite(delta))))
+        return WS_EARG;
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(values[order[i]])) return WS_EARG;
+    for (int j = 0; j < NX; j++)
+        if (!isfinite(X0[j]) || !(D[j] > 0.0) || !isfinite(D[j])) return WS_EARG;
+    folder f;
+    memset(&f, 0, sizeof f);
+    memcpy(f.pv, p0, sizeof f.pv);
+    f.field = field;
+    f.kind = kind;
+    f.model = model;
+    memcpy(f.D, D, sizeof f.D);
+    f.delta = delta;
+    f.tol = tol;
+    f.intr = intr;
+    for (size_t i = 0; i < n; i++) reached[order[i]] = 0;
+    /* the start: the solve at its own value from the starter's guess */
+    const size_t i0 = order[start];
+    double Xs[NX];
+    int st = fold_solve(&f, values[i0], X0, Xs);
+    if (st == WS_EDOMAIN) return WS_OK;   /* no start: nothing reached */
+    if (st != WS_OK) return st;
+    memcpy(X + NX * i0, Xs, sizeof Xs);
+    reached[i0] = 1;
+    /* natural continuation both ways (down from the start first), the guess
+     * the secant through the last two points, each step split into up to 8
+     * pieces where the solve fails; a side ends at its first failure */
+    for (int dir = -1; dir <= 1; dir += 2) {
+        double hx[2] = {values[i0], values[i0]}, hX[2][NX];
+        int nh = 1;
+        memcpy(hX[1], Xs, sizeof Xs);
+        for (size_t k = start;;) {
+            if (dir < 0 ? k == 0 : k + 1 >= n) break;
+            k = dir < 0 ? k - 1 : k + 1;
+            const size_t i = order[k];
+            const double x = values[i];
+            int done = 0;
+            double dx[2], dX[2][NX];
+            for (int pieces = 1; pieces <= 8 && !done; pieces *= 2) {
+                double cx[2] = {hx[0], hx[1]}, cX[2][NX];
+                int cn = nh;
+                memcpy(cX, hX, sizeof cX);
+                int ok = 1;
+                for (int j = 0; j < pieces && ok; j++) {
+                    if (ws__interrupted(intr, 0, 0)) return WS_EINTR;
+                    const double xj = j == pieces - 1 ? x : cx[1] + (x - cx[1]) / (pieces - j);
+                    /* the secant through the last two (a repeated value: the last) */
+                    const double xa = cn >= 2 ? cx[0] : cx[1], xb = cx[1];
+                    const double *Xa = cn >= 2 ? cX[0] : cX[1], *Xb = cX[1];
+                    double guess[NX], got[NX];
+                    for (int c = 0; c < NX; c++)
+                        guess[c] = xb != xa ? Xb[c] + (Xb[c] - Xa[c]) * (xj - xb) / (xb - xa)
+                                            : Xb[c];
+                    st = fold_solve(&f, xj, guess, got);
+                    if (st == WS_EINTR || st == WS_ENOMEM) return st;
+                    if (st != WS_OK) {
+                        ok = 0;
+                        break;
+                    }
+                    cx[0] = cx[1];
+                    memcpy(cX[0], cX[1], sizeof cX[0]);
+                    cx[1] = xj;
+                    memcpy(cX[1], got, sizeof got);
+                    cn = cn < 2 ? cn + 1 : 2;
+                }
+                if (ok) {
+                    done = 1;
+                    memcpy(dx, cx, sizeof dx);
+                    memcpy(dX, cX, sizeof dX);
+                }
+            }
+            if (!done) break;
+            memcpy(hx, dx, sizeof hx);
+            memcpy(hX, dX, sizeof hX);
+            nh = 2;
+            memcpy(X + NX * i, dX[1], sizeof dX[1]);
+            reached[i] = 1;
+        }
+    }
+    return WS_OK;
+}

@@ -698,6 +698,23 @@ int ws_orbit_correct(const ws_wheelset *p, ws_creep_model model, const double D[
                      double X[WS_ORBIT_NX], double A[5 * WS_ORBIT_NX], double M[16],
                      double tangent[WS_ORBIT_NX], int *iters);
 
+/* The fold (kind WS_ORBIT_FOLD) or the flangeless grazing cycle of amplitude
+ * delta (WS_ORBIT_GRAZING) of the hunting cycles over p0[field]
+ * (charts.fold_curve): at values[order[start]] from the guess X0 (scaled by
+ * D), then marched through values[order[k]] both ways (down first) with a
+ * secant guess through the last two points, a step split into 2, 4, 8
+ * pieces where it fails, each side ending at its first failure.  A fold is
+ * located by the corrector along the last fold's tangent and a secant
+ * iteration on the tangent's v component (|.| < 1e-10); a grazing cycle by
+ * the corrector bordered with y0 = delta.  X (values' length x 6, scaled)
+ * and reached[i] for each index of order; nothing reached if the start fails.
+ * Returns WS_OK, WS_EARG, WS_EINTR or WS_ENOMEM. */
+enum { WS_ORBIT_FOLD = 0, WS_ORBIT_GRAZING = 1 };
+int ws_orbit_fold_march(const double p0[WS_NPHYS], ws_creep_model model, int field, int kind,
+                        double delta, const double *values, const size_t *order, size_t n,
+                        size_t start, const double D[WS_ORBIT_NX], const double X0[WS_ORBIT_NX],
+                        double tol, const ws_interrupt *intr, double *X, unsigned char *reached);
+
 /* ---- many trajectories (batch.c) -------------------------------------- */
 
 /*

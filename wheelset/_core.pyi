@@ -130,6 +130,8 @@ ORBIT_NX: int
 ORBIT_T: int
 ORBIT_V: int
 ORBIT_TESTS: tuple[str, str, str, str]
+ORBIT_FOLD: int
+ORBIT_GRAZING: int
 
 
 def orbit_branch(p: Sequence[float], x0: Sequence[float], D: Sequence[float], model: int,
@@ -138,11 +140,11 @@ def orbit_branch(p: Sequence[float], x0: Sequence[float], D: Sequence[float], mo
     # status, start_failed, branches: [{x (n, 6), M (n, 4, 4), amplitude, iterations,
     # event_kind, event_zero, event_x, event_M, event_amplitude, scale, parent,
     # parent_event}]; x = (s0, T, v) of each point, the first branch the start's
-def orbit_correct(p: Sequence[float], D: Sequence[float], model: int, guess: Sequence[float],
-                  anchor: Sequence[float], tau: Optional[Sequence[float]], tol: float,
-                  max_iter: int) -> Optional[dict[str, Any]]: ...
-    # X, A (5, 6), M (4, 4), tangent, iterations (scaled unknowns); None where Newton fails;
-    # tau None: the start tangent at guess, no correction
+def fold_march(p: Sequence[float], model: int, field: int, kind: int, delta: float,
+               values: Any, order: Any, start: int, D: Sequence[float], X0: Sequence[float],
+               tol: float) -> dict[str, Any]: ...
+    # X (n, 6) scaled unknowns (NaN where not reached), reached (n,) bool, status;
+    # kind ORBIT_FOLD or ORBIT_GRAZING (y0 = delta)
 def orbit_tests(A: Sequence[float], tau: Sequence[float], M: Sequence[float]) -> np.ndarray: ...
     # (fold, period doubling, torus, branch point) at a shooting point: A (5 x 6), tau (6,),
     # M (4 x 4), flattened row-major

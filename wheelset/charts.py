@@ -42,27 +42,6 @@ from .study import progress_bar, run_tasks
 CHART_FIELDS = tuple(f.name for f in dataclasses.fields(Wheelset) if f.name != "v")
 
 
-class _Corrector:
-    """The core's shooting corrector at one parameter set (``ws_orbit_correct``:
-    Newton on ``(G(X), tau . (X - anchor)) = 0`` in unknowns scaled by ``D``,
-    and the tangent there oriented by ``tau``)."""
-
-    def __init__(self, p: Wheelset, model: str, D: np.ndarray, tol: float):
-        self.args = (p.values(), D, CREEP_MODELS[model])
-        self.tol = tol
-
-    def correct(self, guess: np.ndarray, tau: np.ndarray, anchor: Optional[np.ndarray] = None,
-                max_iter: int = 8) -> Optional[tuple[np.ndarray, np.ndarray]]:
-        """The corrected point and its tangent, or None where Newton fails."""
-        r = _core.orbit_correct(*self.args, guess, guess if anchor is None else anchor, tau,
-                                self.tol, max_iter)
-        return None if r is None else (r["X"], r["tangent"])
-
-    def start_tangent(self, X: np.ndarray) -> Optional[np.ndarray]:
-        """The tangent at X without a correction (the null vector's sign: v rising)."""
-        r = _core.orbit_correct(*self.args, X, X, None, self.tol, 1)
-        return None if r is None else r["tangent"]
-
 
 def chart_param(param: Any) -> str:
     """Check a chart's parameter name (a Wheelset field other than ``v``)."""
@@ -223,135 +202,6 @@ def hopf_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
 
 # ---- the fold of cycles in a second parameter --------------------------------
 
-def _march(vals: np.ndarray, order: np.ndarray, start: int, X0: np.ndarray,
-           solve) -> dict:
-    """Natural continuation of a solution ``X`` of ``solve(x, guess) -> X |
-    None`` through ``vals`` in both directions from ``vals[order[start]]``
-    (where ``X0`` solves), the guess extrapolated from the last two points
-    (secant), each step split into up to 8 pieces where ``solve`` fails.
-    Returns {index: X} of the values reached before the first failure on
-    each side."""
-    got = {int(order[start]): X0}
-    for side in (order[start::-1], order[start:]):
-        hist = [(float(vals[side[0]]), X0)]
-        for i in side[1:]:
-            x = float(vals[i])
-            done = None
-            for pieces in (1, 2, 4, 8):
-                h = list(hist)
-                for j in range(pieces):
-                    xj = x if j == pieces - 1 else h[-1][0] + (x - h[-1][0]) / (pieces - j)
-                    (xa, Xa), (xb, Xb) = h[-2] if len(h) >= 2 else h[-1], h[-1]
-                    # secant (a repeated value has nothing to extrapolate from)
-                    guess = Xb + (Xb - Xa) * (xj - xb) / (xb - xa) if xb != xa else Xb
-                    X = solve(xj, guess)
-                    if X is None:
-                        break
-                    h.append((xj, X))
-                else:
-                    done = h
-                    break
-            if done is None:
-                break
-            hist = done[-2:]
-            got[int(i)] = done[-1][1]
-    return got
-
-
-class _CycleFold:
-    """The fold of hunting cycles at one parameter value: the point of the
-    branch of zeros of the shooting system ``G(X) = (phi_T(s0; v) - s0,
-    dy0)`` (scaled unknowns ``X = (s0, T, v) / D``, docs/model.md section 7)
-    where the tangent's ``v`` component vanishes, a turning point in ``v``.
-
-    From a guess (the previous parameter value's fold, extrapolated) the
-    pseudo-arclength corrector along the previous fold's tangent lands on the
-    new branch (regular: the tangent is transversal to it); along the branch
-    a secant iteration on the tangent's ``v`` component in the arclength
-    (linear in it near a quadratic fold) finds the turning point.  Each
-    evaluation is one corrector, about three flows with their variational
-    equations.  (The minimally augmented system ``(G, g)``, with ``g`` from
-    a bordered solve, was tried first: its Newton steps with ``dg/dX`` by
-    differences of the flow diverged for steps of 4% in the conicity.)"""
-
-    def __init__(self, p: Wheelset, param: str, model: str, D: np.ndarray, tol: float = 1e-10):
-        self.p, self.param, self.model, self.D, self.tol = p, param, model, D, tol
-        self.tau: Optional[np.ndarray] = None
-
-    def cont(self, x: float) -> _Corrector:
-        return _Corrector(dataclasses.replace(self.p, **{self.param: x}), self.model, self.D,
-                          self.tol)
-
-    def solve(self, x: float, X: np.ndarray, max_iter: int = 30) -> Optional[np.ndarray]:
-        cont = self.cont(x)
-        try:
-            tau = cont.start_tangent(X) if self.tau is None else self.tau
-            if tau is None:
-                return None
-            got = cont.correct(X, tau)
-            if got is None:
-                return None
-            Xa, ta = got
-            sa, fa = 0.0, ta[5]
-            if abs(fa) < 1e-10:   # on the fold already
-                self.tau = ta
-                return Xa
-            # the first step from the slope df/ds of the last solve
-            slope = getattr(self, "slope", None)
-            sb = -fa / slope if slope else 1e-3
-            if not abs(sb) <= 0.2:
-                sb = 1e-3
-            # secant in the arclength s from Xa along ta on f(s) = tangent_v
-            Xb, tb = Xa, ta
-            for _ in range(max_iter):
-                got = cont.correct(Xa + sb * ta, ta)
-                if got is None:
-                    return None
-                Xb, tb = got
-                fb = tb[5]
-                if fb != fa:
-                    self.slope = (fb - fa) / (sb - sa)
-                # |f| < 1e-10: the speed is off by O(f^2 / slope), far below the corrector's tol
-                if abs(fb) < 1e-10 or abs(sb - sa) < 1e-12:
-                    break
-                if fb == fa:
-                    return None
-                sa, fa, sb = sb, fb, sb - fb * (sb - sa) / (fb - fa)
-                if abs(sb) > 0.5:
-                    return None
-            else:
-                return None
-            self.tau = tb
-            return Xb
-        except ValueError:
-            return None
-
-
-class _Grazing(_CycleFold):
-    """The cycle of the flangeless model whose amplitude is the clearance:
-    ``(G(X), y0 - delta) = 0`` (the start on the section is the lateral
-    maximum).  With a stiff flange spring the flange-limited branch turns
-    there: its fold lies within ``(A - delta)^(3/2)`` terms of it (docs/model.md
-    section 9)."""
-
-    def __init__(self, p: Wheelset, param: str, model: str, D: np.ndarray, delta: float,
-                 tol: float = 1e-10):
-        super().__init__(p, param, model, D, tol)
-        self.delta = delta
-
-    def solve(self, x: float, X: np.ndarray, max_iter: int = 15) -> Optional[np.ndarray]:
-        # the bordering row e_0: (G, X_0 - delta / D_0) = 0 by the core's corrector
-        e0 = np.zeros(6)
-        e0[0] = 1.0
-        anchor = X.copy()
-        anchor[0] = self.delta / self.D[0]
-        try:
-            got = self.cont(x).correct(X, e0, anchor=anchor, max_iter=max_iter)
-        except ValueError:
-            return None
-        return None if got is None else got[0]
-
-
 @dataclass(frozen=True)
 class FoldCurve:
     """The fold of the hunting cycles against a parameter.
@@ -423,8 +273,10 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
     (without the flange) gives the fold; from there it is continued through
     the values by secant predictors, each fold located along the shooting
     problem's branch (docs/model.md section 7) by a pseudo-arclength corrector
-    and a secant iteration on the tangent's ``v`` component.  Where the
-    continuation fails a new start is made at the next subcritical value.
+    and a secant iteration on the tangent's ``v`` component (|.| < 1e-10),
+    all in one C call per start (``ws_orbit_fold_march``; a step is split
+    into 2, 4, 8 pieces where it fails).  Where the continuation fails a new
+    start is made at the next subcritical value.
 
     With a flange (``p.delta`` finite, ``p.k_f > 0``), where the flangeless
     fold cycle is wider than the clearance the unstable branch from the Hopf
@@ -494,22 +346,27 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
         kind[i], continued[i] = how, cont
 
     def run(todo: np.ndarray, starter, how: str) -> None:
-        """March from fresh starts (starter(i) -> (D, X) | None) until every
-        index in todo (a subset of order) is reached or cannot start."""
+        """March from fresh starts (starter(i) -> (D, X) | None, the unknowns of
+        a branch point near the sought cycle) until every index in todo (a
+        subset of order) is reached or cannot start; the solves and the march
+        are one call into C (ws_orbit_fold_march)."""
+        code = _core.ORBIT_FOLD if how == "fold" else _core.ORBIT_GRAZING
         left = [int(i) for i in order if i in set(todo.tolist())]
         while left:
             k = int(np.argmin([abs(vals[i] - x0) for i in left]))
             i0 = left[k]
             st = starter(i0)
-            if st is None:
+            r = None if st is None else _core.fold_march(
+                flangeless.values(), CREEP_MODELS[model], PHYS_INDEX[param], code,
+                p.delta if how == "grazing" else 0.0, vals, np.array(left), k, st[0], st[1],
+                1e-10)
+            if r is None or not r["reached"][i0]:
                 left.remove(i0)
                 continue
-            D, X0, solver = st
-            sub = np.array(left)
-            got = _march(vals, sub, k, X0, solver.solve)
-            for i, X in got.items():
-                record(i, X, D, how, i != i0)
-            left = [i for i in left if i not in got]
+            for i in left:
+                if r["reached"][i]:
+                    record(i, r["X"][i], st[0], how, i != i0)
+            left = [i for i in left if not r["reached"][i]]
 
     def fold_start(i: int):
         pi = dataclasses.replace(flangeless, **{param: float(vals[i])})
@@ -519,10 +376,7 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
         f = int(np.argmin(br.fold_v))
         j = int(np.argmin(np.abs(br.amplitude - br.fold_amplitude[f]) +
                           np.abs(br.v - br.fold_v[f]) / br.fold_v[f]))
-        D, X = _unknowns(pi, model, br.states[j], br.period[j], br.v[j])
-        solver = _CycleFold(flangeless, param, model, D)
-        X = solver.solve(float(vals[i]), X)
-        return None if X is None else (D, X, solver)
+        return _unknowns(pi, model, br.states[j], br.period[j], br.v[j])
 
     run(np.nonzero(hopf.l1 > 0)[0], fold_start, "fold")
     v_free, amplitude_free = out["v"].copy(), out["amplitude"].copy()
@@ -539,10 +393,7 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
             # the unstable part: from the Hopf end (smallest amplitude) to the fold
             j = int(np.argmin(np.abs(br.amplitude - p.delta) +
                               (~(br.v < hopf.v[i])) * 1e9))
-            D, X = _unknowns(pi, model, br.states[j], br.period[j], br.v[j])
-            solver = _Grazing(flangeless, param, model, D, p.delta)
-            X = solver.solve(float(vals[i]), X)
-            return None if X is None else (D, X, solver)
+            return _unknowns(pi, model, br.states[j], br.period[j], br.v[j])
 
         for key in out:
             out[key][wide] = np.nan

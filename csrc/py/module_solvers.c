@@ -11,6 +11,8 @@
  * names them in its messages; what arrives here wrong is a TypeError or
  * ValueError all the same, never a crash.
  */
+#include <stdlib.h>
+
 #include "binding.h"
 
 static const char *const phys_names[WS_NPHYS] = {
@@ -1079,51 +1081,86 @@ static PyObject *py_orbit_tests(PyObject *self, PyObject *args)
     return copy_doubles(f, WS_ORBIT_NTESTS, 0);
 }
 
+
 /*
- * orbit_correct(p, D, model, guess, anchor, tau or None, tol, max_iter)
- * -> {X, A (5, 6), M (4, 4), tangent, iterations, status} (scaled unknowns;
- * ws_orbit_correct); None where the corrector fails.
+ * fold_march(p, model, field, kind, delta, values, order, start, D, X0, tol)
+ * -> {X (n, 6) scaled, NaN where not reached; reached (n,) bool}
+ * (ws_orbit_fold_march; order: indices into values, start: a position in order).
  */
-static PyObject *py_orbit_correct(PyObject *self, PyObject *args)
+static PyObject *py_fold_march(PyObject *self, PyObject *args)
 {
     (void)self;
-    PyObject *pobj, *dobj, *gobj, *aobj, *tobj, *out = NULL;
-    double pv[WS_NPHYS], D[WS_ORBIT_NX], guess[WS_ORBIT_NX], anchor[WS_ORBIT_NX];
-    double tau[WS_ORBIT_NX], X[WS_ORBIT_NX], A[5 * WS_ORBIT_NX], M[16], tg[WS_ORBIT_NX], tol;
-    int code, max_iter, iters = 0;
+    PyObject *pobj, *vobj, *oobj, *dobj, *xobj, *out = NULL;
+    PyArrayObject *vals = NULL, *ord = NULL, *Xarr = NULL, *rarr = NULL;
+    double pv[WS_NPHYS], D[WS_ORBIT_NX], X0[WS_ORBIT_NX], delta, tol;
+    int code, field, kind;
+    Py_ssize_t start;
     ws_creep_model model;
-    if (!PyArg_ParseTuple(args, "OOiOOOdi:orbit_correct", &pobj, &dobj, &code, &gobj, &aobj,
-                          &tobj, &tol, &max_iter))
+    size_t *order = NULL;
+    if (!PyArg_ParseTuple(args, "OiiidOOnOOd:fold_march", &pobj, &code, &field, &kind, &delta,
+                          &vobj, &oobj, &start, &dobj, &xobj, &tol))
         return NULL;
-    if (get_smooth_model(code, &model, "orbit_correct") < 0 ||
-        parse_vector(pobj, pv, WS_NPHYS, "orbit_correct: p") < 0 ||
-        parse_vector(dobj, D, WS_ORBIT_NX, "orbit_correct: D") < 0 ||
-        parse_vector(gobj, guess, WS_ORBIT_NX, "orbit_correct: guess") < 0 ||
-        parse_vector(aobj, anchor, WS_ORBIT_NX, "orbit_correct: anchor") < 0 ||
-        (tobj != Py_None && parse_vector(tobj, tau, WS_ORBIT_NX, "orbit_correct: tau") < 0))
+    if (get_smooth_model(code, &model, "fold_march") < 0 ||
+        parse_vector(pobj, pv, WS_NPHYS, "fold_march: p") < 0 ||
+        parse_vector(dobj, D, WS_ORBIT_NX, "fold_march: D") < 0 ||
+        parse_vector(xobj, X0, WS_ORBIT_NX, "fold_march: X0") < 0)
         return NULL;
-    ws_wheelset p;
-    ws_wheelset_load(&p, pv);
+    vals = (PyArrayObject *)PyArray_FROM_OTF(vobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    ord = (PyArrayObject *)PyArray_FROM_OTF(oobj, NPY_INTP, NPY_ARRAY_IN_ARRAY);
+    if (vals == NULL || ord == NULL) goto done;
+    if (PyArray_NDIM(vals) != 1 || PyArray_NDIM(ord) != 1 || PyArray_SIZE(ord) < 1 ||
+        start < 0 || start >= PyArray_SIZE(ord)) {
+        PyErr_SetString(PyExc_ValueError, "fold_march: values and order must be 1-D, order "
+                        "not empty, start a position in order");
+        goto done;
+    }
+    const npy_intp nv = PyArray_SIZE(vals), no = PyArray_SIZE(ord);
+    const npy_intp *oi = (const npy_intp *)PyArray_DATA(ord);
+    if ((order = malloc((size_t)no * sizeof *order)) == NULL) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    for (npy_intp k = 0; k < no; k++) {
+        if (oi[k] < 0 || oi[k] >= nv) {
+            PyErr_SetString(PyExc_ValueError, "fold_march: order holds an index out of range");
+            goto done;
+        }
+        order[k] = (size_t)oi[k];
+    }
+    npy_intp dims[2] = {nv, WS_ORBIT_NX};
+    Xarr = (PyArrayObject *)PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+    rarr = (PyArrayObject *)PyArray_ZEROS(1, dims, NPY_BOOL, 0);
+    if (Xarr == NULL || rarr == NULL) goto done;
+    double *X = (double *)PyArray_DATA(Xarr);
+    unsigned char *reached = (unsigned char *)PyArray_DATA(rarr);
+    for (npy_intp i = 0; i < nv * WS_ORBIT_NX; i++) X[i] = NAN;
+    const double *v = (const double *)PyArray_DATA(vals);
     int status;
     Py_BEGIN_ALLOW_THREADS
-    status = ws_orbit_correct(&p, model, D, guess, anchor, tobj == Py_None ? NULL : tau, tol,
-                              max_iter, &ws_py_interrupt, X, A, M, tg, &iters);
+    status = ws_orbit_fold_march(pv, model, field, kind, delta, v, order, (size_t)no,
+                                 (size_t)start, D, X0, tol, &ws_py_interrupt, X, reached);
     Py_END_ALLOW_THREADS
-    if (ws_py_raise_status(status, "orbit_correct") < 0) return NULL;
-    if (status != WS_OK) Py_RETURN_NONE;   /* the corrector failed: a shorter step may do */
-    if ((out = PyDict_New()) == NULL) return NULL;
-    if (put_item(out, "X", copy_doubles(X, WS_ORBIT_NX, 0)) < 0 ||
-        put_item(out, "A", copy_doubles(A, 5, WS_ORBIT_NX)) < 0 ||
-        put_item(out, "M", copy_doubles(M, 4, 4)) < 0 ||
-        put_item(out, "tangent", copy_doubles(tg, WS_ORBIT_NX, 0)) < 0 ||
-        put_item(out, "iterations", PyLong_FromLong(iters)) < 0)
+    for (npy_intp i = 0; i < nv; i++)   /* the values not reached stay NaN */
+        if (!reached[i])
+            for (int j = 0; j < WS_ORBIT_NX; j++) X[i * WS_ORBIT_NX + j] = NAN;
+    if (ws_py_raise_status(status, "fold_march") < 0) goto done;
+    if ((out = PyDict_New()) == NULL) goto done;
+    if (put_item(out, "X", Py_NewRef((PyObject *)Xarr)) < 0 ||
+        put_item(out, "reached", Py_NewRef((PyObject *)rarr)) < 0 ||
+        put_item(out, "status", PyLong_FromLong(status)) < 0)
         Py_CLEAR(out);
+done:
+    free(order);
+    Py_XDECREF(vals);
+    Py_XDECREF(ord);
+    Py_XDECREF(Xarr);
+    Py_XDECREF(rarr);
     return out;
 }
 
 PyMethodDef ws_py_solver_methods[] = {
-    {"orbit_correct", py_orbit_correct, METH_VARARGS,
-     PyDoc_STR("One corrector of the shooting problem and its tangent (ws_orbit_correct).")},
+    {"fold_march", py_fold_march, METH_VARARGS,
+     PyDoc_STR("The fold or grazing cycles marched over a chart's parameter (ws_orbit_fold_march).")},
     {"orbit_branch", py_orbit_branch, METH_VARARGS,
      PyDoc_STR("The branch tree of a creep-model cycle continued in v (ws_orbit_branch).")},
     {"orbit_tests", py_orbit_tests, METH_VARARGS,
