@@ -456,3 +456,241 @@ int ws_grazing_curve(const ws_normalized *q, int field, const double *values, si
     free(order);
     return status;
 }
+
+/* ---- a periodic orbit from a state, and its family over omega ----------- */
+
+/* The event cap of a run to n_stick STICKs: room for the flange's crossings
+ * (up to four a rolling revolution, a few a slip phase). */
+static size_t orbit_max_events(const ws_normalized *q, size_t n_stick)
+{
+    return (4 * n_stick + 8) * (isfinite(q->delta) ? 8 : 1);
+}
+
+static void orbit_options(const ws_normalized *q, const ws_interrupt *intr, ws_sim_options *opt)
+{
+    ws_sim_options_default(opt);
+    opt->rtol = WS_CORBIT_RTOL;
+    opt->atol = WS_CORBIT_ATOL;
+    opt->max_events = orbit_max_events(q, 2);
+    if (intr) opt->interrupt = *intr;
+}
+
+int ws_coulomb_orbit(const ws_normalized *q, const double z[4], double tol, size_t max_iter,
+                     double eps_dep, double eps_arr, const ws_interrupt *intr, ws_trajectory *tr,
+                     ws_corbit *out)
+{
+    memset(out, 0, sizeof *out);
+    ws_trajectory_init(tr);
+    out->kind = WS_CORBIT_NEVER_ROLLS;
+    if (!(q->omega > 0.0) || !(tol > 0.0) || max_iter == 0 || !(eps_dep > 0.0) ||
+        !(eps_arr > 0.0))
+        return WS_EARG;
+    ws_sim_options opt;
+    orbit_options(q, intr, &opt);
+    const double horizon = 50.0 * (2.0 * 3.14159265358979323846 / q->omega);
+    /* to the first two STICK events (a failed run keeps what it reached) */
+    int st = ws_simulate(q, z, horizon, NULL, 0, &opt, tr);
+    if (st == WS_EINTR || st == WS_ENOMEM || st == WS_EPARAM || st == WS_EARG) return st;
+    size_t first = tr->ne;
+    for (size_t k = 0; k < tr->ne; k++)
+        if (tr->ekind[k] == WS_EVENT_STICK) {
+            first = k;
+            break;
+        }
+    if (first == tr->ne) {
+        if (tr->ne == 0 && tr->n > 0 && tr->mode[tr->n - 1] == WS_MODE_ROLL) {
+            out->kind = WS_CORBIT_ROLLING;   /* rolling all along */
+            out->x = tr->z[4 * (tr->n - 1) + 2];
+            out->y = tr->z[4 * (tr->n - 1) + 3];
+        }
+        ws_trajectory_free(tr);
+        return WS_OK;
+    }
+    out->x = tr->ex[first];
+    out->y = tr->ey[first];
+    const double t_stick = tr->et[first];
+    int after = 0;
+    for (size_t k = first + 1; k < tr->ne; k++) after |= tr->et[k] > t_stick;
+    ws_trajectory_free(tr);
+    if (!after) {
+        out->kind = WS_CORBIT_ROLLING;
+        return WS_OK;
+    }
+    /* Newton on the return map of the stick levels over two STICKs */
+    out->kind = WS_CORBIT_CYCLE;
+    st = ws_slip_roll_newton(q, out->x, out->y, 2, horizon, &opt, eps_dep, eps_arr, tol,
+                             max_iter, tr, &out->nw);
+    return st;
+}
+
+/* The multipliers of the slip-roll cycle's monodromy diag(0, 0, X) as
+ * floquet() orders them: by modulus, the trivial one the nearest 1. */
+static void cycle_multipliers(const double X[4], double *trivial, double *largest, int *stable)
+{
+    double wr[4] = {0.0}, wi[4] = {0.0};
+    if (ws__eig(2, X, wr, wi) != WS_OK) {
+        *trivial = *largest = NAN;
+        *stable = 0;
+        return;
+    }
+    if (hypot(wr[1], wi[1]) > hypot(wr[0], wi[0])) {   /* largest modulus first */
+        double t = wr[0];
+        wr[0] = wr[1];
+        wr[1] = t;
+        t = wi[0];
+        wi[0] = wi[1];
+        wi[1] = t;
+    }
+    int k = 0;
+    for (int i = 1; i < 4; i++)
+        if (hypot(wr[i] - 1.0, wi[i]) < hypot(wr[k] - 1.0, wi[k])) k = i;
+    int m = -1;
+    *stable = 1;
+    for (int i = 0; i < 4; i++) {
+        if (i == k) continue;
+        if (m < 0 || hypot(wr[i], wi[i]) > hypot(wr[m], wi[m])) m = i;
+        if (!(hypot(wr[i], wi[i]) < 1.0)) *stable = 0;
+    }
+    *trivial = wr[k];
+    *largest = wr[m];
+}
+
+/* The largest |y| of n samples (stride 4 from y), refined by a parabola. */
+static double largest_y(const double *z, size_t n)
+{
+    size_t k = 0;
+    for (size_t i = 1; i < n; i++)
+        if (fabs(z[4 * i + 3]) > fabs(z[4 * k + 3])) k = i;
+    double best = fabs(z[4 * k + 3]);
+    if (k > 0 && k + 1 < n) {
+        const double y0 = fabs(z[4 * (k - 1) + 3]), y1 = best, y2 = fabs(z[4 * (k + 1) + 3]);
+        const double den = y0 - 2 * y1 + y2;
+        if (den < 0.0) best = fmax(best, y1 - 0.125 * ((y2 - y0) * (y2 - y0)) / den);
+    }
+    return best;
+}
+
+int ws_coulomb_cycle_samples(const ws_normalized *q, double x, double y, double period,
+                             size_t n, const ws_interrupt *intr, ws_trajectory *tr)
+{
+    ws_trajectory_init(tr);
+    if (n < 2 || !(period > 0.0) || !isfinite(period)) return WS_EARG;
+    ws_sim_options opt;
+    orbit_options(q, intr, &opt);
+    opt.max_events = 100000;
+    double *te = malloc(n * sizeof *te);
+    if (te == NULL) return WS_ENOMEM;
+    const double dt = period / (double)(n - 1);
+    for (size_t i = 0; i < n; i++) te[i] = (double)i * dt;
+    te[n - 1] = period;
+    const double z0[4] = {0.0, 0.0, x, y};
+    const int st = ws_simulate(q, z0, period, te, n, &opt, tr);
+    free(te);
+    return st;
+}
+
+/* One family member at omega from the state guess: WS_OK and *ok. */
+static int family_member(const ws_normalized *q, double omega, const double guess[4],
+                         double tol, const ws_interrupt *intr, ws_corbit *o, int *ok)
+{
+    ws_normalized qw = *q;
+    qw.omega = omega;
+    ws_trajectory tr;
+    const int st = ws_coulomb_orbit(&qw, guess, tol, 30, 1e-7, 1e-8, intr, &tr, o);
+    ws_trajectory_free(&tr);
+    if (st == WS_EINTR || st == WS_ENOMEM) return st;
+    *ok = st == WS_OK && o->kind == WS_CORBIT_CYCLE && o->nw.reason == WS_NEWTON_OK;
+    return WS_OK;
+}
+
+static double a_max_at(const ws_normalized *q, double omega)
+{
+    ws_normalized qw = *q;
+    qw.omega = omega;
+    double a1, a2, am;
+    ws_amplitude_limits(&qw, omega, &a1, &a2, &am);
+    return am;
+}
+
+int ws_coulomb_family(const ws_normalized *q, const double *omegas, const size_t *order,
+                      size_t n, size_t start, const double z_guess[4], double tol,
+                      const ws_interrupt *intr, ws_family_row *rows)
+{
+    if (start >= n || !(tol > 0.0)) return WS_EARG;
+    for (size_t i = 0; i < n; i++) {
+        ws_family_row *r = &rows[order[i]];
+        r->found = r->stable = 0;
+        r->amplitude = r->a_max = r->period = r->multiplier = r->trivial = r->closure = NAN;
+        r->x = r->y = NAN;
+        if (!(omegas[order[i]] > 0.0) || !isfinite(omegas[order[i]])) return WS_EARG;
+    }
+    for (int dir = -1; dir <= 1; dir += 2) {
+        double guess[4];
+        memcpy(guess, z_guess, sizeof guess);
+        double prev = NAN;
+        for (size_t k = start;; k = dir < 0 ? k - 1 : k + 1) {
+            const size_t i = order[k];
+            const double target = omegas[i];
+            ws_family_row *row = &rows[i];
+            row->a_max = a_max_at(q, target);
+            ws_corbit o;
+            int ok = 0, st;
+            if (isnan(prev)) {   /* the side's first: from the guess itself */
+                if ((st = family_member(q, target, guess, tol, intr, &o, &ok)) != WS_OK)
+                    return st;
+            } else {
+                /* from the cycle at prev, the step halved up to five times
+                 * where Newton does not converge; each guess keeps its level
+                 * relative to A_max, which moves with omega (below A_max it
+                 * would roll for ever) */
+                for (size_t steps = 1, tries = 0; tries < 6 && !ok; tries++, steps *= 2) {
+                    double g[4], w_prev = prev;
+                    memcpy(g, guess, sizeof g);
+                    ok = 1;
+                    for (size_t j = 1; j <= steps && ok; j++) {
+                        const double w = prev + (target - prev) * (double)j / (double)steps;
+                        const double ratio = a_max_at(q, w) / a_max_at(q, w_prev);
+                        double gs[4];
+                        for (int c = 0; c < 4; c++) gs[c] = g[c] * ratio;
+                        if ((st = family_member(q, w, gs, tol, intr, &o, &ok)) != WS_OK)
+                            return st;
+                        if (ok) {
+                            g[0] = g[1] = 0.0;
+                            g[2] = o.nw.x;
+                            g[3] = o.nw.y;
+                            w_prev = w;
+                        }
+                    }
+                }
+            }
+            if (!ok) break;
+            prev = target;
+            /* the cycle's samples: its amplitude and closure */
+            ws_normalized qi = *q;
+            qi.omega = target;
+            ws_trajectory tr;
+            st = ws_coulomb_cycle_samples(&qi, o.nw.x, o.nw.y, o.nw.cyc.period, 2001, intr, &tr);
+            if (st == WS_EINTR || st == WS_ENOMEM) {
+                ws_trajectory_free(&tr);
+                return st;
+            }
+            double scale[4] = {0.0, 0.0, 0.0, 0.0};
+            for (size_t m = 0; m < tr.n; m++)
+                for (size_t c = 0; c < 4; c++) scale[c] = fmax(scale[c], fabs(tr.z[4 * m + c]));
+            row->found = 1;
+            cycle_multipliers(o.nw.cyc.X, &row->trivial, &row->multiplier, &row->stable);
+            row->amplitude = tr.n ? largest_y(tr.z, tr.n) : NAN;
+            row->period = o.nw.cyc.period;
+            row->closure = fmax(fabs(o.nw.cyc.stick_x - o.nw.x) / scale[2],
+                                fabs(o.nw.cyc.stick_y - o.nw.y) / scale[3]);
+            row->x = o.nw.x;
+            row->y = o.nw.y;
+            ws_trajectory_free(&tr);
+            guess[0] = guess[1] = 0.0;
+            guess[2] = o.nw.x;
+            guess[3] = o.nw.y;
+            if (dir < 0 ? k == 0 : k + 1 >= n) break;
+        }
+    }
+    return WS_OK;
+}

@@ -489,6 +489,53 @@ int ws_creep_lyapunov(const ws_wheelset *p, ws_creep_model model, const double s
                       double rtol, double atol, size_t max_steps, const ws_interrupt *intr,
                       double sums[4], double *running, double *fail_t, double fail_s[4]);
 
+/* A periodic orbit of the Coulomb model from the state z (coulomb_orbit):
+ * simulate (rtol 1e-11, atol 1e-13, room for two STICKs) to the horizon of
+ * 50 rolling periods; without a STICK it is the rolling orbit through the
+ * last sample if nothing happened and it rolls (kind ROLLING), else none
+ * (NEVER_ROLLS); with a STICK and nothing after it the rolling orbit through
+ * the stick point; else (kind CYCLE) Newton on the return map of the stick
+ * levels over two STICKs from the stick point (ws_slip_roll_newton, its
+ * result in nw, its events in tr on WS_ECYCLE).  (x, y): the rolling start.
+ * Returns WS_OK, WS_EARG, WS_EINTR, WS_ENOMEM or ws_slip_roll_newton's status;
+ * free tr with ws_trajectory_free. */
+enum { WS_CORBIT_NEVER_ROLLS = 0, WS_CORBIT_ROLLING = 1, WS_CORBIT_CYCLE = 2 };
+#define WS_CORBIT_RTOL 1e-11
+#define WS_CORBIT_ATOL 1e-13
+typedef struct {
+    int kind;
+    double x, y;
+    ws_cycle_newton nw;
+} ws_corbit;
+
+int ws_coulomb_orbit(const ws_normalized *q, const double z[4], double tol, size_t max_iter,
+                     double eps_dep, double eps_arr, const ws_interrupt *intr, ws_trajectory *tr,
+                     ws_corbit *out);
+
+/* n samples (uniform in [0, period], the last at period) of the orbit from
+ * the rolling state (x, y), at the tolerances of ws_coulomb_orbit. */
+int ws_coulomb_cycle_samples(const ws_normalized *q, double x, double y, double period,
+                             size_t n, const ws_interrupt *intr, ws_trajectory *tr);
+
+/* A row of the slip-roll cycles' family over omega. */
+typedef struct {
+    int found, stable;
+    double amplitude, a_max, period, multiplier, trivial, closure;
+    double x, y;    /* the cycle's rolling start */
+} ws_family_row;
+
+/* The slip-roll cycles over omegas[order[k]] (order ascending), from
+ * order[start] down and then up, each side from z_guess: its first value by
+ * ws_coulomb_orbit from the guess, each next from the last cycle's rolling
+ * start scaled by the ratio of A_max, the step halved up to five times where
+ * Newton does not converge; a side ends at its first failure.  rows[i] for
+ * each index of order (amplitude from 2001 samples of the cycle, closure of
+ * its stick point against the samples' scale, the multipliers of
+ * diag(0, 0, X)).  Returns WS_OK, WS_EARG, WS_EINTR or WS_ENOMEM. */
+int ws_coulomb_family(const ws_normalized *q, const double *omegas, const size_t *order,
+                      size_t n, size_t start, const double z_guess[4], double tol,
+                      const ws_interrupt *intr, ws_family_row *rows);
+
 /* ---- the Hopf point (hopf.c) ------------------------------------------- */
 
 /* The Hopf point of the centred equilibrium s = 0 of eqs (1)-(4): the speed

@@ -139,14 +139,20 @@ CALLS = [
                                                       1e-7, 1e-8), None),
     ("slip_roll_cycle bad n", lambda: _core.slip_roll_cycle(EX.values(), *B, 0, 20.0, 1e-9,
                                                             1e-11, 16, 1e-7, 1e-8), ValueError),
-    ("slip_roll_newton", lambda: _core.slip_roll_newton(EX.values(), *B, 2, 20.0, 1e-8, 1e-10,
-                                                        16, 1e-7, 1e-8, 1e-9, 3), None),
-    ("slip_roll_newton one iteration", lambda: _core.slip_roll_newton(
-        EX.values(), *B, 2, 20.0, 1e-8, 1e-10, 16, 1e-7, 1e-8, 1e-9, 1), None),
-    ("slip_roll_newton bad tol", lambda: _core.slip_roll_newton(
-        EX.values(), *B, 2, 20.0, 1e-8, 1e-10, 16, 1e-7, 1e-8, 0.0, 30), ValueError),
-    ("slip_roll_newton bad n", lambda: _core.slip_roll_newton(
-        EX.values(), *B, 0, 20.0, 1e-8, 1e-10, 16, 1e-7, 1e-8, 1e-9, 30), ValueError),
+    ("coulomb_orbit", lambda: _core.coulomb_orbit(EX.values(), [0.0, 0.0, *B], 1e-9, 1, 1e-7,
+                                                  1e-8), None),
+    ("coulomb_orbit rolling", lambda: _core.coulomb_orbit(EX.values(), [0.0, 0.0, 0.0, 1e-4],
+                                                          1e-9, 1, 1e-7, 1e-8), None),
+    ("coulomb_orbit bad tol", lambda: _core.coulomb_orbit(EX.values(), [0.0, 0.0, *B], 0.0, 30,
+                                                          1e-7, 1e-8), ValueError),
+    ("coulomb_orbit bad q", lambda: _core.coulomb_orbit(-np.array(EX.values()), [0.0, 0.0, *B],
+                                                        1e-9, 30, 1e-7, 1e-8), ValueError),
+    ("coulomb_family bad order", lambda: _core.coulomb_family(EX.values(), [4.5, 5.0], [0, 2], 0,
+                                                              [0.0, 0.0, *B], 1e-9), ValueError),
+    ("coulomb_family bad start", lambda: _core.coulomb_family(EX.values(), [4.5, 5.0], [0, 1], 2,
+                                                              [0.0, 0.0, *B], 1e-9), ValueError),
+    ("coulomb_family bad omega", lambda: _core.coulomb_family(EX.values(), [-4.5], [0], 0,
+                                                              [0.0, 0.0, *B], 1e-9), ValueError),
     ("grazing_curve empty", lambda: _core.grazing_curve(EX.values(), 3, np.zeros(0), 4.2), None),
     ("grazing_curve bad field", lambda: _core.grazing_curve(EX.values(), 0, np.ones(1), 4.2),
      ValueError),
@@ -255,3 +261,18 @@ def test_orbit_branch_keeps_no_references():
     gc.collect()
     assert (sys.getrefcount(X0), sys.getrefcount(XD)) == refs0
     assert sys.getallocatedblocks() - blocks0 < 50
+
+
+def test_coulomb_family_keeps_no_references():
+    """The Coulomb family's full path (a cycle a value, each a few simulations)."""
+    om = np.array([EX.omega, EX.omega * 1.02])
+    z = np.array([0.0, 0.0, *B])
+    def call():
+        return _core.coulomb_family(EX.values(), om, np.argsort(om), 0, z, 1e-9)
+    call()
+    refs0 = sys.getrefcount(om), sys.getrefcount(z)
+    for _ in range(3):
+        r = call()
+        assert r["found"].all() and r["B"].shape == (2, 2)
+    del r
+    assert (sys.getrefcount(om), sys.getrefcount(z)) == refs0

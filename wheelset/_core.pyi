@@ -85,11 +85,16 @@ def slip_roll_cycle(q: Sequence[float], x0: float, y0: float, n_stick: int, hori
 def grazing_curve(q: Sequence[float], field: int, values: Any,
                   omega_guess: float) -> dict[str, Any]: ...
     # omega (n,) (NaN where none was found), above (n,) bool
-def slip_roll_newton(q: Sequence[float], x0: float, y0: float, n_stick: int, horizon: float,
-                     rtol: float, atol: float, max_events: int, eps_dep: float, eps_arr: float,
-                     tol: float, max_iter: int) -> dict[str, Any]: ...
-    # events, status, reason (NEWTON_*), iterations, B, level, level_next, n_stick, X, period,
-    # stick, dlevel
+def coulomb_orbit(q: Sequence[float], z: Sequence[float], tol: float, max_iter: int,
+                  eps_dep: float, eps_arr: float) -> dict[str, Any]: ...
+    # status, kind (CORBIT_*), B, and Newton's reason (NEWTON_*), iterations, level,
+    # level_next, events, n_stick, X, period, stick, dlevel
+def coulomb_family(q: Sequence[float], omegas: Any, order: Any, start: int,
+                   z_guess: Sequence[float], tol: float) -> dict[str, Any]: ...
+    # amplitude, a_max, period, multiplier, trivial, closure, found, stable, B (n, 2)
+CORBIT_NEVER_ROLLS: int
+CORBIT_ROLLING: int
+CORBIT_CYCLE: int
 NEWTON_OK: int
 NEWTON_NO_RETURN: int
 NEWTON_DERIVATIVE_ONE: int

@@ -33,7 +33,7 @@ from ._args import (CREEP_MODELS, creep_model, field_name, field_values,
 from ._args import executor as executor_arg
 from .creep_orbits import hunting_branch, sample_orbit
 from .orbit_types import OrbitError, sampled_amplitude
-from .analysis import amplitude_limits, crossover_frequencies
+from .analysis import crossover_frequencies
 from .params import NORM_INDEX, PHYS_INDEX, Normalized, Wheelset
 from .stability import hopf_solve, linear_critical_speed, linear_eigenvalues
 from .study import progress_bar, run_tasks

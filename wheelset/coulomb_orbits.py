@@ -32,7 +32,6 @@ nontrivial ``mu = P'(l*)``.  The neglected layers contribute ``O(eps)``.
 """
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any, Optional
@@ -42,9 +41,9 @@ import numpy as np
 from . import _args, _core
 from .analysis import amplitude_limits, rolling_level
 from .examples import SLIP_ROLL_EXAMPLE
-from .orbit_types import OrbitError, PeriodicOrbit, floquet, sampled_amplitude, split_trivial
+from .orbit_types import OrbitError, PeriodicOrbit, floquet, sampled_amplitude
 from .params import Normalized
-from .simulate import EventKind, Mode, SimulationError, failure_reason, simulate
+from .simulate import EventKind, SimulationError, failure_reason, simulate
 
 _RTOL, _ATOL = 1e-11, 1e-13
 
@@ -133,21 +132,13 @@ def coulomb_orbit(q: Any, z_guess: Any, *, tol: float = 1e-9, max_iter: int = 30
     eps_arr = _args.positive_float(eps_arr, "eps_arr")
     if not q.omega > 0:
         raise OrbitError("omega = 0: the rolling set is at rest, no orbit")
-    T_roll = 2.0 * math.pi / q.omega
-    horizon = 50.0 * T_roll
-    tr = _run(q, z, horizon, 2)
-    st = _sticks(tr)
-    if len(st) == 0:
-        if len(tr.events) == 0 and tr.mode[-1] == Mode.ROLL:
-            return _rolling_orbit(q, tr.z[-1, 2:])   # rolling all along
+    # the run to the first STICKs and Newton on the return map of the stick
+    # levels, in C (ws_coulomb_orbit)
+    r = _core.coulomb_orbit(q.values(), z, tol, max_iter, eps_dep, eps_arr)
+    if r["kind"] == _core.CORBIT_NEVER_ROLLS:
         raise OrbitError("the simulation from z_guess never reaches the rolling set")
-    B = np.array([st["x"][0], st["y"][0]])
-    after = tr.events[tr.events["t"] > st["t"][0]]
-    if len(after) == 0:
-        return _rolling_orbit(q, B)
-    # Newton on the return map of the stick levels, in C (ws_slip_roll_newton)
-    r = _core.slip_roll_newton(q.values(), float(B[0]), float(B[1]), 2, horizon, _RTOL, _ATOL,
-                               _max_events(q, 2), eps_dep, eps_arr, tol, max_iter)
+    if r["kind"] == _core.CORBIT_ROLLING:
+        return _rolling_orbit(q, np.array(r["B"]))
     _raise_cycle_status(r, 2)
     lev, lev2 = r["level"], r["level_next"]
     reason = r["reason"]
@@ -312,63 +303,15 @@ def coulomb_orbit_family(q: Any, omegas: Any, z_guess: Any, *,
     """
     q = _args.normalized(q)
     om = _args.positive_array(np.ravel(_args.as_float_array(omegas, "omegas")), "omegas")
-    n = len(om)
-    cols = {k: np.full(n, np.nan) for k in ("amplitude", "a_max", "period", "multiplier", "trivial",
-                                             "closure")}
-    found = np.zeros(n, bool)
-    stable = np.zeros(n, bool)
+    z = _args.state(z_guess, "z_guess")
+    tol = _args.positive_float(tol, "tol")
     order = np.argsort(om)
     start = int(np.argmin(np.abs(om[order] - q.omega)))
-
-    def reach(target: float, guess: np.ndarray, prev: Optional[float]) -> PeriodicOrbit:
-        """The cycle at omega = target from the one at prev (state guess),
-        halving the step up to 5 times where Newton does not converge."""
-        if prev is None:
-            first = coulomb_orbit(dataclasses.replace(q, omega=target), guess, tol=tol)
-            if first.iterations == 0:
-                raise OrbitError(f"a rolling orbit at omega = {target}")
-            return first
-        steps = 1
-        for _ in range(6):
-            try:
-                o, g, w_prev = None, guess, prev
-                for j in range(1, steps + 1):
-                    w = prev + (target - prev) * j / steps
-                    qw = dataclasses.replace(q, omega=w)
-                    # the guess keeps its level relative to A_max, which moves
-                    # with omega (below A_max it would roll for ever)
-                    ratio = (amplitude_limits(qw)[2] /
-                             amplitude_limits(dataclasses.replace(q, omega=w_prev))[2])
-                    o = coulomb_orbit(qw, g * ratio, tol=tol)
-                    if o.iterations == 0:   # it rolled for ever: no cycle reached
-                        raise OrbitError(f"a rolling orbit at omega = {w}")
-                    g, w_prev = o.state0, w
-                return o
-            except OrbitError:
-                steps *= 2
-        raise OrbitError(f"no cycle reached at omega = {target}")
-
-    for side in (order[start::-1], order[start:]):
-        guess = np.asarray(z_guess, dtype=float)
-        prev = None
-        for i in side:
-            qi = dataclasses.replace(q, omega=float(om[i]))
-            cols["a_max"][i] = amplitude_limits(qi)[2]
-            try:
-                o = reach(float(om[i]), guess, prev)
-            except OrbitError:
-                break
-            prev = float(om[i])
-            found[i] = True
-            stable[i] = o.stable
-            trivial, rest = split_trivial(o.multipliers)
-            cols["amplitude"][i] = o.amplitude
-            cols["period"][i] = o.period
-            cols["trivial"][i] = trivial.real
-            cols["multiplier"][i] = rest[np.argmax(np.abs(rest))].real
-            cols["closure"][i] = o.closure
-            guess = o.state0
-    return CoulombFamily(omega=om, stable=stable, found=found, **cols)
+    # the natural continuation with its step halving, in C (ws_coulomb_family)
+    r = _core.coulomb_family(q.values(), om, order, start, z, tol)
+    return CoulombFamily(omega=om, stable=r["stable"], found=r["found"],
+                         **{k: r[k] for k in ("amplitude", "a_max", "period", "multiplier",
+                                              "trivial", "closure")})
 
 
 __all__ = ["EXAMPLE", "coulomb_orbit", "coulomb_orbit_family", "CoulombFamily",

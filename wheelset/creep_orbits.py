@@ -29,7 +29,7 @@ import numpy as np
 from . import _args, _core
 from .fields import creep_rhs
 from .orbit_types import (OrbitBifurcation, OrbitBranch, OrbitError, PeriodicOrbit, floquet,
-                          sampled_amplitude, split_trivial)
+                          sampled_amplitude)
 from .params import Wheelset
 from .simulate import failure_reason, simulate_creep
 from .stability import linear_critical_speed, linear_eigenvalues

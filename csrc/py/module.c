@@ -84,6 +84,8 @@ static int core_exec(PyObject *module)
         {"NEWTON_NONPOSITIVE", WS_NEWTON_NONPOSITIVE}, {"NEWTON_MAXITER", WS_NEWTON_MAXITER},
         {"ORBIT_NX", WS_ORBIT_NX}, {"ORBIT_T", WS_ORBIT_T}, {"ORBIT_V", WS_ORBIT_V},
         {"ORBIT_FOLD", WS_ORBIT_FOLD}, {"ORBIT_GRAZING", WS_ORBIT_GRAZING},
+        {"CORBIT_NEVER_ROLLS", WS_CORBIT_NEVER_ROLLS}, {"CORBIT_ROLLING", WS_CORBIT_ROLLING},
+        {"CORBIT_CYCLE", WS_CORBIT_CYCLE},
     };
     for (size_t i = 0; i < sizeof constants / sizeof constants[0]; i++) {
         if (PyModule_AddIntConstant(module, constants[i].name, constants[i].value) < 0)

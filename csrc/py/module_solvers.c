@@ -374,48 +374,177 @@ fail:
     return out;
 }
 
-/*
- * slip_roll_newton(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr,
- *                  tol, max_iter) -> {events, status, reason, iterations, B, level,
- *                  level_next, n_stick, X, period, stick, dlevel}; see ws_slip_roll_newton
- * (the map's fields are those of the last iterate; events those of its run).
- */
-static PyObject *py_slip_roll_newton(PyObject *self, PyObject *args)
+/* A checked normalised parameter set from a sequence; -1 with ValueError. */
+static int get_normalized(PyObject *obj, ws_normalized *q, const char *fname)
 {
-    PyObject *qobj = NULL, *out = NULL;
-    double qv[WS_NNORM], x0, y0, horizon, eps_dep, eps_arr, tol;
-    unsigned long long n_stick, max_events, max_iter;
-    ws_sim_options opt;
-    ws_sim_options_default(&opt);
-    opt.interrupt = ws_py_interrupt;
-    if (!PyArg_ParseTuple(args, "OddKdddKdddK:slip_roll_newton", &qobj, &x0, &y0, &n_stick,
-                          &horizon, &opt.rtol, &opt.atol, &max_events, &eps_dep, &eps_arr,
-                          &tol, &max_iter))
-        return NULL;
-    opt.max_events = (size_t)max_events;
-    if (parse_vector(qobj, qv, WS_NNORM, "slip_roll_newton: q") < 0) return NULL;
+    double qv[WS_NNORM];
+    char what[64];
+    snprintf(what, sizeof what, "%s: q", fname);
+    if (parse_vector(obj, qv, WS_NNORM, what) < 0) return -1;
+    ws_normalized_load(q, qv);
+    if (ws_normalized_check(q, NULL) != WS_OK) {
+        PyErr_Format(PyExc_ValueError, "%s: invalid parameters", fname);
+        return -1;
+    }
+    return 0;
+}
+
+/* The visiting order of a march: indices into n values, as a new array of
+ * sizes (free it); *count its length (>= 1).  -1 with ValueError. */
+static int get_order(PyObject *obj, npy_intp n, size_t **order, npy_intp *count,
+                     const char *fname)
+{
+    *order = NULL;
+    PyArrayObject *ord = (PyArrayObject *)PyArray_FROM_OTF(obj, NPY_INTP, NPY_ARRAY_IN_ARRAY);
+    if (ord == NULL) return -1;
+    int rc = -1;
+    const npy_intp m = PyArray_SIZE(ord);
+    const npy_intp *oi = (const npy_intp *)PyArray_DATA(ord);
+    if (PyArray_NDIM(ord) != 1 || m < 1) {
+        PyErr_Format(PyExc_ValueError, "%s: order must be 1-D and not empty", fname);
+    } else if ((*order = malloc((size_t)m * sizeof **order)) == NULL) {
+        PyErr_NoMemory();
+    } else {
+        rc = 0;
+        for (npy_intp k = 0; k < m && rc == 0; k++) {
+            if (oi[k] < 0 || oi[k] >= n) {
+                PyErr_Format(PyExc_ValueError, "%s: order holds an index out of range", fname);
+                rc = -1;
+            } else {
+                (*order)[k] = (size_t)oi[k];
+            }
+        }
+        if (rc < 0) {
+            free(*order);
+            *order = NULL;
+        }
+    }
+    *count = m;
+    Py_DECREF(ord);
+    return rc;
+}
+
+/*
+ * coulomb_orbit(q, z, tol, max_iter, eps_dep, eps_arr) -> {status, kind, B (x, y),
+ * and for kind CORBIT_CYCLE Newton's: reason, iterations, level, level_next,
+ * events (of a failed cycle map), n_stick, X, period, stick, dlevel}
+ * (ws_coulomb_orbit); a failed cycle map's status is returned, not raised.
+ */
+static PyObject *py_coulomb_orbit(PyObject *self, PyObject *args)
+{
+    PyObject *qobj = NULL, *zobj = NULL, *out = NULL;
+    double z[4], tol, eps_dep, eps_arr;
+    unsigned long long max_iter;
     ws_normalized q;
-    ws_normalized_load(&q, qv);
+    if (!PyArg_ParseTuple(args, "OOdKdd:coulomb_orbit", &qobj, &zobj, &tol, &max_iter, &eps_dep,
+                          &eps_arr) ||
+        get_normalized(qobj, &q, "coulomb_orbit") < 0 ||
+        parse_vector(zobj, z, 4, "coulomb_orbit: z") < 0)
+        return NULL;
     ws_trajectory tr;
-    ws_cycle_newton nw;
+    ws_corbit o;
     int status;
     Py_BEGIN_ALLOW_THREADS
-    status = ws_slip_roll_newton(&q, x0, y0, (size_t)n_stick, horizon, &opt, eps_dep, eps_arr,
-                                 tol, (size_t)max_iter, &tr, &nw);
+    status = ws_coulomb_orbit(&q, z, tol, (size_t)max_iter, eps_dep, eps_arr, &ws_py_interrupt,
+                              &tr, &o);
     Py_END_ALLOW_THREADS
-    if (ws_py_raise_status(status, "slip_roll_newton") < 0) goto fail;
+    if (ws_py_raise_status(status, "coulomb_orbit") < 0) goto fail;
     if ((out = PyDict_New()) == NULL) goto fail;
-    if (put_item(out, "events", events_array(self, &tr, tr.ne)) < 0 ||
-        put_item(out, "status", PyLong_FromLong(status)) < 0 ||
-        put_item(out, "reason", PyLong_FromLong(nw.reason)) < 0 ||
-        put_item(out, "iterations", PyLong_FromSize_t(nw.iterations)) < 0 ||
-        put_item(out, "B", Py_BuildValue("(dd)", nw.x, nw.y)) < 0 ||
-        put_item(out, "level", PyFloat_FromDouble(nw.level)) < 0 ||
-        put_item(out, "level_next", PyFloat_FromDouble(nw.level_next)) < 0 ||
-        put_cycle(out, &nw.cyc) < 0)
+    if (put_item(out, "status", PyLong_FromLong(status)) < 0 ||
+        put_item(out, "kind", PyLong_FromLong(o.kind)) < 0 ||
+        put_item(out, "B", Py_BuildValue("(dd)", o.kind == WS_CORBIT_CYCLE ? o.nw.x : o.x,
+                                         o.kind == WS_CORBIT_CYCLE ? o.nw.y : o.y)) < 0 ||
+        put_item(out, "events", events_array(self, &tr, tr.ne)) < 0 ||
+        put_item(out, "reason", PyLong_FromLong(o.nw.reason)) < 0 ||
+        put_item(out, "iterations", PyLong_FromSize_t(o.nw.iterations)) < 0 ||
+        put_item(out, "level", PyFloat_FromDouble(o.nw.level)) < 0 ||
+        put_item(out, "level_next", PyFloat_FromDouble(o.nw.level_next)) < 0 ||
+        put_cycle(out, &o.nw.cyc) < 0)
         Py_CLEAR(out);
 fail:
     ws_trajectory_free(&tr);
+    return out;
+}
+
+/*
+ * coulomb_family(q, omegas, order, start, z_guess, tol) -> {found, stable,
+ * amplitude, a_max, period, multiplier, trivial, closure, B (n, 2)}
+ * (ws_coulomb_family; order: indices into omegas by ascending omega).
+ */
+static PyObject *py_coulomb_family(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *qobj, *wobj, *oobj, *zobj, *out = NULL;
+    PyArrayObject *om = NULL;
+    double z[4], tol;
+    Py_ssize_t start;
+    size_t *order = NULL;
+    ws_family_row *rows = NULL;
+    ws_normalized q;
+    npy_intp no = 0;
+    if (!PyArg_ParseTuple(args, "OOOnOd:coulomb_family", &qobj, &wobj, &oobj, &start, &zobj,
+                          &tol) ||
+        get_normalized(qobj, &q, "coulomb_family") < 0 ||
+        parse_vector(zobj, z, 4, "coulomb_family: z_guess") < 0)
+        return NULL;
+    om = (PyArrayObject *)PyArray_FROM_OTF(wobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    if (om == NULL) goto done;
+    const npy_intp n = PyArray_SIZE(om);
+    if (PyArray_NDIM(om) != 1 || get_order(oobj, n, &order, &no, "coulomb_family") < 0)
+        goto done;
+    if (no != n || start < 0 || start >= n) {
+        PyErr_SetString(PyExc_ValueError, "coulomb_family: omegas and order must be of one "
+                        "length, start a position in order");
+        goto done;
+    }
+    if ((rows = malloc((size_t)n * sizeof *rows)) == NULL) {
+        PyErr_NoMemory();
+        goto done;
+    }
+    const double *w = (const double *)PyArray_DATA(om);
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_coulomb_family(&q, w, order, (size_t)n, (size_t)start, z, tol, &ws_py_interrupt,
+                               rows);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "coulomb_family") < 0) goto done;
+    {
+        npy_intp dims[2] = {n, 2};
+        static const char *const names[8] = {"amplitude", "a_max", "period", "multiplier",
+                                             "trivial", "closure", "found", "stable"};
+        PyArrayObject *a[8], *B = (PyArrayObject *)PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+        int bad = B == NULL;
+        for (int c = 0; c < 8; c++) {
+            a[c] = bad ? NULL : (PyArrayObject *)PyArray_SimpleNew(1, dims,
+                                                                   c < 6 ? NPY_DOUBLE : NPY_BOOL);
+            bad |= a[c] == NULL;
+        }
+        if (!bad) {
+            double *Bd = (double *)PyArray_DATA(B);
+            for (npy_intp i = 0; i < n; i++) {
+                const ws_family_row *r = &rows[i];
+                const double col[6] = {r->amplitude, r->a_max, r->period, r->multiplier,
+                                       r->trivial, r->closure};
+                for (int c = 0; c < 6; c++) ((double *)PyArray_DATA(a[c]))[i] = col[c];
+                ((npy_bool *)PyArray_DATA(a[6]))[i] = (npy_bool)(r->found != 0);
+                ((npy_bool *)PyArray_DATA(a[7]))[i] = (npy_bool)(r->stable != 0);
+                Bd[2 * i] = r->x;
+                Bd[2 * i + 1] = r->y;
+            }
+            out = PyDict_New();
+        }
+        if (out != NULL) {
+            for (int c = 0; c < 8 && out; c++)
+                if (put_item(out, names[c], Py_NewRef((PyObject *)a[c])) < 0) Py_CLEAR(out);
+            if (out && put_item(out, "B", Py_NewRef((PyObject *)B)) < 0) Py_CLEAR(out);
+        }
+        for (int c = 0; c < 8; c++) Py_XDECREF(a[c]);
+        Py_XDECREF(B);
+    }
+done:
+    free(order);
+    free(rows);
+    Py_XDECREF(om);
     return out;
 }
 
@@ -1091,7 +1220,7 @@ static PyObject *py_fold_march(PyObject *self, PyObject *args)
 {
     (void)self;
     PyObject *pobj, *vobj, *oobj, *dobj, *xobj, *out = NULL;
-    PyArrayObject *vals = NULL, *ord = NULL, *Xarr = NULL, *rarr = NULL;
+    PyArrayObject *vals = NULL, *Xarr = NULL, *rarr = NULL;
     double pv[WS_NPHYS], D[WS_ORBIT_NX], X0[WS_ORBIT_NX], delta, tol;
     int code, field, kind;
     Py_ssize_t start;
@@ -1106,26 +1235,15 @@ static PyObject *py_fold_march(PyObject *self, PyObject *args)
         parse_vector(xobj, X0, WS_ORBIT_NX, "fold_march: X0") < 0)
         return NULL;
     vals = (PyArrayObject *)PyArray_FROM_OTF(vobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
-    ord = (PyArrayObject *)PyArray_FROM_OTF(oobj, NPY_INTP, NPY_ARRAY_IN_ARRAY);
-    if (vals == NULL || ord == NULL) goto done;
-    if (PyArray_NDIM(vals) != 1 || PyArray_NDIM(ord) != 1 || PyArray_SIZE(ord) < 1 ||
-        start < 0 || start >= PyArray_SIZE(ord)) {
-        PyErr_SetString(PyExc_ValueError, "fold_march: values and order must be 1-D, order "
-                        "not empty, start a position in order");
+    if (vals == NULL) goto done;
+    const npy_intp nv = PyArray_SIZE(vals);
+    npy_intp no = 0;
+    if (PyArray_NDIM(vals) != 1 || get_order(oobj, nv, &order, &no, "fold_march") < 0)
         goto done;
-    }
-    const npy_intp nv = PyArray_SIZE(vals), no = PyArray_SIZE(ord);
-    const npy_intp *oi = (const npy_intp *)PyArray_DATA(ord);
-    if ((order = malloc((size_t)no * sizeof *order)) == NULL) {
-        PyErr_NoMemory();
+    if (start < 0 || start >= no) {
+        PyErr_SetString(PyExc_ValueError, "fold_march: values must be 1-D, start a position in "
+                        "order");
         goto done;
-    }
-    for (npy_intp k = 0; k < no; k++) {
-        if (oi[k] < 0 || oi[k] >= nv) {
-            PyErr_SetString(PyExc_ValueError, "fold_march: order holds an index out of range");
-            goto done;
-        }
-        order[k] = (size_t)oi[k];
     }
     npy_intp dims[2] = {nv, WS_ORBIT_NX};
     Xarr = (PyArrayObject *)PyArray_SimpleNew(2, dims, NPY_DOUBLE);
@@ -1152,7 +1270,6 @@ static PyObject *py_fold_march(PyObject *self, PyObject *args)
 done:
     free(order);
     Py_XDECREF(vals);
-    Py_XDECREF(ord);
     Py_XDECREF(Xarr);
     Py_XDECREF(rarr);
     return out;
@@ -1174,9 +1291,10 @@ PyMethodDef ws_py_solver_methods[] = {
     {"grazing_curve", py_grazing_curve, METH_VARARGS,
      "grazing_curve(q, field, values, omega_guess) -> {omega, above}; see "
      "wheelset.grazing_curve."},
-    {"slip_roll_newton", py_slip_roll_newton, METH_VARARGS,
-     "slip_roll_newton(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr, "
-     "tol, max_iter) -> dict; see wheelset.coulomb_orbit."},
+    {"coulomb_orbit", py_coulomb_orbit, METH_VARARGS,
+     PyDoc_STR("A Coulomb periodic orbit from a state (ws_coulomb_orbit).")},
+    {"coulomb_family", py_coulomb_family, METH_VARARGS,
+     PyDoc_STR("The slip-roll cycles over omega (ws_coulomb_family).")},
     {"slip_roll_cycle", py_slip_roll_cycle, METH_VARARGS,
      "slip_roll_cycle(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr)"
      " -> {events, n_stick, X, period, stick, status, sim_status}; see ws_slip_roll_cycle."},
