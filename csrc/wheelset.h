@@ -536,6 +536,42 @@ int ws_coulomb_family(const ws_normalized *q, const double *omegas, const size_t
                       size_t n, size_t start, const double z_guess[4], double tol,
                       const ws_interrupt *intr, ws_family_row *rows);
 
+/* The Coulomb model's spectrum by Benettin's method (the window's kinds of
+ * transitions chosen by the caller): the history of the running means, a
+ * row (n of them) after each averaged tangent map with the averaging time
+ * so far.  Free with ws_lyap_history_free. */
+typedef struct {
+    size_t count, cap;
+    int n;
+    double *times, *running;
+} ws_lyap_history;
+
+void ws_lyap_history_free(ws_lyap_history *h);
+
+/* Slipping without an event: n_int intervals of dt of eq (6) and its
+ * variational equations (ws_slip_variational from z0), QR after each.  On a
+ * failure (or an interval that reaches Sigma: WS_EDOMAIN) the interval's
+ * index and start state. */
+int ws_slip_lyapunov(const ws_normalized *q, const double z0[4], size_t n_int, double dt,
+                     const ws_sim_options *opt, ws_lyap_history *h, size_t *fail_k,
+                     double fail_z[4]);
+
+/* Crossing Sigma: the m states z_after (m x 4) just after the crossings at
+ * t_after, the slipping flow to t_before[k] (just before the next) and the
+ * saltation through it, QR after each (the first n_align only aligning;
+ * the basis' first vector along the flow).  The failed phase's index. */
+int ws_cross_lyapunov(const ws_normalized *q, size_t m, const double *z_after,
+                      const double *t_after, const double *t_before, size_t n_align,
+                      const ws_sim_options *opt, ws_lyap_history *h, size_t *fail_k);
+
+/* Sticking: from the stick point (x0, y0) of the first of m STICK events at
+ * stick_t, groups of up to `episodes` episodes (ending at the window's start,
+ * the n_align-th) by ws_slip_roll_cycle, their 2 x 2 maps with QR; it stops
+ * where a group does not stick as often as asked (h->count may then be 0). */
+int ws_stick_lyapunov(const ws_normalized *q, size_t m, const double *stick_t, double x0,
+                      double y0, size_t n_align, size_t episodes, const ws_sim_options *opt,
+                      ws_lyap_history *h);
+
 /* ---- the Hopf point (hopf.c) ------------------------------------------- */
 
 /* The Hopf point of the centred equilibrium s = 0 of eqs (1)-(4): the speed

@@ -353,6 +353,9 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
  * the diagonal of r made >= 0 (lyapunov.c). */
 void ws__qr4(const double a[16], double q[16], double rdiag[4]);
 
+/* The same for an n x n matrix, n <= 4 (ws__qr4 is n = 4). */
+void ws__qr(int n, const double *a, double *q, double *rdiag);
+
 /* ---- small dense linear algebra (linalg.c) ------------------------------ */
 
 enum { WS__LA_NMAX = 12 };

@@ -75,21 +75,9 @@ def _sticks(tr) -> np.ndarray:
     return tr.events[tr.events["kind"] == EventKind.STICK]
 
 
-def slip_roll_episodes(q: Normalized, B: np.ndarray, n_stick: int, horizon: float, eps_dep: float,
-           eps_arr: float) -> Optional[dict]:
-    """From the rolling state at B = (x, y), n_stick episodes (roll, SLIP,
-    slip, STICK) by the core, with the monodromy X of (x, y) over them, its
-    derivative of the level map and the period; None if the simulation does
-    not stick n_stick times before ``horizon``."""
-    r = _core.slip_roll_cycle(q.values(), float(B[0]), float(B[1]), n_stick, horizon, _RTOL,
-                              _ATOL, _max_events(q, n_stick), eps_dep, eps_arr)
-    _raise_cycle_status(r, n_stick)
-    return r if r["n_stick"] >= n_stick else None
-
-
 def _raise_cycle_status(r: dict, n_stick: int) -> None:
-    """The OrbitError of a failed run of the cycle map (slip_roll_cycle or
-    slip_roll_newton): not a plain slip-roll cycle, or a failed monodromy."""
+    """The OrbitError of a failed run of the cycle map (ws_coulomb_orbit's
+    Newton): not a plain slip-roll cycle, or a failed monodromy."""
     if r["status"] == _core.ECYCLE:
         kinds = r["events"]["kind"]
         kinds = kinds[kinds <= EventKind.CROSS]   # the flange's events change no mode

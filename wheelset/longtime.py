@@ -18,8 +18,7 @@ import numpy as np
 
 from . import _args, _core
 from .params import Normalized, Wheelset
-from .coulomb_orbits import slip_roll_episodes
-from .fields import slipping_rhs
+from .orbit_types import OrbitError
 from .simulate import EventKind, Mode, SimulationError, failure_reason, simulate
 from .stability import linear_eigenvalues
 from .study import sweep
@@ -114,46 +113,21 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: Optional[str] = No
     return (r["t"], points) if return_times else points
 
 
-class _QRAverage:
-    """Benettin's QR re-orthonormalisation: the basis propagated by each
-    tangent map, the logs of ``R``'s diagonal summed over the averaging."""
-
-    def __init__(self, n: int, first: Optional[np.ndarray] = None):
-        self.Q = np.eye(n)
-        if first is not None:      # the basis' first vector along ``first``
-            self.Q = np.linalg.qr(np.column_stack([first, np.eye(n)[:, 1:]]))[0]
-        self.sums = np.zeros(n)
-        self.t = 0.0
-        self.times: list = []
-        self.running: list = []
-
-    def push(self, phi: np.ndarray, dt: float, average: bool = True) -> None:
-        Q, R = np.linalg.qr(phi @ self.Q)
-        d = np.diag(R)
-        # a sign convention of QR: keep the basis' orientation (R_ii > 0)
-        self.Q = Q * np.where(d < 0, -1.0, 1.0)
-        if average:
-            with np.errstate(divide="ignore"):
-                self.sums += np.log(np.abs(d))
-            self.t += dt
-            self.times.append(self.t)
-            self.running.append(self.sums / self.t)
-
-    def result(self, t0: float, extra: int = 0, return_history: bool = False,
-               rank: Optional[int] = None) -> Any:
-        """The exponents, descending, padded with ``extra`` times -inf (and
-        -inf beyond ``rank``, where the tangent maps have that rank); with
-        the history ``(t0 + times, running)``."""
-        running = np.array(self.running).reshape(-1, len(self.sums))
-        running = np.hstack([running, np.full((len(running), extra), -np.inf)])
-        order = np.argsort(-running[-1], kind="stable")
-        running = running[:, order]
-        if rank is not None:
-            running[:, rank:] = -np.inf
-        lam = running[-1]
-        if return_history:
-            return lam, t0 + np.array(self.times), running
-        return lam
+def _spectrum(times: np.ndarray, running: np.ndarray, t0: float, extra: int = 0,
+              return_history: bool = False, rank: Optional[int] = None) -> Any:
+    """The exponents from the core's running means (a row after each averaged
+    tangent map, at ``times`` since ``t0``), descending, padded with ``extra``
+    times -inf (and -inf beyond ``rank``, where the tangent maps have that
+    rank); with the history ``(t0 + times, running)``."""
+    running = np.hstack([running, np.full((len(running), extra), -np.inf)])
+    order = np.argsort(-running[-1], kind="stable")
+    running = running[:, order]
+    if rank is not None:
+        running[:, rank:] = -np.inf
+    lam = running[-1]
+    if return_history:
+        return lam, t0 + np.asarray(times), running
+    return lam
 
 
 #: The most QR renormalisations one call of lyapunov_exponents makes (t_end / tau).
@@ -321,9 +295,8 @@ def _coulomb_exponents(q: Normalized, z0: np.ndarray, t_end: float, t_tr: float,
     if len(ev) == 0 or (len(sticks) == 1 and ev[-1]["kind"] == EventKind.STICK):
         if len(ev) or tr.mode[0] == Mode.ROLL:
             # rolling through the window: eq (7) is a rotation within Sigma
-            acc = _QRAverage(2)
-            acc.push(np.eye(2), t_end - max(t_tr, ev[-1]["t"] if len(ev) else t_tr))
-            return acc.result(t_end - acc.t, 2, return_history)
+            dt = t_end - max(t_tr, ev[-1]["t"] if len(ev) else t_tr)
+            return _spectrum(np.array([dt]), np.zeros((1, 2)), t_end - dt, 2, return_history)
         return _slipping_exponents(q, tr.z[0], t_tr, t_end, tau, rtol, atol, return_history)
     if len(sticks) < 2:
         raise ValueError("between t_transient and t_end the trajectory has transitions but "
@@ -338,27 +311,21 @@ def _sticking_exponents(q: Normalized, sticks: np.ndarray, n_align: int, episode
                         tr: Any, return_history: bool) -> Any:
     """Episodes from STICK to STICK (the first ``n_align`` only aligning
     the basis), their tangent maps from the core, with QR."""
-    B = np.array([sticks[0]["x"], sticks[0]["y"]])
-    # the first vector along the rolling flow (7), which the episodes map
-    # onto itself (X f(B_k) = f(B_k+1)): its exponent is 0 up to
+    # the episodes' tangent maps from the core with QR (ws_stick_lyapunov): the
+    # first vector along the rolling flow (7), which the episodes map onto
+    # itself (X f(B_k) = f(B_k+1)): its exponent is 0 up to
     # log(|f(B_n)| / |f(B_0)|) / t, the other the rest of log |det X| / t
-    acc = _QRAverage(2, np.array([-q.omega / q.lam * B[1], q.lam * q.omega * B[0]]))
-    k, last = 0, len(sticks) - 1
-    while k < last:
-        # episode groups end at the window's start
-        n = min(episodes, last - k, n_align - k if k < n_align else last)
-        horizon = 1.5 * (sticks[k + n]["t"] - sticks[k]["t"]) + 1.0
-        r = slip_roll_episodes(q, B, n, horizon, 1e-7, 1e-8)
-        if r is None:
-            break      # (drifted off the simulation's events: stop where it agrees)
-        acc.push(np.asarray(r["X"]).reshape(2, 2), r["period"], average=k >= n_align)
-        B = np.array(r["stick"])
-        k += n
-    if not acc.times:
+    B = np.array([sticks[0]["x"], sticks[0]["y"]])
+    r = _core.stick_lyapunov(q.values(), np.ascontiguousarray(sticks["t"]), float(B[0]),
+                             float(B[1]), n_align, episodes)
+    if r["status"] != _core.OK:
+        raise OrbitError("lyapunov_exponents: an episode is not a plain slip-roll cycle or its "
+                         f"monodromy failed: {failure_reason(r['status'])}")
+    if not len(r["times"]):
         raise SimulationError("lyapunov_exponents: the episodes did not repeat the "
                               "simulation's STICK events", float(sticks[0]["t"]), B,
                               _core.ECYCLE, tr)
-    return acc.result(float(sticks[n_align]["t"]), 2, return_history)
+    return _spectrum(r["times"], r["running"], float(sticks[n_align]["t"]), 2, return_history)
 
 
 def _crossing_exponents(q: Normalized, z0: np.ndarray, t_cross: np.ndarray, n_align: int,
@@ -372,37 +339,21 @@ def _crossing_exponents(q: Normalized, z0: np.ndarray, t_cross: np.ndarray, n_al
     t_after, t_before = t_cross[:-1] + gap, t_cross[1:] - gap
     z_after = simulate(q, z0, t_end, t_eval=t_after, rtol=rtol, atol=atol,
                        max_events=_args.MAX_COUNT, max_steps=100_000_000).z
-    qv = q.values()
-    # the basis' first vector along the flow (the crossings map it onto itself)
-    acc = _QRAverage(4, slipping_rhs(q, z_after[0]))
-    for k in range(len(t_after) - 1):
-        r = _core.slip_variational(qv, z_after[k], t_before[k] - t_after[k], 0.0, rtol, atol,
-                                   100_000_000)
-        if r["status"] != _core.OK:
-            raise SimulationError(f"lyapunov_exponents: the slipping flow failed after the "
-                                  f"CROSS at t = {t_cross[k]:.6g}: "
-                                  f"{failure_reason(r['status'])}", float(t_cross[k]),
-                                  z_after[k], r["status"], None)
-        acc.push(_cross_saltation(q, np.asarray(r["z2"]), z_after[k + 1]) @ np.asarray(r["phi"]),
-                 t_after[k + 1] - t_after[k], average=k >= n_align)
+    # the slipping phases, the saltation through each CROSS and the QR steps
+    # in C (ws_cross_lyapunov; the basis' first vector along the flow, which
+    # the crossings map onto itself)
+    r = _core.cross_lyapunov(q.values(), np.ascontiguousarray(z_after), t_after, t_before[:-1],
+                             n_align, rtol, atol)
+    if r["status"] != _core.OK:
+        k = int(r["fail_k"])
+        raise SimulationError(f"lyapunov_exponents: the slipping flow failed after the "
+                              f"CROSS at t = {t_cross[k]:.6g}: "
+                              f"{failure_reason(r['status'])}", float(t_cross[k]),
+                              z_after[k], r["status"], None)
     # each saltation has rank 3: the smallest exponent is -inf (the QR
     # factor's last entry is rounding, e^-25 an interval and below)
-    return acc.result(float(t_after[n_align]), 0, return_history, rank=3)
-
-
-def _cross_saltation(q: Normalized, z2: np.ndarray, z1: np.ndarray) -> np.ndarray:
-    """The tangent map through a CROSS from the state z2 just before it to
-    z1 just after: the rolling coordinates carry over (their velocities agree
-    on Sigma), the crossing time moves by the radial creep perturbation over
-    the arrival rate, which shifts the departure along its own velocity."""
-    f2, f1 = slipping_rhs(q, z2), slipping_rhs(q, z1)
-    u2 = z2[:2] / np.hypot(z2[0], z2[1])
-    udot = u2 @ f2[:2]                       # < 0: arriving
-    dtc = np.r_[-u2 / udot, 0.0, 0.0]        # d t_c / d z2
-    S = np.zeros((4, 4))
-    S[2:, 2:] = np.eye(2)
-    S += np.outer(np.r_[0.0, 0.0, f2[2:]] - f1, dtc)
-    return S
+    return _spectrum(r["times"], r["running"], float(t_after[n_align]), 0, return_history,
+                     rank=3)
 
 
 def _slipping_exponents(q: Normalized, z: np.ndarray, t_tr: float, t_end: float,
@@ -414,17 +365,14 @@ def _slipping_exponents(q: Normalized, z: np.ndarray, t_tr: float, t_end: float,
         tau = 0.25 * 2.0 * math.pi / max(q.omega, q.alpha_x, q.alpha_y)
     n = max(1, int(math.ceil((t_end - t_tr) / tau)))
     dt = (t_end - t_tr) / n
-    acc = _QRAverage(4)
-    qv = q.values()
-    for k in range(n):
-        r = _core.slip_variational(qv, z, dt, 0.0, rtol, atol, 100_000_000)
-        if r["status"] != _core.OK or not r["elapsed"] == dt:
-            raise SimulationError(f"lyapunov_exponents: the slipping flow failed near t = "
-                                  f"{t_tr + k * dt:.6g}: {failure_reason(r['status'])}",
-                                  t_tr + k * dt, z, r["status"], None)
-        z = np.asarray(r["z2"])
-        acc.push(np.asarray(r["phi"]), dt)
-    return acc.result(t_tr, 0, return_history)
+    # the intervals' variational equations and QR steps in C (ws_slip_lyapunov)
+    r = _core.slip_lyapunov(q.values(), z, n, dt, rtol, atol)
+    if r["status"] != _core.OK:
+        k = int(r["fail_k"])
+        raise SimulationError(f"lyapunov_exponents: the slipping flow failed near t = "
+                              f"{t_tr + k * dt:.6g}: {failure_reason(r['status'])}",
+                              t_tr + k * dt, np.array(r["fail_z"]), r["status"], None)
+    return _spectrum(r["times"], r["running"], t_tr, 0, return_history)
 
 
 def _section_at(p: Any, s0: tuple, t_end: float, t_transient: float, model: Optional[str],

@@ -1275,7 +1275,162 @@ done:
     return out;
 }
 
+/* ---- the Coulomb model's Lyapunov spectrum (lyapunov.c) ----------------- */
+
+/* {times, running (count, n), status, **extra} from a history (freed). */
+static PyObject *history_dict(ws_lyap_history *h, int status, Py_ssize_t fail_k)
+{
+    PyObject *out = PyDict_New();
+    if (out != NULL &&
+        (put_item(out, "times", copy_doubles(h->times, h->count, 0)) < 0 ||
+         put_item(out, "running", copy_doubles(h->running, h->count, h->n)) < 0 ||
+         put_item(out, "status", PyLong_FromLong(status)) < 0 ||
+         put_item(out, "fail_k", PyLong_FromSsize_t(fail_k)) < 0))
+        Py_CLEAR(out);
+    ws_lyap_history_free(h);
+    return out;
+}
+
+/* The options of the Lyapunov runs: rtol, atol, 10^8 steps, the rest default. */
+static void lyap_options(ws_sim_options *opt, double rtol, double atol)
+{
+    ws_sim_options_default(opt);
+    opt->interrupt = ws_py_interrupt;
+    opt->rtol = rtol;
+    opt->atol = atol;
+    opt->max_steps = 100000000;
+}
+
+/* slip_lyapunov(q, z0, n_int, dt, rtol, atol) -> {times, running, status, fail_k, fail_z}. */
+static PyObject *py_slip_lyapunov(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *qobj, *zobj;
+    double z0[4], dt, rtol, atol, fail_z[4] = {NAN, NAN, NAN, NAN};
+    Py_ssize_t n_int;
+    ws_normalized q;
+    if (!PyArg_ParseTuple(args, "OOnddd:slip_lyapunov", &qobj, &zobj, &n_int, &dt, &rtol,
+                          &atol) ||
+        get_normalized(qobj, &q, "slip_lyapunov") < 0 ||
+        parse_vector(zobj, z0, 4, "slip_lyapunov: z0") < 0)
+        return NULL;
+    if (n_int < 1) {
+        PyErr_SetString(PyExc_ValueError, "slip_lyapunov: n_int must be >= 1");
+        return NULL;
+    }
+    ws_sim_options opt;
+    lyap_options(&opt, rtol, atol);
+    ws_lyap_history h;
+    size_t fail_k = 0;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_slip_lyapunov(&q, z0, (size_t)n_int, dt, &opt, &h, &fail_k, fail_z);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "slip_lyapunov") < 0) {
+        ws_lyap_history_free(&h);
+        return NULL;
+    }
+    PyObject *out = history_dict(&h, status, (Py_ssize_t)fail_k);
+    if (out != NULL && put_item(out, "fail_z", copy_doubles(fail_z, 4, 0)) < 0) Py_CLEAR(out);
+    return out;
+}
+
+/* cross_lyapunov(q, z_after (m, 4), t_after (m,), t_before (m - 1,), n_align, rtol, atol)
+ * -> {times, running, status, fail_k}. */
+static PyObject *py_cross_lyapunov(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *qobj, *zobj, *aobj, *bobj, *out = NULL;
+    PyArrayObject *z = NULL, *ta = NULL, *tb = NULL;
+    double rtol, atol;
+    Py_ssize_t n_align;
+    ws_normalized q;
+    if (!PyArg_ParseTuple(args, "OOOOndd:cross_lyapunov", &qobj, &zobj, &aobj, &bobj, &n_align,
+                          &rtol, &atol) ||
+        get_normalized(qobj, &q, "cross_lyapunov") < 0)
+        return NULL;
+    z = (PyArrayObject *)PyArray_FROM_OTF(zobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    ta = (PyArrayObject *)PyArray_FROM_OTF(aobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    tb = (PyArrayObject *)PyArray_FROM_OTF(bobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    if (z == NULL || ta == NULL || tb == NULL) goto done;
+    const npy_intp m = PyArray_SIZE(ta);
+    if (PyArray_NDIM(z) != 2 || PyArray_DIM(z, 0) != m || PyArray_DIM(z, 1) != 4 ||
+        PyArray_NDIM(ta) != 1 || PyArray_NDIM(tb) != 1 || PyArray_SIZE(tb) != m - 1 || m < 2 ||
+        n_align < 0) {
+        PyErr_SetString(PyExc_ValueError, "cross_lyapunov: z_after (m, 4), t_after (m,), "
+                        "t_before (m - 1,) with m >= 2, n_align >= 0");
+        goto done;
+    }
+    ws_sim_options opt;
+    lyap_options(&opt, rtol, atol);
+    ws_lyap_history h;
+    size_t fail_k = 0;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_cross_lyapunov(&q, (size_t)m, (const double *)PyArray_DATA(z),
+                               (const double *)PyArray_DATA(ta), (const double *)PyArray_DATA(tb),
+                               (size_t)n_align, &opt, &h, &fail_k);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "cross_lyapunov") < 0) {
+        ws_lyap_history_free(&h);
+        goto done;
+    }
+    out = history_dict(&h, status, (Py_ssize_t)fail_k);
+done:
+    Py_XDECREF(z);
+    Py_XDECREF(ta);
+    Py_XDECREF(tb);
+    return out;
+}
+
+/* stick_lyapunov(q, stick_t (m,), x0, y0, n_align, episodes) -> {times, running, status}
+ * (the cycle maps at rtol 1e-11, atol 1e-13). */
+static PyObject *py_stick_lyapunov(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *qobj, *tobj, *out = NULL;
+    PyArrayObject *t = NULL;
+    double x0, y0;
+    Py_ssize_t n_align, episodes;
+    ws_normalized q;
+    if (!PyArg_ParseTuple(args, "OOddnn:stick_lyapunov", &qobj, &tobj, &x0, &y0, &n_align,
+                          &episodes) ||
+        get_normalized(qobj, &q, "stick_lyapunov") < 0)
+        return NULL;
+    t = (PyArrayObject *)PyArray_FROM_OTF(tobj, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+    if (t == NULL) return NULL;
+    const npy_intp m = PyArray_SIZE(t);
+    if (PyArray_NDIM(t) != 1 || m < 2 || n_align < 0 || n_align >= m || episodes < 1) {
+        PyErr_SetString(PyExc_ValueError, "stick_lyapunov: stick_t (m,) with m >= 2, "
+                        "0 <= n_align < m, episodes >= 1");
+        goto done;
+    }
+    ws_sim_options opt;
+    lyap_options(&opt, WS_CORBIT_RTOL, WS_CORBIT_ATOL);
+    opt.max_steps = 10000000;
+    ws_lyap_history h;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_stick_lyapunov(&q, (size_t)m, (const double *)PyArray_DATA(t), x0, y0,
+                               (size_t)n_align, (size_t)episodes, &opt, &h);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "stick_lyapunov") < 0) {
+        ws_lyap_history_free(&h);
+        goto done;
+    }
+    out = history_dict(&h, status, 0);
+done:
+    Py_XDECREF(t);
+    return out;
+}
+
 PyMethodDef ws_py_solver_methods[] = {
+    {"slip_lyapunov", py_slip_lyapunov, METH_VARARGS,
+     PyDoc_STR("The Coulomb model's spectrum while slipping (ws_slip_lyapunov).")},
+    {"cross_lyapunov", py_cross_lyapunov, METH_VARARGS,
+     PyDoc_STR("The Coulomb model's spectrum crossing Sigma (ws_cross_lyapunov).")},
+    {"stick_lyapunov", py_stick_lyapunov, METH_VARARGS,
+     PyDoc_STR("The Coulomb model's spectrum over stick-to-stick episodes (ws_stick_lyapunov).")},
     {"fold_march", py_fold_march, METH_VARARGS,
      PyDoc_STR("The fold or grazing cycles marched over a chart's parameter (ws_orbit_fold_march).")},
     {"orbit_branch", py_orbit_branch, METH_VARARGS,
