@@ -590,3 +590,86 @@ int ws_orbit_fold_march(const double p0[WS_NPHYS], ws_creep_model model, int fie
     }
     return WS_OK;
 }
+
+/* ---- one cycle by Newton shooting (creep_orbits.creep_orbit) ------------- */
+
+int ws_orbit_newton(const ws_wheelset *p, ws_creep_model model, const double s0[4], double T,
+                    const double scale[4], double tol, size_t max_iter, const ws_interrupt *intr,
+                    ws_orbit_newton_result *out)
+{
+    memset(out, 0, sizeof *out);
+    out->reason = WS_ORBIT_NEWTON_MAXITER;
+    if (ws_wheelset_check(p, NULL) != WS_OK) return WS_EPARAM;
+    if (model == WS_CREEP_COULOMB || !(tol > 0.0) || max_iter == 0 || !(T > 0.0)) return WS_EARG;
+    for (int j = 0; j < 4; j++)
+        if (!(scale[j] > 0.0) || !isfinite(s0[j])) return WS_EARG;
+    double s[4], D[5];
+    memcpy(s, s0, sizeof s);
+    memcpy(D, scale, 4 * sizeof(double));
+    D[4] = T;   /* the period's scale: the start's */
+    double last_step = INFINITY;
+    for (size_t it = 1; it <= max_iter; it++) {
+        double sT[4], M[16], fT[4], G[5], B[25], dx[5];
+        size_t steps;
+        int st = ws_creep_flow(p, model, s, T, WS_ORBIT_RTOL, WS_ORBIT_ATOL, WS_ORBIT_MAX_STEPS,
+                               intr, sT, M, NULL, &steps);
+        if (st != WS_OK) {   /* where it failed: the iterate's period */
+            memcpy(out->s0, s, sizeof s);
+            out->T = T;
+            return st;
+        }
+        ws_creep_rhs(p, model, sT, fT);
+        for (int i = 0; i < 4; i++) G[i] = sT[i] - s[i];
+        G[4] = s[2];
+        /* [M - I, f(sT); e_3, 0] with its columns scaled by D */
+        for (int i = 0; i < 4; i++) {
+            for (int j = 0; j < 4; j++) B[5 * i + j] = (M[4 * i + j] - (i == j ? 1.0 : 0.0)) * D[j];
+            B[5 * i + 4] = fT[i] * D[4];
+        }
+        for (int j = 0; j < 5; j++) B[20 + j] = (j == 2) ? D[2] : 0.0;
+        for (int i = 0; i < 5; i++) dx[i] = -G[i];
+        if (ws__solve(5, B, dx) != WS_OK) {
+            out->reason = WS_ORBIT_NEWTON_SINGULAR;
+            return WS_OK;
+        }
+        for (int i = 0; i < 5; i++) dx[i] *= D[i];
+        /* damp steps that would more than halve or double the period */
+        const double lim = 0.5 * T;
+        if (fabs(dx[4]) > lim) {
+            const double f = lim / fabs(dx[4]);
+            for (int i = 0; i < 5; i++) dx[i] *= f;
+        }
+        double size = 0.0, d_state = 0.0, resid = 0.0;
+        for (int j = 0; j < 4; j++) {
+            s[j] += dx[j];
+            size = fmax(size, fabs(s[j]) / scale[j]);
+            d_state = fmax(d_state, fabs(dx[j]) / scale[j]);
+            resid = fmax(resid, fabs(G[j]) / scale[j]);
+        }
+        T += dx[4];
+        out->iterations = it;
+        if (size < 1e-8) {
+            out->reason = WS_ORBIT_NEWTON_EQUILIBRIUM;
+            return WS_OK;
+        }
+        const double d_period = fabs(dx[4]) / T, step = fmax(d_state, d_period);
+        /* stalled on the flow's own error: the residual at its noise floor and
+         * the update no longer shrinking (next to a Hopf point the shooting
+         * matrix's condition number is ~1e8) */
+        const int stalled = it >= 3 && step > 0.5 * last_step && step < sqrt(tol) &&
+                            resid < WS_ORBIT_NOISE * WS_ORBIT_RTOL;
+        if ((d_state < tol && d_period < tol) || stalled) {
+            st = ws_creep_flow(p, model, s, T, WS_ORBIT_RTOL, WS_ORBIT_ATOL, WS_ORBIT_MAX_STEPS,
+                               intr, out->sT, out->M, NULL, &steps);
+            if (st != WS_OK) return st;
+            memcpy(out->s0, s, sizeof s);
+            out->T = T;
+            out->reason = WS_ORBIT_NEWTON_OK;
+            return WS_OK;
+        }
+        last_step = step;
+    }
+    memcpy(out->s0, s, sizeof s);
+    out->T = T;
+    return WS_OK;
+}

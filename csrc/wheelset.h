@@ -798,6 +798,29 @@ int ws_orbit_fold_march(const double p0[WS_NPHYS], ws_creep_model model, int fie
                         size_t start, const double D[WS_ORBIT_NX], const double X0[WS_ORBIT_NX],
                         double tol, const ws_interrupt *intr, double *X, unsigned char *reached);
 
+/* Newton's method on G(s0, T) = (phi_T(s0) - s0, dy0) at fixed v from (s0,
+ * T), in unknowns scaled by (scale, T), the monodromy from the variational
+ * equations; a step that would change the period by more than half of it is
+ * shortened.  Converged (reason OK, with sT and M at the result) when the
+ * update is below tol relative to scale and to the period, or when Newton
+ * has stalled on the flow's own error: from the third iteration, the update
+ * no longer halving, below sqrt(tol), and the residual below
+ * WS_ORBIT_NOISE times the flows' rtol of scale.  reason SINGULAR where the
+ * shooting matrix is, EQUILIBRIUM where s0 falls below 1e-8 of scale.
+ * Returns WS_OK, WS_EPARAM, WS_EARG or a failed flow's status. */
+#define WS_ORBIT_NOISE 100.0
+enum { WS_ORBIT_NEWTON_OK = 0, WS_ORBIT_NEWTON_SINGULAR = 1, WS_ORBIT_NEWTON_EQUILIBRIUM = 2,
+       WS_ORBIT_NEWTON_MAXITER = 3 };
+typedef struct {
+    double s0[4], T, sT[4], M[16];
+    size_t iterations;
+    int reason;
+} ws_orbit_newton_result;
+
+int ws_orbit_newton(const ws_wheelset *p, ws_creep_model model, const double s0[4], double T,
+                    const double scale[4], double tol, size_t max_iter, const ws_interrupt *intr,
+                    ws_orbit_newton_result *out);
+
 /* ---- many trajectories (batch.c) -------------------------------------- */
 
 /*

@@ -159,6 +159,13 @@ def cross_lyapunov(q: Sequence[float], z_after: Any, t_after: Any, t_before: Any
 def stick_lyapunov(q: Sequence[float], stick_t: Any, x0: float, y0: float, n_align: int,
                    episodes: int) -> dict[str, Any]: ...
     # times, running (count, 2), status, fail_k (ws_stick_lyapunov)
+def orbit_newton(p: Sequence[float], model: int, s0: Sequence[float], T: float,
+                 scale: Sequence[float], tol: float, max_iter: int) -> dict[str, Any]: ...
+    # status, reason (ORBIT_NEWTON_*), iterations, s0, T, sT, M (4, 4)
+ORBIT_NEWTON_OK: int
+ORBIT_NEWTON_SINGULAR: int
+ORBIT_NEWTON_EQUILIBRIUM: int
+ORBIT_NEWTON_MAXITER: int
 def orbit_tests(A: Sequence[float], tau: Sequence[float], M: Sequence[float]) -> np.ndarray: ...
     # (fold, period doubling, torus, branch point) at a shooting point: A (5 x 6), tau (6,),
     # M (4 x 4), flattened row-major

@@ -273,7 +273,7 @@ def fold_curve(p: Any, param: Any, values: Any, *, model: str = "tanh",
     (without the flange) gives the fold; from there it is continued through
     the values by secant predictors, each fold located along the shooting
     problem's branch (docs/model.md section 7) by a pseudo-arclength corrector
-    and a secant iteration on the tangent's ``v`` component (|.| < 1e-10),
+    and a secant iteration on the tangent's ``v`` component (to 1e-10),
     all in one C call per start (``ws_orbit_fold_march``; a step is split
     into 2, 4, 8 pieces where it fails).  Where the continuation fails a new
     start is made at the next subcritical value.

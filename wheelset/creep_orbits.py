@@ -27,7 +27,6 @@ from typing import Any, Optional
 import numpy as np
 
 from . import _args, _core
-from .fields import creep_rhs
 from .orbit_types import (OrbitBifurcation, OrbitBranch, OrbitError, PeriodicOrbit, floquet,
                           sampled_amplitude)
 from .params import Wheelset
@@ -37,10 +36,9 @@ from .stability import linear_critical_speed, linear_eigenvalues
 
 # ---- the smooth models ------------------------------------------------------
 
+#: the flows' tolerances (the core's WS_ORBIT_RTOL, WS_ORBIT_ATOL)
 _RTOL = 1e-11
 _ATOL = 1e-14
-#: Newton's residual at the flow's noise floor: this many times _RTOL (_newton_smooth)
-_NOISE = 100.0
 
 
 def flow_map(p: Wheelset, model: str, s0: np.ndarray, T: float, variational: int,
@@ -100,46 +98,29 @@ def _linear_period(p: Wheelset) -> float:
 
 def _newton_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, scale: np.ndarray,
                    tol: float, max_iter: int):
-    """Newton on G(s0, T) = (phi_T(s0) - s0, dy0); returns s0, T, M, iterations.
+    """Newton on G(s0, T) = (phi_T(s0) - s0, dy0) in C (ws_orbit_newton);
+    returns s0, T, M, sT, iterations.
 
     Converged when the update is below ``tol``, or when Newton has stalled on
-    the flow's own error: the residual within ``_NOISE`` times the flow's
-    ``rtol`` of the orbit's size and the update no longer shrinking (next to
-    a Hopf point the shooting matrix's condition number is ~1e8, so the
-    updates cannot fall below ~1e8 times the flow's error).
+    the flow's own error: the residual within 100 times the flow's ``rtol``
+    of the orbit's size and the update no longer shrinking (next to a Hopf
+    point the shooting matrix's condition number is ~1e8, so the updates
+    cannot fall below ~1e8 times the flow's error).
     """
-    D = np.concatenate([scale, [T]])
-    last_step = math.inf
-    for it in range(1, max_iter + 1):
-        sT, M, _ = flow_map(p, model, s0, T, 1)
-        f_T = creep_rhs(p, sT, model)
-        G = np.concatenate([sT - s0, [s0[2]]])
-        A = np.zeros((5, 5))
-        A[:4, :4] = M - np.eye(4)
-        A[:4, 4] = f_T
-        A[4, 2] = 1.0
-        try:
-            dx = np.linalg.solve(A * D, -G) * D   # in scaled unknowns
-        except np.linalg.LinAlgError:
-            raise OrbitError("singular shooting system (an orbit with a multiplier 1 "
-                             "besides the trivial one, or the equilibrium)") from None
-        # damp steps that would more than halve or double the period
-        lim = 0.5 * T
-        if abs(dx[4]) > lim:
-            dx *= lim / abs(dx[4])
-        s0 = s0 + dx[:4]
-        T = T + dx[4]
-        if np.max(np.abs(s0) / scale) < 1e-8:
-            raise OrbitError("Newton converged to the equilibrium s = 0, not to an orbit")
-        d_state, d_period = float(np.max(np.abs(dx[:4]) / scale)), abs(dx[4]) / T
-        step = max(d_state, d_period)
-        stalled = (it >= 3 and step > 0.5 * last_step and step < math.sqrt(tol) and
-                   np.max(np.abs(G[:4]) / scale) < _NOISE * _RTOL)
-        if (d_state < tol and d_period < tol) or stalled:
-            sT, M, _ = flow_map(p, model, s0, T, 1)
-            return s0, T, M, sT, it
-        last_step = step
-    raise OrbitError(f"Newton did not converge in {max_iter} iterations")
+    r = _core.orbit_newton(p.values(), _args.CREEP_MODELS[model], s0, float(T), scale, tol,
+                           max_iter)
+    if r["status"] != _core.OK:
+        raise OrbitError(f"the flow failed at v = {p.v} m/s over T = {r['T']} s: "
+                         f"{failure_reason(r['status'])}")
+    reason = r["reason"]
+    if reason == _core.ORBIT_NEWTON_SINGULAR:
+        raise OrbitError("singular shooting system (an orbit with a multiplier 1 "
+                         "besides the trivial one, or the equilibrium)")
+    if reason == _core.ORBIT_NEWTON_EQUILIBRIUM:
+        raise OrbitError("Newton converged to the equilibrium s = 0, not to an orbit")
+    if reason != _core.ORBIT_NEWTON_OK:
+        raise OrbitError(f"Newton did not converge in {max_iter} iterations")
+    return r["s0"], r["T"], r["M"], r["sT"], r["iterations"]
 
 
 def _finish_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, M: np.ndarray,

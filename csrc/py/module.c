@@ -86,6 +86,9 @@ static int core_exec(PyObject *module)
         {"ORBIT_FOLD", WS_ORBIT_FOLD}, {"ORBIT_GRAZING", WS_ORBIT_GRAZING},
         {"CORBIT_NEVER_ROLLS", WS_CORBIT_NEVER_ROLLS}, {"CORBIT_ROLLING", WS_CORBIT_ROLLING},
         {"CORBIT_CYCLE", WS_CORBIT_CYCLE},
+        {"ORBIT_NEWTON_OK", WS_ORBIT_NEWTON_OK}, {"ORBIT_NEWTON_SINGULAR", WS_ORBIT_NEWTON_SINGULAR},
+        {"ORBIT_NEWTON_EQUILIBRIUM", WS_ORBIT_NEWTON_EQUILIBRIUM},
+        {"ORBIT_NEWTON_MAXITER", WS_ORBIT_NEWTON_MAXITER},
     };
     for (size_t i = 0; i < sizeof constants / sizeof constants[0]; i++) {
         if (PyModule_AddIntConstant(module, constants[i].name, constants[i].value) < 0)

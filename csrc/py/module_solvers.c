@@ -1424,7 +1424,54 @@ done:
     return out;
 }
 
+/*
+ * orbit_newton(p, model, s0, T, scale, tol, max_iter) -> {status, reason,
+ * iterations, s0, T, sT, M (4, 4)} (ws_orbit_newton; a failed flow's status
+ * is returned with the iterate where it failed).
+ */
+static PyObject *py_orbit_newton(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj, *sobj, *cobj, *out = NULL;
+    double pv[WS_NPHYS], s0[4], T, scale[4], tol;
+    int code;
+    Py_ssize_t max_iter;
+    ws_creep_model model;
+    if (!PyArg_ParseTuple(args, "OiOdOdn:orbit_newton", &pobj, &code, &sobj, &T, &cobj, &tol,
+                          &max_iter) ||
+        get_smooth_model(code, &model, "orbit_newton") < 0 ||
+        parse_vector(pobj, pv, WS_NPHYS, "orbit_newton: p") < 0 ||
+        parse_vector(sobj, s0, 4, "orbit_newton: s0") < 0 ||
+        parse_vector(cobj, scale, 4, "orbit_newton: scale") < 0)
+        return NULL;
+    if (max_iter < 1) {
+        PyErr_SetString(PyExc_ValueError, "orbit_newton: max_iter must be >= 1");
+        return NULL;
+    }
+    ws_wheelset p;
+    ws_wheelset_load(&p, pv);
+    ws_orbit_newton_result r;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_orbit_newton(&p, model, s0, T, scale, tol, (size_t)max_iter, &ws_py_interrupt,
+                             &r);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "orbit_newton") < 0) return NULL;
+    if ((out = PyDict_New()) == NULL) return NULL;
+    if (put_item(out, "status", PyLong_FromLong(status)) < 0 ||
+        put_item(out, "reason", PyLong_FromLong(r.reason)) < 0 ||
+        put_item(out, "iterations", PyLong_FromSize_t(r.iterations)) < 0 ||
+        put_item(out, "s0", copy_doubles(r.s0, 4, 0)) < 0 ||
+        put_item(out, "T", PyFloat_FromDouble(r.T)) < 0 ||
+        put_item(out, "sT", copy_doubles(r.sT, 4, 0)) < 0 ||
+        put_item(out, "M", copy_doubles(r.M, 4, 4)) < 0)
+        Py_CLEAR(out);
+    return out;
+}
+
 PyMethodDef ws_py_solver_methods[] = {
+    {"orbit_newton", py_orbit_newton, METH_VARARGS,
+     PyDoc_STR("A creep-model cycle by Newton shooting at fixed v (ws_orbit_newton).")},
     {"slip_lyapunov", py_slip_lyapunov, METH_VARARGS,
      PyDoc_STR("The Coulomb model's spectrum while slipping (ws_slip_lyapunov).")},
     {"cross_lyapunov", py_cross_lyapunov, METH_VARARGS,
