@@ -361,3 +361,102 @@ int ws_cont_branch(const ws_cont_problem *pb, const ws_cont_options *opt, const 
     free(work);
     return st;
 }
+
+/* ---- natural-parameter marches ------------------------------------------ */
+
+int ws_cont_march(const double *values, const size_t *idx, size_t m, double x0,
+                  const void *state0, size_t state_size, int max_pieces, ws_march_step step,
+                  ws_march_keep keep, void *ctx, const ws_interrupt *intr, size_t *reached,
+                  int *fail_status)
+{
+    *reached = 0;
+    *fail_status = WS_OK;
+    if (state_size == 0 || max_pieces < 1) return WS_EARG;
+    /* the side's last two points (hist) and a try's chain of pieces (chain),
+     * each two states; out: the step's result */
+    unsigned char *buf = malloc(5 * state_size);
+    if (buf == NULL) return WS_ENOMEM;
+    unsigned char *hist[2] = {buf, buf + state_size};
+    unsigned char *chain[2] = {buf + 2 * state_size, buf + 3 * state_size};
+    unsigned char *out = buf + 4 * state_size;
+    double hx[2] = {x0, x0};
+    int nh = 1;
+    memcpy(hist[1], state0, state_size);
+    int st = WS_OK;
+    for (size_t k = 0; k < m; k++) {
+        if (ws__interrupted(intr, 0, 0)) {
+            st = WS_EINTR;
+            break;
+        }
+        const double x = values[idx[k]];
+        int done = 0;
+        for (int pieces = 1; pieces <= max_pieces && !done; pieces *= 2) {
+            double cx[2] = {hx[0], hx[1]};
+            int cn = nh;
+            memcpy(chain[0], hist[0], state_size);
+            memcpy(chain[1], hist[1], state_size);
+            const double a = hx[1];
+            int ok = 1;
+            for (int j = 1; j <= pieces && ok; j++) {
+                const double xj = j == pieces ? x : a + (x - a) * j / pieces;
+                const void *const hs[2] = {chain[0], chain[1]};
+                const int r = step(ctx, cn, cx, hs, xj, out);
+                if (r == WS_EDOMAIN) {
+                    ok = 0;
+                    *fail_status = r;
+                    break;
+                }
+                if (r != WS_OK) {   /* not a failed step: the march ends here */
+                    *fail_status = r;
+                    st = (r == WS_EINTR || r == WS_ENOMEM) ? r : WS_OK;
+                    goto end;
+                }
+                unsigned char *t = chain[0];
+                chain[0] = chain[1];
+                chain[1] = t;
+                memcpy(chain[1], out, state_size);
+                cx[0] = cx[1];
+                cx[1] = xj;
+                cn = cn < 2 ? cn + 1 : 2;
+            }
+            if (ok) {
+                done = 1;
+                memcpy(hist[0], chain[0], state_size);
+                memcpy(hist[1], chain[1], state_size);
+                hx[0] = cx[0];
+                hx[1] = cx[1];
+                nh = 2;
+            }
+        }
+        if (!done) break;
+        *fail_status = WS_OK;
+        keep(ctx, idx[k], hist[1]);
+        *reached = k + 1;
+    }
+end:
+    free(buf);
+    return st;
+}
+
+int ws_cont_march_sides(const double *values, const size_t *order, size_t n, size_t start,
+                        const void *state0, size_t state_size, int max_pieces, ws_march_step step,
+                        ws_march_keep keep, void *ctx, const ws_interrupt *intr, size_t got[2])
+{
+    got[0] = got[1] = 0;
+    if (start >= n) return WS_EARG;
+    size_t *idx = malloc((n + 1) * sizeof *idx);
+    if (idx == NULL) return WS_ENOMEM;
+    int st = WS_OK;
+    for (int side = 0; side < 2 && st == WS_OK; side++) {
+        size_t m = 0;
+        if (side == 0)
+            for (size_t k = start; k-- > 0;) idx[m++] = order[k];
+        else
+            for (size_t k = start + 1; k < n; k++) idx[m++] = order[k];
+        int fail;
+        st = ws_cont_march(values, idx, m, values[order[start]], state0, state_size, max_pieces,
+                           step, keep, ctx, intr, &got[side], &fail);
+    }
+    free(idx);
+    return st;
+}

@@ -612,6 +612,67 @@ static double a_max_at(const ws_normalized *q, double omega)
     return am;
 }
 
+/* The family's march (ws_cont_march): a state is a cycle (ws_corbit); a step
+ * from the chain's last cycle at w_prev to omega = x takes its rolling start
+ * scaled by the ratio of A_max (which moves with omega: below A_max it
+ * would roll for ever) as the guess. */
+typedef struct {
+    const ws_normalized *q;
+    double tol;
+    const ws_interrupt *intr;
+    ws_corbit *cycles;   /* by index */
+    int *found;
+} family_march;
+
+static int family_step(void *ctx, int n_hist, const double *hx, const void *const *hist,
+                       double x, void *out)
+{
+    (void)n_hist;
+    const family_march *c = (const family_march *)ctx;
+    const ws_corbit *last = (const ws_corbit *)hist[1];
+    const double ratio = a_max_at(c->q, x) / a_max_at(c->q, hx[1]);
+    const double g[4] = {0.0 * ratio, 0.0 * ratio, last->nw.x * ratio, last->nw.y * ratio};
+    int ok;
+    const int st = family_member(c->q, x, g, c->tol, c->intr, (ws_corbit *)out, &ok);
+    if (st != WS_OK) return st;
+    return ok ? WS_OK : WS_EDOMAIN;
+}
+
+static void family_keep(void *ctx, size_t i, const void *state)
+{
+    family_march *c = (family_march *)ctx;
+    c->cycles[i] = *(const ws_corbit *)state;
+    c->found[i] = 1;
+}
+
+/* A found cycle's row: its multipliers, samples, amplitude and closure. */
+static int family_row(const ws_normalized *q, double omega, const ws_corbit *o,
+                      const ws_interrupt *intr, ws_family_row *row)
+{
+    ws_normalized qi = *q;
+    qi.omega = omega;
+    ws_trajectory tr;
+    const int st = ws_coulomb_cycle_samples(&qi, o->nw.x, o->nw.y, o->nw.cyc.period, 2001, intr,
+                                            &tr);
+    if (st == WS_EINTR || st == WS_ENOMEM) {
+        ws_trajectory_free(&tr);
+        return st;
+    }
+    double scale[4] = {0.0, 0.0, 0.0, 0.0};
+    for (size_t m = 0; m < tr.n; m++)
+        for (size_t c = 0; c < 4; c++) scale[c] = fmax(scale[c], fabs(tr.z[4 * m + c]));
+    row->found = 1;
+    cycle_multipliers(o->nw.cyc.X, &row->trivial, &row->multiplier, &row->stable);
+    row->amplitude = tr.n ? largest_y(tr.z, tr.n) : NAN;
+    row->period = o->nw.cyc.period;
+    row->closure = fmax(fabs(o->nw.cyc.stick_x - o->nw.x) / scale[2],
+                        fabs(o->nw.cyc.stick_y - o->nw.y) / scale[3]);
+    row->x = o->nw.x;
+    row->y = o->nw.y;
+    ws_trajectory_free(&tr);
+    return WS_OK;
+}
+
 int ws_coulomb_family(const ws_normalized *q, const double *omegas, const size_t *order,
                       size_t n, size_t start, const double z_guess[4], double tol,
                       const ws_interrupt *intr, ws_family_row *rows)
@@ -624,73 +685,33 @@ int ws_coulomb_family(const ws_normalized *q, const double *omegas, const size_t
         r->x = r->y = NAN;
         if (!(omegas[order[i]] > 0.0) || !isfinite(omegas[order[i]])) return WS_EARG;
     }
-    for (int dir = -1; dir <= 1; dir += 2) {
-        double guess[4];
-        memcpy(guess, z_guess, sizeof guess);
-        double prev = NAN;
-        for (size_t k = start;; k = dir < 0 ? k - 1 : k + 1) {
-            const size_t i = order[k];
-            const double target = omegas[i];
-            ws_family_row *row = &rows[i];
-            row->a_max = a_max_at(q, target);
-            ws_corbit o;
-            int ok = 0, st;
-            if (isnan(prev)) {   /* the side's first: from the guess itself */
-                if ((st = family_member(q, target, guess, tol, intr, &o, &ok)) != WS_OK)
-                    return st;
-            } else {
-                /* from the cycle at prev, the step halved up to five times
-                 * where Newton does not converge; each guess keeps its level
-                 * relative to A_max, which moves with omega (below A_max it
-                 * would roll for ever) */
-                for (size_t steps = 1, tries = 0; tries < 6 && !ok; tries++, steps *= 2) {
-                    double g[4], w_prev = prev;
-                    memcpy(g, guess, sizeof g);
-                    ok = 1;
-                    for (size_t j = 1; j <= steps && ok; j++) {
-                        const double w = prev + (target - prev) * (double)j / (double)steps;
-                        const double ratio = a_max_at(q, w) / a_max_at(q, w_prev);
-                        double gs[4];
-                        for (int c = 0; c < 4; c++) gs[c] = g[c] * ratio;
-                        if ((st = family_member(q, w, gs, tol, intr, &o, &ok)) != WS_OK)
-                            return st;
-                        if (ok) {
-                            g[0] = g[1] = 0.0;
-                            g[2] = o.nw.x;
-                            g[3] = o.nw.y;
-                            w_prev = w;
-                        }
-                    }
-                }
-            }
-            if (!ok) break;
-            prev = target;
-            /* the cycle's samples: its amplitude and closure */
-            ws_normalized qi = *q;
-            qi.omega = target;
-            ws_trajectory tr;
-            st = ws_coulomb_cycle_samples(&qi, o.nw.x, o.nw.y, o.nw.cyc.period, 2001, intr, &tr);
-            if (st == WS_EINTR || st == WS_ENOMEM) {
-                ws_trajectory_free(&tr);
-                return st;
-            }
-            double scale[4] = {0.0, 0.0, 0.0, 0.0};
-            for (size_t m = 0; m < tr.n; m++)
-                for (size_t c = 0; c < 4; c++) scale[c] = fmax(scale[c], fabs(tr.z[4 * m + c]));
-            row->found = 1;
-            cycle_multipliers(o.nw.cyc.X, &row->trivial, &row->multiplier, &row->stable);
-            row->amplitude = tr.n ? largest_y(tr.z, tr.n) : NAN;
-            row->period = o.nw.cyc.period;
-            row->closure = fmax(fabs(o.nw.cyc.stick_x - o.nw.x) / scale[2],
-                                fabs(o.nw.cyc.stick_y - o.nw.y) / scale[3]);
-            row->x = o.nw.x;
-            row->y = o.nw.y;
-            ws_trajectory_free(&tr);
-            guess[0] = guess[1] = 0.0;
-            guess[2] = o.nw.x;
-            guess[3] = o.nw.y;
-            if (dir < 0 ? k == 0 : k + 1 >= n) break;
-        }
+    ws_corbit *cycles = malloc(n * sizeof *cycles);
+    int *found = calloc(n, sizeof *found);
+    int st = (cycles && found) ? WS_OK : WS_ENOMEM;
+    /* the start from the guess, then the march both ways (down first), the
+     * step halved up to five times where Newton does not converge; a side
+     * ends at its first failure */
+    const size_t i0 = order[start];
+    int ok = 0;
+    if (st == WS_OK) {
+        rows[i0].a_max = a_max_at(q, omegas[i0]);
+        st = family_member(q, omegas[i0], z_guess, tol, intr, &cycles[i0], &ok);
     }
-    return WS_OK;
+    if (st == WS_OK && ok) {
+        found[i0] = 1;
+        family_march c = {q, tol, intr, cycles, found};
+        size_t got[2];
+        st = ws_cont_march_sides(omegas, order, n, start, &cycles[i0], sizeof *cycles, 32,
+                                 family_step, family_keep, &c, intr, got);
+        /* A_max where a side went: the values reached and the first it did not */
+        for (size_t k = 0; k <= got[0] && k < start; k++)
+            rows[order[start - 1 - k]].a_max = a_max_at(q, omegas[order[start - 1 - k]]);
+        for (size_t k = 0; k <= got[1] && start + 1 + k < n; k++)
+            rows[order[start + 1 + k]].a_max = a_max_at(q, omegas[order[start + 1 + k]]);
+    }
+    for (size_t i = 0; i < n && st == WS_OK; i++)
+        if (found[i]) st = family_row(q, omegas[i], &cycles[i], intr, &rows[i]);
+    free(cycles);
+    free(found);
+    return st;
 }

@@ -27,6 +27,7 @@
  */
 #include <float.h>
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "ws_internal.h"
@@ -362,30 +363,56 @@ static int hopf_predict_correct(const double pv[WS_NPHYS], ws_creep_model model,
     return WS_OK;
 }
 
-/* From (a, h) to target, in 1, 2, 4, ... 64 pieces until every piece's
- * corrector converges; *out at target. */
+/* A march step (ws_cont_march) from the last Hopf point of the chain to the
+ * parameter value x. */
+typedef struct {
+    const double *pv;
+    ws_creep_model model;
+    int field;
+    ws_hopf *out;     /* ws_hopf_curve's: the points by their index */
+    int *status;
+} hopf_march;
+
+static int hopf_march_step(void *ctx, int n_hist, const double *hx, const void *const *hist,
+                           double x, void *out)
+{
+    const hopf_march *c = (const hopf_march *)ctx;
+    (void)n_hist;
+    return hopf_predict_correct(c->pv, c->model, c->field, hx[1], (const ws_hopf *)hist[1], x,
+                                (ws_hopf *)out);
+}
+
+static void hopf_march_keep(void *ctx, size_t i, const void *state)
+{
+    hopf_march *c = (hopf_march *)ctx;
+    c->out[i] = *(const ws_hopf *)state;
+    c->status[i] = WS_OK;
+}
+
+/* The Hopf points of values[idx[0..m)] marched from (a, h), each step in 1,
+ * 2, 4, ... 64 pieces until every piece's corrector converges; out and
+ * status by index (the first value not reached gets its failure's status). */
+static int hopf_march_run(const double pv[WS_NPHYS], ws_creep_model model, int field, double a,
+                          const ws_hopf *h, const double *values, const size_t *idx, size_t m,
+                          const ws_interrupt *intr, ws_hopf *out, int *status)
+{
+    hopf_march c = {pv, model, field, out, status};
+    size_t got;
+    int fail;
+    const int st = ws_cont_march(values, idx, m, a, h, sizeof *h, 64, hopf_march_step,
+                                 hopf_march_keep, &c, intr, &got, &fail);
+    if (got < m) status[idx[got]] = fail;
+    return st;
+}
+
+/* From (a, h) to target (hopf_march_run for one value). */
 static int hopf_step(const double pv[WS_NPHYS], ws_creep_model model, int field, double a,
                      const ws_hopf *h, double target, ws_hopf *out)
 {
-    int st = WS_EDOMAIN;
-    for (int pieces = 1; pieces <= 64; pieces *= 2) {
-        ws_hopf cur = *h;
-        double at = a;
-        st = WS_OK;
-        for (int j = 1; j <= pieces && st == WS_OK; j++) {
-            const double to = j == pieces ? target : a + (target - a) * j / pieces;
-            ws_hopf next;
-            st = hopf_predict_correct(pv, model, field, at, &cur, to, &next);
-            cur = next;
-            at = to;
-        }
-        if (st == WS_OK) {
-            *out = cur;
-            return WS_OK;
-        }
-        if (st == WS_EPARAM || st == WS_EARG) return st;
-    }
-    return st;
+    const size_t zero = 0;
+    int status = WS_EDOMAIN;
+    const int st = hopf_march_run(pv, model, field, a, h, &target, &zero, 1, NULL, out, &status);
+    return st != WS_OK ? st : status;
 }
 
 static int hopf_field_ok(int field)
@@ -403,21 +430,17 @@ int ws_hopf_curve(const double p0[WS_NPHYS], ws_creep_model model, int field,
         out[i].v = out[i].omega = out[i].l1 = NAN;
         status[i] = WS_EDOMAIN;
     }
-    ws_hopf cur = *start;
-    double at = p0[field];
-    for (size_t i = 0; i < n; i++) {
-        if (intr != NULL && intr->poll != NULL && intr->poll(intr->ctx)) return WS_EINTR;
-        if (!isfinite(values[i])) {
-            status[i] = WS_EARG;
-            break;
-        }
-        ws_hopf next;
-        status[i] = hopf_step(p0, model, field, at, &cur, values[i], &next);
-        if (status[i] != WS_OK) break;
-        out[i] = cur = next;
-        at = values[i];
-    }
-    return WS_OK;
+    /* through the values in their order, up to the first that is not finite */
+    size_t m = 0;
+    while (m < n && isfinite(values[m])) m++;
+    if (m < n) status[m] = WS_EARG;
+    size_t *idx = malloc((m + 1) * sizeof *idx);
+    if (idx == NULL) return WS_ENOMEM;
+    for (size_t i = 0; i < m; i++) idx[i] = i;
+    const int st = hopf_march_run(p0, model, field, p0[field], start, values, idx, m, intr, out,
+                                  status);
+    free(idx);
+    return st;
 }
 
 int ws_hopf_bautin(const double p0[WS_NPHYS], ws_creep_model model, int field, double a,

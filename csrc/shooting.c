@@ -501,6 +501,39 @@ static int fold_solve(folder *f, double x, const double *X, double *out)
     return WS_OK;
 }
 
+/* A march step: the secant guess through the chain's last two points (the
+ * last alone at a side's start), then the solve at x. */
+static int fold_march_step(void *ctx, int n_hist, const double *hx, const void *const *hist,
+                           double x, void *out)
+{
+    folder *f = (folder *)ctx;
+    const double *Xa = (const double *)hist[n_hist >= 2 ? 0 : 1], *Xb = (const double *)hist[1];
+    const double xa = n_hist >= 2 ? hx[0] : hx[1], xb = hx[1];
+    double guess[NX];
+    for (int c = 0; c < NX; c++)
+        guess[c] = xb != xa ? Xb[c] + (Xb[c] - Xa[c]) * (x - xb) / (xb - xa) : Xb[c];
+    return fold_solve(f, x, guess, (double *)out);
+}
+
+typedef struct {
+    folder *f;
+    double *X;
+    unsigned char *reached;
+} fold_keeper;
+
+static int fold_keep_step(void *ctx, int n_hist, const double *hx, const void *const *hist,
+                          double x, void *out)
+{
+    return fold_march_step(((fold_keeper *)ctx)->f, n_hist, hx, hist, x, out);
+}
+
+static void fold_keep(void *ctx, size_t i, const void *state)
+{
+    fold_keeper *c = (fold_keeper *)ctx;
+    memcpy(c->X + NX * i, state, NX * sizeof(double));
+    c->reached[i] = 1;
+}
+
 int ws_orbit_fold_march(const double p0[WS_NPHYS], ws_creep_model model, int field, int kind,
                         double delta, const double *values, const size_t *order, size_t n,
                         size_t start, const double D[WS_ORBIT_NX], const double X0[WS_ORBIT_NX],
@@ -533,62 +566,12 @@ int ws_orbit_fold_march(const double p0[WS_NPHYS], ws_creep_model model, int fie
     if (st != WS_OK) return st;
     memcpy(X + NX * i0, Xs, sizeof Xs);
     reached[i0] = 1;
-    /* natural continuation both ways (down from the start first), the guess
-     * the secant through the last two points, each step split into up to 8
-     * pieces where the solve fails; a side ends at its first failure */
-    for (int dir = -1; dir <= 1; dir += 2) {
-        double hx[2] = {values[i0], values[i0]}, hX[2][NX];
-        int nh = 1;
-        memcpy(hX[1], Xs, sizeof Xs);
-        for (size_t k = start;;) {
-            if (dir < 0 ? k == 0 : k + 1 >= n) break;
-            k = dir < 0 ? k - 1 : k + 1;
-            const size_t i = order[k];
-            const double x = values[i];
-            int done = 0;
-            double dx[2], dX[2][NX];
-            for (int pieces = 1; pieces <= 8 && !done; pieces *= 2) {
-                double cx[2] = {hx[0], hx[1]}, cX[2][NX];
-                int cn = nh;
-                memcpy(cX, hX, sizeof cX);
-                int ok = 1;
-                for (int j = 0; j < pieces && ok; j++) {
-                    if (ws__interrupted(intr, 0, 0)) return WS_EINTR;
-                    const double xj = j == pieces - 1 ? x : cx[1] + (x - cx[1]) / (pieces - j);
-                    /* the secant through the last two (a repeated value: the last) */
-                    const double xa = cn >= 2 ? cx[0] : cx[1], xb = cx[1];
-                    const double *Xa = cn >= 2 ? cX[0] : cX[1], *Xb = cX[1];
-                    double guess[NX], got[NX];
-                    for (int c = 0; c < NX; c++)
-                        guess[c] = xb != xa ? Xb[c] + (Xb[c] - Xa[c]) * (xj - xb) / (xb - xa)
-                                            : Xb[c];
-                    st = fold_solve(&f, xj, guess, got);
-                    if (st == WS_EINTR || st == WS_ENOMEM) return st;
-                    if (st != WS_OK) {
-                        ok = 0;
-                        break;
-                    }
-                    cx[0] = cx[1];
-                    memcpy(cX[0], cX[1], sizeof cX[0]);
-                    cx[1] = xj;
-                    memcpy(cX[1], got, sizeof got);
-                    cn = cn < 2 ? cn + 1 : 2;
-                }
-                if (ok) {
-                    done = 1;
-                    memcpy(dx, cx, sizeof dx);
-                    memcpy(dX, cX, sizeof dX);
-                }
-            }
-            if (!done) break;
-            memcpy(hx, dx, sizeof hx);
-            memcpy(hX, dX, sizeof hX);
-            nh = 2;
-            memcpy(X + NX * i, dX[1], sizeof dX[1]);
-            reached[i] = 1;
-        }
-    }
-    return WS_OK;
+    /* natural continuation both ways (down from the start first; the fold's
+     * solver state carries over), each step split into up to 8 pieces */
+    fold_keeper kc = {&f, X, reached};
+    size_t got[2];
+    return ws_cont_march_sides(values, order, n, start, Xs, sizeof Xs, 8, fold_keep_step,
+                               fold_keep, &kc, intr, got);
 }
 
 /* ---- one cycle by Newton shooting (creep_orbits.creep_orbit) ------------- */

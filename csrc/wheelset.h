@@ -716,6 +716,34 @@ int ws_cont_branch(const ws_cont_problem *pb, const ws_cont_options *opt, const 
                    const double *A0, const double *aux0, const double *rec0, ws_cont_list *pts,
                    ws_cont_list *events);
 
+/* A natural-parameter march: from the state state0 at the parameter x0
+ * through values[idx[0..m)] in that order, each step tried in 1, 2, 4, ...
+ * max_pieces equal pieces from the last value reached until every piece
+ * succeeds; the march ends at the first value no split reaches.  A step
+ * gets the last one or two states of its chain (oldest first, n_hist of
+ * them, at the parameters hx) and the parameter x to reach; it returns
+ * WS_OK with *out, WS_EDOMAIN where it fails (the step is split), or any
+ * other status to end the march there (WS_EINTR and WS_ENOMEM are
+ * returned, the others only left in *fail_status).  keep(ctx, i, state)
+ * for each value values[i] reached; *reached counts them, *fail_status is
+ * the status of the value that was not.  States are state_size bytes,
+ * copied. */
+typedef int (*ws_march_step)(void *ctx, int n_hist, const double *hx,
+                             const void *const *hist, double x, void *out);
+typedef void (*ws_march_keep)(void *ctx, size_t i, const void *state);
+int ws_cont_march(const double *values, const size_t *idx, size_t m, double x0,
+                  const void *state0, size_t state_size, int max_pieces, ws_march_step step,
+                  ws_march_keep keep, void *ctx, const ws_interrupt *intr, size_t *reached,
+                  int *fail_status);
+
+/* ws_cont_march both ways from the solved state0 at values[order[start]]
+ * (order: the values' indices ascending): down through order[start - 1 ..
+ * 0], then up through order[start + 1 .. n - 1]; got[0], got[1] the values
+ * each side reached. */
+int ws_cont_march_sides(const double *values, const size_t *order, size_t n, size_t start,
+                        const void *state0, size_t state_size, int max_pieces, ws_march_step step,
+                        ws_march_keep keep, void *ctx, const ws_interrupt *intr, size_t got[2]);
+
 /* ---- periodic orbits of the creep models continued in v (shooting.c) ---- */
 
 /* The unknowns of a shooting point: the start (y, psi, dy/dt, dpsi/dt) on
