@@ -166,7 +166,7 @@ CALLS = [
     ("check_normalized", lambda: _core.check_normalized(Q), None),
     ("check_normalized not a sequence", lambda: _core.check_normalized(3.0), TypeError),
     ("status_message", lambda: _core.status_message(5), None),
-    ("ufunc", lambda: _core.limit_directions(Q, Z0, Z0), None),
+    ("ufunc", lambda: _core.limit_directions(Q, Z0, Z0, 2), None),
     ("ufunc bad shape", lambda: _core.slipping_rhs(Q, Z0[:3]), ValueError),
     # the continuation of creep cycles: its argument and start failures (the
     # full path below, a few hundred flows a call)

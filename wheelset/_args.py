@@ -11,8 +11,7 @@ import dataclasses
 import math
 import numbers
 import os
-import re
-from concurrent.futures import Executor, ThreadPoolExecutor
+from concurrent.futures import Executor
 from typing import Any, Optional, Sequence
 
 import numpy as np
@@ -256,10 +255,6 @@ def wheelset_vector(p: Any, name: str = "p") -> np.ndarray:
     return np.array(wheelset(p, name).values(), dtype=np.float64)
 
 
-#: Below this many points a ufunc call stays on the calling thread.
-PARALLEL_MIN = 1 << 15
-
-
 def thread_count(threads: Any) -> int:
     """``threads`` checked: ``None`` means the machine's CPU count."""
     if threads is None:
@@ -269,53 +264,20 @@ def thread_count(threads: Any) -> int:
     return positive_int(threads, "threads", 2**31 - 1)
 
 
-def _output_layout(ufunc: np.ufunc) -> list[tuple[tuple[int, ...], np.dtype]]:
-    """Core shape and dtype of each output of a gufunc with one type loop."""
-    cores = re.findall(r"\(([^)]*)\)", ufunc.signature.split("->")[1])
-    codes = ufunc.types[0].split("->")[1]
-    return [(tuple(int(d) for d in c.split(",") if d), np.dtype(code))
-            for c, code in zip(cores, codes)]
-
-
-def _call_split(ufunc: np.ufunc, params: np.ndarray, arrays: list[np.ndarray],
-                cores: list[int], threads: int) -> Optional[Any]:
-    """The ufunc on ``threads`` threads, the loop's first axis split between
-    them (the core releases the GIL; each point is computed as in one call,
-    so the numbers are the same).  ``None`` where splitting does not pay."""
-    loop_shapes = [params.shape[:-1]] + [a.shape[:-1] if c else a.shape
-                                         for a, c in zip(arrays, cores)]
-    shape = np.broadcast_shapes(*loop_shapes)
-    n = int(np.prod(shape)) if shape else 1
-    if threads < 2 or n < PARALLEL_MIN or not shape or shape[0] < 2:
-        return None
-    threads = min(threads, shape[0], max(1, 2 * n // PARALLEL_MIN))
-    ops = [np.broadcast_to(params, shape + params.shape[-1:])]
-    ops += [np.broadcast_to(a, shape + ((c,) if c else ())) for a, c in zip(arrays, cores)]
-    outs = [np.empty(shape + core, dtype) for core, dtype in _output_layout(ufunc)]
-    edges = np.linspace(0, shape[0], threads + 1).astype(int)
-
-    def run(k: int) -> None:
-        lo, hi = edges[k], edges[k + 1]
-        ufunc(*(op[lo:hi] for op in ops), out=tuple(o[lo:hi] for o in outs))
-
-    with ThreadPoolExecutor(threads) as pool:
-        list(pool.map(run, range(threads)))
-    return tuple(outs) if len(outs) > 1 else outs[0]
-
-
 def call_ufunc(
     ufunc: np.ufunc,
     params: np.ndarray,
     operands: Sequence[tuple[str, Any, int]],
     out: Any = None,
-    threads: int = 1,
+    threads: Optional[int] = None,
 ) -> Any:
     """Check ``operands`` and call one of the core's ufuncs.
 
     ``operands`` holds ``(name, value, core)`` triples, where ``core`` is the
     required length of the last axis (4 for a state) or 0 for a pointwise
     argument. The loop dimensions of all operands must broadcast together.
-    With ``threads > 1`` and no ``out``, a large call is split over threads.
+    ``threads``: the thread count of a ufunc that takes one as its last input
+    (the core splits a large call's points between that many threads).
     """
     arrays = []
     loop_shapes = []
@@ -336,11 +298,9 @@ def call_ufunc(
                 f"{name} {shape}" for (name, _, _), shape in zip(operands, loop_shapes)
             )
             raise ValueError(f"arguments do not broadcast together: {described}") from None
+    if threads is not None:
+        arrays.append(np.int64(threads))
     if out is None:
-        if threads > 1:
-            split = _call_split(ufunc, params, arrays, [c for _, _, c in operands], threads)
-            if split is not None:
-                return split
         return ufunc(params, *arrays)
     return ufunc(params, *arrays, out=out)
 

@@ -48,8 +48,8 @@ uphidot_limit: np.ufunc          # (8),(),(),()->()
 rolling_exit: np.ufunc           # (8),(),()->(),(),()
 rolling_level: np.ufunc          # (8),(),()->()
 rolling_matrix: np.ufunc         # (8),()->(2,2)
-limit_directions: np.ufunc       # (8),(),()->(4),(4),(4),()  phi, udot, dphi, count
-repelling_direction: np.ufunc    # (8),(),()->()
+limit_directions: np.ufunc       # (8),(),(),()->(4),(4),(4),()  (q, x, y, threads) -> phi, udot, dphi, count
+repelling_direction: np.ufunc    # (8),(),(),()->()  (q, x, y, threads)
 slipping_rhs: np.ufunc           # (8),(4)->(4)
 rolling_rhs: np.ufunc            # (8),(4)->(4)
 creep_rhs_linear: np.ufunc       # (13),(4)->(4)

@@ -10,10 +10,89 @@
  * These ufuncs are private: the Python layer (wheelset/_args.py) checks and
  * names the arguments before calling them.
  */
+#include <pthread.h>
+
 #include "binding.h"
 
 /* ---- loops ------------------------------------------------------------ */
 
+
+/* ---- threads: a loop's outer dimension split between POSIX threads ------
+ * limit_directions and repelling_direction take a thread count as their
+ * last input (an int64 scalar, the same for every point); the wrapped loop
+ * runs on chunks of the outer dimension, each computed as in one call, so
+ * the numbers do not depend on the count.  NumPy has released the GIL
+ * around the loop; the threads run pure C. */
+
+/* below this many points one thread; one more thread per half of it */
+#define WS_PY_PARALLEL_MIN ((npy_intp)1 << 15)
+enum { SPLIT_MAX_ARGS = 8, SPLIT_MAX_STEPS = 16, SPLIT_MAX_THREADS = 64 };
+
+typedef struct {
+    PyUFuncGenericFunction loop;   /* the loop without the count */
+    void *data;
+    int nin, nout;                 /* its operands: the count is input nin */
+    int n_core_steps;              /* the core dimensions' strides after the outer ones */
+} split_spec;
+
+typedef struct {
+    const split_spec *s;
+    char *args[SPLIT_MAX_ARGS];
+    npy_intp n;
+    const npy_intp *steps;
+} split_chunk;
+
+static void *split_run(void *arg)
+{
+    split_chunk *c = (split_chunk *)arg;
+    const npy_intp dim[1] = {c->n};
+    c->s->loop(c->args, dim, c->steps, c->s->data);
+    return NULL;
+}
+
+static void loop_split(char **args, npy_intp const *dim, npy_intp const *steps, void *data)
+{
+    const split_spec *s = (const split_spec *)data;
+    const int nargs = s->nin + s->nout;   /* without the count */
+    const npy_intp n = dim[0];
+    npy_int64 want;
+    memcpy(&want, args[s->nin], sizeof want);
+    char *a[SPLIT_MAX_ARGS];
+    npy_intp st[SPLIT_MAX_STEPS];
+    for (int k = 0, j = 0; k <= nargs; k++) {
+        if (k == s->nin) continue;
+        a[j] = args[k];
+        st[j++] = steps[k];
+    }
+    for (int k = 0; k < s->n_core_steps; k++) st[nargs + k] = steps[nargs + 1 + k];
+    npy_intp t = 1;
+    if (want > 1 && n >= WS_PY_PARALLEL_MIN) {
+        t = want < SPLIT_MAX_THREADS ? (npy_intp)want : SPLIT_MAX_THREADS;
+        const npy_intp by_size = 2 * n / WS_PY_PARALLEL_MIN;
+        if (by_size < t) t = by_size > 1 ? by_size : 1;
+    }
+    split_chunk chunk[SPLIT_MAX_THREADS];
+    pthread_t tid[SPLIT_MAX_THREADS];
+    int started[SPLIT_MAX_THREADS] = {0};
+    for (npy_intp c = 0; c < t; c++) {
+        const npy_intp lo = n * c / t, hi = n * (c + 1) / t;
+        chunk[c].s = s;
+        chunk[c].n = hi - lo;
+        chunk[c].steps = st;
+        for (int k = 0; k < nargs; k++) chunk[c].args[k] = a[k] + lo * st[k];
+    }
+    /* the calling thread takes the first chunk; a thread that cannot start
+     * leaves its chunk to the caller */
+    for (npy_intp c = 1; c < t; c++)
+        started[c] = pthread_create(&tid[c], NULL, split_run, &chunk[c]) == 0;
+    split_run(&chunk[0]);
+    for (npy_intp c = 1; c < t; c++) {
+        if (started[c])
+            pthread_join(tid[c], NULL);
+        else
+            split_run(&chunk[c]);
+    }
+}
 
 /* the core dimensions in the signatures below are these */
 _Static_assert(WS_NNORM == 8 && WS_NPHYS == 13, "the ufunc signatures name (8) and (13)");
@@ -328,6 +407,8 @@ static phys_field_fn creep_linear_fn = {ws_creep_rhs, WS_CREEP_LINEAR};
 static phys_field_fn creep_tanh_fn = {ws_creep_rhs, WS_CREEP_TANH};
 static phys_field_fn to_norm_fn = {to_normalized_adapter, WS_CREEP_LINEAR};
 static phys_field_fn to_phys_fn = {to_physical_adapter, WS_CREEP_LINEAR};
+static split_spec split_directions = {loop_limit_directions, NULL, 3, 4, 4};
+static split_spec split_repelling = {loop_point, &repelling_fn, 3, 1, 1};
 static jac_fn jac_linear_fn = {WS_CREEP_LINEAR};
 static jac_fn jac_tanh_fn = {WS_CREEP_TANH};
 static jac_fn coulomb_fn = {WS_CREEP_COULOMB};
@@ -339,7 +420,8 @@ static char types_d4[] = {D, D, D, D};
 static char types_d5[] = {D, D, D, D, D};
 static char types_d6[] = {D, D, D, D, D, D};
 static char types_regime[] = {D, NPY_INT8};
-static char types_directions[] = {D, D, D, D, D, D, NPY_INTP};
+static char types_directions[] = {D, D, D, NPY_INT64, D, D, D, NPY_INTP};
+static char types_repelling[] = {D, D, D, NPY_INT64, D};
 #undef D
 
 /* PyUFunc keeps the loop, data and types arrays it is given, so each ufunc's
@@ -370,11 +452,11 @@ static ufunc_spec specs[N_UFUNCS] = {
      "(8),(),(),()->()", "uphidot_limit(q, phi, x, y): eq (10)."},
     {"rolling_exit", {loop_rolling_exit}, {NULL}, types_d6, 3, 3,
      "(8),(),()->(),(),()", "rolling_exit(q, x, y) -> t, x_exit, y_exit."},
-    {"limit_directions", {loop_limit_directions}, {NULL}, types_directions, 3, 4,
-     "(8),(),()->(4),(4),(4),()",
-     "limit_directions(q, x, y) -> phi, udot, dphi, count: roots of eq (10)."},
-    {"repelling_direction", {loop_point}, {&repelling_fn}, types_d4, 3, 1,
-     "(8),(),()->()", "repelling_direction(q, x, y): NaN inside (12)."},
+    {"limit_directions", {loop_split}, {&split_directions}, types_directions, 4, 4,
+     "(8),(),(),()->(4),(4),(4),()",
+     "limit_directions(q, x, y, threads) -> phi, udot, dphi, count: roots of eq (10)."},
+    {"repelling_direction", {loop_split}, {&split_repelling}, types_repelling, 4, 1,
+     "(8),(),(),()->()", "repelling_direction(q, x, y, threads): NaN inside (12)."},
     {"slipping_rhs", {loop_norm_field}, {&slipping_fn}, types_d3, 2, 1,
      "(8),(4)->(4)", "slipping_rhs(q, z): eq (6)."},
     {"rolling_rhs", {loop_norm_field}, {&rolling_fn}, types_d3, 2, 1,
