@@ -89,3 +89,25 @@ def test_to_normalized_state(rng):
                 continue
             close(ws.to_normalized_state(ws.Wheelset(*pt), ss), to_z(pt, sv), rtol=1e-14,
                   scale=np.abs(to_z(pt, np.abs(sv))))
+
+
+def test_creep_ufuncs_take_the_law_per_point(rng):
+    """The core's creep ufuncs take the law's code as an operand (one ufunc per
+    quantity): per point, each law's numbers as the wheelset function gives
+    them; a code that is not a law (or the Coulomb law, which has no field
+    here) gives NaN."""
+    from wheelset import _core
+    p = ws.Wheelset.default()
+    s = states(rng, (6,), [1e-3, 1e-3, 1e-2, 1e-2])
+    codes = np.array([_core.CREEP_LINEAR, _core.CREEP_TANH] * 3, dtype=np.int64)
+    got = _core.creep_rhs(np.array(p.values()), s, codes)
+    for i, c in enumerate(codes):
+        name = _core.CREEP_NAMES[c]
+        assert np.array_equal(got[i], ws.creep_rhs(p, s[i], name))
+        assert np.array_equal(_core.creep_jacobian(np.array(p.values()), s[i], c),
+                              ws.creep_jacobian(p, s[i], name))
+    for bad in (_core.CREEP_COULOMB, 7, -1):
+        assert np.isnan(_core.creep_rhs(np.array(p.values()), s[0], bad)).all()
+        assert np.isnan(_core.creep_jacobian(np.array(p.values()), s[0], bad)).all()
+    assert np.isnan(_core.creep_forces(np.array(p.values()), 0.1, 0.1, 7)).all()
+    assert set(_core.CREEP_SMOOTH) < set(_core.CREEP_NAMES)

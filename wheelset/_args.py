@@ -21,10 +21,10 @@ from .params import Normalized, Wheelset
 from .params import real_number as real
 
 #: Creep-model name -> the C core's enum (``ws_creep_model``); the one table.
-CREEP_MODELS = {"linear": _core.CREEP_LINEAR, "tanh": _core.CREEP_TANH,
-                "coulomb": _core.CREEP_COULOMB}
-#: The smooth creep models, which the integrators take.
-SMOOTH_MODELS = ("linear", "tanh")
+#: The creep laws by name: the core's code of each (the one table a new law adds to is
+#: the core's, csrc/py/module.c); the smooth ones have a Jacobian.
+CREEP_MODELS = {name: code for code, name in enumerate(_core.CREEP_NAMES)}
+SMOOTH_MODELS = tuple(_core.CREEP_SMOOTH)
 
 
 def as_float_array(value: Any, name: str) -> np.ndarray:
@@ -270,6 +270,7 @@ def call_ufunc(
     operands: Sequence[tuple[str, Any, int]],
     out: Any = None,
     threads: Optional[int] = None,
+    code: Optional[int] = None,
 ) -> Any:
     """Check ``operands`` and call one of the core's ufuncs.
 
@@ -277,7 +278,8 @@ def call_ufunc(
     required length of the last axis (4 for a state) or 0 for a pointwise
     argument. The loop dimensions of all operands must broadcast together.
     ``threads``: the thread count of a ufunc that takes one as its last input
-    (the core splits a large call's points between that many threads).
+    (the core splits a large call's points between that many threads);
+    ``code``: the creep law's code of a ufunc that takes one so.
     """
     arrays = []
     loop_shapes = []
@@ -298,6 +300,8 @@ def call_ufunc(
                 f"{name} {shape}" for (name, _, _), shape in zip(operands, loop_shapes)
             )
             raise ValueError(f"arguments do not broadcast together: {described}") from None
+    if code is not None:
+        arrays.append(np.int64(code))
     if threads is not None:
         arrays.append(np.int64(threads))
     if out is None:

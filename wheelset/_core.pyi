@@ -52,13 +52,9 @@ limit_directions: np.ufunc       # (8),(),(),()->(4),(4),(4),()  (q, x, y, threa
 repelling_direction: np.ufunc    # (8),(),(),()->()  (q, x, y, threads)
 slipping_rhs: np.ufunc           # (8),(4)->(4)
 rolling_rhs: np.ufunc            # (8),(4)->(4)
-creep_rhs_linear: np.ufunc       # (13),(4)->(4)
-creep_rhs_tanh: np.ufunc         # (13),(4)->(4)
-creep_jacobian_linear: np.ufunc  # (13),(4)->(4,4)
-creep_jacobian_tanh: np.ufunc    # (13),(4)->(4,4)
-creep_forces_linear: np.ufunc    # (13),(),()->(),()
-creep_forces_tanh: np.ufunc      # (13),(),()->(),()
-creep_forces_coulomb: np.ufunc   # (13),(),()->(),()
+creep_rhs: np.ufunc              # (13),(4),()->(4)  (p, s, model code)
+creep_jacobian: np.ufunc         # (13),(4),()->(4,4)  (p, s, model code)
+creep_forces: np.ufunc           # (13),(),(),()->(),()  (p, u_x, u_y, model code)
 to_normalized_state: np.ufunc    # (13),(4)->(4)
 to_physical_state: np.ufunc      # (13),(4)->(4)
 normalize: np.ufunc              # (13)->(8)
@@ -131,6 +127,8 @@ def hopf_bautin(p: Sequence[float], model: int, field: int, a: float, b: float,
 def creep_flow(p: Sequence[float], s0: Sequence[float], T: float, model: int, rtol: float,
                atol: float, max_steps: int, variational: int) -> dict[str, Any]: ...
     # sT, phi (or None), dsdv (or None), steps, status
+CREEP_NAMES: tuple[str, ...]   # the creep laws by their code
+CREEP_SMOOTH: tuple[str, ...]  # those with a Jacobian
 ORBIT_NX: int
 ORBIT_T: int
 ORBIT_V: int

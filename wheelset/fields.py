@@ -9,12 +9,8 @@ from __future__ import annotations
 from typing import Any
 
 from . import _core
-from ._args import call_ufunc, creep_model, normalized_vector, wheelset_vector
+from ._args import CREEP_MODELS, call_ufunc, creep_model, normalized_vector, wheelset_vector
 
-# the core's ufunc of each creep model (the enum travels inside them)
-_CREEP_RHS = {"linear": _core.creep_rhs_linear, "tanh": _core.creep_rhs_tanh}
-_CREEP_FORCES = {"linear": _core.creep_forces_linear, "tanh": _core.creep_forces_tanh,
-                 "coulomb": _core.creep_forces_coulomb}
 
 
 def slipping_rhs(q: Any, z: Any, *, out: Any = None) -> Any:
@@ -80,8 +76,8 @@ def creep_rhs(p: Any, s: Any, model: str = "tanh", *, out: Any = None) -> Any:
     ndarray, shape ``(..., 4)``
         ``ds/dt`` [m/s, rad/s, m/s^2, rad/s^2].
     """
-    ufunc = _CREEP_RHS[creep_model(model)]
-    return call_ufunc(ufunc, wheelset_vector(p), [("s", s, 4)], out)
+    return call_ufunc(_core.creep_rhs, wheelset_vector(p), [("s", s, 4)], out,
+                      code=CREEP_MODELS[creep_model(model)])
 
 
 def creep_forces(p: Any, u_x: Any, u_y: Any, model: str = "tanh") -> tuple[Any, Any]:
@@ -107,8 +103,9 @@ def creep_forces(p: Any, u_x: Any, u_y: Any, model: str = "tanh") -> tuple[Any, 
     F_y : ndarray
         The lateral force [N] per wheel.
     """
-    ufunc = _CREEP_FORCES[creep_model(model, tuple(_CREEP_FORCES))]
-    return call_ufunc(ufunc, wheelset_vector(p), [("u_x", u_x, 0), ("u_y", u_y, 0)])
+    code = CREEP_MODELS[creep_model(model, tuple(CREEP_MODELS))]
+    return call_ufunc(_core.creep_forces, wheelset_vector(p), [("u_x", u_x, 0), ("u_y", u_y, 0)],
+                      code=code)
 
 
 def to_normalized_state(p: Any, s: Any, *, out: Any = None) -> Any:

@@ -19,7 +19,6 @@ from ._args import (CREEP_MODELS, call_ufunc, creep_model, positive_array, posit
                     wheelset, wheelset_vector)
 from .params import PHYS_INDEX, Wheelset
 
-_CREEP_JACOBIAN = {"linear": _core.creep_jacobian_linear, "tanh": _core.creep_jacobian_tanh}
 
 
 def creep_jacobian(p: Any, s: Any, model: str = "tanh") -> np.ndarray:
@@ -39,8 +38,8 @@ def creep_jacobian(p: Any, s: Any, model: str = "tanh") -> np.ndarray:
     ndarray, shape ``(..., 4, 4)``
         The Jacobians [SI units of ``ds/dt`` per unit of ``s``].
     """
-    ufunc = _CREEP_JACOBIAN[creep_model(model)]
-    return call_ufunc(ufunc, wheelset_vector(p), [("s", s, 4)])
+    return call_ufunc(_core.creep_jacobian, wheelset_vector(p), [("s", s, 4)],
+                      code=CREEP_MODELS[creep_model(model)])
 
 
 def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
@@ -67,7 +66,7 @@ def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
     vecs = np.tile(np.array(p.values()), (len(v), 1))
     vecs[:, PHYS_INDEX["v"]] = v
     with np.errstate(over="ignore", invalid="ignore"):   # checked just below
-        jac = _core.creep_jacobian_linear(vecs, np.zeros(4))
+        jac = _core.creep_jacobian(vecs, np.zeros(4), np.int64(CREEP_MODELS["linear"]))
     if not np.isfinite(jac).all():
         raise ValueError("p: the linear model's matrix overflows (is not finite) at these "
                          "parameters and speeds; they are outside any physical range")

@@ -123,6 +123,19 @@ static int core_exec(PyObject *module)
         bad = eps == NULL || PyModule_AddObjectRef(module, "GRAZING_EPS", eps) < 0;
         Py_XDECREF(eps);
     }
+    if (!bad) {   /* the creep laws by their code (ws_creep_model), and the smooth ones
+                     (with a Jacobian: the stiff integrator, shooting, continuation) */
+        static const char *const creep[] = {[WS_CREEP_LINEAR] = "linear",
+                                            [WS_CREEP_TANH] = "tanh",
+                                            [WS_CREEP_COULOMB] = "coulomb"};
+        PyObject *names = Py_BuildValue("(sss)", creep[0], creep[1], creep[2]);
+        PyObject *smooth = Py_BuildValue("(ss)", creep[WS_CREEP_LINEAR], creep[WS_CREEP_TANH]);
+        bad = names == NULL || smooth == NULL ||
+              PyModule_AddObjectRef(module, "CREEP_NAMES", names) < 0 ||
+              PyModule_AddObjectRef(module, "CREEP_SMOOTH", smooth) < 0;
+        Py_XDECREF(names);
+        Py_XDECREF(smooth);
+    }
     if (!bad) {   /* the continuation's test functions by their index (WS_ORBIT_TEST_*) */
         PyObject *kinds = Py_BuildValue("(ssss)", "fold", "period-doubling", "torus",
                                         "branch-point");

@@ -300,40 +300,71 @@ static void loop_phys_field(char **args, npy_intp const *dim,
     }
 }
 
-/* (13),(4)->(4,4)  the Jacobian of a creep model, chosen by data */
-typedef struct { ws_creep_model model; } jac_fn;
+/* The creep model of point i from an int64 operand; -1 unless a smooth one
+ * (or, with coulomb, any). */
+static int model_at(const char *arg, npy_intp stride, npy_intp i, int coulomb)
+{
+    npy_int64 m;
+    memcpy(&m, arg + i * stride, sizeof m);
+    if (m == WS_CREEP_LINEAR || m == WS_CREEP_TANH || (coulomb && m == WS_CREEP_COULOMB))
+        return (int)m;
+    return -1;
+}
 
+/* (13),(4),()->(4)  eqs (1)-(4) of the creep model given per point */
+static void loop_creep_rhs(char **args, npy_intp const *dim, npy_intp const *steps, void *data)
+{
+    (void)data;
+    const npy_intp n = dim[0], sp = steps[4], ss = steps[5], so = steps[6];
+    for (npy_intp i = 0; i < n; i++) {
+        ws_wheelset p;
+        double s[4], ds[4] = {NAN, NAN, NAN, NAN};
+        const int m = model_at(args[2], steps[2], i, 0);
+        load_p(&p, args[0] + i * steps[0], sp);
+        get_vec4(args[1] + i * steps[1], ss, s);
+        if (m >= 0) ws_creep_rhs(&p, (ws_creep_model)m, s, ds);
+        put_vec4(args[3] + i * steps[3], so, ds);
+    }
+}
+
+/* (13),(4),()->(4,4)  the Jacobian of the creep model given per point */
 static void loop_creep_jacobian(char **args, npy_intp const *dim,
                                 npy_intp const *steps, void *data)
 {
-    const jac_fn *fn = (const jac_fn *)data;
-    const npy_intp n = dim[0], sp = steps[3], ss = steps[4], so0 = steps[5], so1 = steps[6];
+    (void)data;
+    const npy_intp n = dim[0], sp = steps[4], ss = steps[5], so0 = steps[6], so1 = steps[7];
     for (npy_intp i = 0; i < n; i++) {
         ws_wheelset p;
         double s[4], jac[16];
+        const int m = model_at(args[2], steps[2], i, 0);
         load_p(&p, args[0] + i * steps[0], sp);
         get_vec4(args[1] + i * steps[1], ss, s);
-        ws_creep_jacobian(&p, fn->model, s, jac);
-        char *o = args[2] + i * steps[2];
+        if (m >= 0)
+            ws_creep_jacobian(&p, (ws_creep_model)m, s, jac);
+        else
+            for (int k = 0; k < 16; k++) jac[k] = NAN;
+        char *o = args[3] + i * steps[3];
         for (int r = 0; r < 4; r++)
             for (int c = 0; c < 4; c++) put_d(o + r * so0 + c * so1, jac[4 * r + c]);
     }
 }
 
-/* (13),(),()->(),()  creep forces of a model, chosen by data */
+/* (13),(),(),()->(),()  the creep forces of the model given per point */
 static void loop_creep_forces(char **args, npy_intp const *dim,
                               npy_intp const *steps, void *data)
 {
-    const jac_fn *fn = (const jac_fn *)data;
-    const npy_intp n = dim[0], sp = steps[5];
+    (void)data;
+    const npy_intp n = dim[0], sp = steps[6];
     for (npy_intp i = 0; i < n; i++) {
         ws_wheelset p;
-        double fx, fy;
+        double fx = NAN, fy = NAN;
+        const int m = model_at(args[3], steps[3], i, 1);
         load_p(&p, args[0] + i * steps[0], sp);
-        ws_creep_forces(&p, fn->model, get_d(args[1] + i * steps[1]),
-                        get_d(args[2] + i * steps[2]), &fx, &fy);
-        put_d(args[3] + i * steps[3], fx);
-        put_d(args[4] + i * steps[4], fy);
+        if (m >= 0)
+            ws_creep_forces(&p, (ws_creep_model)m, get_d(args[1] + i * steps[1]),
+                            get_d(args[2] + i * steps[2]), &fx, &fy);
+        put_d(args[4] + i * steps[4], fx);
+        put_d(args[5] + i * steps[5], fy);
     }
 }
 
@@ -403,15 +434,10 @@ static limit_fn udot_fn = {ws_udot_limit};
 static limit_fn uphidot_fn = {ws_uphidot_limit};
 static norm_field_fn slipping_fn = {ws_slipping_rhs};
 static norm_field_fn rolling_fn = {ws_rolling_rhs};
-static phys_field_fn creep_linear_fn = {ws_creep_rhs, WS_CREEP_LINEAR};
-static phys_field_fn creep_tanh_fn = {ws_creep_rhs, WS_CREEP_TANH};
 static phys_field_fn to_norm_fn = {to_normalized_adapter, WS_CREEP_LINEAR};
 static phys_field_fn to_phys_fn = {to_physical_adapter, WS_CREEP_LINEAR};
 static split_spec split_directions = {loop_limit_directions, NULL, 3, 4, 4};
 static split_spec split_repelling = {loop_point, &repelling_fn, 3, 1, 1};
-static jac_fn jac_linear_fn = {WS_CREEP_LINEAR};
-static jac_fn jac_tanh_fn = {WS_CREEP_TANH};
-static jac_fn coulomb_fn = {WS_CREEP_COULOMB};
 
 #define D NPY_DOUBLE
 static char types_d2[] = {D, D};
@@ -422,6 +448,8 @@ static char types_d6[] = {D, D, D, D, D, D};
 static char types_regime[] = {D, NPY_INT8};
 static char types_directions[] = {D, D, D, NPY_INT64, D, D, D, NPY_INTP};
 static char types_repelling[] = {D, D, D, NPY_INT64, D};
+static char types_creep_field[] = {D, D, NPY_INT64, D};
+static char types_creep_forces[] = {D, D, D, NPY_INT64, D, D};
 #undef D
 
 /* PyUFunc keeps the loop, data and types arrays it is given, so each ufunc's
@@ -436,7 +464,7 @@ typedef struct {
     const char *doc;
 } ufunc_spec;
 
-enum { N_UFUNCS = 24 };
+enum { N_UFUNCS = 20 };
 static ufunc_spec specs[N_UFUNCS] = {
     {"slip_function", {loop_point}, {&slip_fn}, types_d4, 3, 1,
      "(8),(),()->()", "slip_function(q, x, y): eq (12), left minus right."},
@@ -461,22 +489,17 @@ static ufunc_spec specs[N_UFUNCS] = {
      "(8),(4)->(4)", "slipping_rhs(q, z): eq (6)."},
     {"rolling_rhs", {loop_norm_field}, {&rolling_fn}, types_d3, 2, 1,
      "(8),(4)->(4)", "rolling_rhs(q, z): eq (7)."},
-    {"creep_rhs_linear", {loop_phys_field}, {&creep_linear_fn}, types_d3, 2, 1,
-     "(13),(4)->(4)", "creep_rhs_linear(p, s): eqs (1), (2), (4)."},
-    {"creep_rhs_tanh", {loop_phys_field}, {&creep_tanh_fn}, types_d3, 2, 1,
-     "(13),(4)->(4)", "creep_rhs_tanh(p, s): eqs (1), (2), (3)."},
+    {"creep_rhs", {loop_creep_rhs}, {NULL}, types_creep_field, 3, 1,
+     "(13),(4),()->(4)", "creep_rhs(p, s, model): eqs (1), (2) with (3) or (4); NaN for "
+     "another model."},
     {"to_normalized_state", {loop_phys_field}, {&to_norm_fn}, types_d3, 2, 1,
      "(13),(4)->(4)", "to_normalized_state(p, s): eq (2) and Table 2."},
-    {"creep_jacobian_linear", {loop_creep_jacobian}, {&jac_linear_fn}, types_d3, 2, 1,
-     "(13),(4)->(4,4)", "creep_jacobian_linear(p, s): d(ds/dt)/ds of eqs (1), (2), (4)."},
-    {"creep_jacobian_tanh", {loop_creep_jacobian}, {&jac_tanh_fn}, types_d3, 2, 1,
-     "(13),(4)->(4,4)", "creep_jacobian_tanh(p, s): d(ds/dt)/ds of eqs (1), (2), (3)."},
-    {"creep_forces_linear", {loop_creep_forces}, {&jac_linear_fn}, types_d5, 3, 2,
-     "(13),(),()->(),()", "creep_forces_linear(p, u_x, u_y) -> F_x, F_y: eq (4)."},
-    {"creep_forces_tanh", {loop_creep_forces}, {&jac_tanh_fn}, types_d5, 3, 2,
-     "(13),(),()->(),()", "creep_forces_tanh(p, u_x, u_y) -> F_x, F_y: eq (3)."},
-    {"creep_forces_coulomb", {loop_creep_forces}, {&coulomb_fn}, types_d5, 3, 2,
-     "(13),(),()->(),()", "creep_forces_coulomb(p, u_x, u_y) -> F_x, F_y: eq (5)."},
+    {"creep_jacobian", {loop_creep_jacobian}, {NULL}, types_creep_field, 3, 1,
+     "(13),(4),()->(4,4)", "creep_jacobian(p, s, model): d(ds/dt)/ds of eqs (1)-(4); NaN for "
+     "another model."},
+    {"creep_forces", {loop_creep_forces}, {NULL}, types_creep_forces, 4, 2,
+     "(13),(),(),()->(),()", "creep_forces(p, u_x, u_y, model) -> F_x, F_y: eq (3), (4) or "
+     "(5)."},
     {"normalize", {loop_normalize}, {NULL}, types_d2, 1, 1,
      "(13)->(8)", "normalize(p): Table 2; NaN for invalid parameters."},
     {"to_physical_state", {loop_phys_field}, {&to_phys_fn}, types_d3, 2, 1,
