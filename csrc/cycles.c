@@ -290,21 +290,6 @@ static int grows_at(const ws_normalized *q, double omega, double eps, const ws_i
     return st;
 }
 
-/* The walk's last two solved (value, omega), oldest first. */
-typedef struct {
-    double x[2], w[2];
-    int n;
-} grazing_history;
-
-static void history_push(grazing_history *h, double x, double w)
-{
-    h->x[0] = h->x[1];
-    h->w[0] = h->w[1];
-    h->x[1] = x;
-    h->w[1] = w;
-    if (h->n < 2) h->n++;
-}
-
 /* The edge of the growing region in omega inside the bracket [lo, hi]:
  * bisection to 1e-13 relative, then checked at (1 +- k eps) for k up to 32
  * on the cycles' side and bisected again beyond a point there that does not
@@ -371,20 +356,83 @@ static int grazing_bracket(const ws_normalized *q, double w, double eps, double 
     return WS_OK;
 }
 
+/* The grazing omega at the parameters qi from a guess: the brackets and
+ * bisections at the two offsets above A_max, extrapolated to 0 (Richardson),
+ * and whether the cycles lie above it.  WS_EDOMAIN where a bracket is not
+ * found. */
+static int grazing_at(const ws_normalized *qi, double guess, double width,
+                      const ws_interrupt *intr, double *w_out, int *up)
+{
+    const double e1 = WS_GRAZING_EPS1, e2 = WS_GRAZING_EPS2;
+    double ws_[2], lo, hi;
+    int found, got = 0, st = WS_OK;
+    for (int e = 0; e < 2; e++) {
+        const double eps = e == 0 ? e1 : e2;
+        st = grazing_bracket(qi, got ? ws_[0] : guess, eps, got ? 1e-4 : width, intr, &lo, &hi,
+                             &found);
+        if (st != WS_OK) return st;
+        if (!found) return WS_EDOMAIN;
+        if ((st = grazing_omega(qi, lo, hi, eps, intr, &ws_[got])) != WS_OK) return st;
+        got++;
+    }
+    *w_out = ws_[1] - e2 * (ws_[0] - ws_[1]) / (e1 - e2);   /* to eps = 0 */
+    return grows_at(qi, ws_[1] * (1.0 + 1e-4), e2, intr, up);
+}
+
+/* The walk on the engine's march: a state is (omega, above); a step's guess
+ * the secant through the last two (a bracket 1e-3 wide), or the last omega
+ * (1e-2 wide) at a side's start. */
+typedef struct {
+    double qv[WS_NNORM];
+    int field;
+    const ws_interrupt *intr;
+    double *omega;
+    unsigned char *above;
+} grazing_walk;
+
+static int grazing_step(void *ctx, int n_hist, const double *hx, const void *const *hist,
+                        double x, void *out)
+{
+    const grazing_walk *c = (const grazing_walk *)ctx;
+    const double *w0 = (const double *)hist[0], *w1 = (const double *)hist[1];
+    double guess = w1[0], width = 1e-2;
+    if (n_hist >= 2 && hx[0] != hx[1]) {
+        guess = w1[0] + (w1[0] - w0[0]) * (x - hx[1]) / (hx[1] - hx[0]);
+        width = 1e-3;
+    }
+    double qv[WS_NNORM];
+    memcpy(qv, c->qv, sizeof qv);
+    qv[c->field] = x;
+    ws_normalized qi;
+    ws_normalized_load(&qi, qv);
+    double *r = (double *)out;
+    int up = 0;
+    const int st = grazing_at(&qi, guess, width, c->intr, &r[0], &up);
+    r[1] = up;
+    return st;
+}
+
+static void grazing_keep(void *ctx, size_t i, const void *state)
+{
+    const grazing_walk *c = (const grazing_walk *)ctx;
+    const double *r = (const double *)state;
+    c->omega[i] = r[0];
+    c->above[i] = (unsigned char)(r[1] != 0.0);
+}
+
 int ws_grazing_curve(const ws_normalized *q, int field, const double *values, size_t n,
                      double omega_guess, const ws_interrupt *intr, double *omega,
                      unsigned char *above)
 {
-    const double e1 = WS_GRAZING_EPS1, e2 = WS_GRAZING_EPS2;
     if (field <= WS_Q_OMEGA || field >= WS_NNORM || !(omega_guess > 0.0)) return WS_EARG;
     for (size_t i = 0; i < n; i++) {
         omega[i] = NAN;
         above[i] = 0;
     }
     if (n == 0) return WS_OK;
-    double qv[WS_NNORM];
-    const double q0[WS_NNORM] = {q->omega, q->lam, q->eta, q->alpha_x, q->alpha_y, q->kappa,
-                                 q->delta, q->alpha_f};
+    grazing_walk c = {{q->omega, q->lam, q->eta, q->alpha_x, q->alpha_y, q->kappa, q->delta,
+                       q->alpha_f},
+                      field, intr, omega, above};
     /* the values in ascending order (stable), the walk from the one nearest q's */
     size_t *order = malloc(n * sizeof *order);
     if (order == NULL) return WS_ENOMEM;
@@ -398,60 +446,24 @@ int ws_grazing_curve(const ws_normalized *q, int field, const double *values, si
     }
     size_t start = 0;
     for (size_t k = 1; k < n; k++)
-        if (fabs(values[order[k]] - q0[field]) < fabs(values[order[start]] - q0[field]))
+        if (fabs(values[order[k]] - c.qv[field]) < fabs(values[order[start]] - c.qv[field]))
             start = k;
-    int status = WS_OK;
-    for (int side = 0; side < 2 && status == WS_OK; side++) {
-        grazing_history h = {{NAN, NAN}, {NAN, NAN}, 0};
-        for (size_t step = 0;; step++) {
-            size_t k;
-            if (side == 0) {
-                if (step > start) break;
-                k = start - step;
-            } else {
-                if (start + step >= n) break;
-                k = start + step;
-            }
-            const size_t i = order[k];
-            if (!isnan(omega[i])) {   /* the start, solved on the first side */
-                history_push(&h, values[i], omega[i]);
-                continue;
-            }
-            memcpy(qv, q0, sizeof qv);
-            qv[field] = values[i];
-            ws_normalized qi;
-            ws_normalized_load(&qi, qv);
-            double guess, width;
-            if (h.n >= 2 && h.x[0] != h.x[1]) {
-                guess = h.w[1] + (h.w[1] - h.w[0]) * (values[i] - h.x[1]) / (h.x[1] - h.x[0]);
-                width = 1e-3;
-            } else if (h.n >= 1) {
-                guess = h.w[1];
-                width = 1e-2;
-            } else {
-                guess = omega_guess;
-                width = 0.02;
-            }
-            double ws_[2], lo, hi;
-            int found, got = 0;
-            for (int e = 0; e < 2; e++) {
-                const double eps = e == 0 ? e1 : e2;
-                status = grazing_bracket(&qi, got ? ws_[0] : guess, eps, got ? 1e-4 : width,
-                                         intr, &lo, &hi, &found);
-                if (status != WS_OK || !found) break;
-                status = grazing_omega(&qi, lo, hi, eps, intr, &ws_[got]);
-                if (status != WS_OK) break;
-                got++;
-            }
-            if (status != WS_OK || got < 2) break;
-            const double w = ws_[1] - e2 * (ws_[0] - ws_[1]) / (e1 - e2);   /* to eps = 0 */
-            omega[i] = w;
-            int up;
-            status = grows_at(&qi, ws_[1] * (1.0 + 1e-4), e2, intr, &up);
-            if (status != WS_OK) break;
-            above[i] = (unsigned char)up;
-            history_push(&h, values[i], w);
-        }
+    /* the start from omega_guess (a bracket 2% wide), then both ways, no split */
+    double qv[WS_NNORM], s0[2];
+    memcpy(qv, c.qv, sizeof qv);
+    qv[field] = values[order[start]];
+    ws_normalized qi;
+    ws_normalized_load(&qi, qv);
+    int up = 0;
+    int status = grazing_at(&qi, omega_guess, 0.02, intr, &s0[0], &up);
+    if (status == WS_OK) {
+        s0[1] = up;
+        grazing_keep(&c, order[start], s0);
+        size_t got[2];
+        status = ws_cont_march_sides(values, order, n, start, s0, sizeof s0, 1, grazing_step,
+                                     grazing_keep, &c, intr, got);
+    } else if (status == WS_EDOMAIN) {
+        status = WS_OK;   /* no start: nothing found */
     }
     free(order);
     return status;
