@@ -17,6 +17,7 @@ from typing import Any, Optional, Sequence
 import numpy as np
 
 from . import _core
+from .orbit_types import PeriodicOrbit
 from .params import Normalized, Wheelset
 from .params import real_number as real
 
@@ -232,6 +233,16 @@ def wheelset(p: Any, name: str = "p") -> Wheelset:
     if not isinstance(p, Wheelset):
         raise TypeError(f"{name} must be a wheelset.Wheelset, got {type(p).__name__}")
     return p
+
+
+def smooth_orbit(orbit: Any, name: str = "orbit") -> Any:
+    """``orbit`` if it is a smooth model's PeriodicOrbit, else the error naming it."""
+    if not isinstance(orbit, PeriodicOrbit):
+        raise TypeError(f"{name} must be a PeriodicOrbit, got {type(orbit).__name__}")
+    if orbit.model == "coulomb":
+        raise ValueError(f"{name}: continue_orbits follows the smooth models' orbits; for the "
+                         "Coulomb model see coulomb_orbit_family")
+    return orbit
 
 
 def normalized(q: Any, name: str = "q") -> Normalized:

@@ -81,13 +81,6 @@ def _section_guess(p: Wheelset, model: str, s: np.ndarray, T_lin: float, periods
     return s_sec, times[1] - times[0]
 
 
-def _check_model_params(p: Any, model: Any) -> str:
-    if not isinstance(p, Wheelset):
-        raise TypeError(f"p must be a wheelset.Wheelset (or a Normalized for the Coulomb "
-                        f"model), got {type(p).__name__}")
-    return _args.creep_model(model)
-
-
 def _linear_period(p: Wheelset) -> float:
     lam = linear_eigenvalues(p, [p.v])[0]
     w = float(np.max(np.abs(lam.imag)))
@@ -158,7 +151,7 @@ def creep_orbit(p: Any, s_guess: Any, *, model: str = "tanh",
     Raises :class:`OrbitError` where Newton does not converge or ends on the
     equilibrium.
     """
-    model = _check_model_params(p, model)
+    p, model = _args.wheelset(p), _args.creep_model(model)
     s = _args.state(s_guess, "s_guess")
     tol = _args.positive_float(tol, "tol")
     max_iter = _args.positive_int(max_iter, "max_iter")
@@ -303,12 +296,8 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     >>> [round(float(v), 2) for v in br.fold_v]          # the nonlinear critical speed [m/s]
     [55.76]
     """
-    if not isinstance(orbit, PeriodicOrbit):
-        raise TypeError(f"orbit must be a PeriodicOrbit, got {type(orbit).__name__}")
-    if orbit.model == "coulomb":
-        raise ValueError("continue_orbits follows the smooth models' orbits; for the "
-                         "Coulomb model see coulomb_orbit_family")
-    model = _check_model_params(p, orbit.model if model is None else model)
+    orbit = _args.smooth_orbit(orbit)
+    p, model = _args.wheelset(p), _args.creep_model(orbit.model if model is None else model)
     # the branch starts at the orbit's own speed (p's other parameters)
     if isinstance(orbit.params, Wheelset) and orbit.params.v != p.v:
         p = dataclasses.replace(p, v=orbit.params.v)
@@ -373,7 +362,7 @@ def hunting_branch(p: Any, speeds: Any = None, *, model: str = "tanh",
     >>> round(br.linear_critical_speed, 2), round(br.nonlinear_critical_speed, 2)   # m/s
     (56.7, 55.76)
     """
-    model = _check_model_params(p, model)
+    p, model = _args.wheelset(p), _args.creep_model(model)
     v_crit = linear_critical_speed(p)
     if not math.isfinite(v_crit):
         raise OrbitError("the linear model is stable at all speeds: no hunting branch")
