@@ -481,8 +481,19 @@ static int fold_solve(folder *f, double x, const double *X, double *out)
     if (!(fabs(sb) <= 0.2)) sb = 1e-3;
     int it;
     for (it = 0; it < 30; it++) {
-        for (int j = 0; j < NX; j++) guess[j] = Xa[j] + sb * ta[j];
-        if ((st = fold_correct(f, &p, guess, guess, ta, 8, Xb, tb)) != WS_OK) return st;
+        /* the trial on the hyperplane sb along ta from Xa; after the first, the
+         * guess from the last trial along its own tangent onto that hyperplane
+         * (the same point, in fewer Newton steps) */
+        double anchor[NX], along = 0.0;
+        for (int j = 0; j < NX; j++) {
+            anchor[j] = Xa[j] + sb * ta[j];
+            if (it > 0) along += ta[j] * tb[j];
+        }
+        if (along > 0.5)
+            for (int j = 0; j < NX; j++) guess[j] = Xb[j] + (sb - sa) / along * tb[j];
+        else
+            memcpy(guess, anchor, sizeof guess);
+        if ((st = fold_correct(f, &p, guess, anchor, ta, 8, Xb, tb)) != WS_OK) return st;
         const double fb = tb[WS_ORBIT_V];
         if (fb != fa) f->slope = (fb - fa) / (sb - sa);
         /* |f| < 1e-10: the speed is off by O(f^2 / slope), far below the corrector's tol */
