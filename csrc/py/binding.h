@@ -77,8 +77,31 @@ extern const ws_interrupt ws_py_interrupt;
 /* module_ufuncs.c: add the ufuncs to the module. */
 int ws_py_add_ufuncs(PyObject *module);
 
-/* module_solvers.c: the plain functions. */
+/* module_solvers.c: the plain functions of the simulations, the creep
+ * models and the Hopf point; module_orbits.c: those of the orbits, their
+ * continuation and the Coulomb model's spectra. */
 extern PyMethodDef ws_py_solver_methods[];
+extern PyMethodDef ws_py_orbit_methods[];
+
+/* convert.c: the conversions the files share.  A vector of exactly n floats
+ * (what names it in the error); a smooth creep model's code; a checked
+ * Normalized; a march's visiting order (indices into n values, a new array
+ * of *count sizes to free); new arrays holding copies (1-D or (n, width),
+ * (n, d1[, d2]), int32); d[key] = value taking value's reference (-1 with
+ * the exception set, also for a NULL value); the events' structured array;
+ * a cycle map's fields (ws_cycle). */
+int ws_py_parse_vector(PyObject *obj, double *out, Py_ssize_t n, const char *what);
+int ws_py_get_smooth_model(int code, ws_creep_model *model, const char *fname);
+PyObject *ws_py_copy_doubles(const double *src, size_t n, npy_intp width);
+PyObject *ws_py_events_array(PyObject *module, const ws_trajectory *tr, size_t ne);
+int ws_py_put_item(PyObject *d, const char *key, PyObject *value);
+int ws_py_put_cycle(PyObject *d, const ws_cycle *cyc);
+int ws_py_get_normalized(PyObject *obj, ws_normalized *q, const char *fname);
+int ws_py_get_order(PyObject *obj, npy_intp n, size_t **order, npy_intp *count,
+                     const char *fname);
+PyObject *ws_py_copy_shaped(const double *src, size_t n, npy_intp d1, npy_intp d2);
+PyObject *ws_py_copy_ints(const int *src, size_t n);
+
 
 /* module.c: raise the exception of a core status that is an error of the
  * call itself (EPARAM, EARG: ValueError; ENOMEM: MemoryError) and return
