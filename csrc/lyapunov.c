@@ -227,12 +227,15 @@ int ws_cross_lyapunov(const ws_normalized *q, size_t m, const double *z_after,
                       const double *t_after, const double *t_before, size_t n_align,
                       const ws_sim_options *opt, ws_lyap_history *h, size_t *fail_k)
 {
+    qr_acc acc;
+    *fail_k = 0;
+    if (m < 2) {
+        acc_init(&acc, 4, NULL, h);
+        return WS_EARG;
+    }
     double first[4];
     ws_slipping_rhs(q, z_after, first);   /* the basis' first vector along the flow */
-    qr_acc acc;
     acc_init(&acc, 4, first, h);
-    *fail_k = 0;
-    if (m < 2) return WS_EARG;
     for (size_t k = 0; k + 1 < m; k++) {
         double z2[4], phi[16], S[16], SP[16], elapsed = 0.0;
         size_t steps = 0;
