@@ -99,8 +99,7 @@ int ws_cont_tangent(int n, const double *A, const double *prev, double *tau)
         return WS_OK;
     }
     double M[WS_CONT_NMAX * WS_CONT_NMAX];
-    memcpy(M, A, (size_t)((n - 1) * n) * sizeof(double));
-    memcpy(M + (n - 1) * n, prev, (size_t)n * sizeof(double));
+    ws__bordered(n, A, prev, M);
     for (int j = 0; j < n; j++) tau[j] = (j == n - 1) ? 1.0 : 0.0;
     if (ws__solve(n, M, tau) != WS_OK) return WS_EDOMAIN;
     double norm = 0.0;
@@ -132,8 +131,7 @@ int ws_cont_correct(const ws_cont_problem *pb, const ws_cont_options *opt, const
         for (int j = 0; j < n; j++) c += tau[j] * (X[j] - anchor[j]);
         for (int i = 0; i < n - 1; i++) d[i] = -G[i];
         d[n - 1] = -c;
-        memcpy(M, A, (size_t)((n - 1) * n) * sizeof(double));
-        memcpy(M + (n - 1) * n, tau, (size_t)n * sizeof(double));
+        ws__bordered(n, A, tau, M);
         if (ws__solve(n, M, d) != WS_OK) return WS_EDOMAIN;
         const double step = max_abs(n, d);
         /* a corrector that runs far from the predictor has lost the branch */
@@ -158,7 +156,7 @@ int ws_cont_correct(const ws_cont_problem *pb, const ws_cont_options *opt, const
 typedef struct {
     const ws_cont_problem *pb;
     const ws_cont_options *opt;
-    ws_cont_list *pts, *events;
+    ws_cont_list *events;
     double *work;   /* aux and rec of the engine's scratch points */
 } engine;
 
@@ -349,7 +347,7 @@ int ws_cont_branch(const ws_cont_problem *pb, const ws_cont_options *opt, const 
     memcpy(start.aux, aux0, (size_t)pb->n_aux * sizeof(double));
     memcpy(start.rec, rec0, (size_t)pb->n_rec * sizeof(double));
     start.iters = 0;
-    engine E = {pb, opt, pts, events, work};
+    engine E = {pb, opt, events, work};
     ws_cont_list back;
     ws_cont_list_init(&back, pb);
     int st = ws_cont_tangent(n, A0, NULL, start.tau);

@@ -567,21 +567,6 @@ static void cycle_multipliers(const double X[4], double *trivial, double *larges
     *largest = wr[m];
 }
 
-/* The largest |y| of n samples (stride 4 from y), refined by a parabola. */
-static double largest_y(const double *z, size_t n)
-{
-    size_t k = 0;
-    for (size_t i = 1; i < n; i++)
-        if (fabs(z[4 * i + 3]) > fabs(z[4 * k + 3])) k = i;
-    double best = fabs(z[4 * k + 3]);
-    if (k > 0 && k + 1 < n) {
-        const double y0 = fabs(z[4 * (k - 1) + 3]), y1 = best, y2 = fabs(z[4 * (k + 1) + 3]);
-        const double den = y0 - 2 * y1 + y2;
-        if (den < 0.0) best = fmax(best, y1 - 0.125 * ((y2 - y0) * (y2 - y0)) / den);
-    }
-    return best;
-}
-
 int ws_coulomb_cycle_samples(const ws_normalized *q, double x, double y, double period,
                              size_t n, const ws_interrupt *intr, ws_trajectory *tr)
 {
@@ -643,7 +628,7 @@ static int family_step(void *ctx, int n_hist, const double *hx, const void *cons
     const family_march *c = (const family_march *)ctx;
     const ws_corbit *last = (const ws_corbit *)hist[1];
     const double ratio = a_max_at(c->q, x) / a_max_at(c->q, hx[1]);
-    const double g[4] = {0.0 * ratio, 0.0 * ratio, last->nw.x * ratio, last->nw.y * ratio};
+    const double g[4] = {0.0, 0.0, last->nw.x * ratio, last->nw.y * ratio};
     int ok;
     const int st = family_member(c->q, x, g, c->tol, c->intr, (ws_corbit *)out, &ok);
     if (st != WS_OK) return st;
@@ -675,7 +660,7 @@ static int family_row(const ws_normalized *q, double omega, const ws_corbit *o,
         for (size_t c = 0; c < 4; c++) scale[c] = fmax(scale[c], fabs(tr.z[4 * m + c]));
     row->found = 1;
     cycle_multipliers(o->nw.cyc.X, &row->trivial, &row->multiplier, &row->stable);
-    row->amplitude = tr.n ? largest_y(tr.z, tr.n) : NAN;
+    row->amplitude = tr.n ? ws__peak(tr.z + 3, tr.n, 4) : NAN;
     row->period = o->nw.cyc.period;
     row->closure = fmax(fabs(o->nw.cyc.stick_x - o->nw.x) / scale[2],
                         fabs(o->nw.cyc.stick_y - o->nw.y) / scale[3]);

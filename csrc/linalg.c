@@ -12,29 +12,48 @@
 
 #include "ws_internal.h"
 
-int ws__solve(int n, double *a, double *b)
+/* Gaussian elimination with partial pivoting of the n x n matrix a (row-
+ * major, overwritten by U) and, where b is not NULL, the right-hand side;
+ * *det (may be NULL) the determinant.  WS_EDOMAIN at a zero or non-finite
+ * pivot (*det 0 there). */
+static int eliminate(int n, double *a, double *b, double *det)
 {
+    double d = 1.0;
     for (int k = 0; k < n; k++) {
         int piv = k;
         for (int i = k + 1; i < n; i++)
             if (fabs(a[i * n + k]) > fabs(a[piv * n + k])) piv = i;
-        if (!(fabs(a[piv * n + k]) > 0.0) || !isfinite(a[piv * n + k])) return WS_EDOMAIN;
+        if (!(fabs(a[piv * n + k]) > 0.0) || !isfinite(a[piv * n + k])) {
+            if (det) *det = 0.0;
+            return WS_EDOMAIN;
+        }
         if (piv != k) {
             for (int j = 0; j < n; j++) {
                 const double t = a[k * n + j];
                 a[k * n + j] = a[piv * n + j];
                 a[piv * n + j] = t;
             }
-            const double t = b[k];
-            b[k] = b[piv];
-            b[piv] = t;
+            if (b) {
+                const double t = b[k];
+                b[k] = b[piv];
+                b[piv] = t;
+            }
+            d = -d;
         }
+        d *= a[k * n + k];
         for (int i = k + 1; i < n; i++) {
             const double f = a[i * n + k] / a[k * n + k];
             for (int j = k; j < n; j++) a[i * n + j] -= f * a[k * n + j];
-            b[i] -= f * b[k];
+            if (b) b[i] -= f * b[k];
         }
     }
+    if (det) *det = d;
+    return WS_OK;
+}
+
+int ws__solve(int n, double *a, double *b)
+{
+    if (eliminate(n, a, b, NULL) != WS_OK) return WS_EDOMAIN;
     for (int k = n - 1; k >= 0; k--) {
         double s = b[k];
         for (int j = k + 1; j < n; j++) s -= a[k * n + j] * b[j];
@@ -45,29 +64,16 @@ int ws__solve(int n, double *a, double *b)
 
 double ws__det(int n, const double *a_in)
 {
-    double a[WS__LA_NMAX * WS__LA_NMAX];
+    double a[WS__LA_NMAX * WS__LA_NMAX], det;
     memcpy(a, a_in, (size_t)(n * n) * sizeof(double));
-    double det = 1.0;
-    for (int k = 0; k < n; k++) {
-        int piv = k;
-        for (int i = k + 1; i < n; i++)
-            if (fabs(a[i * n + k]) > fabs(a[piv * n + k])) piv = i;
-        if (a[piv * n + k] == 0.0) return 0.0;
-        if (piv != k) {
-            for (int j = k; j < n; j++) {
-                const double t = a[k * n + j];
-                a[k * n + j] = a[piv * n + j];
-                a[piv * n + j] = t;
-            }
-            det = -det;
-        }
-        det *= a[k * n + k];
-        for (int i = k + 1; i < n; i++) {
-            const double f = a[i * n + k] / a[k * n + k];
-            for (int j = k + 1; j < n; j++) a[i * n + j] -= f * a[k * n + j];
-        }
-    }
+    (void)eliminate(n, a, NULL, &det);
     return det;
+}
+
+void ws__bordered(int n, const double *A, const double *row, double *M)
+{
+    memcpy(M, A, (size_t)((n - 1) * n) * sizeof(double));
+    memcpy(M + (n - 1) * n, row, (size_t)n * sizeof(double));
 }
 
 int ws__null_vector(int m, int n, const double *a_in, double *x)

@@ -33,8 +33,7 @@ typedef struct {
     int guarded;             /* an arm ends where gw . (X - gX) < ga */
     double gw[NX], gX[NX], ga;
     double amp_max;
-    double *t_eval, *samples;   /* NSAMPLES each: the record's times, lateral
-                                   positions of the last sampled orbit */
+    double *t_eval;          /* NSAMPLES: the record's sample times */
     ws_creep_trajectory tr;
 } shoot;
 
@@ -103,8 +102,7 @@ void ws_orbit_tests(const double *A, const double *tau, const double *M, double 
         }
     }
     double B[NX * NX];
-    memcpy(B, A, 5 * NX * sizeof(double));
-    memcpy(B + 5 * NX, tau, NX * sizeof(double));
+    ws__bordered(NX, A, tau, B);
     f[WS_ORBIT_TEST_BP] = ws__det(NX, B);
 }
 
@@ -114,21 +112,6 @@ static void shoot_tests(void *ctx, const double *X, const double *A, const doubl
     (void)ctx;
     (void)X;
     ws_orbit_tests(A, tau, aux, f);
-}
-
-/* The largest |y| of the samples, refined by a parabola through the best three. */
-static double sampled_amplitude(const double *y, int n)
-{
-    int k = 0;
-    for (int i = 1; i < n; i++)
-        if (fabs(y[i]) > fabs(y[k])) k = i;
-    double best = fabs(y[k]);
-    if (k > 0 && k < n - 1) {
-        const double y0 = fabs(y[k - 1]), y1 = fabs(y[k]), y2 = fabs(y[k + 1]);
-        const double den = y0 - 2 * y1 + y2;
-        if (den < 0.0) best = fmax(best, y1 - 0.125 * ((y2 - y0) * (y2 - y0)) / den);
-    }
-    return best;
 }
 
 static int shoot_record(void *ctx, const double *X, const double *aux, double *rec)
@@ -147,8 +130,7 @@ static int shoot_record(void *ctx, const double *X, const double *aux, double *r
                                      WS_ORBIT_ATOL, WS_ORBIT_MAX_STEPS, c->intr, &c->tr);
     if (st != WS_OK) return st;
     if (c->tr.n != NSAMPLES) return WS_EDOMAIN;
-    for (int i = 0; i < NSAMPLES; i++) c->samples[i] = c->tr.s[4 * i];
-    rec[0] = sampled_amplitude(c->samples, NSAMPLES);
+    rec[0] = ws__peak(c->tr.s, NSAMPLES, 4);
     double gap = 0.0;   /* a doubled cycle whose halves agree is the single one */
     const int half = (NSAMPLES - 1) / 2;
     for (int j = 0; j < 4; j++)
@@ -363,10 +345,9 @@ int ws_orbit_branch(const ws_wheelset *p, ws_creep_model model, const double x0[
     shoot_init(&c, p, model, D, intr);
     c.v_lo = v_lo;
     c.v_hi = v_hi;
-    double *buf = malloc(2 * NSAMPLES * sizeof(double));
+    double *buf = malloc(NSAMPLES * sizeof(double));
     if (buf == NULL) return WS_ENOMEM;
     c.t_eval = buf;
-    c.samples = buf + NSAMPLES;
     ws_cont_options opt = {step, tol, max_points, 8, {NULL, NULL}};
     if (intr) opt.interrupt = *intr;
     double X0[NX], tau[NX] = {0.0}, X[NX], A[5 * NX], M[NAUX];
@@ -512,30 +493,25 @@ static int fold_solve(folder *f, double x, const double *X, double *out)
     return WS_OK;
 }
 
-/* A march step: the secant guess through the chain's last two points (the
- * last alone at a side's start), then the solve at x. */
-static int fold_march_step(void *ctx, int n_hist, const double *hx, const void *const *hist,
-                           double x, void *out)
-{
-    folder *f = (folder *)ctx;
-    const double *Xa = (const double *)hist[n_hist >= 2 ? 0 : 1], *Xb = (const double *)hist[1];
-    const double xa = n_hist >= 2 ? hx[0] : hx[1], xb = hx[1];
-    double guess[NX];
-    for (int c = 0; c < NX; c++)
-        guess[c] = xb != xa ? Xb[c] + (Xb[c] - Xa[c]) * (x - xb) / (xb - xa) : Xb[c];
-    return fold_solve(f, x, guess, (double *)out);
-}
-
+/* The march's context: the solver, and where the reached values go. */
 typedef struct {
     folder *f;
     double *X;
     unsigned char *reached;
 } fold_keeper;
 
-static int fold_keep_step(void *ctx, int n_hist, const double *hx, const void *const *hist,
-                          double x, void *out)
+/* A march step: the secant guess through the chain's last two points (the
+ * last alone at a side's start), then the solve at x. */
+static int fold_march_step(void *ctx, int n_hist, const double *hx, const void *const *hist,
+                           double x, void *out)
 {
-    return fold_march_step(((fold_keeper *)ctx)->f, n_hist, hx, hist, x, out);
+    folder *f = ((fold_keeper *)ctx)->f;
+    const double *Xa = (const double *)hist[n_hist >= 2 ? 0 : 1], *Xb = (const double *)hist[1];
+    const double xa = n_hist >= 2 ? hx[0] : hx[1], xb = hx[1];
+    double guess[NX];
+    for (int c = 0; c < NX; c++)
+        guess[c] = xb != xa ? Xb[c] + (Xb[c] - Xa[c]) * (x - xb) / (xb - xa) : Xb[c];
+    return fold_solve(f, x, guess, (double *)out);
 }
 
 static void fold_keep(void *ctx, size_t i, const void *state)
@@ -581,7 +557,7 @@ int ws_orbit_fold_march(const double p0[WS_NPHYS], ws_creep_model model, int fie
      * solver state carries over), each step split into up to 8 pieces */
     fold_keeper kc = {&f, X, reached};
     size_t got[2];
-    return ws_cont_march_sides(values, order, n, start, Xs, sizeof Xs, 8, fold_keep_step,
+    return ws_cont_march_sides(values, order, n, start, Xs, sizeof Xs, 8, fold_march_step,
                                fold_keep, &kc, intr, got);
 }
 

@@ -367,6 +367,25 @@ int ws__solve(int n, double *a, double *b);
 /* The determinant of the n x n matrix a (row-major), by elimination. */
 double ws__det(int n, const double *a);
 
+/* M (n x n) = [A; row]: the (n - 1) x n matrix A bordered by one more row. */
+void ws__bordered(int n, const double *A, const double *row, double *M);
+
+/* The largest |y| of n samples y[0], y[stride], ..., refined by the parabola
+ * through the largest and its neighbours (an orbit's amplitude). */
+static inline double ws__peak(const double *y, size_t n, size_t stride)
+{
+    size_t k = 0;
+    for (size_t i = 1; i < n; i++)
+        if (fabs(y[i * stride]) > fabs(y[k * stride])) k = i;
+    double best = fabs(y[k * stride]);
+    if (k > 0 && k + 1 < n) {
+        const double y0 = fabs(y[(k - 1) * stride]), y1 = best, y2 = fabs(y[(k + 1) * stride]);
+        const double den = y0 - 2 * y1 + y2;
+        if (den < 0.0) best = fmax(best, y1 - 0.125 * ((y2 - y0) * (y2 - y0)) / den);
+    }
+    return best;
+}
+
 /* A unit null vector x (n) of the m x n matrix a (m = n - 1, full rank), by
  * elimination with complete pivoting.  WS_EDOMAIN where the rank is short. */
 int ws__null_vector(int m, int n, const double *a, double *x);

@@ -129,6 +129,8 @@ def creep_flow(p: Sequence[float], s0: Sequence[float], T: float, model: int, rt
     # sT, phi (or None), dsdv (or None), steps, status
 CREEP_NAMES: tuple[str, ...]   # the creep laws by their code
 CREEP_SMOOTH: tuple[str, ...]  # those with a Jacobian
+ORBIT_TOLERANCES: tuple[float, float]    # (rtol, atol) of the shooting problem's flows
+CORBIT_TOLERANCES: tuple[float, float]   # (rtol, atol) of the Coulomb cycles' runs
 ORBIT_NX: int
 ORBIT_T: int
 ORBIT_V: int

@@ -42,7 +42,6 @@ from .study import progress_bar, run_tasks
 CHART_FIELDS = tuple(f.name for f in dataclasses.fields(Wheelset) if f.name != "v")
 
 
-
 def chart_param(param: Any) -> str:
     """Check a chart's parameter name (a Wheelset field other than ``v``)."""
     return field_name(param, CHART_FIELDS, "Wheelset", "the speed v")

@@ -45,7 +45,8 @@ from .orbit_types import OrbitError, PeriodicOrbit, floquet, sampled_amplitude
 from .params import Normalized
 from .simulate import EventKind, SimulationError, failure_reason, simulate
 
-_RTOL, _ATOL = 1e-11, 1e-13
+#: the simulations' tolerances (those of the core's Coulomb cycles)
+_RTOL, _ATOL = _core.CORBIT_TOLERANCES
 
 #: The example set with slip-roll cycles (:data:`wheelset.examples.SLIP_ROLL_EXAMPLE`).
 EXAMPLE = SLIP_ROLL_EXAMPLE

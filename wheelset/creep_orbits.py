@@ -36,13 +36,12 @@ from .stability import linear_critical_speed, linear_eigenvalues
 
 # ---- the smooth models ------------------------------------------------------
 
-#: the flows' tolerances (the core's WS_ORBIT_RTOL, WS_ORBIT_ATOL)
-_RTOL = 1e-11
-_ATOL = 1e-14
+#: the flows' tolerances (those of the core's shooting problem)
+_RTOL, _ATOL = _core.ORBIT_TOLERANCES
 
 
-def flow_map(p: Wheelset, model: str, s0: np.ndarray, T: float, variational: int,
-             rtol: float = _RTOL, atol: float = _ATOL, max_steps: int = 10_000_000):
+def _flow(p: Wheelset, model: str, s0: np.ndarray, T: float, variational: int,
+          rtol: float = _RTOL, atol: float = _ATOL, max_steps: int = 10_000_000):
     """The flow over ``T`` [s] from ``s0``: ``(sT, monodromy or None, d sT / dv
     or None)`` for ``variational`` 0, 1, 2 (docs/model.md section 7)."""
     r = _core.creep_flow(p.values(), s0, float(T), _args.CREEP_MODELS[model], rtol, atol,
@@ -77,7 +76,7 @@ def _section_guess(p: Wheelset, model: str, s: np.ndarray, T_lin: float, periods
                          "s_guess; give period= and a state on the section dy/dt = 0")
     pick = idx[-2:] if last else idx[:2]
     times = [te[i] + (te[i + 1] - te[i]) * dy[i] / (dy[i] - dy[i + 1]) for i in pick]
-    s_sec = flow_map(p, model, s, times[0], 0, 1e-10, 1e-14)[0] if times[0] > 0 else s
+    s_sec = _flow(p, model, s, times[0], 0, 1e-10, 1e-14)[0] if times[0] > 0 else s
     return s_sec, times[1] - times[0]
 
 

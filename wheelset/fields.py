@@ -12,7 +12,6 @@ from . import _core
 from ._args import CREEP_MODELS, call_ufunc, creep_model, normalized_vector, wheelset_vector
 
 
-
 def slipping_rhs(q: Any, z: Any, *, out: Any = None) -> Any:
     """Slipping dynamics with Coulomb friction, eq (6).
 

@@ -97,6 +97,9 @@ PyObject *ws_py_events_array(PyObject *module, const ws_trajectory *tr, size_t n
 int ws_py_put_item(PyObject *d, const char *key, PyObject *value);
 int ws_py_put_cycle(PyObject *d, const ws_cycle *cyc);
 int ws_py_get_normalized(PyObject *obj, ws_normalized *q, const char *fname);
+/* a physical parameter set from a sequence: pv and p loaded from it (unchecked: the core
+ * checks it); -1 with the exception set */
+int ws_py_get_wheelset(PyObject *obj, double pv[WS_NPHYS], ws_wheelset *p, const char *fname);
 int ws_py_get_order(PyObject *obj, npy_intp n, size_t **order, npy_intp *count,
                      const char *fname);
 PyObject *ws_py_copy_shaped(const double *src, size_t n, npy_intp d1, npy_intp d2);

@@ -162,3 +162,12 @@ PyObject *ws_py_copy_ints(const int *src, size_t n)
     for (size_t i = 0; i < n; i++) d[i] = (int32_t)src[i];
     return arr;
 }
+
+int ws_py_get_wheelset(PyObject *obj, double pv[WS_NPHYS], ws_wheelset *p, const char *fname)
+{
+    char what[64];
+    snprintf(what, sizeof what, "%s: p", fname);
+    if (ws_py_parse_vector(obj, pv, WS_NPHYS, what) < 0) return -1;
+    ws_wheelset_load(p, pv);
+    return 0;
+}

@@ -119,6 +119,15 @@ static int core_exec(PyObject *module)
     }
     if (!bad) bad = PyModule_AddObjectRef(module, "PHYS_FIELDS", tp) < 0 ||
                     PyModule_AddObjectRef(module, "NORM_FIELDS", tq) < 0;
+    if (!bad) {   /* the tolerances of the orbits' flows: the shooting problem's and the
+                     Coulomb cycles' (rtol, atol) */
+        PyObject *o = Py_BuildValue("(dd)", WS_ORBIT_RTOL, WS_ORBIT_ATOL);
+        PyObject *c = Py_BuildValue("(dd)", WS_CORBIT_RTOL, WS_CORBIT_ATOL);
+        bad = o == NULL || c == NULL || PyModule_AddObjectRef(module, "ORBIT_TOLERANCES", o) < 0 ||
+              PyModule_AddObjectRef(module, "CORBIT_TOLERANCES", c) < 0;
+        Py_XDECREF(o);
+        Py_XDECREF(c);
+    }
     if (!bad) {   /* the grazing curve's offsets above A_max (ws_grazing_curve) */
         PyObject *eps = Py_BuildValue("(dd)", WS_GRAZING_EPS1, WS_GRAZING_EPS2);
         bad = eps == NULL || PyModule_AddObjectRef(module, "GRAZING_EPS", eps) < 0;

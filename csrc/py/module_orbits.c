@@ -181,6 +181,7 @@ static PyObject *arc_dict(const ws_orbit_arc *b)
 static PyObject *py_orbit_branch(PyObject *self, PyObject *args)
 {
     (void)self;
+    ws_wheelset p;
     PyObject *pobj, *xobj, *dobj, *out = NULL, *list = NULL;
     double pv[WS_NPHYS], x0[WS_ORBIT_NX], D[WS_ORBIT_NX], step, tol, v_lo, v_hi;
     int code, doublings;
@@ -190,7 +191,7 @@ static PyObject *py_orbit_branch(PyObject *self, PyObject *args)
                           &max_points, &tol, &v_lo, &v_hi, &doublings))
         return NULL;
     if (ws_py_get_smooth_model(code, &model, "orbit_branch") < 0 ||
-        ws_py_parse_vector(pobj, pv, WS_NPHYS, "orbit_branch: p") < 0 ||
+        ws_py_get_wheelset(pobj, pv, &p, "orbit_branch") < 0 ||
         ws_py_parse_vector(xobj, x0, WS_ORBIT_NX, "orbit_branch: x0") < 0 ||
         ws_py_parse_vector(dobj, D, WS_ORBIT_NX, "orbit_branch: D") < 0)
         return NULL;
@@ -198,8 +199,6 @@ static PyObject *py_orbit_branch(PyObject *self, PyObject *args)
         PyErr_SetString(PyExc_ValueError, "orbit_branch: max_points must be >= 1");
         return NULL;
     }
-    ws_wheelset p;
-    ws_wheelset_load(&p, pv);
     ws_orbit_branches br;
     int status;
     Py_BEGIN_ALLOW_THREADS
@@ -306,7 +305,7 @@ done:
     return out;
 }
 
-/* {times, running (count, n), status, **extra} from a history (freed). */
+/* {times, running (count, n), status, fail_k} from a history (freed). */
 static PyObject *history_dict(ws_lyap_history *h, int status, Py_ssize_t fail_k)
 {
     PyObject *out = PyDict_New();
@@ -461,6 +460,7 @@ done:
 static PyObject *py_orbit_newton(PyObject *self, PyObject *args)
 {
     (void)self;
+    ws_wheelset p;
     PyObject *pobj, *sobj, *cobj, *out = NULL;
     double pv[WS_NPHYS], s0[4], T, scale[4], tol;
     int code;
@@ -469,7 +469,7 @@ static PyObject *py_orbit_newton(PyObject *self, PyObject *args)
     if (!PyArg_ParseTuple(args, "OiOdOdn:orbit_newton", &pobj, &code, &sobj, &T, &cobj, &tol,
                           &max_iter) ||
         ws_py_get_smooth_model(code, &model, "orbit_newton") < 0 ||
-        ws_py_parse_vector(pobj, pv, WS_NPHYS, "orbit_newton: p") < 0 ||
+        ws_py_get_wheelset(pobj, pv, &p, "orbit_newton") < 0 ||
         ws_py_parse_vector(sobj, s0, 4, "orbit_newton: s0") < 0 ||
         ws_py_parse_vector(cobj, scale, 4, "orbit_newton: scale") < 0)
         return NULL;
@@ -477,8 +477,6 @@ static PyObject *py_orbit_newton(PyObject *self, PyObject *args)
         PyErr_SetString(PyExc_ValueError, "orbit_newton: max_iter must be >= 1");
         return NULL;
     }
-    ws_wheelset p;
-    ws_wheelset_load(&p, pv);
     ws_orbit_newton_result r;
     int status;
     Py_BEGIN_ALLOW_THREADS

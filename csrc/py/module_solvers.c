@@ -377,6 +377,7 @@ static PyObject *creep_result(const ws_creep_trajectory *tr)
 static PyObject *py_simulate_creep(PyObject *self, PyObject *args)
 {
     (void)self;
+    ws_wheelset p;
     PyObject *pobj = NULL, *s0obj = NULL, *tevalobj = NULL, *out = NULL;
     PyArrayObject *teval = NULL;
     double pv[WS_NPHYS], s0[4], t_end, rtol, atol;
@@ -389,14 +390,12 @@ static PyObject *py_simulate_creep(PyObject *self, PyObject *args)
                           &code, &rtol, &atol, &max_steps))
         return NULL;
     if (ws_py_get_smooth_model(code, &model, "simulate_creep") < 0 ||
-        ws_py_parse_vector(pobj, pv, WS_NPHYS, "simulate_creep: p") < 0 ||
+        ws_py_get_wheelset(pobj, pv, &p, "simulate_creep") < 0 ||
         ws_py_parse_vector(s0obj, s0, 4, "simulate_creep: s0") < 0)
         return NULL;
     const double *tev;
     size_t nev;
     if (get_teval(tevalobj, &teval, &tev, &nev) < 0) goto fail;
-    ws_wheelset p;
-    ws_wheelset_load(&p, pv);
     int status;
     Py_BEGIN_ALLOW_THREADS
     status = ws_simulate_creep(&p, model, s0, t_end, tev, nev, rtol, atol, (size_t)max_steps,
@@ -418,6 +417,7 @@ fail:
 static PyObject *py_creep_section(PyObject *self, PyObject *args)
 {
     (void)self;
+    ws_wheelset p;
     PyObject *pobj = NULL, *s0obj = NULL, *out = NULL;
     double pv[WS_NPHYS], s0[4], t_end, t_tr, rtol, atol;
     int code;
@@ -429,11 +429,9 @@ static PyObject *py_creep_section(PyObject *self, PyObject *args)
                           &code, &rtol, &atol, &max_steps, &max_points))
         return NULL;
     if (ws_py_get_smooth_model(code, &model, "creep_section") < 0 ||
-        ws_py_parse_vector(pobj, pv, WS_NPHYS, "creep_section: p") < 0 ||
+        ws_py_get_wheelset(pobj, pv, &p, "creep_section") < 0 ||
         ws_py_parse_vector(s0obj, s0, 4, "creep_section: s0") < 0)
         return NULL;
-    ws_wheelset p;
-    ws_wheelset_load(&p, pv);
     int status;
     Py_BEGIN_ALLOW_THREADS
     status = ws_creep_section(&p, model, s0, t_end, t_tr, rtol, atol, (size_t)max_steps,
@@ -452,6 +450,7 @@ static PyObject *py_creep_section(PyObject *self, PyObject *args)
 static PyObject *py_creep_flow(PyObject *self, PyObject *args)
 {
     (void)self;
+    ws_wheelset p;
     PyObject *pobj = NULL, *s0obj = NULL, *out = NULL;
     double pv[WS_NPHYS], s0[4], T, rtol, atol, y[4], m[16], d[4];
     int code, variational;
@@ -461,15 +460,13 @@ static PyObject *py_creep_flow(PyObject *self, PyObject *args)
                           &max_steps, &variational))
         return NULL;
     if (ws_py_get_smooth_model(code, &model, "creep_flow") < 0 ||
-        ws_py_parse_vector(pobj, pv, WS_NPHYS, "creep_flow: p") < 0 ||
+        ws_py_get_wheelset(pobj, pv, &p, "creep_flow") < 0 ||
         ws_py_parse_vector(s0obj, s0, 4, "creep_flow: s0") < 0)
         return NULL;
     if (variational < 0 || variational > 2) {
         PyErr_SetString(PyExc_ValueError, "creep_flow: variational must be 0, 1 or 2");
         return NULL;
     }
-    ws_wheelset p;
-    ws_wheelset_load(&p, pv);
     size_t steps = 0;
     int status;
     Py_BEGIN_ALLOW_THREADS
@@ -509,6 +506,7 @@ static PyObject *copy_complex4(const double re[4], const double im[4])
 static PyObject *py_creep_lyapunov(PyObject *self, PyObject *args)
 {
     (void)self;
+    ws_wheelset p;
     PyObject *pobj = NULL, *s0obj = NULL, *out = NULL, *running = NULL;
     double pv[WS_NPHYS], s0[4], t_tr, t_end, rtol, atol, sums[4], fail_t, fail_s[4] = {0.0};
     int code, history;
@@ -518,7 +516,7 @@ static PyObject *py_creep_lyapunov(PyObject *self, PyObject *args)
                           &t_end, &n_tr, &n_avg, &rtol, &atol, &max_steps, &history))
         return NULL;
     if (ws_py_get_smooth_model(code, &model, "creep_lyapunov") < 0 ||
-        ws_py_parse_vector(pobj, pv, WS_NPHYS, "creep_lyapunov: p") < 0 ||
+        ws_py_get_wheelset(pobj, pv, &p, "creep_lyapunov") < 0 ||
         ws_py_parse_vector(s0obj, s0, 4, "creep_lyapunov: s0") < 0)
         return NULL;
     if (n_avg == 0 || n_avg > (unsigned long long)(NPY_MAX_INTP / 4) || n_tr > SIZE_MAX - n_avg) {
@@ -531,8 +529,6 @@ static PyObject *py_creep_lyapunov(PyObject *self, PyObject *args)
         if ((running = PyArray_SimpleNew(2, dims, NPY_DOUBLE)) == NULL) return NULL;
         rows = (double *)PyArray_DATA((PyArrayObject *)running);
     }
-    ws_wheelset p;
-    ws_wheelset_load(&p, pv);
     int status;
     Py_BEGIN_ALLOW_THREADS
     status = ws_creep_lyapunov(&p, model, s0, t_tr, t_end, (size_t)n_tr, (size_t)n_avg, rtol,
@@ -564,12 +560,11 @@ static PyObject *py_creep_lyapunov(PyObject *self, PyObject *args)
 static PyObject *py_linear_critical_speed(PyObject *self, PyObject *args)
 {
     (void)self;
+    ws_wheelset p;
     PyObject *pobj = NULL;
     double pv[WS_NPHYS], v_max, rtol, v_crit;
     if (!PyArg_ParseTuple(args, "Odd:linear_critical_speed", &pobj, &v_max, &rtol)) return NULL;
-    if (ws_py_parse_vector(pobj, pv, WS_NPHYS, "linear_critical_speed: p") < 0) return NULL;
-    ws_wheelset p;
-    ws_wheelset_load(&p, pv);
+    if (ws_py_get_wheelset(pobj, pv, &p, "linear_critical_speed") < 0) return NULL;
     int status;
     Py_BEGIN_ALLOW_THREADS
     status = ws_linear_critical_speed(&p, v_max, rtol, &v_crit);
@@ -591,6 +586,7 @@ static PyObject *py_linear_critical_speed(PyObject *self, PyObject *args)
 static PyObject *py_hopf_point(PyObject *self, PyObject *args)
 {
     (void)self;
+    ws_wheelset p;
     PyObject *pobj = NULL, *qrobj = NULL, *qiobj = NULL, *out = NULL;
     double pv[WS_NPHYS], qr[4], qi[4], v0, w0;
     int code;
@@ -598,12 +594,10 @@ static PyObject *py_hopf_point(PyObject *self, PyObject *args)
     if (!PyArg_ParseTuple(args, "OiddOO:hopf_point", &pobj, &code, &v0, &w0, &qrobj, &qiobj))
         return NULL;
     if (ws_py_get_smooth_model(code, &model, "hopf_point") < 0 ||
-        ws_py_parse_vector(pobj, pv, WS_NPHYS, "hopf_point: p") < 0 ||
+        ws_py_get_wheelset(pobj, pv, &p, "hopf_point") < 0 ||
         ws_py_parse_vector(qrobj, qr, 4, "hopf_point: q0_re") < 0 ||
         ws_py_parse_vector(qiobj, qi, 4, "hopf_point: q0_im") < 0)
         return NULL;
-    ws_wheelset p;
-    ws_wheelset_load(&p, pv);
     ws_hopf h;
     int status;
     Py_BEGIN_ALLOW_THREADS
