@@ -3,7 +3,8 @@
 The peers are the test suite's independent references (``tests/reference.py``:
 the model's equations in NumPy for SciPy's integrators; ``tests/reference_sim.py``:
 an event-driven Coulomb simulator on SciPy's DOP853; ``tests/reference_contact.py``: a
-brute-force contact search in NumPy and SciPy), loaded here by file path,
+brute-force contact search in NumPy and SciPy; ``tests/reference_mechanics.py``: Hertz,
+FASTSIM and Polach in NumPy), loaded here by file path,
 so that no benchmark edits ``sys.path`` or reaches into ``tests/`` itself; and the
 timing helper every benchmark uses.
 """
@@ -36,6 +37,7 @@ def _load(name: str) -> ModuleType:
 reference = _load("reference")
 reference_sim = _load("reference_sim")
 reference_contact = _load("reference_contact")
+reference_mechanics = _load("reference_mechanics")
 
 
 def best_time(func: Callable[[], Any], repeat: int) -> tuple[float, Any]:
@@ -48,4 +50,4 @@ def best_time(func: Callable[[], Any], repeat: int) -> tuple[float, Any]:
     return best, out
 
 
-__all__ = ["reference", "reference_sim", "reference_contact", "best_time"]
+__all__ = ["reference", "reference_sim", "reference_contact", "reference_mechanics", "best_time"]

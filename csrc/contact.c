@@ -18,6 +18,7 @@
  * difference, and phi is the root of G_left(phi) = G_right(phi) with G the
  * least of v(s) - H - v_r(u(s)).
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -88,6 +89,33 @@ double ws_spline_eval(const ws_spline *sp, double t, double *d1, double *d2)
     if (d2) *d2 = a * m0 + b * m1;
     return a * sp->y[k] + b * sp->y[k + 1] +
            ((a * a * a - a) * m0 + (b * b * b - b) * m1) * h * h / 6.0;
+}
+
+/* The spline's value (d = 0) or slope (d = 1) at x. */
+static double spline_value(const ws_spline *sp, int d, double x)
+{
+    double d1;
+    const double v = ws_spline_eval(sp, x, d ? &d1 : NULL, NULL);
+    return d ? d1 : v;
+}
+
+/* The root of the spline's value (d = 0) or slope (d = 1) minus level in
+ * [a, b], where it changes sign, by Illinois to the doubles' resolution. */
+static double spline_root(const ws_spline *sp, int d, double level, double a, double b)
+{
+    double fa = spline_value(sp, d, a) - level, fb = spline_value(sp, d, b) - level;
+    if (fa == 0.0) return a;
+    if (fb == 0.0 || (fa > 0.0) == (fb > 0.0)) return b;
+    int side = 0;
+    for (int it = 0; it < 200; it++) {
+        double x = (a * fb - b * fa) / (fb - fa);
+        if (!(x > a && x < b)) x = 0.5 * (a + b);
+        const double f = spline_value(sp, d, x) - level;
+        if (f == 0.0) return x;
+        ws__illinois(x, f, &a, &fa, &b, &fb, &side);
+        if (!(b - a > 4.0 * DBL_EPSILON * fmax(fabs(a), fabs(b)))) break;
+    }
+    return (fabs(fa) < fabs(fb)) ? a : b;
 }
 
 /* ---- one side ------------------------------------------------------------ */
@@ -206,8 +234,12 @@ static double polish_min(const ws_contact_side *sd, const pose *ps, double s, do
         fb = side_gap_slope(sd, ps, b);
         if (fabs(b - a) < 1e-15) break;
     }
+    /* kept where the slope is smaller and the gap no larger, to its rounding
+     * (near the least the gap is flat: 1 nm moves it by about 1e-17 m) */
     const double gb = side_gap(sd, ps, b);
-    if (isfinite(gb) && gb <= g && fabs(b - s) < 1e-6) {
+    const double f0 = fabs(side_gap_slope(sd, ps, s));
+    if (isfinite(gb) && gb <= g + 64.0 * DBL_EPSILON * (fabs(g) + sd->r0) && fabs(b - s) < 1e-6 &&
+        fabs(fb) <= f0) {
         *s_at = b;
         return gb;
     }
@@ -217,12 +249,27 @@ static double polish_min(const ws_contact_side *sd, const pose *ps, double s, do
 
 typedef struct {
     double gap, s;       /* the least gap (without H) and where */
-    double second;       /* the least gap of the other local minima (inf if none) */
 } side_min;
 
+/* The vertical gap of a wheel point (u, v) (side coordinates, without H) over
+ * the rail's spline, its interval hunted from *kr (the callers' u grow);
+ * inf off the rail. */
+static double rail_gap(const ws_spline *rl, double u, double v, size_t *kr)
+{
+    if (u < rl->x[0] || u > rl->x[rl->n - 1]) return INFINITY;
+    size_t k = *kr;
+    while (k + 2 < rl->n && u >= rl->x[k + 1]) k++;
+    while (k > 0 && u < rl->x[k]) k--;
+    *kr = k;
+    const double h = rl->x[k + 1] - rl->x[k];
+    const double a = (rl->x[k + 1] - u) / h, b = (u - rl->x[k]) / h;
+    return v - (a * rl->y[k] + b * rl->y[k + 1] +
+                ((a * a * a - a) * rl->m[k] + (b * b * b - b) * rl->m[k + 1]) * h * h / 6.0);
+}
+
 /* The least gap of a side under the pose (d, p): the wheel's knots scanned,
- * the least refined between its neighbours; the other local minima's least
- * (each refined) for the two-point test. */
+ * the least refined between its neighbours (the other local minima are
+ * side_second's, at the final pose only). */
 static int side_least(const ws_contact_side *sd, double d, double p, side_min *out)
 {
     const size_t n = sd->wheel.n;
@@ -237,18 +284,8 @@ static int side_least(const ws_contact_side *sd, double d, double p, side_min *o
     for (size_t i = 0; i < n; i++) {
         const double ub = sd->a + s[i], vb = -(sd->r0 + z[i]);
         const double u = ps->d + ub * ps->c - vb * ps->sn, v = ub * ps->sn + vb * ps->c;
-        if (u < rl->x[0] || u > rl->x[rl->n - 1]) {
-            g[i] = INFINITY;
-            continue;
-        }
-        while (kr + 2 < rl->n && u >= rl->x[kr + 1]) kr++;
-        while (kr > 0 && u < rl->x[kr]) kr--;
-        const double h = rl->x[kr + 1] - rl->x[kr];
-        const double a = (rl->x[kr + 1] - u) / h, b = (u - rl->x[kr]) / h;
-        const double vr = a * rl->y[kr] + b * rl->y[kr + 1] +
-                          ((a * a * a - a) * rl->m[kr] + (b * b * b - b) * rl->m[kr + 1]) * h * h / 6.0;
-        g[i] = v - vr;
-        if (best == n || g[i] < g[best]) best = i;
+        g[i] = rail_gap(rl, u, v, &kr);
+        if (isfinite(g[i]) && (best == n || g[i] < g[best])) best = i;
     }
     if (best == n) return WS_EDOMAIN;   /* the wheel is off the rail */
     const size_t lo = best > 0 ? best - 1 : 0, hi = best + 1 < n ? best + 1 : n - 1;
@@ -258,24 +295,83 @@ static int side_least(const ws_contact_side *sd, double d, double p, side_min *o
         out->gap = g[best];
         out->s = s[best];
     }
-    out->second = INFINITY;
+    return WS_OK;
+}
+
+/* The sub-points per wheel interval of the two-point scan, and how far above
+ * the least an interval's knots may be for it to be scanned between them. */
+#define WS_TWO_POINT_SUB 4
+#define WS_TWO_POINT_REACH 1e-4
+
+/* The gap at s in the wheel's interval iw, the rail's interval hunted from
+ * *kr (u grows with s); inf off the rail. */
+static double scan_gap(const ws_contact_side *sd, const pose *ps, size_t iw, double s,
+                       size_t *kr)
+{
+    const ws_spline *wl = &sd->wheel, *rl = &sd->rail;
+    const double *x = wl->x, hw = x[iw + 1] - x[iw];
+    const double aw = (x[iw + 1] - s) / hw, bw = (s - x[iw]) / hw;
+    const double zw = aw * wl->y[iw] + bw * wl->y[iw + 1] +
+                      ((aw * aw * aw - aw) * wl->m[iw] + (bw * bw * bw - bw) * wl->m[iw + 1]) *
+                          hw * hw / 6.0;
+    const double ub = sd->a + s, vb = -(sd->r0 + zw);
+    return rail_gap(rl, ps->d + ub * ps->c - vb * ps->sn, ub * ps->sn + vb * ps->c, kr);
+}
+
+/* The least gap of the side's other local minima under the pose (d, p), its
+ * least at s_best (inf if there is none): the gap scanned at the wheel's
+ * knots and, in the intervals whose knots lie within WS_TWO_POINT_REACH of
+ * the least, at WS_TWO_POINT_SUB points per interval (a second contact on a
+ * steep flank or a gauge corner can be a dip narrower than the knots);
+ * each local minimum of the scan that a local maximum separates from the
+ * least refined between its neighbours.  Beyond the reach a minimum between
+ * knots may be missed: the gap there is 0.1 mm, ten times the two-point
+ * threshold. */
+static double side_second(const ws_contact_side *sd, double d, double p, double s_best,
+                          double g_best)
+{
+    const size_t n = sd->wheel.n, cap = WS_TWO_POINT_SUB * (n - 1) + 1;
+    const double *s = sd->wheel.x;
+    double *gk = sd->scratch, *t = sd->scratch + n, *g = t + cap;
+    const pose pz = pose_of(d, p), *ps = &pz;
+    size_t kr = 0;
+    double g_min = INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        gk[i] = scan_gap(sd, ps, (i + 1 < n) ? i : n - 2, s[i], &kr);
+        g_min = fmin(g_min, gk[i]);
+    }
+    size_t m = 0, best = 0;
+    kr = 0;
+    for (size_t i = 0; i < n; i++) {
+        t[m] = s[i];
+        g[m++] = gk[i];
+        if (i + 1 < n && fmin(gk[i], gk[i + 1]) <= fmin(g_min, g_best) + WS_TWO_POINT_REACH)
+            for (int r = 1; r < WS_TWO_POINT_SUB; r++) {
+                t[m] = s[i] + (s[i + 1] - s[i]) * (double)r / WS_TWO_POINT_SUB;
+                g[m] = scan_gap(sd, ps, i, t[m], &kr);
+                m++;
+            }
+    }
+    for (size_t j = 1; j < m; j++)
+        if (fabs(t[j] - s_best) < fabs(t[best] - s_best)) best = j;
+    double second = INFINITY;
     /* a separate local minimum only if a local maximum lies between it and the
      * least one: walked outwards from the least, the running maximum of the
      * gaps between (one pass each way) */
     for (int dir = -1; dir <= 1; dir += 2) {
-        double top = g[best];
+        double top = g_best;
         for (size_t i = best;;) {
-            if (dir < 0 ? i == 0 : i + 1 >= n) break;
+            if (dir < 0 ? i == 0 : i + 1 >= m) break;
             i = dir < 0 ? i - 1 : i + 1;
             top = fmax(top, g[i]);
-            if (i == 0 || i + 1 >= n || (i + 1 >= best && i <= best + 1)) continue;
+            if (i == 0 || i + 1 >= m || (i + 1 >= best && i <= best + 1)) continue;
             if (!(g[i] <= g[i - 1] && g[i] <= g[i + 1]) || !isfinite(g[i])) continue;
-            if (!(top > g[i] && top > g[best])) continue;
+            if (!(top > g[i] && top > g_best)) continue;
             double sk;
-            out->second = fmin(out->second, refine_min(sd, ps, s[i - 1], s[i + 1], &sk));
+            second = fmin(second, refine_min(sd, ps, t[i - 1], t[i + 1], &sk));
         }
     }
-    return WS_OK;
+    return second;
 }
 
 /* ---- both sides: the roll ---------------------------------------------- */
@@ -334,7 +430,8 @@ int ws_contact_at(const ws_contact_geometry *cg, double y, ws_contact_point *out
         out->angle[k] = atan(vr1);
         out->curv_wheel[k] = zw2 / pow(1.0 + zw1 * zw1, 1.5);
         out->curv_rail[k] = vr2 / pow(1.0 + vr1 * vr1, 1.5);
-        out->second_gap[k] = m[k].second - m[k].gap;
+        const double second = side_second(sd, k ? y : -y, k ? phi : -phi, m[k].s, m[k].gap);
+        out->second_gap[k] = second - m[k].gap;
     }
     out->dr = out->radius[1] - out->radius[0];
     out->e = 0.5 * (out->u_rail[0] + out->u_rail[1]);
@@ -362,7 +459,9 @@ int ws_contact_init(ws_contact_geometry *cg, const double *const wheel_s[2], con
         sd->r0 = r0[k];
         sd->a = a;
         if ((st = ws_spline_init(&sd->wheel, wheel_s[k], wheel_z[k], wn[k])) != WS_OK) break;
-        if ((sd->scratch = malloc(wn[k] * sizeof(double))) == NULL) {
+        /* the knots' gaps; the two-point scan's points and gaps */
+        if ((sd->scratch = malloc((wn[k] + 2 * (WS_TWO_POINT_SUB * (wn[k] - 1) + 1)) *
+                                  sizeof(double))) == NULL) {
             st = WS_ENOMEM;
             break;
         }
@@ -387,23 +486,38 @@ int ws_contact_init(ws_contact_geometry *cg, const double *const wheel_s[2], con
         size_t first = top, last = top;
         while (first > 0 && u[first - 1] < u[first]) first--;
         while (last + 1 < n && u[last + 1] > u[last]) last++;
-        double ug = NAN;
-        for (size_t i = first; st == WS_OK && i < top; i++) {
-            const double d0 = v[i] - v[top] + gauge_depth, d1 = v[i + 1] - v[top] + gauge_depth;
-            if (d0 <= 0.0 && d1 >= 0.0) {
-                ug = u[i] + (u[i + 1] - u[i]) * (d1 == d0 ? 0.0 : -d0 / (d1 - d0));
-                break;
-            }
-        }
-        if (st == WS_OK && !isfinite(ug)) st = WS_EDOMAIN;   /* no gauge point on the rail */
+        if (st == WS_OK) st = ws_spline_init(&sd->rail, u + first, v + first, last - first + 1);
+        double vt = v[top], ug = NAN;
         if (st == WS_OK) {
-            const double vt = v[top];
-            for (size_t i = first; i <= last; i++) {
-                u[i] += 0.5 * gauge - ug;
-                v[i] -= vt;
+            /* on the rail's spline: its top (the highest point, by the
+             * slope's root next to the highest knot) and its gauge point */
+            const ws_spline *sr = &sd->rail;
+            const size_t kt = top - first;
+            for (size_t j = (kt > 0 ? kt - 1 : kt); j <= kt && j + 1 < sr->n; j++) {
+                double s0, s1;
+                ws_spline_eval(sr, sr->x[j], &s0, NULL);
+                ws_spline_eval(sr, sr->x[j + 1], &s1, NULL);
+                if (!(s0 > 0.0 && s1 < 0.0)) continue;
+                const double x = spline_root(sr, 1, 0.0, sr->x[j], sr->x[j + 1]);
+                const double vx = ws_spline_eval(sr, x, NULL, NULL);
+                if (vx > vt) vt = vx;
+            }
+            for (size_t j = kt; j-- > 0;)   /* the last knot below the depth, inside */
+                if (sr->y[j] - vt + gauge_depth <= 0.0) {
+                    ug = spline_root(sr, 0, vt - gauge_depth, sr->x[j], sr->x[j + 1]);
+                    break;
+                }
+            if (!isfinite(ug)) st = WS_EDOMAIN;   /* no gauge point on the rail */
+        }
+        if (st == WS_OK) {
+            /* the spline moved: the top at v = 0, the gauge point at gauge / 2
+             * (a shift leaves its second derivatives as they are) */
+            ws_spline *sr = &sd->rail;
+            for (size_t i = 0; i < sr->n; i++) {
+                sr->x[i] += 0.5 * gauge - ug;
+                sr->y[i] -= vt;
             }
             cg->gauge_u[k] = 0.5 * gauge - ug;   /* the rail profile's s = 0, in u */
-            st = ws_spline_init(&sd->rail, u + first, v + first, last - first + 1);
         }
         free(u);
     }
@@ -495,52 +609,54 @@ static double period_piece(double A, double B, double C, double t0, double t1, i
            sqrt(2.0 * C);
 }
 
-int ws_equivalent_conicity(const double *y, const double *fl, const double *fr, size_t n,
-                           double e0, double r0, double amplitude, double *tan_gamma,
-                           double *wavelength)
+/* The table of f = dr / (2 e0 r0) (piece i on [y_i, y_{i+1}] from fr[i], the
+ * value just right of y_i, to fl[i+1], just left of y_{i+1}) and its
+ * integral F = int_0^y f at the knots (continuous). */
+typedef struct {
+    const double *y, *fl, *fr;
+    size_t n;
+    double k;
+    double *F;
+} ec_table;
+
+static double ec_slope(const ec_table *T, size_t i)
 {
-    *tan_gamma = *wavelength = NAN;
-    if (n < 2 || !(e0 > 0.0) || !(r0 > 0.0) || !(amplitude > 0.0)) return WS_EARG;
-    for (size_t i = 0; i < n; i++)
-        if (!isfinite(y[i]) || !isfinite(fl[i]) || !isfinite(fr[i]) || (i && !(y[i] > y[i - 1])))
-            return WS_EARG;
-    if (!(y[0] < 0.0 && y[n - 1] >= amplitude)) return WS_EDOMAIN;
-    /* piece i on [y_i, y_{i+1}]: f from fr[i] (the value just right of y_i) to fl[i+1]
-     * (just left of y_{i+1}), f = dr / (2 e0 r0); F = int_0^y f, continuous */
-    const double k = 1.0 / (2.0 * e0 * r0);
-    double *F = malloc(n * sizeof *F);
-    if (F == NULL) return WS_ENOMEM;
-    size_t i0 = 0;
-    while (i0 + 1 < n && y[i0 + 1] <= 0.0) i0++;
-    /* F at the knots from F(0) = 0 */
-    {
-        const double h = y[i0 + 1] - y[i0], t = -y[i0];
-        const double slope = (fl[i0 + 1] - fr[i0]) / h;
-        const double f0 = fr[i0] + slope * t;   /* f(0) */
-        F[i0] = -(f0 + fr[i0]) * 0.5 * t * k;
-        F[i0 + 1] = (f0 + fl[i0 + 1]) * 0.5 * (h - t) * k;
-        for (size_t i = i0 + 1; i + 1 < n; i++)
-            F[i + 1] = F[i] + 0.5 * (fr[i] + fl[i + 1]) * (y[i + 1] - y[i]) * k;
-        for (size_t i = i0; i-- > 0;)
-            F[i] = F[i + 1] - 0.5 * (fr[i] + fl[i + 1]) * (y[i + 1] - y[i]) * k;
-    }
-    /* the energy at the amplitude, and the pieces from the lower turning point up */
-    size_t ia = 0;
-    while (ia + 2 < n && y[ia + 1] < amplitude) ia++;
-    double ta = amplitude - y[ia];
+    return (T->fl[i + 1] - T->fr[i]) / (T->y[i + 1] - T->y[i]);
+}
+
+/* F(y) for y in piece i */
+static double ec_F(const ec_table *T, size_t i, double y)
+{
+    const double t = y - T->y[i];
+    return T->F[i] + (T->fr[i] * t + 0.5 * ec_slope(T, i) * t * t) * T->k;
+}
+
+static size_t ec_piece(const ec_table *T, double y)
+{
+    size_t i = 0;
+    while (i + 2 < T->n && T->y[i + 1] < y) i++;
+    return i;
+}
+
+/* The swing with its upper turning point at y_top (y_top > the equilibrium):
+ * half its period (*half) and its lower turning point (*y_low); WS_EDOMAIN
+ * where it leaves the table below. */
+static int ec_swing(const ec_table *T, double y_top, double *half, double *y_low)
+{
+    const double *y = T->y, *fr = T->fr, k = T->k;
+    size_t ia = ec_piece(T, y_top);
+    double ta = y_top - y[ia];
     if (ia > 0 && ta <= 1e-12 * (y[ia + 1] - y[ia])) {   /* on the knot y[ia]: end there */
         ia--;
         ta = y[ia + 1] - y[ia];
     }
-    const double sa = (fl[ia + 1] - fr[ia]) / (y[ia + 1] - y[ia]);
-    const double E = F[ia] + (fr[ia] * ta + 0.5 * sa * ta * ta) * k;
+    const double E = T->F[ia] + (fr[ia] * ta + 0.5 * ec_slope(T, ia) * ta * ta) * k;
     /* E - F within rounding of 0 at a knot: the turning point is the knot */
     const double tol_E = 1e-12 * fabs(E);
-    double half = 0.0;
-    int st = WS_EDOMAIN;
+    *half = 0.0;
     for (size_t i = ia + 1; i-- > 0;) {
-        const double h = y[i + 1] - y[i], s = (fl[i + 1] - fr[i]) / h;
-        const double A = E - F[i], B = -fr[i] * k, C = -0.5 * s * k;
+        const double h = y[i + 1] - y[i], s = ec_slope(T, i);
+        const double A = E - T->F[i], B = -fr[i] * k, C = -0.5 * s * k;
         const double t1 = i == ia ? ta : h;
         if (A <= tol_E) {   /* the lower turning point in this piece: q(t0) = 0 */
             double t0 = 0.0;
@@ -557,16 +673,107 @@ int ws_equivalent_conicity(const double *y, const double *fl, const double *fr, 
                     t0 = ina && inb ? fmax(ra, rb) : (ina ? ra : rb);
                 }
             }
-            half += period_piece(A, B, C, t0, t1, 1, i == ia);
-            st = WS_OK;
-            break;
+            *half += period_piece(A, B, C, t0, t1, 1, i == ia);
+            *y_low = y[i] + t0;
+            return WS_OK;
         }
-        half += period_piece(A, B, C, 0.0, t1, 0, i == ia);
+        *half += period_piece(A, B, C, 0.0, t1, 0, i == ia);
     }
-    free(F);
-    if (st != WS_OK) return st;   /* the swing leaves the table below */
-    *wavelength = 2.0 * half;
-    *tan_gamma = 4.0 * WS_PI * WS_PI * e0 * r0 / (*wavelength * *wavelength);
+    return WS_EDOMAIN;   /* the swing leaves the table below */
+}
+
+/* The equilibrium: where F is least (f changes sign upwards, inside a piece
+ * or at a knot where f jumps). */
+static double ec_equilibrium(const ec_table *T)
+{
+    double best = T->y[0], F_best = T->F[0];
+    for (size_t i = 0; i + 1 < T->n; i++) {
+        const double s = ec_slope(T, i), h = T->y[i + 1] - T->y[i];
+        double cand = T->y[i + 1];
+        if (s > 0.0 && T->fr[i] < 0.0 && -T->fr[i] / s < h) cand = T->y[i] - T->fr[i] / s;
+        const double Fc = ec_F(T, i, cand);
+        if (Fc < F_best) {
+            F_best = Fc;
+            best = cand;
+        }
+    }
+    return best;
+}
+
+int ws_equivalent_conicity(const double *y, const double *fl, const double *fr, size_t n,
+                           double e0, double r0, const double *amplitude, size_t m,
+                           double *tan_gamma, double *wavelength, double *centre)
+{
+    for (size_t j = 0; j < m; j++) tan_gamma[j] = wavelength[j] = centre[j] = NAN;
+    if (n < 2 || !(e0 > 0.0) || !(r0 > 0.0)) return WS_EARG;
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(y[i]) || !isfinite(fl[i]) || !isfinite(fr[i]) || (i && !(y[i] > y[i - 1])))
+            return WS_EARG;
+    for (size_t j = 0; j < m; j++)
+        if (!(amplitude[j] > 0.0) || !isfinite(amplitude[j])) return WS_EARG;
+    if (!(y[0] < 0.0 && y[n - 1] > 0.0)) return WS_EDOMAIN;
+    ec_table T = {y, fl, fr, n, 1.0 / (2.0 * e0 * r0), malloc(n * sizeof(double))};
+    if (T.F == NULL) return WS_ENOMEM;
+    {   /* F at the knots from F(0) = 0 */
+        size_t i0 = 0;
+        while (i0 + 1 < n && y[i0 + 1] <= 0.0) i0++;
+        const double h = y[i0 + 1] - y[i0], t = -y[i0];
+        const double f0 = fr[i0] + ec_slope(&T, i0) * t;   /* f(0) */
+        T.F[i0] = -(f0 + fr[i0]) * 0.5 * t * T.k;
+        T.F[i0 + 1] = (f0 + fl[i0 + 1]) * 0.5 * (h - t) * T.k;
+        for (size_t i = i0 + 1; i + 1 < n; i++)
+            T.F[i + 1] = T.F[i] + 0.5 * (fr[i] + fl[i + 1]) * (y[i + 1] - y[i]) * T.k;
+        for (size_t i = i0; i-- > 0;)
+            T.F[i] = T.F[i + 1] - 0.5 * (fr[i] + fl[i + 1]) * (y[i + 1] - y[i]) * T.k;
+    }
+    const double y_eq = ec_equilibrium(&T);
+    for (size_t j = 0; j < m; j++) {
+        /* the upper turning point whose swing spans 2 amplitude: from y_eq +
+         * amplitude (exact for a table odd about y_eq), else by Illinois on
+         * g = y_top - y_low - 2 amplitude, increasing in y_top; g(y_eq) = -2 amplitude,
+         * g(y_eq + 2 amplitude) >= 0 */
+        const double A = amplitude[j];
+        double top = y_eq + A, half, low;
+        if (top > y[n - 1] && top - y[n - 1] <= 1e-12 * A) top = y[n - 1];   /* the end, rounded */
+        if (!(top <= y[n - 1]) || ec_swing(&T, top, &half, &low) != WS_OK) continue;
+        double g = top - low - 2.0 * A;
+        /* the turning points carry the table's own rounding (a symmetric pair's
+         * searches at y and -y agree to about 1e-10 of the span): g to 1e-9 of it */
+        if (fabs(g) > 1e-9 * A) {
+            double lo = y_eq, g_lo = -2.0 * A, hi = top, g_hi = g;
+            if (g < 0.0) {
+                lo = top;
+                g_lo = g;
+                hi = fmin(y_eq + 2.0 * A, y[n - 1]);
+                if (ec_swing(&T, hi, &half, &low) != WS_OK) continue;
+                g_hi = hi - low - 2.0 * A;
+            }
+            int side = 0, ok = 0;
+            for (int it = 0; it < 200; it++) {
+                top = (g_hi - g_lo != 0.0) ? hi - g_hi * (hi - lo) / (g_hi - g_lo) : 0.5 * (lo + hi);
+                if (!(top > lo && top < hi)) top = 0.5 * (lo + hi);
+                if (ec_swing(&T, top, &half, &low) != WS_OK) break;
+                g = top - low - 2.0 * A;
+                if (fabs(g) <= 1e-9 * A) {
+                    ok = 1;
+                    break;
+                }
+                /* a bracket that cannot shrink round a g that does not vanish: the
+                 * lower turning point jumps there (a second well below): no swing
+                 * of this span */
+                if (hi - lo <= 4.0 * DBL_EPSILON * fabs(top)) {
+                    ok = fabs(g) <= 1e-6 * A;
+                    break;
+                }
+                ws__illinois(top, g, &lo, &g_lo, &hi, &g_hi, &side);
+            }
+            if (!ok) continue;
+        }
+        wavelength[j] = 2.0 * half;
+        tan_gamma[j] = 4.0 * WS_PI * WS_PI * e0 * r0 / (wavelength[j] * wavelength[j]);
+        centre[j] = 0.5 * (top + low);
+    }
+    free(T.F);
     return WS_OK;
 }
 
@@ -616,4 +823,101 @@ size_t ws_s1002_boundaries(const double **bounds)
 {
     *bounds = s1002_bounds;
     return 9;
+}
+
+/* ---- the UIC60 (60E1) rail head (EN 13674-1) ------------------------------- */
+
+/* The head of 60E1 (t, z in mm; t from the head's centre line, z the height
+ * over its top): the crown arc R300 out to |t| = 10.5, the arc R80 tangent to
+ * it, the arc R13 tangent to that and ending at the head's half width 36 mm
+ * where the side, inclined 1:20 to the vertical, is its tangent; the side
+ * down to WS_UIC60_DEPTH below the top.  Each junction in closed form from
+ * the tangencies; the points in the order crown, R80, R13, side. */
+#define WS_UIC60_DEPTH 38.0
+
+typedef struct {
+    double t1, c2t, c2z, t2, c3t, c3z, t3, z3;
+} uic60_head;
+
+static uic60_head uic60_geometry(void)
+{
+    const double R1 = 300.0, R2 = 80.0, R3 = 13.0, half = 36.0, t1 = 10.5;
+    uic60_head g;
+    g.t1 = t1;
+    /* R80's centre on the crown's radius through the junction, R1 - R2 from its centre */
+    const double s1 = t1 / R1, c1 = sqrt(1.0 - s1 * s1);
+    g.c2t = (R1 - R2) * s1;
+    g.c2z = -R1 + (R1 - R2) * c1;
+    /* the side's outward normal (cos a, sin a), a = atan(1/20) from the horizontal:
+     * R13's centre lies R3 inside the side's tangent point at t = half */
+    const double a = atan(1.0 / 20.0);
+    g.c3t = half - R3 * cos(a);
+    /* R13's centre on R80's radius through their junction, R2 - R3 from R80's centre */
+    const double s2 = (g.c3t - g.c2t) / (R2 - R3), c2 = sqrt(1.0 - s2 * s2);
+    g.c3z = g.c2z + (R2 - R3) * c2;
+    g.t2 = g.c2t + R2 * s2;
+    g.t3 = half;
+    g.z3 = g.c3z + R3 * sin(a);
+    return g;
+}
+
+/* The head's points [m], at most h [m] apart along the surface (the steep
+ * corner and side sampled as finely as the crown), from the end of one side
+ * to the other: each arc by equal steps of its angle, the side by equal
+ * steps of its length, the junctions among the points.  s and z hold
+ * ws_uic60_count(h) values. */
+static size_t uic60_steps(double len, double h)
+{
+    const double k = ceil(len / h);
+    return (k < 1.0) ? 1 : (size_t)k;
+}
+
+size_t ws_uic60_count(double h)
+{
+    const uic60_head g = uic60_geometry();
+    const double H = 1e3 * h, a = atan(1.0 / 20.0);
+    const double th1 = asin(g.t1 / 300.0), th2 = asin((g.t2 - g.c2t) / 80.0);
+    const double side = (WS_UIC60_DEPTH + g.z3) * sqrt(1.0 + 1.0 / 400.0);
+    const size_t half = uic60_steps(300.0 * th1, H) + uic60_steps(80.0 * (th2 - th1), H) +
+                        uic60_steps(13.0 * (0.5 * WS_PI - a - th2), H) + uic60_steps(side, H);
+    return 2 * half + 1;
+}
+
+void ws_uic60_points(double h, double *s, double *z)
+{
+    const uic60_head g = uic60_geometry();
+    const double H = 1e3 * h, a = atan(1.0 / 20.0);
+    const double th1 = asin(g.t1 / 300.0), th2 = asin((g.t2 - g.c2t) / 80.0);
+    const double th3 = 0.5 * WS_PI - a;
+    const double ct[3] = {0.0, g.c2t, g.c3t}, cz[3] = {-300.0, g.c2z, g.c3z};
+    const double R[3] = {300.0, 80.0, 13.0}, lo[3] = {0.0, th1, th2}, hi[3] = {th1, th2, th3};
+    const size_t n = ws_uic60_count(h), mid = n / 2;
+    size_t k = mid;   /* the right half from the centre line out, mirrored */
+    s[k] = 0.0;
+    z[k] = 0.0;
+    for (int p = 0; p < 3; p++) {
+        const size_t m = uic60_steps(R[p] * (hi[p] - lo[p]), H);
+        for (size_t j = 1; j <= m; j++) {
+            const double th = (j == m) ? hi[p] : lo[p] + (hi[p] - lo[p]) * (double)j / (double)m;
+            k++;
+            s[k] = ct[p] + R[p] * sin(th);
+            z[k] = cz[p] + R[p] * cos(th);
+        }
+    }
+    s[k] = g.t3;   /* the side's start, exactly */
+    z[k] = g.z3;
+    const double depth = WS_UIC60_DEPTH + g.z3;
+    const size_t m = uic60_steps(depth * sqrt(1.0 + 1.0 / 400.0), H);
+    for (size_t j = 1; j <= m; j++) {
+        const double d = depth * (double)j / (double)m;
+        k++;
+        s[k] = g.t3 + d / 20.0;
+        z[k] = g.z3 - d;
+    }
+    for (size_t j = mid; j < n; j++) {
+        s[j] *= 1e-3;
+        z[j] *= 1e-3;
+        s[n - 1 - j] = -s[j];
+        z[n - 1 - j] = z[j];
+    }
 }

@@ -140,8 +140,13 @@ static int push_sample(ws_trajectory *tr, double t, const double z[4], int mode)
     return WS_OK;
 }
 
-static int push_event(ws_trajectory *tr, double t, int kind, double x, double y, double phi)
+/* WS_EMAXEVENTS when the trajectory holds max_events events already: one
+ * phase can add several (a slip phase crossing the flange's surface many
+ * times, a rolling phase's flange events and the SLIP after them). */
+static int push_event(ws_trajectory *tr, size_t max_events, double t, int kind, double x,
+                      double y, double phi)
 {
+    if (tr->ne >= max_events) return WS_EMAXEVENTS;
     if (tr->ne == tr->ecap) {
         const size_t nc = tr->ecap ? 2 * tr->ecap : 64;
         if (grow((void **)&tr->et, nc, sizeof(double)) ||
@@ -495,8 +500,9 @@ static void rk_dense_fn(const void *src, double t, double *out)
  * event, and the side the trajectory goes on with; y is set on the surface. */
 static int flange_event(sim *S, double t, double x, double *y, double phi)
 {
+    if (S->tr->ne >= S->opt->max_events) return WS_EMAXEVENTS;   /* the side unchanged */
     const int kind = ws__flange_cross(&S->side, y, S->q->delta);
-    return push_event(S->tr, t, kind, x, *y, phi);
+    return push_event(S->tr, S->opt->max_events, t, kind, x, *y, phi);
 }
 
 /* The run stops with status at (t, z); with z NULL, where a lost sample
@@ -574,7 +580,12 @@ static int cross_surface(sim *S, int is_layer, layer_ctx *lc, ws__slip_coef *sc,
                          ws__rhs_fn f, void *ctx, double t, double *y, int iy, double *k1)
 {
     const double phi = is_layer ? lc->phi : atan2(y[1], y[0]);
-    if (flange_event(S, t, y[iy - 1], &y[iy], phi)) return fail(S, WS_ENOMEM, t, NULL);
+    const int fe = flange_event(S, t, y[iy - 1], &y[iy], phi);
+    if (fe) {
+        double zf[4];
+        if (is_layer) layer_to_z(lc, y, zf); else memcpy(zf, y, sizeof zf);
+        return fail(S, fe, t, fe == WS_ENOMEM ? NULL : zf);
+    }
     sc->side = S->side;
     if (is_layer) lc->side = S->side;
     if (f(t, y, k1, ctx)) {
@@ -961,8 +972,8 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
         if (pending && !(h > 16.0 * DBL_EPSILON * fabs(t) && h > 0.0)) {
             /* the surface within rounding of t: crossed here, without a step */
             pending = 0;
-            if (flange_event(S, t, z[2], &z[3], atan2(z[1], z[0])))
-                return fail(S, WS_ENOMEM, t, NULL);
+            const int fe = flange_event(S, t, z[2], &z[3], atan2(z[1], z[0]));
+            if (fe) return fail(S, fe, t, fe == WS_ENOMEM ? NULL : z);
             sc.side = S->side;
             have_prev = 0;
             if (full_rhs(t, z, f0, ctx) || slip_jacobian(&sc, z, J)) return fail(S, WS_EDOMAIN, t, z);
@@ -1046,8 +1057,8 @@ static int run_band_phase(sim *S, double t, const double z0[4], double down_leve
                                       : ws__radau_next_h(h, err);
         if (pending) {   /* on the flange's surface: the other side's field from here */
             pending = 0;
-            if (flange_event(S, t, z[2], &z[3], atan2(z[1], z[0])))
-                return fail(S, WS_ENOMEM, t, NULL);
+            const int fe = flange_event(S, t, z[2], &z[3], atan2(z[1], z[0]));
+            if (fe) return fail(S, fe, t, fe == WS_ENOMEM ? NULL : z);
             sc.side = S->side;
         }
         if (t < S->t_end && (u < down_level || (u > 2.0 * S->band_top &&
@@ -1162,10 +1173,10 @@ static int roll_flange_events(sim *S, double t0, double x0, double y0, double tb
             if (d[k] == 0.0 && rev == 0.0) continue;   /* the start on the surface */
             const double te = t0 + d[k] / q->omega + rev * period;
             if (!(te < tb)) return WS_OK;
-            if (S->tr->ne >= S->opt->max_events) return WS_EMAXEVENTS;
             double x = x0, y = y0;
             ws_rolling_advance(q, te - t0, &x, &y);
-            if (flange_event(S, te, x, &y, (double)NAN)) return WS_ENOMEM;
+            const int fe = flange_event(S, te, x, &y, (double)NAN);
+            if (fe) return fe;
         }
     }
 }
@@ -1304,8 +1315,8 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
             x = xe;
             y = ye;
             lc.phi = departure_direction(q, x, y);
-            if (push_event(tr, t, WS_EVENT_SLIP, x, y, lc.phi))
-                return fail_on_sigma(&S, WS_ENOMEM, t, x, y);
+            const int pe = push_event(tr, opt->max_events, t, WS_EVENT_SLIP, x, y, lc.phi);
+            if (pe) return fail_on_sigma(&S, pe, t, x, y);
             yv[0] = 0.0; yv[1] = x; yv[2] = y;
             departing = 1;
             probe_arm(&S, (long)tr->ne - 1);
@@ -1404,16 +1415,17 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
         /* a flange crossing in the last O(u) straight stretch */
         if (S.flange && ws__flange_side(y, q->delta) != S.side) {
             double ys = y;
-            if (flange_event(&S, t, x, &ys, lc.phi)) return fail_on_sigma(&S, WS_ENOMEM, t, x, y);
+            const int fe = flange_event(&S, t, x, &ys, lc.phi);
+            if (fe) return fail_on_sigma(&S, fe, t, x, y);
         }
         /* u reached 0: STICK inside (12), CROSS outside */
         if (ws_slip_function(q, x, y) < 0.0) {
-            if (push_event(tr, t, WS_EVENT_STICK, x, y, lc.phi))
-                return fail_on_sigma(&S, WS_ENOMEM, t, x, y);
+            const int pe = push_event(tr, opt->max_events, t, WS_EVENT_STICK, x, y, lc.phi);
+            if (pe) return fail_on_sigma(&S, pe, t, x, y);
             ph = PH_ROLL;
         } else {
-            if (push_event(tr, t, WS_EVENT_CROSS, x, y, lc.phi))
-                return fail_on_sigma(&S, WS_ENOMEM, t, x, y);
+            const int pe = push_event(tr, opt->max_events, t, WS_EVENT_CROSS, x, y, lc.phi);
+            if (pe) return fail_on_sigma(&S, pe, t, x, y);
             lc.phi = departure_direction(q, x, y);
             yv[0] = 0.0; yv[1] = x; yv[2] = y;
             departing = 1;

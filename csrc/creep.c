@@ -41,24 +41,48 @@ static void tanh_parts(double s, double *tc, double *d, double *sech2)
     if (sech2) *sech2 = (1.0 - th) * (1.0 + th);
 }
 
-/* dF/du of eqs (3)/(4) at the creep velocity (u_x, u_y): the 2 x 2 matrix
- * [[fxx, fxy], [fyx, fyy]] for (F_x, F_y) against (u_x, u_y); with sech2
- * (may be NULL; tanh model) also sech^2(g_x u), sech^2(g_y u). */
+/* dF/du of the smooth creep law at the creep velocity (u_x, u_y): the 2 x 2
+ * matrix [[fxx, fxy], [fyx, fyy]] for (F_x, F_y) against (u_x, u_y); with S
+ * (may be NULL) also the factors S_i of dF_i/dv at fixed u, (k_i u_i / v^2)
+ * S_i: 1 (linear), sech^2(g_i u) (tanh), (pi/4) P'(eps_i) (Polach). */
 static void creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, double u_y,
-                       double d[4], double *sech2)
+                       double d[4], double *S)
 {
     if (model == WS_CREEP_LINEAR) {
         d[0] = -p->k_x / p->v;
         d[3] = -p->k_y / p->v;
         d[1] = d[2] = 0.0;
+        if (S) S[0] = S[1] = 1.0;
         return;
     }
-    /* F_x = -C g_x u_x tanhc(g_x u), likewise F_y */
     const double u = ws__norm2(u_x, u_y);
     const double gx = p->k_x / (p->C * p->v), gy = p->k_y / (p->C * p->v);
+    ws__polach pl;
+    if (ws__polach_of(model, &pl) == WS_OK) {
+        /* F_i = -u_i K_i Q(e_i), K_i = (pi/4) k_i / v, e_i = K_i u / C_w(u):
+         * dF_i/du_j = -delta_ij K_i Q - u_i u_j K_i^3 R(e_i) (1 - u C_w'/C_w) / C_w^2 */
+        const double q4 = 0.7853981633974483, eB = exp(-pl.B * u);
+        const double cr = (1.0 - pl.A) * eB + pl.A, Cw = p->C * cr;
+        const double Kx = q4 * p->k_x / p->v, Ky = q4 * p->k_y / p->v;
+        const double w = 1.0 + u * pl.B * (1.0 - pl.A) * eB / cr;
+        double Qx, Rx, dPx, Qy, Ry, dPy;
+        ws__polach_parts(&pl, q4 * gx * u / cr, &Qx, &Rx, &dPx);
+        ws__polach_parts(&pl, q4 * gy * u / cr, &Qy, &Ry, &dPy);
+        const double hx = Kx * Kx * Kx * Rx * w / (Cw * Cw), hy = Ky * Ky * Ky * Ry * w / (Cw * Cw);
+        d[0] = -Kx * Qx - u_x * u_x * hx;
+        d[1] = -u_x * u_y * hx;
+        d[3] = -Ky * Qy - u_y * u_y * hy;
+        d[2] = -u_x * u_y * hy;
+        if (S) {
+            S[0] = q4 * dPx;
+            S[1] = q4 * dPy;
+        }
+        return;
+    }
+    /* tanh: F_x = -C g_x u_x tanhc(g_x u), likewise F_y */
     double tcx, dx, tcy, dyy;
-    tanh_parts(gx * u, &tcx, &dx, sech2);
-    tanh_parts(gy * u, &tcy, &dyy, sech2 ? sech2 + 1 : NULL);
+    tanh_parts(gx * u, &tcx, &dx, S);
+    tanh_parts(gy * u, &tcy, &dyy, S ? S + 1 : NULL);
     d[0] = -p->C * gx * (tcx + gx * gx * u_x * u_x * dx);
     d[1] = -p->C * gx * gx * gx * u_x * u_y * dx;
     d[3] = -p->C * gy * (tcy + gy * gy * u_y * u_y * dyy);
@@ -100,22 +124,19 @@ static void creep_jacobian_side(const ws_wheelset *p, ws_creep_model model, int 
     jacobian_from(p, side, d, jac);
 }
 
-/* d(ds/dt)/dv at fixed state from dF/du and, for the tanh model, the
- * sech^2 of both creep directions (creep_dFdu). */
-static void dfdv_from(const ws_wheelset *p, ws_creep_model model, const double s[4],
-                      const double d[4], const double sech2[2], double out[4])
+/* d(ds/dt)/dv at fixed state from dF/du and the factors S_i (creep_dFdu). */
+static void dfdv_from(const ws_wheelset *p, const double s[4], const double d[4],
+                      const double S[2], double out[4])
 {
     const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
     const double u_y = s[2] - p->v * s[1];
     /* through u: du_x/dv = (h/r) y, du_y/dv = -psi */
     const double dux = p->h / p->r * s[0], duy = -s[1];
     double dFx = d[0] * dux + d[1] * duy, dFy = d[2] * dux + d[3] * duy;
-    /* and explicitly, at fixed u: d/dv of -(k/v) u_i is (k/v^2) u_i; for the
-     * tanh model, d/dg [g tanhc(g u)] = sech^2(g u) with dg/dv = -g/v */
-    const double sx = model == WS_CREEP_TANH ? sech2[0] : 1.0;
-    const double sy = model == WS_CREEP_TANH ? sech2[1] : 1.0;
-    dFx += p->k_x / (p->v * p->v) * u_x * sx;
-    dFy += p->k_y / (p->v * p->v) * u_y * sy;
+    /* and explicitly, at fixed u: (k_i u_i / v^2) S_i (for the tanh model
+     * d/dg [g tanhc(g u)] = sech^2(g u) with dg/dv = -g/v) */
+    dFx += p->k_x / (p->v * p->v) * u_x * S[0];
+    dFy += p->k_y / (p->v * p->v) * u_y * S[1];
     out[0] = 0.0;
     out[1] = 0.0;
     out[2] = 2.0 / p->m * dFy;
@@ -133,9 +154,9 @@ void ws_creep_dfdv(const ws_wheelset *p, ws_creep_model model, const double s[4]
 {
     const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
     const double u_y = s[2] - p->v * s[1];
-    double d[4], sech2[2] = {1.0, 1.0};
-    creep_dFdu(p, model, u_x, u_y, d, model == WS_CREEP_TANH ? sech2 : NULL);
-    dfdv_from(p, model, s, d, sech2, out);
+    double d[4], S[2];
+    creep_dFdu(p, model, u_x, u_y, d, S);
+    dfdv_from(p, s, d, S, out);
 }
 
 /* ---- the linear systems (I - hs J) d = b ---------------------------------
@@ -216,10 +237,10 @@ static void sys_eval(const creep_sys *sys, const double *y, double *f, double *j
         const ws_wheelset *p = sys->p;
         const double u_x = p->b * y[3] + p->v * p->h / p->r * y[0];
         const double u_y = y[2] - p->v * y[1];
-        double d[4], sech2[2] = {1.0, 1.0};
-        creep_dFdu(p, sys->model, u_x, u_y, d, sys->model == WS_CREEP_TANH ? sech2 : NULL);
+        double d[4], S[2];
+        creep_dFdu(p, sys->model, u_x, u_y, d, S);
         jacobian_from(p, sys->side, d, jac);
-        dfdv_from(p, sys->model, y, d, sech2, dv);
+        dfdv_from(p, y, d, S, dv);
     } else {
         creep_jacobian_side(sys->p, sys->model, sys->side, y, jac);
     }
@@ -617,6 +638,7 @@ typedef struct {
     ws_creep_trajectory *tr;
     double t_transient;
     size_t max_points;
+    double t_offset;   /* added to the times pushed (a ramp's holds each start at 0) */
 } sectioner;
 
 static double lateral_velocity(const void *ctx, const double *out)
@@ -629,7 +651,7 @@ static int section_step(void *ctx, const ws__stages *st, double t0, const double
                         double t1, const double *y1, int event)
 {
     sectioner *sc = (sectioner *)ctx;
-    if (event && push_creep_event(sc->tr, t1, event, y1)) return WS_ENOMEM;
+    if (event && push_creep_event(sc->tr, t1 + sc->t_offset, event, y1)) return WS_ENOMEM;
     if (st == NULL || !(y0[2] > 0.0 && y1[2] <= 0.0) || t1 < sc->t_transient) return WS_OK;
     double s[4], tc = t1;
     if (y1[2] == 0.0) {
@@ -643,7 +665,7 @@ static int section_step(void *ctx, const ws__stages *st, double t0, const double
         dense_eval(&dn, tc, s);
     }
     if (tc < sc->t_transient) return WS_OK;
-    if (push_creep(sc->tr, tc, s)) return WS_ENOMEM;
+    if (push_creep(sc->tr, tc + sc->t_offset, s)) return WS_ENOMEM;
     return sc->tr->n >= sc->max_points ? 1 : WS_OK;
 }
 
@@ -661,12 +683,112 @@ int ws_creep_section(const ws_wheelset *p, ws_creep_model model, const double s0
         return tr->status = WS_EARG;
     double y[4];
     memcpy(y, s0, sizeof y);
-    sectioner sc = {tr, t_transient, max_points};
+    sectioner sc = {tr, t_transient, max_points, 0.0};
     ws__creep_coef cf;
     ws__creep_coef_init(p, model, &cf);
     const creep_sys sys = {&cf, p, model, 1, 0};
     return tr->status = drive(&sys, 4, y, t_end, rtol, atol, max_steps, intr, section_step,
                               &sc, &tr->steps, &tr->fail_t);
+}
+
+int ws_creep_ramp(const ws_wheelset *p, ws_creep_model model, const double s0[4], double decel,
+                  double v_end, double hold, double rtol, double atol, size_t max_steps,
+                  const ws_interrupt *intr, ws_creep_trajectory *tr, double s_end[4])
+{
+    memset(tr, 0, sizeof *tr);
+    memcpy(s_end, s0, 4 * sizeof(double));
+    if (ws_wheelset_check(p, NULL) != WS_OK) return tr->status = WS_EPARAM;
+    if (!(decel > 0.0) || !isfinite(decel) || !(v_end > 0.0 && v_end < p->v) || !(hold > 0.0) ||
+        !isfinite(hold) || !(rtol > 0.0) || !(atol > 0.0) ||
+        !(isfinite(s0[0]) && isfinite(s0[1]) && isfinite(s0[2]) && isfinite(s0[3])) ||
+        model == WS_CREEP_COULOMB)
+        return tr->status = WS_EARG;
+    const double T = (p->v - v_end) / decel;   /* the ramp's duration */
+    const double nh = ceil(T / hold);
+    if (!(nh < 1e8)) return tr->status = WS_EARG;
+    const size_t n_holds = (size_t)nh;
+    double y[4];
+    memcpy(y, s0, sizeof y);
+    int st = WS_OK;
+    for (size_t k = 0; k < n_holds && st == WS_OK; k++) {
+        /* hold k: [k hold, min((k + 1) hold, T)] at the ramp's speed at its middle */
+        const double t0 = (double)k * hold, t1 = fmin((double)(k + 1) * hold, T);
+        ws_wheelset pk = *p;
+        pk.v = p->v - decel * 0.5 * (t0 + t1);
+        ws__creep_coef cf;
+        ws__creep_coef_init(&pk, model, &cf);
+        const creep_sys sys = {&cf, &pk, model, 1, 0};
+        sectioner sc = {tr, 0.0, (size_t)-1, t0};
+        size_t steps = 0;
+        double fail_t = 0.0;
+        const size_t left = tr->steps < max_steps ? max_steps - tr->steps : 0;
+        st = drive(&sys, 4, y, t1 - t0, rtol, atol, left, intr, section_step, &sc, &steps,
+                   &fail_t);
+        tr->steps += steps;
+        if (st != WS_OK) tr->fail_t = t0 + fail_t;
+    }
+    memcpy(s_end, y, sizeof y);
+    return tr->status = st;
+}
+
+/* Whether the run from (y0, 0, 0, 0) hunts: its last lateral maximum over
+ * [0, t_end] above level (0 no, 1 yes, or a negative status). */
+static int hunts(const ws_wheelset *p, ws_creep_model model, double y0, double t_end,
+                 double level, double rtol, double atol, size_t max_steps,
+                 const ws_interrupt *intr, size_t *steps)
+{
+    ws_creep_trajectory tr;
+    const double s0[4] = {y0, 0.0, 0.0, 0.0};
+    const int st = ws_creep_section(p, model, s0, t_end, 0.0, rtol, atol, max_steps, (size_t)-1,
+                                    intr, &tr);
+    *steps += tr.steps;
+    const int out = (st != WS_OK) ? -st : (tr.n > 0 && fabs(tr.s[4 * (tr.n - 1)]) > level);
+    ws_creep_trajectory_free(&tr);
+    return out;
+}
+
+int ws_creep_basin(const ws_wheelset *p, ws_creep_model model, double y_lo, double y_hi,
+                   size_t n_scan, double t_end, double level, double tol, double rtol,
+                   double atol, size_t max_steps, const ws_interrupt *intr, double *y_min,
+                   size_t *steps)
+{
+    *y_min = NAN;
+    *steps = 0;
+    if (ws_wheelset_check(p, NULL) != WS_OK) return WS_EPARAM;
+    if (!(y_lo > 0.0 && y_lo < y_hi) || !isfinite(y_hi) || n_scan < 2 || n_scan > 100000 ||
+        !(t_end > 0.0) || !isfinite(t_end) || !(level > 0.0) || !(tol > 0.0) || !(rtol > 0.0) ||
+        !(atol > 0.0) || model == WS_CREEP_COULOMB)
+        return WS_EARG;
+    /* the first of n_scan starts, geometric from y_lo to y_hi, that hunts (the set
+     * of starts that hunt need not be an interval: large ones can decay again) */
+    const double l0 = log(y_lo), l1 = log(y_hi);
+    double lo = l0, hi = NAN;
+    for (size_t k = 0; k < n_scan; k++) {
+        const double lk = l0 + (l1 - l0) * (double)k / (double)(n_scan - 1);
+        const int h = hunts(p, model, exp(lk), t_end, level, rtol, atol, max_steps, intr, steps);
+        if (h < 0) return -h;
+        if (h) {
+            hi = lk;
+            break;
+        }
+        lo = lk;
+    }
+    if (!isfinite(hi)) return WS_EDOMAIN;   /* none of the starts hunts */
+    if (hi == l0) {                         /* the smallest hunts already */
+        *y_min = y_lo;
+        return WS_OK;
+    }
+    /* bisection in log y between the last start that decays and the first that hunts */
+    while (hi - lo > tol) {
+        const double mid = 0.5 * (lo + hi);
+        if (!(mid > lo && mid < hi)) break;
+        const int h = hunts(p, model, exp(mid), t_end, level, rtol, atol, max_steps, intr, steps);
+        if (h < 0) return -h;
+        if (h) hi = mid;
+        else lo = mid;
+    }
+    *y_min = exp(hi);
+    return WS_OK;
 }
 
 int ws_creep_flow(const ws_wheelset *p, ws_creep_model model, const double s0[4], double T,

@@ -21,21 +21,14 @@ void ws_rolling_rhs(const ws_normalized *q, const double z[4], double dz[4])
 void ws_creep_forces(const ws_wheelset *p, ws_creep_model model,
                      double u_x, double u_y, double *F_x, double *F_y)
 {
-    if (model == WS_CREEP_LINEAR) {
+    if (model == WS_CREEP_LINEAR) {   /* eq (4) as written */
         *F_x = -p->k_x * u_x / p->v;
         *F_y = -p->k_y * u_y / p->v;
         return;
     }
-    const double u = ws__norm2(u_x, u_y);
-    if (model == WS_CREEP_COULOMB) {
-        *F_x = (u > 0.0) ? -p->C * u_x / u : (double)NAN;
-        *F_y = (u > 0.0) ? -p->C * u_y / u : (double)NAN;
-        return;
-    }
-    /* F = -C (u_i/u) tanh(k_i u/(C v)) = -(k_i/v) u_i tanhc(k_i u/(C v)). */
-    const double gx = p->k_x / (p->C * p->v), gy = p->k_y / (p->C * p->v);
-    *F_x = -p->C * gx * u_x * ws__tanhc(gx * u);
-    *F_y = -p->C * gy * u_y * ws__tanhc(gy * u);
+    ws__creep_coef c;
+    ws__creep_coef_init(p, model, &c);
+    ws__creep_forces(&c, u_x, u_y, F_x, F_y);
 }
 
 void ws_creep_rhs(const ws_wheelset *p, ws_creep_model model,

@@ -216,6 +216,39 @@ static int hopf_unknowns(double v, double omega, const double qr[4], const doubl
     return kc;
 }
 
+/* Polach's law agrees with the tanh law (3) of the coefficients lam1 k_i and
+ * the friction force mu C up to third order in u (what the Hopf point and
+ * its l1 see): its expansion F_i = -(k_i/v) u_i ((kA + kS)/2 - (pi^2/32) c3
+ * (k_i u / (C v))^2 + O(u^3)), c3 = kA^3 + kS^3 / 3 (the friction's fall
+ * with u enters at the fourth order), against the tanh law's -(k_i/v) u_i
+ * (1 - (k_i u / (C v))^2 / 3): lam1 = (kA + kS)/2, mu = sqrt(32 lam1^3 /
+ * (3 pi^2 c3)). */
+static void polach_as_tanh(const ws_wheelset *p, const ws__polach *w, ws_wheelset *pe);
+
+/* The wheelset whose linear model (4) is the model's linearisation at s = 0
+ * (Polach's: polach_as_tanh; the others': p itself), in place. */
+static void linearised(ws_creep_model model, ws_wheelset *p)
+{
+    ws__polach w;
+    if (ws__polach_of(model, &w) == WS_OK) polach_as_tanh(p, &w, p);
+}
+
+void ws_creep_linearised(const ws_wheelset *p, ws_creep_model model, ws_wheelset *out)
+{
+    *out = *p;
+    linearised(model, out);
+}
+
+static void polach_as_tanh(const ws_wheelset *p, const ws__polach *w, ws_wheelset *pe)
+{
+    const double lam1 = 0.5 * (w->kA + w->kS);
+    const double c3 = w->kA * w->kA * w->kA + w->kS * w->kS * w->kS / 3.0;
+    *pe = *p;
+    pe->k_x *= lam1;
+    pe->k_y *= lam1;
+    pe->C *= sqrt(32.0 * lam1 * lam1 * lam1 / (3.0 * WS_PI * WS_PI * c3));
+}
+
 int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double omega0,
                   const double q0r[4], const double q0i[4], ws_hopf *out)
 {
@@ -225,6 +258,12 @@ int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double 
     if (!(isfinite(v0) && v0 > 0.0) || !(isfinite(omega0) && omega0 > 0.0) ||
         model == WS_CREEP_COULOMB)
         return WS_EARG;
+    ws__polach pw;
+    if (ws__polach_of(model, &pw) == WS_OK) {
+        ws_wheelset pe;
+        polach_as_tanh(p, &pw, &pe);
+        return ws_hopf_point(&pe, WS_CREEP_TANH, v0, omega0, q0r, q0i, out);
+    }
     /* X = (qr, qi, omega, v), q scaled so that q[kc] = 1 (the guess's largest component) */
     double X[HOPF_N];
     const int kc = hopf_unknowns(v0, omega0, q0r, q0i, X);
@@ -329,6 +368,7 @@ static int hopf_predict_correct(const double pv[WS_NPHYS], ws_creep_model model,
     pb[field] = b;
     ws_wheelset p;
     ws_wheelset_load(&p, pa);
+    linearised(model, &p);
     const int kc = hopf_unknowns(h->v, h->omega, h->q_re, h->q_im, X);
     if (kc < 0) return WS_EARG;
     hopf_system(&p, X, kc, G, M);
@@ -340,8 +380,10 @@ static int hopf_predict_correct(const double pv[WS_NPHYS], ws_creep_model model,
     memcpy(tmp, pa, sizeof tmp);
     tmp[field] = a + d;
     ws_wheelset_load(&pp, tmp);
+    linearised(model, &pp);
     tmp[field] = a - d;
     ws_wheelset_load(&pm, tmp);
+    linearised(model, &pm);
     jacobian_at(&pp, X[9], Ap);
     jacobian_at(&pm, X[9], Am);
     double r[HOPF_N] = {0.0};

@@ -94,9 +94,22 @@ typedef struct {
     double alpha_f;  /* flange frequency sqrt(k_f / m) [rad/s] (>= 0) */
 } ws_normalized;
 
-/* Creep force models of eqs (3), (4) and (5).  The Coulomb law (5) is
+/* Creep force models of eqs (3), (4) and (5), and Polach's law (docs/model.md
+ * section 11) with his dry and wet parameter sets in the form of eq (3):
+ * F_i = -(k_i / v) u_i (pi/4) Q(eps_i), Q(eps) = P(eps) / eps, P(eps) =
+ * (2/pi)(kA eps / (1 + kA^2 eps^2) + atan(kS eps)), eps_i = (pi/4) k_i u /
+ * (C_w v), C_w = C ((1 - A) exp(-B u) + A) the friction force falling with
+ * the slip velocity u = |(u_x, u_y)| (C is mu0 N).  The Coulomb law (5) is
  * set-valued at zero creep; only ws_creep_forces accepts it (NaN there). */
-typedef enum { WS_CREEP_LINEAR = 0, WS_CREEP_TANH = 1, WS_CREEP_COULOMB = 2 } ws_creep_model;
+typedef enum {
+    WS_CREEP_LINEAR = 0,
+    WS_CREEP_TANH = 1,
+    WS_CREEP_COULOMB = 2,
+    WS_CREEP_POLACH_DRY = 3,
+    WS_CREEP_POLACH_WET = 4
+} ws_creep_model;
+/* the number of creep models */
+#define WS_NCREEP 5
 
 /* ---- parameters (params.c) -------------------------------------------- */
 
@@ -466,6 +479,28 @@ int ws_simulate_creep(const ws_wheelset *p, ws_creep_model model, const double s
  * step whose dy goes down through 0 and up again is not seen), at most
  * max_points of them (the integration stops there), and the flange's
  * events.  Returns the status. */
+/* A speed ramp: from s0 at p->v the speed falls at decel [m/s^2] to v_end
+ * [m/s], held constant over intervals of hold [s] at the ramp's speed in
+ * their middle (the error of the hold is second order in decel hold); tr
+ * gets the lateral maxima (the section dy/dt = 0 from above, as
+ * ws_creep_section, the times from the ramp's start) and the flange's
+ * events, s_end the final state.  max_steps bounds all the holds' steps
+ * together.  Returns the status. */
+int ws_creep_ramp(const ws_wheelset *p, ws_creep_model model, const double s0[4], double decel,
+                  double v_end, double hold, double rtol, double atol, size_t max_steps,
+                  const ws_interrupt *intr, ws_creep_trajectory *tr, double s_end[4]);
+
+/* The smallest lateral disturbance that starts hunting: over n_scan starts
+ * (y0, 0, 0, 0), geometric from y_lo to y_hi, the first whose run over
+ * [0, t_end] ends with its lateral maxima above level, then bisection in
+ * log y0 to tol (relative) between it and the start before; *y_min = y_lo
+ * if that one hunts already.  WS_EDOMAIN if none hunts; *steps the
+ * integrator's steps over all the runs. */
+int ws_creep_basin(const ws_wheelset *p, ws_creep_model model, double y_lo, double y_hi,
+                   size_t n_scan, double t_end, double level, double tol, double rtol,
+                   double atol, size_t max_steps, const ws_interrupt *intr, double *y_min,
+                   size_t *steps);
+
 int ws_creep_section(const ws_wheelset *p, ws_creep_model model, const double s0[4],
                      double t_end, double t_transient, double rtol, double atol,
                      size_t max_steps, size_t max_points, const ws_interrupt *intr,
@@ -612,6 +647,12 @@ int ws_linear_critical_speed(const ws_wheelset *p, double v_max, double rtol, do
  * and l1.  WS_EDOMAIN if Newton fails, WS_EARG for a bad guess. */
 int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double omega0,
                   const double q0r[4], const double q0i[4], ws_hopf *out);
+
+/* The wheelset whose linear model (4) is the model's linearisation at zero
+ * creep: p itself for the linear and tanh laws, its k_x, k_y times
+ * (kA + kS)/2 for Polach's (and C scaled so that the tanh law of these
+ * coefficients matches Polach's to third order, what ws_hopf_point uses). */
+void ws_creep_linearised(const ws_wheelset *p, ws_creep_model model, ws_wheelset *out);
 
 /* The Hopf curve in (v, p[field]): from start, a Hopf point at the
  * parameters p0 (any WS_P_* but WS_P_V), continued through values[0..n) in
@@ -907,7 +948,7 @@ void ws_spline_free(ws_spline *sp);
 typedef struct {
     ws_spline wheel, rail;
     double r0, a;
-    double *scratch;   /* one gap per wheel knot */
+    double *scratch;   /* the gaps of the wheel's knots; the two-point scan's */
 } ws_contact_side;
 
 /* Both sides (0 left, 1 right) and where each rail profile's s = 0 lies in u. */
@@ -961,15 +1002,18 @@ int ws_contact_table(const ws_contact_geometry *cg, const double *y, size_t n, d
 
 /* The equivalent conicity by EN 15302's integration method: along pure
  * rolling y'' = -dr(y) / (2 e0 r0) (distance travelled as the variable),
- * from (amplitude, 0) the swing's wavelength L [m] (*wavelength) and
- * tan(gamma_e) = 4 pi^2 e0 r0 / L^2.  dr is piecewise linear over the knots
- * y[0..n) (increasing), fl[i] its value just left of y[i], fr[i] just right
- * (equal but at a jump); the period integral is taken in closed form over
- * each piece.  WS_EARG for bad numbers, WS_EDOMAIN where the swing leaves
- * the table, WS_ENOMEM. */
+ * the swing about the equilibrium (where int dr is least: y = 0 for a
+ * symmetric pair) whose turning points are 2 amplitude[j] apart, its
+ * wavelength L [m] (wavelength[j]), tan(gamma_e) = 4 pi^2 e0 r0 / L^2
+ * (tan_gamma[j]) and the midpoint of its turning points (centre[j]); NaN in
+ * all three where the swing leaves the table.  dr is piecewise linear over
+ * the knots y[0..n) (increasing, reaching both sides of 0), fl[i] its value
+ * just left of y[i], fr[i] just right (equal but at a jump); the period
+ * integral is taken in closed form over each piece.  WS_EARG for bad
+ * numbers, WS_EDOMAIN for a table on one side of 0, WS_ENOMEM. */
 int ws_equivalent_conicity(const double *y, const double *fl, const double *fr, size_t n,
-                           double e0, double r0, double amplitude, double *tan_gamma,
-                           double *wavelength);
+                           double e0, double r0, const double *amplitude, size_t m,
+                           double *tan_gamma, double *wavelength, double *centre);
 
 
 /* The S1002 wheel profile of EN 13715: z(s) [m] (the radius increase) at
@@ -979,5 +1023,68 @@ int ws_equivalent_conicity(const double *y, const double *fl, const double *fr, 
  * [mm], from -70 to 60 (static storage). */
 double ws_s1002(double s);
 size_t ws_s1002_boundaries(const double **bounds);
+
+/* ---- contact mechanics (mechanics.c; docs/model.md section 11) ---------- */
+
+/* The complete elliptic integrals K(m), E(m) of the parameter m = k^2 in
+ * [0, 1) (SciPy's ellipk, ellipe), by the arithmetic-geometric mean.
+ * WS_EARG outside [0, 1). */
+int ws_ellip_ke(double m, double *K, double *E);
+
+/* Hertz's contact of two bodies pressed together by N [N] (> 0) with the
+ * curvature sums A (in the rolling direction x) and B (across it) [1/m]
+ * (> 0) and the combined modulus E* [Pa] (1 / E* = (1 - nu1^2) / E1 +
+ * (1 - nu2^2) / E2): the ellipse's semi-axes a (along x) and b [m], the peak
+ * pressure p0 [Pa] and the approach of the bodies [m] (Johnson 1985,
+ * section 4.2).  Either axis may be the longer; WS_EARG for bad numbers,
+ * WS_EDOMAIN for a curvature ratio beyond 1e12. */
+typedef struct {
+    double a, b, p0, approach;
+} ws_hertz_contact;
+int ws_hertz(double N, double A, double B, double E_star, ws_hertz_contact *out);
+
+/* Kalker's coefficients C11, C22, C23 of the linear theory for the ellipse
+ * of semi-axis ratio a_over_b in [0.1, 10] and Poisson's ratio nu in
+ * [0, 0.5] from his Table E.3 (1990): linear in g = min(a/b, b/a) between
+ * the rows, and the parabola through the three reciprocals 1 / C in nu;
+ * exact at the table's nodes.  WS_EARG outside the table. */
+int ws_kalker_coefficients(double a_over_b, double nu, double c[3]);
+
+/* Kalker's FASTSIM (1982) on the ellipse (a along the rolling direction, b
+ * across, [m]) under the normal load N [N], friction coefficient mu, shear
+ * modulus G [Pa] and Poisson's ratio nu, for the creepages xi, eta [-] and
+ * the spin phi [1/m]: the flexibilities from Kalker's C11, C22, C23, the
+ * parabolic pressure (1 - x^2/a^2 - y^2/b^2) scaled to sum to N over the
+ * elements and its bound mu p; ny strips across, nx elements along each,
+ * the tractions at the elements' centres marched from the leading edge, the
+ * forces by the midpoint rule.
+ * F = (F_x, F_y, M_z) [N, N, N m] with Kalker's signs (F_x = -G a b C11 xi
+ * for small xi). */
+int ws_fastsim(double a, double b, double N, double mu, double G, double nu, double xi,
+               double eta, double phi, size_t nx, size_t ny, double F[3]);
+
+/* Polach's creep force law (Wear 258, 2005) without spin: the creep force
+ * F = (2 N mu / pi) (kA eps / (1 + (kA eps)^2) + atan(kS eps)), eps =
+ * (2/3) C pi a^2 b s / (N mu), s = |(xi, eta)|, the shear stiffness C =
+ * (3/8) (G / a) |(C11 xi, C22 eta)| / s from Kalker's coefficients, and the
+ * friction falling with the slip velocity w = speed s: mu = mu0 ((1 - A)
+ * exp(-B w) + A); law = (mu0, A, B [s/m], kA, kS).  F = (F_x, F_y) [N],
+ * against the creepage. */
+int ws_polach(double N, double a, double b, double G, double nu, double xi, double eta,
+              double speed, const double law[5], double F[2]);
+
+/* Polach's parameter sets (mu0, A, B [s/m], kA, kS): which 0 dry rail, 1 wet
+ * (Polach, Wear 258 (2005) 992-1000, Table 2); WS_EARG for another. */
+int ws_polach_law(int which, double law[5]);
+
+/* The head of the rail 60E1 (UIC60) of EN 13674-1, not inclined, as points
+ * (s, z) [m] (s from the head's centre line, z the height over the top):
+ * the crown arc R300 out to |s| = 10.5 mm, the arcs R80 and R13 (to the half
+ * width 36 mm, where the side inclined 1:20 is R13's tangent), the side down
+ * to 38 mm below the top; the points at most h [m] apart along the surface
+ * (the steep corner and side as finely as the crown), the junctions among
+ * them, from one side's end to the other: ws_uic60_count(h) values. */
+size_t ws_uic60_count(double h);
+void ws_uic60_points(double h, double *s, double *z);
 
 #endif /* WS_WHEELSET_H */

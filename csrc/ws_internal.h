@@ -188,9 +188,40 @@ static inline double ws__tanhc(double s)
     return (1.0 - e) / ((1.0 + e) * a);
 }
 
+/* Polach's law (wheelset.h, ws_creep_model): the parameters of its
+ * saturation, and Q(e) = P(e)/e with R(e) = Q'(e)/e and P'(e) (all even or
+ * with their series below |e| = 2e-3, where the direct forms cancel). */
+typedef struct {
+    double A, B, kA, kS;
+} ws__polach;
+
+int ws__polach_of(ws_creep_model model, ws__polach *w);   /* mechanics.c; WS_EARG if not Polach */
+
+static inline void ws__polach_parts(const ws__polach *w, double e, double *Q, double *R,
+                                    double *dP)
+{
+    const double two_pi = 0.6366197723675814;   /* 2 / pi */
+    const double a = w->kA, k = w->kS, e2 = e * e;
+    const double ae2 = a * a * e2, ke2 = k * k * e2;
+    if (dP) *dP = two_pi * (a * (1.0 - ae2) / ((1.0 + ae2) * (1.0 + ae2)) + k / (1.0 + ke2));
+    if (fabs(e) < 2e-3) {
+        const double a2 = a * a, k2 = k * k;
+        const double c1 = a + k, c3 = a * a2 + k * k2 / 3.0;
+        const double c5 = a * a2 * a2 + k * k2 * k2 / 5.0;
+        const double c7 = a * a2 * a2 * a2 + k * k2 * k2 * k2 / 7.0;
+        *Q = two_pi * (c1 + e2 * (-c3 + e2 * (c5 - e2 * c7)));
+        if (R) *R = two_pi * (-2.0 * c3 + e2 * (4.0 * c5 - 6.0 * c7 * e2));
+        return;
+    }
+    const double P = two_pi * (a * e / (1.0 + ae2) + atan(k * e));
+    *Q = P / e;
+    if (R) *R = (*dP * e - P) / (e2 * e);
+}
+
 /* The constants of eqs (1)-(4), computed once per trajectory. */
 typedef struct {
     ws_creep_model model;
+    ws__polach pl;           /* Polach's law (its models only) */
     double vhr, v, b;        /* u_x = b dpsi + vhr y, u_y = dy - v psi */
     double gx, gy;           /* k_i / (C v) [s/m] */
     double kx_v, ky_v;       /* k_i / v [N s/m] */
@@ -204,6 +235,7 @@ static inline void ws__creep_coef_init(const ws_wheelset *p, ws_creep_model mode
                                        ws__creep_coef *c)
 {
     c->model = model;
+    if (ws__polach_of(model, &c->pl) != WS_OK) c->pl.A = c->pl.B = c->pl.kA = c->pl.kS = 0.0;
     c->vhr = p->v * p->h / p->r;
     c->v = p->v;
     c->b = p->b;
@@ -220,17 +252,13 @@ static inline void ws__creep_coef_init(const ws_wheelset *p, ws_creep_model mode
     c->kf_m = p->k_f / p->m;
 }
 
-/* Eqs (1), (2) with the creep forces of eq (3) (tanh), (4) (linear) or (5)
- * (Coulomb): F_i = -(k_i / v) u_i tanhc(k_i u / (C v)), -(k_i / v) u_i, or
- * -C u_i / u (NaN on Sigma, where it is set-valued). */
-/* ws__creep_rhs with the flange's side given rather than taken from y: the
- * field of that side, continued smoothly past |y| = delta (the event-driven
- * integrator of creep.c steps with one side's field up to the surface). */
-static inline void ws__creep_rhs_side(const ws__creep_coef *c, int side, const double s[4],
-                                      double ds[4])
+/* The creep forces of the model at the creep velocity (u_x, u_y) [m/s]: eq
+ * (3) (tanh), (4) (linear), (5) (Coulomb) or Polach's law (ws_creep_model):
+ * F_i = -(k_i / v) u_i tanhc(k_i u / (C v)), -(k_i / v) u_i, -C u_i / u (NaN
+ * on Sigma, where it is set-valued), or -(k_i / v) u_i (pi/4) Q(eps_i). */
+static inline void ws__creep_forces(const ws__creep_coef *c, double u_x, double u_y,
+                                    double *Fx, double *Fy)
 {
-    const double u_x = c->b * s[3] + c->vhr * s[0];
-    const double u_y = s[2] - c->v * s[1];
     double F_x = -c->kx_v * u_x, F_y = -c->ky_v * u_y;
     if (c->model == WS_CREEP_TANH) {
         const double u = ws__norm2(u_x, u_y);
@@ -240,7 +268,31 @@ static inline void ws__creep_rhs_side(const ws__creep_coef *c, int side, const d
         const double u = ws__norm2(u_x, u_y);
         F_x = (u > 0.0) ? -c->C * u_x / u : (double)NAN;
         F_y = (u > 0.0) ? -c->C * u_y / u : (double)NAN;
+    } else if (c->model == WS_CREEP_POLACH_DRY || c->model == WS_CREEP_POLACH_WET) {
+        /* eps_i = (pi/4) g_i u / cr(u), F_i = -(k_i / v) u_i (pi/4) Q(eps_i) */
+        const double u = ws__norm2(u_x, u_y), q4 = 0.7853981633974483;
+        const double cr = (1.0 - c->pl.A) * exp(-c->pl.B * u) + c->pl.A;
+        double Qx, Qy;
+        ws__polach_parts(&c->pl, q4 * c->gx * u / cr, &Qx, NULL, NULL);
+        ws__polach_parts(&c->pl, q4 * c->gy * u / cr, &Qy, NULL, NULL);
+        F_x *= q4 * Qx;
+        F_y *= q4 * Qy;
     }
+    *Fx = F_x;
+    *Fy = F_y;
+}
+
+/* Eqs (1), (2) with the creep forces of the model (ws__creep_forces), the
+ * flange's side given rather than taken from y: the
+ * field of that side, continued smoothly past |y| = delta (the event-driven
+ * integrator of creep.c steps with one side's field up to the surface). */
+static inline void ws__creep_rhs_side(const ws__creep_coef *c, int side, const double s[4],
+                                      double ds[4])
+{
+    const double u_x = c->b * s[3] + c->vhr * s[0];
+    const double u_y = s[2] - c->v * s[1];
+    double F_x, F_y;
+    ws__creep_forces(c, u_x, u_y, &F_x, &F_y);
     ds[0] = s[2];
     ds[1] = s[3];
     ds[2] = -c->sy_m * s[0] + c->two_m * F_y;

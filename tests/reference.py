@@ -112,12 +112,38 @@ def creep(p, s, model):
     uy = dy - v * psi
     if model == "linear":
         Fx, Fy = -k_x * ux / v, -k_y * uy / v
+    elif model in POLACH:
+        Fx, Fy = polach_forces(ux, uy, k_x, k_y, C, v, POLACH[model], one)
     else:
         u = hypot(ux, uy)
         Fx = -C * ux / u * tanh(k_x * u / (C * v))
         Fy = -C * uy / u * tanh(k_y * u / (C * v))
     rows = [dy, dpsi, (-s_y * y - k_f * g + 2 * Fy) / m, (-s_psi * psi + 2 * b * Fx) / J]
     return np.array(rows) if one else np.stack(rows, axis=-1)
+
+
+#: Polach's dry and wet parameters (A, B [s/m], kA, kS), Wear 258 (2005) Table 2, written
+#: again; his mu0 is the model's C / N
+POLACH = {"polach_dry": (0.40, 0.60, 1.00, 0.40), "polach_wet": (0.40, 0.20, 0.30, 0.75)}
+
+
+def polach_forces(ux, uy, k_x, k_y, C, v, law, one=False):
+    """Polach's law in the form of eq (3): per direction the saturation
+    (2 C_w / pi)(kA e / (1 + kA^2 e^2) + atan(kS e)) of e_i = (pi/4) k_i u / (C_w v) along
+    -u_i / u, the friction force C_w = C ((1 - A) exp(-B u) + A) falling with the slip
+    velocity u = |(u_x, u_y)|."""
+    A, B, kA, kS = law
+    atan, exp, hypot = (math.atan, math.exp, math.hypot) if one else (np.arctan, np.exp, np.hypot)
+    u = hypot(ux, uy)
+    if one and u == 0.0:
+        return 0.0, 0.0
+    Cw = C * ((1 - A) * exp(-B * u) + A)
+    out = []
+    for k, ui in ((k_x, ux), (k_y, uy)):
+        e = np.pi / 4 * k * u / (Cw * v)
+        sat = 2 * Cw / np.pi * (kA * e / (1 + (kA * e) ** 2) + atan(kS * e))
+        out.append(-sat * ui / u)
+    return out[0], out[1]
 
 
 def to_z(p, s):

@@ -41,3 +41,10 @@ def test_study_benchmark_runs():
 def test_contact_benchmark_runs():
     out = _run("bench_contact.py", "--sample", "2", "--repeat", "1")
     assert "ratio" in out and "jumps" in out
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(not BENCH.is_dir(), reason="no benchmarks/ beside the tests")
+def test_mechanics_benchmark_runs():
+    out = _run("bench_mechanics.py", "--sample", "4", "--repeat", "1")
+    assert out.count("FASTSIM") == 3 and "Hertz" in out

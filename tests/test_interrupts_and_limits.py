@@ -220,3 +220,23 @@ def test_memory_stays_bounded_on_purpose():
     with pytest.raises(ValueError, match="GiB"):
         ws.simulate_many(Q, np.broadcast_to(np.array(Z0), (n, 4)), 1.0,
                          t_eval=np.linspace(0, 1, 1000))
+
+
+@pytest.mark.parametrize("cap", [3, 12, 25])
+def test_event_cap_holds_inside_one_phase(cap):
+    # a slip phase that crosses the flange's surface many times (the fuzzer's case: it
+    # returned 54 events for max_events = 12, the cap being checked between phases only)
+    q = ws.Normalized(omega=0.0, lam=5.5, eta=5.25, alpha_x=2.6, alpha_y=2.6, kappa=0.1,
+                      delta=0.02, alpha_f=5.0)
+    z0 = [0.0, 0.0, -2.0, -2.0]
+    full = ws.simulate(q, z0, 15.05)
+    assert len(full.events) > cap          # the run needs more than the cap
+    with pytest.raises(ws.SimulationError) as info:
+        ws.simulate(q, z0, 15.05, max_events=cap)
+    assert info.value.status == ws._core.EMAXEVENTS
+    part = info.value.trajectory
+    assert len(part.events) <= cap
+    # the events kept are the uncapped run's first ones
+    np.testing.assert_array_equal(part.events["kind"], full.events["kind"][:len(part.events)])
+    np.testing.assert_allclose(part.events["t"], full.events["t"][:len(part.events)], rtol=0,
+                               atol=0)

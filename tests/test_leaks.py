@@ -20,6 +20,7 @@ from wheelset import _core
 ROUNDS = 300
 Q = np.array(ws.Normalized(1.5, 3.0, 1.5, 1.6, 1.0, 1.0).values())
 P = np.array(ws.Wheelset.default().values())
+P60 = dataclasses.replace(ws.Wheelset.default(), v=60.0)
 Z0 = np.array([0.5, 0.3, 0.0, 0.96])
 S0 = np.array([4e-3, 0.0, 0.0, 0.0])
 TE = np.linspace(0.0, 0.5, 11)
@@ -177,6 +178,26 @@ CALLS = [
                                                             1e-7), TypeError),
     ("s1002", lambda: _core.s1002(np.linspace(-0.06, 0.05, 7)), None),
     ("s1002 bad", lambda: _core.s1002("x"), ValueError),
+    ("uic60", lambda: _core.uic60(2e-4), None),
+    ("uic60 bad", lambda: _core.uic60(1.0), ValueError),
+    ("uic60 type", lambda: _core.uic60("x"), TypeError),
+    ("hertz", lambda: _core.hertz(7e4, [1.0, 2.0], 1.5, 1.1e11), None),
+    ("creep_ramp", lambda: _core.creep_ramp(P60.values(), [1e-3, 0, 0, 0], 20.0, 50.0, 0.05,
+                                            1, 1e-8, 1e-12, 10**6), None),
+    ("creep_ramp bad v_end", lambda: _core.creep_ramp(P60.values(), [1e-3, 0, 0, 0], 20.0,
+                                                      70.0, 0.05, 1, 1e-8, 1e-12, 10**6),
+     ValueError),
+    ("creep_basin", lambda: _core.creep_basin(P60.values(), 1, [56.6], [1e-3], [0.2], [0.05],
+                                              4, 2.0, 0.1, 1e-8, 1e-12, 10**6), None),
+    ("creep_basin ragged", lambda: _core.creep_basin(P60.values(), 1, [56.6, 56.0], [1e-3],
+                                                     [0.2], [0.05], 4, 2.0, 0.1, 1e-8, 1e-12,
+                                                     10**6), ValueError),
+    ("creep_ramp coulomb", lambda: _core.creep_ramp(P60.values(), [1e-3, 0, 0, 0], 20.0, 50.0,
+                                                    0.05, 2, 1e-8, 1e-12, 10**6), ValueError),
+    ("fastsim", lambda: _core.fastsim(6e-3, 5e-3, 7e4, 0.3, 8e10, 0.28, [1e-3, 1e-1], 0.0,
+                                      0.5, 20, 30), None),
+    ("polach", lambda: _core.polach(7e4, 6e-3, 5e-3, 8e10, 0.28, 1e-3, 0.0, 30.0, 0.55, 0.4,
+                                    0.6, 1.0, 0.4), None),
     ("equivalent_conicity", lambda: _core.equivalent_conicity(
         _EY, 0.2 * _EY, 0.2 * _EY, 0.75, 0.46, [1e-3, 0.05]), None),
     ("equivalent_conicity ragged", lambda: _core.equivalent_conicity(

@@ -152,3 +152,89 @@ def test_s1002_from_en_13715_against_the_benchmark_file():
         s1002(spacing=0.01)
     with pytest.raises(ValueError, match="spacing"):
         s1002(spacing=-1.0)
+
+
+def _head_60e1_numpy():
+    """The 60E1 head written out here from its definition: crown R300 to 10.5 mm, R80,
+    R13 to the half width 36 mm where the 1:20 side is its tangent.  Returns the arcs'
+    (centre, radius, angle range) in mm (angles from the upward vertical) and the side's
+    start."""
+    th1 = np.arcsin(10.5 / 300.0)
+    c2 = np.array([220.0 * np.sin(th1), -300.0 + 220.0 * np.cos(th1)])
+    a = np.arctan(1.0 / 20.0)
+    c3t = 36.0 - 13.0 * np.cos(a)
+    th2 = np.arcsin((c3t - c2[0]) / 67.0)
+    c3 = c2 + 67.0 * np.array([np.sin(th2), np.cos(th2)])
+    arcs = [(np.array([0.0, -300.0]), 300.0, 0.0, th1), (c2, 80.0, th1, th2),
+            (c3, 13.0, th2, np.pi / 2 - a)]
+    return arcs, c3 + 13.0 * np.array([np.cos(a), np.sin(a)])
+
+
+def _distance_to_head(t, z):
+    """Signed distance [mm] of points (t, z) [mm] to the 60E1 head (by |t|)."""
+    arcs, p3 = _head_60e1_numpy()
+    t = np.abs(t)
+    best = np.full(t.shape, np.inf)
+    for c, r, lo, hi in arcs:
+        ang = np.arctan2(t - c[0], z - c[1])
+        d = np.where((ang >= lo - 1e-12) & (ang <= hi + 1e-12), np.hypot(t - c[0], z - c[1]) - r,
+                     np.inf)
+        best = np.where(np.abs(d) < np.abs(best), d, best)
+    u = np.array([1.0, -20.0]) / np.sqrt(401.0)               # down the side
+    rel = np.stack([t - p3[0], z - p3[1]], axis=-1)
+    d = np.where(rel @ u >= 0.0, rel @ np.array([-u[1], u[0]]), np.inf)
+    return np.where(np.abs(d) < np.abs(best), d, best)
+
+
+def test_uic60_from_en_13674_on_its_arcs_and_against_the_benchmark_file():
+    from scipy.optimize import least_squares
+    from wheelset.profiles import uic60
+    p = uic60()
+    assert p.kind == "rail" and p.z.max() == 0.0 and np.all(p.z <= 0.0)
+    np.testing.assert_allclose(p.s, -p.s[::-1], rtol=0, atol=1e-15)      # symmetric
+    # every point on the definition's arcs and side (written in NumPy above)
+    assert np.abs(_distance_to_head(p.s * 1e3, p.z * 1e3)).max() < 1e-9
+    # at most spacing apart along the surface, the junctions among the points
+    assert np.hypot(np.diff(p.s), np.diff(p.z)).max() <= 1e-4 * (1 + 1e-9)
+    arcs, p3 = _head_60e1_numpy()
+    for t_j in (10.5, arcs[1][0][0] + 80.0 * np.sin(arcs[1][3]), p3[0]):
+        assert np.abs(np.abs(p.s) * 1e3 - t_j).min() < 1e-9
+    assert np.isclose(p.z.min(), -0.038, atol=1e-12)
+    # the benchmark's rail: inclined 1:40 and shifted (its reference point is its own);
+    # turned back and shifted by a fit of two numbers, within 3e-5 mm of the definition
+    m = mbench_uic60()
+    th = np.arctan(1.0 / 40.0)
+
+    def upright(shift):
+        t, z = m.s * 1e3 - shift[0], m.z * 1e3 - shift[1]
+        return np.cos(th) * t + np.sin(th) * z, -np.sin(th) * t + np.cos(th) * z
+
+    fit = least_squares(lambda x: _distance_to_head(*upright(x)), [-7.5, -0.1],
+                        xtol=1e-14, ftol=1e-14)
+    assert np.abs(fit.fun).max() < 5e-5
+    assert abs(fit.x[0] + 7.49) < 0.01     # the head's centre line 7.49 mm from the file's 0
+
+
+def test_uic60_with_s1002_gives_the_benchmark_pair_contact():
+    # S1002 on the definition's 60E1 inclined 1:40 and on the benchmark's (already inclined):
+    # the same contact to the benchmark file's own sampling (0.1 mm median, 0.47 mm at most)
+    from wheelset.profiles import uic60
+    y = np.linspace(-0.007, 0.007, 701)
+    w = mbench_s1002()
+    g_def = ws.contact_geometry(w, uic60(), y)
+    g_file = ws.contact_geometry(w, mbench_uic60(), y, inclination=0.0)
+    a = np.arange(1, 7) * 1e-3
+    # measured: the conicity 3.3e-4 relative, the jumps 0.7 um, dr 0.76 um on the tread and
+    # 7.1 um on the flange (steep: the benchmark's 0.3-0.4 mm chords on the gauge corner R13)
+    np.testing.assert_allclose(ws.equivalent_conicity(g_def, a),
+                               ws.equivalent_conicity(g_file, a), rtol=5e-4)
+    np.testing.assert_allclose(np.sort(g_def.jumps), np.sort(g_file.jumps), rtol=0, atol=1e-6)
+    jumps = np.r_[g_def.jumps, g_file.jumps]
+    smooth = np.abs(y[:, None] - jumps[None, :]).min(axis=1) > 5e-5
+    tread = smooth & (np.abs(y) < 0.006)
+    np.testing.assert_allclose(g_def.dr[tread], g_file.dr[tread], rtol=0, atol=1e-6)
+    np.testing.assert_allclose(g_def.dr[smooth], g_file.dr[smooth], rtol=0, atol=1e-5)
+    with pytest.raises(ValueError, match="spacing"):
+        uic60(spacing=0.01)
+    with pytest.raises(TypeError, match="spacing"):
+        uic60(spacing="fine")

@@ -8,6 +8,7 @@ import pytest
 
 import wheelset as ws
 from reference import amplitudes, table2
+from reference_mechanics import G, hertz_reference
 
 # not in the sanitizer pass: the report as a subprocess (its --quick run is a CI step under the sanitizers)
 pytestmark = pytest.mark.no_sanitizer
@@ -73,6 +74,25 @@ def test_report_command(tmp_path):
     i = int(np.argmin(np.abs(h - 0.1)))
     assert abs(h[i] - 0.1) < 1e-12
     assert abs(vh[i] - s["linear_critical_speed"]) < 1e-9 * vh[i]
+    # contact mechanics: the default's k_x, k_y from Hertz's ellipse (the SciPy reference)
+    # and Kalker's table; the hunting fold of each law below its linear critical speed
+    cm = s["contact_mechanics"]
+    a, b, p0, _ = hertz_reference(70e3, 0.5 / p.r, 0.5 / 0.3)
+    np.testing.assert_allclose([cm["a"], cm["b"], cm["p0"]], [a, b, p0], rtol=1e-12)
+    c11, c22, _ = ws.kalker_coefficients(a / b)
+    np.testing.assert_allclose([cm["k_x"], cm["k_y"]], [G * a * b * c11, G * a * b * c22],
+                               rtol=1e-12)
+    assert cm["C"] == {"dry": 0.3 * 70e3, "wet": 0.1 * 70e3}
+    assert all(cm["fold_v"][m] < cm["linear_critical_speed"][m] for m in cm["fold_v"])
+    assert (out / "contact_mechanics.png").stat().st_size > 10_000
+    # True's critical speeds: the ramps below the fold, nearer it the slower they run
+    cs = s["critical_speeds"]
+    ramp = [r["v"] for r in cs["ramp"]]
+    decel = [r["deceleration"] for r in cs["ramp"]]
+    assert decel == sorted(decel, reverse=True) and ramp == sorted(ramp)
+    assert ramp[-1] < cs["nonlinear"] < cs["linear"]
+    assert cs["linear"] == pytest.approx(s["linear_critical_speed"], rel=1e-12)
+    assert all(np.isfinite(cs["basin"]["disturbance"]))
     # long-time dynamics at conicity 0.3 with the flange: the doubling that
     # continue_orbits locates lies between the speeds where the plain
     # simulation's section repeats every 3 and every 6 points

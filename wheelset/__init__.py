@@ -25,8 +25,12 @@ from .longtime import lyapunov_exponents, poincare_section
 from .explorer import Explorer, explore
 from . import examples, profiles, study
 from .profiles import Profile
-from .contact import ContactGeometry, contact_geometry, equivalent_conicity
+from .mechanics import (HertzContact, fastsim, hertz_contact, kalker_coefficients, polach_force,
+                        wheelset_from_contact)
+from .contact import (ConicityFunction, ContactGeometry, conicity_function, contact_geometry,
+                      equivalent_conicity)
 from .study import bifurcation_diagram, stability_chart
+from .critical import CriticalSpeed, HuntingBasin, critical_speed, hunting_basin
 
 try:   # the version in one place: the package metadata (pyproject.toml)
     __version__ = _metadata.version("wheelset")
@@ -50,5 +54,8 @@ __all__ = [
     "HopfCurve", "hopf_curve", "FoldCurve", "fold_curve", "GrazingCurve", "grazing_curve",
     "stability_chart", "poincare_section", "bifurcation_diagram", "lyapunov_exponents",
     "Profile", "ContactGeometry", "contact_geometry", "equivalent_conicity",
+    "ConicityFunction", "conicity_function",
+    "HertzContact", "hertz_contact", "kalker_coefficients", "fastsim", "polach_force",
+    "wheelset_from_contact", "CriticalSpeed", "critical_speed", "HuntingBasin", "hunting_basin",
     "Explorer", "explore", "examples", "study",
 ]

@@ -275,6 +275,16 @@ def thread_count(threads: Any) -> int:
     return positive_int(threads, "threads", 2**31 - 1)
 
 
+def broadcast(names: Sequence[str], shapes: Sequence[tuple]) -> tuple:
+    """The broadcast shape of the named arguments' ``shapes``, or the
+    ValueError that names each with its shape."""
+    try:
+        return np.broadcast_shapes(*shapes)
+    except ValueError:
+        described = ", ".join(f"{name} {shape}" for name, shape in zip(names, shapes))
+        raise ValueError(f"arguments do not broadcast together: {described}") from None
+
+
 def call_ufunc(
     ufunc: np.ufunc,
     params: np.ndarray,
@@ -304,13 +314,7 @@ def call_ufunc(
             loop_shapes.append(arr.shape)
         arrays.append(arr)
     if len(arrays) > 1:
-        try:
-            np.broadcast_shapes(*loop_shapes)
-        except ValueError:
-            described = ", ".join(
-                f"{name} {shape}" for (name, _, _), shape in zip(operands, loop_shapes)
-            )
-            raise ValueError(f"arguments do not broadcast together: {described}") from None
+        broadcast([name for name, _, _ in operands], loop_shapes)
     if code is not None:
         arrays.append(np.int64(code))
     if threads is not None:

@@ -92,8 +92,20 @@ def contact_table(wheels: Sequence[tuple[Any, Any]], rails: Sequence[tuple[Any, 
     # roll, height, dr, e (n,); s_wheel, u_rail, radius, angle, curv_wheel, curv_rail,
     # second_gap (n, 2); jumps, jump_side, gauge_u
 def s1002(s: Any) -> tuple[Any, Any]: ...   # z [m] at s [m], the section boundaries [mm]
+POLACH_LAWS: dict[str, tuple[float, float, float, float, float]]
+ellip_ke: Any      # ufunc (m) -> K, E
+hertz: Any         # ufunc (N, A, B, E_star) -> a, b, p0, approach
+kalker: Any        # ufunc (a_over_b, nu) -> C11, C22, C23
+fastsim: Any       # ufunc (a, b, N, mu, G, nu, xi, eta, phi, nx, ny) -> F_x, F_y, M_z
+polach: Any        # ufunc (N, a, b, G, nu, xi, eta, speed, mu0, A, B, kA, kS) -> F_x, F_y
+def creep_basin(p: Sequence[float], model: int, speeds: Any, y_lo: Any, y_hi: Any, level: Any,
+                n_scan: int, t_end: float, tol: float, rtol: float, atol: float,
+                max_steps: int) -> dict[str, Any]: ...   # y_min, status over the speeds
+def creep_ramp(p: Sequence[float], s0: Any, decel: float, v_end: float, hold: float, model: int,
+               rtol: float, atol: float, max_steps: int) -> dict[str, Any]: ...
+def uic60(h: float) -> tuple[Any, Any]: ...   # (s, z) [m] of 60E1's head, h [m] apart along it
 def equivalent_conicity(y: Any, f_left: Any, f_right: Any, e0: float, r0: float,
-                        amplitudes: Any) -> tuple[Any, Any]: ...   # tan(gamma_e), wavelength
+                        amplitudes: Any) -> tuple[Any, Any, Any]: ...   # tan(gamma_e), wavelength, centre
 def coulomb_family(q: Sequence[float], omegas: Any, order: Any, start: int,
                    z_guess: Sequence[float], tol: float) -> dict[str, Any]: ...
     # amplitude, a_max, period, multiplier, trivial, closure, found, stable, B (n, 2)
@@ -116,7 +128,8 @@ def creep_lyapunov(p: Sequence[float], s0: Sequence[float], model: int, t_transi
 PHYS_FIELDS: tuple[str, ...]   # the Wheelset fields in the order of the core's vectors
 NORM_FIELDS: tuple[str, ...]   # the Normalized fields likewise
 GRAZING_EPS: tuple[float, float]   # ws_grazing_curve's offsets above A_max
-def linear_critical_speed(p: Sequence[float], v_max: float, rtol: float) -> float: ...
+def linear_critical_speed(p: Sequence[float], v_max: float, rtol: float,
+                          model: int = ...) -> float: ...
     # the lowest unstable speed [m/s] (inf if none up to v_max); ValueError: p overflows
 def hopf_point(p: Sequence[float], model: int, v0: float, omega0: float,
                q0_re: Sequence[float], q0_im: Sequence[float]) -> dict[str, Any]: ...

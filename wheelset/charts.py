@@ -247,7 +247,7 @@ def _branch_start(p: Wheelset, model: str):
     starts need its unstable part and its points round the fold (of a
     subcritical Hopf point, below v_crit), not the stable cycles above it,
     and only as guesses (twice the default step: half the points)."""
-    v_crit = linear_critical_speed(p)
+    v_crit = linear_critical_speed(p, model=model)
     if not math.isfinite(v_crit):
         return None
     try:

@@ -36,7 +36,8 @@ class ContactGeometry:
     r_left, r_right : ndarray (n,)
         The rolling radii [m].
     gamma_left, gamma_right : ndarray (n,)
-        The contact angles [rad], positive where the rail rises towards the flange.
+        The contact angles [rad]: ``atan`` of the rail's slope at the contact, positive
+        where its surface rises away from the track centre (the gauge corner in flange contact).
     roll : ndarray (n,)
         The wheelset's roll angle [rad], the right wheel up.
     height : ndarray (n,)
@@ -80,6 +81,17 @@ class ContactGeometry:
     jumps: np.ndarray
     jump_side: np.ndarray
     radius: np.ndarray
+
+    @property
+    def two_point_bands(self) -> np.ndarray:
+        """The runs of the table's ``y`` where either side is two-point, as rows
+        ``[first, last]`` [m] of the table's own points (the band's edges lie within
+        one spacing outside them; a band narrower than the spacing can fall between
+        points: sample finely round the jumps to see it)."""
+        on = np.r_[False, self.two_point.any(axis=1), False].astype(np.int8)
+        edge = np.diff(on)
+        return np.stack([self.y[edge[:-1] == 1], self.y[np.nonzero(edge == -1)[0] - 1]], axis=1) \
+            if on.any() else np.zeros((0, 2))
 
     def at(self, y: Any) -> "ContactGeometry":
         """The table interpolated at ``y`` [m] without smoothing across its jumps.
@@ -226,39 +238,92 @@ def equivalent_conicity(geometry: ContactGeometry, amplitude: Any) -> np.ndarray
 
     Along pure rolling, with the distance travelled as the variable,
     ``y'' = -dr(y) / (2 e0 r0)`` (docs/model.md section 10; ``e0`` the
-    geometry's ``e`` at ``y = 0``, ``r0`` the mean nominal radius); from
-    ``(amplitude, 0)`` the swing has the wavelength ``L``, and ``tan(gamma_e)
-    = 4 pi^2 e0 r0 / L^2``, the conicity of the conical wheelset of the same
-    wavelength (Klingel).  ``dr`` is the geometry's table, linear between its
-    points and with its jumps kept (each side's line extended to the jump);
-    the period is integrated in closed form over each linear piece (C core,
+    geometry's ``e`` at ``y = 0``, ``r0`` the mean nominal radius); the swing
+    whose turning points are ``2 amplitude`` apart, about the equilibrium
+    (where ``dr`` balances: ``y = 0`` for a symmetric pair, off it for unequal
+    radii or wheels), has the wavelength ``L``, and ``tan(gamma_e) = 4 pi^2 e0
+    r0 / L^2``, the conicity of the conical wheelset of the same wavelength
+    (Klingel).  ``dr`` is the geometry's table, linear between its points and
+    with its jumps kept (each side's line extended to the jump); the period is
+    integrated in closed form over each linear piece (C core,
     ``ws_equivalent_conicity``), so that ``dr = 2 h y`` gives ``h`` to rounding.
 
     Parameters
     ----------
     geometry : ContactGeometry
-        From :func:`contact_geometry`, over ``y`` reaching below ``-amplitude`` and above
-        ``amplitude`` (for an asymmetric pair, the lower turning point).
+        From :func:`contact_geometry`, over ``y`` reaching both turning points.
     amplitude : array_like
-        The amplitudes ``y_hat`` [m], positive.
+        The amplitudes ``y_hat`` [m] (half the distance between the turning points), positive.
 
     Returns
     -------
     ndarray
         ``tan(gamma_e)`` at each amplitude (``nan`` where the swing leaves the table).
+
+    See Also
+    --------
+    conicity_function : The same with the wavelengths and the swings' centres.
+    """
+    return conicity_function(geometry, amplitude).tan_gamma_e
+
+
+@dataclass(frozen=True)
+class ConicityFunction:
+    """The equivalent conicity over the amplitude (:func:`conicity_function`).
+
+    Attributes
+    ----------
+    amplitude : ndarray
+        The amplitudes ``y_hat`` [m]: half the distance between the swing's turning points.
+    tan_gamma_e : ndarray
+        The equivalent conicity [-] (EN 15302's integration method); ``nan`` where the
+        swing leaves the geometry's table.
+    wavelength : ndarray
+        The swing's wavelength [m] (Klingel's ``L``).
+    centre : ndarray
+        The midpoint of the swing's turning points [m] (0 for a symmetric pair).
+    """
+
+    amplitude: np.ndarray
+    tan_gamma_e: np.ndarray
+    wavelength: np.ndarray
+    centre: np.ndarray
+
+
+def conicity_function(geometry: ContactGeometry, amplitude: Any = None) -> ConicityFunction:
+    """The conicity function ``tan(gamma_e)(y_hat)`` of a wheel-rail pair (EN 15302).
+
+    The method is :func:`equivalent_conicity`'s; this gives, beside the
+    conicity, each swing's wavelength and centre.
+
+    Parameters
+    ----------
+    geometry : ContactGeometry
+        From :func:`contact_geometry`.
+    amplitude : array_like, optional
+        The amplitudes [m], positive; by default every 0.1 mm up to the table's
+        smaller reach (``min(-y[0], y[-1])``).
+
+    Returns
+    -------
+    ConicityFunction
+        Arrays of the amplitudes' shape.
     """
     if not isinstance(geometry, ContactGeometry):
         raise TypeError("geometry must be a ContactGeometry (from contact_geometry)")
-    amp = np.asarray(as_float_array(amplitude, "amplitude"), dtype=float)
-    if not (np.isfinite(amp).all() and (amp > 0).all()):
-        raise ValueError("amplitude must be positive and finite")
     y, fl, fr = _dr_pieces(geometry)
     if not (y[0] < 0.0 < y[-1]):
         raise ValueError("geometry: its y must reach both sides of 0")
+    if amplitude is None:
+        amplitude = np.arange(1, int(min(-y[0], y[-1]) / 1e-4 + 1e-9) + 1) * 1e-4
+    amp = np.asarray(as_float_array(amplitude, "amplitude"), dtype=float)
+    if not (np.isfinite(amp).all() and (amp > 0).all()):
+        raise ValueError("amplitude must be positive and finite")
     e0 = float(np.interp(0.0, geometry.y, geometry.e))
     r0 = float(np.mean(geometry.radius))
-    tan_g, _ = _core.equivalent_conicity(y, fl, fr, e0, r0, np.ravel(amp))
-    return tan_g.reshape(amp.shape)
+    out = _core.equivalent_conicity(y, fl, fr, e0, r0, np.ravel(amp))
+    return ConicityFunction(amp.copy(), *(a.reshape(amp.shape) for a in out))
 
 
-__all__ = ["ContactGeometry", "contact_geometry", "equivalent_conicity", "FACE_TO_TAPING_LINE"]
+__all__ = ["ContactGeometry", "contact_geometry", "equivalent_conicity", "ConicityFunction",
+           "conicity_function", "FACE_TO_TAPING_LINE"]

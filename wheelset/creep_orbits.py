@@ -317,7 +317,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
         raise OrbitError("the start orbit does not converge at fixed v")
     if r["status"] != _core.OK:
         raise OrbitError(f"the continuation failed: {failure_reason(r['status'])}")
-    return _wrap_branch(r["branches"], 0, p, model, float(linear_critical_speed(p)))
+    return _wrap_branch(r["branches"], 0, p, model, float(linear_critical_speed(p, model=model)))
 
 
 def hunting_branch(p: Any, speeds: Any = None, *, model: str = "tanh",
@@ -362,7 +362,7 @@ def hunting_branch(p: Any, speeds: Any = None, *, model: str = "tanh",
     (56.7, 55.76)
     """
     p, model = _args.wheelset(p), _args.creep_model(model)
-    v_crit = linear_critical_speed(p)
+    v_crit = linear_critical_speed(p, model=model)
     if not math.isfinite(v_crit):
         raise OrbitError("the linear model is stable at all speeds: no hunting branch")
     sp = [0.85 * v_crit, 1.25 * v_crit] if speeds is None else speeds

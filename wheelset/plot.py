@@ -13,7 +13,7 @@ from typing import Any, Iterable, Optional, Sequence
 import numpy as np
 
 from . import analysis, directions, fields, stability
-from .contact import equivalent_conicity
+from .contact import conicity_function
 from ._args import normalized
 from .params import Wheelset
 from .simulate import EventKind, Mode
@@ -721,7 +721,9 @@ def contact_geometry_panels(g: Any, axes: Any = None, *, amplitudes: Any = None)
     ax[0].set_title("rolling radius difference (dotted: contact jumps)", fontsize=10)
     for k, (name, gam) in enumerate((("left", g.gamma_left), ("right", g.gamma_right))):
         ax[1].plot(y, np.degrees(gam), lw=1.2, label=f"{name} wheel")
-        ax[2].plot(g.s_rail[:, k] * MM, g.s_wheel[:, k] * MM, ".", ms=2, label=f"{name} side")
+        ax[2].plot(g.s_rail[:, k] * MM, g.s_wheel[:, k] * MM, "o" if k == 0 else ".",
+                   ms=4 if k == 0 else 2, mfc="none" if k == 0 else None, mew=0.5,
+                   label=f"{name} side")
         two = g.two_point[:, k]
         ax[2].plot(g.s_rail[two, k] * MM, g.s_wheel[two, k] * MM, "x", ms=4, color="tab:red",
                    label="two-point" if k == 0 else None)
@@ -735,8 +737,20 @@ def contact_geometry_panels(g: Any, axes: Any = None, *, amplitudes: Any = None)
     ax[2].legend(fontsize=8)
     reach = float(min(-g.y[0], g.y[-1]))
     amp = np.linspace(0.02, 1.0, 200) * reach if amplitudes is None else np.asarray(amplitudes)
-    ax[3].plot(amp * MM, equivalent_conicity(g, amp), "k-", lw=1.2)
-    ax[3].set_xlabel(r"amplitude $\hat y$ [mm]")
-    ax[3].set_ylabel(r"equivalent conicity $\tan\gamma_e$ [-]")
-    ax[3].set_title("equivalent conicity (EN 15302, integration method)", fontsize=10)
+    conicity_curve(conicity_function(g, amp), ax[3])
     return axes
+
+
+def conicity_curve(cf: Any, ax: Any = None, *, label: Optional[str] = None) -> Any:
+    """The conicity function ``tan(gamma_e)(y_hat)`` (:func:`wheelset.conicity_function`,
+    EN 15302's integration method), the amplitude in mm; ``label`` names the
+    curve in a legend (several pairs on one axes)."""
+    ax = _axes(ax)
+    ax.plot(cf.amplitude * MM, cf.tan_gamma_e, lw=1.2, label=label,
+            **({} if label else {"color": "k"}))
+    ax.set_xlabel(r"amplitude $\hat y$ [mm] (half the swing's span)")
+    ax.set_ylabel(r"equivalent conicity $\tan\gamma_e$ [-]")
+    ax.set_title("equivalent conicity (EN 15302, integration method)", fontsize=10)
+    if label:
+        ax.legend(fontsize=8)
+    return ax

@@ -258,16 +258,61 @@ def s1002(spacing: float = 2.5e-4) -> Profile:
     Profile
         The wheel profile.
     """
-    h = positive_float(spacing, "spacing")
-    if h > 5e-3:
-        raise ValueError(f"spacing must be at most 5 mm (the flange's arcs), got {h!r} m")
     _, bounds = _core.s1002(np.zeros(0))
-    lo, hi = -0.0695, 0.060
-    s = np.union1d(np.arange(lo, hi, h), np.r_[bounds[1:-1] * 1e-3, hi])
-    s = s[np.r_[True, np.diff(s) > 1e-9]]
+    s = _sample(spacing, -0.0695, 0.060, bounds[1:-1] * 1e-3)
     z, _ = _core.s1002(s)
     return Profile(s, z, kind="wheel", name="S1002",
                    source="EN 13715, the S1002 definition (sections A-H)")
 
 
-__all__ = ["Profile", "KINDS", "MIN_POINTS", "UNITS", "s1002", "mbench_s1002", "mbench_uic60"]
+def uic60(spacing: float = 1e-4) -> Profile:
+    """The rail 60E1 (UIC60) from its definition in EN 13674-1, not inclined (the C
+    core's ``ws_uic60_points``).
+
+    The head's surface, symmetric about its centre line: the crown arc R300
+    out to 10.5 mm from the centre line, the arc R80 tangent to it, the arc
+    R13 tangent to that and ending at the head's half width, 36 mm, where the
+    side inclined 1:20 to the vertical is its tangent; the side down to 38 mm
+    below the top (the head's lower fillets are never in contact).  The
+    junctions follow from the tangencies in closed form (the radii, the 1:20
+    sides and the 72 mm head width are the standard's; the crown's end at 10.5
+    mm is the value the Manchester benchmark's file fits to its rounding: the
+    standard's drawing is not among the package's sources).  The points are at
+    most ``spacing`` [m] apart along the surface (the gauge corner, steep in
+    ``s``, as finely as the crown), the junctions among them.  The
+    Manchester benchmark's UIC60 (:func:`mbench_uic60`, inclined 1:40 and
+    shifted) lies within 3e-5 mm of it (its own rounding).  Give it to
+    :func:`wheelset.contact_geometry` with its default ``inclination=1/40``.
+
+    Parameters
+    ----------
+    spacing : float
+        The largest distance between neighbouring points along the surface
+        [m], at most 5 mm.
+
+    Returns
+    -------
+    Profile
+        The rail profile (``s`` from the head's centre line, ``z <= 0``).
+    """
+    s, z = _core.uic60(_spacing(spacing))
+    return Profile(s, z, kind="rail", name="UIC60",
+                   source="EN 13674-1, the 60E1 head (arcs R300, R80, R13, sides 1:20)")
+
+
+def _spacing(spacing: Any) -> float:
+    h = positive_float(spacing, "spacing")
+    if h > 5e-3:
+        raise ValueError(f"spacing must be at most 5 mm (the profiles' arcs), got {h!r} m")
+    return h
+
+
+def _sample(spacing: Any, lo: float, hi: float, joints: np.ndarray) -> np.ndarray:
+    """Points every ``spacing`` [m] from ``lo`` to ``hi`` (both included) with
+    a defined profile's ``joints`` among them (none closer than 1e-9 m)."""
+    s = np.union1d(np.arange(lo, hi, _spacing(spacing)), np.r_[joints, hi])
+    return s[np.r_[True, np.diff(s) > 1e-9]]
+
+
+__all__ = ["Profile", "KINDS", "MIN_POINTS", "UNITS", "s1002", "uic60", "mbench_s1002",
+           "mbench_uic60"]

@@ -19,12 +19,15 @@ from typing import Any, Optional, Sequence, TextIO
 
 import numpy as np
 
-from . import analysis, plot, profiles
-from .contact import contact_geometry, equivalent_conicity
+from . import analysis, mechanics, plot, profiles
+from .contact import conicity_function, contact_geometry, equivalent_conicity
 from .coulomb_orbits import coulomb_orbit_family, stick_level_map
 from .creep_orbits import continue_orbits, creep_orbit, hunting_branch
+from .critical import critical_speed, hunting_basin
 from .examples import LARGE_ETA_EXAMPLE, REGIME_EXAMPLES, SLIP_ROLL_EXAMPLE, example_points
 from .longtime import lyapunov_exponents, poincare_section
+from .mechanics import (fastsim, hertz_contact, kalker_coefficients, polach_force,
+                        wheelset_from_contact)
 from .orbit_types import OrbitError
 from .params import Wheelset
 from .simulate import EventKind, Mode, coulomb_limit, simulate, simulate_creep
@@ -412,29 +415,210 @@ def chart_summary(c: dict) -> dict[str, Any]:
 
 
 def contact_stage(say: Any, save: Any) -> dict[str, Any]:
-    """The report's contact-geometry stage (scenario ``contact_geometry``): the table,
-    the equivalent conicity at the quoted amplitudes, the figure."""
+    """The report's contact-geometry stage (scenario ``contact_geometry``): S1002
+    on UIC60 1:40 from their definitions, the equivalent conicity at the quoted
+    amplitudes, the two-point bands (sampled finely round each jump), the
+    benchmark's files and the wheelset of unequal diameters beside them, the figure."""
     sc = SCENARIOS["contact_geometry"]
-    g = contact_geometry(profiles.mbench_s1002(), profiles.mbench_uic60(), _grid(sc["y"]),
-                         radius=sc["radius"], gauge=sc["gauge"], flange_back=sc["flange_back"],
-                         inclination=0.0)
+    y = _grid(sc["y"])
+    kw = dict(radius=sc["radius"], gauge=sc["gauge"], flange_back=sc["flange_back"])
+    wheel, rail = profiles.s1002(), profiles.uic60()
+    g = contact_geometry(wheel, rail, y, inclination=sc["inclination"], **kw)
+    g_file = contact_geometry(profiles.mbench_s1002(), profiles.mbench_uic60(), y,
+                              inclination=0.0, **kw)
+    g_unequal = contact_geometry(wheel, rail, y, inclination=sc["inclination"],
+                                 **dict(kw, radius=tuple(sc["unequal_radii"])))
     amp = np.asarray(sc["quoted_amplitudes"])
-    tg = equivalent_conicity(g, amp)
+    tg, tg_file = equivalent_conicity(g, amp), equivalent_conicity(g_file, amp)
+    cf_unequal = conicity_function(g_unequal, amp)
+    # the two-point bands on the table with each jump's neighbourhood sampled at 0.1 um
+    # (the flange root's band is narrower than the table's spacing)
+    fine = np.concatenate([y] + [np.linspace(yj - 2e-5, yj + 2e-5, 401) for yj in g.jumps])
+    bands = contact_geometry(wheel, rail, np.unique(fine), inclination=sc["inclination"],
+                             **kw).two_point_bands
     dr3 = float(np.interp(0.003, g.y, g.dr))
     say("contact_geometry", tan_gamma_e=tg, amplitudes_mm=amp * plot.MM,
-        jumps_mm=np.sort(g.jumps) * plot.MM, dr_3mm_mm=dr3 * plot.MM)
+        tan_gamma_e_mbench=tg_file,
+        jumps_mm=np.sort(g.jumps) * plot.MM, dr_3mm_mm=dr3 * plot.MM,
+        two_point_mm="; ".join(f"{max(lo, 0.0) * plot.MM:.4f} to {hi * plot.MM:.4f}"
+                               for lo, hi in bands if hi > 0),
+        tan_gamma_e_unequal=cf_unequal.tan_gamma_e, centre_unequal_mm=cf_unequal.centre * plot.MM)
     import matplotlib.pyplot as plt
 
     fig, axes = plt.subplots(2, 2, figsize=(11.0, 8.0), constrained_layout=True)
-    reach = float(min(-g.y[0], g.y[-1]))
-    plot.contact_geometry_panels(g, axes, amplitudes=np.linspace(0.02, 0.99, 200) * reach)
-    fig.suptitle("S1002 on UIC60 (the Manchester benchmark's profiles, the rail inclined 1:40), "
+    a_fig = np.linspace(0.02, 0.99, 200) * float(min(-g.y[0], g.y[-1]))
+    plot.contact_geometry_panels(g, axes, amplitudes=a_fig)
+    plot.conicity_curve(conicity_function(g_unequal, a_fig), axes[1, 1],
+                        label="diameters 920 / 918 mm")
+    axes[1, 1].get_lines()[0].set_label("S1002 on UIC60 1:40, 920 mm")
+    axes[1, 1].legend(fontsize=8)
+    fig.suptitle("S1002 (EN 13715) on UIC60 (EN 13674-1) inclined 1:40, "
                  f"gauge {sc['gauge'] * plot.MM:g} mm")
     save(fig, "contact_geometry")
-    return {"profiles": ["MBench_S1002_v3.prw", "MBench_UIC60_v3.prr"],
+    return {"profiles": [wheel.source, rail.source], "inclination": sc["inclination"],
             "amplitude": amp, "equivalent_conicity": tg, "jumps": np.sort(g.jumps),
             "dr_at_3mm": dr3, "e0": float(np.interp(0.0, g.y, g.e)),
-            "two_point_y": g.y[g.two_point.any(axis=1)]}
+            "two_point_bands": bands,
+            "mbench_files": {"profiles": ["MBench_S1002_v3.prw", "MBench_UIC60_v3.prr"],
+                             "equivalent_conicity": tg_file,
+                             "jumps": np.sort(g_file.jumps)},
+            "unequal_radii": {"radius": sc["unequal_radii"],
+                              "equivalent_conicity": cf_unequal.tan_gamma_e,
+                              "swing_centre": cf_unequal.centre}}
+
+
+def mechanics_stage(say: Any, save: Any) -> dict[str, Any]:
+    """The report's contact-mechanics stage (scenario ``contact_mechanics``): the
+    default wheelset's k_x, k_y, C from one contact, the creep laws of that contact,
+    FASTSIM's convergence, the Coulomb limit of the saturating laws, and the
+    critical speeds, hunting folds and flange friction limit recomputed."""
+    sc = SCENARIOS["contact_mechanics"]
+    base, N = Wheelset.default(), sc["normal_load"]
+    A, B = 0.5 / base.r, 0.5 / sc["rail_crown_radius"]
+    h = hertz_contact(N, A, B)
+    a, b = float(h.a), float(h.b)
+    c11, c22, c23 = kalker_coefficients(a / b)
+    G = mechanics.STEEL_E / (2 * (1 + mechanics.STEEL_NU))
+    mu = sc["friction"]
+    p = {k: wheelset_from_contact(N, A=A, B=B, mu=m) for k, m in mu.items()}
+    xi = _grid(sc["creepage"])
+    n = sc["fastsim_grid"]
+    curves = {"Kalker (linear)": G * a * b * c11 * xi,
+              f"FASTSIM {n}x{n}": -fastsim(a, b, N, mu["dry"], G, xi, 0.0, 0.0, nx=n, ny=n)[0],
+              "tanh (3)": mu["dry"] * N * np.tanh(G * a * b * c11 * xi / (mu["dry"] * N))}
+    for law in ("dry", "wet"):
+        shape = mechanics.POLACH_LAWS[law][1:]   # his A, B, kA, kS with the contact's mu
+        curves[f"Polach {law} (mu0 {mu['dry']:g})"] = -polach_force(
+            N, a, b, xi, 0.0, speed=base.v, friction=(mu["dry"], *shape))[0]
+    grids = np.array(sc["fastsim_convergence"])
+    fine = -fastsim(a, b, N, mu["dry"], G, 2e-3, 0.0, 0.0, nx=320, ny=320)[0]
+    conv = np.array([abs(-fastsim(a, b, N, mu["dry"], G, 2e-3, 0.0, 0.0, nx=g, ny=g)[0] / fine - 1)
+                     for g in grids])
+    factors = np.array(sc["coulomb_factors"], float)
+    limits = {m: coulomb_limit(p["dry"], factors, model=m)["error"]
+              for m in ("tanh", "polach_dry", "polach_wet")}
+    v_crit = {m: float(linear_critical_speed(p["dry"], model=m)) for m in sc["branch_models"]}
+    branches = {m: hunting_branch(p["dry"], model=m) for m in sc["branch_models"]}
+    flanged = Wheelset.with_flange()
+    pf = wheelset_from_contact(N, A=A, B=B, mu=mu["dry"], base=flanged)
+    speeds = _grid(sc["flange_speeds"])
+    mu_star = analysis.flange_friction_limit(pf, speeds)
+    mu_star_def = analysis.flange_friction_limit(flanged, speeds)
+    vc_def = float(linear_critical_speed(base))
+    folds = {m: float(br.fold_v.min()) if len(br.fold_v) else float("nan")
+             for m, br in branches.items()}
+    out = {"normal_load": N, "A": A, "B": B, "a": a, "b": b, "p0": float(h.p0),
+           "approach": float(h.approach), "C11": c11, "C22": c22, "C23": c23,
+           "k_x": p["dry"].k_x, "k_y": p["dry"].k_y,
+           "C": {k: q.C for k, q in p.items()},
+           "default": {"k_x": base.k_x, "k_y": base.k_y, "C": base.C,
+                       "linear_critical_speed": vc_def},
+           "linear_critical_speed": v_crit, "fold_v": folds,
+           "nonlinear_critical_speed": {m: br.nonlinear_critical_speed
+                                        for m, br in branches.items()},
+           "largest_amplitude": {m: float(np.max(br.amplitude)) for m, br in branches.items()},
+           "fastsim_convergence": {"grid": grids, "relative_error": conv, "creepage": 2e-3},
+           "coulomb_limit": {"factor": factors, **{m: e for m, e in limits.items()}},
+           "friction_for_slip_before_flange_max_below_v_crit": float(
+               mu_star[speeds <= v_crit["tanh"]].max()),
+           "default_friction_for_slip_before_flange_max_below_v_crit": float(
+               mu_star_def[speeds <= vc_def].max())}
+    say("contact_mechanics", a_mm=a * plot.MM, b_mm=b * plot.MM, p0_mpa=h.p0 / 1e6,
+        k_x_mn=p["dry"].k_x / 1e6, k_y_mn=p["dry"].k_y / 1e6, C_dry_kn=p["dry"].C / 1e3,
+        C_wet_kn=p["wet"].C / 1e3, v_crit=v_crit["tanh"], v_crit_default=vc_def,
+        fold_v=list(folds.values()), fold_models=", ".join(folds),
+        mu_star=out["friction_for_slip_before_flange_max_below_v_crit"],
+        mu_star_default=out["default_friction_for_slip_before_flange_max_below_v_crit"],
+        limit_tanh=limits["tanh"], limit_polach=limits["polach_dry"])
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 2, figsize=(12.0, 8.6), constrained_layout=True)
+    ax = axes[0, 0]
+    for name, F in curves.items():
+        ax.plot(xi * 100, F / 1e3, lw=1.3, label=name)
+    ax.axhline(mu["dry"] * N / 1e3, color="k", lw=0.8, ls=":", label=r"Coulomb $\mu N$")
+    ax.set_ylim(0, 1.3 * mu["dry"] * N / 1e3)
+    ax.set_xlabel(r"longitudinal creepage $\xi$ [%]")
+    ax.set_ylabel(r"creep force $-F_x$ [kN]")
+    ax.set_title(f"one contact: {N / 1e3:g} kN, a = {a * plot.MM:.2f} mm, b = {b * plot.MM:.2f} mm, "
+                 f"mu = {mu['dry']:g}, v = {base.v:g} m/s", fontsize=10)
+    ax.legend(fontsize=8)
+    ax = axes[0, 1]
+    ax.loglog(grids, conv, "o-", label=r"FASTSIM at $\xi$ = 0.2 %, against 320 x 320")
+    ax.loglog(grids, 0.5 / grids.astype(float) ** 2, "k:", label=r"$0.5 / n^2$")
+    ax.set_xlabel("elements along and strips across, n [-]")
+    ax.set_ylabel("relative error of the force [-]")
+    ax.set_title("FASTSIM's convergence", fontsize=10)
+    ax.legend(fontsize=8)
+    ax = axes[1, 0]
+    for m, e in limits.items():
+        ax.loglog(factors, e * plot.MM, "o-", label=m)
+    ax.set_xlabel(r"factor on $k_x$, $k_y$ at fixed $C$ [-]")
+    ax.set_ylabel("largest difference of (x, y) from the Coulomb model [mm]")
+    ax.set_title("the Coulomb model as the limit (Polach's: friction falls with slip)", fontsize=10)
+    ax.legend(fontsize=8)
+    ax = axes[1, 1]
+    for m, br in branches.items():
+        ax.plot(br.v, br.amplitude * plot.MM, lw=1.2, label=f"{m} (fold {folds[m]:.2f} m/s)")
+    ax.axvline(v_crit["tanh"], color="0.5", lw=0.8, ls=":", label="linear critical speed (tanh)")
+    ax.set_xlabel("speed v [m/s]")
+    ax.set_ylabel("hunting amplitude, max |y| [mm]")
+    ax.set_title("hunting branches of the wheelset of one contact (mu = 0.3)", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.suptitle("Creep forces from contact mechanics: Hertz, Kalker, FASTSIM, Polach")
+    save(fig, "contact_mechanics")
+    return out
+
+
+def critical_stage(say: Any, save: Any) -> dict[str, Any]:
+    """The report's critical-speed stage (scenario ``critical_speeds``): the three
+    definitions of True, the ramp over its decelerations, and the basin of hunting."""
+    sc = SCENARIOS["critical_speeds"]
+    p = Wheelset.default()
+    lin = critical_speed(p, "linear").v
+    br = hunting_branch(p)
+    non = float(br.nonlinear_critical_speed)
+    ramps = [critical_speed(p, "ramp", deceleration=a, level=sc["level"])
+             for a in sc["decelerations"]]
+    k = int(np.argmin(br.v))
+    speeds = br.v[k] + (lin - br.v[k]) * np.linspace(0.05, 0.95, sc["basin_speeds"])
+    basin = hunting_basin(p, speeds)
+    say("critical_speeds", linear=lin, nonlinear=non, ramp=[r.v for r in ramps],
+        decelerations=sc["decelerations"], basin_mm=basin.disturbance * plot.MM,
+        basin_speeds=basin.speeds)
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12.4, 4.8), constrained_layout=True)
+    ax = axes[0]
+    for r in ramps:
+        ax.semilogy(r.speed, np.abs(r.amplitude) * plot.MM, lw=0.9,
+                    label=f"ramp {r.deceleration:g} m/s$^2$: {r.v:.2f} m/s")
+    ax.semilogy(br.v, br.amplitude * plot.MM, "k-", lw=1.6, label="hunting branch (continuation)")
+    ax.axhline(sc["level"] * plot.MM, color="0.5", lw=0.8, ls=":", label="level: hunting gone")
+    for v, name in ((lin, "linear"), (non, "nonlinear")):
+        ax.axvline(v, color="tab:red" if name == "linear" else "tab:blue", lw=0.8, ls="--",
+                   label=f"{name} critical speed {v:.2f} m/s")
+    ax.set_xlim(0.6 * lin, 1.12 * lin)
+    ax.set_ylim(1e-2 * sc["level"] * plot.MM, 4.0 * float(np.max(br.amplitude)) * plot.MM)
+    ax.set_xlabel("speed v [m/s] (the ramps run right to left)")
+    ax.set_ylabel("lateral maxima |y| [mm]")
+    ax.set_title("the ramp method against the continuation", fontsize=10)
+    ax.legend(fontsize=7, loc="lower right")
+    ax = axes[1]
+    ax.plot(basin.speeds, basin.disturbance * plot.MM, "o-", label="smallest y0 at rest that hunts")
+    ax.plot(basin.speeds, basin.unstable_amplitude * plot.MM, "--", label="unstable cycle's amplitude")
+    ax.plot(basin.speeds, basin.stable_amplitude * plot.MM, "-", label="stable cycle's amplitude")
+    ax.set_xlabel("speed v [m/s]")
+    ax.set_ylabel("lateral displacement [mm]")
+    ax.set_title("the basin of hunting between the fold and the Hopf point", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.suptitle("Critical speeds by True's definitions: the default wheelset, tanh law")
+    save(fig, "critical_speeds")
+    return {"linear": lin, "nonlinear": non,
+            "ramp": [{"deceleration": r.deceleration, "v": r.v} for r in ramps],
+            "basin": {"v": basin.speeds, "disturbance": basin.disturbance,
+                      "unstable_amplitude": basin.unstable_amplitude,
+                      "stable_amplitude": basin.stable_amplitude}}
 
 
 def _section_period(pts: np.ndarray, k_max: int = 12, tol: float = 1e-6) -> Optional[int]:
@@ -602,7 +786,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
     sc_sim = SCENARIOS["simulation"]
     sim_speeds = list(speeds) if len(speeds) > 1 else [speeds[0],
                                                        sc_sim["second_speed_factor"] * speeds[0]]
-    n_stages = (5 if quick else 11) + len(sim_speeds)
+    n_stages = (5 if quick else 13) + len(sim_speeds)
     stage = [0]
 
     def step(what: str) -> None:
@@ -728,6 +912,12 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
 
     step("contact geometry: S1002 on UIC60, the equivalent conicity")
     s["contact_geometry"] = contact_stage(say, save)
+
+    step("contact mechanics: one contact's creep laws, the critical speeds recomputed")
+    s["contact_mechanics"] = mechanics_stage(say, save)
+
+    step("critical speeds by True's definitions: Hopf point, fold, speed ramps, basin")
+    s["critical_speeds"] = critical_stage(say, save)
 
     step("long-time dynamics with the flange: sections, Lyapunov exponents, period doubling")
     lt = long_time_study(pf)

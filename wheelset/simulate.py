@@ -328,14 +328,17 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
 
 
 def coulomb_limit(p: Any, factors: Any = (10, 100, 1000), *, s0: Any = None, t_end: float = 0.5,
-                  samples: int = 201) -> dict[str, np.ndarray]:
+                  samples: int = 201, model: str = "tanh") -> dict[str, np.ndarray]:
     """The tanh model converging to the Coulomb model as k_x, k_y grow at fixed C.
 
     Runs :func:`simulate_creep` (tanh) with the creep coefficients multiplied
     by each of ``factors`` and :func:`simulate` (Coulomb) from the same state
     (by default at rest with ``y = 1.3 A_max``, which slips at once), and
     returns ``{"factor": ..., "error": ...}``: the largest difference [m] of
-    ``(x, y)`` over ``samples`` times in ``[0, t_end]``.
+    ``(x, y)`` over ``samples`` times in ``[0, t_end]``.  With Polach's laws
+    (``model="polach_dry"``, ``"polach_wet"``) the limit is Coulomb friction
+    falling with the slip velocity, so the error stops falling where that fall
+    (``C (1 - A)(1 - exp(-B u))``) is what is left.
 
     Parameters
     ----------
@@ -349,6 +352,8 @@ def coulomb_limit(p: Any, factors: Any = (10, 100, 1000), *, s0: Any = None, t_e
         The time compared [s].
     samples : int
         The sample times in ``[0, t_end]``.
+    model : str
+        The smooth saturating law: ``"tanh"`` (eq 3), ``"polach_dry"`` or ``"polach_wet"``.
 
     Returns
     -------
@@ -356,6 +361,9 @@ def coulomb_limit(p: Any, factors: Any = (10, 100, 1000), *, s0: Any = None, t_e
         ``{"factor": ndarray, "error": ndarray}``, the error in [m].
     """
     _args.wheelset(p)
+    model = _args.creep_model(model)
+    if model == "linear":
+        raise ValueError("model: the linear law does not saturate (it has no Coulomb limit)")
     f = _args.positive_array(factors, "factors")
     t_end = _args.positive_float(t_end, "t_end")
     samples = _args.positive_int(samples, "samples")
@@ -368,7 +376,7 @@ def coulomb_limit(p: Any, factors: Any = (10, 100, 1000), *, s0: Any = None, t_e
     errors = []
     for factor in f:
         pk = dataclasses.replace(p, k_x=p.k_x * factor, k_y=p.k_y * factor)
-        tr = simulate_creep(pk, s0, t_end, model="tanh", t_eval=te, rtol=1e-10,
+        tr = simulate_creep(pk, s0, t_end, model=model, t_eval=te, rtol=1e-10,
                             atol=1e-14)
         z = to_normalized_state(pk, tr.s)
         errors.append(float(np.max(np.abs(z[:, 2:] - coul.z[:, 2:]))))

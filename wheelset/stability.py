@@ -30,8 +30,8 @@ def creep_jacobian(p: Any, s: Any, model: str = "tanh") -> np.ndarray:
         The physical parameters.
     s : array_like, shape ``(..., 4)``
         States ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
-    model : {"tanh", "linear"}
-        The creep law, eq (3) or eq (4).
+    model : {"tanh", "linear", "polach_dry", "polach_wet"}
+        The creep law, eq (3), eq (4) or Polach's (docs/model.md section 11).
 
     Returns
     -------
@@ -42,11 +42,13 @@ def creep_jacobian(p: Any, s: Any, model: str = "tanh") -> np.ndarray:
                       code=CREEP_MODELS[creep_model(model)])
 
 
-def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
+def linear_eigenvalues(p: Any, speeds: Any, *, model: str = "linear") -> np.ndarray:
     """The eigenvalues [1/s] of the linear creep model at each speed [m/s].
 
     Returns a complex array of shape ``(len(speeds), 4)``, each row sorted by
-    real part, largest first.
+    real part, largest first.  With another smooth ``model``, of its
+    linearisation at zero creep (the same for ``"tanh"``; Polach's laws,
+    docs/model.md section 11: the coefficients ``(kA + kS)/2 k``).
 
     Parameters
     ----------
@@ -54,6 +56,8 @@ def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
         The physical parameters.
     speeds : array_like
         Speeds [m/s] (``p.v`` is not used).
+    model : str
+        A smooth creep law (``"linear"``, ``"tanh"``, ``"polach_dry"``, ``"polach_wet"``).
 
     Returns
     -------
@@ -63,10 +67,12 @@ def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
     """
     wheelset(p)
     v = positive_array(speeds, "speeds", min_size=0)
+    code = CREEP_MODELS[creep_model(model)]
     vecs = np.tile(np.array(p.values()), (len(v), 1))
     vecs[:, PHYS_INDEX["v"]] = v
     with np.errstate(over="ignore", invalid="ignore"):   # checked just below
-        jac = _core.creep_jacobian(vecs, np.zeros(4), np.int64(CREEP_MODELS["linear"]))
+        jac = _core.creep_jacobian(vecs, np.zeros(4),
+                                   np.int64(CREEP_MODELS["linear"] if model == "tanh" else code))
     if not np.isfinite(jac).all():
         raise ValueError("p: the linear model's matrix overflows (is not finite) at these "
                          "parameters and speeds; they are outside any physical range")
@@ -75,19 +81,24 @@ def linear_eigenvalues(p: Any, speeds: Any) -> np.ndarray:
     return np.take_along_axis(lam, order, axis=-1)
 
 
-def linear_critical_speed(p: Any, *, v_max: float = 1e4, rtol: float = 1e-12) -> float:
+def linear_critical_speed(p: Any, *, model: str = "linear", v_max: float = 1e4,
+                          rtol: float = 1e-12) -> float:
     """The lowest speed [m/s] at which the linear creep model loses stability.
 
     The largest real part of the eigenvalues crosses 0 there (the hunting
     speed).  Found in C on a logarithmic grid from 0.01 m/s to ``v_max``, by
     the Routh-Hurwitz conditions of the characteristic polynomial at each
     speed, and refined by bisection to ``rtol``; ``inf`` if it is stable up
-    to ``v_max``.
+    to ``v_max``.  With another smooth ``model``, of its linearisation at
+    zero creep (the same for ``"tanh"``; Polach's laws: the coefficients
+    ``(kA + kS)/2 k``).
 
     Parameters
     ----------
     p : Wheelset
         The physical parameters.
+    model : str
+        A smooth creep law (``"linear"``, ``"tanh"``, ``"polach_dry"``, ``"polach_wet"``).
     v_max : float
         The highest speed searched [m/s].
     rtol : float
@@ -104,7 +115,7 @@ def linear_critical_speed(p: Any, *, v_max: float = 1e4, rtol: float = 1e-12) ->
     rtol = positive_float(rtol, "rtol")
     if not v_max > 0.01:
         raise ValueError(f"v_max must exceed 0.01 m/s, got {v_max!r}")
-    return _core.linear_critical_speed(p.values(), v_max, rtol)
+    return _core.linear_critical_speed(p.values(), v_max, rtol, CREEP_MODELS[creep_model(model)])
 
 
 @dataclass(frozen=True)
@@ -159,9 +170,9 @@ def hopf_point(p: Any, *, model: str = "tanh", v_max: float = 1e4) -> HopfPoint:
     ----------
     p : Wheelset
         The physical parameters.
-    model : {"tanh", "linear"}
-        The creep law whose ``l1`` is computed (eq 3 or eq 4; the linear
-        model's is 0).
+    model : {"tanh", "linear", "polach_dry", "polach_wet"}
+        The creep law whose ``l1`` is computed (eq 3, eq 4 or Polach's,
+        docs/model.md section 11; the linear model's is 0).
     v_max : float
         The highest speed searched [m/s].
 
@@ -180,11 +191,12 @@ def hopf_point(p: Any, *, model: str = "tanh", v_max: float = 1e4) -> HopfPoint:
 def hopf_solve(p: Wheelset, model: str, v_max: float) -> dict:
     """The C core's Hopf point of checked ``p`` and ``model`` (a dict), from
     the linear critical speed and LAPACK's eigenvector there."""
-    v0 = linear_critical_speed(p, v_max=v_max)
+    v0 = linear_critical_speed(p, model=model, v_max=v_max)
     if not math.isfinite(v0):
         raise ValueError(f"p: the centred equilibrium is stable up to v_max = {v_max} m/s; "
                          "there is no Hopf point")
-    jac = creep_jacobian(dataclasses.replace(p, v=v0), np.zeros(4), "linear")
+    jac = creep_jacobian(dataclasses.replace(p, v=v0), np.zeros(4),
+                         "linear" if model == "tanh" else model)
     lam, vec = np.linalg.eig(jac)
     k = int(np.argmax(np.where(lam.imag > 0, lam.real, -np.inf)))
     if not lam[k].imag > 0:

@@ -360,12 +360,34 @@ static void fuzz_contact(reader *r, int raw)
         ty[i] = raw ? next_double(r) : (yy += fold(next_double(r), 1e-4, 0.005));
         fl[i] = raw ? next_double(r) : fold(next_double(r), -0.01, 0.01) + 0.2 * ty[i];
     }
-    double tg, wl;
-    const int s3 = ws_equivalent_conicity(ty, fl, fl, NMAX, 0.75, 0.46,
-                                          raw ? next_double(r) : fold(next_double(r), 1e-4, 0.01),
-                                          &tg, &wl);
+    double tg[2], wl[2], ctr[2];
+    const double amp[2] = {raw ? next_double(r) : fold(next_double(r), 1e-4, 0.01),
+                           raw ? next_double(r) : fold(next_double(r), 1e-4, 0.01)};
+    const int s3 = ws_equivalent_conicity(ty, fl, fl, NMAX, 0.75, 0.46, amp, 2, tg, wl, ctr);
+    for (int j = 0; j < 2 && s3 == WS_OK; j++)
+        CHECK(isnan(tg[j]) || (tg[j] > 0.0 && isfinite(wl[j]) && isfinite(ctr[j])));
     CHECK(s3 == WS_OK || s3 == WS_EARG || s3 == WS_EDOMAIN || s3 == WS_ENOMEM);
     (void)ws_s1002(next_double(r));
+    /* the contact mechanics: Hertz, Kalker, FASTSIM (small grids), Polach */
+    ws_hertz_contact h;
+    const double N = raw ? next_double(r) : fold(next_double(r), 1.0, 2e5);
+    const double A = raw ? next_double(r) : fold(next_double(r), 1e-3, 100.0);
+    const double B = raw ? next_double(r) : fold(next_double(r), 1e-3, 100.0);
+    const int s4 = ws_hertz(N, A, B, 1.1e11, &h);
+    CHECK(s4 == WS_OK || s4 == WS_EARG || s4 == WS_EDOMAIN);
+    if (s4 == WS_OK) CHECK(h.a > 0.0 && h.b > 0.0 && isfinite(h.p0) && isfinite(h.approach));
+    double Fm[3];
+    const double ga = raw ? next_double(r) : fold(next_double(r), 1e-3, 1e-2);
+    const double gb = raw ? next_double(r) : fold(next_double(r), 1e-3, 1e-2);
+    const double cr = raw ? next_double(r) : fold(next_double(r), -0.1, 0.1);
+    const int s5 = ws_fastsim(ga, gb, 7e4, 0.3, 8e10, 0.28, cr, -0.5 * cr, 10.0 * cr, 7, 5, Fm);
+    CHECK(s5 == WS_OK || s5 == WS_EARG || s5 == WS_ENOMEM);
+    if (s5 == WS_OK) CHECK(isfinite(Fm[0]) && isfinite(Fm[1]) && isfinite(Fm[2]) &&
+                           hypot(Fm[0], Fm[1]) <= 0.3 * 7e4 * (1.0 + 1e-9));
+    const double law[5] = {0.55, 0.4, 0.6, 1.0, 0.4};
+    const int s6 = ws_polach(7e4, ga, gb, 8e10, 0.28, cr, cr, 30.0, law, Fm);
+    CHECK(s6 == WS_OK || s6 == WS_EARG);
+    if (s6 == WS_OK) CHECK(isfinite(Fm[0]) && isfinite(Fm[1]));
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

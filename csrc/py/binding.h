@@ -75,7 +75,21 @@ int ws_py_poll_signals(void *ctx);
 extern const ws_interrupt ws_py_interrupt;
 
 /* module_ufuncs.c: add the ufuncs to the module. */
+/* A ufunc of the core: PyUFunc keeps the loop, data and types arrays it is
+ * given, so each one's arrays live in static storage that is never written;
+ * signature NULL for an elementwise ufunc. */
+typedef struct {
+    const char *name;
+    PyUFuncGenericFunction loop[1];
+    void *data[1];
+    char *types;
+    int nin, nout;
+    const char *signature;
+    const char *doc;
+} ws_py_ufunc_spec;
+int ws_py_add_ufunc(PyObject *module, ws_py_ufunc_spec *s);
 int ws_py_add_ufuncs(PyObject *module);
+int ws_py_add_mechanics_ufuncs(PyObject *module);
 
 /* module_solvers.c: the plain functions of the simulations, the creep
  * models and the Hopf point; module_orbits.c: those of the orbits, their

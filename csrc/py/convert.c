@@ -26,12 +26,12 @@ int ws_py_parse_vector(PyObject *obj, double *out, Py_ssize_t n, const char *wha
     return rc;
 }
 
-/* A smooth creep model's enum value: WS_CREEP_LINEAR or WS_CREEP_TANH. */
+/* A smooth creep model's enum value: any but WS_CREEP_COULOMB. */
 int ws_py_get_smooth_model(int code, ws_creep_model *model, const char *fname)
 {
-    if (code != WS_CREEP_LINEAR && code != WS_CREEP_TANH) {
-        PyErr_Format(PyExc_ValueError, "%s: model must be CREEP_LINEAR or CREEP_TANH, got %d",
-                     fname, code);
+    if (code < 0 || code >= WS_NCREEP || code == WS_CREEP_COULOMB) {
+        PyErr_Format(PyExc_ValueError, "%s: model must be a smooth creep law's code "
+                     "(CREEP_SMOOTH), got %d", fname, code);
         return -1;
     }
     *model = (ws_creep_model)code;

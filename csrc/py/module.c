@@ -69,6 +69,7 @@ static int core_exec(PyObject *module)
     if (ws_py_add_ufuncs(module) < 0) return -1;
     if (PyModule_AddFunctions(module, ws_py_orbit_methods) < 0) return -1;
     if (PyModule_AddFunctions(module, ws_py_contact_methods) < 0) return -1;
+    if (ws_py_add_mechanics_ufuncs(module) < 0) return -1;
     static const struct { const char *name; int value; } constants[] = {
         {"NPHYS", WS_NPHYS}, {"NNORM", WS_NNORM},
         {"OK", WS_OK}, {"EPARAM", WS_EPARAM}, {"ENOMEM", WS_ENOMEM}, {"EARG", WS_EARG},
@@ -136,16 +137,29 @@ static int core_exec(PyObject *module)
     }
     if (!bad) {   /* the creep laws by their code (ws_creep_model), and the smooth ones
                      (with a Jacobian: the stiff integrator, shooting, continuation) */
-        static const char *const creep[] = {[WS_CREEP_LINEAR] = "linear",
-                                            [WS_CREEP_TANH] = "tanh",
-                                            [WS_CREEP_COULOMB] = "coulomb"};
-        PyObject *names = Py_BuildValue("(sss)", creep[0], creep[1], creep[2]);
-        PyObject *smooth = Py_BuildValue("(ss)", creep[WS_CREEP_LINEAR], creep[WS_CREEP_TANH]);
+        static const char *const creep[WS_NCREEP] = {[WS_CREEP_LINEAR] = "linear",
+                                                     [WS_CREEP_TANH] = "tanh",
+                                                     [WS_CREEP_COULOMB] = "coulomb",
+                                                     [WS_CREEP_POLACH_DRY] = "polach_dry",
+                                                     [WS_CREEP_POLACH_WET] = "polach_wet"};
+        PyObject *names = Py_BuildValue("(sssss)", creep[0], creep[1], creep[2], creep[3],
+                                        creep[4]);
+        PyObject *smooth = Py_BuildValue("(ssss)", creep[WS_CREEP_LINEAR], creep[WS_CREEP_TANH],
+                                         creep[WS_CREEP_POLACH_DRY], creep[WS_CREEP_POLACH_WET]);
         bad = names == NULL || smooth == NULL ||
               PyModule_AddObjectRef(module, "CREEP_NAMES", names) < 0 ||
               PyModule_AddObjectRef(module, "CREEP_SMOOTH", smooth) < 0;
         Py_XDECREF(names);
         Py_XDECREF(smooth);
+    }
+    if (!bad) {   /* Polach's parameter sets (mu0, A, B, kA, kS) by name (ws_polach_law) */
+        double d[5], w[5];
+        (void)ws_polach_law(0, d);
+        (void)ws_polach_law(1, w);
+        PyObject *laws = Py_BuildValue("{s(ddddd)s(ddddd)}", "dry", d[0], d[1], d[2], d[3], d[4],
+                                       "wet", w[0], w[1], w[2], w[3], w[4]);
+        bad = laws == NULL || PyModule_AddObjectRef(module, "POLACH_LAWS", laws) < 0;
+        Py_XDECREF(laws);
     }
     if (!bad) {   /* the continuation's test functions by their index (WS_ORBIT_TEST_*) */
         PyObject *kinds = Py_BuildValue("(ssss)", "fold", "period-doubling", "torus",

@@ -143,8 +143,9 @@ done:
     return out;
 }
 
-/* equivalent_conicity(y, f_left, f_right, e0, r0, amplitudes) -> (tan_gamma, wavelength)
- * over the amplitudes (ws_equivalent_conicity; NaN where the swing leaves the table). */
+/* equivalent_conicity(y, f_left, f_right, e0, r0, amplitudes) -> (tan_gamma, wavelength,
+ * centre) over the amplitudes (ws_equivalent_conicity; NaN where the swing
+ * leaves the table). */
 static PyObject *py_equivalent_conicity(PyObject *self, PyObject *args)
 {
     (void)self;
@@ -168,38 +169,32 @@ static PyObject *py_equivalent_conicity(PyObject *self, PyObject *args)
                         "of one length");
         goto done;
     }
-    PyArrayObject *tg = (PyArrayObject *)PyArray_SimpleNew(1, &m, NPY_DOUBLE);
-    PyArrayObject *wl = tg ? (PyArrayObject *)PyArray_SimpleNew(1, &m, NPY_DOUBLE) : NULL;
-    if (wl == NULL) {
-        Py_XDECREF(tg);
-        goto done;
-    }
+    PyArrayObject *r[3] = {NULL};
+    for (int j = 0; j < 3; j++)
+        if ((r[j] = (PyArrayObject *)PyArray_SimpleNew(1, &m, NPY_DOUBLE)) == NULL) {
+            for (int k = 0; k < j; k++) Py_DECREF(r[k]);
+            goto done;
+        }
     const double *y = PyArray_DATA(a[0]), *fl = PyArray_DATA(a[1]), *fr = PyArray_DATA(a[2]);
-    const double *amp = PyArray_DATA(a[3]);
-    double *t = PyArray_DATA(tg), *w = PyArray_DATA(wl);
-    int status = WS_OK;
+    int status;
     Py_BEGIN_ALLOW_THREADS
-    for (npy_intp i = 0; i < m && status != WS_ENOMEM && status != WS_EARG; i++) {
-        status = ws_equivalent_conicity(y, fl, fr, (size_t)n, e0, r0, amp[i], &t[i], &w[i]);
-        if (status == WS_EDOMAIN) status = WS_OK;   /* NaN: the swing leaves the table */
-    }
+    status = ws_equivalent_conicity(y, fl, fr, (size_t)n, e0, r0, PyArray_DATA(a[3]), (size_t)m,
+                                    PyArray_DATA(r[0]), PyArray_DATA(r[1]), PyArray_DATA(r[2]));
     Py_END_ALLOW_THREADS
     if (ws_py_raise_status(status, "equivalent_conicity") < 0) {
-        Py_DECREF(tg);
-        Py_DECREF(wl);
+        for (int j = 0; j < 3; j++) Py_DECREF(r[j]);
         goto done;
     }
-    out = Py_BuildValue("(NN)", tg, wl);
+    out = Py_BuildValue("(NNN)", r[0], r[1], r[2]);
 done:
     for (int i = 0; i < 4; i++) Py_XDECREF(a[i]);
     return out;
 }
 
-/* s1002(s) -> z [m] of EN 13715's S1002 at each s [m] (ws_s1002), and the
- * section boundaries [mm]. */
-static PyObject *py_s1002(PyObject *self, PyObject *arg)
+/* A defined profile's z [m] at each s [m] of arg (an array of any shape), and
+ * its section boundaries [mm]: s1002 (ws_s1002) and uic60 (ws_uic60). */
+static PyObject *defined_profile(PyObject *arg, double (*f)(double), const double *b, size_t nb)
 {
-    (void)self;
     PyArrayObject *sa = (PyArrayObject *)PyArray_FROM_OTF(arg, NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
     if (sa == NULL) return NULL;
     PyArrayObject *out = (PyArrayObject *)PyArray_SimpleNew(PyArray_NDIM(sa), PyArray_DIMS(sa),
@@ -211,16 +206,46 @@ static PyObject *py_s1002(PyObject *self, PyObject *arg)
     const double *s = PyArray_DATA(sa);
     double *z = PyArray_DATA(out);
     const npy_intp n = PyArray_SIZE(sa);
-    for (npy_intp i = 0; i < n; i++) z[i] = ws_s1002(s[i]);
+    for (npy_intp i = 0; i < n; i++) z[i] = f(s[i]);
     Py_DECREF(sa);
+    return Py_BuildValue("(NN)", out, ws_py_copy_doubles(b, nb, 0));
+}
+
+static PyObject *py_s1002(PyObject *self, PyObject *arg)
+{
+    (void)self;
     const double *b;
     const size_t nb = ws_s1002_boundaries(&b);
-    return Py_BuildValue("(NN)", out, ws_py_copy_doubles(b, nb, 0));
+    return defined_profile(arg, ws_s1002, b, nb);
+}
+
+/* uic60(h) -> (s, z) [m]: the 60E1 head's points at most h apart along it (ws_uic60_points). */
+static PyObject *py_uic60(PyObject *self, PyObject *arg)
+{
+    (void)self;
+    const double h = PyFloat_AsDouble(arg);
+    if (h == -1.0 && PyErr_Occurred()) return NULL;
+    if (!(h >= 1e-7 && h <= 5e-3)) {
+        PyErr_Format(PyExc_ValueError, "spacing must be in [1e-7, 5e-3] m, got %R", arg);
+        return NULL;
+    }
+    const npy_intp n = (npy_intp)ws_uic60_count(h);
+    PyArrayObject *s = (PyArrayObject *)PyArray_SimpleNew(1, &n, NPY_DOUBLE);
+    PyArrayObject *z = (PyArrayObject *)PyArray_SimpleNew(1, &n, NPY_DOUBLE);
+    if (s == NULL || z == NULL) {
+        Py_XDECREF(s);
+        Py_XDECREF(z);
+        return NULL;
+    }
+    ws_uic60_points(h, PyArray_DATA(s), PyArray_DATA(z));
+    return Py_BuildValue("(NN)", s, z);
 }
 
 PyMethodDef ws_py_contact_methods[] = {
     {"s1002", py_s1002, METH_O,
      PyDoc_STR("EN 13715's S1002 wheel profile z(s) and its section boundaries (ws_s1002).")},
+    {"uic60", py_uic60, METH_O,
+     PyDoc_STR("EN 13674-1's 60E1 rail head as points at most h apart (ws_uic60_points).")},
     {"equivalent_conicity", py_equivalent_conicity, METH_VARARGS,
      PyDoc_STR("The equivalent conicity by EN 15302's integration method (ws_equivalent_conicity).")},
     {"contact_table", py_contact_table, METH_VARARGS,

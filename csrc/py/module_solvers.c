@@ -443,6 +443,109 @@ static PyObject *py_creep_section(PyObject *self, PyObject *args)
 }
 
 /*
+ * creep_basin(p, model, speeds, y_lo, y_hi, level, n_scan, t_end, tol, rtol, atol, max_steps)
+ * -> {y_min, status} arrays over the speeds (1-D, one length); see ws_creep_basin and
+ * wheelset.hunting_basin.  The speeds in one call, the GIL released around them all.
+ */
+static PyObject *py_creep_basin(PyObject *self, PyObject *args)
+{
+    (void)self;
+    ws_wheelset p;
+    PyObject *pobj = NULL, *o[4], *out = NULL;
+    PyArrayObject *arr[4] = {NULL}, *ym = NULL, *sta = NULL;
+    double pv[WS_NPHYS], t_end, tol, rtol, atol;
+    int code;
+    ws_creep_model model;
+    unsigned long long max_steps, n_scan;
+    if (!PyArg_ParseTuple(args, "OiOOOOKddddK:creep_basin", &pobj, &code, &o[0], &o[1], &o[2],
+                          &o[3], &n_scan, &t_end, &tol, &rtol, &atol, &max_steps))
+        return NULL;
+    if (ws_py_get_smooth_model(code, &model, "creep_basin") < 0 ||
+        ws_py_get_wheelset(pobj, pv, &p, "creep_basin") < 0)
+        return NULL;
+    for (int k = 0; k < 4; k++) {
+        arr[k] = (PyArrayObject *)PyArray_FROM_OTF(o[k], NPY_DOUBLE, NPY_ARRAY_IN_ARRAY);
+        if (arr[k] == NULL) goto done;
+        if (PyArray_NDIM(arr[k]) != 1 || PyArray_SIZE(arr[k]) != PyArray_SIZE(arr[0])) {
+            PyErr_SetString(PyExc_ValueError,
+                            "creep_basin: speeds, y_lo, y_hi and level must be 1-D, one length");
+            goto done;
+        }
+    }
+    const npy_intp n = PyArray_SIZE(arr[0]);
+    ym = (PyArrayObject *)PyArray_SimpleNew(1, &n, NPY_DOUBLE);
+    sta = ym ? (PyArrayObject *)PyArray_SimpleNew(1, &n, NPY_INT32) : NULL;
+    if (sta == NULL) goto done;
+    const double *v = PyArray_DATA(arr[0]), *lo = PyArray_DATA(arr[1]), *hi = PyArray_DATA(arr[2]);
+    const double *lv = PyArray_DATA(arr[3]);
+    double *y = PyArray_DATA(ym);
+    npy_int32 *st = PyArray_DATA(sta);
+    int fatal = WS_OK;
+    Py_BEGIN_ALLOW_THREADS
+    for (npy_intp i = 0; i < n && fatal == WS_OK; i++) {
+        ws_wheelset pi = p;
+        pi.v = v[i];
+        size_t steps;
+        const int r = ws_creep_basin(&pi, model, lo[i], hi[i], (size_t)n_scan, t_end, lv[i], tol,
+                                     rtol, atol, (size_t)max_steps, &ws_py_interrupt, &y[i],
+                                     &steps);
+        st[i] = r;
+        if (r == WS_EINTR || r == WS_EARG || r == WS_EPARAM || r == WS_ENOMEM) fatal = r;
+    }
+    Py_END_ALLOW_THREADS
+    if (fatal != WS_OK) {
+        (void)ws_py_raise_status(fatal, "creep_basin");
+        goto done;
+    }
+    out = Py_BuildValue("{s:O,s:O}", "y_min", (PyObject *)ym, "status", (PyObject *)sta);
+done:
+    for (int k = 0; k < 4; k++) Py_XDECREF(arr[k]);
+    Py_XDECREF(ym);
+    Py_XDECREF(sta);
+    return out;
+}
+
+/*
+ * creep_ramp(p, s0, decel, v_end, hold, model, rtol, atol, max_steps)
+ * -> {t, s (the lateral maxima), event_t, event_kind, event_s, steps, status, fail_t,
+ * s_end}; see ws_creep_ramp and wheelset.critical_speed.
+ */
+static PyObject *py_creep_ramp(PyObject *self, PyObject *args)
+{
+    (void)self;
+    ws_wheelset p;
+    PyObject *pobj = NULL, *s0obj = NULL, *out = NULL;
+    double pv[WS_NPHYS], s0[4], decel, v_end, hold, rtol, atol, s_end[4];
+    int code;
+    ws_creep_model model;
+    unsigned long long max_steps;
+    ws_creep_trajectory tr;
+    memset(&tr, 0, sizeof tr);
+    if (!PyArg_ParseTuple(args, "OOdddiddK:creep_ramp", &pobj, &s0obj, &decel, &v_end, &hold,
+                          &code, &rtol, &atol, &max_steps))
+        return NULL;
+    if (ws_py_get_smooth_model(code, &model, "creep_ramp") < 0 ||
+        ws_py_get_wheelset(pobj, pv, &p, "creep_ramp") < 0 ||
+        ws_py_parse_vector(s0obj, s0, 4, "creep_ramp: s0") < 0)
+        return NULL;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_creep_ramp(&p, model, s0, decel, v_end, hold, rtol, atol, (size_t)max_steps,
+                           &ws_py_interrupt, &tr, s_end);
+    Py_END_ALLOW_THREADS
+    if (status == WS_EINTR || status == WS_EARG || status == WS_EPARAM || status == WS_ENOMEM) {
+        ws_creep_trajectory_free(&tr);
+        (void)ws_py_raise_status(status, "creep_ramp");
+        return NULL;
+    }
+    out = creep_result(&tr);   /* a failure of the integration is in its status */
+    ws_creep_trajectory_free(&tr);
+    if (out != NULL && ws_py_put_item(out, "s_end", ws_py_copy_doubles(s_end, 4, 0)) < 0)
+        Py_CLEAR(out);
+    return out;
+}
+
+/*
  * creep_flow(p, s0, T, model, rtol, atol, max_steps, variational)
  * -> {sT, phi, dsdv, steps, status}: variational 0: phi = dsdv = None;
  * 1: phi (4, 4) only; 2: phi and dsdv (4,).
@@ -554,20 +657,27 @@ static PyObject *py_creep_lyapunov(PyObject *self, PyObject *args)
 }
 
 /*
- * linear_critical_speed(p, v_max, rtol) -> float; see ws_linear_critical_speed
+ * linear_critical_speed(p, v_max, rtol[, model]) -> float; see ws_linear_critical_speed,
+ * of the model's linearisation (ws_creep_linearised; the linear model by default)
  * (ValueError naming p where the linear model's matrix is not finite).
  */
 static PyObject *py_linear_critical_speed(PyObject *self, PyObject *args)
 {
     (void)self;
-    ws_wheelset p;
+    ws_wheelset p, pl;
     PyObject *pobj = NULL;
     double pv[WS_NPHYS], v_max, rtol, v_crit;
-    if (!PyArg_ParseTuple(args, "Odd:linear_critical_speed", &pobj, &v_max, &rtol)) return NULL;
-    if (ws_py_get_wheelset(pobj, pv, &p, "linear_critical_speed") < 0) return NULL;
+    int code = WS_CREEP_LINEAR;
+    ws_creep_model model;
+    if (!PyArg_ParseTuple(args, "Odd|i:linear_critical_speed", &pobj, &v_max, &rtol, &code))
+        return NULL;
+    if (ws_py_get_wheelset(pobj, pv, &p, "linear_critical_speed") < 0 ||
+        ws_py_get_smooth_model(code, &model, "linear_critical_speed") < 0)
+        return NULL;
     int status;
     Py_BEGIN_ALLOW_THREADS
-    status = ws_linear_critical_speed(&p, v_max, rtol, &v_crit);
+    ws_creep_linearised(&p, model, &pl);
+    status = ws_linear_critical_speed(&pl, v_max, rtol, &v_crit);
     Py_END_ALLOW_THREADS
     if (status == WS_EDOMAIN) {
         PyErr_SetString(PyExc_ValueError,
@@ -853,6 +963,12 @@ PyMethodDef ws_py_solver_methods[] = {
     {"slip_roll_cycle", py_slip_roll_cycle, METH_VARARGS,
      "slip_roll_cycle(q, x0, y0, n_stick, horizon, rtol, atol, max_events, eps_dep, eps_arr)"
      " -> {events, n_stick, X, period, stick, status, sim_status}; see ws_slip_roll_cycle."},
+    {"creep_basin", py_creep_basin, METH_VARARGS,
+     "creep_basin(p, model, speeds, y_lo, y_hi, level, n_scan, t_end, tol, rtol, atol, "
+     "max_steps) -> {y_min, status}; see wheelset.hunting_basin."},
+    {"creep_ramp", py_creep_ramp, METH_VARARGS,
+     "creep_ramp(p, s0, decel, v_end, hold, model, rtol, atol, max_steps) -> {t, s, event_t, "
+     "event_kind, event_s, steps, status, fail_t, s_end}; see wheelset.critical_speed."},
     {"creep_section", py_creep_section, METH_VARARGS,
      "creep_section(p, s0, t_end, t_transient, model, rtol, atol, max_steps, max_points) -> "
      "{t, s, event_t, event_kind, event_s, steps, status, fail_t}; see "

@@ -306,8 +306,7 @@ static int model_at(const char *arg, npy_intp stride, npy_intp i, int coulomb)
 {
     npy_int64 m;
     memcpy(&m, arg + i * stride, sizeof m);
-    if (m == WS_CREEP_LINEAR || m == WS_CREEP_TANH || (coulomb && m == WS_CREEP_COULOMB))
-        return (int)m;
+    if (m >= 0 && m < WS_NCREEP && (m != WS_CREEP_COULOMB || coulomb)) return (int)m;
     return -1;
 }
 
@@ -452,20 +451,9 @@ static char types_creep_field[] = {D, D, NPY_INT64, D};
 static char types_creep_forces[] = {D, D, D, NPY_INT64, D, D};
 #undef D
 
-/* PyUFunc keeps the loop, data and types arrays it is given, so each ufunc's
- * arrays live here, in static storage that is never written. */
-typedef struct {
-    const char *name;
-    PyUFuncGenericFunction loop[1];
-    void *data[1];
-    char *types;
-    int nin, nout;
-    const char *signature;
-    const char *doc;
-} ufunc_spec;
 
 enum { N_UFUNCS = 20 };
-static ufunc_spec specs[N_UFUNCS] = {
+static ws_py_ufunc_spec specs[N_UFUNCS] = {
     {"slip_function", {loop_point}, {&slip_fn}, types_d4, 3, 1,
      "(8),(),()->()", "slip_function(q, x, y): eq (12), left minus right."},
     {"amplitude_limits", {loop_amplitude_limits}, {NULL}, types_d5, 2, 3,
@@ -512,7 +500,7 @@ static ufunc_spec specs[N_UFUNCS] = {
      "(8),()->(2,2)", "rolling_matrix(q, t): d(x, y)(t) / d(x, y)(0) of eq (7)."},
 };
 
-static int add_ufunc(PyObject *module, ufunc_spec *s)
+int ws_py_add_ufunc(PyObject *module, ws_py_ufunc_spec *s)
 {
     PyObject *uf = PyUFunc_FromFuncAndDataAndSignature(
         s->loop, s->data, s->types, 1, s->nin, s->nout, PyUFunc_None,
@@ -527,7 +515,7 @@ static int add_ufunc(PyObject *module, ufunc_spec *s)
 int ws_py_add_ufuncs(PyObject *module)
 {
     for (int i = 0; i < N_UFUNCS; i++) {
-        if (add_ufunc(module, &specs[i]) < 0) return -1;
+        if (ws_py_add_ufunc(module, &specs[i]) < 0) return -1;
     }
     return 0;
 }

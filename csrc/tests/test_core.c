@@ -1141,6 +1141,41 @@ static void test_march_sides(void)
  * values to rounding where the cubic's ends are flat in z''; the contact of
  * a conical wheel on circular rails is symmetric, centred without roll, and
  * tangent (the rail's slope the rolled cone's). */
+/* Hertz's circle in closed form, the swap of the axes, bad input; FASTSIM's
+ * linear limit and full slip; Polach's linear limit. */
+static void test_mechanics(void)
+{
+    double K, E;
+    CHECK(ws_ellip_ke(0.0, &K, &E) == WS_OK && close_rel(K, 0.5 * WS_PI, 1e-15) &&
+              close_rel(E, 0.5 * WS_PI, 1e-15), "K(0), E(0)");
+    CHECK(ws_ellip_ke(1.0, &K, &E) == WS_EARG && isnan(K), "m = 1 refused");
+    const double Es = 2.1e11 / (2.0 * (1.0 - 0.28 * 0.28)), R = 0.3;
+    ws_hertz_contact h, h2;
+    CHECK(ws_hertz(7e4, 0.5 / R, 0.5 / R, Es, &h) == WS_OK, "hertz circle");
+    const double a = cbrt(3.0 * 7e4 * R / (4.0 * Es));
+    CHECK(close_rel(h.a, a, 1e-14) && close_rel(h.b, a, 1e-14) &&
+              close_rel(h.approach, a * a / R, 1e-14), "hertz circle: a %g, %g", h.a, a);
+    CHECK(ws_hertz(7e4, 1.2, 7.0, Es, &h) == WS_OK && ws_hertz(7e4, 7.0, 1.2, Es, &h2) == WS_OK &&
+              close_rel(h.a, h2.b, 1e-13) && close_rel(h.b, h2.a, 1e-13) && h.a > h.b,
+          "hertz: the axes swap with A and B");
+    CHECK(ws_hertz(-1.0, 1.0, 1.0, Es, &h) == WS_EARG && isnan(h.a), "hertz: bad load");
+    double c[3], F[3], F2[2];
+    CHECK(ws_kalker_coefficients(1.0, 0.25, c) == WS_OK && close_rel(c[0], 4.12, 1e-14) &&
+              close_rel(c[1], 3.67, 1e-14) && close_rel(c[2], 1.47, 1e-14), "kalker at a/b = 1");
+    CHECK(ws_kalker_coefficients(0.05, 0.25, c) == WS_EARG, "kalker: outside the table");
+    const double G = 2.1e11 / 2.56, A_ = 6e-3, B_ = 5e-3;
+    (void)ws_kalker_coefficients(A_ / B_, 0.28, c);
+    CHECK(ws_fastsim(A_, B_, 7e4, 0.3, G, 0.28, 1e-7, 0.0, 0.0, 100, 100, F) == WS_OK &&
+              fabs(F[0] / (-G * A_ * B_ * c[0] * 1e-7) - 1.0) < 1e-4, "fastsim: linear %g", F[0]);
+    CHECK(ws_fastsim(A_, B_, 7e4, 0.3, G, 0.28, 0.5, 0.0, 0.0, 30, 30, F) == WS_OK &&
+              close_rel(-F[0], 0.3 * 7e4, 1e-12), "fastsim: full slip %g", F[0]);
+    CHECK(ws_fastsim(A_, B_, 7e4, 0.3, G, 0.28, 1e-3, 0.0, 0.0, 0, 30, F) == WS_EARG,
+          "fastsim: no elements");
+    const double law[5] = {0.55, 0.4, 0.6, 1.0, 1.0};
+    CHECK(ws_polach(7e4, A_, B_, G, 0.28, 1e-9, 0.0, 0.0, law, F2) == WS_OK &&
+              fabs(F2[0] / (-G * A_ * B_ * c[0] * 1e-9) - 1.0) < 1e-6, "polach: linear %g", F2[0]);
+}
+
 static void test_contact(void)
 {
     enum { NW = 14, NR = 601 };
@@ -1212,6 +1247,7 @@ int main(void)
     test_hopf();
     test_creep_section();
     test_interrupt();
+    test_mechanics();
     if (failures) {
         printf("%d failed\n", failures);
         return 1;
