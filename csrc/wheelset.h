@@ -1043,12 +1043,12 @@ typedef struct {
 } ws_hertz_contact;
 int ws_hertz(double N, double A, double B, double E_star, ws_hertz_contact *out);
 
-/* Kalker's coefficients C11, C22, C23 of the linear theory for the ellipse
+/* Kalker's coefficients C11, C22, C23, C33 of the linear theory for the ellipse
  * of semi-axis ratio a_over_b in [0.1, 10] and Poisson's ratio nu in
  * [0, 0.5] from his Table E.3 (1990): linear in g = min(a/b, b/a) between
  * the rows, and the parabola through the three reciprocals 1 / C in nu;
  * exact at the table's nodes.  WS_EARG outside the table. */
-int ws_kalker_coefficients(double a_over_b, double nu, double c[3]);
+int ws_kalker_coefficients(double a_over_b, double nu, double c[4]);
 
 /* Kalker's FASTSIM (1982) on the ellipse (a along the rolling direction, b
  * across, [m]) under the normal load N [N], friction coefficient mu, shear

@@ -36,7 +36,7 @@ def fastsim_numpy(a, b, N, mu, xi, eta, phi, nu=NU, nx=40, ny=40):
     linear theory, the tractions at the elements' centres marched from each strip's
     leading edge, bounded by mu p with the parabolic pressure, the forces by the
     midpoint rule."""
-    c11, c22, c23 = ws.kalker_coefficients(a / b, nu)
+    c11, c22, c23, _ = ws.kalker_coefficients(a / b, nu)
     L1, L2 = 8 * a / (3 * c11 * G), 8 * a / (3 * c22 * G)
     L3 = np.pi * a * np.sqrt(a / b) / (4 * c23 * G)
     dy = 2 * b / ny
@@ -64,7 +64,7 @@ def fastsim_numpy(a, b, N, mu, xi, eta, phi, nu=NU, nx=40, ny=40):
 
 def polach_numpy(N, a, b, xi, eta, speed, law):
     mu0, A, B, kA, kS = law
-    c11, c22, _ = ws.kalker_coefficients(a / b, NU)
+    c11, c22, _, _ = ws.kalker_coefficients(a / b, NU)
     s = np.hypot(xi, eta)
     mu = mu0 * ((1 - A) * np.exp(-B * speed * s) + A)
     C = 3 * G / (8 * a) * np.hypot(c11 * xi / s, c22 * eta / s)

@@ -82,19 +82,69 @@ KALKER_B_LESS_C22 = [[10.7, 12.8, 16.0], [6.96, 8.14, 9.79], [5.57, 6.40, 7.51],
                      [3.40, 3.67, 3.98]]
 
 
+# C33 (the spin moment), both halves: rows g = 0.1 .. 1.0, columns nu = 0, 0.25, 0.5
+KALKER_C33 = {
+    "a_less": [[6.42, 8.28, 11.7], [3.46, 4.27, 5.66], [2.49, 2.96, 3.72], [2.02, 2.32, 2.77],
+               [1.74, 1.93, 2.22], [1.56, 1.68, 1.86], [1.43, 1.50, 1.60], [1.34, 1.37, 1.42],
+               [1.27, 1.27, 1.27], [1.21, 1.19, 1.16]],
+    "b_less": [[.795, .526, .228], [.828, .601, .341], [.868, .674, .446], [.912, .747, .549],
+               [.958, .819, .650], [1.01, .892, .751], [1.05, .965, .852], [1.10, 1.04, .954],
+               [1.16, 1.11, 1.06], [1.21, 1.19, 1.16]],
+}
+
+
 def test_kalker_coefficients_exact_at_the_table_entries():
     g = np.arange(1, 11) / 10
     for j, nu in enumerate((0.0, 0.25, 0.5)):
-        c11, c22, c23 = ws.kalker_coefficients(g, nu)
+        c11, c22, c23, c33 = ws.kalker_coefficients(g, nu)
         np.testing.assert_allclose(c11, np.array(KALKER_A_LESS["C11"])[:, j], rtol=1e-14)
         np.testing.assert_allclose(c23, np.array(KALKER_A_LESS["C23"])[:, j], rtol=1e-14)
-        _, c22b, _ = ws.kalker_coefficients(1 / g, nu)
+        np.testing.assert_allclose(c33, np.array(KALKER_C33["a_less"])[:, j], rtol=1e-14)
+        _, c22b, _, c33b = ws.kalker_coefficients(1 / g, nu)
         np.testing.assert_allclose(c22b, np.array(KALKER_B_LESS_C22)[:, j], rtol=1e-14)
+        np.testing.assert_allclose(c33b, np.array(KALKER_C33["b_less"])[:, j], rtol=1e-14)
     # C11 = C22 for nu = 0 (the table's own property); both halves meet at a/b = 1
-    c11, c22, _ = ws.kalker_coefficients(np.linspace(0.1, 10, 50), 0.0)
+    c11, c22, _, _ = ws.kalker_coefficients(np.linspace(0.1, 10, 50), 0.0)
     np.testing.assert_allclose(c11, c22, rtol=1e-14)
     lo, hi = ws.kalker_coefficients(1 - 1e-12, 0.3), ws.kalker_coefficients(1 + 1e-12, 0.3)
     np.testing.assert_allclose(lo, hi, rtol=1e-9)
+
+
+def test_kalker_coefficients_approach_the_narrow_ellipse_asymptotes():
+    # Kalker's closed forms for a/b = g -> 0 (the contact a strip across the
+    # rail): C11 = pi^2 / (4 (1 - nu)), C22 = pi^2 / 4, C33 = pi^2 / (16 (1 - nu) g),
+    # and C23 = pi sqrt(g) / 3 at nu = 0 (at nu > 0 it has a logarithmic term);
+    # the table's rows g = 0.1 and 0.2 approach them (4.1 % and 12.2 % measured)
+    nu = np.array([0.0, 0.25])
+    err = []
+    for g in (0.1, 0.2):
+        c11, c22, c23, c33 = ws.kalker_coefficients(g, nu)
+        ratios = np.r_[c11 * 4 * (1 - nu) / np.pi**2, c22 * 4 / np.pi**2,
+                       c33 * 16 * (1 - nu) * g / np.pi**2, c23[0] * 3 / (np.pi * np.sqrt(g))]
+        err.append(np.abs(ratios - 1))
+    assert err[0].max() < 0.05 and err[1].max() < 0.13
+    assert np.all(err[0] < err[1])
+
+
+def test_kalker_forces_are_the_linear_theory():
+    a, b, G_ = 6.3e-3, 4.9e-3, 8.1e10
+    xi, eta, phi = np.array([1e-4, 0, 0, 2e-4]), np.array([0, 1e-4, 0, -3e-4]), \
+        np.array([0, 0, 0.2, 0.1])
+    c11, c22, c23, c33 = ws.kalker_coefficients(a / b, 0.28)
+    Fx, Fy, Mz = ws.kalker_forces(a, b, G_, xi, eta, phi, nu=0.28)
+    np.testing.assert_allclose(Fx, -G_ * a * b * c11 * xi, rtol=1e-15)
+    np.testing.assert_allclose(Fy, -G_ * a * b * (c22 * eta + np.sqrt(a * b) * c23 * phi),
+                               rtol=1e-14, atol=1e-20)
+    np.testing.assert_allclose(Mz, G_ * (a * b) ** 1.5 * c23 * eta - G_ * (a * b) ** 2 * c33 * phi,
+                               rtol=1e-14, atol=1e-20)
+    # the small-creepage limit of FASTSIM for the forces (within its 0.5 / n^2 grid error)
+    F = ws.fastsim(a, b, 70e3, 0.3, G_, 1e-7, -2e-7, 0.0, nu=0.28, nx=100, ny=100)
+    Fk = ws.kalker_forces(a, b, G_, 1e-7, -2e-7, 0.0, nu=0.28)
+    np.testing.assert_allclose(F[:2], Fk[:2], rtol=1e-3)
+    with pytest.raises(ValueError, match="phi"):
+        ws.kalker_forces(a, b, G_, 0.0, 0.0, np.nan)
+    with pytest.raises(ValueError, match="a_over_b"):
+        ws.kalker_forces(a, 20 * a, G_, 0.0, 0.0, 0.0)
 
 
 def test_kalker_interpolation_between_the_entries():
@@ -125,7 +175,7 @@ def test_fastsim_against_a_numpy_strip_integration(xi, eta, phi):
 
 def test_fastsim_limits_linear_theory_and_coulomb():
     a, b, N, mu = 6.3e-3, 4.9e-3, 70e3, 0.3
-    c11, c22, c23 = ws.kalker_coefficients(a / b)
+    c11, c22, c23, _ = ws.kalker_coefficients(a / b)
     # small creepage: Kalker's linear forces, the error falling as 1/n^2 (0.5 / n^2 measured)
     errs = []
     for n in (10, 40, 160):
@@ -194,7 +244,7 @@ def test_wheelset_from_one_contact():
     A, B, N = 0.5 / base.r, 0.5 / 0.3, 70e3
     p = ws.wheelset_from_contact(N, A=A, B=B, mu=0.3)
     a, b, _, _ = hertz_reference(N, A, B)
-    c11, c22, _ = ws.kalker_coefficients(a / b, NU)
+    c11, c22, _, _ = ws.kalker_coefficients(a / b, NU)
     assert p.k_x == pytest.approx(G * a * b * c11, rel=1e-12)
     assert p.k_y == pytest.approx(G * a * b * c22, rel=1e-12)
     assert p.C == pytest.approx(0.3 * N, rel=1e-15)

@@ -79,7 +79,7 @@ def test_report_command(tmp_path):
     cm = s["contact_mechanics"]
     a, b, p0, _ = hertz_reference(70e3, 0.5 / p.r, 0.5 / 0.3)
     np.testing.assert_allclose([cm["a"], cm["b"], cm["p0"]], [a, b, p0], rtol=1e-12)
-    c11, c22, _ = ws.kalker_coefficients(a / b)
+    c11, c22, _, _ = ws.kalker_coefficients(a / b)
     np.testing.assert_allclose([cm["k_x"], cm["k_y"]], [G * a * b * c11, G * a * b * c22],
                                rtol=1e-12)
     assert cm["C"] == {"dry": 0.3 * 70e3, "wet": 0.1 * 70e3}

@@ -25,8 +25,8 @@ from .longtime import lyapunov_exponents, poincare_section
 from .explorer import Explorer, explore
 from . import examples, profiles, study
 from .profiles import Profile
-from .mechanics import (HertzContact, fastsim, hertz_contact, kalker_coefficients, polach_force,
-                        wheelset_from_contact)
+from .mechanics import (HertzContact, fastsim, hertz_contact, kalker_coefficients, kalker_forces,
+                        polach_force, wheelset_from_contact)
 from .contact import (ConicityFunction, ContactGeometry, conicity_function, contact_geometry,
                       equivalent_conicity)
 from .study import bifurcation_diagram, stability_chart
@@ -55,7 +55,7 @@ __all__ = [
     "stability_chart", "poincare_section", "bifurcation_diagram", "lyapunov_exponents",
     "Profile", "ContactGeometry", "contact_geometry", "equivalent_conicity",
     "ConicityFunction", "conicity_function",
-    "HertzContact", "hertz_contact", "kalker_coefficients", "fastsim", "polach_force",
+    "HertzContact", "hertz_contact", "kalker_coefficients", "kalker_forces", "fastsim", "polach_force",
     "wheelset_from_contact", "CriticalSpeed", "critical_speed", "HuntingBasin", "hunting_basin",
     "Explorer", "explore", "examples", "study",
 ]

@@ -95,7 +95,7 @@ def s1002(s: Any) -> tuple[Any, Any]: ...   # z [m] at s [m], the section bounda
 POLACH_LAWS: dict[str, tuple[float, float, float, float, float]]
 ellip_ke: Any      # ufunc (m) -> K, E
 hertz: Any         # ufunc (N, A, B, E_star) -> a, b, p0, approach
-kalker: Any        # ufunc (a_over_b, nu) -> C11, C22, C23
+kalker: Any        # ufunc (a_over_b, nu) -> C11, C22, C23, C33
 fastsim: Any       # ufunc (a, b, N, mu, G, nu, xi, eta, phi, nx, ny) -> F_x, F_y, M_z
 polach: Any        # ufunc (N, a, b, G, nu, xi, eta, speed, mu0, A, B, kA, kS) -> F_x, F_y
 def creep_basin(p: Sequence[float], model: int, speeds: Any, y_lo: Any, y_hi: Any, level: Any,

@@ -121,8 +121,8 @@ def hertz_contact(normal_load: Any, A: Any, B: Any, *, E: Any = STEEL_E,
     return HertzContact(*(_scalar(x) for x in out))
 
 
-def kalker_coefficients(a_over_b: Any, nu: Any = STEEL_NU) -> tuple[Any, Any, Any]:
-    """The coefficients ``C11, C22, C23`` of Kalker's linear theory of rolling contact.
+def kalker_coefficients(a_over_b: Any, nu: Any = STEEL_NU) -> tuple[Any, Any, Any, Any]:
+    """The coefficients ``C11, C22, C23, C33`` of Kalker's linear theory of rolling contact.
 
     From Kalker's table (J. J. Kalker, Three-dimensional elastic bodies in
     rolling contact, Kluwer 1990, Table E.3) over the semi-axis ratio
@@ -130,9 +130,7 @@ def kalker_coefficients(a_over_b: Any, nu: Any = STEEL_NU) -> tuple[Any, Any, An
     ratio 0, 0.25 and 0.5: linear in ``g = min(a/b, b/a)`` between the
     table's rows and, in ``nu``, the parabola through the reciprocals
     ``1 / C``, as the literature interpolates it; exact at the table's
-    entries.  The linear forces are ``F_x = -G a b C11 xi``,
-    ``F_y = -G a b C22 eta - G (ab)^(3/2) C23 phi``.  (The spin moment's
-    ``C33`` is not given: the package's sources do not hold its column.)
+    entries.  The linear forces they give are :func:`kalker_forces`.
     Broadcasts.
 
     Parameters
@@ -145,13 +143,52 @@ def kalker_coefficients(a_over_b: Any, nu: Any = STEEL_NU) -> tuple[Any, Any, An
     Returns
     -------
     tuple of ndarray or float
-        ``(C11, C22, C23)`` [-].
+        ``(C11, C22, C23, C33)`` [-].
     """
     (g,) = _arrays({"a_over_b": (a_over_b, "positive")})
     nu_ = _poisson(nu)
     if np.any((g < 0.1) | (g > 10.0)):
         raise ValueError("a_over_b must be in [0.1, 10] (Kalker's table)")
     return tuple(_scalar(x) for x in _core.kalker(g, nu_))   # type: ignore[return-value]
+
+
+def kalker_forces(a: Any, b: Any, G: Any, xi: Any, eta: Any, phi: Any, *,
+                  nu: Any = STEEL_NU) -> tuple[Any, Any, Any]:
+    """Compute the creep forces and spin moment of Kalker's linear theory.
+
+    ``F_x = -G a b C11 xi``, ``F_y = -G a b C22 eta - G (ab)^(3/2) C23 phi``,
+    ``M_z = G (ab)^(3/2) C23 eta - G (ab)^2 C33 phi`` (docs/model.md section
+    11), with the coefficients of :func:`kalker_coefficients` at ``a/b`` and
+    ``nu``: the small-creepage limit of :func:`fastsim` and
+    :func:`polach_force`, unbounded (no friction limit).  Broadcasts.
+
+    Parameters
+    ----------
+    a, b : array_like
+        The semi-axes in and across the rolling direction [m], ``a/b`` in [0.1, 10].
+    G : array_like
+        The shear modulus [Pa].
+    xi, eta : array_like
+        The longitudinal and lateral creepages [-].
+    phi : array_like
+        The spin [1/m].
+    nu : array_like, optional
+        Poisson's ratio, in [0, 0.5].
+
+    Returns
+    -------
+    tuple of ndarray or float
+        ``(F_x, F_y, M_z)`` [N, N, N m].
+    """
+    a_, b_, G_, xi_, eta_, phi_ = _arrays({
+        "a": (a, "positive"), "b": (b, "positive"), "G": (G, "positive"),
+        "xi": (xi, "finite"), "eta": (eta, "finite"), "phi": (phi, "finite")})
+    c11, c22, c23, c33 = kalker_coefficients(a_ / b_, nu)
+    ab = a_ * b_
+    fx = -G_ * ab * c11 * xi_
+    fy = -G_ * ab * c22 * eta_ - G_ * ab ** 1.5 * c23 * phi_
+    mz = G_ * ab ** 1.5 * c23 * eta_ - G_ * ab ** 2 * c33 * phi_
+    return _scalar(fx), _scalar(fy), _scalar(mz)
 
 
 def fastsim(a: Any, b: Any, normal_load: Any, mu: Any, G: Any, xi: Any, eta: Any, phi: Any,
@@ -336,12 +373,13 @@ def wheelset_from_contact(normal_load: Any, *, A: Any = None, B: Any = None,
     else:
         h = hertz_contact(N, positive_float(A, "A"), positive_float(B, "B"), E=E_, nu=nu_)
         a, b = float(h.a), float(h.b)
-    c11, c22, _ = kalker_coefficients(a / b, nu_)
+    c11, c22, _, _ = kalker_coefficients(a / b, nu_)
     G = E_ / (2.0 * (1.0 + nu_))
     return dataclasses.replace(p, k_x=float(G * a * b * c11), k_y=float(G * a * b * c22),
                                C=mu_ * N)
 
 
-__all__ = ["HertzContact", "hertz_contact", "kalker_coefficients", "fastsim", "polach_force",
+__all__ = ["HertzContact", "hertz_contact", "kalker_coefficients", "kalker_forces", "fastsim",
+           "polach_force",
            "wheelset_from_contact",
            "POLACH_LAWS", "STEEL_E", "STEEL_NU"]

@@ -477,7 +477,7 @@ def mechanics_stage(say: Any, save: Any) -> dict[str, Any]:
     A, B = 0.5 / base.r, 0.5 / sc["rail_crown_radius"]
     h = hertz_contact(N, A, B)
     a, b = float(h.a), float(h.b)
-    c11, c22, c23 = kalker_coefficients(a / b)
+    c11, c22, c23, _ = kalker_coefficients(a / b)
     G = mechanics.STEEL_E / (2 * (1 + mechanics.STEEL_NU))
     mu = sc["friction"]
     p = {k: wheelset_from_contact(N, A=A, B=B, mu=m) for k, m in mu.items()}

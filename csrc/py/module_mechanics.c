@@ -35,16 +35,17 @@ static void loop_hertz(char **args, npy_intp const *dim, npy_intp const *steps, 
     }
 }
 
-/* (a/b, nu) -> (C11, C22, C23) */
+/* (a/b, nu) -> (C11, C22, C23, C33) */
 static void loop_kalker(char **args, npy_intp const *dim, npy_intp const *steps, void *data)
 {
     (void)data;
     for (npy_intp i = 0; i < dim[0]; i++) {
-        double c[3];
+        double c[4];
         (void)ws_kalker_coefficients(ARG(0), ARG(1), c);
         OUT(2) = c[0];
         OUT(3) = c[1];
         OUT(4) = c[2];
+        OUT(5) = c[3];
     }
 }
 
@@ -86,7 +87,7 @@ static void loop_polach(char **args, npy_intp const *dim, npy_intp const *steps,
 #define TI NPY_INT64
 static char types_ellip[] = {TD, TD, TD};
 static char types_hertz[] = {TD, TD, TD, TD, TD, TD, TD, TD};
-static char types_kalker[] = {TD, TD, TD, TD, TD};
+static char types_kalker[] = {TD, TD, TD, TD, TD, TD};
 static char types_fastsim[] = {TD, TD, TD, TD, TD, TD, TD, TD, TD, TI, TI, TD, TD, TD};
 static char types_polach[] = {TD, TD, TD, TD, TD, TD, TD, TD, TD, TD, TD, TD, TD, TD, TD};
 #undef TD
@@ -98,8 +99,8 @@ static ws_py_ufunc_spec mech_specs[N_MECH] = {
      "ellip_ke(m) -> K, E: the complete elliptic integrals of the parameter m (ws_ellip_ke)."},
     {"hertz", {loop_hertz}, {NULL}, types_hertz, 4, 4, NULL,
      "hertz(N, A, B, E_star) -> a, b, p0, approach: Hertz's ellipse (ws_hertz)."},
-    {"kalker", {loop_kalker}, {NULL}, types_kalker, 2, 3, NULL,
-     "kalker(a_over_b, nu) -> C11, C22, C23: Kalker's table (ws_kalker_coefficients)."},
+    {"kalker", {loop_kalker}, {NULL}, types_kalker, 2, 4, NULL,
+     "kalker(a_over_b, nu) -> C11, C22, C23, C33: Kalker's table (ws_kalker_coefficients)."},
     {"fastsim", {loop_fastsim}, {NULL}, types_fastsim, 11, 3, NULL,
      "fastsim(a, b, N, mu, G, nu, xi, eta, phi, nx, ny) -> F_x, F_y, M_z (ws_fastsim)."},
     {"polach", {loop_polach}, {NULL}, types_polach, 13, 2, NULL,

@@ -1159,9 +1159,10 @@ static void test_mechanics(void)
               close_rel(h.a, h2.b, 1e-13) && close_rel(h.b, h2.a, 1e-13) && h.a > h.b,
           "hertz: the axes swap with A and B");
     CHECK(ws_hertz(-1.0, 1.0, 1.0, Es, &h) == WS_EARG && isnan(h.a), "hertz: bad load");
-    double c[3], F[3], F2[2];
+    double c[4], F[3], F2[2];
     CHECK(ws_kalker_coefficients(1.0, 0.25, c) == WS_OK && close_rel(c[0], 4.12, 1e-14) &&
-              close_rel(c[1], 3.67, 1e-14) && close_rel(c[2], 1.47, 1e-14), "kalker at a/b = 1");
+              close_rel(c[1], 3.67, 1e-14) && close_rel(c[2], 1.47, 1e-14) &&
+              close_rel(c[3], 1.19, 1e-14), "kalker at a/b = 1");
     CHECK(ws_kalker_coefficients(0.05, 0.25, c) == WS_EARG, "kalker: outside the table");
     const double G = 2.1e11 / 2.56, A_ = 6e-3, B_ = 5e-3;
     (void)ws_kalker_coefficients(A_ / B_, 0.28, c);
