@@ -45,8 +45,8 @@ static void tanh_parts(double s, double *tc, double *d, double *sech2)
  * matrix [[fxx, fxy], [fyx, fyy]] for (F_x, F_y) against (u_x, u_y); with S
  * (may be NULL) also the factors S_i of dF_i/dv at fixed u, (k_i u_i / v^2)
  * S_i: 1 (linear), sech^2(g_i u) (tanh), (pi/4) P'(eps_i) (Polach). */
-static void creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, double u_y,
-                       double d[4], double *S)
+void ws__creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, double u_y,
+                    double d[4], double *S)
 {
     if (model == WS_CREEP_LINEAR) {
         d[0] = -p->k_x / p->v;
@@ -117,10 +117,14 @@ static void jacobian_from(const ws_wheelset *p, int side, const double d[4], dou
 static void creep_jacobian_side(const ws_wheelset *p, ws_creep_model model, int side,
                                 const double s[4], double jac[16])
 {
+    if (p->geom_n > 0) {
+        ws__geom_jacobian(p, model, side, s, jac, NULL);
+        return;
+    }
     const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
     const double u_y = s[2] - p->v * s[1];
     double d[4];
-    creep_dFdu(p, model, u_x, u_y, d, NULL);
+    ws__creep_dFdu(p, model, u_x, u_y, d, NULL);
     jacobian_from(p, side, d, jac);
 }
 
@@ -152,10 +156,15 @@ void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double 
 void ws_creep_dfdv(const ws_wheelset *p, ws_creep_model model, const double s[4],
                    double out[4])
 {
+    if (p->geom_n > 0) {
+        double jac[16];
+        ws__geom_jacobian(p, model, ws__flange_side(s[0], p->delta), s, jac, out);
+        return;
+    }
     const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
     const double u_y = s[2] - p->v * s[1];
     double d[4], S[2];
-    creep_dFdu(p, model, u_x, u_y, d, S);
+    ws__creep_dFdu(p, model, u_x, u_y, d, S);
     dfdv_from(p, s, d, S, out);
 }
 
@@ -233,12 +242,14 @@ static void sys_eval(const creep_sys *sys, const double *y, double *f, double *j
     }
     double own[16], dv[4];
     if (jac == NULL) jac = own;
-    if (sys->nb == WS_FLOW_NB) {   /* J and df/dv from one evaluation of dF/du */
+    if (sys->nb == WS_FLOW_NB && sys->p->geom_n > 0) {
+        ws__geom_jacobian(sys->p, sys->model, sys->side, y, jac, dv);
+    } else if (sys->nb == WS_FLOW_NB) {   /* J and df/dv from one evaluation of dF/du */
         const ws_wheelset *p = sys->p;
         const double u_x = p->b * y[3] + p->v * p->h / p->r * y[0];
         const double u_y = y[2] - p->v * y[1];
         double d[4], S[2];
-        creep_dFdu(p, sys->model, u_x, u_y, d, S);
+        ws__creep_dFdu(p, sys->model, u_x, u_y, d, S);
         jacobian_from(p, sys->side, d, jac);
         dfdv_from(p, y, d, S, dv);
     } else {
@@ -502,6 +513,11 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
             pending = 1;   /* take the step again, ending on the surface */
             h_after = h_next;
             continue;
+        }
+        if (sys.p->geom_n > 0 && !(ynew[0] >= sys.p->geom[0] &&
+                                   ynew[0] <= sys.p->geom[(sys.p->geom_n - 1) * WS_GEOM_ROW])) {
+            *fail_t = t1;   /* the wheelset leaves its geometry table */
+            return WS_EDOMAIN;
         }
         if (hook) {
             const int r = hook(ctx, &st, t, y, t1, ynew, event);

@@ -75,6 +75,11 @@ int ws_linear_critical_speed(const ws_wheelset *p, double v_max, double rtol, do
 {
     *v_crit = NAN;
     if (ws_wheelset_check(p, NULL) != WS_OK) return WS_EPARAM;
+    ws_wheelset lin;
+    if (p->geom_n > 0) {   /* a geometry's linearisation at y = 0 is a cone's */
+        ws__geom_linearised(p, &lin);
+        p = &lin;
+    }
     if (!(isfinite(v_max) && v_max > 0.01) || !(rtol > 0.0)) return WS_EARG;
     enum { GRID = 2001 };
     const double la = log10(0.01), lb = log10(v_max);
@@ -235,7 +240,8 @@ static void linearised(ws_creep_model model, ws_wheelset *p)
 
 void ws_creep_linearised(const ws_wheelset *p, ws_creep_model model, ws_wheelset *out)
 {
-    *out = *p;
+    if (p->geom_n > 0) ws__geom_linearised(p, out);   /* a cone's, at y = 0 */
+    else *out = *p;
     linearised(model, out);
 }
 
@@ -255,8 +261,9 @@ int ws_hopf_point(const ws_wheelset *p, ws_creep_model model, double v0, double 
     memset(out, 0, sizeof *out);
     out->v = out->omega = out->l1 = NAN;
     if (ws_wheelset_check(p, NULL) != WS_OK) return WS_EPARAM;
+    /* (a geometry table's pieces are linear: no third derivative for l1) */
     if (!(isfinite(v0) && v0 > 0.0) || !(isfinite(omega0) && omega0 > 0.0) ||
-        model == WS_CREEP_COULOMB)
+        model == WS_CREEP_COULOMB || p->geom_n > 0)
         return WS_EARG;
     ws__polach pw;
     if (ws__polach_of(model, &pw) == WS_OK) {

@@ -80,7 +80,25 @@ typedef struct {
     double v;      /* speed [m/s] */
     double delta;  /* flange clearance [m] (INFINITY: no flange, docs/model.md section 9) */
     double k_f;    /* flange stiffness of the dead-band spring [N/m] (>= 0) */
+    /* A contact-geometry table in place of the cone h (geom_n = 0: none;
+     * docs/model.md section 12): geom_n rows of WS_GEOM_ROW doubles, the
+     * knot y [m] (strictly increasing), the WS_G_* quantities just left of
+     * it, then just right of it (equal but at a contact jump); linear
+     * between the knots, the end pieces extended beyond them.  The caller
+     * owns the rows (the smooth models only read them). */
+    size_t geom_n;
+    const double *geom;
 } ws_wheelset;
+
+/* The quantities of a geometry table (ws_wheelset.geom), per side (L left,
+ * R right): the rolling radius's excess over r, r_S - r [m]; half the
+ * contact points' lateral distance e [m]; the cosines of the contact angles;
+ * the lateral force of the normal loads on the wheelset [N] (the
+ * gravitational stiffness's force, restoring); each side's creep
+ * coefficients k_x, k_y [N] and friction force mu N_S [N]. */
+enum { WS_G_RHOL, WS_G_RHOR, WS_G_E, WS_G_COSL, WS_G_COSR, WS_G_FN, WS_G_KXL, WS_G_KYL,
+       WS_G_KXR, WS_G_KYR, WS_G_CL, WS_G_CR, WS_NGEOM };
+#define WS_GEOM_ROW (1 + 2 * WS_NGEOM)
 
 /* Normalised parameters, Table 2. */
 typedef struct {
@@ -113,14 +131,17 @@ typedef enum {
 
 /* ---- parameters (params.c) -------------------------------------------- */
 
-/* Load a ws_wheelset from WS_NPHYS doubles in the order of WS_P_*. */
+/* Load a ws_wheelset from WS_NPHYS doubles in the order of WS_P_* (no
+ * geometry table: geom_n = 0). */
 void ws_wheelset_load(ws_wheelset *p, const double v[WS_NPHYS]);
 /* Load a ws_normalized from WS_NNORM doubles in the order of WS_Q_*. */
 void ws_normalized_load(ws_normalized *q, const double v[WS_NNORM]);
 
 /* Check physical parameters: all finite and positive, but delta > 0 may be
- * INFINITY and k_f >= 0 (finite).  On failure returns
- * WS_EPARAM and, if bad_field is not NULL, stores the WS_P_* index. */
+ * INFINITY and k_f >= 0 (finite); a geometry table by its rules (finite,
+ * knots increasing, e, cosines, creep coefficients and friction positive).
+ * On failure returns WS_EPARAM and, if bad_field is not NULL, stores the
+ * WS_P_* index (WS_NPHYS for the geometry table). */
 int ws_wheelset_check(const ws_wheelset *p, int *bad_field);
 /* Check normalised parameters: finite, omega >= 0, alpha_f >= 0, delta > 0
  * (INFINITY allowed), the others > 0. */

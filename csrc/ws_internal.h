@@ -229,6 +229,7 @@ typedef struct {
     double sy_m, spsi_J;     /* s_y / m, s_psi / J */
     double two_m, two_b_J;   /* 2 / m, 2 b / J */
     double delta, kf_m;      /* the flange: clearance [m], k_f / m [1/s^2] */
+    const ws_wheelset *p;    /* the parameters, for a geometry table (p->geom_n > 0) */
 } ws__creep_coef;
 
 static inline void ws__creep_coef_init(const ws_wheelset *p, ws_creep_model model,
@@ -250,6 +251,7 @@ static inline void ws__creep_coef_init(const ws_wheelset *p, ws_creep_model mode
     c->two_b_J = 2.0 * p->b / p->J;
     c->delta = p->delta;
     c->kf_m = p->k_f / p->m;
+    c->p = p;
 }
 
 /* The creep forces of the model at the creep velocity (u_x, u_y) [m/s]: eq
@@ -286,9 +288,15 @@ static inline void ws__creep_forces(const ws__creep_coef *c, double u_x, double 
  * flange's side given rather than taken from y: the
  * field of that side, continued smoothly past |y| = delta (the event-driven
  * integrator of creep.c steps with one side's field up to the surface). */
+void ws__geom_rhs(const ws__creep_coef *c, int side, const double s[4], double ds[4]);
+
 static inline void ws__creep_rhs_side(const ws__creep_coef *c, int side, const double s[4],
                                       double ds[4])
 {
+    if (c->p->geom_n > 0) {
+        ws__geom_rhs(c, side, s, ds);
+        return;
+    }
     const double u_x = c->b * s[3] + c->vhr * s[0];
     const double u_y = s[2] - c->v * s[1];
     double F_x, F_y;
@@ -304,6 +312,29 @@ static inline void ws__creep_rhs(const ws__creep_coef *c, const double s[4], dou
 {
     ws__creep_rhs_side(c, ws__flange_side(s[0], c->delta), s, ds);
 }
+
+/* ---- the smooth models on a contact-geometry table (geometry_model.c) --- */
+
+/* The table's quantities g (and, dg not NULL, their slopes in y) at y: the
+ * piece of the knots around y, linear from the right value of its left knot
+ * to the left value of its right knot (the end pieces extended). */
+void ws__geom_eval(const ws_wheelset *p, double y, double g[WS_NGEOM], double dg[WS_NGEOM]);
+
+/* dF/du of the smooth creep law at (u_x, u_y) and the factors S_i of its
+ * speed derivative (creep.c; S may be NULL). */
+void ws__creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, double u_y,
+                    double d[4], double *S);
+
+/* The Jacobian of the geometry model's field with the flange's slope of the
+ * given side, and with dv (may be NULL) its speed derivative at fixed state. */
+void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, const double s[4],
+                       double jac[16], double dv[4]);
+
+/* The linearisation at y = 0 of the geometry model as a conical wheelset
+ * (h = (rho_R' - rho_L') / 2, b = e, s_y less the normal loads' slope, the
+ * creep coefficients and friction at 0 averaged over the sides): exact for
+ * a table symmetric about y = 0. */
+void ws__geom_linearised(const ws_wheelset *p, ws_wheelset *pe);
 
 /* ---- Runge-Kutta (rk.c) ---------------------------------------------- */
 

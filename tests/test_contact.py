@@ -113,10 +113,10 @@ def test_equivalent_conicity_against_a_simulation_of_the_kinematic_equation():
     rtol 1e-12) over the same piecewise-linear dr with its jumps, its turning points as
     events; the wavelength gives tan(gamma_e) = 4 pi^2 e0 r0 / L^2."""
     from scipy.integrate import solve_ivp
-    from wheelset.contact import _dr_pieces, equivalent_conicity
+    from wheelset.contact import table_pieces, equivalent_conicity
     g = contact_geometry(mbench_s1002(), mbench_uic60(), np.linspace(-0.012, 0.012, 1201),
                          inclination=0.0)
-    yk, fl, fr = _dr_pieces(g)
+    yk, fl, fr = table_pieces(g, g.dr)
     e0, r0 = float(np.interp(0.0, g.y, g.e)), float(np.mean(g.radius))
 
     def f(y):
@@ -140,12 +140,12 @@ def test_equivalent_conicity_of_an_asymmetric_pair_swings_about_its_equilibrium(
     between its turning points.  Reference: SciPy's DOP853 from an upper turning point
     to the lower one over the same table."""
     from scipy.integrate import solve_ivp
-    from wheelset.contact import _dr_pieces, equivalent_conicity
+    from wheelset.contact import table_pieces, equivalent_conicity
     from wheelset import _core
     g = contact_geometry(mbench_s1002(), mbench_uic60(), np.linspace(-0.012, 0.012, 1201),
                          radius=(0.460, 0.459), inclination=0.0)
     assert g.dr[600] < -9e-4                                    # y = 0: dr = -1 mm and a bit
-    yk, fl, fr = _dr_pieces(g)
+    yk, fl, fr = table_pieces(g, g.dr)
     e0, r0 = float(np.interp(0.0, g.y, g.e)), 0.4595
 
     def f(y):

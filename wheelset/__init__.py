@@ -29,6 +29,7 @@ from .mechanics import (HertzContact, fastsim, hertz_contact, kalker_coefficient
                         polach_force, wheelset_from_contact)
 from .contact import (ConicityFunction, ContactGeometry, conicity_function, contact_geometry,
                       equivalent_conicity)
+from .geometry_model import GeometryTable, ProfiledWheelset, with_geometry
 from .study import bifurcation_diagram, stability_chart
 from .critical import CriticalSpeed, HuntingBasin, critical_speed, hunting_basin
 
@@ -54,7 +55,7 @@ __all__ = [
     "HopfCurve", "hopf_curve", "FoldCurve", "fold_curve", "GrazingCurve", "grazing_curve",
     "stability_chart", "poincare_section", "bifurcation_diagram", "lyapunov_exponents",
     "Profile", "ContactGeometry", "contact_geometry", "equivalent_conicity",
-    "ConicityFunction", "conicity_function",
+    "ConicityFunction", "conicity_function", "GeometryTable", "ProfiledWheelset", "with_geometry",
     "HertzContact", "hertz_contact", "kalker_coefficients", "kalker_forces", "fastsim", "polach_force",
     "wheelset_from_contact", "CriticalSpeed", "critical_speed", "HuntingBasin", "hunting_basin",
     "Explorer", "explore", "examples", "study",

@@ -228,11 +228,23 @@ def positive_array(value: Any, name: str, min_size: int = 1) -> np.ndarray:
     return arr
 
 
-def wheelset(p: Any, name: str = "p") -> Wheelset:
-    """``p`` if it is a Wheelset, else the TypeError naming it."""
+def wheelset(p: Any, name: str = "p", geometry: bool = False) -> Wheelset:
+    """``p`` if it is a Wheelset, else the TypeError naming it; one on a contact
+    geometry (a ProfiledWheelset) only where ``geometry`` says the caller takes it
+    (else the ValueError naming it: no silent cone in its place)."""
     if not isinstance(p, Wheelset):
         raise TypeError(f"{name} must be a wheelset.Wheelset, got {type(p).__name__}")
+    if not geometry and hasattr(p, "core_args"):
+        raise ValueError(f"{name}: a wheelset on a contact geometry (ProfiledWheelset) is not "
+                         "supported here yet; the smooth models' simulate_creep, "
+                         "linear_eigenvalues, linear_critical_speed, periodic orbits, "
+                         "continue_orbits, critical_speed and hunting_basin take it")
     return p
+
+
+def core_args(p: Wheelset) -> tuple:
+    """The parameters as the core reads them: the vector, with a geometry's rows."""
+    return p.core_args() if hasattr(p, "core_args") else p.values()   # type: ignore[attr-defined]
 
 
 def smooth_orbit(orbit: Any, name: str = "orbit") -> Any:

@@ -212,21 +212,34 @@ def contact_geometry(wheel: Any, rail: Any, y: Any, *, radius: Any = 0.46,
         jump_side=r["jump_side"], radius=np.array(r0))
 
 
-def _dr_pieces(g: ContactGeometry) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """dr as a piecewise-linear function with its jumps kept: the knots (the table's
-    y and the jumps), the values just left and just right of each (at a jump each
-    side's line extended from its own two nearest table points)."""
-    y, dr = g.y, g.dr
-    knots, left, right = list(y), list(dr), list(dr)
+def table_pieces(g: ContactGeometry, values: np.ndarray) -> tuple[np.ndarray, np.ndarray,
+                                                                   np.ndarray]:
+    """Columns over the geometry's ``y`` as piecewise-linear functions with the jumps
+    kept: the knots (the table's ``y`` and the jumps), the values just left and just
+    right of each (at a jump each side's line extended from its own two nearest
+    table points).
+
+    Parameters
+    ----------
+    g : ContactGeometry
+        The table.
+    values : ndarray (n,) or (n, k)
+        Quantities at ``g.y``.
+
+    Returns
+    -------
+    tuple of ndarray
+        The knots ``(m,)`` and the left and right values ``(m,)`` or ``(m, k)``.
+    """
+    y, f = g.y, np.asarray(values, dtype=float)
+    knots, left, right = list(y), list(f), list(f)
     for yj in np.unique(g.jumps):
         k = int(np.searchsorted(y, yj))   # y[k-1] < yj <= y[k]
         if not (2 <= k <= len(y) - 2):
             continue
-        fl = dr[k - 1] + (dr[k - 1] - dr[k - 2]) / (y[k - 1] - y[k - 2]) * (yj - y[k - 1])
-        fr = dr[k] + (dr[k + 1] - dr[k]) / (y[k + 1] - y[k]) * (yj - y[k])
         knots.append(yj)
-        left.append(fl)
-        right.append(fr)
+        left.append(f[k - 1] + (f[k - 1] - f[k - 2]) / (y[k - 1] - y[k - 2]) * (yj - y[k - 1]))
+        right.append(f[k] + (f[k + 1] - f[k]) / (y[k + 1] - y[k]) * (yj - y[k]))
     order = np.argsort(knots, kind="stable")
     y_k = np.asarray(knots)[order]
     keep = np.r_[True, np.diff(y_k) > 0]
@@ -311,7 +324,7 @@ def conicity_function(geometry: ContactGeometry, amplitude: Any = None) -> Conic
     """
     if not isinstance(geometry, ContactGeometry):
         raise TypeError("geometry must be a ContactGeometry (from contact_geometry)")
-    y, fl, fr = _dr_pieces(geometry)
+    y, fl, fr = table_pieces(geometry, geometry.dr)
     if not (y[0] < 0.0 < y[-1]):
         raise ValueError("geometry: its y must reach both sides of 0")
     if amplitude is None:
@@ -326,4 +339,4 @@ def conicity_function(geometry: ContactGeometry, amplitude: Any = None) -> Conic
 
 
 __all__ = ["ContactGeometry", "contact_geometry", "equivalent_conicity", "ConicityFunction",
-           "conicity_function", "FACE_TO_TAPING_LINE"]
+           "conicity_function", "table_pieces", "FACE_TO_TAPING_LINE"]

@@ -44,7 +44,7 @@ def _flow(p: Wheelset, model: str, s0: np.ndarray, T: float, variational: int,
           rtol: float = _RTOL, atol: float = _ATOL, max_steps: int = 10_000_000):
     """The flow over ``T`` [s] from ``s0``: ``(sT, monodromy or None, d sT / dv
     or None)`` for ``variational`` 0, 1, 2 (docs/model.md section 7)."""
-    r = _core.creep_flow(p.values(), s0, float(T), _args.CREEP_MODELS[model], rtol, atol,
+    r = _core.creep_flow(_args.core_args(p), s0, float(T), _args.CREEP_MODELS[model], rtol, atol,
                          max_steps, variational)
     if r["status"] != _core.OK:
         raise OrbitError(f"the flow failed at v = {p.v} m/s over T = {T} s: "
@@ -99,7 +99,7 @@ def _newton_smooth(p: Wheelset, model: str, s0: np.ndarray, T: float, scale: np.
     point the shooting matrix's condition number is ~1e8, so the updates
     cannot fall below ~1e8 times the flow's error).
     """
-    r = _core.orbit_newton(p.values(), _args.CREEP_MODELS[model], s0, float(T), scale, tol,
+    r = _core.orbit_newton(_args.core_args(p), _args.CREEP_MODELS[model], s0, float(T), scale, tol,
                            max_iter)
     if r["status"] != _core.OK:
         raise OrbitError(f"the flow failed at v = {p.v} m/s over T = {r['T']} s: "
@@ -150,7 +150,7 @@ def creep_orbit(p: Any, s_guess: Any, *, model: str = "tanh",
     Raises :class:`OrbitError` where Newton does not converge or ends on the
     equilibrium.
     """
-    p, model = _args.wheelset(p), _args.creep_model(model)
+    p, model = _args.wheelset(p, geometry=True), _args.creep_model(model)
     s = _args.state(s_guess, "s_guess")
     tol = _args.positive_float(tol, "tol")
     max_iter = _args.positive_int(max_iter, "max_iter")
@@ -296,7 +296,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
     [55.76]
     """
     orbit = _args.smooth_orbit(orbit)
-    p, model = _args.wheelset(p), _args.creep_model(orbit.model if model is None else model)
+    p, model = _args.wheelset(p, geometry=True), _args.creep_model(orbit.model if model is None else model)
     # the branch starts at the orbit's own speed (p's other parameters)
     if isinstance(orbit.params, Wheelset) and orbit.params.v != p.v:
         p = dataclasses.replace(p, v=orbit.params.v)
@@ -311,7 +311,7 @@ def continue_orbits(p: Any, orbit: PeriodicOrbit, speeds: Any, *, model: Optiona
 
     scale = np.concatenate([np.max(np.abs(orbit.s), axis=0), [orbit.period, p.v]])
     x0 = np.concatenate([orbit.state0, [orbit.period, p.v]])
-    r = _core.orbit_branch(p.values(), x0, scale, _args.CREEP_MODELS[model], step, max_points,
+    r = _core.orbit_branch(_args.core_args(p), x0, scale, _args.CREEP_MODELS[model], step, max_points,
                            tol, v_lo, v_hi, doublings)
     if r["start_failed"]:
         raise OrbitError("the start orbit does not converge at fixed v")
@@ -361,7 +361,7 @@ def hunting_branch(p: Any, speeds: Any = None, *, model: str = "tanh",
     >>> round(br.linear_critical_speed, 2), round(br.nonlinear_critical_speed, 2)   # m/s
     (56.7, 55.76)
     """
-    p, model = _args.wheelset(p), _args.creep_model(model)
+    p, model = _args.wheelset(p, geometry=True), _args.creep_model(model)
     v_crit = linear_critical_speed(p, model=model)
     if not math.isfinite(v_crit):
         raise OrbitError("the linear model is stable at all speeds: no hunting branch")

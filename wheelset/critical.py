@@ -113,7 +113,7 @@ def critical_speed(p: Any, method: str = "linear", *, model: str = "tanh",
     CriticalSpeed
         The speed, with the ramp's maxima for ``"ramp"``.
     """
-    p = _args.wheelset(p)
+    p = _args.wheelset(p, geometry=True)
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     model = _args.creep_model(model)
@@ -142,7 +142,7 @@ def critical_speed(p: Any, method: str = "linear", *, model: str = "tanh",
     p0 = dataclasses.replace(p, v=v0)
     tr = simulate_creep(p0, start, t_settle, model=model, t_eval=[t_settle], rtol=rtol,
                         atol=atol, max_steps=n_max)
-    r = _core.creep_ramp(p0.values(), tr.s[-1], a, v1, h, _args.CREEP_MODELS[model], rtol,
+    r = _core.creep_ramp(_args.core_args(p0), tr.s[-1], a, v1, h, _args.CREEP_MODELS[model], rtol,
                          atol, n_max)
     if r["status"] != _core.OK:
         events = np.zeros(len(r["event_t"]), dtype=CREEP_EVENT_DTYPE)
@@ -232,7 +232,7 @@ def hunting_basin(p: Any, speeds: Any = None, *, model: str = "tanh", t_end: flo
     HuntingBasin
         The smallest disturbances and the two cycles' amplitudes.
     """
-    p = _args.wheelset(p)
+    p = _args.wheelset(p, geometry=True)
     model = _args.creep_model(model)
     if model == "linear":
         raise ValueError("model: the linear law has no hunting cycles; use a saturating law")
@@ -257,7 +257,7 @@ def hunting_basin(p: Any, speeds: Any = None, *, model: str = "tanh", t_end: flo
     # the unstable cycles from the Hopf point to the fold, the stable ones beyond it
     a_u = np.interp(v, br.v[:k + 1][::-1], br.amplitude[:k + 1][::-1])
     a_s = np.interp(v, br.v[k:], br.amplitude[k:])
-    r = _core.creep_basin(p.values(), _args.CREEP_MODELS[model], v, 1e-2 * a_u, 4.0 * a_s,
+    r = _core.creep_basin(_args.core_args(p), _args.CREEP_MODELS[model], v, 1e-2 * a_u, 4.0 * a_s,
                           np.sqrt(a_u * a_s), n_scan, t_end, tol, rtol, atol, n_max)
     bad = (r["status"] != _core.OK) & (r["status"] != _core.EDOMAIN)
     if bad.any():   # an integration failed (EDOMAIN: none of the starts hunts, y NaN)

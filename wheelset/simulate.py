@@ -309,13 +309,13 @@ def simulate_creep(p: Any, s0: Any, t_end: float, *, model: str = "tanh", t_eval
     >>> bool(abs(tr.s[-1, 0]) < 1e-3)          # the lateral motion [m] decays
     True
     """
-    _args.wheelset(p)
+    _args.wheelset(p, geometry=True)
     code = _args.creep_model_code(model)
     s = _args.state(s0, "s0")
     t_end, te = _args.times(t_end, t_eval)
     rtol, atol = _args.tolerances(rtol, atol)
     max_steps = _args.positive_int(max_steps, "max_steps")
-    r = _core.simulate_creep(p.values(), s, t_end, te, code, rtol, atol, max_steps)
+    r = _core.simulate_creep(_args.core_args(p), s, t_end, te, code, rtol, atol, max_steps)
     events = np.zeros(len(r["event_t"]), dtype=CREEP_EVENT_DTYPE)
     events["t"], events["kind"], events["s"] = r["event_t"], r["event_kind"], r["event_s"]
     traj = CreepTrajectory(t=r["t"], s=r["s"], steps=r["steps"], events=events)

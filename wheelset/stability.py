@@ -15,8 +15,8 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from ._args import (CREEP_MODELS, call_ufunc, creep_model, positive_array, positive_float,
-                    wheelset, wheelset_vector)
+from ._args import (CREEP_MODELS, call_ufunc, core_args, creep_model, positive_array,
+                    positive_float, wheelset, wheelset_vector)
 from .params import PHYS_INDEX, Wheelset
 
 
@@ -65,10 +65,14 @@ def linear_eigenvalues(p: Any, speeds: Any, *, model: str = "linear") -> np.ndar
         The eigenvalues [1/s] at each speed, sorted by real part, largest
         first.
     """
-    wheelset(p)
+    wheelset(p, geometry=True)
     v = positive_array(speeds, "speeds", min_size=0)
     code = CREEP_MODELS[creep_model(model)]
-    vecs = np.tile(np.array(p.values()), (len(v), 1))
+    if hasattr(p, "core_args"):   # a geometry's linearisation at y = 0: a cone's
+        vecs = np.tile(_core.creep_linearised(p.core_args(), code), (len(v), 1))
+        code = CREEP_MODELS["linear"]
+    else:
+        vecs = np.tile(np.array(p.values()), (len(v), 1))
     vecs[:, PHYS_INDEX["v"]] = v
     with np.errstate(over="ignore", invalid="ignore"):   # checked just below
         jac = _core.creep_jacobian(vecs, np.zeros(4),
@@ -110,12 +114,12 @@ def linear_critical_speed(p: Any, *, model: str = "linear", v_max: float = 1e4,
     float
         The critical speed [m/s], or ``inf``.
     """
-    wheelset(p)
+    wheelset(p, geometry=True)
     v_max = positive_float(v_max, "v_max")
     rtol = positive_float(rtol, "rtol")
     if not v_max > 0.01:
         raise ValueError(f"v_max must exceed 0.01 m/s, got {v_max!r}")
-    return _core.linear_critical_speed(p.values(), v_max, rtol, CREEP_MODELS[creep_model(model)])
+    return _core.linear_critical_speed(core_args(p), v_max, rtol, CREEP_MODELS[creep_model(model)])
 
 
 @dataclass(frozen=True)

@@ -167,7 +167,35 @@ int ws_py_get_wheelset(PyObject *obj, double pv[WS_NPHYS], ws_wheelset *p, const
 {
     char what[64];
     snprintf(what, sizeof what, "%s: p", fname);
-    if (ws_py_parse_vector(obj, pv, WS_NPHYS, what) < 0) return -1;
+    if (!PyTuple_Check(obj) || PyTuple_GET_SIZE(obj) != WS_NPHYS + 1) {
+        if (ws_py_parse_vector(obj, pv, WS_NPHYS, what) < 0) return -1;
+        ws_wheelset_load(p, pv);
+        return 0;
+    }
+    /* the WS_NPHYS numbers and a geometry table (ws_wheelset.geom): a C-contiguous
+     * float64 array of WS_GEOM_ROW columns, which obj (the caller's argument)
+     * keeps alive for the call */
+    PyObject *nums = PyTuple_GetSlice(obj, 0, WS_NPHYS);
+    if (nums == NULL) return -1;
+    const int rc = ws_py_parse_vector(nums, pv, WS_NPHYS, what);
+    Py_DECREF(nums);
+    if (rc < 0) return -1;
     ws_wheelset_load(p, pv);
+    PyObject *t = PyTuple_GET_ITEM(obj, WS_NPHYS);
+    if (!PyArray_Check(t) || PyArray_TYPE((PyArrayObject *)t) != NPY_DOUBLE ||
+        PyArray_NDIM((PyArrayObject *)t) != 2 ||
+        PyArray_DIM((PyArrayObject *)t, 1) != WS_GEOM_ROW ||
+        PyArray_DIM((PyArrayObject *)t, 0) < 2 ||
+        !PyArray_IS_C_CONTIGUOUS((PyArrayObject *)t)) {
+        PyErr_Format(PyExc_TypeError, "%s: its geometry table must be a C-contiguous float64 "
+                     "array of at least 2 rows and %d columns", what, WS_GEOM_ROW);
+        return -1;
+    }
+    p->geom_n = (size_t)PyArray_DIM((PyArrayObject *)t, 0);
+    p->geom = (const double *)PyArray_DATA((PyArrayObject *)t);
+    if (ws_wheelset_check(p, NULL) != WS_OK) {
+        PyErr_Format(PyExc_ValueError, "%s: invalid parameters or geometry table", what);
+        return -1;
+    }
     return 0;
 }

@@ -657,6 +657,39 @@ static PyObject *py_creep_lyapunov(PyObject *self, PyObject *args)
 }
 
 /*
+ * creep_linearised(p, model) -> the (13,) parameters of the conical wheelset
+ * whose linear model is the model's linearisation at s = 0 (ws_creep_linearised:
+ * a geometry table's at y = 0, Polach's coefficients (kA + kS)/2 k).
+ */
+static PyObject *py_creep_linearised(PyObject *self, PyObject *args)
+{
+    (void)self;
+    ws_wheelset p, pl;
+    PyObject *pobj = NULL;
+    double pv[WS_NPHYS];
+    int code = WS_CREEP_LINEAR;
+    ws_creep_model model;
+    if (!PyArg_ParseTuple(args, "Oi:creep_linearised", &pobj, &code)) return NULL;
+    if (ws_py_get_wheelset(pobj, pv, &p, "creep_linearised") < 0 ||
+        ws_py_get_smooth_model(code, &model, "creep_linearised") < 0)
+        return NULL;
+    ws_creep_linearised(&p, model, &pl);
+    const double f[WS_NPHYS] = {pl.m, pl.J, pl.b, pl.r, pl.h, pl.s_y, pl.s_psi,
+                                pl.C, pl.k_x, pl.k_y, pl.v, pl.delta, pl.k_f};
+    PyObject *out = PyTuple_New(WS_NPHYS);
+    if (out == NULL) return NULL;
+    for (Py_ssize_t i = 0; i < WS_NPHYS; i++) {
+        PyObject *x = PyFloat_FromDouble(f[i]);
+        if (x == NULL) {
+            Py_DECREF(out);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(out, i, x);
+    }
+    return out;
+}
+
+/*
  * linear_critical_speed(p, v_max, rtol[, model]) -> float; see ws_linear_critical_speed,
  * of the model's linearisation (ws_creep_linearised; the linear model by default)
  * (ValueError naming p where the linear model's matrix is not finite).
@@ -982,6 +1015,8 @@ PyMethodDef ws_py_solver_methods[] = {
     {"creep_lyapunov", py_creep_lyapunov, METH_VARARGS,
      "creep_lyapunov(p, s0, model, t_transient, t_end, n_transient, n_average, rtol, atol, "
      "max_steps, history) -> {sums, running, status, fail_t, fail_s}."},
+    {"creep_linearised", py_creep_linearised, METH_VARARGS,
+     "creep_linearised(p, model) -> (13,) the linearisation's conical parameters"},
     {"linear_critical_speed", py_linear_critical_speed, METH_VARARGS,
      "linear_critical_speed(p, v_max, rtol) -> float; see wheelset.linear_critical_speed."},
     {"hopf_point", py_hopf_point, METH_VARARGS,

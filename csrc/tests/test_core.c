@@ -27,7 +27,7 @@ static int close_rel(double a, double b, double tol)
 static ws_wheelset default_wheelset(void)
 {
     ws_wheelset p = {1420.0, 751.0, 0.7465, 0.43, 0.1, 1.0e6, 1.0e6,
-                     21e3, 10.0e6, 9.4e6, 30.0, INFINITY, 0.0};
+                     21e3, 10.0e6, 9.4e6, 30.0, INFINITY, 0.0, 0, NULL};
     return p;
 }
 

@@ -1,0 +1,158 @@
+/*
+ * geometry_model.c -- the smooth creep models (1)-(4) on a contact-geometry
+ * table in place of the cone h (docs/model.md section 12).
+ *
+ * Per side S (L left at sigma = -1, R right at sigma = +1) the contact lies
+ * at the lateral distance e(y) from the centre on a wheel of rolling radius
+ * r + rho_S(y), its plane tilted by the contact angle gamma_S(y).  With the
+ * state s = (y, psi, dy, dpsi) the creep velocities are
+ *     u_xS = -sigma e dpsi - v rho_S / r,     u_yS = (dy - v psi) / cos gamma_S,
+ * each side's law (linear, tanh, Polach) gives (F_xS, F_yS) with that side's
+ * k_x, k_y and friction force, and
+ *     m y''   = -s_y y + sum_S F_yS cos gamma_S + F_N(y)   (the normal loads)
+ *     J psi'' = -s_psi psi - e sum_S sigma F_xS.
+ * A cone (rho_R = -rho_L = h y, e = b, no angles, no F_N, equal sides) gives
+ * eqs (1)-(4) again: u_xL = u_x, u_xR = -u_x.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "ws_internal.h"
+
+/* the piece [y_k, y_k+1] holding y (k in [0, n - 2]; the end pieces beyond) */
+static size_t piece(const ws_wheelset *p, double y)
+{
+    size_t lo = 0, hi = p->geom_n - 1;
+    while (hi - lo > 1) {
+        const size_t mid = lo + (hi - lo) / 2;
+        if (p->geom[mid * WS_GEOM_ROW] <= y) lo = mid; else hi = mid;
+    }
+    return lo;
+}
+
+void ws__geom_eval(const ws_wheelset *p, double y, double g[WS_NGEOM], double dg[WS_NGEOM])
+{
+    const size_t k = piece(p, y);
+    const double *a = p->geom + k * WS_GEOM_ROW, *b = a + WS_GEOM_ROW;
+    const double *va = a + 1 + WS_NGEOM, *vb = b + 1;   /* right of k, left of k + 1 */
+    const double w = 1.0 / (b[0] - a[0]), t = (y - a[0]) * w;
+    for (int i = 0; i < WS_NGEOM; i++) {
+        const double d = vb[i] - va[i];
+        g[i] = va[i] + d * t;
+        if (dg) dg[i] = d * w;
+    }
+}
+
+/* one side's constants: the law's coefficients at that side's k_x, k_y, C */
+static void side_params(const ws_wheelset *p, const double g[WS_NGEOM], int right,
+                        ws_wheelset *ps)
+{
+    *ps = *p;
+    ps->k_x = g[right ? WS_G_KXR : WS_G_KXL];
+    ps->k_y = g[right ? WS_G_KYR : WS_G_KYL];
+    ps->C = g[right ? WS_G_CR : WS_G_CL];
+    ps->geom_n = 0;
+}
+
+void ws__geom_rhs(const ws__creep_coef *c, int side, const double s[4], double ds[4])
+{
+    const ws_wheelset *p = c->p;
+    double g[WS_NGEOM];
+    ws__geom_eval(p, s[0], g, NULL);
+    const double w = s[2] - p->v * s[1];
+    double Fy = g[WS_G_FN], Mz = 0.0;
+    for (int right = 0; right < 2; right++) {
+        const double sg = right ? 1.0 : -1.0, cg = g[right ? WS_G_COSR : WS_G_COSL];
+        ws_wheelset ps;
+        side_params(p, g, right, &ps);
+        ws__creep_coef o;
+        ws__creep_coef_init(&ps, c->model, &o);
+        const double ux = -sg * g[WS_G_E] * s[3] - p->v * g[right ? WS_G_RHOR : WS_G_RHOL] / p->r;
+        double fx, fy;
+        ws__creep_forces(&o, ux, w / cg, &fx, &fy);
+        Fy += fy * cg;
+        Mz -= sg * g[WS_G_E] * fx;
+    }
+    ds[0] = s[2];
+    ds[1] = s[3];
+    ds[2] = (-p->s_y * s[0] + Fy) / p->m;
+    if (side) ds[2] -= c->kf_m * (s[0] - side * c->delta);
+    ds[3] = (-p->s_psi * s[1] + Mz) / p->J;
+}
+
+void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, const double s[4],
+                       double jac[16], double dv[4])
+{
+    double g[WS_NGEOM], dg[WS_NGEOM];
+    ws__geom_eval(p, s[0], g, dg);
+    const double v = p->v, w = s[2] - v * s[1];
+    double J2[4] = {dg[WS_G_FN] - p->s_y, 0.0, 0.0, 0.0}, J3[4] = {0.0, -p->s_psi, 0.0, 0.0};
+    double dv2 = 0.0, dv3 = 0.0;
+    for (int right = 0; right < 2; right++) {
+        const double sg = right ? 1.0 : -1.0;
+        const int ir = right ? WS_G_RHOR : WS_G_RHOL, ic = right ? WS_G_COSR : WS_G_COSL;
+        const int ikx = right ? WS_G_KXR : WS_G_KXL, iky = right ? WS_G_KYR : WS_G_KYL;
+        const int iC = right ? WS_G_CR : WS_G_CL;
+        const double e = g[WS_G_E], cg = g[ic];
+        ws_wheelset ps;
+        side_params(p, g, right, &ps);
+        const double ux = -sg * e * s[3] - v * g[ir] / p->r, uy = w / cg;
+        /* du/ds over (y, psi, dy, dpsi) */
+        const double dux[4] = {-sg * dg[WS_G_E] * s[3] - v * dg[ir] / p->r, 0.0, 0.0, -sg * e};
+        const double duy[4] = {-w * dg[ic] / (cg * cg), -v / cg, 1.0 / cg, 0.0};
+        double d[4], S[2], fx, fy;
+        ws__creep_dFdu(&ps, model, ux, uy, d, S);
+        ws__creep_coef o;
+        ws__creep_coef_init(&ps, model, &o);
+        ws__creep_forces(&o, ux, uy, &fx, &fy);
+        /* F_i is homogeneous of degree 1 in (k_i, C): dF_i/dk_i = -u_i S_i / v,
+         * dF_i/dC = (F_i - k_i dF_i/dk_i) / C; the coefficients move with y */
+        const double ax = -ux * S[0] / v, ay = -uy * S[1] / v;
+        const double fxy = ax * dg[ikx] + (fx - ps.k_x * ax) * dg[iC] / ps.C;
+        const double fyy = ay * dg[iky] + (fy - ps.k_y * ay) * dg[iC] / ps.C;
+        for (int j = 0; j < 4; j++) {
+            double dfx = d[0] * dux[j] + d[1] * duy[j], dfy = d[2] * dux[j] + d[3] * duy[j];
+            if (j == 0) {
+                dfx += fxy;
+                dfy += fyy;
+            }
+            J2[j] += dfy * cg + (j == 0 ? fy * dg[ic] : 0.0);
+            J3[j] -= sg * (e * dfx + (j == 0 ? dg[WS_G_E] * fx : 0.0));
+        }
+        if (dv) {   /* du_x/dv = -rho / r, du_y/dv = -psi / cos; and at fixed u */
+            const double dux_v = -g[ir] / p->r, duy_v = -s[1] / cg;
+            const double fx_v = d[0] * dux_v + d[1] * duy_v + ps.k_x / (v * v) * ux * S[0];
+            const double fy_v = d[2] * dux_v + d[3] * duy_v + ps.k_y / (v * v) * uy * S[1];
+            dv2 += fy_v * cg;
+            dv3 -= sg * e * fx_v;
+        }
+    }
+    memset(jac, 0, 8 * sizeof(double));
+    jac[2] = 1.0;
+    jac[7] = 1.0;
+    for (int j = 0; j < 4; j++) {
+        jac[8 + j] = J2[j] / p->m;
+        jac[12 + j] = J3[j] / p->J;
+    }
+    if (side) jac[8] -= p->k_f / p->m;
+    if (dv) {
+        dv[0] = dv[1] = 0.0;
+        dv[2] = dv2 / p->m;
+        dv[3] = dv3 / p->J;
+    }
+}
+
+void ws__geom_linearised(const ws_wheelset *p, ws_wheelset *pe)
+{
+    double g[WS_NGEOM], dg[WS_NGEOM];
+    ws__geom_eval(p, 0.0, g, dg);
+    *pe = *p;
+    pe->geom_n = 0;
+    pe->geom = NULL;
+    pe->h = 0.5 * (dg[WS_G_RHOR] - dg[WS_G_RHOL]);
+    pe->b = g[WS_G_E];
+    pe->s_y = p->s_y - dg[WS_G_FN];
+    pe->k_x = 0.5 * (g[WS_G_KXL] + g[WS_G_KXR]);
+    pe->k_y = 0.5 * (g[WS_G_KYL] + g[WS_G_KYR]);
+    pe->C = 0.5 * (g[WS_G_CL] + g[WS_G_CR]);
+}

@@ -1,0 +1,214 @@
+"""A wheelset on real profiles: the smooth creep models on a contact geometry (docs/model.md section 12).
+
+:func:`with_geometry` turns a :class:`~wheelset.Wheelset` and a
+:class:`~wheelset.ContactGeometry` into a :class:`ProfiledWheelset`, whose
+smooth models (1)-(4) take the rolling radii, the contact points' spacing,
+the contact angles, the normal loads' lateral force (the gravitational
+stiffness) and each side's creep coefficients from the geometry's table
+instead of the cone ``h``.  The table is linear between its points and keeps
+the contact jumps (each side's line extended to the jump); the field is in
+the C core (``csrc/geometry_model.c``).
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any, Optional
+
+import numpy as np
+
+from . import _core
+from ._args import positive_float, wheelset
+from .contact import ContactGeometry, table_pieces
+from .mechanics import STEEL_E, STEEL_NU, hertz_contact, kalker_coefficients
+from .params import Wheelset
+
+#: The columns of a geometry table's side values (the core's WS_G_* order).
+GEOMETRY_COLUMNS = ("rho_left", "rho_right", "e", "cos_left", "cos_right", "normal_force",
+                    "k_x_left", "k_y_left", "k_x_right", "k_y_right", "C_left", "C_right")
+
+
+@dataclass(frozen=True, eq=False, repr=False)
+class GeometryTable:
+    """The contact geometry as the smooth models read it (:func:`with_geometry`).
+
+    Attributes
+    ----------
+    y : ndarray (n,)
+        The knots [m]: the geometry's ``y`` and its contact jumps.
+    left, right : ndarray (n, 12)
+        The quantities of :data:`GEOMETRY_COLUMNS` just left and just right of
+        each knot (equal but at a jump): ``r_S - r`` [m], ``e`` [m], the
+        contact angles' cosines, the lateral force of the normal loads [N],
+        each side's ``k_x``, ``k_y`` [N] and friction force [N].
+    geometry : ContactGeometry
+        The geometry the table was built from.
+    wheel_load : float
+        The vertical load per wheel [N] (0: no gravitational stiffness).
+    creep : str
+        ``"contact"`` (each side's Hertz ellipse and Kalker's coefficients at
+        each ``y``) or ``"constant"`` (the wheelset's ``k_x``, ``k_y``, ``C``).
+    """
+
+    y: np.ndarray
+    left: np.ndarray
+    right: np.ndarray
+    geometry: ContactGeometry
+    wheel_load: float
+    creep: str
+
+    def rows(self) -> np.ndarray:
+        """The core's layout: one row per knot, ``y``, the left values, the right values."""
+        return np.ascontiguousarray(np.column_stack([self.y, self.left, self.right]))
+
+    def column(self, name: str) -> np.ndarray:
+        """The left-limit values of one of :data:`GEOMETRY_COLUMNS` at the knots."""
+        return self.left[:, GEOMETRY_COLUMNS.index(name)]
+
+    def __repr__(self) -> str:
+        return (f"GeometryTable({len(self.y)} knots over [{self.y[0]:.4g}, {self.y[-1]:.4g}] m, "
+                f"creep={self.creep!r}, wheel_load={self.wheel_load!r})")
+
+
+@dataclass(frozen=True)
+class ProfiledWheelset(Wheelset):
+    """A :class:`~wheelset.Wheelset` on a contact geometry (:func:`with_geometry`).
+
+    Its smooth models use the table ``geometry`` in place of the cone: ``h``
+    and ``b`` hold the linearisation at ``y = 0`` (``dr'(0) / 2`` and
+    ``e(0)``) and ``r`` the mean nominal radius; ``C``, ``k_x``, ``k_y`` those
+    at ``y = 0`` (the table's own per ``y`` and side).  The Coulomb model and
+    the closed forms take a conical wheelset so far: :meth:`normalized`
+    raises.
+    """
+
+    geometry: Optional[GeometryTable] = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.geometry, GeometryTable):
+            raise TypeError("ProfiledWheelset.geometry must be a GeometryTable (from "
+                            "with_geometry)")
+        base = Wheelset(*self.values())   # the numbers' checks
+        for f in dataclasses.fields(Wheelset):
+            object.__setattr__(self, f.name, getattr(base, f.name))
+
+    def __reduce__(self) -> tuple:
+        return (type(self), self.values() + (self.geometry,))
+
+    def core_args(self) -> tuple:
+        """The parameter vector with the geometry's rows, as the core reads them."""
+        return self.values() + (self.geometry.rows(),)   # type: ignore[union-attr]
+
+    def normalized(self) -> Any:
+        """Not defined: the normalised Coulomb model is the conical wheelset's."""
+        raise ValueError("p: the Coulomb model and the closed forms take a conical wheelset; "
+                         "this one is on a contact geometry (ProfiledWheelset)")
+
+    def conical(self) -> Wheelset:
+        """The conical wheelset of the same numbers (the linearisation's ``h``, ``b``)."""
+        return Wheelset(*self.values())
+
+
+def _side_creep(g: ContactGeometry, load: np.ndarray, mu: float, E: float,
+                nu: float) -> np.ndarray:
+    """k_x, k_y and mu N per side at each of the geometry's y: each side's Hertz ellipse
+    (A = 1 / (2 r_S), B from the profiles' curvatures), Kalker's C11, C22 at its a/b
+    (held at the table's ends 0.1 and 10 beyond them: the flange's narrow ellipses)."""
+    out = np.empty((len(g.y), 6))
+    G = E / (2.0 * (1.0 + nu))
+    for side, (r, cos) in enumerate(((g.r_left, np.cos(g.gamma_left)),
+                                     (g.r_right, np.cos(g.gamma_right)))):
+        B = -0.5 * (g.curvature_wheel[:, side] + g.curvature_rail[:, side])
+        if not np.all(B > 0):
+            k = int(np.argmax(~(B > 0)))
+            raise ValueError(f"geometry: the profiles are conformal at y = {g.y[k]!r} m "
+                             f"(B = {B[k]!r} 1/m): no Hertz ellipse there")
+        N = load / cos
+        h = hertz_contact(N, 0.5 / r, B, E=E, nu=nu)
+        c11, c22, _, _ = kalker_coefficients(np.clip(h.a / h.b, 0.1, 10.0), nu)
+        out[:, 2 * side] = G * h.a * h.b * c11
+        out[:, 2 * side + 1] = G * h.a * h.b * c22
+        out[:, 4 + side] = mu * N
+    return out
+
+
+def with_geometry(p: Any, geometry: Any, *, wheel_load: Any = None, mu: Any = None,
+                  creep: str = "contact", E: float = STEEL_E,
+                  nu: float = STEEL_NU) -> ProfiledWheelset:
+    """Put a wheelset on a contact geometry (docs/model.md section 12).
+
+    Per side ``S`` the creep velocities are ``u_xS = -sigma e psi' - v (r_S
+    - r) / r`` (``sigma = -1`` left, ``+1`` right) and ``u_yS = (y' - v psi)
+    / cos gamma_S``; each side's law gives ``F_xS``, ``F_yS``, and ``m y'' =
+    -s_y y + sum F_yS cos gamma_S + F_N(y)``, ``J psi'' = -s_psi psi - e sum
+    sigma F_xS``.  ``F_N = -W (tan gamma_R - tan gamma_L)`` is the lateral
+    force of the normal loads (``W`` the wheel load; the gravitational
+    stiffness).  A cone on knife-edge rails with ``wheel_load=0`` and
+    ``creep="constant"`` gives eqs (1)-(4) of the conical wheelset again.
+
+    Parameters
+    ----------
+    p : Wheelset
+        Mass, inertia, suspension, speed, flange (``r``, ``h``, ``b`` are replaced).
+    geometry : ContactGeometry
+        From :func:`~wheelset.contact_geometry`, over the ``y`` the motion may reach
+        (a simulation that leaves it stops with a ``SimulationError``).
+    wheel_load : float, optional
+        The vertical load per wheel [N]; ``None``: ``p.C / mu`` with ``mu``
+        given, else 0 (no gravitational stiffness; ``creep="constant"`` only).
+    mu : float, optional
+        The friction coefficient for ``creep="contact"`` (default ``p.C / wheel_load``).
+    creep : str
+        ``"contact"``: at each ``y`` and side the Hertz ellipse of that side's
+        load ``W / cos gamma`` and curvatures and Kalker's ``C11``, ``C22`` (at
+        ``a/b`` held inside Kalker's table, 0.1 to 10), ``k = G a b C``, and
+        ``C = mu W / cos gamma``; ``"constant"``: ``p.k_x``, ``p.k_y``, ``p.C``.
+    E, nu : float
+        Young's modulus [Pa] and Poisson's ratio (``creep="contact"``).
+
+    Returns
+    -------
+    ProfiledWheelset
+        ``h = dr'(0) / 2``, ``b = e(0)``, ``r`` the mean nominal radius, and
+        ``k_x``, ``k_y``, ``C`` at ``y = 0``.
+    """
+    p = wheelset(p)
+    if not isinstance(geometry, ContactGeometry):
+        raise TypeError("geometry must be a ContactGeometry (from contact_geometry)")
+    if len(geometry.y) < 2 or not np.all(np.diff(geometry.y) > 0):
+        raise ValueError("geometry: its y must be increasing, at least two values")
+    if not (geometry.y[0] < 0.0 < geometry.y[-1]):
+        raise ValueError("geometry: its y must reach both sides of 0")
+    if creep not in ("contact", "constant"):
+        raise ValueError(f"creep must be 'contact' or 'constant', got {creep!r}")
+    mu_ = None if mu is None else positive_float(mu, "mu")
+    if wheel_load is None:
+        W = p.C / mu_ if mu_ is not None else 0.0
+    else:
+        W = float(wheel_load) if wheel_load == 0 else positive_float(wheel_load, "wheel_load")
+    if creep == "contact" and not W > 0:
+        raise ValueError("wheel_load: creep='contact' needs a wheel load (or mu)")
+    if not (math.isfinite(W) and W >= 0):
+        raise ValueError(f"wheel_load must be finite and >= 0, got {wheel_load!r}")
+    g = geometry
+    r0 = float(np.mean(g.radius))
+    n = len(g.y)
+    cols = np.empty((n, len(GEOMETRY_COLUMNS)))
+    cols[:, 0], cols[:, 1], cols[:, 2] = g.r_left - r0, g.r_right - r0, g.e
+    cols[:, 3], cols[:, 4] = np.cos(g.gamma_left), np.cos(g.gamma_right)
+    cols[:, 5] = -W * (np.tan(g.gamma_right) - np.tan(g.gamma_left))
+    if creep == "contact":
+        cols[:, 6:] = _side_creep(g, np.full(n, W), p.C / W if mu_ is None else mu_,
+                                  positive_float(E, "E"), float(nu))
+    else:
+        cols[:, 6:] = [p.k_x, p.k_y, p.k_x, p.k_y, p.C, p.C]
+    knots, left, right = table_pieces(g, cols)
+    table = GeometryTable(knots, left, right, g, W, creep)
+    base = dataclasses.replace(p, r=r0)
+    lin = _core.creep_linearised(base.values() + (table.rows(),), 0)
+    fields = dict(zip(_core.PHYS_FIELDS, lin))
+    return ProfiledWheelset(**fields, geometry=table)
+
+
+__all__ = ["GeometryTable", "ProfiledWheelset", "with_geometry", "GEOMETRY_COLUMNS"]
