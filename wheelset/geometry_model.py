@@ -77,8 +77,9 @@ class ProfiledWheelset(Wheelset):
 
     Its smooth models use the table ``geometry`` in place of the cone: ``h``
     and ``b`` hold the linearisation at ``y = 0`` (``dr'(0) / 2`` and
-    ``e(0)``) and ``r`` the mean nominal radius; ``C``, ``k_x``, ``k_y`` those
-    at ``y = 0`` (the table's own per ``y`` and side).  The Coulomb model and
+    ``e(0)``) and ``r`` the mean rolling radius at ``y = 0`` (the axle spins at ``v / r``); ``C``, ``k_x``, ``k_y`` those
+    at ``y = 0`` (the table's own per ``y`` and side); ``s_y`` is the
+    suspension's alone (the normal loads' stiffness is the table's).  The Coulomb model and
     the closed forms take a conical wheelset so far: :meth:`normalized`
     raises.
     """
@@ -106,8 +107,10 @@ class ProfiledWheelset(Wheelset):
                          "this one is on a contact geometry (ProfiledWheelset)")
 
     def conical(self) -> Wheelset:
-        """The conical wheelset of the same numbers (the linearisation's ``h``, ``b``)."""
-        return Wheelset(*self.values())
+        """The conical wheelset of the linearisation at ``y = 0``: ``h = dr'(0) / 2``,
+        ``b = e(0)``, ``s_y`` with the normal loads' stiffness, ``k_x``, ``k_y``, ``C``
+        averaged over the sides there (exact for a table symmetric about 0)."""
+        return Wheelset(*_core.creep_linearised(self.core_args(), 0))
 
 
 def _side_creep(g: ContactGeometry, load: np.ndarray, mu: float, E: float,
@@ -170,8 +173,8 @@ def with_geometry(p: Any, geometry: Any, *, wheel_load: Any = None, mu: Any = No
     Returns
     -------
     ProfiledWheelset
-        ``h = dr'(0) / 2``, ``b = e(0)``, ``r`` the mean nominal radius, and
-        ``k_x``, ``k_y``, ``C`` at ``y = 0``.
+        ``h = dr'(0) / 2``, ``b = e(0)``, ``r`` the mean rolling radius at ``y = 0``, and
+        ``k_x``, ``k_y``, ``C`` at ``y = 0``; the rest ``p``'s.
     """
     p = wheelset(p)
     if not isinstance(geometry, ContactGeometry):
@@ -192,7 +195,8 @@ def with_geometry(p: Any, geometry: Any, *, wheel_load: Any = None, mu: Any = No
     if not (math.isfinite(W) and W >= 0):
         raise ValueError(f"wheel_load must be finite and >= 0, got {wheel_load!r}")
     g = geometry
-    r0 = float(np.mean(g.radius))
+    # the radius the axle's spin rolls on: the mean rolling radius at y = 0
+    r0 = 0.5 * float(np.interp(0.0, g.y, g.r_left) + np.interp(0.0, g.y, g.r_right))
     n = len(g.y)
     cols = np.empty((n, len(GEOMETRY_COLUMNS)))
     cols[:, 0], cols[:, 1], cols[:, 2] = g.r_left - r0, g.r_right - r0, g.e
@@ -206,9 +210,10 @@ def with_geometry(p: Any, geometry: Any, *, wheel_load: Any = None, mu: Any = No
     knots, left, right = table_pieces(g, cols)
     table = GeometryTable(knots, left, right, g, W, creep)
     base = dataclasses.replace(p, r=r0)
-    lin = _core.creep_linearised(base.values() + (table.rows(),), 0)
-    fields = dict(zip(_core.PHYS_FIELDS, lin))
-    return ProfiledWheelset(**fields, geometry=table)
+    lin = dict(zip(_core.PHYS_FIELDS, _core.creep_linearised(base.values() + (table.rows(),), 0)))
+    own = dict(zip(_core.PHYS_FIELDS, base.values()))
+    own.update({f: lin[f] for f in ("h", "b", "k_x", "k_y", "C")})
+    return ProfiledWheelset(**own, geometry=table)
 
 
 __all__ = ["GeometryTable", "ProfiledWheelset", "with_geometry", "GEOMETRY_COLUMNS"]

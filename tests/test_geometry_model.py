@@ -1,0 +1,163 @@
+"""The smooth models on a contact geometry (wheelset.geometry_model, docs/model.md section 12)
+against a cone's results and against SciPy's Radau on a right-hand side written here."""
+import dataclasses
+import pickle
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import wheelset as ws
+
+from reference_mechanics import G, hertz_reference
+
+
+def cone_geometry(h, b, r, y):
+    """Conical wheels on knife-edge rails as a table: dr = 2 h y, e = b, no angles."""
+    n, z, z2 = len(y), np.zeros(len(y)), np.zeros((len(y), 2))
+    return ws.ContactGeometry(
+        y=y, dr=2 * h * y, r_left=r - h * y, r_right=r + h * y, gamma_left=z, gamma_right=z,
+        roll=z, height=z, e=np.full(n, b), s_wheel=z2, s_rail=z2, curvature_wheel=z2,
+        curvature_rail=z2, second_gap=np.full((n, 2), np.inf), two_point=np.zeros((n, 2), bool),
+        jumps=np.zeros(0), jump_side=np.zeros(0, int), radius=np.array([r, r]))
+
+
+@pytest.fixture(scope="module")
+def cone():
+    p = ws.Wheelset.default()
+    return p, ws.with_geometry(p, cone_geometry(p.h, p.b, p.r, np.linspace(-0.3, 0.3, 601)),
+                               wheel_load=0, creep="constant")
+
+
+@pytest.mark.parametrize("model", ["linear", "tanh", "polach_dry"])
+def test_a_cone_table_gives_the_cone(cone, model):
+    p, q = cone
+    assert q.values() == pytest.approx(p.values(), rel=1e-13)
+    a = ws.simulate_creep(dataclasses.replace(p, v=50.0), [3e-3, 0, 0, 0], 5.0, model=model,
+                          t_eval=np.linspace(0, 5, 51))
+    b = ws.simulate_creep(dataclasses.replace(q, v=50.0), [3e-3, 0, 0, 0], 5.0, model=model,
+                          t_eval=np.linspace(0, 5, 51))
+    err = np.abs(b.s - a.s).max(axis=0) / np.abs(a.s).max(axis=0)
+    assert err.max() < 1e-9, err
+    np.testing.assert_allclose(ws.linear_eigenvalues(q, [20.0, 56.0, 80.0], model=model),
+                               ws.linear_eigenvalues(p, [20.0, 56.0, 80.0], model=model),
+                               rtol=1e-12)
+    assert ws.linear_critical_speed(q, model=model) == pytest.approx(
+        ws.linear_critical_speed(p, model=model), rel=1e-12)
+
+
+def test_a_cone_table_gives_the_cones_hunting_branch_and_ramp(cone):
+    p, q = cone
+    b1, b2 = ws.hunting_branch(p), ws.hunting_branch(q)
+    assert b2.nonlinear_critical_speed == pytest.approx(b1.nonlinear_critical_speed, rel=1e-10)
+    r1 = ws.critical_speed(p, "ramp", deceleration=2.0)
+    r2 = ws.critical_speed(q, "ramp", deceleration=2.0)
+    assert r2.v == pytest.approx(r1.v, rel=1e-9)
+
+
+@pytest.fixture(scope="module")
+def s1002():
+    y = np.linspace(-0.011, 0.011, 1101)
+    g = ws.contact_geometry(ws.profiles.s1002(), ws.profiles.uic60(), y)
+    p = dataclasses.replace(ws.Wheelset.default(), v=70.0)
+    return g, ws.with_geometry(p, g, wheel_load=70e3, mu=0.3)
+
+
+def reference_field(g, p, W, mu):
+    """Eqs of docs/model.md section 12 written again: the table's columns (Hertz by SciPy,
+    Kalker's coefficients), linear between the knots with each side's line extended to
+    the jumps, and the field of the tanh law per side."""
+    r0 = 0.5 * (np.interp(0.0, g.y, g.r_left) + np.interp(0.0, g.y, g.r_right))
+    E, nu = 2.1e11, 0.28
+    cols = [g.r_left - r0, g.r_right - r0, g.e, np.cos(g.gamma_left), np.cos(g.gamma_right),
+            -W * (np.tan(g.gamma_right) - np.tan(g.gamma_left))]
+    for side, (r, gam) in enumerate(((g.r_left, g.gamma_left), (g.r_right, g.gamma_right))):
+        N = W / np.cos(gam)
+        B = -0.5 * (g.curvature_wheel[:, side] + g.curvature_rail[:, side])
+        ab = np.array([hertz_reference(n, 0.5 / rr, bb)[:2] for n, rr, bb in zip(N, r, B)])
+        c11, c22, _, _ = ws.kalker_coefficients(np.clip(ab[:, 0] / ab[:, 1], 0.1, 10.0), nu)
+        cols += [G * ab[:, 0] * ab[:, 1] * c11, G * ab[:, 0] * ab[:, 1] * c22]
+    cols += [mu * W / np.cos(g.gamma_left), mu * W / np.cos(g.gamma_right)]
+    F = np.column_stack(cols)
+    y, knots, lo, hi = g.y, list(g.y), list(F), list(F)
+    for yj in g.jumps:
+        k = int(np.searchsorted(y, yj))
+        knots.append(yj)
+        lo.append(F[k - 1] + (F[k - 1] - F[k - 2]) * (yj - y[k - 1]) / (y[k - 1] - y[k - 2]))
+        hi.append(F[k] + (F[k + 1] - F[k]) * (yj - y[k]) / (y[k + 1] - y[k]))
+    order = np.argsort(knots, kind="stable")
+    knots, lo, hi = np.array(knots)[order], np.array(lo)[order], np.array(hi)[order]
+
+    def table(yy):
+        k = min(max(int(np.searchsorted(knots, yy, side="right")) - 1, 0), len(knots) - 2)
+        t = (yy - knots[k]) / (knots[k + 1] - knots[k])
+        return hi[k] + (lo[k + 1] - hi[k]) * t
+
+    def field(t, s):
+        rl, rr, e, cl, cr, fn, kxl, kyl, kxr, kyr, Cl, Cr = table(s[0])
+        w = s[2] - p.v * s[1]
+        Fy, Mz = fn, 0.0
+        for sg, rho, c, kx, ky, C in ((-1, rl, cl, kxl, kyl, Cl), (1, rr, cr, kxr, kyr, Cr)):
+            ux, uy = -sg * e * s[3] - p.v * rho / r0, w / c
+            u = np.hypot(ux, uy)
+            fx = -C * ux / u * np.tanh(kx * u / (C * p.v)) if u > 0 else 0.0
+            fy = -C * uy / u * np.tanh(ky * u / (C * p.v)) if u > 0 else 0.0
+            Fy += fy * c
+            Mz -= sg * e * fx
+        return [s[2], s[3], (-p.s_y * s[0] + Fy) / p.m, (-p.s_psi * s[1] + Mz) / p.J]
+    return field
+
+
+def test_s1002_on_uic60_against_radau_on_a_numpy_field():
+    # 1:20 inclination: the contact's jumps lie at +-5.98 mm only, outside this motion
+    # (the table's kinks every 0.02 mm limit both integrators to about 1e-9)
+    g = ws.contact_geometry(ws.profiles.s1002(), ws.profiles.uic60(),
+                            np.linspace(-0.011, 0.011, 1101), inclination=1 / 20)
+    assert np.all(np.abs(g.jumps) > 5.9e-3)
+    q = ws.with_geometry(dataclasses.replace(ws.Wheelset.default(), v=70.0), g,
+                         wheel_load=70e3, mu=0.3)
+    field = reference_field(g, q, 70e3, 0.3)
+    s0, t = [4e-3, 0.0, 0.0, 0.0], np.linspace(0, 1.5, 31)
+    ref = solve_ivp(field, (0, 1.5), s0, method="Radau", t_eval=t, rtol=1e-11, atol=1e-14)
+    assert ref.success
+    tr = ws.simulate_creep(q, s0, 1.5, model="tanh", t_eval=t, rtol=1e-11, atol=1e-14)
+    err = np.abs(tr.s - ref.y.T).max(axis=0) / np.abs(ref.y.T).max(axis=0)
+    assert err.max() < 3e-8, err
+    assert np.abs(tr.s[:, 0]).max() < 5.9e-3
+
+
+def test_the_linearisation_against_the_numpy_fields_jacobian(s1002):
+    g, q = s1002
+    field = reference_field(g, q, 70e3, 0.3)
+    # the reference field's Jacobian at the centre by central differences
+    jac = np.empty((4, 4))
+    for j, d in enumerate((1e-9, 1e-9, 1e-7, 1e-7)):
+        ds = np.zeros(4)
+        ds[j] = d
+        jac[:, j] = (np.array(field(0, ds)) - np.array(field(0, -ds))) / (2 * d)
+    lam = np.linalg.eigvals(jac)
+    lam = lam[np.argsort(-lam.real, kind="stable")]
+    np.testing.assert_allclose(ws.linear_eigenvalues(q, [q.v])[0], lam, rtol=1e-6)
+    assert q.b == pytest.approx(float(np.interp(0.0, g.y, g.e)), rel=1e-12)
+    assert q.r == pytest.approx(np.interp(0.0, g.y, g.r_left), rel=1e-15)
+    assert q.s_y == ws.Wheelset.default().s_y
+    cone = q.conical()
+    assert cone.s_y > q.s_y   # the normal loads' stiffness at the centre
+    assert ws.linear_critical_speed(q) == ws.linear_critical_speed(cone)
+
+
+def test_geometry_wheelsets_are_refused_where_not_supported(s1002):
+    _, q = s1002
+    with pytest.raises(ValueError, match="contact geometry"):
+        q.normalized()
+    with pytest.raises(ValueError, match="contact geometry"):
+        ws.stability_chart(q, "h", [0.1, 0.2], model="tanh")
+    with pytest.raises(ValueError, match="contact geometry"):
+        ws.creep_jacobian(q, [0, 0, 0, 0])
+    with pytest.raises(TypeError, match="geometry"):
+        ws.with_geometry(ws.Wheelset.default(), "S1002")
+    with pytest.raises(ValueError, match="wheel_load"):
+        ws.with_geometry(ws.Wheelset.default(), s1002[0])
+    with pytest.raises(ws.SimulationError):   # leaves the table's +-11 mm
+        ws.simulate_creep(dataclasses.replace(q, v=120.0), [1e-3, 0, 0, 0], 20.0, model="linear")
+    assert pickle.loads(pickle.dumps(q)).values() == q.values()
