@@ -115,10 +115,10 @@ static void jacobian_from(const ws_wheelset *p, int side, const double d[4], dou
 /* The Jacobian of eqs (1)-(4) with the flange's slope of the given side
  * (ws__flange_side): the one-sided Jacobian on the surface |y| = delta. */
 static void creep_jacobian_side(const ws_wheelset *p, ws_creep_model model, int side,
-                                const double s[4], double jac[16])
+                                size_t lo, size_t hi, const double s[4], double jac[16])
 {
     if (p->geom_n > 0) {
-        ws__geom_jacobian(p, model, side, s, jac, NULL);
+        ws__geom_jacobian(p, model, side, lo, hi, s, jac, NULL);
         return;
     }
     const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
@@ -150,7 +150,8 @@ static void dfdv_from(const ws_wheelset *p, const double s[4], const double d[4]
 void ws_creep_jacobian(const ws_wheelset *p, ws_creep_model model, const double s[4],
                        double jac[16])
 {
-    creep_jacobian_side(p, model, ws__flange_side(s[0], p->delta), s, jac);
+    creep_jacobian_side(p, model, ws__flange_side(s[0], p->delta), 0,
+                        p->geom_n > 1 ? p->geom_n - 2 : 0, s, jac);
 }
 
 void ws_creep_dfdv(const ws_wheelset *p, ws_creep_model model, const double s[4],
@@ -158,7 +159,8 @@ void ws_creep_dfdv(const ws_wheelset *p, ws_creep_model model, const double s[4]
 {
     if (p->geom_n > 0) {
         double jac[16];
-        ws__geom_jacobian(p, model, ws__flange_side(s[0], p->delta), s, jac, out);
+        ws__geom_jacobian(p, model, ws__flange_side(s[0], p->delta), 0, p->geom_n - 2, s, jac,
+                          out);
         return;
     }
     const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
@@ -237,13 +239,15 @@ static void sys_eval(const creep_sys *sys, const double *y, double *f, double *j
 {
     ws__creep_rhs_side(sys->cf, sys->side, y, f);
     if (sys->nb == 1) {
-        if (jac) creep_jacobian_side(sys->p, sys->model, sys->side, y, jac);
+        if (jac) creep_jacobian_side(sys->p, sys->model, sys->side, sys->cf->g_lo,
+                                     sys->cf->g_hi, y, jac);
         return;
     }
     double own[16], dv[4];
     if (jac == NULL) jac = own;
     if (sys->nb == WS_FLOW_NB && sys->p->geom_n > 0) {
-        ws__geom_jacobian(sys->p, sys->model, sys->side, y, jac, dv);
+        ws__geom_jacobian(sys->p, sys->model, sys->side, sys->cf->g_lo, sys->cf->g_hi, y, jac,
+                          dv);
     } else if (sys->nb == WS_FLOW_NB) {   /* J and df/dv from one evaluation of dF/du */
         const ws_wheelset *p = sys->p;
         const double u_x = p->b * y[3] + p->v * p->h / p->r * y[0];
@@ -253,7 +257,8 @@ static void sys_eval(const creep_sys *sys, const double *y, double *f, double *j
         jacobian_from(p, sys->side, d, jac);
         dfdv_from(p, y, d, S, dv);
     } else {
-        creep_jacobian_side(sys->p, sys->model, sys->side, y, jac);
+        creep_jacobian_side(sys->p, sys->model, sys->side, sys->cf->g_lo, sys->cf->g_hi, y,
+                            jac);
     }
     for (int b = 1; b < sys->nb; b++) {
         const double *x = y + 4 * b;
@@ -423,6 +428,59 @@ static int flange_crossing(const ws__stages *st, int side, double delta, double 
     return isfinite(*t_ev);
 }
 
+/* ---- contact jumps: the switching surfaces of a geometry table ---------
+ * The field is integrated one smooth region of the table at a time (its
+ * end pieces extended), up to the jump where the region ends. */
+
+typedef struct {
+    double lo, hi;   /* the region's ends in y (+-INFINITY: the table's ends) */
+} region_bounds;
+
+static void region_set(const ws_wheelset *p, ws__creep_coef *cf, double y, double dir,
+                       region_bounds *rb)
+{
+    ws__geom_region(p, y, dir, &cf->g_lo, &cf->g_hi);
+    rb->lo = cf->g_lo > 0 ? p->geom[cf->g_lo * WS_GEOM_ROW] : -INFINITY;
+    rb->hi = cf->g_hi + 2 < p->geom_n ? p->geom[(cf->g_hi + 1) * WS_GEOM_ROW] : INFINITY;
+}
+
+static double region_level(const void *ctx, const double *out)
+{
+    const region_bounds *rb = (const region_bounds *)ctx;
+    return fmin(out[0] - rb->lo, rb->hi - out[0]);
+}
+
+/* Whether the accepted step leaves the region (its end, or the cubic
+ * Hermite interpolant at 7 interior points, outside); if so, *t_ev is the
+ * first time on its boundary from the dense output. */
+static int region_crossing(const ws__stages *st, const region_bounds *rb, double t0,
+                           const double *y0, const double *y1, double *t_ev)
+{
+    const double h = st->h;
+    int out = !(y1[0] >= rb->lo && y1[0] <= rb->hi);
+    for (int i = 1; !out && i < 8; i++) {
+        const double s = i / 8.0, s2 = s * s, s3 = s2 * s;
+        const double yy = (2 * s3 - 3 * s2 + 1) * y0[0] + (s3 - 2 * s2 + s) * h * y0[2] +
+                          (-2 * s3 + 3 * s2) * y1[0] + (s3 - s2) * h * y1[2];
+        out = !(yy >= rb->lo && yy <= rb->hi);
+    }
+    if (!out) return 0;
+    ws__dense dn;
+    dense_build(st, t0, y0, y1, &dn);
+    *t_ev = ws__dense_locate(t0, h, creep_dense_eval, &dn, region_level, rb,
+                             region_level(rb, y1));
+    return isfinite(*t_ev);
+}
+
+/* A step ended on the region's boundary at *y: y on it exactly, the next
+ * region beyond. */
+static void region_cross(const ws_wheelset *p, ws__creep_coef *cf, region_bounds *rb, double *y)
+{
+    const int up = fabs(*y - rb->hi) < fabs(*y - rb->lo);
+    *y = up ? rb->hi : rb->lo;
+    region_set(p, cf, *y, up ? 1.0 : -1.0, rb);
+}
+
 /* ---- the driver --------------------------------------------------------- */
 
 /* Called after each accepted step [t0, t1] (y0 -> y1, internal values st)
@@ -447,6 +505,14 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
     if (flange) {   /* on the surface, the side the velocity points into */
         sys.side = ws__flange_start_side(y[0], y[2], delta);
     }
+    /* a geometry's jumps stop the steps (with the dead-band flange, they are
+     * stepped over: one kind of switching surface at a time) */
+    ws__creep_coef cf = *sys0->cf;
+    sys.cf = &cf;
+    const int jumps = sys.p->geom_n > 0 && !flange;
+    region_bounds rb = {-INFINITY, INFINITY};
+    if (jumps) region_set(sys.p, &cf, y[0], y[2], &rb);
+    int pend_jump = 0;
     double t = 0.0, f[WS_FLOW_N], jac[16];
     sys_eval(&sys, y, f, jac);
     /* a first step from the fastest time scale of the Jacobian's rows */
@@ -466,6 +532,13 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
             landed = 0;
         }
         if (!(hh > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
+            if (pending && pend_jump) {   /* a jump at the step's start */
+                region_cross(sys.p, &cf, &rb, &y[0]);
+                pending = pend_jump = 0;
+                sys_eval(&sys, y, f, jac);
+                h = h_after;
+                continue;
+            }
             if (pending) {   /* the surface at the step's start: switch there */
                 const int kind = ws__flange_cross(&sys.side, &y[0], delta);
                 pending = 0;
@@ -498,19 +571,28 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
             err = INFINITY;
         if (err > 1.0) {
             h = hh * (isfinite(err) ? fmax(0.1, 0.9 * pow(err, -1.0 / WS_EXTRAP_K)) : 0.1);
-            pending = 0;
+            pending = pend_jump = 0;
             continue;
         }
         const double fac = (err > 0.0) ? 0.9 * pow(err, -1.0 / WS_EXTRAP_K) : 4.0;
         const double h_next = hh * fmin(4.0, fmax(0.1, fac));
         double t1 = landed ? t_end : t + hh;
-        int event = 0;
-        if (pending) {   /* the step that ends on the surface */
+        int event = 0, crossed = 0;
+        if (pending && pend_jump) {   /* the step that ends on a jump */
+            t1 = t_ev;
+            region_cross(sys.p, &cf, &rb, &ynew[0]);
+            pending = pend_jump = 0;
+            crossed = 1;
+        } else if (pending) {   /* the step that ends on the surface */
             t1 = t_ev;
             event = ws__flange_cross(&sys.side, &ynew[0], delta);
             pending = 0;
         } else if (flange && flange_crossing(&st, sys.side, delta, t, y, ynew, &t_ev)) {
             pending = 1;   /* take the step again, ending on the surface */
+            h_after = h_next;
+            continue;
+        } else if (jumps && region_crossing(&st, &rb, t, y, ynew, &t_ev)) {
+            pending = pend_jump = 1;
             h_after = h_next;
             continue;
         }
@@ -526,7 +608,7 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
         t = t1;
         memcpy(y, ynew, (size_t)n * sizeof(double));
         sys_eval(&sys, y, f, jac);
-        h = event ? fmax(h_after, h_next) : h_next;
+        h = (event || crossed) ? fmax(h_after, h_next) : h_next;
     }
     return WS_OK;
 }

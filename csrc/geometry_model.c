@@ -19,10 +19,11 @@
 
 #include "ws_internal.h"
 
-/* the piece [y_k, y_k+1] holding y (k in [0, n - 2]; the end pieces beyond) */
-static size_t piece(const ws_wheelset *p, double y)
+/* the piece [y_k, y_k+1] holding y among the pieces first..last (the end
+ * pieces beyond them) */
+static size_t piece(const ws_wheelset *p, size_t first, size_t last, double y)
 {
-    size_t lo = 0, hi = p->geom_n - 1;
+    size_t lo = first, hi = last + 1;
     while (hi - lo > 1) {
         const size_t mid = lo + (hi - lo) / 2;
         if (p->geom[mid * WS_GEOM_ROW] <= y) lo = mid; else hi = mid;
@@ -30,9 +31,32 @@ static size_t piece(const ws_wheelset *p, double y)
     return lo;
 }
 
-void ws__geom_eval(const ws_wheelset *p, double y, double g[WS_NGEOM], double dg[WS_NGEOM])
+/* whether knot k is a contact jump: its left and right values differ */
+static int is_jump(const ws_wheelset *p, size_t k)
 {
-    const size_t k = piece(p, y);
+    const double *row = p->geom + k * WS_GEOM_ROW + 1;
+    for (int i = 0; i < WS_NGEOM; i++)
+        if (row[i] != row[i + WS_NGEOM]) return 1;
+    return 0;
+}
+
+void ws__geom_region(const ws_wheelset *p, double y, double dir, size_t *lo, size_t *hi)
+{
+    const size_t last = p->geom_n - 2;
+    size_t k = piece(p, 0, last, y);
+    /* on a jump knot going down: the piece below it */
+    if (k > 0 && p->geom[k * WS_GEOM_ROW] == y && dir < 0.0 && is_jump(p, k)) k--;
+    size_t a = k, b = k;
+    while (a > 0 && !is_jump(p, a)) a--;
+    while (b < last && !is_jump(p, b + 1)) b++;
+    *lo = a;
+    *hi = b;
+}
+
+void ws__geom_eval(const ws_wheelset *p, size_t lo, size_t hi, double y, double g[WS_NGEOM],
+                   double dg[WS_NGEOM])
+{
+    const size_t k = piece(p, lo, hi, y);
     const double *a = p->geom + k * WS_GEOM_ROW, *b = a + WS_GEOM_ROW;
     const double *va = a + 1 + WS_NGEOM, *vb = b + 1;   /* right of k, left of k + 1 */
     const double w = 1.0 / (b[0] - a[0]), t = (y - a[0]) * w;
@@ -58,7 +82,7 @@ void ws__geom_rhs(const ws__creep_coef *c, int side, const double s[4], double d
 {
     const ws_wheelset *p = c->p;
     double g[WS_NGEOM];
-    ws__geom_eval(p, s[0], g, NULL);
+    ws__geom_eval(p, c->g_lo, c->g_hi, s[0], g, NULL);
     const double w = s[2] - p->v * s[1];
     double Fy = g[WS_G_FN], Mz = 0.0;
     for (int right = 0; right < 2; right++) {
@@ -80,11 +104,11 @@ void ws__geom_rhs(const ws__creep_coef *c, int side, const double s[4], double d
     ds[3] = (-p->s_psi * s[1] + Mz) / p->J;
 }
 
-void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, const double s[4],
-                       double jac[16], double dv[4])
+void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, size_t lo,
+                       size_t hi, const double s[4], double jac[16], double dv[4])
 {
     double g[WS_NGEOM], dg[WS_NGEOM];
-    ws__geom_eval(p, s[0], g, dg);
+    ws__geom_eval(p, lo, hi, s[0], g, dg);
     const double v = p->v, w = s[2] - v * s[1];
     double J2[4] = {dg[WS_G_FN] - p->s_y, 0.0, 0.0, 0.0}, J3[4] = {0.0, -p->s_psi, 0.0, 0.0};
     double dv2 = 0.0, dv3 = 0.0;
@@ -145,7 +169,7 @@ void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, con
 void ws__geom_linearised(const ws_wheelset *p, ws_wheelset *pe)
 {
     double g[WS_NGEOM], dg[WS_NGEOM];
-    ws__geom_eval(p, 0.0, g, dg);
+    ws__geom_eval(p, 0, p->geom_n - 2, 0.0, g, dg);
     *pe = *p;
     pe->geom_n = 0;
     pe->geom = NULL;

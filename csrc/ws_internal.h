@@ -230,6 +230,8 @@ typedef struct {
     double two_m, two_b_J;   /* 2 / m, 2 b / J */
     double delta, kf_m;      /* the flange: clearance [m], k_f / m [1/s^2] */
     const ws_wheelset *p;    /* the parameters, for a geometry table (p->geom_n > 0) */
+    size_t g_lo, g_hi;       /* the table's pieces the field may use (a smooth region
+                                between two contact jumps; beyond, its end pieces extended) */
 } ws__creep_coef;
 
 static inline void ws__creep_coef_init(const ws_wheelset *p, ws_creep_model model,
@@ -252,6 +254,8 @@ static inline void ws__creep_coef_init(const ws_wheelset *p, ws_creep_model mode
     c->delta = p->delta;
     c->kf_m = p->k_f / p->m;
     c->p = p;
+    c->g_lo = 0;
+    c->g_hi = p->geom_n > 1 ? p->geom_n - 2 : 0;
 }
 
 /* The creep forces of the model at the creep velocity (u_x, u_y) [m/s]: eq
@@ -318,7 +322,13 @@ static inline void ws__creep_rhs(const ws__creep_coef *c, const double s[4], dou
 /* The table's quantities g (and, dg not NULL, their slopes in y) at y: the
  * piece of the knots around y, linear from the right value of its left knot
  * to the left value of its right knot (the end pieces extended). */
-void ws__geom_eval(const ws_wheelset *p, double y, double g[WS_NGEOM], double dg[WS_NGEOM]);
+void ws__geom_eval(const ws_wheelset *p, size_t lo, size_t hi, double y, double g[WS_NGEOM],
+                   double dg[WS_NGEOM]);
+
+/* The smooth region of a geometry table around y (its pieces lo..hi: between
+ * the knots where a contact jumps, left and right values differing): at a
+ * jump knot itself, the region that dir (the motion's sign) goes into. */
+void ws__geom_region(const ws_wheelset *p, double y, double dir, size_t *lo, size_t *hi);
 
 /* dF/du of the smooth creep law at (u_x, u_y) and the factors S_i of its
  * speed derivative (creep.c; S may be NULL). */
@@ -327,8 +337,8 @@ void ws__creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, doub
 
 /* The Jacobian of the geometry model's field with the flange's slope of the
  * given side, and with dv (may be NULL) its speed derivative at fixed state. */
-void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, const double s[4],
-                       double jac[16], double dv[4]);
+void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, size_t lo,
+                       size_t hi, const double s[4], double jac[16], double dv[4]);
 
 /* The linearisation at y = 0 of the geometry model as a conical wheelset
  * (h = (rho_R' - rho_L') / 2, b = e, s_y less the normal loads' slope, the

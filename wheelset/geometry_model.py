@@ -77,11 +77,18 @@ class ProfiledWheelset(Wheelset):
 
     Its smooth models use the table ``geometry`` in place of the cone: ``h``
     and ``b`` hold the linearisation at ``y = 0`` (``dr'(0) / 2`` and
-    ``e(0)``) and ``r`` the mean rolling radius at ``y = 0`` (the axle spins at ``v / r``); ``C``, ``k_x``, ``k_y`` those
-    at ``y = 0`` (the table's own per ``y`` and side); ``s_y`` is the
-    suspension's alone (the normal loads' stiffness is the table's).  The Coulomb model and
-    the closed forms take a conical wheelset so far: :meth:`normalized`
-    raises.
+    ``e(0)``), ``r`` the mean rolling radius at ``y = 0`` (the axle spins
+    at ``v / r``), ``C``, ``k_x``, ``k_y`` those at ``y = 0`` (the table has
+    its own per ``y`` and side); ``s_y`` is the suspension's alone (the
+    normal loads' stiffness is the table's).  The Coulomb model and the
+    closed forms take a conical wheelset so far: :meth:`normalized` raises.
+
+    Parameters
+    ----------
+    m, J, b, r, h, s_y, s_psi, C, k_x, k_y, v, delta, k_f : float
+        As :class:`~wheelset.Wheelset`'s (SI units).
+    geometry : GeometryTable
+        The table the smooth models read.
     """
 
     geometry: Optional[GeometryTable] = None
