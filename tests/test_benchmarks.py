@@ -48,3 +48,9 @@ def test_contact_benchmark_runs():
 def test_mechanics_benchmark_runs():
     out = _run("bench_mechanics.py", "--sample", "4", "--repeat", "1")
     assert out.count("FASTSIM") == 3 and "Hertz" in out
+
+
+@pytest.mark.skipif(not BENCH.is_dir(), reason="no benchmarks/ beside the tests")
+def test_geometry_benchmark_runs():
+    out = _run("bench_geometry.py", "--repeat", "1", "--quick")
+    assert "cone's table" in out and "x" in out

@@ -1,0 +1,65 @@
+"""The cost of a contact geometry: the smooth models on a table against the conical model.
+
+The default wheelset and the same wheelset on the table of its own cone (``dr = 2 h y``,
+``e = b``, no angles, no normal-load force: the same motion, to the integrators' tolerance)
+and on S1002/UIC60 1:20 (the profiles' table, each side's Hertz ellipse), side by side in
+one run: a tanh-model simulation of 5 s at 50 m/s and the hunting branch by continuation
+(``ws.hunting_branch``). Prints the times and the ratios (the issue's target: at most 3x).
+
+    python benchmarks/bench_geometry.py [--repeat R] [--quick]
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+
+import numpy as np
+
+import wheelset as ws
+from _peers import best_time
+
+
+def cone_geometry(h: float, b: float, r: float, y: np.ndarray) -> ws.ContactGeometry:
+    """A cone on knife-edge rails as a geometry table."""
+    n, z, z2 = len(y), np.zeros(len(y)), np.zeros((len(y), 2))
+    return ws.ContactGeometry(
+        y=y, dr=2 * h * y, r_left=r - h * y, r_right=r + h * y, gamma_left=z, gamma_right=z,
+        roll=z, height=z, e=np.full(n, b), s_wheel=z2, s_rail=z2, curvature_wheel=z2,
+        curvature_rail=z2, second_gap=np.full((n, 2), np.inf), two_point=np.zeros((n, 2), bool),
+        jumps=np.zeros(0), jump_side=np.zeros(0, int), radius=np.array([r, r]))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--quick", action="store_true", help="the simulation only")
+    args = parser.parse_args()
+    p = ws.Wheelset.default()
+    q = ws.with_geometry(p, cone_geometry(p.h, p.b, p.r, np.linspace(-0.3, 0.3, 2001)),
+                         wheel_load=0, creep="constant")
+    g = ws.contact_geometry(ws.profiles.s1002(), ws.profiles.uic60(),
+                            np.linspace(-0.011, 0.011, 2001), inclination=1 / 20)
+    real = ws.with_geometry(p, g, wheel_load=70e3, mu=0.3)
+    s0 = [3e-3, 0.0, 0.0, 0.0]
+
+    def sim(w):
+        return lambda: ws.simulate_creep(dataclasses.replace(w, v=50.0), s0, 5.0, model="tanh",
+                                         t_eval=np.linspace(0, 5, 101))
+    t_p, a = best_time(sim(p), args.repeat)
+    t_q, b = best_time(sim(q), args.repeat)
+    t_r, _ = best_time(sim(real), args.repeat)
+    err = np.abs(a.s - b.s).max() / np.abs(a.s).max()
+    print(f"simulate_creep 5 s, tanh: cone {t_p * 1e3:.2f} ms, cone's table {t_q * 1e3:.2f} ms "
+          f"({t_q / t_p:.2f}x, the same motion to {err:.1e}), S1002/UIC60 1:20 "
+          f"{t_r * 1e3:.2f} ms ({t_r / t_p:.2f}x)")
+    if args.quick:
+        return
+    t_bp, b1 = best_time(lambda: ws.hunting_branch(p), args.repeat)
+    t_bq, b2 = best_time(lambda: ws.hunting_branch(q), args.repeat)
+    print(f"hunting_branch (continuation): cone {t_bp:.3f} s, cone's table {t_bq:.3f} s "
+          f"({t_bq / t_bp:.2f}x; nonlinear critical speeds {b1.nonlinear_critical_speed:.6f}, "
+          f"{b2.nonlinear_critical_speed:.6f} m/s)")
+
+
+if __name__ == "__main__":
+    main()
