@@ -38,13 +38,18 @@ int ws_spline_init(ws_spline *sp, const double *x, const double *y, size_t n)
     sp->x = buf;
     sp->y = buf + n;
     sp->m = buf + 2 * n;
-    double *c = buf + 3 * n;   /* the elimination's scratch */
     memcpy(sp->x, x, n * sizeof *x);
     memcpy(sp->y, y, n * sizeof *y);
     sp->n = n;
+    ws__spline_m(x, y, n, sp->m, buf + 3 * n);
+    return WS_OK;
+}
+
+void ws__spline_m(const double *x, const double *y, size_t n, double *m, double *c)
+{
     /* second derivatives m: m_0 = m_{n-1} = 0 and, inside,
      * h_{i-1} m_{i-1} + 2 (h_{i-1} + h_i) m_i + h_i m_{i+1} = 6 (d_i - d_{i-1}) */
-    sp->m[0] = sp->m[n - 1] = 0.0;
+    m[0] = m[n - 1] = 0.0;
     c[0] = 0.0;
     double prev = 0.0;   /* the rhs of the row above after elimination */
     for (size_t i = 1; i + 1 < n; i++) {
@@ -52,11 +57,10 @@ int ws_spline_init(ws_spline *sp, const double *x, const double *y, size_t n)
         const double r = 6.0 * ((y[i + 1] - y[i]) / h1 - (y[i] - y[i - 1]) / h0);
         const double diag = 2.0 * (h0 + h1) - h0 * c[i - 1];
         c[i] = h1 / diag;
-        sp->m[i] = (r - h0 * prev) / diag;
-        prev = sp->m[i];
+        m[i] = (r - h0 * prev) / diag;
+        prev = m[i];
     }
-    for (size_t i = n - 2; i >= 1; i--) sp->m[i] -= c[i] * sp->m[i + 1];
-    return WS_OK;
+    for (size_t i = n - 2; i >= 1; i--) m[i] -= c[i] * m[i + 1];
 }
 
 void ws_spline_free(ws_spline *sp)

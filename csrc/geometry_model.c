@@ -15,18 +15,32 @@
  * eqs (1)-(4) again: u_xL = u_x, u_xR = -u_x.
  */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "ws_internal.h"
 
 /* the piece [y_k, y_k+1] holding y among the pieces first..last (the end
- * pieces beyond them) */
+ * pieces beyond them): a guess from the knots' mean spacing (the tables are
+ * near uniform: a few jump knots between equal steps), then a walk */
 static size_t piece(const ws_wheelset *p, size_t first, size_t last, double y)
 {
-    size_t lo = first, hi = last + 1;
+    const double *g = p->geom;
+    const double y0 = g[first * WS_GEOM_ROW], y1 = g[(last + 1) * WS_GEOM_ROW];
+    if (!(y > y0)) return first;
+    if (!(y < y1)) return last;
+    double guess = (double)first + (y - y0) / (y1 - y0) * (double)(last + 1 - first);
+    size_t k = (size_t)guess;
+    if (k > last) k = last;
+    for (int walk = 0; walk < 8; walk++) {
+        if (g[k * WS_GEOM_ROW] > y) k--;
+        else if (g[(k + 1) * WS_GEOM_ROW] <= y) k++;
+        else return k;
+    }
+    size_t lo = first, hi = last + 1;   /* not near: bisection */
     while (hi - lo > 1) {
         const size_t mid = lo + (hi - lo) / 2;
-        if (p->geom[mid * WS_GEOM_ROW] <= y) lo = mid; else hi = mid;
+        if (g[mid * WS_GEOM_ROW] <= y) lo = mid; else hi = mid;
     }
     return lo;
 }
@@ -59,12 +73,50 @@ void ws__geom_eval(const ws_wheelset *p, size_t lo, size_t hi, double y, double 
     const size_t k = piece(p, lo, hi, y);
     const double *a = p->geom + k * WS_GEOM_ROW, *b = a + WS_GEOM_ROW;
     const double *va = a + 1 + WS_NGEOM, *vb = b + 1;   /* right of k, left of k + 1 */
-    const double w = 1.0 / (b[0] - a[0]), t = (y - a[0]) * w;
+    const double *ma = a + 1 + 3 * WS_NGEOM, *mb = b + 1 + 2 * WS_NGEOM;   /* their y'' */
+    const double h = b[0] - a[0], w = 1.0 / h, t = (y - a[0]) * w, u = 1.0 - t;
+    const double h6 = h * h / 6.0, ca = h6 * (u * u * u - u), cb = h6 * (t * t * t - t);
+    const double da = -h / 6.0 * (3.0 * u * u - 1.0), db = h / 6.0 * (3.0 * t * t - 1.0);
     for (int i = 0; i < WS_NGEOM; i++) {
         const double d = vb[i] - va[i];
-        g[i] = va[i] + d * t;
-        if (dg) dg[i] = d * w;
+        g[i] = va[i] + d * t + ca * ma[i] + cb * mb[i];
+        if (dg) dg[i] = d * w + da * ma[i] + db * mb[i];
     }
+}
+
+int ws_geometry_spline(double *rows, size_t n)
+{
+    if (rows == NULL || n < 2) return WS_EARG;
+    for (size_t i = 1; i < n; i++)
+        if (!(rows[i * WS_GEOM_ROW] > rows[(i - 1) * WS_GEOM_ROW])) return WS_EARG;
+    double *buf = malloc(4 * n * sizeof *buf);
+    if (buf == NULL) return WS_ENOMEM;
+    double *x = buf, *v = buf + n, *m = buf + 2 * n, *c = buf + 3 * n;
+    const ws_wheelset view = {.geom_n = n, .geom = rows};
+    size_t a = 0;
+    while (a + 1 < n) {   /* the region of knots a..b */
+        size_t b = a + 1;
+        while (b + 1 < n && !is_jump(&view, b)) b++;
+        const size_t len = b - a + 1;
+        for (int i = 0; i < WS_NGEOM; i++) {
+            for (size_t k = 0; k < len; k++) {
+                const double *row = rows + (a + k) * WS_GEOM_ROW;
+                x[k] = row[0];
+                v[k] = row[1 + (k == 0 ? WS_NGEOM : 0) + i];   /* the first knot's right value */
+            }
+            if (len < 3) m[0] = m[1] = 0.0;
+            else ws__spline_m(x, v, len, m, c);
+            for (size_t k = 0; k < len; k++) {
+                double *row = rows + (a + k) * WS_GEOM_ROW;
+                if (k > 0) row[1 + 2 * WS_NGEOM + i] = m[k];            /* left */
+                if (k + 1 < len || b + 1 == n) row[1 + 3 * WS_NGEOM + i] = m[k];   /* right */
+                if (k == 0 && a == 0) row[1 + 2 * WS_NGEOM + i] = m[0];
+            }
+        }
+        a = b;
+    }
+    free(buf);
+    return WS_OK;
 }
 
 /* one side's constants: the law's coefficients at that side's k_x, k_y, C */
@@ -85,12 +137,16 @@ void ws__geom_rhs(const ws__creep_coef *c, int side, const double s[4], double d
     ws__geom_eval(p, c->g_lo, c->g_hi, s[0], g, NULL);
     const double w = s[2] - p->v * s[1];
     double Fy = g[WS_G_FN], Mz = 0.0;
+    ws__creep_coef o = *c;
     for (int right = 0; right < 2; right++) {
         const double sg = right ? 1.0 : -1.0, cg = g[right ? WS_G_COSR : WS_G_COSL];
-        ws_wheelset ps;
-        side_params(p, g, right, &ps);
-        ws__creep_coef o;
-        ws__creep_coef_init(&ps, c->model, &o);
+        /* the law's constants at this side's k_x, k_y, C (ws__creep_coef_init's) */
+        const double kx = g[right ? WS_G_KXR : WS_G_KXL], ky = g[right ? WS_G_KYR : WS_G_KYL];
+        o.C = g[right ? WS_G_CR : WS_G_CL];
+        o.kx_v = kx / p->v;
+        o.ky_v = ky / p->v;
+        o.gx = o.kx_v / o.C;
+        o.gy = o.ky_v / o.C;
         const double ux = -sg * g[WS_G_E] * s[3] - p->v * g[right ? WS_G_RHOR : WS_G_RHOL] / p->r;
         double fx, fy;
         ws__creep_forces(&o, ux, w / cg, &fx, &fy);
@@ -112,6 +168,8 @@ void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, siz
     const double v = p->v, w = s[2] - v * s[1];
     double J2[4] = {dg[WS_G_FN] - p->s_y, 0.0, 0.0, 0.0}, J3[4] = {0.0, -p->s_psi, 0.0, 0.0};
     double dv2 = 0.0, dv3 = 0.0;
+    ws__creep_coef o;
+    ws__creep_coef_init(p, model, &o);
     for (int right = 0; right < 2; right++) {
         const double sg = right ? 1.0 : -1.0;
         const int ir = right ? WS_G_RHOR : WS_G_RHOL, ic = right ? WS_G_COSR : WS_G_COSL;
@@ -126,8 +184,11 @@ void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, siz
         const double duy[4] = {-w * dg[ic] / (cg * cg), -v / cg, 1.0 / cg, 0.0};
         double d[4], S[2], fx, fy;
         ws__creep_dFdu(&ps, model, ux, uy, d, S);
-        ws__creep_coef o;
-        ws__creep_coef_init(&ps, model, &o);
+        o.C = ps.C;   /* the law's constants at this side's coefficients */
+        o.kx_v = ps.k_x / v;
+        o.ky_v = ps.k_y / v;
+        o.gx = o.kx_v / o.C;
+        o.gy = o.ky_v / o.C;
         ws__creep_forces(&o, ux, uy, &fx, &fy);
         /* F_i is homogeneous of degree 1 in (k_i, C): dF_i/dk_i = -u_i S_i / v,
          * dF_i/dC = (F_i - k_i dF_i/dk_i) / C; the coefficients move with y */

@@ -60,25 +60,23 @@ static int positive(double v) { return isfinite(v) && v > 0.0; }
 static int clearance(double v) { return v > 0.0; }
 static int nonnegative(double v) { return isfinite(v) && v >= 0.0; }
 
-/* A geometry table's rules (ws_wheelset.geom): two rows or more, knots
- * strictly increasing, every value finite, e, the cosines (at most 1), the
- * creep coefficients and the friction forces positive. */
-static int geometry_ok(const ws_wheelset *p)
+int ws_geometry_check(const ws_wheelset *p)
 {
-    if (p->geom == NULL || p->geom_n < 2) return 0;
+    if (p->geom_n == 0) return WS_OK;
+    if (p->geom == NULL || p->geom_n < 2) return WS_EPARAM;
     for (size_t i = 0; i < p->geom_n; i++) {
         const double *row = p->geom + i * WS_GEOM_ROW;
-        if (!isfinite(row[0]) || (i > 0 && !(row[0] > row[-WS_GEOM_ROW]))) return 0;
-        for (int side = 0; side < 2; side++) {
+        if (!isfinite(row[0]) || (i > 0 && !(row[0] > row[-WS_GEOM_ROW]))) return WS_EPARAM;
+        for (int side = 0; side < 4; side++) {   /* left, right; their second derivatives */
             const double *g = row + 1 + side * WS_NGEOM;
             for (int k = 0; k < WS_NGEOM; k++) {
-                const int pos = k != WS_G_RHOL && k != WS_G_RHOR && k != WS_G_FN;
-                if (!isfinite(g[k]) || (pos && !(g[k] > 0.0))) return 0;
+                const int pos = side < 2 && k != WS_G_RHOL && k != WS_G_RHOR && k != WS_G_FN;
+                if (!isfinite(g[k]) || (pos && !(g[k] > 0.0))) return WS_EPARAM;
             }
-            if (g[WS_G_COSL] > 1.0 || g[WS_G_COSR] > 1.0) return 0;
+            if (side < 2 && (g[WS_G_COSL] > 1.0 || g[WS_G_COSR] > 1.0)) return WS_EPARAM;
         }
     }
-    return 1;
+    return WS_OK;
 }
 
 int ws_wheelset_check(const ws_wheelset *p, int *bad_field)
@@ -94,7 +92,7 @@ int ws_wheelset_check(const ws_wheelset *p, int *bad_field)
             return WS_EPARAM;
         }
     }
-    if (p->geom_n > 0 && !geometry_ok(p)) {
+    if (p->geom_n > 0 && (p->geom == NULL || p->geom_n < 2)) {
         if (bad_field) *bad_field = WS_NPHYS;
         return WS_EPARAM;
     }

@@ -83,9 +83,10 @@ typedef struct {
     /* A contact-geometry table in place of the cone h (geom_n = 0: none;
      * docs/model.md section 12): geom_n rows of WS_GEOM_ROW doubles, the
      * knot y [m] (strictly increasing), the WS_G_* quantities just left of
-     * it, then just right of it (equal but at a contact jump); linear
-     * between the knots, the end pieces extended beyond them.  The caller
-     * owns the rows (the smooth models only read them). */
+     * it, then just right of it (equal but at a contact jump), then their
+     * second derivatives in y left and right (ws_geometry_spline): a cubic
+     * spline between the knots, the end pieces extended beyond them.  The
+     * caller owns the rows (the smooth models only read them). */
     size_t geom_n;
     const double *geom;
 } ws_wheelset;
@@ -98,7 +99,15 @@ typedef struct {
  * coefficients k_x, k_y [N] and friction force mu N_S [N]. */
 enum { WS_G_RHOL, WS_G_RHOR, WS_G_E, WS_G_COSL, WS_G_COSR, WS_G_FN, WS_G_KXL, WS_G_KYL,
        WS_G_KXR, WS_G_KYR, WS_G_CL, WS_G_CR, WS_NGEOM };
-#define WS_GEOM_ROW (1 + 2 * WS_NGEOM)
+#define WS_GEOM_ROW (1 + 4 * WS_NGEOM)
+
+/* The second derivatives of a geometry table's rows (n of WS_GEOM_ROW, the
+ * knots and values filled): for each quantity, the natural cubic spline
+ * through the knots of each smooth region (between the jump knots, whose
+ * left and right values differ; a region of two knots is linear), written
+ * into the rows' last 2 WS_NGEOM places.  WS_EARG for n < 2 or knots not
+ * increasing, WS_ENOMEM. */
+int ws_geometry_spline(double *rows, size_t n);
 
 /* Normalised parameters, Table 2. */
 typedef struct {
@@ -138,11 +147,15 @@ void ws_wheelset_load(ws_wheelset *p, const double v[WS_NPHYS]);
 void ws_normalized_load(ws_normalized *q, const double v[WS_NNORM]);
 
 /* Check physical parameters: all finite and positive, but delta > 0 may be
- * INFINITY and k_f >= 0 (finite); a geometry table by its rules (finite,
- * knots increasing, e, cosines, creep coefficients and friction positive).
- * On failure returns WS_EPARAM and, if bad_field is not NULL, stores the
- * WS_P_* index (WS_NPHYS for the geometry table). */
+ * INFINITY and k_f >= 0 (finite); a geometry table present (two rows or
+ * more).  On failure returns WS_EPARAM and, if bad_field is not NULL, stores
+ * the WS_P_* index (WS_NPHYS for the geometry table). */
 int ws_wheelset_check(const ws_wheelset *p, int *bad_field);
+/* A geometry table's rules, O(rows), once per call by whoever takes a table
+ * from elsewhere (the binding): knots strictly increasing, every value
+ * finite, e, the cosines (at most 1), the creep coefficients and the
+ * friction forces positive.  WS_OK (also without a table) or WS_EPARAM. */
+int ws_geometry_check(const ws_wheelset *p);
 /* Check normalised parameters: finite, omega >= 0, alpha_f >= 0, delta > 0
  * (INFINITY allowed), the others > 0. */
 int ws_normalized_check(const ws_normalized *q, int *bad_field);

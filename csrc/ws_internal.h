@@ -319,6 +319,10 @@ static inline void ws__creep_rhs(const ws__creep_coef *c, const double s[4], dou
 
 /* ---- the smooth models on a contact-geometry table (geometry_model.c) --- */
 
+/* The natural cubic spline's second derivatives m[0..n) through (x, y),
+ * n >= 3, x increasing (contact.c; c: n doubles of scratch). */
+void ws__spline_m(const double *x, const double *y, size_t n, double *m, double *c);
+
 /* The table's quantities g (and, dg not NULL, their slopes in y) at y: the
  * piece of the knots around y, linear from the right value of its left knot
  * to the left value of its right knot (the end pieces extended). */

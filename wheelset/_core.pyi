@@ -128,6 +128,7 @@ def creep_lyapunov(p: Sequence[float], s0: Sequence[float], model: int, t_transi
 PHYS_FIELDS: tuple[str, ...]   # the Wheelset fields in the order of the core's vectors
 NORM_FIELDS: tuple[str, ...]   # the Normalized fields likewise
 GRAZING_EPS: tuple[float, float]   # ws_grazing_curve's offsets above A_max
+def geometry_spline(rows: Any) -> Any: ...   # (n, 49) rows with the splines' y'' filled
 def creep_linearised(p: Sequence[Any], model: int) -> tuple[float, ...]: ...
 def linear_critical_speed(p: Sequence[float], v_max: float, rtol: float,
                           model: int = ...) -> float: ...

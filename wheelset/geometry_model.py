@@ -5,9 +5,9 @@
 smooth models (1)-(4) take the rolling radii, the contact points' spacing,
 the contact angles, the normal loads' lateral force (the gravitational
 stiffness) and each side's creep coefficients from the geometry's table
-instead of the cone ``h``.  The table is linear between its points and keeps
-the contact jumps (each side's line extended to the jump); the field is in
-the C core (``csrc/geometry_model.c``).
+instead of the cone ``h``.  The table is a natural cubic spline through its
+points in each smooth region and keeps the contact jumps (each side's line
+extended to the jump); the field is in the C core (``csrc/geometry_model.c``).
 """
 from __future__ import annotations
 
@@ -44,6 +44,10 @@ class GeometryTable:
         each side's ``k_x``, ``k_y`` [N] and friction force [N].
     geometry : ContactGeometry
         The geometry the table was built from.
+    data : ndarray (n, 49)
+        The core's rows: ``y``, the left values, the right values and their second
+        derivatives in ``y`` (a natural cubic spline in each smooth region between
+        the jumps, ``ws_geometry_spline``).
     wheel_load : float
         The vertical load per wheel [N] (0: no gravitational stiffness).
     creep : str
@@ -55,12 +59,13 @@ class GeometryTable:
     left: np.ndarray
     right: np.ndarray
     geometry: ContactGeometry
+    data: np.ndarray
     wheel_load: float
     creep: str
 
     def rows(self) -> np.ndarray:
-        """The core's layout: one row per knot, ``y``, the left values, the right values."""
-        return np.ascontiguousarray(np.column_stack([self.y, self.left, self.right]))
+        """The core's layout (``data``): one row per knot."""
+        return self.data
 
     def column(self, name: str) -> np.ndarray:
         """The left-limit values of one of :data:`GEOMETRY_COLUMNS` at the knots."""
@@ -215,7 +220,8 @@ def with_geometry(p: Any, geometry: Any, *, wheel_load: Any = None, mu: Any = No
     else:
         cols[:, 6:] = [p.k_x, p.k_y, p.k_x, p.k_y, p.C, p.C]
     knots, left, right = table_pieces(g, cols)
-    table = GeometryTable(knots, left, right, g, W, creep)
+    rows = np.column_stack([knots, left, right, np.zeros_like(left), np.zeros_like(right)])
+    table = GeometryTable(knots, left, right, g, _core.geometry_spline(rows), W, creep)
     base = dataclasses.replace(p, r=r0)
     lin = dict(zip(_core.PHYS_FIELDS, _core.creep_linearised(base.values() + (table.rows(),), 0)))
     own = dict(zip(_core.PHYS_FIELDS, base.values()))

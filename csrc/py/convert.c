@@ -193,7 +193,7 @@ int ws_py_get_wheelset(PyObject *obj, double pv[WS_NPHYS], ws_wheelset *p, const
     }
     p->geom_n = (size_t)PyArray_DIM((PyArrayObject *)t, 0);
     p->geom = (const double *)PyArray_DATA((PyArrayObject *)t);
-    if (ws_wheelset_check(p, NULL) != WS_OK) {
+    if (ws_wheelset_check(p, NULL) != WS_OK || ws_geometry_check(p) != WS_OK) {
         PyErr_Format(PyExc_ValueError, "%s: invalid parameters or geometry table", what);
         return -1;
     }

@@ -241,7 +241,38 @@ static PyObject *py_uic60(PyObject *self, PyObject *arg)
     return Py_BuildValue("(NN)", s, z);
 }
 
+/* geometry_spline(rows) -> a copy of the (n, WS_GEOM_ROW) float64 rows with the
+ * second derivatives filled (ws_geometry_spline). */
+static PyObject *py_geometry_spline(PyObject *self, PyObject *arg)
+{
+    (void)self;
+    PyArrayObject *in = (PyArrayObject *)PyArray_FROMANY(arg, NPY_DOUBLE, 2, 2,
+                                                         NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED);
+    if (in == NULL) return NULL;
+    if (PyArray_DIM(in, 1) != WS_GEOM_ROW || PyArray_DIM(in, 0) < 2) {
+        PyErr_Format(PyExc_ValueError, "geometry_spline: rows must be (n >= 2, %d)", WS_GEOM_ROW);
+        Py_DECREF(in);
+        return NULL;
+    }
+    PyArrayObject *out = (PyArrayObject *)PyArray_NewCopy(in, NPY_CORDER);
+    Py_DECREF(in);
+    if (out == NULL) return NULL;
+    int status;
+    const size_t n = (size_t)PyArray_DIM(out, 0);
+    double *rows = (double *)PyArray_DATA(out);
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_geometry_spline(rows, n);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "geometry_spline") < 0) {
+        Py_DECREF(out);
+        return NULL;
+    }
+    return (PyObject *)out;
+}
+
 PyMethodDef ws_py_contact_methods[] = {
+    {"geometry_spline", py_geometry_spline, METH_O,
+     PyDoc_STR("A geometry table's rows with their splines' second derivatives (ws_geometry_spline).")},
     {"s1002", py_s1002, METH_O,
      PyDoc_STR("EN 13715's S1002 wheel profile z(s) and its section boundaries (ws_s1002).")},
     {"uic60", py_uic60, METH_O,
