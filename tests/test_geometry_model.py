@@ -6,6 +6,7 @@ import pickle
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from scipy.interpolate import CubicSpline
 
 import wheelset as ws
 
@@ -65,8 +66,8 @@ def s1002():
 
 def reference_field(g, p, W, mu):
     """Eqs of docs/model.md section 12 written again: the table's columns (Hertz by SciPy,
-    Kalker's coefficients), linear between the knots with each side's line extended to
-    the jumps, and the field of the tanh law per side."""
+    Kalker's coefficients), a natural cubic spline in each region between the jumps (each
+    side's line extended to them), and the field of the tanh law per side."""
     r0 = 0.5 * (np.interp(0.0, g.y, g.r_left) + np.interp(0.0, g.y, g.r_right))
     E, nu = 2.1e11, 0.28
     cols = [g.r_left - r0, g.r_right - r0, g.e, np.cos(g.gamma_left), np.cos(g.gamma_right),
@@ -79,19 +80,26 @@ def reference_field(g, p, W, mu):
         cols += [G * ab[:, 0] * ab[:, 1] * c11, G * ab[:, 0] * ab[:, 1] * c22]
     cols += [mu * W / np.cos(g.gamma_left), mu * W / np.cos(g.gamma_right)]
     F = np.column_stack(cols)
-    y, knots, lo, hi = g.y, list(g.y), list(F), list(F)
-    for yj in g.jumps:
-        k = int(np.searchsorted(y, yj))
-        knots.append(yj)
-        lo.append(F[k - 1] + (F[k - 1] - F[k - 2]) * (yj - y[k - 1]) / (y[k - 1] - y[k - 2]))
-        hi.append(F[k] + (F[k + 1] - F[k]) * (yj - y[k]) / (y[k + 1] - y[k]))
-    order = np.argsort(knots, kind="stable")
-    knots, lo, hi = np.array(knots)[order], np.array(lo)[order], np.array(hi)[order]
+    # the knots: the table's y and its jumps (each side's line extended to the jump);
+    # a natural cubic spline of each column through each smooth region's knots
+    y, pieces = g.y, []
+    edges = [0] + [int(np.searchsorted(y, yj)) for yj in np.sort(g.jumps)] + [len(y)]
+    for j, (a, b) in enumerate(zip(edges[:-1], edges[1:])):
+        ys, fs = list(y[a:b]), list(F[a:b])
+        if j > 0:      # the jump at the region's left end: the region's first line extended
+            yj = np.sort(g.jumps)[j - 1]
+            ys.insert(0, yj)
+            fs.insert(0, F[a] + (F[a + 1] - F[a]) * (yj - y[a]) / (y[a + 1] - y[a]))
+        if j < len(edges) - 2:   # and at its right end, its last line
+            yj = np.sort(g.jumps)[j]
+            ys.append(yj)
+            fs.append(F[b - 1] + (F[b - 1] - F[b - 2]) * (yj - y[b - 1]) / (y[b - 1] - y[b - 2]))
+        pieces.append((ys[0], ys[-1], CubicSpline(ys, np.array(fs), bc_type="natural")))
 
     def table(yy):
-        k = min(max(int(np.searchsorted(knots, yy, side="right")) - 1, 0), len(knots) - 2)
-        t = (yy - knots[k]) / (knots[k + 1] - knots[k])
-        return hi[k] + (lo[k + 1] - hi[k]) * t
+        for lo, hi, sp in pieces:
+            if yy <= hi or hi == pieces[-1][1]:
+                return sp(yy)
 
     def field(t, s):
         rl, rr, e, cl, cr, fn, kxl, kyl, kxr, kyr, Cl, Cr = table(s[0])
@@ -161,3 +169,19 @@ def test_geometry_wheelsets_are_refused_where_not_supported(s1002):
     with pytest.raises(ws.SimulationError):   # leaves the table's +-11 mm
         ws.simulate_creep(dataclasses.replace(q, v=120.0), [1e-3, 0, 0, 0], 20.0, model="linear")
     assert pickle.loads(pickle.dumps(q)).values() == q.values()
+
+
+@pytest.mark.slow
+def test_s1002_on_uic60_140_through_its_jumps_against_radau(s1002):
+    # 1:40: the contact jumps at +-0.21 mm (tread) and +-4.85, +-6.25 mm (the flange's root)
+    # are crossed; the integrator stops on each (Radau steps over them: at rtol 1e-12 it
+    # fails with a step below the spacing of doubles, at 1e-10 it gets through)
+    g, q = s1002
+    field = reference_field(g, q, 70e3, 0.3)
+    s0, t = [4e-3, 0.0, 0.0, 0.0], np.linspace(0, 0.6, 13)
+    ref = solve_ivp(field, (0, 0.6), s0, method="Radau", t_eval=t, rtol=1e-10, atol=1e-13)
+    assert ref.success
+    tr = ws.simulate_creep(q, s0, 0.6, model="tanh", t_eval=t, rtol=1e-12, atol=1e-15)
+    err = np.abs(tr.s - ref.y.T).max(axis=0) / np.abs(ref.y.T).max(axis=0)
+    assert err.max() < 1e-6, err
+    assert np.abs(tr.s[:, 0]).max() > 4.85e-3
