@@ -472,13 +472,25 @@ static int region_crossing(const ws__stages *st, const region_bounds *rb, double
     return isfinite(*t_ev);
 }
 
-/* A step ended on the region's boundary at *y: y on it exactly, the next
- * region beyond. */
-static void region_cross(const ws_wheelset *p, ws__creep_coef *cf, region_bounds *rb, double *y)
+/* A step ended on the region's boundary at y (nb blocks of 4): y[0] on it
+ * exactly, the next region beyond, and the variational blocks through the
+ * jump's saltation matrix S = I + (f+ - f-) e_y^T / f-_y (the surface
+ * y = const, crossed at the rate f_y = dy/dt, the same on both sides). */
+static void region_cross(const creep_sys *sys, ws__creep_coef *cf, region_bounds *rb,
+                         double *y)
 {
-    const int up = fabs(*y - rb->hi) < fabs(*y - rb->lo);
-    *y = up ? rb->hi : rb->lo;
-    region_set(p, cf, *y, up ? 1.0 : -1.0, rb);
+    const int up = fabs(y[0] - rb->hi) < fabs(y[0] - rb->lo);
+    y[0] = up ? rb->hi : rb->lo;
+    double fm[4], fp[4];
+    if (sys->nb > 1) ws__creep_rhs_side(cf, sys->side, y, fm);
+    region_set(sys->p, cf, y[0], up ? 1.0 : -1.0, rb);
+    if (sys->nb == 1 || !(fm[0] != 0.0)) return;
+    ws__creep_rhs_side(cf, sys->side, y, fp);
+    for (int b = 1; b < sys->nb; b++) {
+        double *x = y + 4 * b;
+        const double w = x[0] / fm[0];
+        for (int i = 0; i < 4; i++) x[i] += (fp[i] - fm[i]) * w;
+    }
 }
 
 /* ---- the driver --------------------------------------------------------- */
@@ -533,7 +545,7 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
         }
         if (!(hh > 16.0 * DBL_EPSILON * fmax(fabs(t), 1.0))) {
             if (pending && pend_jump) {   /* a jump at the step's start */
-                region_cross(sys.p, &cf, &rb, &y[0]);
+                region_cross(&sys, &cf, &rb, y);
                 pending = pend_jump = 0;
                 sys_eval(&sys, y, f, jac);
                 h = h_after;
@@ -580,7 +592,7 @@ static inline int drive(const creep_sys *sys0, int n, double *y, double t_end, d
         int event = 0, crossed = 0;
         if (pending && pend_jump) {   /* the step that ends on a jump */
             t1 = t_ev;
-            region_cross(sys.p, &cf, &rb, &ynew[0]);
+            region_cross(&sys, &cf, &rb, ynew);
             pending = pend_jump = 0;
             crossed = 1;
         } else if (pending) {   /* the step that ends on the surface */

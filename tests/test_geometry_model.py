@@ -185,3 +185,29 @@ def test_s1002_on_uic60_140_through_its_jumps_against_radau(s1002):
     err = np.abs(tr.s - ref.y.T).max(axis=0) / np.abs(ref.y.T).max(axis=0)
     assert err.max() < 1e-6, err
     assert np.abs(tr.s[:, 0]).max() > 4.85e-3
+
+
+def test_the_monodromy_through_the_jumps_against_finite_differences(s1002):
+    # the variational equations cross each contact jump with its saltation matrix:
+    # the flow's derivatives against central differences of the flow (1:40, three jumps
+    # crossed per swing)
+    from wheelset import _args, _core
+    _, q = s1002
+    q = dataclasses.replace(q, v=90.0)
+    s0, T, rt, at = np.array([1e-3, 0.0, 0.0, 0.0]), 0.3, 1e-12, 1e-15
+
+    def flow(w, s, var):
+        return _core.creep_flow(_args.core_args(w), s, T, _args.CREEP_MODELS["tanh"], rt, at,
+                                10_000_000, var)
+    r = flow(q, s0, 2)
+    assert r["status"] == 0
+    fd = np.empty((4, 4))
+    for j, d in enumerate((1e-7, 1e-7, 1e-5, 1e-5)):
+        e = np.zeros(4)
+        e[j] = d
+        fd[:, j] = (flow(q, s0 + e, 0)["sT"] - flow(q, s0 - e, 0)["sT"]) / (2 * d)
+    assert np.abs(r["phi"] - fd).max() < 1e-6 * np.abs(fd).max()
+    dv = 1e-4
+    fv = (flow(dataclasses.replace(q, v=90.0 + dv), s0, 0)["sT"]
+          - flow(dataclasses.replace(q, v=90.0 - dv), s0, 0)["sT"]) / (2 * dv)
+    assert np.abs(r["dsdv"] - fv).max() < 1e-4 * np.abs(fv).max()
