@@ -9,6 +9,7 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 
 import wheelset as ws
+from wheelset import _args, _core
 
 from reference_mechanics import G, hertz_reference
 
@@ -191,7 +192,6 @@ def test_the_monodromy_through_the_jumps_against_finite_differences(s1002):
     # the variational equations cross each contact jump with its saltation matrix:
     # the flow's derivatives against central differences of the flow (1:40, three jumps
     # crossed per swing)
-    from wheelset import _args, _core
     _, q = s1002
     q = dataclasses.replace(q, v=90.0)
     s0, T, rt, at = np.array([1e-3, 0.0, 0.0, 0.0]), 0.3, 1e-12, 1e-15

@@ -93,6 +93,15 @@ def test_report_command(tmp_path):
     assert ramp[-1] < cs["nonlinear"] < cs["linear"]
     assert cs["linear"] == pytest.approx(s["linear_critical_speed"], rel=1e-12)
     assert all(np.isfinite(cs["basin"]["disturbance"]))
+    # the real wheelset: hunting on the profiles ends far below their linear critical
+    # speed (a small cycle between the tread's contact jumps), and the twin's cone is
+    # EN 15302's conicity at 3 mm of the same geometry
+    rw = s["real_wheelset"]
+    assert all(r["v"] < rw["profiles"]["linear"] for r in rw["profiles"]["ramp"])
+    assert rw["h_equivalent_3mm"] == pytest.approx(
+        float(ws.equivalent_conicity(ws.examples.cooperrider(n=241)[0].geometry.geometry, 3e-3)),
+        rel=2e-2)
+    assert (out / "real_wheelset.png").stat().st_size > 10_000
     # long-time dynamics at conicity 0.3 with the flange: the doubling that
     # continue_orbits locates lies between the speeds where the plain
     # simulation's section repeats every 3 and every 6 points

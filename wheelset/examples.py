@@ -8,12 +8,69 @@ thing the default wheelset (:meth:`wheelset.Wheelset.default`) does not:
   directions reach outside the slip ellipse (12);
 - :data:`SLIP_ROLL_EXAMPLE`: a regime-1 set with stable slip-roll cycles of
   the Coulomb model (the default wheelset has none).
+
+and :func:`cooperrider`, the single wheelset of the hunting literature on
+S1002/UIC60 profiles (a :class:`~wheelset.ProfiledWheelset`) with its
+constant-conicity twin.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
-from .params import Normalized
+import numpy as np
+
+from .contact import contact_geometry, equivalent_conicity
+from .geometry_model import ProfiledWheelset, with_geometry
+from .params import Normalized, Wheelset
+from .profiles import s1002, uic60
+
+#: The Cooperrider bogie's wheelset as True and co-workers' single-wheelset studies use it
+#: (Knudsen, Feldberg & True 1992; True & Kaas-Petersen), the figures as they appear in
+#: DTU's vehicle code DYTSI's Cooperrider model and input files (not yet checked against
+#: the papers): mass [kg], yaw inertia [kg m^2], nominal rolling radius [m], half the
+#: contact points' distance [m], the primary suspension as springs to a frame at constant
+#: speed (2 x 1.823e6 N/m laterally; 2 x 3.646e6 N/m longitudinally at 0.62 m: 2.80e6
+#: N m/rad in yaw), the friction coefficient and the static wheel load [N].
+COOPERRIDER = {"m": 1022.0, "J": 678.0, "r": 0.425, "b": 0.75, "s_y": 2 * 1.823e6,
+               "s_psi": 2 * 3.646e6 * 0.62**2, "mu": 0.15, "wheel_load": 66.7e3}
+
+
+def cooperrider(v: float = 30.0, *, amplitude: float = 3e-3,
+                n: int = 2401) -> tuple[ProfiledWheelset, Wheelset]:
+    """The Cooperrider wheelset (:data:`COOPERRIDER`) on S1002/UIC60 1:40, and its cone.
+
+    The profiled wheelset: the contact geometry of S1002 on UIC60 inclined
+    1:40 at standard gauge for the nominal radius 0.425 m over ``|y| <= 12``
+    mm (``n`` points), each side's creep coefficients from its Hertz ellipse
+    at the wheel load and its friction ``mu W / cos gamma``
+    (:func:`~wheelset.with_geometry`).  The constant-conicity twin: the same
+    masses, suspension, spacing ``e(0)`` and creep coefficients at ``y =
+    0``, with ``h`` the equivalent conicity of EN 15302 at ``amplitude``
+    (3 mm, the standard's reference amplitude) and no gravitational
+    stiffness, the model of docs/model.md section 1.
+
+    Parameters
+    ----------
+    v : float
+        The speed [m/s].
+    amplitude : float
+        The amplitude [m] of the twin's equivalent conicity.
+    n : int
+        The geometry table's points.
+
+    Returns
+    -------
+    tuple
+        ``(ProfiledWheelset, Wheelset)``.
+    """
+    c = COOPERRIDER
+    g = contact_geometry(s1002(), uic60(), np.linspace(-0.012, 0.012, n), radius=c["r"])
+    base = Wheelset(m=c["m"], J=c["J"], b=c["b"], r=c["r"], h=0.1, s_y=c["s_y"],
+                    s_psi=c["s_psi"], C=c["mu"] * c["wheel_load"], k_x=1e7, k_y=1e7, v=v)
+    q = with_geometry(base, g, wheel_load=c["wheel_load"], mu=c["mu"])
+    h = float(equivalent_conicity(g, amplitude))
+    return q, dataclasses.replace(Wheelset(*q.values()), h=h)
 
 #: One parameter set for each of the three regimes of Figure 4.
 REGIME_EXAMPLES = {
@@ -51,4 +108,5 @@ def example_points(q: Normalized) -> tuple[tuple[float, float], tuple[float, flo
     return (float(inside[0]), float(inside[1])), (float(outside[0]), float(outside[1]))
 
 
-__all__ = ["REGIME_EXAMPLES", "LARGE_ETA_EXAMPLE", "SLIP_ROLL_EXAMPLE", "example_points"]
+__all__ = ["REGIME_EXAMPLES", "LARGE_ETA_EXAMPLE", "SLIP_ROLL_EXAMPLE", "example_points", "COOPERRIDER",
+           "cooperrider"]

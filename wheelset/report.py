@@ -24,7 +24,8 @@ from .contact import conicity_function, contact_geometry, equivalent_conicity
 from .coulomb_orbits import coulomb_orbit_family, stick_level_map
 from .creep_orbits import continue_orbits, creep_orbit, hunting_branch
 from .critical import critical_speed, hunting_basin
-from .examples import LARGE_ETA_EXAMPLE, REGIME_EXAMPLES, SLIP_ROLL_EXAMPLE, example_points
+from .examples import (COOPERRIDER, LARGE_ETA_EXAMPLE, REGIME_EXAMPLES, SLIP_ROLL_EXAMPLE,
+                       cooperrider, example_points)
 from .longtime import lyapunov_exponents, poincare_section
 from .mechanics import (fastsim, hertz_contact, kalker_coefficients, polach_force,
                         wheelset_from_contact)
@@ -621,6 +622,60 @@ def critical_stage(say: Any, save: Any) -> dict[str, Any]:
                       "stable_amplitude": basin.stable_amplitude}}
 
 
+def real_wheelset_stage(say: Any, save: Any) -> dict[str, Any]:
+    """The report's real-wheelset stage (scenario ``real_wheelset``): the Cooperrider
+    wheelset on S1002/UIC60 1:40 and its constant-conicity twin (EN 15302's conicity at
+    3 mm), their linear critical speeds and the speed ramps from hunting."""
+    sc = SCENARIOS["real_wheelset"]
+    q, cone = cooperrider()
+    out: dict[str, Any] = {"parameters": dict(COOPERRIDER), "h_linearised": q.h,
+                           "h_equivalent_3mm": cone.h}
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(12.4, 4.8), constrained_layout=True)
+    ax = axes[0]
+    for name, w, colour in (("profiles", q, "tab:blue"), ("cone", cone, "tab:orange")):
+        lin = linear_critical_speed(w)
+        ramps = [critical_speed(w, "ramp", deceleration=a, v_start=sc["start_over_linear"] * lin,
+                                v_end=sc["end_over_linear"] * lin, s0=[sc["y0"], 0, 0, 0],
+                                settle=sc["settle"], level=sc["level"])
+                 for a in sc["decelerations"]]
+        out[name] = {"linear": lin, "ramp": [{"deceleration": r.deceleration, "v": r.v}
+                                             for r in ramps]}
+        for r, ls in zip(ramps, ("-", ":")):
+            ax.semilogy(r.speed, np.abs(r.amplitude) * plot.MM, color=colour, ls=ls, lw=0.9,
+                        label=f"{name}: ramp {r.deceleration:g} m/s$^2$, hunting ends "
+                              f"{r.v:.1f} m/s")
+        ax.axvline(lin, color=colour, lw=0.8, ls="--",
+                   label=f"{name}: linear critical speed {lin:.1f} m/s")
+    ax.axhline(sc["level"] * plot.MM, color="0.5", lw=0.8, ls=":", label="level: hunting gone")
+    ax.set_ylim(1e-2 * sc["level"] * plot.MM, 30.0)
+    ax.set_xlabel("speed v [m/s] (the ramps run right to left)")
+    ax.set_ylabel("lateral maxima |y| [mm]")
+    ax.set_title("speed ramps from hunting: profiles against the cone", fontsize=10)
+    ax.legend(fontsize=7, loc="lower right")
+    ax = axes[1]
+    g = q.geometry.geometry   # type: ignore[union-attr]
+    cf = conicity_function(g, np.linspace(2e-4, 1e-2, 99))
+    ax.plot(cf.amplitude * plot.MM, cf.tan_gamma_e, color="tab:blue",
+            label="S1002/UIC60 1:40, r0 = 0.425 m")
+    ax.axhline(q.h, color="tab:blue", ls="--", lw=0.8,
+               label=f"linearisation at y = 0: h = {q.h:.3f}")
+    ax.plot([3.0], [cone.h], "o", color="tab:orange", label=f"the twin's cone: {cone.h:.3f}")
+    ax.set_xlabel("amplitude [mm]")
+    ax.set_ylabel("equivalent conicity tan $\\gamma_e$ [-]")
+    ax.set_title("EN 15302's equivalent conicity", fontsize=10)
+    ax.legend(fontsize=8)
+    fig.suptitle("The Cooperrider wheelset on real profiles (tanh law, creep from each side's "
+                 "contact)")
+    save(fig, "real_wheelset")
+    say("real_wheelset", lin_profiles=out["profiles"]["linear"], lin_cone=out["cone"]["linear"],
+        ramp_profiles=[r["v"] for r in out["profiles"]["ramp"]],
+        ramp_cone=[r["v"] for r in out["cone"]["ramp"]], decelerations=sc["decelerations"],
+        h_lin=q.h, h_eq=cone.h)
+    return out
+
+
 def _section_period(pts: np.ndarray, k_max: int = 12, tol: float = 1e-6) -> Optional[int]:
     """The smallest k with the section points repeating every k (to ``tol``
     of the largest |y|), or None (no period up to k_max: chaos or slow)."""
@@ -918,6 +973,9 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
 
     step("critical speeds by True's definitions: Hopf point, fold, speed ramps, basin")
     s["critical_speeds"] = critical_stage(say, save)
+
+    step("a real wheelset: Cooperrider's on S1002/UIC60 against its cone")
+    s["real_wheelset"] = real_wheelset_stage(say, save)
 
     step("long-time dynamics with the flange: sections, Lyapunov exponents, period doubling")
     lt = long_time_study(pf)
