@@ -241,3 +241,146 @@ void ws__geom_linearised(const ws_wheelset *p, ws_wheelset *pe)
     pe->k_y = 0.5 * (g[WS_G_KYL] + g[WS_G_KYR]);
     pe->C = 0.5 * (g[WS_G_CL] + g[WS_G_CR]);
 }
+
+/* ---- the Coulomb model's rolling on a geometry table (section 12) -------- */
+
+/* The slip data at the table's quantities g, dg of y, for psi^2 = psi2 and the
+ * speed v: the rolling set's accelerations without friction (P = c_x psi,
+ * Q), kappa, eta. */
+static void sigma_parts(const ws_wheelset *p, double v, double y, const double g[WS_NGEOM],
+                        const double dg[WS_NGEOM], double *cx, double *Q, double *kappa,
+                        double *eta)
+{
+    const double e = g[WS_G_E], dr = g[WS_G_RHOR] - g[WS_G_RHOL];
+    const double ddr = dg[WS_G_RHOR] - dg[WS_G_RHOL], v2 = v * v;
+    /* on Sigma: y' = v psi, psi' = -v dr / (2 e r); u_x = e psi' + v dr / (2 r),
+     * u_y = y' - v psi, differentiated with the friction left out */
+    *cx = -e * p->s_psi / p->J - v2 * dg[WS_G_E] * dr / (2.0 * e * p->r) +
+          v2 * ddr / (2.0 * p->r);
+    *Q = (-p->s_y * y + g[WS_G_FN]) / p->m + v2 * dr / (2.0 * e * p->r);
+    *kappa = (g[WS_G_CL] + g[WS_G_CR]) / p->m;   /* 2 C / m, C the sides' mean */
+    *eta = p->m * e * e / p->J;
+}
+
+int ws_geom_sigma(const ws_wheelset *p, double y, double psi, double out[5])
+{
+    for (int i = 0; i < 5; i++) out[i] = NAN;
+    if (p->geom_n < 2 || !isfinite(y) || !isfinite(psi)) return WS_EARG;
+    double g[WS_NGEOM], dg[WS_NGEOM], cx, Q, kappa, eta;
+    ws__geom_eval(p, 0, p->geom_n - 2, y, g, dg);
+    sigma_parts(p, p->v, y, g, dg, &cx, &Q, &kappa, &eta);
+    const double P = cx * psi;
+    out[0] = P;
+    out[1] = Q;
+    out[2] = kappa;
+    out[3] = eta;
+    out[4] = (P / (kappa * eta)) * (P / (kappa * eta)) + (Q / kappa) * (Q / kappa);
+    return WS_OK;
+}
+
+/* int_0^y dr / e over the table, Simpson's rule on each piece (4 panels) */
+static double piece_integral(const ws_wheelset *p, size_t k, double a, double b)
+{
+    double g[WS_NGEOM], s = 0.0;
+    const double h = (b - a) / 8.0;
+    for (int i = 0; i <= 8; i++) {
+        ws__geom_eval(p, k, k, a + h * i, g, NULL);
+        const double w = (i == 0 || i == 8) ? 1.0 : (i & 1) ? 4.0 : 2.0;
+        s += w * (g[WS_G_RHOR] - g[WS_G_RHOL]) / g[WS_G_E];
+    }
+    return s * h / 3.0;
+}
+
+int ws_geom_amax(const ws_wheelset *p, const double *speeds, size_t m, const ws_interrupt *intr,
+                 double *amax)
+{
+    for (size_t j = 0; j < m; j++) amax[j] = NAN;
+    const size_t n = p->geom_n;
+    if (n < 3 || p->geom == NULL) return WS_EARG;
+    const double *G = p->geom;
+#define KNOT(i) G[(i) * WS_GEOM_ROW]
+    if (!(KNOT(0) < 0.0 && KNOT(n - 1) > 0.0)) return WS_EARG;
+    double *buf = malloc(4 * n * sizeof *buf);
+    if (buf == NULL) return WS_ENOMEM;
+    double *I = buf, *Gx = buf + n, *H = buf + 2 * n, *S = buf + 3 * n;
+    /* I at the knots: int_0^y dr / e, each piece on its own (the jumps kept) */
+    I[0] = 0.0;
+    for (size_t k = 0; k + 1 < n; k++) I[k + 1] = I[k] + piece_integral(p, k, KNOT(k), KNOT(k + 1));
+    size_t k0 = 0;
+    while (k0 + 2 < n && KNOT(k0 + 1) <= 0.0) k0++;
+    const double I0 = I[k0] + piece_integral(p, k0, KNOT(k0), 0.0);
+    for (size_t k = 0; k < n; k++) I[k] -= I0;
+    /* the rolling orbits' turning points: y_hat > 0 (a knot) and y_lo < 0 with
+     * I(y_lo) = I(y_hat) (I falls to 0 from both sides) */
+    int st = WS_OK;
+    /* the first jump crossed: on the positive side its y, on the negative side
+     * the y_hat whose y_lo reaches it */
+    double a_jump = INFINITY;
+    for (size_t k = 1; k + 1 < n; k++) {
+        if (!is_jump(p, k)) continue;
+        const double yk = KNOT(k);
+        if (yk > 0.0) a_jump = fmin(a_jump, yk);
+        else if (yk < 0.0) {
+            for (size_t i = k0 + 1; i < n; i++)
+                if (I[i] >= I[k]) {   /* between knots i - 1 and i */
+                    const double t = (I[k] - I[i - 1]) / (I[i] - I[i - 1]);
+                    a_jump = fmin(a_jump, KNOT(i - 1) + t * (KNOT(i) - KNOT(i - 1)));
+                    break;
+                }
+        }
+    }
+    for (size_t j = 0; j < m && st == WS_OK; j++) {
+        if (ws__interrupted(intr, j, 0)) {
+            st = WS_EINTR;
+            break;
+        }
+        const double v = speeds[j];
+        if (!(isfinite(v) && v > 0.0)) continue;
+        for (size_t k = 0; k < n; k++) {   /* S = (I(y_hat) - I(y)) / r Gx + H at the knots */
+            double g[WS_NGEOM], dg[WS_NGEOM], cx, Q, kappa, eta;
+            ws__geom_eval(p, k > 0 ? k - 1 : 0, k > 0 ? k - 1 : 0, KNOT(k), g, dg);
+            sigma_parts(p, v, KNOT(k), g, dg, &cx, &Q, &kappa, &eta);
+            Gx[k] = (cx / (kappa * eta)) * (cx / (kappa * eta)) / p->r;
+            H[k] = (Q / kappa) * (Q / kappa);
+        }
+        /* scan y_hat over the positive knots: the largest S on the orbit */
+        double prev_a = 0.0, prev_s = H[k0], found = INFINITY;
+        size_t lo = k0 + 1;   /* the orbit's knots lo .. hi */
+        for (size_t hi = k0 + 1; hi < n && found == INFINITY; hi++) {
+            const double a = KNOT(hi), Ia = I[hi];
+            if (a > a_jump) break;
+            while (lo > 0 && I[lo - 1] <= Ia) lo--;
+            double smax = 0.0;
+            size_t imax = lo;
+            for (size_t i = lo; i <= hi; i++) {
+                S[i] = (Ia - I[i]) * Gx[i] + H[i];
+                if (S[i] > smax) {
+                    smax = S[i];
+                    imax = i;
+                }
+            }
+            if (imax > lo && imax < hi) {   /* the parabola through the largest and its neighbours */
+                const double x0 = KNOT(imax - 1), x1 = KNOT(imax), x2 = KNOT(imax + 1);
+                const double s0 = S[imax - 1], s1 = S[imax], s2 = S[imax + 1];
+                const double d1 = (s1 - s0) / (x1 - x0), d2 = (s2 - s1) / (x2 - x1);
+                const double c2 = (d2 - d1) / (x2 - x0);
+                if (c2 < 0.0) {
+                    const double xm = 0.5 * (x0 + x1) - d1 / (2.0 * c2);
+                    if (xm > x0 && xm < x2) smax = fmax(smax, s1 + (xm - x1) * (d1 + c2 * (xm - x0)));
+                }
+            }
+            if (smax >= 1.0) {   /* between the last orbit and this one, linearly in y_hat^2
+                                    (S grows as y_hat^2 on a cone's ellipses) */
+                const double t = (1.0 - prev_s) / (smax - prev_s);
+                const double w = (t > 0.0 && t < 1.0) ? t : 1.0;
+                found = sqrt(prev_a * prev_a + w * (a * a - prev_a * prev_a));
+            }
+            prev_a = a;
+            prev_s = smax;
+        }
+        amax[j] = fmin(found, a_jump);
+    }
+#undef KNOT
+    free(buf);
+    return st;
+}

@@ -109,6 +109,30 @@ enum { WS_G_RHOL, WS_G_RHOR, WS_G_E, WS_G_COSL, WS_G_COSR, WS_G_FN, WS_G_KXL, WS
  * increasing, WS_ENOMEM. */
 int ws_geometry_spline(double *rows, size_t n);
 
+/* The Coulomb model's rolling on a geometry table (docs/model.md section 12):
+ * on Sigma, y' = v psi and psi' = -v dr(y) / (2 e r) (the nonlinear rolling
+ * kinematics), and the creep's accelerations with the friction left out,
+ * P = e psi''|_{F=0} + e' y' psi' + v dr' y' / (2 r) and Q = (-s_y y +
+ * F_N) / m - v psi', play the poster's P and Q, with kappa = 2 C / m (C the
+ * sides' mean friction force) and eta = m e^2 / J at y.  ws_geom_sigma:
+ * out = (P, Q, kappa, eta, S), S = (P / (kappa eta))^2 + (Q / kappa)^2 the
+ * slip function (rolling holds while S <= 1).  WS_EARG without a table or
+ * for a point not finite. */
+int ws_geom_sigma(const ws_wheelset *p, double y, double psi, double out[5]);
+
+/* The largest rolling amplitude without slip at each of speeds[0..m): the
+ * rolling orbits psi^2 = (I(y_hat) - I(y)) / r, I = int_0^y dr / e (their
+ * shape independent of the speed), turning at y_hat > 0 and y_lo < 0 with
+ * I(y_lo) = I(y_hat); amax[j] the y_hat where the largest S on the orbit
+ * (at the table's knots, the largest refined by the parabola through it and
+ * its neighbours) reaches 1, linear in y_hat^2 between the knots' orbits, and
+ * at most the orbit that reaches the first contact jump (a jump of dr is a
+ * jump of u_x: rolling cannot cross it).  NaN for a speed not positive;
+ * INFINITY if no orbit in the table slips.  WS_EARG for a table not
+ * reaching both sides of 0, WS_EINTR, WS_ENOMEM. */
+int ws_geom_amax(const ws_wheelset *p, const double *speeds, size_t m, const ws_interrupt *intr,
+                 double *amax);
+
 /* Normalised parameters, Table 2. */
 typedef struct {
     double omega;    /* kinematic angular frequency v sqrt(h/(b r)) [rad/s] */

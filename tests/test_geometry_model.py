@@ -6,6 +6,7 @@ import pickle
 import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq
 from scipy.interpolate import CubicSpline
 
 import wheelset as ws
@@ -65,10 +66,10 @@ def s1002():
     return g, ws.with_geometry(p, g, wheel_load=70e3, mu=0.3)
 
 
-def reference_field(g, p, W, mu):
-    """Eqs of docs/model.md section 12 written again: the table's columns (Hertz by SciPy,
-    Kalker's coefficients), a natural cubic spline in each region between the jumps (each
-    side's line extended to them), and the field of the tanh law per side."""
+def reference_table(g, W, mu):
+    """The table of docs/model.md section 12 written again: its columns (Hertz by SciPy,
+    Kalker's coefficients) and a natural cubic spline in each region between the jumps
+    (each side's line extended to them); table(y, nu) the values or their nu-th derivative."""
     r0 = 0.5 * (np.interp(0.0, g.y, g.r_left) + np.interp(0.0, g.y, g.r_right))
     E, nu = 2.1e11, 0.28
     cols = [g.r_left - r0, g.r_right - r0, g.e, np.cos(g.gamma_left), np.cos(g.gamma_right),
@@ -97,10 +98,16 @@ def reference_field(g, p, W, mu):
             fs.append(F[b - 1] + (F[b - 1] - F[b - 2]) * (yj - y[b - 1]) / (y[b - 1] - y[b - 2]))
         pieces.append((ys[0], ys[-1], CubicSpline(ys, np.array(fs), bc_type="natural")))
 
-    def table(yy):
+    def table(yy, nu=0):
         for lo, hi, sp in pieces:
             if yy <= hi or hi == pieces[-1][1]:
-                return sp(yy)
+                return sp(yy, nu)
+    return table, r0
+
+
+def reference_field(g, p, W, mu):
+    """The field of docs/model.md section 12 on reference_table's columns."""
+    table, r0 = reference_table(g, W, mu)
 
     def field(t, s):
         rl, rr, e, cl, cr, fn, kxl, kyl, kxr, kyr, Cl, Cr = table(s[0])
@@ -211,3 +218,81 @@ def test_the_monodromy_through_the_jumps_against_finite_differences(s1002):
     fv = (flow(dataclasses.replace(q, v=90.0 + dv), s0, 0)["sT"]
           - flow(dataclasses.replace(q, v=90.0 - dv), s0, 0)["sT"]) / (2 * dv)
     assert np.abs(r["dsdv"] - fv).max() < 1e-4 * np.abs(fv).max()
+
+
+# ---- the Coulomb model's rolling on a geometry (the poster's analysis carried over) ----
+
+def test_rolling_slip_and_directions_of_a_cone_are_the_posters(cone):
+    p, q = cone
+    y, psi = np.array([0.01, -0.03, 0.05]), np.array([0.002, 0.001, -0.004])
+    sl = ws.rolling_slip(q, y, psi)
+    n = p.normalized()
+    x = p.b * psi
+    np.testing.assert_allclose(sl.P, -(n.alpha_x**2 - n.omega**2) * x, rtol=1e-9)
+    np.testing.assert_allclose(sl.Q, -(n.alpha_y**2 - n.omega**2) * y, rtol=1e-9)
+    np.testing.assert_allclose([sl.kappa, sl.eta], [[n.kappa] * 3, [n.eta] * 3], rtol=1e-12)
+    d, ref = ws.rolling_directions(q, y, psi), ws.limit_directions(n, x, y)
+    np.testing.assert_array_equal(d.count, ref.count)
+    np.testing.assert_allclose(d.phi, ref.phi, rtol=1e-8)
+    np.testing.assert_allclose(d.udot, ref.udot, rtol=1e-8)
+
+
+def test_rolling_amplitude_limit_of_a_cone_is_eq_13(cone):
+    p, q = cone
+    v = np.array([10.0, 30.0, 45.0, 60.0, 80.0])
+    ref = [ws.amplitude_limits(dataclasses.replace(p, v=float(s)).normalized())[2] for s in v]
+    np.testing.assert_allclose(ws.rolling_amplitude_limit(q, v), ref, rtol=2e-6)
+
+
+def brute_force_amax(g, p, W, mu, v):
+    """A_max by brute force: the rolling orbit from (y_hat, 0) integrated by SciPy (the
+    kinematics y' = v psi, psi' = -v dr / (2 e r)) for half a swing, the slip function
+    written here on it, and brentq on y_hat for its largest value to reach 1."""
+    table, r0 = reference_table(g, W, mu)
+
+    def smax(a):
+        def kin(t, s):
+            f = table(s[0])
+            return [v * s[1], -v * (f[1] - f[0]) / (2 * f[2] * r0)]
+        turn = lambda t, s: s[1] if t > 0 else 1.0   # psi = 0 again: the other turning point
+        turn.terminal, turn.direction = True, 1
+        sol = solve_ivp(kin, (0, 10.0), [a, 0.0], events=turn, rtol=1e-11, atol=1e-14,
+                        dense_output=True, max_step=0.002)
+        best = 0.0
+        for t in np.linspace(0, sol.t[-1], 801):
+            yy, ps = sol.sol(t)
+            f, d = table(yy), table(yy, 1)
+            e, dr, fn, C = f[2], f[1] - f[0], f[5], 0.5 * (f[10] + f[11])
+            P = ps * (-e * p.s_psi / p.J - v * v * d[2] * dr / (2 * e * r0)
+                      + v * v * (d[1] - d[0]) / (2 * r0))
+            Q = (-p.s_y * yy + fn) / p.m + v * v * dr / (2 * e * r0)
+            kappa, eta = 2 * C / p.m, p.m * e * e / p.J
+            best = max(best, (P / (kappa * eta)) ** 2 + (Q / kappa) ** 2)
+        return best - 1.0
+    return brentq(smax, 1e-3, 5.9e-3, xtol=1e-9)
+
+
+@pytest.mark.parametrize("v", [30.0, 80.0])
+def test_rolling_amplitude_limit_on_s1002_against_a_brute_force_orbit_scan(v):
+    # 1:20: the contact's jumps at +-5.98 mm, beyond the orbits that first slip
+    c = ws.examples.COOPERRIDER
+    g = ws.contact_geometry(ws.profiles.s1002(), ws.profiles.uic60(),
+                            np.linspace(-0.012, 0.012, 2401), radius=c["r"], inclination=1 / 20)
+    base = ws.Wheelset(m=c["m"], J=c["J"], b=c["b"], r=c["r"], h=0.1, s_y=c["s_y"],
+                       s_psi=c["s_psi"], C=c["mu"] * c["wheel_load"], k_x=1e7, k_y=1e7, v=v)
+    q = ws.with_geometry(base, g, wheel_load=c["wheel_load"], mu=c["mu"])
+    a = float(ws.rolling_amplitude_limit(q, [v])[0])
+    assert a < 5.9e-3
+    assert a == pytest.approx(brute_force_amax(g, q, c["wheel_load"], c["mu"], v), rel=2e-4)
+
+
+def test_rolling_cannot_cross_a_contact_jump():
+    # S1002/UIC60 1:40: the tread's jump at 0.21 mm bounds every rolling orbit
+    q, _ = ws.examples.cooperrider(n=481)
+    a = ws.rolling_amplitude_limit(q, [20.0, 60.0, 100.0])
+    jumps = q.geometry.geometry.jumps
+    np.testing.assert_allclose(a, np.min(jumps[jumps > 0]), rtol=1e-9)
+    with pytest.raises(TypeError, match="ProfiledWheelset"):
+        ws.rolling_amplitude_limit(ws.Wheelset.default(), [30.0])
+    with pytest.raises(ValueError, match="speeds"):
+        ws.rolling_amplitude_limit(q, [-1.0])

@@ -29,7 +29,8 @@ from .mechanics import (HertzContact, fastsim, hertz_contact, kalker_coefficient
                         polach_force, wheelset_from_contact)
 from .contact import (ConicityFunction, ContactGeometry, conicity_function, contact_geometry,
                       equivalent_conicity)
-from .geometry_model import GeometryTable, ProfiledWheelset, with_geometry
+from .geometry_model import (GeometryTable, ProfiledWheelset, RollingSlip, rolling_amplitude_limit,
+                             rolling_directions, rolling_slip, with_geometry)
 from .study import bifurcation_diagram, stability_chart
 from .critical import CriticalSpeed, HuntingBasin, critical_speed, hunting_basin
 
@@ -56,6 +57,7 @@ __all__ = [
     "stability_chart", "poincare_section", "bifurcation_diagram", "lyapunov_exponents",
     "Profile", "ContactGeometry", "contact_geometry", "equivalent_conicity",
     "ConicityFunction", "conicity_function", "GeometryTable", "ProfiledWheelset", "with_geometry",
+    "RollingSlip", "rolling_slip", "rolling_directions", "rolling_amplitude_limit",
     "HertzContact", "hertz_contact", "kalker_coefficients", "kalker_forces", "fastsim", "polach_force",
     "wheelset_from_contact", "CriticalSpeed", "critical_speed", "HuntingBasin", "hunting_basin",
     "Explorer", "explore", "examples", "study",

@@ -129,6 +129,8 @@ PHYS_FIELDS: tuple[str, ...]   # the Wheelset fields in the order of the core's 
 NORM_FIELDS: tuple[str, ...]   # the Normalized fields likewise
 GRAZING_EPS: tuple[float, float]   # ws_grazing_curve's offsets above A_max
 def geometry_spline(rows: Any) -> Any: ...   # (n, 49) rows with the splines' y'' filled
+def geom_sigma(p: Sequence[Any], y: Any, psi: Any) -> Any: ...   # (n, 5): P, Q, kappa, eta, S
+def geom_amax(p: Sequence[Any], speeds: Any) -> Any: ...   # (m,) A_max [m]
 def creep_linearised(p: Sequence[Any], model: int) -> tuple[float, ...]: ...
 def linear_critical_speed(p: Sequence[float], v_max: float, rtol: float,
                           model: int = ...) -> float: ...

@@ -19,7 +19,8 @@ from typing import Any, Optional
 import numpy as np
 
 from . import _core
-from ._args import positive_float, wheelset
+from ._args import as_float_array, broadcast, positive_array, positive_float, wheelset
+from .directions import LimitDirections
 from .contact import ContactGeometry, table_pieces
 from .mechanics import STEEL_E, STEEL_NU, hertz_contact, kalker_coefficients
 from .params import Wheelset
@@ -229,4 +230,142 @@ def with_geometry(p: Any, geometry: Any, *, wheel_load: Any = None, mu: Any = No
     return ProfiledWheelset(**own, geometry=table)
 
 
-__all__ = ["GeometryTable", "ProfiledWheelset", "with_geometry", "GEOMETRY_COLUMNS"]
+def _profiled(p: Any) -> "ProfiledWheelset":
+    if not isinstance(p, ProfiledWheelset):
+        raise TypeError(f"p must be a ProfiledWheelset (from with_geometry), got "
+                        f"{type(p).__name__}")
+    return p
+
+
+@dataclass(frozen=True)
+class RollingSlip:
+    """The rolling set's slip data on a contact geometry (:func:`rolling_slip`).
+
+    Attributes
+    ----------
+    P, Q : ndarray
+        The creep's accelerations on Sigma with the friction left out [m/s^2]: the
+        poster's ``P`` and ``Q`` (docs/model.md sections 4 and 12).
+    kappa : ndarray
+        ``2 C / m`` [m/s^2], ``C`` the two sides' mean friction force at ``y``.
+    eta : ndarray
+        ``m e(y)^2 / J`` [-].
+    S : ndarray
+        The slip function ``(P / (kappa eta))^2 + (Q / kappa)^2``: rolling holds
+        while ``S <= 1`` (the generalised ellipse (12)).
+    """
+
+    P: np.ndarray
+    Q: np.ndarray
+    kappa: np.ndarray
+    eta: np.ndarray
+    S: np.ndarray
+
+
+def _points(y: Any, psi: Any) -> tuple[np.ndarray, np.ndarray, tuple]:
+    ys = np.asarray(as_float_array(y, "y"), dtype=float)
+    ps = np.asarray(as_float_array(psi, "psi"), dtype=float)
+    shape = broadcast(["y", "psi"], [ys.shape, ps.shape])
+    ys, ps = np.broadcast_to(ys, shape).ravel(), np.broadcast_to(ps, shape).ravel()
+    if not (np.isfinite(ys).all() and np.isfinite(ps).all()):
+        raise ValueError("y and psi must be finite")
+    return np.ascontiguousarray(ys), np.ascontiguousarray(ps), shape
+
+
+def rolling_slip(p: Any, y: Any, psi: Any) -> RollingSlip:
+    """The slip data of rolling states on a contact geometry (docs/model.md section 12).
+
+    On Sigma (pure rolling) the nonlinear kinematics give ``y' = v psi`` and
+    ``psi' = -v dr(y) / (2 e r)``; the creep ``u_x = e psi' + v dr / (2 r)``,
+    ``u_y = y' - v psi`` then accelerates, with the friction left out, at
+    ``P = e psi''|_{F=0} + e' y' psi' + v dr' y' / (2 r)`` and ``Q = (-s_y y
+    + F_N(y)) / m - v psi'``, and the friction enters as ``kappa D f`` with
+    ``kappa = 2 C / m``, ``D = diag(eta, 1)``, ``eta = m e^2 / J``: the
+    poster's eqs (9)-(12) hold pointwise with these numbers.  A cone's table
+    gives the poster's ``P``, ``Q`` with ``x = b psi``.  In C
+    (``ws_geom_sigma``).
+
+    Parameters
+    ----------
+    p : ProfiledWheelset
+        From :func:`with_geometry`.
+    y, psi : array_like
+        Lateral displacement [m] and yaw angle [rad] of rolling states; broadcast together.
+
+    Returns
+    -------
+    RollingSlip
+        Arrays of the broadcast shape.
+    """
+    q = _profiled(p)
+    ys, ps, shape = _points(y, psi)
+    out = _core.geom_sigma(q.core_args(), ys, ps)
+    return RollingSlip(*(out[:, i].reshape(shape) for i in range(5)))
+
+
+def rolling_directions(p: Any, y: Any, psi: Any) -> LimitDirections:
+    """The invariant (limit) directions at rolling states on a contact geometry.
+
+    The roots of eq (10) with the geometry's ``P``, ``Q``, ``kappa`` and
+    ``eta`` at each point (:func:`rolling_slip`), by the core's solver of
+    :func:`~wheelset.limit_directions` (the point handed to it as the
+    normalised set ``omega = 0``, ``alpha_x = alpha_y = 1`` with ``x = -P``,
+    ``y = -Q``, which has the same ``P`` and ``Q``).
+
+    Parameters
+    ----------
+    p : ProfiledWheelset
+        From :func:`with_geometry`.
+    y, psi : array_like
+        Lateral displacement [m] and yaw angle [rad]; broadcast together.
+
+    Returns
+    -------
+    LimitDirections
+        The directions at each point (angles in the ``(u_x, u_y)`` plane).
+    """
+    sl = rolling_slip(p, y, psi)
+    P, Q = np.ravel(sl.P), np.ravel(sl.Q)
+    qv = np.zeros((P.size, len(_core.NORM_FIELDS)))
+    for name, value in (("lam", 1.0), ("eta", np.ravel(sl.eta)), ("alpha_x", 1.0),
+                        ("alpha_y", 1.0), ("kappa", np.ravel(sl.kappa)), ("delta", math.inf)):
+        qv[:, _core.NORM_FIELDS.index(name)] = value
+    phi, udot, dphi, count = _core.limit_directions(qv, -P, -Q, np.int64(1))
+    shape = np.shape(sl.P)
+    return LimitDirections(phi.reshape(shape + (4,)), udot.reshape(shape + (4,)),
+                           dphi.reshape(shape + (4,)), count.reshape(shape))
+
+
+def rolling_amplitude_limit(p: Any, speeds: Any) -> np.ndarray:
+    """The largest rolling amplitude without slip on a contact geometry, over speed.
+
+    The generalisation of ``A_max`` (eq 13, the poster's Figure 4): the
+    rolling orbits of the nonlinear kinematics, ``psi^2 = (I(y_hat) - I(y)) /
+    r`` with ``I = int_0^y dr / e`` (their shape the same at every speed),
+    each turning at ``y_hat > 0``; ``A_max`` is the ``y_hat`` of the first
+    orbit on which the slip function (:func:`rolling_slip`) reaches 1 at the
+    table's points (linear between the points' orbits), and at most the
+    orbit that reaches the first contact jump: there ``dr`` jumps, so does
+    ``u_x``, and rolling cannot go on (rigid contact).  A cone's table gives
+    eq (13).  In C (``ws_geom_amax``).
+
+    Parameters
+    ----------
+    p : ProfiledWheelset
+        From :func:`with_geometry` (``p.v`` is not used).
+    speeds : array_like
+        Speeds [m/s], positive.
+
+    Returns
+    -------
+    ndarray
+        ``A_max`` [m] at each speed (``inf`` where no orbit in the table slips).
+    """
+    q = _profiled(p)
+    v = positive_array(speeds, "speeds", min_size=0)
+    return _core.geom_amax(q.core_args(), np.ascontiguousarray(np.ravel(v), dtype=float)) \
+        .reshape(np.shape(v))
+
+
+__all__ = ["GeometryTable", "ProfiledWheelset", "with_geometry", "GEOMETRY_COLUMNS",
+           "RollingSlip", "rolling_slip", "rolling_directions", "rolling_amplitude_limit"]

@@ -270,7 +270,74 @@ static PyObject *py_geometry_spline(PyObject *self, PyObject *arg)
     return (PyObject *)out;
 }
 
+/* A 1-D float64 C-contiguous array of obj (a new reference), or NULL. */
+static PyArrayObject *doubles_1d(PyObject *obj)
+{
+    return (PyArrayObject *)PyArray_FROMANY(obj, NPY_DOUBLE, 1, 1,
+                                            NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED);
+}
+
+/* geom_sigma(p, y, psi) -> (n, 5) rows (P, Q, kappa, eta, S) (ws_geom_sigma); y and
+ * psi 1-D of one length. */
+static PyObject *py_geom_sigma(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj, *yo, *so;
+    double pv[WS_NPHYS];
+    ws_wheelset p;
+    if (!PyArg_ParseTuple(args, "OOO:geom_sigma", &pobj, &yo, &so)) return NULL;
+    if (ws_py_get_wheelset(pobj, pv, &p, "geom_sigma") < 0) return NULL;
+    PyArrayObject *y = doubles_1d(yo), *psi = y ? doubles_1d(so) : NULL;
+    PyObject *out = NULL;
+    if (psi != NULL && PyArray_DIM(y, 0) != PyArray_DIM(psi, 0)) {
+        PyErr_SetString(PyExc_ValueError, "geom_sigma: y and psi must have one length");
+    } else if (psi != NULL) {
+        npy_intp dims[2] = {PyArray_DIM(y, 0), 5};
+        out = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+        if (out != NULL) {
+            const double *yy = PyArray_DATA(y), *pp = PyArray_DATA(psi);
+            double *o = PyArray_DATA((PyArrayObject *)out);
+            Py_BEGIN_ALLOW_THREADS
+            for (npy_intp i = 0; i < dims[0]; i++) (void)ws_geom_sigma(&p, yy[i], pp[i], o + 5 * i);
+            Py_END_ALLOW_THREADS
+        }
+    }
+    Py_XDECREF(y);
+    Py_XDECREF(psi);
+    return out;
+}
+
+/* geom_amax(p, speeds) -> (m,) A_max [m] (ws_geom_amax). */
+static PyObject *py_geom_amax(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj, *vo;
+    double pv[WS_NPHYS];
+    ws_wheelset p;
+    if (!PyArg_ParseTuple(args, "OO:geom_amax", &pobj, &vo)) return NULL;
+    if (ws_py_get_wheelset(pobj, pv, &p, "geom_amax") < 0) return NULL;
+    PyArrayObject *v = doubles_1d(vo);
+    if (v == NULL) return NULL;
+    npy_intp dims[1] = {PyArray_DIM(v, 0)};
+    PyObject *out = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+    int status = WS_OK;
+    if (out != NULL) {
+        const double *vv = PyArray_DATA(v);
+        double *o = PyArray_DATA((PyArrayObject *)out);
+        Py_BEGIN_ALLOW_THREADS
+        status = ws_geom_amax(&p, vv, (size_t)dims[0], &ws_py_interrupt, o);
+        Py_END_ALLOW_THREADS
+    }
+    Py_DECREF(v);
+    if (out != NULL && ws_py_raise_status(status, "geom_amax") < 0) Py_CLEAR(out);
+    return out;
+}
+
 PyMethodDef ws_py_contact_methods[] = {
+    {"geom_sigma", py_geom_sigma, METH_VARARGS,
+     PyDoc_STR("The rolling set's slip data on a geometry table (ws_geom_sigma).")},
+    {"geom_amax", py_geom_amax, METH_VARARGS,
+     PyDoc_STR("The largest rolling amplitude without slip on a geometry table (ws_geom_amax).")},
     {"geometry_spline", py_geometry_spline, METH_O,
      PyDoc_STR("A geometry table's rows with their splines' second derivatives (ws_geometry_spline).")},
     {"s1002", py_s1002, METH_O,
