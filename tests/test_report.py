@@ -101,6 +101,9 @@ def test_report_command(tmp_path):
     assert rw["h_equivalent_3mm"] == pytest.approx(
         float(ws.equivalent_conicity(ws.examples.cooperrider(n=241)[0].geometry.geometry, 3e-3)),
         rel=2e-2)
+    jumps = ws.contact_geometry(ws.profiles.s1002(), ws.profiles.uic60(),
+                                np.linspace(0, 1e-3, 101), radius=0.425).jumps
+    np.testing.assert_allclose(rw["amax"]["1:40"]["profiles"], jumps.min(), rtol=1e-5)
     assert (out / "real_wheelset.png").stat().st_size > 10_000
     # long-time dynamics at conicity 0.3 with the flange: the doubling that
     # continue_orbits locates lies between the speeds where the plain

@@ -36,12 +36,12 @@ COOPERRIDER = {"m": 1022.0, "J": 678.0, "r": 0.425, "b": 0.75, "s_y": 2 * 1.823e
                "s_psi": 2 * 3.646e6 * 0.62**2, "mu": 0.15, "wheel_load": 66.7e3}
 
 
-def cooperrider(v: float = 30.0, *, amplitude: float = 3e-3,
-                n: int = 2401) -> tuple[ProfiledWheelset, Wheelset]:
+def cooperrider(v: float = 30.0, *, amplitude: float = 3e-3, n: int = 2401,
+                inclination: float = 1.0 / 40.0) -> tuple[ProfiledWheelset, Wheelset]:
     """The Cooperrider wheelset (:data:`COOPERRIDER`) on S1002/UIC60 1:40, and its cone.
 
     The profiled wheelset: the contact geometry of S1002 on UIC60 inclined
-    1:40 at standard gauge for the nominal radius 0.425 m over ``|y| <= 12``
+    1:40 (or ``inclination``) at standard gauge for the nominal radius 0.425 m over ``|y| <= 12``
     mm (``n`` points), each side's creep coefficients from its Hertz ellipse
     at the wheel load and its friction ``mu W / cos gamma``
     (:func:`~wheelset.with_geometry`).  The constant-conicity twin: the same
@@ -58,6 +58,8 @@ def cooperrider(v: float = 30.0, *, amplitude: float = 3e-3,
         The amplitude [m] of the twin's equivalent conicity.
     n : int
         The geometry table's points.
+    inclination : float
+        The rails' inclination [rad].
 
     Returns
     -------
@@ -65,7 +67,8 @@ def cooperrider(v: float = 30.0, *, amplitude: float = 3e-3,
         ``(ProfiledWheelset, Wheelset)``.
     """
     c = COOPERRIDER
-    g = contact_geometry(s1002(), uic60(), np.linspace(-0.012, 0.012, n), radius=c["r"])
+    g = contact_geometry(s1002(), uic60(), np.linspace(-0.012, 0.012, n), radius=c["r"],
+                         inclination=inclination)
     base = Wheelset(m=c["m"], J=c["J"], b=c["b"], r=c["r"], h=0.1, s_y=c["s_y"],
                     s_psi=c["s_psi"], C=c["mu"] * c["wheel_load"], k_x=1e7, k_y=1e7, v=v)
     q = with_geometry(base, g, wheel_load=c["wheel_load"], mu=c["mu"])

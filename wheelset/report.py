@@ -24,6 +24,7 @@ from .contact import conicity_function, contact_geometry, equivalent_conicity
 from .coulomb_orbits import coulomb_orbit_family, stick_level_map
 from .creep_orbits import continue_orbits, creep_orbit, hunting_branch
 from .critical import critical_speed, hunting_basin
+from .geometry_model import rolling_amplitude_limit
 from .examples import (COOPERRIDER, LARGE_ETA_EXAMPLE, REGIME_EXAMPLES, SLIP_ROLL_EXAMPLE,
                        cooperrider, example_points)
 from .longtime import lyapunov_exponents, poincare_section
@@ -632,7 +633,7 @@ def real_wheelset_stage(say: Any, save: Any) -> dict[str, Any]:
                            "h_equivalent_3mm": cone.h}
     import matplotlib.pyplot as plt
 
-    fig, axes = plt.subplots(1, 2, figsize=(12.4, 4.8), constrained_layout=True)
+    fig, axes = plt.subplots(1, 3, figsize=(17.5, 4.8), constrained_layout=True)
     ax = axes[0]
     for name, w, colour in (("profiles", q, "tab:blue"), ("cone", cone, "tab:orange")):
         lin = linear_critical_speed(w)
@@ -666,10 +667,31 @@ def real_wheelset_stage(say: Any, save: Any) -> dict[str, Any]:
     ax.set_ylabel("equivalent conicity tan $\\gamma_e$ [-]")
     ax.set_title("EN 15302's equivalent conicity", fontsize=10)
     ax.legend(fontsize=8)
+    # the poster's Figure 4 on the profiles: A_max over speed, 1:40 and 1:20 against cones
+    ax = axes[2]
+    v = np.linspace(*sc["amax_speeds"])
+    q20, cone20 = cooperrider(inclination=1 / 20)
+    out["amax"] = {"v": v}
+    for label, w, c, colour in (("1:40", q, cone, "tab:blue"), ("1:20", q20, cone20, "tab:green")):
+        a = rolling_amplitude_limit(w, v)
+        a_cone = np.array([analysis.amplitude_limits(dataclasses.replace(c, v=float(x))
+                                                     .normalized())[2] for x in v])
+        out["amax"][label] = {"profiles": a, "cone": a_cone, "h_cone": c.h}
+        ax.semilogy(v, a * plot.MM, color=colour, label=f"S1002/UIC60 {label}")
+        ax.semilogy(v, a_cone * plot.MM, color=colour, ls="--",
+                    label=f"its cone, h = {c.h:.3f} (eq 13)")
+    ax.set_xlabel("speed v [m/s]")
+    ax.set_ylabel("largest rolling amplitude without slip A_max [mm]")
+    ax.set_title("Figure 4 on the profiles (1:40: the tread's jump bounds rolling)",
+                 fontsize=10)
+    ax.legend(fontsize=8)
     fig.suptitle("The Cooperrider wheelset on real profiles (tanh law, creep from each side's "
                  "contact)")
     save(fig, "real_wheelset")
     say("real_wheelset", lin_profiles=out["profiles"]["linear"], lin_cone=out["cone"]["linear"],
+        amax40_mm=float(np.nanmax(out["amax"]["1:40"]["profiles"])) * plot.MM,
+        amax20_mm=[float(np.min(out["amax"]["1:20"]["profiles"])) * plot.MM,
+                   float(np.max(out["amax"]["1:20"]["profiles"])) * plot.MM],
         ramp_profiles=[r["v"] for r in out["profiles"]["ramp"]],
         ramp_cone=[r["v"] for r in out["cone"]["ramp"]], decelerations=sc["decelerations"],
         h_lin=q.h, h_eq=cone.h)
