@@ -35,6 +35,18 @@ _EY = np.linspace(-0.01, 0.01, 21)
 CONTACT = ([(_CS, -0.1 * _CS)] * 2, [(_CT, np.sqrt(0.09 - _CT**2) - 0.3)] * 2, (0.46, 0.46),
            0.75, 1.435, 1e-3, 0.0)
 
+# a cone's geometry table (41 knots over +-0.2 m) on the default wheelset, for the geometry model
+_GY = np.linspace(-0.2, 0.2, 41)
+_GZ, _GZ2 = np.zeros(41), np.zeros((41, 2))
+_GEO = ws.ContactGeometry(
+    y=_GY, dr=0.2 * _GY, r_left=0.43 - 0.1 * _GY, r_right=0.43 + 0.1 * _GY, gamma_left=_GZ,
+    gamma_right=_GZ, roll=_GZ, height=_GZ, e=np.full(41, 0.7465), s_wheel=_GZ2, s_rail=_GZ2,
+    curvature_wheel=_GZ2, curvature_rail=_GZ2, second_gap=np.full((41, 2), np.inf),
+    two_point=np.zeros((41, 2), bool), jumps=np.zeros(0), jump_side=np.zeros(0, int),
+    radius=np.array([0.43, 0.43]))
+PG = ws.with_geometry(ws.Wheelset.default(), _GEO, wheel_load=0, creep="constant").core_args()
+GROWS = PG[-1]
+
 PF = np.array(ws.Wheelset.with_flange().values())
 QF = np.array(ws.Wheelset.with_flange().normalized().values())
 HQ = np.array([-0.03j, 0.015, 0.87, -0.02 + 0.49j])   # near the default's Hopf eigenvector
@@ -166,6 +178,25 @@ CALLS = [
      ValueError),
     ("stick_level_map bad q", lambda: _core.stick_level_map(-np.array(EX.values()), [0.1]),
      ValueError),
+    ("simulate_creep geometry", lambda: _core.simulate_creep(PG, S0, 0.5, TE, TANH, 1e-8, 1e-10,
+                                                             100000), None),
+    ("simulate_creep geometry leaves it", lambda: _core.simulate_creep(
+        PG, np.array([0.19, 0, 2.0, 0]), 0.5, None, TANH, 1e-8, 1e-10, 100000), None),
+    ("simulate_creep bad geometry", lambda: _core.simulate_creep(
+        PG[:-1] + (GROWS[:, :5],), S0, 0.5, TE, TANH, 1e-8, 1e-10, 100000), TypeError),
+    ("simulate_creep geometry not increasing", lambda: _core.simulate_creep(
+        PG[:-1] + (GROWS[::-1].copy(),), S0, 0.5, TE, TANH, 1e-8, 1e-10, 100000), ValueError),
+    ("creep_flow geometry", lambda: _core.creep_flow(PG, S0, 0.3, TANH, 1e-9, 1e-12, 100000, 2),
+     None),
+    ("creep_linearised", lambda: _core.creep_linearised(PG, TANH), None),
+    ("creep_linearised bad model", lambda: _core.creep_linearised(PG, 2), ValueError),
+    ("geometry_spline", lambda: _core.geometry_spline(GROWS), None),
+    ("geometry_spline bad shape", lambda: _core.geometry_spline(GROWS[:, :3]), ValueError),
+    ("geometry_spline not increasing", lambda: _core.geometry_spline(GROWS[::-1]), ValueError),
+    ("geom_sigma", lambda: _core.geom_sigma(PG, _GY[:5], _GY[:5]), None),
+    ("geom_sigma lengths", lambda: _core.geom_sigma(PG, _GY[:5], _GY[:4]), ValueError),
+    ("geom_amax", lambda: _core.geom_amax(PG, np.array([10.0, 30.0, -1.0])), None),
+    ("geom_amax no table", lambda: _core.geom_amax(P, np.array([10.0])), ValueError),
     ("contact_table", lambda: _core.contact_table(*CONTACT, np.array([-0.001, 0.002]), 2e-3,
                                                   1e-7), None),
     ("contact_table off the rail", lambda: _core.contact_table(*CONTACT, np.array([0.3]),
