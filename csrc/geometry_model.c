@@ -14,6 +14,7 @@
  * A cone (rho_R = -rho_L = h y, e = b, no angles, no F_N, equal sides) gives
  * eqs (1)-(4) again: u_xL = u_x, u_xR = -u_x.
  */
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -383,4 +384,107 @@ int ws_geom_amax(const ws_wheelset *p, const double *speeds, size_t m, const ws_
 #undef KNOT
     free(buf);
     return st;
+}
+
+/* ---- the rolling exit on a geometry table -------------------------------- */
+
+typedef struct {
+    const ws_wheelset *p;
+    size_t lo, hi;       /* the smooth region the orbit is in */
+    double ylo, yhi;     /* its ends (the contact jumps; +-INFINITY: the table's ends) */
+    const ws__rk_step *st;
+} roll_ctx;
+
+/* the rolling kinematics y' = v psi, psi' = -v dr / (2 e r) in the region */
+static int roll_rhs(double t, const double *s, double *ds, void *ctx)
+{
+    (void)t;
+    const roll_ctx *c = (const roll_ctx *)ctx;
+    double g[WS_NGEOM];
+    ws__geom_eval(c->p, c->lo, c->hi, s[0], g, NULL);
+    ds[0] = c->p->v * s[1];
+    ds[1] = -c->p->v * (g[WS_G_RHOR] - g[WS_G_RHOL]) / (2.0 * g[WS_G_E] * c->p->r);
+    return 0;
+}
+
+static double roll_slip(const roll_ctx *c, const double *s)
+{
+    double g[WS_NGEOM], dg[WS_NGEOM], cx, Q, kappa, eta;
+    ws__geom_eval(c->p, c->lo, c->hi, s[0], g, dg);
+    sigma_parts(c->p, c->p->v, s[0], g, dg, &cx, &Q, &kappa, &eta);
+    const double P = cx * s[1];
+    return (P / (kappa * eta)) * (P / (kappa * eta)) + (Q / kappa) * (Q / kappa);
+}
+
+/* >= 0 while rolling goes on: the slip function below 1 and y inside the region */
+static double roll_level(const void *ctx, const double *s)
+{
+    const roll_ctx *c = (const roll_ctx *)ctx;
+    return fmin(1.0 - roll_slip(c, s), fmin(s[0] - c->ylo, c->yhi - s[0]));
+}
+
+static void roll_dense(const void *src, double t, double *out)
+{
+    ws__rk_dense(((const roll_ctx *)src)->st, t, out);
+}
+
+int ws_geom_rolling_exit(const ws_wheelset *p, double y0, double psi0, double t_max,
+                         double rtol, double atol, double out[4])
+{
+    out[0] = out[1] = out[2] = NAN;
+    out[3] = 0.0;
+    if (p->geom_n < 3 || !isfinite(y0) || !isfinite(psi0) || !(t_max > 0.0) ||
+        !(rtol > 0.0) || !(atol > 0.0))
+        return WS_EARG;
+    const double *G = p->geom;
+    if (!(y0 >= G[0] && y0 <= G[(p->geom_n - 1) * WS_GEOM_ROW])) return WS_EDOMAIN;
+    ws__rk_step st;
+    roll_ctx c = {p, 0, 0, -INFINITY, INFINITY, &st};
+    ws__geom_region(p, y0, p->v * psi0, &c.lo, &c.hi);
+    c.ylo = c.lo > 0 ? G[c.lo * WS_GEOM_ROW] : -INFINITY;
+    c.yhi = c.hi + 2 < p->geom_n ? G[(c.hi + 1) * WS_GEOM_ROW] : INFINITY;
+    double s[2] = {y0, psi0}, f[2];
+    const double S0 = roll_slip(&c, s);
+    if (S0 >= 1.0) {   /* outside the rolling region already */
+        out[0] = 0.0;
+        out[1] = y0;
+        out[2] = psi0;
+        out[3] = 1.0;
+        return WS_OK;
+    }
+    (void)roll_rhs(0.0, s, f, &c);
+    double t = 0.0, h = ws__rk_initial_h(roll_rhs, &c, 2, 0.0, s, f, rtol, atol, t_max);
+    size_t nfev = 0, steps = 0;
+    while (t < t_max) {
+        if (++steps > 10000000) return WS_EMAXSTEPS;
+        const double hh = fmin(h, t_max - t);
+        double err;
+        if (ws__dop853_try(roll_rhs, &c, 2, t, s, f, hh, rtol, atol, &st, &err) != WS_OK)
+            return WS_EDOMAIN;
+        if (err > 1.0) {
+            h = ws__rk_next_h(hh, err, 8);
+            if (!(h > 16.0 * DBL_EPSILON * fmax(t, 1.0))) return WS_ESTEP;
+            continue;
+        }
+        (void)ws__rk_prepare_dense(roll_rhs, &c, &st, &nfev);
+        const double te = ws__dense_locate(t, hh, roll_dense, &c, roll_level, &c,
+                                           roll_level(&c, st.y1));
+        if (isfinite(te)) {
+            double se[2];
+            ws__rk_dense(&st, te, se);
+            out[0] = te;
+            out[1] = se[0];
+            out[2] = se[1];
+            /* which ended it: the slip condition (1) or a contact jump (2) */
+            out[3] = (1.0 - roll_slip(&c, se) <= fmin(se[0] - c.ylo, c.yhi - se[0])) ? 1.0 : 2.0;
+            return WS_OK;
+        }
+        t += hh;
+        memcpy(s, st.y1, sizeof s);
+        memcpy(f, st.k[st.kf], sizeof f);
+        h = ws__rk_next_h(hh, err, 8);
+        if (!(s[0] >= G[0] && s[0] <= G[(p->geom_n - 1) * WS_GEOM_ROW])) return WS_EDOMAIN;
+    }
+    out[0] = INFINITY;   /* rolls on up to t_max */
+    return WS_OK;
 }

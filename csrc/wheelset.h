@@ -133,6 +133,17 @@ int ws_geom_sigma(const ws_wheelset *p, double y, double psi, double out[5]);
 int ws_geom_amax(const ws_wheelset *p, const double *speeds, size_t m, const ws_interrupt *intr,
                  double *amax);
 
+/* The rolling exit on a geometry table: the rolling kinematics from (y0,
+ * psi0) by Dormand-Prince 8(5,3) at rtol, atol up to t_max [s], stopped
+ * where the slip function (ws_geom_sigma) reaches 1 or the orbit reaches a
+ * contact jump (rolling cannot cross one): out = (t_exit, y, psi, reason),
+ * reason 1 the slip condition, 2 a jump; t_exit 0 (reason 1) if the start
+ * is outside the rolling region, INFINITY (reason 0, the point NaN) if it
+ * rolls on to t_max.  WS_EARG, WS_EDOMAIN (a start or orbit off the table),
+ * WS_ESTEP, WS_EMAXSTEPS. */
+int ws_geom_rolling_exit(const ws_wheelset *p, double y0, double psi0, double t_max,
+                         double rtol, double atol, double out[4]);
+
 /* Normalised parameters, Table 2. */
 typedef struct {
     double omega;    /* kinematic angular frequency v sqrt(h/(b r)) [rad/s] */

@@ -296,3 +296,54 @@ def test_rolling_cannot_cross_a_contact_jump():
         ws.rolling_amplitude_limit(ws.Wheelset.default(), [30.0])
     with pytest.raises(ValueError, match="speeds"):
         ws.rolling_amplitude_limit(q, [-1.0])
+
+
+def test_rolling_exit_on_a_cone_is_the_posters_exact_exit(cone):
+    p, q = cone
+    p, q = dataclasses.replace(p, v=45.0), dataclasses.replace(q, v=45.0)
+    y0, psi0 = np.array([0.05, 0.15, 0.02, -0.12]), np.array([0.0, -0.002, 0.0, 0.003])
+    r = ws.rolling_exit_on(q, y0, psi0)
+    t, x, y = ws.rolling_exit(p.normalized(), p.b * psi0, y0)
+    np.testing.assert_array_equal(np.isfinite(r.t), np.isfinite(t))
+    fin = np.isfinite(t)
+    np.testing.assert_allclose(r.t[fin], t[fin], rtol=1e-8)
+    np.testing.assert_allclose(r.y[fin], y[fin], rtol=1e-8)
+    np.testing.assert_allclose(p.b * r.psi[fin], x[fin], rtol=1e-8)
+    assert set(r.reason[fin]) == {1} and set(r.reason[~fin]) == {0}
+
+
+def test_rolling_exit_on_s1002_against_scipy_events():
+    # 1:20 at 60 m/s: the kinematics and the slip function written here, solve_ivp's events
+    c = ws.examples.COOPERRIDER
+    q, _ = ws.examples.cooperrider(v=60.0, inclination=1 / 20, n=1201)
+    g = q.geometry.geometry
+    table, r0 = reference_table(g, c["wheel_load"], c["mu"])
+    v = q.v
+
+    def kin(t, s):
+        f = table(s[0])
+        return [v * s[1], -v * (f[1] - f[0]) / (2 * f[2] * r0)]
+
+    def slip(t, s):
+        f, d = table(s[0]), table(s[0], 1)
+        e, dr, C = f[2], f[1] - f[0], 0.5 * (f[10] + f[11])
+        P = s[1] * (-e * q.s_psi / q.J - v * v * d[2] * dr / (2 * e * r0)
+                    + v * v * (d[1] - d[0]) / (2 * r0))
+        Q = (-q.s_y * s[0] + f[5]) / q.m + v * v * dr / (2 * e * r0)
+        kappa, eta = 2 * C / q.m, q.m * e * e / q.J
+        return (P / (kappa * eta)) ** 2 + (Q / kappa) ** 2 - 1.0
+    slip.terminal, slip.direction = True, 1
+    y0, psi0 = 4e-3, 2e-3      # a start inside the rolling region on an orbit that slips
+    assert slip(0, [y0, psi0]) < 0
+    ref = solve_ivp(kin, (0, 2.0), [y0, psi0], events=slip, rtol=1e-12, atol=1e-15,
+                    max_step=1e-3)
+    r = ws.rolling_exit_on(q, y0, psi0, rtol=1e-12, atol=1e-15)
+    assert int(r.reason) == 1
+    assert float(r.t) == pytest.approx(ref.t_events[0][0], rel=1e-7)
+    np.testing.assert_allclose([float(r.y), float(r.psi)], ref.y_events[0][0], rtol=1e-6)
+    # on 1:40 the orbit through the tread's jump ends there
+    q40, _ = ws.examples.cooperrider(v=60.0, n=601)
+    j = q40.geometry.geometry.jumps
+    r = ws.rolling_exit_on(q40, [1.5e-4, 0.0], [3e-4, 1e-3])
+    assert list(r.reason) == [2, 2]
+    np.testing.assert_allclose(r.y, j[j > 0].min(), rtol=1e-9)

@@ -196,6 +196,12 @@ CALLS = [
     ("geom_sigma", lambda: _core.geom_sigma(PG, _GY[:5], _GY[:5]), None),
     ("geom_sigma lengths", lambda: _core.geom_sigma(PG, _GY[:5], _GY[:4]), ValueError),
     ("geom_amax", lambda: _core.geom_amax(PG, np.array([10.0, 30.0, -1.0])), None),
+    ("geom_rolling_exit", lambda: _core.geom_rolling_exit(PG, _GY[18:21], _GY[18:21] * 0.01,
+                                                          1.0, 1e-9, 1e-12), None),
+    ("geom_rolling_exit off the table", lambda: _core.geom_rolling_exit(
+        PG, np.array([0.5]), np.array([0.0]), 1.0, 1e-9, 1e-12), ValueError),
+    ("geom_rolling_exit bad t_max", lambda: _core.geom_rolling_exit(
+        PG, np.array([0.0]), np.array([0.0]), -1.0, 1e-9, 1e-12), ValueError),
     ("geom_amax no table", lambda: _core.geom_amax(P, np.array([10.0])), ValueError),
     ("contact_table", lambda: _core.contact_table(*CONTACT, np.array([-0.001, 0.002]), 2e-3,
                                                   1e-7), None),

@@ -131,6 +131,8 @@ GRAZING_EPS: tuple[float, float]   # ws_grazing_curve's offsets above A_max
 def geometry_spline(rows: Any) -> Any: ...   # (n, 49) rows with the splines' y'' filled
 def geom_sigma(p: Sequence[Any], y: Any, psi: Any) -> Any: ...   # (n, 5): P, Q, kappa, eta, S
 def geom_amax(p: Sequence[Any], speeds: Any) -> Any: ...   # (m,) A_max [m]
+def geom_rolling_exit(p: Sequence[Any], y0: Any, psi0: Any, t_max: float, rtol: float,
+                      atol: float) -> Any: ...   # (n, 4): t, y, psi, reason
 def creep_linearised(p: Sequence[Any], model: int) -> tuple[float, ...]: ...
 def linear_critical_speed(p: Sequence[float], v_max: float, rtol: float,
                           model: int = ...) -> float: ...

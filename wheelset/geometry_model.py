@@ -367,5 +367,64 @@ def rolling_amplitude_limit(p: Any, speeds: Any) -> np.ndarray:
         .reshape(np.shape(v))
 
 
+@dataclass(frozen=True)
+class RollingExit:
+    """Where rolling on a contact geometry ends (:func:`rolling_exit_on`).
+
+    Attributes
+    ----------
+    t : ndarray
+        The exit time [s]: 0 for a start outside the rolling region, ``inf`` for an
+        orbit that rolls on to ``t_max``.
+    y, psi : ndarray
+        The exit state [m, rad] (``nan`` where it rolls on).
+    reason : ndarray of int
+        1: the slip condition (the slip function reaches 1: SLIP along the
+        repelling direction); 2: a contact jump (rolling cannot cross it);
+        0: rolls on.
+    """
+
+    t: np.ndarray
+    y: np.ndarray
+    psi: np.ndarray
+    reason: np.ndarray
+
+
+def rolling_exit_on(p: Any, y: Any, psi: Any, *, t_max: float = 10.0, rtol: float = 1e-10,
+                    atol: float = 1e-14) -> RollingExit:
+    """When and where rolling from ``(y, psi)`` on a contact geometry ends.
+
+    The poster's rolling exit (Figure 3's red crosses) on real profiles: the
+    nonlinear rolling kinematics ``y' = v psi``, ``psi' = -v dr(y) / (2 e
+    r)`` integrated in C (Dormand-Prince 8(5,3) at ``rtol``, ``atol``) until
+    the slip function of :func:`rolling_slip` reaches 1, located on the
+    dense output, or the orbit reaches a contact jump.  A cone's table gives
+    :func:`~wheelset.rolling_exit`'s exact times.
+
+    Parameters
+    ----------
+    p : ProfiledWheelset
+        From :func:`with_geometry`.
+    y, psi : array_like
+        Rolling starts [m, rad]; broadcast together.
+    t_max : float
+        The longest time [s] followed.
+    rtol, atol : float
+        The integration's tolerances.
+
+    Returns
+    -------
+    RollingExit
+        Arrays of the broadcast shape.
+    """
+    q = _profiled(p)
+    ys, ps, shape = _points(y, psi)
+    out = _core.geom_rolling_exit(q.core_args(), ys, ps, positive_float(t_max, "t_max"),
+                                  positive_float(rtol, "rtol"), positive_float(atol, "atol"))
+    return RollingExit(*(out[:, i].reshape(shape) for i in range(3)),
+                       out[:, 3].astype(int).reshape(shape))
+
+
 __all__ = ["GeometryTable", "ProfiledWheelset", "with_geometry", "GEOMETRY_COLUMNS",
-           "RollingSlip", "rolling_slip", "rolling_directions", "rolling_amplitude_limit"]
+           "RollingSlip", "rolling_slip", "rolling_directions", "rolling_amplitude_limit",
+           "RollingExit", "rolling_exit_on"]

@@ -333,7 +333,53 @@ static PyObject *py_geom_amax(PyObject *self, PyObject *args)
     return out;
 }
 
+/* geom_rolling_exit(p, y0, psi0, t_max, rtol, atol) -> (n, 4) rows (t, y, psi, reason)
+ * (ws_geom_rolling_exit); y0, psi0 1-D of one length. */
+static PyObject *py_geom_rolling_exit(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj, *yo, *so;
+    double pv[WS_NPHYS], t_max, rtol, atol;
+    ws_wheelset p;
+    if (!PyArg_ParseTuple(args, "OOOddd:geom_rolling_exit", &pobj, &yo, &so, &t_max, &rtol,
+                          &atol))
+        return NULL;
+    if (ws_py_get_wheelset(pobj, pv, &p, "geom_rolling_exit") < 0) return NULL;
+    PyArrayObject *y = doubles_1d(yo), *psi = y ? doubles_1d(so) : NULL;
+    PyObject *out = NULL;
+    int status = WS_OK;
+    if (psi != NULL && PyArray_DIM(y, 0) != PyArray_DIM(psi, 0)) {
+        PyErr_SetString(PyExc_ValueError, "geom_rolling_exit: y and psi must have one length");
+    } else if (psi != NULL) {
+        npy_intp dims[2] = {PyArray_DIM(y, 0), 4};
+        out = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+        if (out != NULL) {
+            const double *yy = PyArray_DATA(y), *pp = PyArray_DATA(psi);
+            double *o = PyArray_DATA((PyArrayObject *)out);
+            Py_BEGIN_ALLOW_THREADS
+            for (npy_intp i = 0; i < dims[0] && status == WS_OK; i++)
+                status = ws_geom_rolling_exit(&p, yy[i], pp[i], t_max, rtol, atol, o + 4 * i);
+            Py_END_ALLOW_THREADS
+        }
+    }
+    Py_XDECREF(y);
+    Py_XDECREF(psi);
+    if (out != NULL && status == WS_EDOMAIN) {
+        PyErr_SetString(PyExc_ValueError, "geom_rolling_exit: y: a start or its rolling orbit "
+                        "leaves the geometry table");
+        Py_CLEAR(out);
+    } else if (out != NULL && (status == WS_ESTEP || status == WS_EMAXSTEPS)) {
+        PyErr_Format(PyExc_RuntimeError, "geom_rolling_exit: %s", ws_status_message(status));
+        Py_CLEAR(out);
+    } else if (out != NULL && ws_py_raise_status(status, "geom_rolling_exit") < 0) {
+        Py_CLEAR(out);
+    }
+    return out;
+}
+
 PyMethodDef ws_py_contact_methods[] = {
+    {"geom_rolling_exit", py_geom_rolling_exit, METH_VARARGS,
+     PyDoc_STR("The rolling exit on a geometry table (ws_geom_rolling_exit).")},
     {"geom_sigma", py_geom_sigma, METH_VARARGS,
      PyDoc_STR("The rolling set's slip data on a geometry table (ws_geom_sigma).")},
     {"geom_amax", py_geom_amax, METH_VARARGS,
