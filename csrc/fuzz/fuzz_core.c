@@ -390,6 +390,62 @@ static void fuzz_contact(reader *r, int raw)
     if (s6 == WS_OK) CHECK(isfinite(Fm[0]) && isfinite(Fm[1]));
 }
 
+/* The smooth models and the rolling analysis on a small geometry table (a
+ * cone with bumps and a jump, or raw numbers): the table's checks, its
+ * splines, the field through a short simulation, the slip data, A_max and
+ * the rolling exit. */
+static void fuzz_geometry(reader *r, int raw)
+{
+    enum { NK = 9 };
+    double rows[NK * WS_GEOM_ROW];
+    memset(rows, 0, sizeof rows);
+    const int jump = (int)fold(next_double(r), 0.0, 8.99);
+    for (int i = 0; i < NK; i++) {
+        double *row = rows + i * WS_GEOM_ROW;
+        row[0] = raw ? next_double(r) : -0.02 + 0.005 * i;
+        const double knot_bump = fold(next_double(r), -1e-4, 1e-4);
+        for (int side = 0; side < 2; side++) {   /* the values left and right of the knot */
+            double *g = row + 1 + side * WS_NGEOM;
+            const double y = row[0], bump = raw ? next_double(r) : knot_bump;
+            const double step = (!raw && side == 1 && i == jump) ? 1e-4 : 0.0;
+            g[WS_G_RHOL] = -0.1 * y + bump;
+            g[WS_G_RHOR] = 0.1 * y + bump + step;
+            g[WS_G_E] = 0.75;
+            g[WS_G_COSL] = g[WS_G_COSR] = raw ? next_double(r) : fold(next_double(r), 0.3, 1.0);
+            g[WS_G_FN] = -1e5 * y;
+            g[WS_G_KXL] = g[WS_G_KXR] = 1e7;
+            g[WS_G_KYL] = g[WS_G_KYR] = 9e6;
+            g[WS_G_CL] = g[WS_G_CR] = raw ? next_double(r) : fold(next_double(r), 1e3, 3e4);
+        }
+    }
+    const int s1 = ws_geometry_spline(rows, NK);
+    CHECK(s1 == WS_OK || s1 == WS_EARG);
+    if (s1 != WS_OK) return;
+    const double v[WS_NPHYS] = {1420.0, 751.0, 0.75, 0.43, 0.1, 1e6, 1e6, 2e4, 1e7, 9e6,
+                                fold(next_double(r), 1.0, 80.0), INFINITY, 0.0};
+    ws_wheelset p;
+    ws_wheelset_load(&p, v);
+    p.geom_n = NK;
+    p.geom = rows;
+    if (ws_geometry_check(&p) != WS_OK) return;
+    const double s0[4] = {fold(next_double(r), -0.015, 0.015), 0.0, 0.0, 0.0};
+    ws_creep_trajectory tr;
+    const int s2 = ws_simulate_creep(&p, WS_CREEP_TANH, s0, 0.2, NULL, 0, 1e-8, 1e-11, 20000,
+                                     NULL, &tr);
+    CHECK(s2 == WS_OK || s2 == WS_EDOMAIN || s2 == WS_ESTEP || s2 == WS_EMAXSTEPS);
+    ws_creep_trajectory_free(&tr);
+    double out[5];
+    CHECK(ws_geom_sigma(&p, s0[0], fold(next_double(r), -0.01, 0.01), out) == WS_OK);
+    const double speeds[2] = {10.0, p.v};
+    double am[2];
+    const int s3 = ws_geom_amax(&p, speeds, 2, NULL, am);
+    CHECK(s3 == WS_OK && !(am[0] < 0.0) && !(am[1] < 0.0));
+    double ex[4];
+    const int s4 = ws_geom_rolling_exit(&p, s0[0], 1e-3, 1.0, 1e-9, 1e-12, ex);
+    CHECK(s4 == WS_OK || s4 == WS_EDOMAIN || s4 == WS_ESTEP || s4 == WS_EMAXSTEPS);
+    if (s4 == WS_OK) CHECK(ex[3] == 0.0 || ex[3] == 1.0 || ex[3] == 2.0);
+}
+
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
     if (size < 1) return 0;
@@ -405,8 +461,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         else if (data[0] & 0x10) fuzz_cycle(&r, raw);
         else fuzz_slip_variational(&r, raw);
         break;
-    case 1:   /* bit 0x40: the contact geometry */
-        if (data[0] & 0x40) fuzz_contact(&r, raw);
+    case 1:   /* bit 0x40: the contact geometry (with 0x20: the models on a geometry table) */
+        if ((data[0] & 0x40) && (data[0] & 0x20)) fuzz_geometry(&r, raw);
+        else if (data[0] & 0x40) fuzz_contact(&r, raw);
         else fuzz_closed_forms(&r, raw);
         break;
     case 2: fuzz_directions(&r, raw); break;
