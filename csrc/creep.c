@@ -46,13 +46,17 @@ static void tanh_parts(double s, double *tc, double *d, double *sech2)
  * (may be NULL) also the factors S_i of dF_i/dv at fixed u, (k_i u_i / v^2)
  * S_i: 1 (linear), sech^2(g_i u) (tanh), (pi/4) P'(eps_i) (Polach). */
 void ws__creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, double u_y,
-                    double d[4], double *S)
+                    double d[4], double *S, double *F)
 {
     if (model == WS_CREEP_LINEAR) {
         d[0] = -p->k_x / p->v;
         d[3] = -p->k_y / p->v;
         d[1] = d[2] = 0.0;
         if (S) S[0] = S[1] = 1.0;
+        if (F) {
+            F[0] = d[0] * u_x;
+            F[1] = d[3] * u_y;
+        }
         return;
     }
     const double u = ws__norm2(u_x, u_y);
@@ -73,6 +77,10 @@ void ws__creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, doub
         d[1] = -u_x * u_y * hx;
         d[3] = -Ky * Qy - u_y * u_y * hy;
         d[2] = -u_x * u_y * hy;
+        if (F) {
+            F[0] = -Kx * u_x * Qx;
+            F[1] = -Ky * u_y * Qy;
+        }
         if (S) {
             S[0] = q4 * dPx;
             S[1] = q4 * dPy;
@@ -87,6 +95,10 @@ void ws__creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, doub
     d[1] = -p->C * gx * gx * gx * u_x * u_y * dx;
     d[3] = -p->C * gy * (tcy + gy * gy * u_y * u_y * dyy);
     d[2] = -p->C * gy * gy * gy * u_x * u_y * dyy;
+    if (F) {
+        F[0] = -p->C * gx * u_x * tcx;
+        F[1] = -p->C * gy * u_y * tcy;
+    }
 }
 
 /* The Jacobian of eqs (1)-(4) from dF/du (creep_dFdu) with the flange's
@@ -118,13 +130,13 @@ static void creep_jacobian_side(const ws_wheelset *p, ws_creep_model model, int 
                                 size_t lo, size_t hi, const double s[4], double jac[16])
 {
     if (p->geom_n > 0) {
-        ws__geom_jacobian(p, model, side, lo, hi, s, jac, NULL);
+        ws__geom_jacobian(p, model, side, lo, hi, s, jac, NULL, NULL);
         return;
     }
     const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
     const double u_y = s[2] - p->v * s[1];
     double d[4];
-    ws__creep_dFdu(p, model, u_x, u_y, d, NULL);
+    ws__creep_dFdu(p, model, u_x, u_y, d, NULL, NULL);
     jacobian_from(p, side, d, jac);
 }
 
@@ -160,13 +172,13 @@ void ws_creep_dfdv(const ws_wheelset *p, ws_creep_model model, const double s[4]
     if (p->geom_n > 0) {
         double jac[16];
         ws__geom_jacobian(p, model, ws__flange_side(s[0], p->delta), 0, p->geom_n - 2, s, jac,
-                          out);
+                          out, NULL);
         return;
     }
     const double u_x = p->b * s[3] + p->v * p->h / p->r * s[0];
     const double u_y = s[2] - p->v * s[1];
     double d[4], S[2];
-    ws__creep_dFdu(p, model, u_x, u_y, d, S);
+    ws__creep_dFdu(p, model, u_x, u_y, d, S, NULL);
     dfdv_from(p, s, d, S, out);
 }
 
@@ -237,29 +249,33 @@ typedef struct {
  * Jacobian, the one the variational blocks use. */
 static void sys_eval(const creep_sys *sys, const double *y, double *f, double *jac)
 {
+    double own[16], dv[4];
+    if (sys->nb > 1 && sys->p->geom_n > 0) {   /* the field, J and df/dv in one pass */
+        ws__geom_jacobian(sys->p, sys->model, sys->side, sys->cf->g_lo, sys->cf->g_hi, y,
+                          jac ? jac : own, sys->nb == WS_FLOW_NB ? dv : NULL, f);
+        if (jac == NULL) jac = own;
+        goto blocks;
+    }
     ws__creep_rhs_side(sys->cf, sys->side, y, f);
     if (sys->nb == 1) {
         if (jac) creep_jacobian_side(sys->p, sys->model, sys->side, sys->cf->g_lo,
                                      sys->cf->g_hi, y, jac);
         return;
     }
-    double own[16], dv[4];
     if (jac == NULL) jac = own;
-    if (sys->nb == WS_FLOW_NB && sys->p->geom_n > 0) {
-        ws__geom_jacobian(sys->p, sys->model, sys->side, sys->cf->g_lo, sys->cf->g_hi, y, jac,
-                          dv);
-    } else if (sys->nb == WS_FLOW_NB) {   /* J and df/dv from one evaluation of dF/du */
+    if (sys->nb == WS_FLOW_NB) {   /* J and df/dv from one evaluation of dF/du */
         const ws_wheelset *p = sys->p;
         const double u_x = p->b * y[3] + p->v * p->h / p->r * y[0];
         const double u_y = y[2] - p->v * y[1];
         double d[4], S[2];
-        ws__creep_dFdu(p, sys->model, u_x, u_y, d, S);
+        ws__creep_dFdu(p, sys->model, u_x, u_y, d, S, NULL);
         jacobian_from(p, sys->side, d, jac);
         dfdv_from(p, y, d, S, dv);
     } else {
         creep_jacobian_side(sys->p, sys->model, sys->side, sys->cf->g_lo, sys->cf->g_hi, y,
                             jac);
     }
+blocks:
     for (int b = 1; b < sys->nb; b++) {
         const double *x = y + 4 * b;
         double *fb = f + 4 * b;

@@ -162,15 +162,13 @@ void ws__geom_rhs(const ws__creep_coef *c, int side, const double s[4], double d
 }
 
 void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, size_t lo,
-                       size_t hi, const double s[4], double jac[16], double dv[4])
+                       size_t hi, const double s[4], double jac[16], double dv[4], double f[4])
 {
     double g[WS_NGEOM], dg[WS_NGEOM];
     ws__geom_eval(p, lo, hi, s[0], g, dg);
     const double v = p->v, w = s[2] - v * s[1];
     double J2[4] = {dg[WS_G_FN] - p->s_y, 0.0, 0.0, 0.0}, J3[4] = {0.0, -p->s_psi, 0.0, 0.0};
-    double dv2 = 0.0, dv3 = 0.0;
-    ws__creep_coef o;
-    ws__creep_coef_init(p, model, &o);
+    double dv2 = 0.0, dv3 = 0.0, Fy = g[WS_G_FN], Mz = 0.0;
     for (int right = 0; right < 2; right++) {
         const double sg = right ? 1.0 : -1.0;
         const int ir = right ? WS_G_RHOR : WS_G_RHOL, ic = right ? WS_G_COSR : WS_G_COSL;
@@ -183,14 +181,11 @@ void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, siz
         /* du/ds over (y, psi, dy, dpsi) */
         const double dux[4] = {-sg * dg[WS_G_E] * s[3] - v * dg[ir] / p->r, 0.0, 0.0, -sg * e};
         const double duy[4] = {-w * dg[ic] / (cg * cg), -v / cg, 1.0 / cg, 0.0};
-        double d[4], S[2], fx, fy;
-        ws__creep_dFdu(&ps, model, ux, uy, d, S);
-        o.C = ps.C;   /* the law's constants at this side's coefficients */
-        o.kx_v = ps.k_x / v;
-        o.ky_v = ps.k_y / v;
-        o.gx = o.kx_v / o.C;
-        o.gy = o.ky_v / o.C;
-        ws__creep_forces(&o, ux, uy, &fx, &fy);
+        double d[4], S[2], F[2];
+        ws__creep_dFdu(&ps, model, ux, uy, d, S, F);
+        const double fx = F[0], fy = F[1];
+        Fy += fy * cg;
+        Mz -= sg * e * fx;
         /* F_i is homogeneous of degree 1 in (k_i, C): dF_i/dk_i = -u_i S_i / v,
          * dF_i/dC = (F_i - k_i dF_i/dk_i) / C; the coefficients move with y */
         const double ax = -ux * S[0] / v, ay = -uy * S[1] / v;
@@ -225,6 +220,13 @@ void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, siz
         dv[0] = dv[1] = 0.0;
         dv[2] = dv2 / p->m;
         dv[3] = dv3 / p->J;
+    }
+    if (f) {   /* the field (ws__geom_rhs's) */
+        f[0] = s[2];
+        f[1] = s[3];
+        f[2] = (-p->s_y * s[0] + Fy) / p->m;
+        if (side) f[2] -= p->k_f / p->m * (s[0] - side * p->delta);
+        f[3] = (-p->s_psi * s[1] + Mz) / p->J;
     }
 }
 

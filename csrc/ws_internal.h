@@ -334,15 +334,16 @@ void ws__geom_eval(const ws_wheelset *p, size_t lo, size_t hi, double y, double 
  * jump knot itself, the region that dir (the motion's sign) goes into. */
 void ws__geom_region(const ws_wheelset *p, double y, double dir, size_t *lo, size_t *hi);
 
-/* dF/du of the smooth creep law at (u_x, u_y) and the factors S_i of its
- * speed derivative (creep.c; S may be NULL). */
+/* dF/du of the smooth creep law at (u_x, u_y), the factors S_i of its
+ * speed derivative and the forces F themselves (creep.c; S, F may be NULL). */
 void ws__creep_dFdu(const ws_wheelset *p, ws_creep_model model, double u_x, double u_y,
-                    double d[4], double *S);
+                    double d[4], double *S, double *F);
 
 /* The Jacobian of the geometry model's field with the flange's slope of the
- * given side, and with dv (may be NULL) its speed derivative at fixed state. */
+ * given side, with dv (may be NULL) its speed derivative at fixed state and
+ * with f (may be NULL) the field itself (ws__geom_rhs's, to rounding). */
 void ws__geom_jacobian(const ws_wheelset *p, ws_creep_model model, int side, size_t lo,
-                       size_t hi, const double s[4], double jac[16], double dv[4]);
+                       size_t hi, const double s[4], double jac[16], double dv[4], double f[4]);
 
 /* The linearisation at y = 0 of the geometry model as a conical wheelset
  * (h = (rho_R' - rho_L') / 2, b = e, s_y less the normal loads' slope, the
