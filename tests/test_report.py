@@ -97,7 +97,8 @@ def test_report_command(tmp_path):
     # speed (a small cycle between the tread's contact jumps), and the twin's cone is
     # EN 15302's conicity at 3 mm of the same geometry
     rw = s["real_wheelset"]
-    assert all(r["v"] < rw["profiles"]["linear"] for r in rw["profiles"]["ramp"])
+    assert all(r["v"] < rw["profiles"]["nonlinear"] < rw["profiles"]["linear"]
+               for r in rw["profiles"]["ramp"])
     assert rw["h_equivalent_3mm"] == pytest.approx(
         float(ws.equivalent_conicity(ws.examples.cooperrider(n=241)[0].geometry.geometry, 3e-3)),
         rel=2e-2)

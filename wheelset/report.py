@@ -649,6 +649,14 @@ def real_wheelset_stage(say: Any, save: Any) -> dict[str, Any]:
                               f"{r.v:.1f} m/s")
         ax.axvline(lin, color=colour, lw=0.8, ls="--",
                    label=f"{name}: linear critical speed {lin:.1f} m/s")
+        if name == "profiles":   # the hunting branch by continuation, through the jumps
+            br = hunting_branch(w, speeds=sc["branch_speeds"])
+            out[name]["nonlinear"] = float(br.nonlinear_critical_speed)
+            out[name]["folds"] = [{"v": float(f[0]), "amplitude": float(f[1])}
+                                  for f in br.folds]
+            ax.semilogy(br.v, br.amplitude * plot.MM, "k-", lw=1.4,
+                        label=f"profiles: hunting branch, its lowest fold "
+                              f"{br.nonlinear_critical_speed:.1f} m/s")
     ax.axhline(sc["level"] * plot.MM, color="0.5", lw=0.8, ls=":", label="level: hunting gone")
     ax.set_ylim(1e-2 * sc["level"] * plot.MM, 30.0)
     ax.set_xlabel("speed v [m/s] (the ramps run right to left)")
@@ -689,6 +697,8 @@ def real_wheelset_stage(say: Any, save: Any) -> dict[str, Any]:
                  "contact)")
     save(fig, "real_wheelset")
     say("real_wheelset", lin_profiles=out["profiles"]["linear"], lin_cone=out["cone"]["linear"],
+        nonlinear_profiles=out["profiles"]["nonlinear"],
+        folds=[f["v"] for f in out["profiles"]["folds"]],
         amax40_mm=float(np.nanmax(out["amax"]["1:40"]["profiles"])) * plot.MM,
         amax20_mm=[float(np.min(out["amax"]["1:20"]["profiles"])) * plot.MM,
                    float(np.max(out["amax"]["1:20"]["profiles"])) * plot.MM],
