@@ -347,3 +347,18 @@ def test_rolling_exit_on_s1002_against_scipy_events():
     r = ws.rolling_exit_on(q40, [1.5e-4, 0.0], [3e-4, 1e-3])
     assert list(r.reason) == [2, 2]
     np.testing.assert_allclose(r.y, j[j > 0].min(), rtol=1e-9)
+
+
+def test_ramp_on_profiles_against_constant_speed_runs():
+    # True's ramp on S1002/UIC60 1:40 (hunting dies out far below the linear critical
+    # speed): constant-speed runs from a 1 mm disturbance keep hunting 3 m/s above where the
+    # ramp lost it and die out 1 m/s below
+    q, _ = ws.examples.cooperrider(n=1201)
+    lin = ws.linear_critical_speed(q)
+    r = ws.critical_speed(q, "ramp", deceleration=2.0, v_start=1.08 * lin, v_end=0.35 * lin,
+                          s0=[5e-3, 0, 0, 0], settle=10.0)
+    assert r.v < 0.7 * lin
+    for dv, hunts in ((3.0, True), (-1.0, False)):
+        tr = ws.simulate_creep(dataclasses.replace(q, v=r.v + dv), [1e-3, 0, 0, 0], 30.0,
+                               model="tanh", t_eval=np.linspace(0, 30, 3001))
+        assert (np.abs(tr.s[-300:, 0]).max() > 1e-4) == hunts, (dv, np.abs(tr.s[-300:, 0]).max())
