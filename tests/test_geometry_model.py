@@ -362,3 +362,16 @@ def test_ramp_on_profiles_against_constant_speed_runs():
         tr = ws.simulate_creep(dataclasses.replace(q, v=r.v + dv), [1e-3, 0, 0, 0], 30.0,
                                model="tanh", t_eval=np.linspace(0, 30, 3001))
         assert (np.abs(tr.s[-300:, 0]).max() > 1e-4) == hunts, (dv, np.abs(tr.s[-300:, 0]).max())
+
+
+def test_sections_and_exponents_on_a_cone_table(cone):
+    p, q = cone
+    p60, q60 = dataclasses.replace(p, v=60.0), dataclasses.replace(q, v=60.0)
+    s0 = [5e-3, 0.0, 0.0, 0.0]
+    a = ws.poincare_section(p60, s0, 4.0, t_transient=1.0)
+    b = ws.poincare_section(q60, s0, 4.0, t_transient=1.0)
+    assert a.shape == b.shape
+    np.testing.assert_allclose(b, a, rtol=0, atol=1e-8 * np.abs(a).max())
+    la = ws.lyapunov_exponents(p60, s0, 4.0, t_transient=1.0)
+    lb = ws.lyapunov_exponents(q60, s0, 4.0, t_transient=1.0)
+    np.testing.assert_allclose(lb, la, rtol=1e-6, atol=1e-6)

@@ -237,8 +237,9 @@ def wheelset(p: Any, name: str = "p", geometry: bool = False) -> Wheelset:
     if not geometry and hasattr(p, "core_args"):
         raise ValueError(f"{name}: a wheelset on a contact geometry (ProfiledWheelset) is not "
                          "supported here yet; the smooth models' simulate_creep, "
-                         "linear_eigenvalues, linear_critical_speed, periodic orbits, "
-                         "continue_orbits, critical_speed and hunting_basin take it")
+                         "linear_eigenvalues, linear_critical_speed, periodic_orbit, "
+                         "continue_orbits, hunting_branch, poincare_section, "
+                         "lyapunov_exponents, critical_speed and hunting_basin take it")
     return p
 
 
@@ -345,16 +346,17 @@ def creep_model(model: Any, allowed: Sequence[str] = SMOOTH_MODELS) -> str:
     return model
 
 
-def model_of(p: Any, model: Any) -> str:
+def model_of(p: Any, model: Any, geometry: bool = False) -> str:
     """The model a call on ``p`` runs: ``"coulomb"`` for Normalized parameters
     (``model`` omitted or ``"coulomb"``), else a checked smooth creep model of
-    a Wheelset (default ``"tanh"``)."""
+    a Wheelset (default ``"tanh"``; one on a contact geometry where
+    ``geometry`` says the caller takes it)."""
     if isinstance(p, Normalized):
         if model not in (None, "coulomb"):
             raise ValueError(f"model must be 'coulomb' (or omitted) with Normalized "
                              f"parameters, got {model!r}")
         return "coulomb"
-    wheelset(p)
+    wheelset(p, geometry=geometry)
     return creep_model("tanh" if model is None else model)
 
 

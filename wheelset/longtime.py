@@ -83,7 +83,7 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: Optional[str] = No
     >>> pts.shape[1], bool(abs(pts[:, 0] - orb.amplitude).max() < 1e-6)   # one point, repeated
     (4, True)
     """
-    model = _args.model_of(p, model)
+    model = _args.model_of(p, model, geometry=True)
     coulomb = model == "coulomb"
     code = None if coulomb else _args.CREEP_MODELS[model]
     s = _args.state(s0, "s0")
@@ -100,8 +100,8 @@ def poincare_section(p: Any, s0: Any, t_end: float, *, model: Optional[str] = No
         if r["status"] == _core.EMAXSAMPLES:   # max_points reached: the stop asked for
             r["status"] = _core.OK
     else:
-        r = _core.creep_section(p.values(), s, t_end, t_tr, code, rtol, atol, max_steps,
-                                max_points)
+        r = _core.creep_section(_args.core_args(p), s, t_end, t_tr, code, rtol, atol,
+                                max_steps, max_points)
         points = r["s"]
     if r["status"] != _core.OK:
         raise SimulationError(f"poincare_section stopped at t = {r['fail_t']:.17g}: "
@@ -224,7 +224,7 @@ def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: Optional[str] = 
     >>> bool(abs(lam[0]) < 0.01), bool(lam[1] < 0)        # a stable cycle: 0, then negative
     (True, True)
     """
-    model = _args.model_of(p, model)
+    model = _args.model_of(p, model, geometry=True)
     coulomb = model == "coulomb"
     code = None if coulomb else _args.CREEP_MODELS[model]
     s = _args.state(s0, "s0")
@@ -246,7 +246,7 @@ def lyapunov_exponents(p: Any, s0: Any, t_end: float, *, model: Optional[str] = 
     n_tr = int(math.ceil(t_tr / tau)) if t_tr > 0 else 0
     n_avg = max(1, int(math.ceil((t_end - t_tr) / tau)))
     # the intervals, their tangent maps and the QR steps: one call into C
-    r = _core.creep_lyapunov(p.values(), s, code, t_tr, t_end, n_tr, n_avg, rtol, atol,
+    r = _core.creep_lyapunov(_args.core_args(p), s, code, t_tr, t_end, n_tr, n_avg, rtol, atol,
                              100_000_000, bool(return_history))
     if r["status"] != _core.OK:
         raise SimulationError(f"lyapunov_exponents: the flow failed near t = "

@@ -72,7 +72,7 @@ def periodic_orbit(p: Any, s_guess: Any, *, model: Optional[str] = None,
     >>> round(orb.period, 4), round(orb.amplitude * 1e3, 1), orb.stable   # s, mm
     (0.203, 136.6, True)
     """
-    model = _args.model_of(p, model)
+    model = _args.model_of(p, model, geometry=True)
     if model == "coulomb":
         return coulomb_orbit(p, s_guess, tol=tol, max_iter=max_iter)
     return creep_orbit(p, s_guess, model=model, period=period, tol=tol, max_iter=max_iter)

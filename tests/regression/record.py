@@ -2,6 +2,8 @@
 
     python tests/regression/record.py record FILE   # before the change
     python tests/regression/record.py check FILE    # after: bit for bit
+    python tests/regression/record.py cone FILE     # the smooth models' arrays again on the
+                                                    # table of the default wheelset's own cone
 
 This is not a test of correctness (the suite's independent references are):
 it only proves that code moved around computes what it computed before.  It
@@ -146,11 +148,63 @@ def check(path: str, quick: bool = False) -> int:
     return 1 if bad else 0
 
 
+def cone_table(p: ws.Wheelset) -> ws.ProfiledWheelset:
+    """``p`` on the geometry table of its own cone (dr = 2 h y, e = b, no angles, no
+    normal-load force, its k_x, k_y, C on both sides; +-0.3 m, 601 points)."""
+    y = np.linspace(-0.3, 0.3, 601)
+    z, z2 = np.zeros(len(y)), np.zeros((len(y), 2))
+    g = ws.ContactGeometry(
+        y=y, dr=2 * p.h * y, r_left=p.r - p.h * y, r_right=p.r + p.h * y, gamma_left=z,
+        gamma_right=z, roll=z, height=z, e=np.full(len(y), p.b), s_wheel=z2, s_rail=z2,
+        curvature_wheel=z2, curvature_rail=z2, second_gap=np.full((len(y), 2), np.inf),
+        two_point=np.zeros((len(y), 2), bool), jumps=np.zeros(0), jump_side=np.zeros(0, int),
+        radius=np.array([p.r, p.r]))
+    return ws.with_geometry(p, g, wheel_load=0, creep="constant")
+
+
+def cone(path: str) -> int:
+    """The record's smooth-model arrays recomputed on the cone's table (issue 34): equal to
+    the conical model's to the integrators' tolerance (not bit for bit: the table's field
+    rounds differently)."""
+    ref = dict(np.load(path))
+    p = ws.Wheelset.default()
+    q = cone_table(p)
+    new: dict[str, np.ndarray] = {}
+    for model in ("linear", "tanh"):
+        tr = ws.simulate_creep(q, [4e-3, 0, 0, 0], 2.0, model=model,
+                               t_eval=np.asarray(ref[f"creep_sim_{model}_t"]))
+        new[f"creep_sim_{model}_s"] = tr.s
+        tr = ws.simulate_creep(dataclasses.replace(q, v=2.0), [4e-3, 0, 0, 0], 2.0,
+                               model=model, t_eval=np.linspace(0, 2, 201))
+        new[f"creep_sim2_{model}_s"] = tr.s
+    new["eig"] = ws.linear_eigenvalues(q, np.linspace(1, 100, 50))
+    new["vcrit"] = np.array(ws.linear_critical_speed(q))
+    q60 = dataclasses.replace(q, v=60.0)
+    o = ws.periodic_orbit(q60, ref["orbit_state0"], period=float(ref["orbit_period"]))
+    new["orbit_state0"], new["orbit_period"] = o.state0, np.array(o.period)
+    new["orbit_mu"], new["orbit_amp"] = o.multipliers, np.array(o.amplitude)
+    br = ws.continue_orbits(q60, o, [58, 62], step=0.05)
+    new["branch_v"], new["branch_amp"], new["branch_mu"] = br.v, br.amplitude, br.multipliers
+    worst = 0.0
+    for key, b in new.items():
+        a = np.asarray(ref[key])
+        if a.shape != b.shape:
+            print(f"{key}: shape {a.shape} vs {b.shape}")
+            return 1
+        rel = float(np.max(np.abs(a - b)) / max(np.max(np.abs(a)), 1e-300))
+        worst = max(worst, rel)
+        print(f"{key}: {rel:.2g} of its largest entry")
+    print(f"{len(new)} arrays on the cone's table, the largest difference {worst:.2g} relative")
+    return 0 if worst < 1e-7 else 1
+
+
 if __name__ == "__main__":
-    if len(sys.argv) != 3 or sys.argv[1] not in ("record", "check"):
+    if len(sys.argv) != 3 or sys.argv[1] not in ("record", "check", "cone"):
         sys.exit(__doc__)
     if sys.argv[1] == "record":
         np.savez_compressed(sys.argv[2], **compute())
         print(f"recorded {sys.argv[2]}")
+    elif sys.argv[1] == "cone":
+        sys.exit(cone(sys.argv[2]))
     else:
         sys.exit(check(sys.argv[2]))
