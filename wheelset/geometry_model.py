@@ -222,7 +222,10 @@ def with_geometry(p: Any, geometry: Any, *, wheel_load: Any = None, mu: Any = No
         cols[:, 6:] = [p.k_x, p.k_y, p.k_x, p.k_y, p.C, p.C]
     knots, left, right = table_pieces(g, cols)
     rows = np.column_stack([knots, left, right, np.zeros_like(left), np.zeros_like(right)])
-    table = GeometryTable(knots, left, right, g, _core.geometry_spline(rows), W, creep)
+    data = _core.geometry_spline(rows)
+    for arr in (knots, left, right, data):   # the table is shared by the wheelsets made of it
+        arr.flags.writeable = False
+    table = GeometryTable(knots, left, right, g, data, W, creep)
     base = dataclasses.replace(p, r=r0)
     lin = dict(zip(_core.PHYS_FIELDS, _core.creep_linearised(base.values() + (table.rows(),), 0)))
     own = dict(zip(_core.PHYS_FIELDS, base.values()))
