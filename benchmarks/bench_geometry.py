@@ -21,12 +21,7 @@ from _peers import best_time
 
 def cone_geometry(h: float, b: float, r: float, y: np.ndarray) -> ws.ContactGeometry:
     """A cone on knife-edge rails as a geometry table."""
-    n, z, z2 = len(y), np.zeros(len(y)), np.zeros((len(y), 2))
-    return ws.ContactGeometry(
-        y=y, dr=2 * h * y, r_left=r - h * y, r_right=r + h * y, gamma_left=z, gamma_right=z,
-        roll=z, height=z, e=np.full(n, b), s_wheel=z2, s_rail=z2, curvature_wheel=z2,
-        curvature_rail=z2, second_gap=np.full((n, 2), np.inf), two_point=np.zeros((n, 2), bool),
-        jumps=np.zeros(0), jump_side=np.zeros(0, int), radius=np.array([r, r]))
+    return ws.ContactGeometry.knife_edge(y, 2 * h * y, e=b, radius=r)
 
 
 def main() -> None:

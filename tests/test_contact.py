@@ -3,7 +3,7 @@ closed forms (docs/model.md section 10)."""
 import numpy as np
 import pytest
 
-from wheelset.contact import contact_geometry
+from wheelset.contact import ContactGeometry, contact_geometry
 from wheelset.profiles import Profile, mbench_s1002, mbench_uic60
 
 from reference_contact import R0, BruteForce
@@ -88,14 +88,7 @@ def test_bad_arguments_are_named():
 
 def synthetic(y, dr, e=0.75, r0=0.46):
     """A geometry holding only a dr table (what equivalent_conicity reads)."""
-    from wheelset.contact import ContactGeometry
-    n = len(y)
-    z, z2 = np.zeros(n), np.zeros((n, 2))
-    return ContactGeometry(y=y, dr=dr, r_left=z, r_right=z, gamma_left=z, gamma_right=z,
-                           roll=z, height=z, e=np.full(n, e), s_wheel=z2, s_rail=z2,
-                           curvature_wheel=z2, curvature_rail=z2, second_gap=z2,
-                           two_point=z2.astype(bool), jumps=np.zeros(0),
-                           jump_side=np.zeros(0, int), radius=np.array([r0, r0]))
+    return ContactGeometry.knife_edge(y, dr, e=e, radius=r0)
 
 
 @pytest.mark.parametrize("h", [0.02, 0.1, 0.4])

@@ -17,12 +17,7 @@ from reference_mechanics import G, hertz_reference
 
 def cone_geometry(h, b, r, y):
     """Conical wheels on knife-edge rails as a table: dr = 2 h y, e = b, no angles."""
-    n, z, z2 = len(y), np.zeros(len(y)), np.zeros((len(y), 2))
-    return ws.ContactGeometry(
-        y=y, dr=2 * h * y, r_left=r - h * y, r_right=r + h * y, gamma_left=z, gamma_right=z,
-        roll=z, height=z, e=np.full(n, b), s_wheel=z2, s_rail=z2, curvature_wheel=z2,
-        curvature_rail=z2, second_gap=np.full((n, 2), np.inf), two_point=np.zeros((n, 2), bool),
-        jumps=np.zeros(0), jump_side=np.zeros(0, int), radius=np.array([r, r]))
+    return ws.ContactGeometry.knife_edge(y, 2 * h * y, e=b, radius=r)
 
 
 @pytest.fixture(scope="module")
@@ -124,6 +119,19 @@ def reference_field(g, p, W, mu):
     return field
 
 
+def against_radau(g, q, t_end, n, ref_tol, tol):
+    """simulate_creep (tanh, from 4 mm at rest) against SciPy's Radau on reference_field
+    (70 kN, mu 0.3): each component's largest error over its largest value, and the
+    largest |y| [m]."""
+    s0, t = [4e-3, 0.0, 0.0, 0.0], np.linspace(0, t_end, n)
+    ref = solve_ivp(reference_field(g, q, 70e3, 0.3), (0, t_end), s0, method="Radau",
+                    t_eval=t, rtol=ref_tol[0], atol=ref_tol[1])
+    assert ref.success
+    tr = ws.simulate_creep(q, s0, t_end, model="tanh", t_eval=t, rtol=tol[0], atol=tol[1])
+    err = np.abs(tr.s - ref.y.T).max(axis=0) / np.abs(ref.y.T).max(axis=0)
+    return err, np.abs(tr.s[:, 0]).max()
+
+
 def test_s1002_on_uic60_against_radau_on_a_numpy_field():
     # 1:20 inclination: the contact's jumps lie at +-5.98 mm only, outside this motion
     # (the table's kinks every 0.02 mm limit both integrators to about 1e-9)
@@ -132,14 +140,9 @@ def test_s1002_on_uic60_against_radau_on_a_numpy_field():
     assert np.all(np.abs(g.jumps) > 5.9e-3)
     q = ws.with_geometry(dataclasses.replace(ws.Wheelset.default(), v=70.0), g,
                          wheel_load=70e3, mu=0.3)
-    field = reference_field(g, q, 70e3, 0.3)
-    s0, t = [4e-3, 0.0, 0.0, 0.0], np.linspace(0, 1.5, 31)
-    ref = solve_ivp(field, (0, 1.5), s0, method="Radau", t_eval=t, rtol=1e-11, atol=1e-14)
-    assert ref.success
-    tr = ws.simulate_creep(q, s0, 1.5, model="tanh", t_eval=t, rtol=1e-11, atol=1e-14)
-    err = np.abs(tr.s - ref.y.T).max(axis=0) / np.abs(ref.y.T).max(axis=0)
+    err, y_max = against_radau(g, q, 1.5, 31, (1e-11, 1e-14), (1e-11, 1e-14))
     assert err.max() < 3e-8, err
-    assert np.abs(tr.s[:, 0]).max() < 5.9e-3
+    assert y_max < 5.9e-3
 
 
 def test_the_linearisation_against_the_numpy_fields_jacobian(s1002):
@@ -172,6 +175,10 @@ def test_geometry_wheelsets_are_refused_where_not_supported(s1002):
         ws.creep_jacobian(q, [0, 0, 0, 0])
     with pytest.raises(TypeError, match="geometry"):
         ws.with_geometry(ws.Wheelset.default(), "S1002")
+    with pytest.raises(ValueError, match="dr"):
+        ws.ContactGeometry.knife_edge([0.0, 1e-3], [0.0])
+    with pytest.raises(ValueError, match="radius"):
+        ws.ContactGeometry.knife_edge([0.0, 1e-3], [0.0, 1e-4], radius=-1.0)
     with pytest.raises(ValueError, match="wheel_load"):
         ws.with_geometry(ws.Wheelset.default(), s1002[0])
     with pytest.raises(ws.SimulationError):   # leaves the table's +-11 mm
@@ -184,15 +191,9 @@ def test_s1002_on_uic60_140_through_its_jumps_against_radau(s1002):
     # 1:40: the contact jumps at +-0.21 mm (tread) and +-4.85, +-6.25 mm (the flange's root)
     # are crossed; the integrator stops on each (Radau steps over them: at rtol 1e-12 it
     # fails with a step below the spacing of doubles, at 1e-10 it gets through)
-    g, q = s1002
-    field = reference_field(g, q, 70e3, 0.3)
-    s0, t = [4e-3, 0.0, 0.0, 0.0], np.linspace(0, 0.6, 13)
-    ref = solve_ivp(field, (0, 0.6), s0, method="Radau", t_eval=t, rtol=1e-10, atol=1e-13)
-    assert ref.success
-    tr = ws.simulate_creep(q, s0, 0.6, model="tanh", t_eval=t, rtol=1e-12, atol=1e-15)
-    err = np.abs(tr.s - ref.y.T).max(axis=0) / np.abs(ref.y.T).max(axis=0)
+    err, y_max = against_radau(*s1002, 0.6, 13, (1e-10, 1e-13), (1e-12, 1e-15))
     assert err.max() < 1e-6, err
-    assert np.abs(tr.s[:, 0]).max() > 4.85e-3
+    assert y_max > 4.85e-3
 
 
 def test_the_monodromy_through_the_jumps_against_finite_differences(s1002):
@@ -244,31 +245,36 @@ def test_rolling_amplitude_limit_of_a_cone_is_eq_13(cone):
     np.testing.assert_allclose(ws.rolling_amplitude_limit(q, v), ref, rtol=2e-6)
 
 
+def reference_rolling(table, r0, p, v):
+    """The rolling kinematics y' = v psi, psi' = -v dr / (2 e r) and the slip function
+    (P / (kappa eta))^2 + (Q / kappa)^2 of docs/model.md section 12, written here."""
+    def kin(t, s):
+        f = table(s[0])
+        return [v * s[1], -v * (f[1] - f[0]) / (2 * f[2] * r0)]
+
+    def slip(y, psi):
+        f, d = table(y), table(y, 1)
+        e, dr, C = f[2], f[1] - f[0], 0.5 * (f[10] + f[11])
+        P = psi * (-e * p.s_psi / p.J - v * v * d[2] * dr / (2 * e * r0)
+                   + v * v * (d[1] - d[0]) / (2 * r0))
+        Q = (-p.s_y * y + f[5]) / p.m + v * v * dr / (2 * e * r0)
+        kappa, eta = 2 * C / p.m, p.m * e * e / p.J
+        return (P / (kappa * eta)) ** 2 + (Q / kappa) ** 2
+    return kin, slip
+
+
 def brute_force_amax(g, p, W, mu, v):
-    """A_max by brute force: the rolling orbit from (y_hat, 0) integrated by SciPy (the
-    kinematics y' = v psi, psi' = -v dr / (2 e r)) for half a swing, the slip function
-    written here on it, and brentq on y_hat for its largest value to reach 1."""
-    table, r0 = reference_table(g, W, mu)
+    """A_max by brute force: the rolling orbit from (y_hat, 0) integrated by SciPy for half
+    a swing, the slip function on it (reference_rolling), and brentq on y_hat for its
+    largest value to reach 1."""
+    kin, slip = reference_rolling(*reference_table(g, W, mu), p, v)
 
     def smax(a):
-        def kin(t, s):
-            f = table(s[0])
-            return [v * s[1], -v * (f[1] - f[0]) / (2 * f[2] * r0)]
         turn = lambda t, s: s[1] if t > 0 else 1.0   # psi = 0 again: the other turning point
         turn.terminal, turn.direction = True, 1
         sol = solve_ivp(kin, (0, 10.0), [a, 0.0], events=turn, rtol=1e-11, atol=1e-14,
                         dense_output=True, max_step=0.002)
-        best = 0.0
-        for t in np.linspace(0, sol.t[-1], 801):
-            yy, ps = sol.sol(t)
-            f, d = table(yy), table(yy, 1)
-            e, dr, fn, C = f[2], f[1] - f[0], f[5], 0.5 * (f[10] + f[11])
-            P = ps * (-e * p.s_psi / p.J - v * v * d[2] * dr / (2 * e * r0)
-                      + v * v * (d[1] - d[0]) / (2 * r0))
-            Q = (-p.s_y * yy + fn) / p.m + v * v * dr / (2 * e * r0)
-            kappa, eta = 2 * C / p.m, p.m * e * e / p.J
-            best = max(best, (P / (kappa * eta)) ** 2 + (Q / kappa) ** 2)
-        return best - 1.0
+        return max(slip(*sol.sol(t)) for t in np.linspace(0, sol.t[-1], 801)) - 1.0
     return brentq(smax, 1e-3, 5.9e-3, xtol=1e-9)
 
 
@@ -317,21 +323,8 @@ def test_rolling_exit_on_s1002_against_scipy_events():
     c = ws.examples.COOPERRIDER
     q, _ = ws.examples.cooperrider(v=60.0, inclination=1 / 20, n=1201)
     g = q.geometry.geometry
-    table, r0 = reference_table(g, c["wheel_load"], c["mu"])
-    v = q.v
-
-    def kin(t, s):
-        f = table(s[0])
-        return [v * s[1], -v * (f[1] - f[0]) / (2 * f[2] * r0)]
-
-    def slip(t, s):
-        f, d = table(s[0]), table(s[0], 1)
-        e, dr, C = f[2], f[1] - f[0], 0.5 * (f[10] + f[11])
-        P = s[1] * (-e * q.s_psi / q.J - v * v * d[2] * dr / (2 * e * r0)
-                    + v * v * (d[1] - d[0]) / (2 * r0))
-        Q = (-q.s_y * s[0] + f[5]) / q.m + v * v * dr / (2 * e * r0)
-        kappa, eta = 2 * C / q.m, q.m * e * e / q.J
-        return (P / (kappa * eta)) ** 2 + (Q / kappa) ** 2 - 1.0
+    kin, slip_of = reference_rolling(*reference_table(g, c["wheel_load"], c["mu"]), q, q.v)
+    slip = lambda t, s: slip_of(s[0], s[1]) - 1.0
     slip.terminal, slip.direction = True, 1
     y0, psi0 = 4e-3, 2e-3      # a start inside the rolling region on an orbit that slips
     assert slip(0, [y0, psi0]) < 0

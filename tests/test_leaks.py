@@ -37,13 +37,7 @@ CONTACT = ([(_CS, -0.1 * _CS)] * 2, [(_CT, np.sqrt(0.09 - _CT**2) - 0.3)] * 2, (
 
 # a cone's geometry table (41 knots over +-0.2 m) on the default wheelset, for the geometry model
 _GY = np.linspace(-0.2, 0.2, 41)
-_GZ, _GZ2 = np.zeros(41), np.zeros((41, 2))
-_GEO = ws.ContactGeometry(
-    y=_GY, dr=0.2 * _GY, r_left=0.43 - 0.1 * _GY, r_right=0.43 + 0.1 * _GY, gamma_left=_GZ,
-    gamma_right=_GZ, roll=_GZ, height=_GZ, e=np.full(41, 0.7465), s_wheel=_GZ2, s_rail=_GZ2,
-    curvature_wheel=_GZ2, curvature_rail=_GZ2, second_gap=np.full((41, 2), np.inf),
-    two_point=np.zeros((41, 2), bool), jumps=np.zeros(0), jump_side=np.zeros(0, int),
-    radius=np.array([0.43, 0.43]))
+_GEO = ws.ContactGeometry.knife_edge(_GY, 0.2 * _GY, e=0.7465, radius=0.43)
 PG = ws.with_geometry(ws.Wheelset.default(), _GEO, wheel_load=0, creep="constant").core_args()
 GROWS = PG[-1]
 

@@ -93,6 +93,43 @@ class ContactGeometry:
         return np.stack([self.y[edge[:-1] == 1], self.y[np.nonzero(edge == -1)[0] - 1]], axis=1) \
             if on.any() else np.zeros((0, 2))
 
+    @classmethod
+    def knife_edge(cls, y: Any, dr: Any, *, e: float = 0.75,
+                   radius: float = 0.46) -> "ContactGeometry":
+        """A table of a rolling-radius difference alone, on knife-edge rails.
+
+        The wheels roll on radii ``radius -+ dr / 2`` at the lateral distance
+        ``2 e``, with no contact angles, roll, curvatures or jumps: ``dr = 2 h
+        y`` is the poster's conical wheelset (eqs (1)-(4)), any other ``dr``
+        a made-up profile pair for :func:`equivalent_conicity` or
+        :func:`~wheelset.with_geometry`.
+
+        Parameters
+        ----------
+        y, dr : array_like
+            The lateral displacements [m], increasing, and ``r_right - r_left`` there [m].
+        e : float
+            Half the contact points' distance [m].
+        radius : float
+            The nominal rolling radius [m].
+
+        Returns
+        -------
+        ContactGeometry
+            The table (its profile-point fields zero).
+        """
+        ys = np.array(as_float_array(y, "y"), dtype=float).ravel()
+        d = np.array(as_float_array(dr, "dr"), dtype=float).ravel()
+        if d.shape != ys.shape:
+            raise ValueError("dr must have y's length")
+        r0, e0 = positive_float(radius, "radius"), positive_float(e, "e")
+        n, z, z2 = len(ys), np.zeros(len(ys)), np.zeros((len(ys), 2))
+        return cls(y=ys, dr=d, r_left=r0 - 0.5 * d, r_right=r0 + 0.5 * d, gamma_left=z,
+                   gamma_right=z, roll=z, height=z, e=np.full(n, e0), s_wheel=z2, s_rail=z2,
+                   curvature_wheel=z2, curvature_rail=z2, second_gap=np.full((n, 2), np.inf),
+                   two_point=np.zeros((n, 2), bool), jumps=np.zeros(0),
+                   jump_side=np.zeros(0, int), radius=np.array([r0, r0]))
+
     def at(self, y: Any) -> "ContactGeometry":
         """The table interpolated at ``y`` [m] without smoothing across its jumps.
 

@@ -152,13 +152,7 @@ def cone_table(p: ws.Wheelset) -> ws.ProfiledWheelset:
     """``p`` on the geometry table of its own cone (dr = 2 h y, e = b, no angles, no
     normal-load force, its k_x, k_y, C on both sides; +-0.3 m, 601 points)."""
     y = np.linspace(-0.3, 0.3, 601)
-    z, z2 = np.zeros(len(y)), np.zeros((len(y), 2))
-    g = ws.ContactGeometry(
-        y=y, dr=2 * p.h * y, r_left=p.r - p.h * y, r_right=p.r + p.h * y, gamma_left=z,
-        gamma_right=z, roll=z, height=z, e=np.full(len(y), p.b), s_wheel=z2, s_rail=z2,
-        curvature_wheel=z2, curvature_rail=z2, second_gap=np.full((len(y), 2), np.inf),
-        two_point=np.zeros((len(y), 2), bool), jumps=np.zeros(0), jump_side=np.zeros(0, int),
-        radius=np.array([p.r, p.r]))
+    g = ws.ContactGeometry.knife_edge(y, 2 * p.h * y, e=p.b, radius=p.r)
     return ws.with_geometry(p, g, wheel_load=0, creep="constant")
 
 
