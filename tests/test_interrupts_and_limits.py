@@ -4,7 +4,13 @@ underflow at t_end, bounded memory.
 The SIGINT tests run the long calls one after another in a subprocess that
 sends itself SIGINT half a second into each and times the KeyboardInterrupt;
 the interpreter must stay usable afterwards (a short run then gives the
-numbers of a fresh process), after one interrupt and after several.
+numbers of a fresh process), after one interrupt and after several.  The
+latency is taken twice: in the process's CPU time (the work a call does
+before it notices the signal: below 0.1 s, API.md's figure; about 2e-4 s
+measured) and in wall-clock time, which also holds the time the process
+waits for a core on a loaded machine (CI's parallel tests once made that
+0.1003 s for a call whose CPU latency is 2e-4 s): below 0.5 s, which a call
+that missed its polls would not meet either.
 """
 import multiprocessing
 import pickle
@@ -59,7 +65,7 @@ for name, (setup, call) in CALLS.items():
     sent = []
     def fire():
         time.sleep(0.5)
-        sent.append(time.perf_counter())
+        sent.append((time.perf_counter(), time.process_time()))
         os.kill(os.getpid(), signal.SIGINT)
     timer = threading.Thread(target=fire, daemon=True)
     timer.start()
@@ -69,7 +75,8 @@ for name, (setup, call) in CALLS.items():
         print(name, "|FINISHED", time.perf_counter() - start)
         timer.join()   # its signal must not land in the next call
     except KeyboardInterrupt:
-        print(name, "|LATENCY", time.perf_counter() - sent[0])
+        print(name, "|LATENCY", time.perf_counter() - sent[0][0])
+        print(name, "|CPU", time.process_time() - sent[0][1])
     # usable afterwards: a short run gives the numbers of a fresh process
     print(name, "|AFTER", repr(ws.simulate(Q, Z0, 3.0).z[-1].tolist()))
     sys.stdout.flush()
@@ -79,7 +86,8 @@ for name, (setup, call) in CALLS.items():
 @pytest.fixture(scope="module")
 def interrupted():
     """One subprocess interrupts every long call in turn (half a second into
-    each): {name: {"LATENCY" or "FINISHED": seconds, "AFTER": the short run}}."""
+    each): {name: {"LATENCY" and "CPU" or "FINISHED": seconds, "AFTER": the
+    short run}}."""
     calls = {name: ("ORBIT = ws.periodic_orbit(P60, [0.13, 0, 0, 0])"
                     if name == "continue_orbits" else "", call)
              for name, call in LONG_CALLS.items()}
@@ -99,7 +107,8 @@ def test_sigint_stops_long_calls_quickly(name, interrupted):
     out = interrupted[name]
     assert "FINISHED" not in out, f"{name} ended by itself before the signal"
     assert "LATENCY" in out, out
-    assert float(out["LATENCY"]) < 0.1, f"{name}: {out['LATENCY']} s"
+    assert float(out["CPU"]) < 0.1, f"{name}: {out['CPU']} s of CPU time"
+    assert float(out["LATENCY"]) < 0.5, f"{name}: {out['LATENCY']} s"
     fresh = repr(ws.simulate(Q, Z0, 3.0).z[-1].tolist())
     assert out["AFTER"] == fresh
 
