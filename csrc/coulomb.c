@@ -122,7 +122,7 @@ static int sample_lost(ws_trajectory *tr, double t, const double z[4], int statu
     return status;
 }
 
-static int push_sample(ws_trajectory *tr, double t, const double z[4], int mode)
+int ws__push_sample(ws_trajectory *tr, double t, const double z[4], int mode)
 {
     if (tr->n >= tr->max_n) return sample_lost(tr, t, z, WS_EMAXSAMPLES);
     if (tr->n == tr->cap) {
@@ -143,7 +143,7 @@ static int push_sample(ws_trajectory *tr, double t, const double z[4], int mode)
 /* WS_EMAXEVENTS when the trajectory holds max_events events already: one
  * phase can add several (a slip phase crossing the flange's surface many
  * times, a rolling phase's flange events and the SLIP after them). */
-static int push_event(ws_trajectory *tr, size_t max_events, double t, int kind, double x,
+int ws__push_event(ws_trajectory *tr, size_t max_events, double t, int kind, double x,
                       double y, double phi)
 {
     if (tr->ne >= max_events) return WS_EMAXEVENTS;
@@ -316,7 +316,7 @@ static int emit_section(sim *S, eval_fn eval, const void *src, double ta, double
         if (!isfinite(tc)) tc = tb;
         eval(src, tc, z);
     }
-    return tc < S->sec_from ? WS_OK : push_sample(S->tr, tc, z, mode);
+    return tc < S->sec_from ? WS_OK : ws__push_sample(S->tr, tc, z, mode);
 }
 
 /* The section in a rolling stretch from (t, x, y) to tb: the maxima of
@@ -337,7 +337,7 @@ static int roll_section(sim *S, double t, double x, double y, double tb)
             double xk = x, yk = y;
             ws_rolling_advance(q, tk - t, &xk, &yk);
             const double z[4] = {0.0, 0.0, xk, yk};
-            const int e = push_sample(S->tr, tk, z, WS_MODE_ROLL);
+            const int e = ws__push_sample(S->tr, tk, z, WS_MODE_ROLL);
             if (e) return e;
         }
     }
@@ -356,7 +356,7 @@ static int emit(sim *S, eval_fn eval, const void *src, double ta, double tb, int
             const double te = S->t_eval[S->next_eval];
             if (te > ta || (te == ta && S->tr->n == 0)) {
                 eval(src, te, z);
-                const int e = push_sample(S->tr, te, z, mode);
+                const int e = ws__push_sample(S->tr, te, z, mode);
                 if (e) return e;
             }
             S->next_eval++;
@@ -364,7 +364,7 @@ static int emit(sim *S, eval_fn eval, const void *src, double ta, double tb, int
         return WS_OK;
     }
     eval(src, tb, z);
-    return push_sample(S->tr, tb, z, mode);
+    return ws__push_sample(S->tr, tb, z, mode);
 }
 
 typedef struct { const ws__rk_step *st; } full_src;
@@ -502,7 +502,7 @@ static int flange_event(sim *S, double t, double x, double *y, double phi)
 {
     if (S->tr->ne >= S->opt->max_events) return WS_EMAXEVENTS;   /* the side unchanged */
     const int kind = ws__flange_cross(&S->side, y, S->q->delta);
-    return push_event(S->tr, S->opt->max_events, t, kind, x, *y, phi);
+    return ws__push_event(S->tr, S->opt->max_events, t, kind, x, *y, phi);
 }
 
 /* The run stops with status at (t, z); with z NULL, where a lost sample
@@ -1248,11 +1248,11 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
         if (S.section) {
             /* a start on the section is not a passage */
         } else if (!t_eval) {
-            const int e = push_sample(tr, 0.0, zs, m);
+            const int e = ws__push_sample(tr, 0.0, zs, m);
             if (e) return fail(&S, e, 0.0, zs);
         } else {
             while (S.next_eval < S.n_eval && S.t_eval[S.next_eval] <= 0.0) {
-                const int e = push_sample(tr, S.t_eval[S.next_eval], zs, m);
+                const int e = ws__push_sample(tr, S.t_eval[S.next_eval], zs, m);
                 if (e) return fail(&S, e, 0.0, zs);
                 S.next_eval++;
             }
@@ -1295,12 +1295,12 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
                     const double ts = t + (tb - t) * ((double)k / (double)m);
                     double z[4];
                     eval_roll(&rs, ts, z);
-                    const int e = push_sample(tr, ts, z, WS_MODE_ROLL);
+                    const int e = ws__push_sample(tr, ts, z, WS_MODE_ROLL);
                     if (e) return fail(&S, e, ts, z);
                 }
                 double z[4];
                 eval_roll(&rs, tb, z);
-                const int e = push_sample(tr, tb, z, WS_MODE_ROLL);
+                const int e = ws__push_sample(tr, tb, z, WS_MODE_ROLL);
                 if (e) return fail(&S, e, tb, z);
             }
             if (S.flange) {
@@ -1315,7 +1315,7 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
             x = xe;
             y = ye;
             lc.phi = departure_direction(q, x, y);
-            const int pe = push_event(tr, opt->max_events, t, WS_EVENT_SLIP, x, y, lc.phi);
+            const int pe = ws__push_event(tr, opt->max_events, t, WS_EVENT_SLIP, x, y, lc.phi);
             if (pe) return fail_on_sigma(&S, pe, t, x, y);
             yv[0] = 0.0; yv[1] = x; yv[2] = y;
             departing = 1;
@@ -1420,11 +1420,11 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
         }
         /* u reached 0: STICK inside (12), CROSS outside */
         if (ws_slip_function(q, x, y) < 0.0) {
-            const int pe = push_event(tr, opt->max_events, t, WS_EVENT_STICK, x, y, lc.phi);
+            const int pe = ws__push_event(tr, opt->max_events, t, WS_EVENT_STICK, x, y, lc.phi);
             if (pe) return fail_on_sigma(&S, pe, t, x, y);
             ph = PH_ROLL;
         } else {
-            const int pe = push_event(tr, opt->max_events, t, WS_EVENT_CROSS, x, y, lc.phi);
+            const int pe = ws__push_event(tr, opt->max_events, t, WS_EVENT_CROSS, x, y, lc.phi);
             if (pe) return fail_on_sigma(&S, pe, t, x, y);
             lc.phi = departure_direction(q, x, y);
             yv[0] = 0.0; yv[1] = x; yv[2] = y;
@@ -1438,7 +1438,7 @@ int ws__simulate_probed(const ws_normalized *q, const double z0[4], double t_end
         double z[4];
         memcpy(z, tr->z + 4 * (tr->n - 1), sizeof z);
         /* only reachable when a phase ended exactly at t_end without a sample */
-        const int e = push_sample(tr, t_end, z, tr->mode[tr->n - 1]);
+        const int e = ws__push_sample(tr, t_end, z, tr->mode[tr->n - 1]);
         if (e) return fail(&S, e, t_end, z);
     }
     tr->status = WS_OK;

@@ -333,7 +333,8 @@ enum {
     WS_EVENT_CROSS = 3,
     WS_EVENT_FLANGE_ON = 4,
     WS_EVENT_FLANGE_OFF = 5,
-    WS_NEVENTKINDS = 5   /* the kinds, 1 .. WS_NEVENTKINDS */
+    WS_NEVENTKINDS = 5,  /* the kinds of the conical model, 1 .. WS_NEVENTKINDS */
+    WS_EVENT_JUMP = 6    /* on a geometry table: y passes a contact jump (ws_geom_simulate) */
 };
 
 typedef struct {
@@ -402,6 +403,22 @@ void ws_trajectory_free(ws_trajectory *tr);
 int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
                 const double *t_eval, size_t n_eval, const ws_sim_options *opt,
                 ws_trajectory *tr);
+
+/*
+ * The Coulomb model on a geometry table (p->geom_n >= 3; docs/model.md
+ * section 12) from the physical state s0 = (y, psi, y', psi') over [0, t_end]:
+ * slipping, the layer next to Sigma and rolling (the nonlinear kinematics) by
+ * Dormand-Prince 8(5,3) at opt's tolerances (absolute atol in SI units), the
+ * events STICK, SLIP, CROSS and WS_EVENT_JUMP (a contact jump, a switching
+ * surface; rolling slips there).  tr's samples are physical states
+ * (y, psi, y', psi'), its events' (x, y) are (psi, y).  opt->band and
+ * opt->section are not used.  Returns the status (also tr->status):
+ * WS_EPARAM, WS_EARG, WS_EDOMAIN (off the table), WS_ESTEP, WS_EMAXSTEPS,
+ * WS_EMAXEVENTS, WS_EMAXSAMPLES, WS_EINTR, WS_ENOMEM.
+ */
+int ws_geom_simulate(const ws_wheelset *p, const double s0[4], double t_end,
+                     const double *t_eval, size_t n_eval, const ws_sim_options *opt,
+                     ws_trajectory *tr);
 
 /* Eq (6) and its variational equations from z1 (off Sigma) until the creep
  * speed falls to u_stop (checked at the step ends; the step that gets there

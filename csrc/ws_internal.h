@@ -171,6 +171,13 @@ static inline double ws__duphidot_cs(double P, double Q, double k, double c, dou
     return WS_DUPHIDOT(P, Q, k, c, s);
 }
 
+/* A trajectory's sample (t, z, mode) and event (coulomb.c): WS_EMAXSAMPLES
+ * beyond tr->max_n samples (the sample lost is then tr's fail_t, fail_z),
+ * WS_EMAXEVENTS beyond max_events, WS_ENOMEM. */
+int ws__push_sample(ws_trajectory *tr, double t, const double z[4], int mode);
+int ws__push_event(ws_trajectory *tr, size_t max_events, double t, int kind, double x,
+                   double y, double phi);
+
 /* ---- the smooth creep models (fields.c, creep.c) --------------------- */
 
 /* tanh(s)/s: its Taylor series below |s| = 1/8 (the first omitted term is

@@ -97,6 +97,7 @@ def reference_table(g, W, mu):
         for lo, hi, sp in pieces:
             if yy <= hi or hi == pieces[-1][1]:
                 return sp(yy, nu)
+    table.pieces = pieces
     return table, r0
 
 
@@ -368,3 +369,244 @@ def test_sections_and_exponents_on_a_cone_table(cone):
     la = ws.lyapunov_exponents(p60, s0, 4.0, t_transient=1.0)
     lb = ws.lyapunov_exponents(q60, s0, 4.0, t_transient=1.0)
     np.testing.assert_allclose(lb, la, rtol=1e-6, atol=1e-6)
+
+
+def reference_coulomb(g, p, W, mu, s0, t_end, eps=1e-8, rtol=1e-12, atol=1e-15):
+    """The Coulomb model on reference_table's columns (docs/model.md section 12) by an
+    event loop around SciPy's DOP853, tests/reference_sim.py's loop with the nonlinear
+    kinematics: slipping in z = (u_x, u_y, psi, y) from the physical equations down to
+    u = eps [m/s], then a Taylor step to u = 0 (STICK inside the rolling region, CROSS
+    outside); rolling by the kinematics up to the slip function's 1 (SLIP: a Taylor
+    start along the repelling direction) or a contact jump (JUMP, then SLIP); a jump
+    while slipping keeps the physical state.  Events [(t, kind, y, psi)] and the last s."""
+    table, r0 = reference_table(g, W, mu)
+    pieces, v = table.pieces, p.v
+
+    def region(y, dy):
+        for j, (lo, hi, _) in enumerate(pieces):
+            if lo < y < hi or (y == lo and dy > 0) or (y == hi and dy < 0):
+                return j
+        return 0 if y <= pieces[0][1] else len(pieces) - 1
+
+    def parts(j, y):
+        f, d = pieces[j][2](y), pieces[j][2](y, 1)
+        return f[2], f[1] - f[0], d[2], d[1] - d[0], f[5], f[10] + f[11]
+
+    def s_of(j, z):
+        e, dr = parts(j, z[3])[:2]
+        return np.array([z[3], z[2], z[1] + v * z[2], (z[0] - v * dr / (2 * r0)) / e])
+
+    def z_of(j, s):
+        e, dr = parts(j, s[0])[:2]
+        return np.array([e * s[3] + v * dr / (2 * r0), s[2] - v * s[1], s[1], s[0]])
+
+    def zdot(j, z, friction=True):
+        y, psi, dy, dpsi = s_of(j, z)
+        e, dr, de, ddr, fn, K = parts(j, y)
+        u = np.hypot(z[0], z[1])
+        fy, fx = (-K * z[1] / u, -K * z[0] / u) if friction else (0.0, 0.0)
+        ddy = (-p.s_y * y + fn + fy) / p.m
+        ddpsi = (-p.s_psi * psi + e * fx) / p.J
+        return np.array([de * dy * dpsi + e * ddpsi + v * ddr * dy / (2 * r0), ddy - v * dpsi,
+                         dpsi, dy])
+
+    def friction_parts(j, psi, y):
+        e, K = parts(j, y)[0], parts(j, y)[5]
+        P, Q = zdot(j, [0.0, 0.0, psi, y], friction=False)[:2]
+        return P, Q, K / p.m, p.m * e * e / p.J
+
+    def slip(j, psi, y):
+        P, Q, ka, et = friction_parts(j, psi, y)
+        return (P / (ka * et)) ** 2 + (Q / ka) ** 2
+
+    def mu_r(j, psi, y):
+        P, Q, ka, et = friction_parts(j, psi, y)
+        lo, hi = 0.0, abs(P) + abs(Q) + 1.0
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if (P / (mid + ka * et)) ** 2 + (Q / (mid + ka)) ** 2 > 1 \
+                else (lo, mid)
+        m = 0.5 * (lo + hi)
+        return m, np.arctan2(Q / (m + ka), P / (m + ka * et))
+
+    def roll(j, psi, y, dt):
+        kin = lambda t, w: [-v * parts(j, w[1])[1] / (2 * parts(j, w[1])[0] * r0), v * w[0]]
+        return solve_ivp(kin, (0, dt), [psi, y], method="DOP853", rtol=rtol, atol=atol).y[:, -1]
+
+    def depart(j, psi, y, quadratic):
+        if quadratic:   # mu_r grows linearly from 0 along the rolling orbit
+            d0 = 1e-5
+            rate = mu_r(j, *roll(j, psi, y, d0))[0] / d0
+            dt = np.sqrt(2 * eps / rate)
+            psi, y = roll(j, psi, y, dt)
+            m, phi = mu_r(j, psi, y)
+            u, share = 0.5 * m * dt, dt / 3
+        else:
+            m, phi = mu_r(j, psi, y)
+            dt = eps / m
+            psi, y = roll(j, psi, y, dt)
+            m, phi = mu_r(j, psi, y)
+            u, share = m * dt, dt / 2
+        e = parts(j, y)[0]
+        psi, y = psi + u * np.cos(phi) / e * share, y + u * np.sin(phi) * share
+        return dt, np.array([u * np.cos(phi), u * np.sin(phi), psi, y])
+
+    def bounds(j):
+        lo, hi = pieces[j][0], pieces[j][1]
+        return (lo if j > 0 else -np.inf), (hi if j < len(pieces) - 1 else np.inf)
+
+    t, s = 0.0, np.asarray(s0, dtype=float)
+    j = region(s[0], s[2])
+    z = z_of(j, s)
+    events = []
+    mode = "slip" if np.hypot(z[0], z[1]) > 0 else \
+        ("roll" if slip(j, z[2], z[3]) < 1 else "cross")
+    while t < t_end:
+        lo, hi = bounds(j)
+        jumps = []   # leaving the region (a start on its end, after a jump, is not)
+        for b, direction in ((lo, -1), (hi, 1)):
+            if np.isfinite(b):
+                ev = (lambda b: lambda t, w: w[-1] - b)(b)
+                ev.terminal, ev.direction = True, direction
+                jumps.append(ev)
+        if mode == "roll":
+            kin = lambda t, w: [-v * parts(j, w[1])[1] / (2 * parts(j, w[1])[0] * r0), v * w[0]]
+            out = lambda t, w: slip(j, w[0], w[1]) - 1.0
+            out.terminal, out.direction = True, 1
+            sol = solve_ivp(kin, (t, t_end), z[2:], method="DOP853", rtol=rtol, atol=atol,
+                            events=[out] + jumps)
+            if sol.status == 0:
+                z = np.array([0.0, 0.0, *sol.y[:, -1]])
+                break
+            hit = [i for i, te in enumerate(sol.t_events) if len(te)][0]
+            t = sol.t_events[hit][0]
+            psi, y = sol.y_events[hit][0]
+            if hit == 0:
+                events.append((t, 2, y, psi))
+                dt, z = depart(j, psi, y, True)
+                t += dt
+            else:   # a contact jump: the physical state goes on, slipping
+                y = lo if abs(y - lo) < abs(y - hi) else hi
+                s = s_of(j, [0.0, 0.0, psi, y])
+                j = region(y, s[2])
+                z = z_of(j, s)
+                events += [(t, 6, y, psi), (t, 2, y, psi)]
+            mode = "slip"
+        elif mode == "cross":
+            dt, z = depart(j, z[2], z[3], False)
+            t += dt
+            mode = "slip"
+        else:
+            low = lambda t, w: np.hypot(w[0], w[1]) - eps
+            low.terminal, low.direction = True, -1
+            sol = solve_ivp(lambda t, w: zdot(j, w), (t, t_end), z, method="DOP853", rtol=rtol,
+                            atol=atol, events=[low] + jumps)
+            if sol.status == 0:
+                z = sol.y[:, -1]
+                break
+            hit = [i for i, te in enumerate(sol.t_events) if len(te)][0]
+            t, z = sol.t_events[hit][0], sol.y_events[hit][0]
+            if hit > 0:
+                y = lo if abs(z[3] - lo) < abs(z[3] - hi) else hi
+                s = s_of(j, z)
+                s[0] = y
+                events.append((t, 6, y, z[2]))
+                j = region(y, s[2])
+                z = z_of(j, s)
+                continue
+            dz = zdot(j, z)
+            dt = -np.hypot(z[0], z[1]) ** 2 / (z[0] * dz[0] + z[1] * dz[1])
+            mid = z + 0.5 * dt * dz
+            z = np.array([0.0, 0.0, z[2] + dt * zdot(j, mid)[2], z[3] + dt * zdot(j, mid)[3]])
+            t += dt
+            inside = slip(j, z[2], z[3]) < 1
+            events.append((t, 1 if inside else 3, z[3], z[2]))
+            mode = "roll" if inside else "cross"
+    return events, s_of(j, z)
+
+
+@pytest.mark.parametrize("case", ["1:20", "1:40"])
+def test_coulomb_on_profiles_against_an_event_loop(case):
+    # 1:20 at mu = 0.05: rolling on an orbit beyond A_max slips, sticks, rolls; 1:40: every
+    # rolling orbit through the tread's jump (0.21 mm) slips there (JUMP, SLIP)
+    c = ws.examples.COOPERRIDER
+    if case == "1:20":
+        mu, t_end = 0.05, 0.6
+        q, _ = ws.examples.cooperrider(v=30.0, inclination=1 / 20, n=1201)
+        q = ws.with_geometry(q.conical(), q.geometry.geometry, wheel_load=c["wheel_load"],
+                             mu=mu)
+        f = reference_table(q.geometry.geometry, c["wheel_load"], mu)[0](0.0)
+        psi0 = 2.4e-3   # rolling from the centre on an orbit of about 3 mm, A_max 1.8 mm
+        s0 = [0.0, psi0, q.v * psi0, -q.v * (f[1] - f[0]) / (2 * f[2] * q.r)]
+    else:
+        mu, t_end = c["mu"], 0.1
+        q, _ = ws.examples.cooperrider(v=60.0, n=601)
+        s0 = [2e-3, 0.0, 0.0, 0.0]
+    ref, s_end = reference_coulomb(q.geometry.geometry, q, c["wheel_load"], mu, s0, t_end)
+    # the layer's slaving error on the profiles: 3e-9 s at the default 1e-6, 5e-10 s at 1e-7
+    tr = ws.simulate_coulomb(q, s0, t_end, rtol=1e-12, atol=1e-15, t_eval=[t_end], layer=1e-7)
+    kinds = [int(k) for k in tr.events["kind"]]
+    assert kinds == [k for _, k, _, _ in ref], (kinds, ref)
+    assert len(kinds) >= 2
+    np.testing.assert_allclose(tr.events["t"], [e[0] for e in ref], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(tr.events["y"], [e[2] for e in ref], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(tr.events["psi"], [e[3] for e in ref], rtol=0, atol=1e-9)
+    err = np.abs(tr.s[-1] - s_end) / np.array([1e-3, 1e-3, 1e-1, 1e-1])
+    assert err.max() < 1e-6, err
+
+
+@pytest.mark.parametrize("C, v, J, z0", [(21e3, 30.0, 751.0, [0.0, 0.0, 0.0, 0.09]),
+                                         (2e3, 40.0, 751.0, [0.0, 0.0, 0.0, 0.01]),
+                                         (21e3, 60.0, 751.0, [0.05, 0.0, 0.0, 0.02]),
+                                         (1e3, 50.0, 300.0, [0.1, 0.0, 0.0, 0.003])])
+def test_coulomb_on_a_cone_table_is_the_posters_simulation(C, v, J, z0):
+    p = dataclasses.replace(ws.Wheelset.default(), C=C, v=v, J=J)
+    q = ws.with_geometry(p, cone_geometry(p.h, p.b, p.r, np.linspace(-0.5, 0.5, 1001)),
+                         wheel_load=0, creep="constant")
+    x, y = z0[2], z0[3]
+    s0 = [y, x / p.b, z0[1] + p.v * x / p.b, (z0[0] - p.v * p.h / p.r * y) / p.b]
+    t = np.linspace(0.0, 5.0, 101)
+    # the conical simulator's own layer error reaches 4e-10 s at its default width (a start
+    # 0.05 m/s from Sigma): at 1e-8 it is below 1e-14 s
+    a = ws.simulate(p.normalized(), z0, 5.0, t_eval=t, rtol=1e-12, atol=1e-14, layer=1e-8)
+    b = ws.simulate_coulomb(q, s0, 5.0, t_eval=t, rtol=1e-12, atol=1e-15)
+    assert [int(k) for k in b.events["kind"]] == [int(k) for k in a.events["kind"]]
+    np.testing.assert_allclose(b.events["t"], a.events["t"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(b.events["y"], a.events["y"], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(p.b * b.events["psi"], a.events["x"], rtol=0, atol=1e-10)
+    np.testing.assert_array_equal(b.mode, a.mode)
+    s = np.column_stack([a.z[:, 3], a.z[:, 2] / p.b, a.z[:, 1] + p.v * a.z[:, 2] / p.b,
+                         (a.z[:, 0] - p.v * p.h / p.r * a.z[:, 3]) / p.b])
+    err = np.abs(b.s - s).max(axis=0) / np.abs(s).max(axis=0)
+    assert err.max() < 1e-8, err
+
+
+def test_simulate_coulomb_refuses_bad_input_and_reports_where_it_stopped(s1002):
+    g, q = s1002
+    with pytest.raises(TypeError, match="ProfiledWheelset"):
+        ws.simulate_coulomb(ws.Wheelset.default(), [0.0] * 4, 1.0)
+    with pytest.raises(ValueError, match="delta"):
+        ws.simulate_coulomb(dataclasses.replace(q, delta=5e-3), [0.0] * 4, 1.0)
+    with pytest.raises(ValueError, match="s0"):
+        ws.simulate_coulomb(q, [0.0] * 3, 1.0)
+    with pytest.raises(ValueError, match="s0"):
+        ws.simulate_coulomb(q, [0.0, np.nan, 0.0, 0.0], 1.0)
+    with pytest.raises(ValueError, match="s0"):
+        ws.simulate_coulomb(q, [0.05, 0.0, 0.0, 0.0], 1.0)   # off the table
+    with pytest.raises(ValueError, match="t_eval"):
+        ws.simulate_coulomb(q, [1e-3, 0.0, 0.0, 0.0], 1.0, t_eval=[0.5, 0.2])
+    with pytest.raises(ValueError, match="layer"):
+        ws.simulate_coulomb(q, [1e-3, 0.0, 0.0, 0.0], 1.0, layer=0.0)
+    with pytest.raises(TypeError, match="max_events"):
+        ws.simulate_coulomb(q, [1e-3, 0.0, 0.0, 0.0], 1.0, max_events=2.5)
+    s0 = np.array([1e-3, 0.0, 0.0, 0.0])
+    with pytest.raises(ws.SimulationError) as info:
+        ws.simulate_coulomb(q, s0, 1.0, max_steps=10)
+    assert info.value.status == _core.EMAXSTEPS and len(info.value.trajectory.t) > 0
+    with pytest.raises(ws.SimulationError) as info:   # thrown off the table's 11 mm
+        ws.simulate_coulomb(q, [0.0, 0.0, 2.0, 0.0], 1.0)
+    assert info.value.status == _core.EDOMAIN and abs(info.value.z[0]) > 0.0105
+    np.testing.assert_array_equal(s0, [1e-3, 0.0, 0.0, 0.0])   # not modified
+    tr = ws.simulate_coulomb(q, s0, 0.5)
+    assert tr.t[0] == 0.0 and tr.t[-1] == 0.5 and tr.s.shape == (len(tr.t), 4)
+    assert tr.count(ws.EventKind.STICK) >= 1 and pickle.loads(pickle.dumps(tr)).steps == tr.steps

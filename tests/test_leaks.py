@@ -197,6 +197,23 @@ CALLS = [
     ("geom_rolling_exit bad t_max", lambda: _core.geom_rolling_exit(
         PG, np.array([0.0]), np.array([0.0]), -1.0, 1e-9, 1e-12), ValueError),
     ("geom_amax no table", lambda: _core.geom_amax(P, np.array([10.0])), ValueError),
+    ("geom_simulate", lambda: _core.geom_simulate(PG, [0.05, 0.0, 0.0, 0.0], 0.5, None, 1e-9,
+                                                  1e-12, 1000, 10**6, 1e-6, 10**6), None),
+    ("geom_simulate t_eval", lambda: _core.geom_simulate(PG, [0.05, 0.0, 0.0, 0.0], 0.5, TE,
+                                                         1e-9, 1e-12, 1000, 10**6, 1e-6,
+                                                         10**6), None),
+    ("geom_simulate capped", lambda: _core.geom_simulate(PG, [0.05, 0.0, 0.0, 0.0], 0.5, None,
+                                                         1e-9, 1e-12, 1000, 20, 1e-6, 10**6),
+     None),
+    ("geom_simulate off the table", lambda: _core.geom_simulate(
+        PG, [0.5, 0.0, 0.0, 0.0], 0.5, None, 1e-9, 1e-12, 1000, 10**6, 1e-6, 10**6), ValueError),
+    ("geom_simulate leaves it", lambda: _core.geom_simulate(
+        PG, [0.19, 0.0, 3.0, 0.0], 0.5, None, 1e-9, 1e-12, 1000, 10**6, 1e-6, 10**6), None),
+    ("geom_simulate bad t_eval", lambda: _core.geom_simulate(
+        PG, [0.05, 0.0, 0.0, 0.0], 0.5, np.array([0.3, 0.1]), 1e-9, 1e-12, 1000, 10**6, 1e-6,
+        10**6), ValueError),
+    ("geom_simulate no table", lambda: _core.geom_simulate(
+        P, [0.05, 0.0, 0.0, 0.0], 0.5, None, 1e-9, 1e-12, 1000, 10**6, 1e-6, 10**6), ValueError),
     ("contact_table", lambda: _core.contact_table(*CONTACT, np.array([-0.001, 0.002]), 2e-3,
                                                   1e-7), None),
     ("contact_table off the rail", lambda: _core.contact_table(*CONTACT, np.array([0.3]),

@@ -293,7 +293,7 @@ def test_simulate_many_is_simulate_one_by_one():
         one = ws.simulate(q, z0, 6.0, t_eval=te)
         assert np.array_equal(one.z, z[i])
         assert len(one.events) == n_events[i] and one.mode[-1] == final_mode[i]
-        assert [one.count(k) for k in ws.EventKind] == list(counts[i])
+        assert [one.count(k) for k in ws.EventKind if k != ws.EventKind.JUMP] == list(counts[i])
 
 
 def test_simulate_many_flags_failures_per_trajectory():

@@ -32,6 +32,7 @@ EVENT_SLIP: int
 EVENT_CROSS: int
 EVENT_FLANGE_ON: int
 EVENT_FLANGE_OFF: int
+EVENT_JUMP: int
 
 #: The structured dtype of the events (t, kind, x, y, phi), packed.
 EVENT_DTYPE: np.dtype
@@ -133,6 +134,10 @@ def geom_sigma(p: Sequence[Any], y: Any, psi: Any) -> Any: ...   # (n, 5): P, Q,
 def geom_amax(p: Sequence[Any], speeds: Any) -> Any: ...   # (m,) A_max [m]
 def geom_rolling_exit(p: Sequence[Any], y0: Any, psi0: Any, t_max: float, rtol: float,
                       atol: float) -> Any: ...   # (n, 4): t, y, psi, reason
+def geom_simulate(p: Sequence[Any], s0: Sequence[float], t_end: float,
+                  t_eval: Optional[np.ndarray], rtol: float, atol: float, max_events: int,
+                  max_steps: int, layer: float, max_samples: int) -> dict[str, Any]: ...
+    # t, s, mode, events (x: psi), steps, nfev, status, fail_t, fail_z
 def creep_linearised(p: Sequence[Any], model: int) -> tuple[float, ...]: ...
 def linear_critical_speed(p: Sequence[float], v_max: float, rtol: float,
                           model: int = ...) -> float: ...

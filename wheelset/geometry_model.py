@@ -18,12 +18,13 @@ from typing import Any, Optional
 
 import numpy as np
 
-from . import _core
+from . import _args, _core
 from ._args import as_float_array, broadcast, positive_array, positive_float, wheelset
 from .directions import LimitDirections
 from .contact import ContactGeometry, table_pieces
 from .mechanics import STEEL_E, STEEL_NU, hertz_contact, kalker_coefficients
 from .params import Wheelset
+from .simulate import SimulationError, failure_reason
 
 #: The columns of a geometry table's side values (the core's WS_G_* order).
 GEOMETRY_COLUMNS = ("rho_left", "rho_right", "e", "cos_left", "cos_right", "normal_force",
@@ -428,6 +429,137 @@ def rolling_exit_on(p: Any, y: Any, psi: Any, *, t_max: float = 10.0, rtol: floa
                        out[:, 3].astype(int).reshape(shape))
 
 
+#: The dtype of :attr:`ProfiledTrajectory.events`: time ``t`` [s], ``kind``
+#: (:class:`~wheelset.EventKind`), the point ``y`` [m], ``psi`` [rad] and the
+#: creep angle ``phi`` [rad].
+PROFILED_EVENT_DTYPE = np.dtype([("t", "<f8"), ("kind", "i1"), ("y", "<f8"), ("psi", "<f8"),
+                                 ("phi", "<f8")])
+
+
+@dataclass(frozen=True)
+class ProfiledTrajectory:
+    """A trajectory of the Coulomb model on a contact geometry (:func:`simulate_coulomb`).
+
+    Attributes
+    ----------
+    t : ndarray (n,)
+        Times [s]: ``t_eval`` if given, else the integrator's steps and every
+        event; always ending at ``t_end``.
+    s : ndarray (n, 4)
+        Physical states ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s].
+    mode : ndarray (n,) of int8
+        :class:`~wheelset.Mode` of each sample.
+    events : structured ndarray
+        :data:`PROFILED_EVENT_DTYPE`: ``t``, ``kind`` (:class:`~wheelset.EventKind`:
+        STICK, SLIP, CROSS and JUMP, a contact jump passed), ``y``, ``psi`` and
+        ``phi``, the creep angle ``atan2(u_y, u_x)``: the arrival direction for
+        STICK and CROSS, the departure direction for SLIP (NaN for a JUMP while
+        rolling).
+    steps : int
+        Dormand-Prince 8(5,3) steps taken (accepted and rejected).
+    nfev : int
+        Evaluations of the phases' fields.
+    """
+
+    t: np.ndarray
+    s: np.ndarray
+    mode: np.ndarray
+    events: np.ndarray
+    steps: int
+    nfev: int
+
+    def count(self, kind: Any) -> int:
+        """Number of events of ``kind`` (an :class:`~wheelset.EventKind`)."""
+        return int(np.count_nonzero(self.events["kind"] == int(kind)))
+
+
+def _profiled_events(raw: np.ndarray) -> np.ndarray:
+    out = np.empty(raw.shape, dtype=PROFILED_EVENT_DTYPE)
+    for name, src in (("t", "t"), ("kind", "kind"), ("y", "y"), ("psi", "x"), ("phi", "phi")):
+        out[name] = raw[src]
+    return out
+
+
+def simulate_coulomb(p: Any, s0: Any, t_end: float, *, t_eval: Any = None,
+                     rtol: float = 1e-10, atol: float = 1e-12, max_events: int = 100_000,
+                     max_steps: int = 10_000_000, layer: float = 1e-6,
+                     max_samples: int = 10_000_000) -> ProfiledTrajectory:
+    """Simulate the Coulomb model on a contact geometry, event by event.
+
+    The poster's model (eqs 5-7, docs/model.md section 6) with the table's
+    nonlinear kinematics (section 12): the creep velocities ``u_x = e(y)
+    psi' + v dr(y) / (2 r)``, ``u_y = y' - v psi`` and the sides' friction
+    ``C_L(y) + C_R(y)`` on them, the normal loads' lateral force and the
+    suspension.  Slipping, the layer next to Sigma (the creep angle slaved
+    to the invariant direction of the local ``(P, Q)``, to first order in
+    ``u``) and rolling (``y' = v psi``, ``psi' = -v dr / (2 e r)``) are
+    integrated by Dormand-Prince 8(5,3) in C; STICK, CROSS and SLIP follow
+    the local slip condition (:func:`rolling_slip` below 1 inside the
+    rolling region), and the contact jumps are switching surfaces: each
+    phase's steps end on them (a JUMP event), the physical state is
+    continuous there, so ``u_x`` jumps with ``dr`` and ``e``, and a rolling
+    orbit slips there (a SLIP event follows the JUMP).  A cone's table gives
+    :func:`~wheelset.simulate`'s events (the tests: 1e-9 s over 71 events).
+
+    Parameters
+    ----------
+    p : ProfiledWheelset
+        From :func:`with_geometry` (no dead-band flange: the geometry has its own).
+    s0 : array_like (4,)
+        Initial state ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s]; with zero
+        creep velocities it starts on Sigma (rolling inside the rolling region,
+        else slipping along the repelling direction; not an event).
+    t_end : float
+        Final time [s].
+    t_eval : array_like, optional
+        Ascending times in ``[0, t_end]`` at which to sample (dense output).
+    rtol, atol : float
+        The steps' tolerances (``atol`` absolute, SI units).
+    max_events, max_steps, max_samples : int
+        Caps; beyond them :class:`~wheelset.SimulationError`.
+    layer : float
+        The layer's width next to Sigma, relative to the velocity scale
+        ``kappa / max(omega, alpha_x, alpha_y)`` at ``y = 0``.  The slaving
+        error in the event times: on a cone's table of order ``layer^2``, on
+        S1002/UIC60 1:40 about linear in it (3e-9 s at 1e-6, 5e-10 s at 1e-7,
+        against the tests' event loop); the cost hardly depends on it.
+
+    Returns
+    -------
+    ProfiledTrajectory
+
+    Raises
+    ------
+    SimulationError
+        On step-size underflow, a cap, or a motion that leaves the table
+        (with the time and state and the partial trajectory).
+    KeyboardInterrupt
+        On Ctrl-C (polled every 256 steps).
+    """
+    q = _profiled(p)
+    if math.isfinite(q.delta):
+        raise ValueError("p: simulate_coulomb takes the flange from the geometry; "
+                         "a dead-band flange (finite delta) is not supported")
+    s = _args.state(s0, "s0")
+    t_end_f, te = _args.times(t_end, t_eval)
+    rt, at = _args.tolerances(rtol, atol)
+    r = _core.geom_simulate(q.core_args(), s, t_end_f, te, rt, at,
+                            _args.positive_int(max_events, "max_events"),
+                            _args.positive_int(max_steps, "max_steps"),
+                            positive_float(layer, "layer"),
+                            _args.positive_int(max_samples, "max_samples"))
+    traj = ProfiledTrajectory(t=r["t"], s=r["s"], mode=r["mode"],
+                              events=_profiled_events(r["events"]), steps=r["steps"],
+                              nfev=r["nfev"])
+    if r["status"] != _core.OK:
+        fail_t, fail_s = r["fail_t"], np.array(r["fail_z"])
+        raise SimulationError(
+            f"simulation stopped at t = {fail_t:.17g} s, s = {list(r['fail_z'])}: "
+            f"{failure_reason(r['status'])}", fail_t, fail_s, r["status"], traj)
+    return traj
+
+
 __all__ = ["GeometryTable", "ProfiledWheelset", "with_geometry", "GEOMETRY_COLUMNS",
            "RollingSlip", "rolling_slip", "rolling_directions", "rolling_amplitude_limit",
-           "RollingExit", "rolling_exit_on"]
+           "RollingExit", "rolling_exit_on", "PROFILED_EVENT_DTYPE", "ProfiledTrajectory",
+           "simulate_coulomb"]

@@ -32,7 +32,7 @@ from .mechanics import (fastsim, hertz_contact, kalker_coefficients, polach_forc
                         wheelset_from_contact)
 from .orbit_types import OrbitError
 from .params import Wheelset
-from .simulate import EventKind, Mode, coulomb_limit, simulate, simulate_creep
+from .simulate import CONICAL_KINDS, Mode, coulomb_limit, simulate, simulate_creep
 from .stability import linear_critical_speed
 from .study import chart_data
 
@@ -908,7 +908,7 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
         z0 = [0.0, 0.0, 0.0, sc_sim["start_over_A_max"] * a_max]
         t_end = sc_sim["t_end"]
         traj = simulate(qv, z0, t_end, t_eval=np.linspace(0.0, t_end, sc_sim["samples"]))
-        counts = {k.name: traj.count(k) for k in EventKind}
+        counts = {k.name: traj.count(k) for k in CONICAL_KINDS}
         amp = float(analysis.rolling_level(qv, traj.z[-1, 2], traj.z[-1, 3]))
         mode = Mode(int(traj.mode[-1])).name
         s["simulations"].append({"v": v, "z0": z0, "t_end": t_end, "events": counts,

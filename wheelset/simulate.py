@@ -38,6 +38,11 @@ class EventKind(enum.IntEnum):
     CROSS = _core.EVENT_CROSS   #: slipping reaches u = 0 outside (12) and leaves at once
     FLANGE_ON = _core.EVENT_FLANGE_ON     #: ``|y|`` passes the flange clearance delta outwards
     FLANGE_OFF = _core.EVENT_FLANGE_OFF   #: ``|y|`` passes delta inwards (docs/model.md section 9)
+    JUMP = _core.EVENT_JUMP   #: on a contact geometry, ``y`` passes a contact jump (section 12)
+
+
+#: The kinds the conical model's simulations log (:func:`simulate_many` counts them).
+CONICAL_KINDS = tuple(k for k in EventKind if k != EventKind.JUMP)
 
 
 #: The dtype of :attr:`Trajectory.events` (built by the binding).

@@ -61,6 +61,25 @@ static PyObject *state_tuple(const double z[4])
     return Py_BuildValue("(dddd)", z[0], z[1], z[2], z[3]);
 }
 
+/* A trajectory's arrays and counts: {t, <key> (n, 4), mode, events, steps,
+ * nfev, status, fail_t, fail_z}; NULL with the exception set. */
+static PyObject *trajectory_dict(PyObject *self, const ws_trajectory *tr, const char *key)
+{
+    PyObject *out = PyDict_New();
+    if (out == NULL) return NULL;
+    if (ws_py_put_item(out, "t", ws_py_copy_doubles(tr->t, tr->n, 0)) < 0 ||
+        ws_py_put_item(out, key, ws_py_copy_doubles(tr->z, tr->n, 4)) < 0 ||
+        ws_py_put_item(out, "mode", copy_int8(tr->mode, tr->n)) < 0 ||
+        ws_py_put_item(out, "events", ws_py_events_array(self, tr, tr->ne)) < 0 ||
+        ws_py_put_item(out, "steps", PyLong_FromSize_t(tr->steps)) < 0 ||
+        ws_py_put_item(out, "nfev", PyLong_FromSize_t(tr->nfev)) < 0 ||
+        ws_py_put_item(out, "status", PyLong_FromLong(tr->status)) < 0 ||
+        ws_py_put_item(out, "fail_t", PyFloat_FromDouble(tr->fail_t)) < 0 ||
+        ws_py_put_item(out, "fail_z", state_tuple(tr->fail_z)) < 0)
+        Py_CLEAR(out);
+    return out;
+}
+
 /* ---- the parameter checks ------------------------------------------------ */
 
 /* Load n doubles into a parameter struct and check it (the core's check):
@@ -157,17 +176,57 @@ static PyObject *py_simulate(PyObject *self, PyObject *args)
     status = ws_simulate(&q, z0, t_end, tev, nev, &opt, &tr);
     Py_END_ALLOW_THREADS
     if (ws_py_raise_status(status, "simulate") < 0) goto fail;
-    if ((out = PyDict_New()) == NULL) goto fail;
-    if (ws_py_put_item(out, "t", ws_py_copy_doubles(tr.t, tr.n, 0)) < 0 ||
-        ws_py_put_item(out, "z", ws_py_copy_doubles(tr.z, tr.n, 4)) < 0 ||
-        ws_py_put_item(out, "mode", copy_int8(tr.mode, tr.n)) < 0 ||
-        ws_py_put_item(out, "events", ws_py_events_array(self, &tr, tr.ne)) < 0 ||
-        ws_py_put_item(out, "steps", PyLong_FromSize_t(tr.steps)) < 0 ||
-        ws_py_put_item(out, "nfev", PyLong_FromSize_t(tr.nfev)) < 0 ||
-        ws_py_put_item(out, "status", PyLong_FromLong(tr.status)) < 0 ||
-        ws_py_put_item(out, "fail_t", PyFloat_FromDouble(tr.fail_t)) < 0 ||
-        ws_py_put_item(out, "fail_z", state_tuple(tr.fail_z)) < 0)
-        Py_CLEAR(out);
+    out = trajectory_dict(self, &tr, "z");
+fail:
+    Py_XDECREF(teval);
+    ws_trajectory_free(&tr);
+    return out;
+}
+
+/*
+ * geom_simulate(p, s0, t_end, t_eval, rtol, atol, max_events, max_steps, layer, max_samples)
+ * -> {t, s, mode, events, steps, nfev, status, fail_t, fail_z} (ws_geom_simulate; p a
+ * wheelset with its geometry table)
+ */
+static PyObject *py_geom_simulate(PyObject *self, PyObject *args)
+{
+    PyObject *pobj = NULL, *s0obj = NULL, *tevalobj = NULL, *out = NULL;
+    PyArrayObject *teval = NULL;
+    double t_end, pv[WS_NPHYS], s0[4];
+    unsigned long long max_events, max_steps, max_samples;
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.interrupt = ws_py_interrupt;
+    ws_wheelset p;
+    if (!PyArg_ParseTuple(args, "OOdOddKKdK:geom_simulate", &pobj, &s0obj, &t_end, &tevalobj,
+                          &opt.rtol, &opt.atol, &max_events, &max_steps, &opt.layer,
+                          &max_samples))
+        return NULL;
+    opt.max_events = (size_t)max_events;
+    opt.max_steps = (size_t)max_steps;
+    opt.max_samples = (size_t)max_samples;
+    if (ws_py_get_wheelset(pobj, pv, &p, "geom_simulate") < 0 ||
+        ws_py_parse_vector(s0obj, s0, 4, "geom_simulate: s0") < 0)
+        return NULL;
+    if (p.geom_n < 3) {
+        PyErr_SetString(PyExc_ValueError, "geom_simulate: p must carry a geometry table");
+        return NULL;
+    }
+    const double *tev;
+    size_t nev;
+    ws_trajectory tr;
+    ws_trajectory_init(&tr);
+    if (get_teval(tevalobj, &teval, &tev, &nev) < 0) goto fail;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_geom_simulate(&p, s0, t_end, tev, nev, &opt, &tr);
+    Py_END_ALLOW_THREADS
+    if (status == WS_EDOMAIN && tr.n == 0) {
+        PyErr_SetString(PyExc_ValueError, "geom_simulate: s0: y is off the geometry table");
+        goto fail;
+    }
+    if (ws_py_raise_status(status, "geom_simulate") < 0) goto fail;
+    out = trajectory_dict(self, &tr, "s");
 fail:
     Py_XDECREF(teval);
     ws_trajectory_free(&tr);
@@ -1029,6 +1088,8 @@ PyMethodDef ws_py_solver_methods[] = {
     {"simulate_many", py_simulate_many, METH_VARARGS,
      "simulate_many(q, z0s, t_end, t_eval, rtol, atol, max_events, max_steps, layer, band, "
      "threads) -> {z, n_events, event_counts, final_mode, status}; see wheelset.simulate_many."},
+    {"geom_simulate", py_geom_simulate, METH_VARARGS,
+     PyDoc_STR("The Coulomb model on a geometry table (ws_geom_simulate).")},
     {"simulate", py_simulate, METH_VARARGS,
      "simulate(q, z0, t_end, t_eval, rtol, atol, max_events, max_steps, layer, band, max_samples) -> "
      "{t, z, mode, events, steps, status, fail_t, fail_z}; see wheelset.simulate."},

@@ -1,0 +1,656 @@
+/*
+ * coulomb_geometry.c -- the Coulomb model's event simulation on a contact
+ * geometry table (docs/model.md section 12).
+ *
+ * The creep velocities are the sides' differential ones (the common part is
+ * left to the wheelset's spin), with the table's e(y) and dr(y):
+ *     u_x = e psi' + v dr / (2 r),     u_y = y' - v psi,
+ * and the sides' friction forces K(y) = C_L + C_R act on the one creep vector:
+ *     m y''   = -s_y y + F_N(y) - K u_y / u,
+ *     J psi'' = -s_psi psi - e K u_x / u.
+ * In z = (u_x, u_y, psi, y) this is eq (6)'s form,
+ *     u' = G(z) - kappa D u / u,   kappa = K / m,  D = diag(eta, 1),  eta = m e^2 / J,
+ *     G_x = -e s_psi psi / J + e' y' psi' + v dr' y' / (2 r),
+ *     G_y = (-s_y y + F_N) / m - v psi',
+ *     psi' = (u_x - v dr / (2 r)) / e,   y' = u_y + v psi,
+ * and on Sigma (u = 0) G is the (P, Q) of ws_geom_sigma: the limit directions
+ * (10)-(11) and the slip condition hold at each point with the local P, Q,
+ * kappa, eta.  Phases, as in coulomb.c:
+ *   FULL   slipping: Dormand-Prince 8(5,3) on z;
+ *   LAYER  u below the layer's width: the creep angle slaved to the invariant
+ *          direction of the local (P, Q) (Newton's method from the last one),
+ *          (u, psi, y) integrated, so that arriving at u = 0 is a sign change
+ *          (STICK inside the rolling region, CROSS outside, leaving along the
+ *          repelling direction);
+ *   ROLL   the nonlinear rolling kinematics y' = v psi, psi' = -v dr / (2 e r)
+ *          by Dormand-Prince 8(5,3) until the slip function reaches 1 (SLIP,
+ *          along f_r = (P / (kappa eta), Q / kappa)) or the orbit reaches a
+ *          contact jump.
+ * Contact jumps (the knots where the table's left and right values differ)
+ * are switching surfaces: every phase's steps end on them (the time from the
+ * dense output) and a JUMP event is logged.  The physical state is
+ * continuous across a jump, so u_x jumps with e and dr; a rolling orbit that
+ * reaches one slips there (rigid contact cannot roll on across a jump of dr),
+ * a SLIP event with the new creep angle following the JUMP.
+ */
+#include <float.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "ws_internal.h"
+
+#define WS_TWO_PI 6.28318530717958647692
+
+typedef enum { G_FULL, G_LAYER, G_ROLL } gphase;
+
+/* the table's region a phase uses, and the quantities of the model at y */
+typedef struct {
+    const ws_wheelset *p;
+    size_t lo, hi;       /* the smooth region's pieces */
+    double ylo, yhi;     /* its ends (contact jumps; +-INFINITY: the table's ends) */
+    double phi;          /* the layer's slaved angle at the last accepted point */
+    const ws__rk_step *st;
+} gctx;
+
+typedef struct {
+    double e, dr, de, ddr, fn, kappa, eta;
+} gparts;
+
+static void set_region(gctx *c, double y, double dir)
+{
+    const ws_wheelset *p = c->p;
+    ws__geom_region(p, y, dir, &c->lo, &c->hi);
+    c->ylo = c->lo > 0 ? p->geom[c->lo * WS_GEOM_ROW] : -INFINITY;
+    c->yhi = c->hi + 2 < p->geom_n ? p->geom[(c->hi + 1) * WS_GEOM_ROW] : INFINITY;
+}
+
+static void parts(const gctx *c, double y, gparts *g)
+{
+    double v[WS_NGEOM], d[WS_NGEOM];
+    ws__geom_eval(c->p, c->lo, c->hi, y, v, d);
+    g->e = v[WS_G_E];
+    g->dr = v[WS_G_RHOR] - v[WS_G_RHOL];
+    g->de = d[WS_G_E];
+    g->ddr = d[WS_G_RHOR] - d[WS_G_RHOL];
+    g->fn = v[WS_G_FN];
+    g->kappa = (v[WS_G_CL] + v[WS_G_CR]) / c->p->m;
+    g->eta = c->p->m * g->e * g->e / c->p->J;
+}
+
+/* psi', y' and G of z (u = (z[0], z[1]) may be 0: then G = (P, Q)) */
+static void field_parts(const ws_wheelset *p, const gparts *g, const double z[4], double *dpsi,
+                        double *dy, double G[2])
+{
+    *dpsi = (z[0] - p->v * g->dr / (2.0 * p->r)) / g->e;
+    *dy = z[1] + p->v * z[2];
+    G[0] = -g->e * p->s_psi * z[2] / p->J + g->de * *dy * *dpsi +
+           p->v * g->ddr * *dy / (2.0 * p->r);
+    G[1] = (-p->s_y * z[3] + g->fn) / p->m - p->v * *dpsi;
+}
+
+/* (P, Q) at the rolling point (psi, y) */
+static void sigma_pq(const gctx *c, const gparts *g, double psi, double y, double *P, double *Q)
+{
+    const double z[4] = {0.0, 0.0, psi, y};
+    double dpsi, dy, G[2];
+    field_parts(c->p, g, z, &dpsi, &dy, G);
+    *P = G[0];
+    *Q = G[1];
+}
+
+/* the slip function (P / (kappa eta))^2 + (Q / kappa)^2: < 1 inside the rolling region */
+static double slip_of(const gctx *c, double psi, double y)
+{
+    gparts g;
+    parts(c, y, &g);
+    double P, Q;
+    sigma_pq(c, &g, psi, y, &P, &Q);
+    const double a = P / (g.kappa * g.eta), b = Q / g.kappa;
+    return a * a + b * b;
+}
+
+/* The physical state (y, psi, y', psi') of z. */
+static void to_physical(const gctx *c, const double z[4], double s[4])
+{
+    gparts g;
+    parts(c, z[3], &g);
+    double G[2];
+    s[0] = z[3];
+    s[1] = z[2];
+    field_parts(c->p, &g, z, &s[3], &s[2], G);
+}
+
+/* ---- the phases' fields -------------------------------------------------- */
+
+static int full_rhs(double t, const double *z, double *dz, void *ctx)
+{
+    (void)t;
+    const gctx *c = (const gctx *)ctx;
+    gparts g;
+    parts(c, z[3], &g);
+    double G[2];
+    field_parts(c->p, &g, z, &dz[2], &dz[3], G);
+    const double u = ws__norm2(z[0], z[1]);
+    if (!(u > 0.0)) return 1;
+    dz[0] = G[0] - g.eta * g.kappa * z[0] / u;
+    dz[1] = G[1] - g.kappa * z[1] / u;
+    return !(isfinite(dz[0]) && isfinite(dz[1]) && isfinite(dz[2]) && isfinite(dz[3]));
+}
+
+/* The invariant direction next to phi0 for (P, Q, kappa, eta): Newton on eq (10). */
+static int invariant_angle(double P, double Q, double kappa, double eta, double phi0,
+                           double *phi)
+{
+    const double k = kappa * (eta - 1.0), scale = fabs(P) + fabs(Q) + fabs(k);
+    double a = phi0;
+    for (int it = 0; it < 40; it++) {
+        const double c = cos(a), s = sin(a);
+        const double h = ws__uphidot_cs(P, Q, k, c, s), dh = ws__duphidot_cs(P, Q, k, c, s);
+        if (fabs(h) <= 4.0 * DBL_EPSILON * scale) break;
+        if (dh == 0.0 || !isfinite(dh)) return WS_EDOMAIN;
+        const double d = fmax(-0.3, fmin(0.3, -h / dh));
+        a += d;
+        if (fabs(d) <= 1e-15) break;
+        if (it == 39) return WS_EDOMAIN;
+    }
+    *phi = a;
+    return WS_OK;
+}
+
+/* The invariant direction phi_s at the rolling point (psi, y), from the
+ * start phi0; and its h'(phi_s) = d uphidot* / d phi. */
+static int sigma_angle(const gctx *c, double psi, double y, double phi0, double *phi,
+                       double *dh)
+{
+    gparts g;
+    parts(c, y, &g);
+    double P, Q;
+    sigma_pq(c, &g, psi, y, &P, &Q);
+    if (invariant_angle(P, Q, g.kappa, g.eta, phi0, phi) != WS_OK) return WS_EDOMAIN;
+    if (dh) *dh = ws__duphidot_cs(P, Q, g.kappa * (g.eta - 1.0), cos(*phi), sin(*phi));
+    return WS_OK;
+}
+
+/*
+ * The layer: v = (u, psi, y), the creep angle on the slow manifold next to
+ * Sigma to first order in u (coulomb.c's layer_angle, with the geometry's
+ * terms).  With h(phi) = uphidot* of the local (P, Q, kappa, eta) and G =
+ * (P, Q) + u M f + O(u^2), the angular equation u phi' = h(phi) + u f' M f
+ * (f' = (-sin, cos)) gives
+ *     phi = phi_s + u (d phi_s / dt - f' M f) / h'(phi_s) + O(u^2),
+ * M = dG/du at u = 0:  dG_x/du_x = e' y' / e,  dG_x/du_y = e' psi' + v dr' / (2 r),
+ * dG_y/du_x = -v / e,  dG_y/du_y = 0;  d phi_s / dt along the motion (psi',
+ * y') by a difference of phi_s.  The slaving error in u' is then O(u^2).
+ */
+static int layer_angle(const gctx *c, const gparts *g, const double *v, double *phi)
+{
+    const ws_wheelset *p = c->p;
+    const double u = fmax(v[0], 0.0), psi = v[1], y = v[2];
+    double phs, dh;
+    if (sigma_angle(c, psi, y, c->phi, &phs, &dh) != WS_OK) return WS_EDOMAIN;
+    if (!(u > 0.0)) {
+        *phi = phs;
+        return WS_OK;
+    }
+    const double cs = cos(phs), sn = sin(phs);
+    const double z[4] = {u * cs, u * sn, psi, y};
+    double dpsi, dy, G[2];
+    field_parts(p, g, z, &dpsi, &dy, G);
+    const double dpsi0 = -p->v * g->dr / (2.0 * p->r * g->e), dy0 = p->v * psi;
+    const double Mxx = g->de * dy0 / g->e, Mxy = g->de * dpsi0 + p->v * g->ddr / (2.0 * p->r);
+    const double Myx = -p->v / g->e;
+    const double fMf = -sn * (Mxx * cs + Mxy * sn) + cs * (Myx * cs);
+    /* d phi_s / dt: phi_s a small time dt along (psi', y') */
+    const double rate = fabs(dpsi) / fmax(fabs(psi), 1e-6) + fabs(dy) / fmax(fabs(y), 1e-6) +
+                        fabs(p->v) / g->e;
+    const double dt = 1e-6 / rate;
+    double ph2;
+    if (sigma_angle(c, psi + dt * dpsi, y + dt * dy, phs, &ph2, NULL) != WS_OK)
+        return WS_EDOMAIN;
+    const double dphs = (ph2 - phs) / dt;
+    *phi = phs + u * (dphs - fMf) / dh;
+    return isfinite(*phi) ? WS_OK : WS_EDOMAIN;
+}
+
+static int layer_rhs(double t, const double *v, double *dv, void *ctx)
+{
+    (void)t;
+    const gctx *c = (const gctx *)ctx;
+    gparts g;
+    parts(c, v[2], &g);
+    double phi;
+    if (layer_angle(c, &g, v, &phi) != WS_OK) return 1;
+    const double cs = cos(phi), sn = sin(phi), u = fmax(v[0], 0.0);
+    const double z[4] = {u * cs, u * sn, v[1], v[2]};
+    double G[2];
+    field_parts(c->p, &g, z, &dv[1], &dv[2], G);
+    dv[0] = G[0] * cs + G[1] * sn - g.kappa * (g.eta * cs * cs + sn * sn);
+    return !(isfinite(dv[0]) && isfinite(dv[1]) && isfinite(dv[2]));
+}
+
+static void layer_to_z(const gctx *c, const double *v, double z[4])
+{
+    gparts g;
+    parts(c, v[2], &g);
+    double phi = c->phi;
+    if (layer_angle(c, &g, v, &phi) != WS_OK) phi = c->phi;
+    const double u = fmax(v[0], 0.0);
+    z[0] = u * cos(phi);
+    z[1] = u * sin(phi);
+    z[2] = v[1];
+    z[3] = v[2];
+}
+
+static int roll_rhs(double t, const double *w, double *dw, void *ctx)
+{
+    (void)t;
+    const gctx *c = (const gctx *)ctx;
+    gparts g;
+    parts(c, w[1], &g);
+    dw[0] = -c->p->v * g.dr / (2.0 * g.e * c->p->r);
+    dw[1] = c->p->v * w[0];
+    return 0;
+}
+
+/* ---- the run ------------------------------------------------------------- */
+
+typedef struct {
+    const ws_wheelset *p;
+    const ws_sim_options *opt;
+    ws_trajectory *tr;
+    const double *t_eval;
+    size_t n_eval, next_eval;
+    double t_end, width;
+    gctx c;
+    gphase ph;
+    int n;               /* the phase's state size: 4, 3, 2 */
+    int armed;           /* layer: u = 0 counts (off right after a departure) */
+    size_t steps;
+} gsim;
+
+/* the phase's state w as z */
+static void phase_z(const gsim *S, const double *w, double z[4])
+{
+    if (S->ph == G_FULL) {
+        memcpy(z, w, 4 * sizeof(double));
+    } else if (S->ph == G_LAYER) {
+        layer_to_z(&S->c, w, z);
+    } else {
+        z[0] = z[1] = 0.0;
+        z[2] = w[0];
+        z[3] = w[1];
+    }
+}
+
+static void phase_physical(const gsim *S, const double *w, double s[4])
+{
+    double z[4];
+    phase_z(S, w, z);
+    to_physical(&S->c, z, s);
+}
+
+static int mode_of(gphase ph)
+{
+    return ph == G_ROLL ? WS_MODE_ROLL : WS_MODE_SLIP;
+}
+
+/* the samples of the accepted step (st, from its start to tb): t_eval's in
+ * (t0, tb] from the dense output, or without t_eval the end */
+static int emit_step(gsim *S, const ws__rk_step *st, double t0, double tb, const double *wb)
+{
+    double w[WS_RK_NMAX], s[4];
+    if (!S->t_eval) {
+        phase_physical(S, wb, s);
+        return ws__push_sample(S->tr, tb, s, mode_of(S->ph));
+    }
+    while (S->next_eval < S->n_eval && S->t_eval[S->next_eval] <= tb) {
+        const double te = S->t_eval[S->next_eval];
+        if (te <= t0) memcpy(w, st->y0, (size_t)S->n * sizeof(double));
+        else ws__rk_dense(st, te, w);
+        phase_physical(S, te >= tb ? wb : w, s);
+        const int e = ws__push_sample(S->tr, te, s, mode_of(S->ph));
+        if (e) return e;
+        S->next_eval++;
+    }
+    return WS_OK;
+}
+
+/* an event at t with the state z: logged, and sampled without t_eval */
+static int event_at(gsim *S, double t, int kind, const double z[4], double phi)
+{
+    const int e = ws__push_event(S->tr, S->opt->max_events, t, kind, z[2], z[3], phi);
+    if (e) return e;
+    if (S->t_eval) return WS_OK;
+    double s[4];
+    to_physical(&S->c, z, s);
+    return ws__push_sample(S->tr, t, s, mode_of(S->ph));
+}
+
+static void dense_fn(const void *src, double t, double *out)
+{
+    ws__rk_dense(((const gctx *)src)->st, t, out);
+}
+
+/* The levels of the phase at its state w, each >= 0 while it goes on (INFINITY
+ * where it does not apply): L_JUMP the distance to the region's ends (in mm);
+ * L_LOW, L_HIGH u below the width (FULL) or at 0 (LAYER, once armed) and u
+ * past twice the width (LAYER), in widths; L_SLIP 1 - the slip function (ROLL). */
+enum { L_JUMP, L_LOW, L_HIGH, L_SLIP, L_N };
+
+typedef struct {
+    const gsim *S;
+} level_ctx;
+
+static double region_gap(const gctx *c, double y)
+{
+    return fmin(y - c->ylo, c->yhi - y);
+}
+
+static void levels(const gsim *S, const double *w, double L[L_N])
+{
+    for (int i = 0; i < L_N; i++) L[i] = INFINITY;
+    if (S->ph == G_FULL) {
+        L[L_JUMP] = 1e3 * region_gap(&S->c, w[3]);
+        L[L_LOW] = (ws__norm2(w[0], w[1]) - S->width) / S->width;
+    } else if (S->ph == G_LAYER) {
+        L[L_JUMP] = 1e3 * region_gap(&S->c, w[2]);
+        if (S->armed) L[L_LOW] = w[0] / S->width;
+        L[L_HIGH] = (2.0 * S->width - w[0]) / S->width;
+    } else {
+        L[L_JUMP] = 1e3 * region_gap(&S->c, w[1]);
+        L[L_SLIP] = 1.0 - slip_of(&S->c, w[0], w[1]);
+    }
+}
+
+static double phase_level(const void *ctx, const double *w)
+{
+    double L[L_N], g = INFINITY;
+    levels(((const level_ctx *)ctx)->S, w, L);
+    for (int i = 0; i < L_N; i++) g = fmin(g, L[i]);
+    return g;
+}
+
+/* the level that ended a phase at w: the one nearest 0 */
+static int ended_by(const gsim *S, const double *w)
+{
+    double L[L_N];
+    levels(S, w, L);
+    int k = 0;
+    for (int i = 1; i < L_N; i++)
+        if (fabs(L[i]) < fabs(L[k])) k = i;
+    return k;
+}
+
+/* The departure direction at a point on or outside the rolling region: the
+ * repelling direction (docs/model.md section 4, fact 3), on the boundary
+ * f_r = (P / (kappa eta), Q / kappa). */
+static double departure_angle(const gctx *c, double psi, double y)
+{
+    gparts g;
+    parts(c, y, &g);
+    double P, Q;
+    sigma_pq(c, &g, psi, y, &P, &Q);
+    /* the poster's (P, Q) at (x, y) = (-P, -Q) with omega = 0, unit alphas */
+    const ws_normalized q = {0.0, 1.0, g.eta, 1.0, 1.0, g.kappa, INFINITY, 0.0};
+    const double phi = ws_repelling_direction(&q, -P, -Q);
+    return isfinite(phi) ? phi : atan2(Q / g.kappa, P / (g.kappa * g.eta));
+}
+
+static int in_table(const ws_wheelset *p, double y)
+{
+    return y >= p->geom[0] && y <= p->geom[(p->geom_n - 1) * WS_GEOM_ROW];
+}
+
+/* the run stopped at t with the phase state w */
+static int stop(gsim *S, int status, double t, const double *w)
+{
+    ws_trajectory *tr = S->tr;
+    if (!tr->fail_set) {
+        tr->fail_t = t;
+        if (w) phase_physical(S, w, tr->fail_z);
+        else for (int i = 0; i < 4; i++) tr->fail_z[i] = NAN;
+        tr->fail_set = 1;
+    }
+    tr->steps = S->steps;
+    return tr->status = status;
+}
+
+/* the phase w of z for the phase ph (FULL: z; LAYER: (u, psi, y), its angle
+ * the invariant direction next to z's own, or phi0 at u = 0) */
+static void enter(gsim *S, gphase ph, const double z[4], double phi0, double *w)
+{
+    S->ph = ph;
+    if (ph == G_FULL) {
+        S->n = 4;
+        memcpy(w, z, 4 * sizeof(double));
+    } else if (ph == G_LAYER) {
+        S->n = 3;
+        const double u = ws__norm2(z[0], z[1]);
+        double phi = u > 0.0 ? atan2(z[1], z[0]) : phi0;
+        gparts g;
+        parts(&S->c, z[3], &g);
+        double P, Q;
+        sigma_pq(&S->c, &g, z[2], z[3], &P, &Q);
+        if (u > 0.0 && invariant_angle(P, Q, g.kappa, g.eta, phi, &phi) != WS_OK)
+            phi = atan2(z[1], z[0]);
+        S->c.phi = phi;
+        w[0] = u;
+        w[1] = z[2];
+        w[2] = z[3];
+    } else {
+        S->n = 2;
+        w[0] = z[2];
+        w[1] = z[3];
+    }
+}
+
+/* A phase ended on a contact jump at t with the state z (w: the phase's
+ * state, replaced by the next phase's): the JUMP event, the region beyond
+ * it, z again from the (continuous) physical state; a rolling orbit slips. */
+static int cross_jump(gsim *S, double t, double z[4], double *w)
+{
+    const ws_wheelset *p = S->p;
+    double s[4];
+    to_physical(&S->c, z, s);
+    const int up = fabs(z[3] - S->c.yhi) < fabs(z[3] - S->c.ylo);
+    const double yj = up ? S->c.yhi : S->c.ylo;
+    if (!isfinite(yj) || !in_table(p, yj)) return WS_EDOMAIN;
+    s[0] = z[3] = yj;
+    int e = event_at(S, t, WS_EVENT_JUMP, z, S->ph == G_ROLL ? NAN : atan2(z[1], z[0]));
+    if (e) return e;
+    set_region(&S->c, yj, up ? 1.0 : -1.0);
+    gparts g;
+    parts(&S->c, yj, &g);
+    z[0] = g.e * s[3] + p->v * g.dr / (2.0 * p->r);
+    z[1] = s[2] - p->v * s[1];
+    const double u = ws__norm2(z[0], z[1]);
+    const gphase was = S->ph;
+    S->ph = G_FULL;
+    if (was == G_ROLL && u > 0.0 &&
+        (e = event_at(S, t, WS_EVENT_SLIP, z, atan2(z[1], z[0]))) != WS_OK)
+        return e;
+    if (u > S->width) {
+        enter(S, G_FULL, z, 0.0, w);
+    } else if (u > 0.01 * S->width) {
+        enter(S, G_LAYER, z, 0.0, w);
+        S->armed = 1;
+    } else {
+        z[0] = z[1] = 0.0;
+        if (slip_of(&S->c, z[2], z[3]) < 1.0) {
+            enter(S, G_ROLL, z, 0.0, w);
+        } else {
+            enter(S, G_LAYER, z, departure_angle(&S->c, z[2], z[3]), w);
+            S->armed = 0;
+        }
+    }
+    return WS_OK;
+}
+
+int ws_geom_simulate(const ws_wheelset *p, const double s0[4], double t_end,
+                     const double *t_eval, size_t n_eval, const ws_sim_options *opt,
+                     ws_trajectory *tr)
+{
+    ws_trajectory_init(tr);
+    tr->max_n = t_eval ? SIZE_MAX : opt->max_samples;
+    if (p->geom_n < 3 || ws_wheelset_check(p, NULL) != WS_OK) return tr->status = WS_EPARAM;
+    if (!(isfinite(t_end) && t_end >= 0.0) || !(opt->rtol > 0.0) || !(opt->atol > 0.0) ||
+        !(opt->layer > 0.0) || !(isfinite(s0[0]) && isfinite(s0[1]) && isfinite(s0[2]) &&
+                                 isfinite(s0[3])))
+        return tr->status = WS_EARG;
+    for (size_t i = 0; t_eval && i < n_eval; i++)
+        if (!(t_eval[i] >= 0.0 && t_eval[i] <= t_end) || (i > 0 && t_eval[i] < t_eval[i - 1]))
+            return tr->status = WS_EARG;
+    if (!in_table(p, s0[0])) return tr->status = WS_EDOMAIN;
+
+    gsim S = {p, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0,
+              {p, 0, 0, -INFINITY, INFINITY, 0.0, NULL}, G_FULL, 4, 0, 0};
+    ws__rk_step st;
+    S.c.st = &st;
+    set_region(&S.c, s0[0], s0[2]);
+    /* the layer's velocity scale kappa / rate at the centre (ws_layer_width's) */
+    {
+        gctx c0 = S.c;
+        set_region(&c0, 0.0, 1.0);
+        gparts g;
+        parts(&c0, 0.0, &g);
+        const double h0 = fabs(g.ddr) / 2.0, om = p->v * sqrt(h0 / (g.e * p->r));
+        const double rate = fmax(fmax(om, 1.0 / fmax(t_end, 1e-300)),
+                                 fmax(sqrt(p->s_psi / p->J), sqrt(p->s_y / p->m)));
+        S.width = opt->layer * g.kappa / rate;
+    }
+    /* z of the start */
+    double z[4], w[WS_RK_NMAX] = {0};
+    {
+        gparts g;
+        parts(&S.c, s0[0], &g);
+        z[0] = g.e * s0[3] + p->v * g.dr / (2.0 * p->r);
+        z[1] = s0[2] - p->v * s0[1];
+        z[2] = s0[1];
+        z[3] = s0[0];
+    }
+    const double u0 = ws__norm2(z[0], z[1]);
+    if (u0 > 0.01 * S.width) {
+        enter(&S, u0 > S.width ? G_FULL : G_LAYER, z, 0.0, w);
+        S.armed = 1;
+    } else {
+        z[0] = z[1] = 0.0;
+        if (slip_of(&S.c, z[2], z[3]) < 1.0) {
+            enter(&S, G_ROLL, z, 0.0, w);
+        } else {
+            enter(&S, G_LAYER, z, departure_angle(&S.c, z[2], z[3]), w);
+            S.armed = 0;
+        }
+    }
+    {   /* the start's samples */
+        double s[4];
+        phase_physical(&S, w, s);
+        if (!t_eval) {
+            const int e = ws__push_sample(tr, 0.0, s, mode_of(S.ph));
+            if (e) return stop(&S, e, 0.0, w);
+        }
+        while (S.next_eval < S.n_eval && t_eval[S.next_eval] <= 0.0) {
+            const int e = ws__push_sample(tr, t_eval[S.next_eval], s, mode_of(S.ph));
+            if (e) return stop(&S, e, 0.0, w);
+            S.next_eval++;
+        }
+    }
+
+    const ws__rhs_fn rhs[3] = {full_rhs, layer_rhs, roll_rhs};
+    const level_ctx lv = {&S};
+    double t = 0.0, f[WS_RK_NMAX], h = 0.0;
+    int fresh = 1;   /* a new phase: a new first step */
+    while (t < t_end) {
+        if (ws__interrupted(&opt->interrupt, ++S.steps, 255)) return stop(&S, WS_EINTR, t, w);
+        if (S.steps > opt->max_steps) return stop(&S, WS_EMAXSTEPS, t, w);
+        const ws__rhs_fn fn = rhs[S.ph];
+        if (fresh) {
+            if (fn(t, w, f, &S.c)) return stop(&S, WS_EDOMAIN, t, w);
+            tr->nfev++;
+            h = ws__rk_initial_h(fn, &S.c, S.n, t, w, f, opt->rtol, opt->atol, t_end - t);
+            fresh = 0;
+        }
+        const double hh = fmin(h, t_end - t);
+        double err;
+        if (ws__dop853_try(fn, &S.c, S.n, t, w, f, hh, opt->rtol, opt->atol, &st, &err) != WS_OK)
+            err = INFINITY;
+        tr->nfev += 12;
+        if (!(err <= 1.0)) {
+            h = isfinite(err) ? ws__rk_next_h(hh, err, 8) : 0.25 * hh;
+            if (!(h > 16.0 * DBL_EPSILON * fmax(t, 1.0))) return stop(&S, WS_ESTEP, t, w);
+            continue;
+        }
+        (void)ws__rk_prepare_dense(fn, &S.c, &st, &tr->nfev);
+        /* a departure's layer: u held at 0 from below until it grows past a
+         * thousandth of the width (armed); one that does not grow and is
+         * inside the rolling region again sticks (an orbit that only touches it) */
+        int touch = 0;
+        if (S.ph == G_LAYER && !S.armed) {
+            if (st.y1[0] <= 0.0) {
+                st.y1[0] = 0.0;
+                touch = slip_of(&S.c, st.y1[1], st.y1[2]) < 1.0;
+            }
+            if (st.y1[0] > 1e-3 * S.width) S.armed = 1;
+        }
+        double te = touch ? t + hh
+                          : ws__dense_locate(t, hh, dense_fn, &S.c, phase_level, &lv,
+                                             phase_level(&lv, st.y1));
+        const double tb = isfinite(te) ? te : t + hh;
+        double wb[WS_RK_NMAX];
+        if (isfinite(te) && !touch) ws__rk_dense(&st, te, wb);
+        else memcpy(wb, st.y1, sizeof wb);
+        if (S.ph == G_LAYER && wb[0] < 0.0) wb[0] = 0.0;
+        int e = emit_step(&S, &st, t, tb, wb);
+        if (e) return stop(&S, e, tb, wb);
+        h = ws__rk_next_h(hh, err, 8);
+        t = tb;
+        memcpy(w, wb, sizeof w);
+        if (S.ph == G_LAYER) {   /* the invariant direction at the new point: Newton's next start */
+            double phs;
+            if (sigma_angle(&S.c, w[1], w[2], S.c.phi, &phs, NULL) == WS_OK) S.c.phi = phs;
+        }
+        if (!isfinite(te)) {
+            memcpy(f, st.k[st.kf], (size_t)S.n * sizeof(double));
+            const double yy = S.ph == G_FULL ? w[3] : (S.ph == G_LAYER ? w[2] : w[1]);
+            if (!in_table(p, yy)) return stop(&S, WS_EDOMAIN, t, w);
+            continue;
+        }
+        /* the phase ends at t: which level ended it */
+        fresh = 1;
+        phase_z(&S, w, z);
+        const int why = touch ? L_LOW : ended_by(&S, w);
+        if (why == L_JUMP) {
+            e = cross_jump(&S, t, z, w);
+            if (e) return stop(&S, e, t, NULL);
+        } else if (S.ph == G_FULL) {   /* down to the layer */
+            enter(&S, G_LAYER, z, 0.0, w);
+            S.armed = 1;
+        } else if (S.ph == G_LAYER && why == L_HIGH) {   /* out of the layer */
+            enter(&S, G_FULL, z, 0.0, w);
+        } else if (S.ph == G_LAYER) {   /* u = 0: STICK inside, CROSS outside */
+            const double phi = S.c.phi;
+            z[0] = z[1] = 0.0;
+            if (slip_of(&S.c, z[2], z[3]) < 1.0) {
+                S.ph = G_ROLL;
+                if ((e = event_at(&S, t, WS_EVENT_STICK, z, phi)) != WS_OK)
+                    return stop(&S, e, t, NULL);
+                enter(&S, G_ROLL, z, 0.0, w);
+            } else {
+                if ((e = event_at(&S, t, WS_EVENT_CROSS, z, phi)) != WS_OK)
+                    return stop(&S, e, t, NULL);
+                enter(&S, G_LAYER, z, departure_angle(&S.c, z[2], z[3]), w);
+                S.armed = 0;
+            }
+        } else {   /* the rolling orbit reaches the slip condition: SLIP */
+            const double phi = departure_angle(&S.c, z[2], z[3]);
+            S.ph = G_LAYER;
+            if ((e = event_at(&S, t, WS_EVENT_SLIP, z, phi)) != WS_OK) return stop(&S, e, t, NULL);
+            enter(&S, G_LAYER, z, phi, w);
+            S.armed = 0;
+        }
+    }
+    tr->steps = S.steps;
+    tr->final_mode = mode_of(S.ph);
+    return tr->status = WS_OK;
+}
