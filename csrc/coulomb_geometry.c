@@ -15,13 +15,17 @@
  *     psi' = (u_x - v dr / (2 r)) / e,   y' = u_y + v psi,
  * and on Sigma (u = 0) G is the (P, Q) of ws_geom_sigma: the limit directions
  * (10)-(11) and the slip condition hold at each point with the local P, Q,
- * kappa, eta.  Phases, as in coulomb.c:
- *   FULL   slipping: Dormand-Prince 8(5,3) on z;
- *   LAYER  u below the layer's width: the creep angle slaved to the invariant
- *          direction of the local (P, Q) (Newton's method from the last one),
- *          (u, psi, y) integrated, so that arriving at u = 0 is a sign change
- *          (STICK inside the rolling region, CROSS outside, leaving along the
- *          repelling direction);
+ * kappa, eta.  Phases:
+ *   FULL   slipping: Dormand-Prince 8(5,3) on z, down to the layer's width,
+ *          from where the arrival at Sigma is eq (6) in polar form with
+ *          tau = ln(u0 / u) as the variable (arrive(); regular to u = 0, the
+ *          angle not slaved: on real profiles it can still be turning
+ *          there): STICK inside the rolling region, CROSS outside;
+ *   LAYER  a departure (SLIP, CROSS) up to twice the width: the creep angle
+ *          slaved to the local invariant direction to first order in u
+ *          (Newton's method from the last one), (u, psi, y) integrated; it
+ *          sticks again if u does not grow (an orbit that only touches the
+ *          rolling region's edge);
  *   ROLL   the nonlinear rolling kinematics y' = v psi, psi' = -v dr / (2 e r)
  *          by Dormand-Prince 8(5,3) until the slip function reaches 1 (SLIP,
  *          along f_r = (P / (kappa eta), Q / kappa)) or the orbit reaches a
@@ -268,6 +272,7 @@ typedef struct {
     int n;               /* the phase's state size: 4, 3, 2 */
     int armed;           /* layer: u = 0 counts (off right after a departure) */
     size_t steps;
+    size_t n_stick;      /* > 0: the run ends at this STICK */
 } gsim;
 
 /* the phase's state w as z */
@@ -446,6 +451,101 @@ static void enter(gsim *S, gphase ph, const double z[4], double phi0, double *w)
     }
 }
 
+/* ---- the arrival at Sigma ------------------------------------------------
+ * From u = the layer's width down to Sigma, eq (6) in polar form with
+ * tau = ln(u0 / u) as the variable: with f = (cos phi, sin phi), udot =
+ * G . f - kappa (eta cos^2 + sin^2) < 0 and u phi' = G . f' + kappa (eta - 1)
+ * sin cos (f' = (-sin, cos)),
+ *     dphi/dtau = -(u phi') / udot,   d(t, psi, y)/dtau = -u (1, psi', y') / udot,
+ * all regular as u -> 0; tau up to WS_ARRIVE_TAU (u / u0 = e^-40), the rest
+ * of the way (u0 e^-40 / |udot| in time) is below rounding.  The angle is
+ * not slaved: where the invariant direction attracts the angle slowly (|h'|
+ * small against |udot|) it is still turning at the arrival's start. */
+#define WS_ARRIVE_TAU 40.0
+
+typedef struct {
+    const gctx *c;
+    double u0;
+} arrive_ctx;
+
+static int arrive_rhs(double tau, const double *a, double *da, void *ctx)
+{
+    const arrive_ctx *ac = (const arrive_ctx *)ctx;
+    const gctx *c = ac->c;
+    const double u = ac->u0 * exp(-tau), cs = cos(a[0]), sn = sin(a[0]);
+    gparts g;
+    parts(c, a[3], &g);
+    const double z[4] = {u * cs, u * sn, a[2], a[3]};
+    double dpsi, dy, G[2];
+    field_parts(c->p, &g, z, &dpsi, &dy, G);
+    const double udot = G[0] * cs + G[1] * sn - g.kappa * (g.eta * cs * cs + sn * sn);
+    const double uphi = -G[0] * sn + G[1] * cs + g.kappa * (g.eta - 1.0) * sn * cs;
+    if (!(udot < 0.0)) return 1;   /* not arriving */
+    da[0] = -uphi / udot;
+    da[1] = -u / udot;
+    da[2] = -u * dpsi / udot;
+    da[3] = -u * dy / udot;
+    return !(isfinite(da[0]) && isfinite(da[1]) && isfinite(da[2]) && isfinite(da[3]));
+}
+
+/* The arrival from (t, z) (u > 0): its time *ta, point za = (0, 0, psi, y)
+ * and direction *phi; WS_EDOMAIN if it does not arrive (udot >= 0 on the way,
+ * or y leaves the region). */
+static int arrive(gsim *S, double t, const double z[4], double *ta, double za[4], double *phi)
+{
+    const ws_sim_options *opt = S->opt;
+    const arrive_ctx ac = {&S->c, ws__norm2(z[0], z[1])};
+    double a[4] = {atan2(z[1], z[0]), t, z[2], z[3]}, f[4];
+    if (arrive_rhs(0.0, a, f, (void *)&ac)) return WS_EDOMAIN;
+    ws__rk_step st;
+    double tau = 0.0, h = ws__rk_initial_h(arrive_rhs, (void *)&ac, 4, 0.0, a, f, opt->rtol,
+                                           opt->atol, WS_ARRIVE_TAU);
+    for (int steps = 0; tau < WS_ARRIVE_TAU; steps++) {
+        if (steps > 100000) return WS_EDOMAIN;
+        const double hh = fmin(h, WS_ARRIVE_TAU - tau);
+        double err;
+        if (ws__dop853_try(arrive_rhs, (void *)&ac, 4, tau, a, f, hh, opt->rtol, opt->atol, &st,
+                           &err) != WS_OK)
+            err = INFINITY;
+        S->tr->nfev += 12;
+        S->steps++;
+        if (!(err <= 1.0)) {
+            h = isfinite(err) ? ws__rk_next_h(hh, err, 8) : 0.25 * hh;
+            if (!(h > 1e-14)) return WS_EDOMAIN;
+            continue;
+        }
+        tau = hh >= WS_ARRIVE_TAU - tau ? WS_ARRIVE_TAU : tau + hh;
+        memcpy(a, st.y1, sizeof a);
+        memcpy(f, st.k[st.kf], sizeof f);
+        h = ws__rk_next_h(hh, err, 8);
+        if (!(region_gap(&S->c, a[3]) >= 0.0)) return WS_EDOMAIN;
+    }
+    *ta = a[1];
+    *phi = a[0];
+    za[0] = za[1] = 0.0;
+    za[2] = a[2];
+    za[3] = a[3];
+    return WS_OK;
+}
+
+/* the samples of an arrival (t0, z0) -> (t1, z1) in (t0, t1], linear in t
+ * (the stretch lasts about width / kappa: its curvature is below rounding) */
+static int emit_arrival(gsim *S, double t0, const double z0[4], double t1, const double z1[4])
+{
+    double s0[4], s1[4], s[4];
+    to_physical(&S->c, z0, s0);
+    to_physical(&S->c, z1, s1);
+    if (!S->t_eval) return WS_OK;   /* the STICK or CROSS event samples its end */
+    while (S->next_eval < S->n_eval && S->t_eval[S->next_eval] <= t1) {
+        const double te = S->t_eval[S->next_eval], w = t1 > t0 ? (te - t0) / (t1 - t0) : 1.0;
+        for (int i = 0; i < 4; i++) s[i] = s0[i] + w * (s1[i] - s0[i]);
+        const int e = ws__push_sample(S->tr, te, s, WS_MODE_SLIP);
+        if (e) return e;
+        S->next_eval++;
+    }
+    return WS_OK;
+}
+
 /* A phase ended on a contact jump at t with the state z (w: the phase's
  * state, replaced by the next phase's): the JUMP event, the region beyond
  * it, z again from the (continuous) physical state; a rolling orbit slips. */
@@ -488,9 +588,10 @@ static int cross_jump(gsim *S, double t, double z[4], double *w)
     return WS_OK;
 }
 
-int ws_geom_simulate(const ws_wheelset *p, const double s0[4], double t_end,
-                     const double *t_eval, size_t n_eval, const ws_sim_options *opt,
-                     ws_trajectory *tr)
+/* ws_geom_simulate, ending at the n_stick-th STICK (n_stick > 0) */
+static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
+                    const double *t_eval, size_t n_eval, const ws_sim_options *opt,
+                    size_t n_stick, ws_trajectory *tr)
 {
     ws_trajectory_init(tr);
     tr->max_n = t_eval ? SIZE_MAX : opt->max_samples;
@@ -505,7 +606,7 @@ int ws_geom_simulate(const ws_wheelset *p, const double s0[4], double t_end,
     if (!in_table(p, s0[0])) return tr->status = WS_EDOMAIN;
 
     gsim S = {p, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0,
-              {p, 0, 0, -INFINITY, INFINITY, 0.0, NULL}, G_FULL, 4, 0, 0};
+              {p, 0, 0, -INFINITY, INFINITY, 0.0, NULL}, G_FULL, 4, 0, 0, n_stick};
     ws__rk_step st;
     S.c.st = &st;
     set_region(&S.c, s0[0], s0[2]);
@@ -596,7 +697,7 @@ int ws_geom_simulate(const ws_wheelset *p, const double s0[4], double t_end,
         double te = touch ? t + hh
                           : ws__dense_locate(t, hh, dense_fn, &S.c, phase_level, &lv,
                                              phase_level(&lv, st.y1));
-        const double tb = isfinite(te) ? te : t + hh;
+        const double tb = isfinite(te) ? te : (hh >= t_end - t ? t_end : t + hh);
         double wb[WS_RK_NMAX];
         if (isfinite(te) && !touch) ws__rk_dense(&st, te, wb);
         else memcpy(wb, st.y1, sizeof wb);
@@ -618,24 +719,32 @@ int ws_geom_simulate(const ws_wheelset *p, const double s0[4], double t_end,
         }
         /* the phase ends at t: which level ended it */
         fresh = 1;
+        double ta = t, za[4], phi_a = 0.0;
         phase_z(&S, w, z);
         const int why = touch ? L_LOW : ended_by(&S, w);
         if (why == L_JUMP) {
             e = cross_jump(&S, t, z, w);
             if (e) return stop(&S, e, t, NULL);
-        } else if (S.ph == G_FULL) {   /* down to the layer */
-            enter(&S, G_LAYER, z, 0.0, w);
-            S.armed = 1;
         } else if (S.ph == G_LAYER && why == L_HIGH) {   /* out of the layer */
             enter(&S, G_FULL, z, 0.0, w);
-        } else if (S.ph == G_LAYER) {   /* u = 0: STICK inside, CROSS outside */
-            const double phi = S.c.phi;
+        } else if (S.ph == G_FULL && arrive(&S, t, z, &ta, za, &phi_a) != WS_OK) {
+            enter(&S, G_LAYER, z, 0.0, w);   /* no arrival: the slaved layer */
+            S.armed = 1;
+        } else if (S.ph != G_ROLL) {   /* u = 0: STICK inside, CROSS outside */
+            double phi = S.c.phi;
+            if (S.ph == G_FULL) {   /* the arrival from the width */
+                if ((e = emit_arrival(&S, t, z, ta, za)) != WS_OK) return stop(&S, e, t, w);
+                t = ta;
+                memcpy(z, za, sizeof z);
+                phi = phi_a;
+            }
             z[0] = z[1] = 0.0;
             if (slip_of(&S.c, z[2], z[3]) < 1.0) {
                 S.ph = G_ROLL;
                 if ((e = event_at(&S, t, WS_EVENT_STICK, z, phi)) != WS_OK)
                     return stop(&S, e, t, NULL);
                 enter(&S, G_ROLL, z, 0.0, w);
+                if (S.n_stick && --S.n_stick == 0) break;
             } else {
                 if ((e = event_at(&S, t, WS_EVENT_CROSS, z, phi)) != WS_OK)
                     return stop(&S, e, t, NULL);
@@ -653,4 +762,110 @@ int ws_geom_simulate(const ws_wheelset *p, const double s0[4], double t_end,
     tr->steps = S.steps;
     tr->final_mode = mode_of(S.ph);
     return tr->status = WS_OK;
+}
+
+int ws_geom_simulate(const ws_wheelset *p, const double s0[4], double t_end,
+                     const double *t_eval, size_t n_eval, const ws_sim_options *opt,
+                     ws_trajectory *tr)
+{
+    return geom_run(p, s0, t_end, t_eval, n_eval, opt, 0, tr);
+}
+
+/* ---- the stick-level map and slip-roll cycles on a table ----------------- */
+
+/* The rolling start at the turning point y_hat of its orbit: (y_hat, 0, 0, psi'). */
+static void rolling_start(const ws_wheelset *p, double level, double s0[4])
+{
+    gctx c = {p, 0, 0, -INFINITY, INFINITY, 0.0, NULL};
+    set_region(&c, level, -1.0);
+    gparts g;
+    parts(&c, level, &g);
+    s0[0] = level;
+    s0[1] = s0[2] = 0.0;
+    s0[3] = -p->v * g.dr / (2.0 * g.e * p->r);
+}
+
+/* From the rolling start of level l: the levels of its first n (1 or 2)
+ * STICKs, their times (NaN where they do not come within t_max). */
+static int stick_levels(const ws_wheelset *p, double level, size_t n, double t_max,
+                        const ws_interrupt *intr, double *lv, double *ts)
+{
+    for (size_t i = 0; i < n; i++) lv[i] = ts[i] = NAN;
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.rtol = 1e-11;
+    opt.atol = 1e-15;
+    opt.max_events = 10000;
+    opt.max_samples = 1000;
+    if (intr) opt.interrupt = *intr;
+    double s0[4];
+    rolling_start(p, level, s0);
+    ws_trajectory tr;
+    double te[1] = {t_max};
+    const int st = geom_run(p, s0, t_max, te, 1, &opt, n, &tr);
+    int out = WS_OK;
+    if (st == WS_EINTR || st == WS_ENOMEM) out = st;
+    size_t k = 0;
+    for (size_t i = 0; i < tr.ne && k < n; i++) {
+        if (tr.ekind[i] != WS_EVENT_STICK) continue;
+        if (ws_geom_rolling_level(p, tr.ey[i], tr.ex[i], &lv[k]) != WS_OK) lv[k] = NAN;
+        ts[k++] = tr.et[i];
+    }
+    ws_trajectory_free(&tr);
+    return out;
+}
+
+int ws_geom_stick_level_map(const ws_wheelset *p, const double *levels, size_t n,
+                            double t_max, const ws_interrupt *intr, double *out)
+{
+    for (size_t i = 0; i < 2 * n; i++) out[i] = NAN;
+    if (p->geom_n < 3 || !(t_max > 0.0)) return WS_EARG;
+    for (size_t i = 0; i < n; i++) {
+        if (!(levels[i] > 0.0 && levels[i] < p->geom[(p->geom_n - 1) * WS_GEOM_ROW])) continue;
+        double ts[2];
+        const int st = stick_levels(p, levels[i], 2, t_max, intr, out + 2 * i, ts);
+        if (st != WS_OK) return st;
+    }
+    return WS_OK;
+}
+
+int ws_geom_slip_roll_cycle(const ws_wheelset *p, double level, double tol, size_t max_iter,
+                            double t_max, const ws_interrupt *intr, double out[5])
+{
+    for (int i = 0; i < 5; i++) out[i] = NAN;
+    if (p->geom_n < 3 || !(level > 0.0) || !(tol > 0.0) || !(t_max > 0.0)) return WS_EARG;
+    /* secant on F(l) = L(l) - l, L the first STICK's level from the start of level l */
+    double l0 = level, l1 = level * (1.0 + 1e-3), F0, F1, ts[2], L;
+    int st = stick_levels(p, l0, 1, t_max, intr, &L, ts);
+    if (st) return st;
+    F0 = L - l0;
+    st = stick_levels(p, l1, 1, t_max, intr, &L, ts);
+    if (st) return st;
+    F1 = L - l1;
+    size_t it = 0;
+    while (isfinite(F0) && isfinite(F1) && fabs(l1 - l0) > tol * fabs(l1)) {
+        if (++it > max_iter || F1 == F0) return WS_ECYCLE;
+        const double l2 = l1 - F1 * (l1 - l0) / (F1 - F0);
+        if (!(l2 > 0.0)) return WS_ECYCLE;
+        l0 = l1;
+        F0 = F1;
+        l1 = l2;
+        st = stick_levels(p, l1, 1, t_max, intr, &L, ts);
+        if (st) return st;
+        F1 = L - l1;
+    }
+    if (!isfinite(F1) || !isfinite(F0)) return WS_ECYCLE;
+    /* the map's derivative by central differences, the period between two STICKs */
+    const double h = 1e-5 * l1;
+    double Lp, Lm, lv2[2], t2[2];
+    if ((st = stick_levels(p, l1 + h, 1, t_max, intr, &Lp, ts)) != WS_OK ||
+        (st = stick_levels(p, l1 - h, 1, t_max, intr, &Lm, ts)) != WS_OK ||
+        (st = stick_levels(p, l1, 2, t_max, intr, lv2, t2)) != WS_OK)
+        return st;
+    out[0] = l1;
+    out[1] = (Lp - Lm) / (2.0 * h);
+    out[2] = t2[1] - t2[0];
+    out[3] = (double)it;
+    out[4] = fabs(lv2[0] - l1) / l1;
+    return isfinite(out[1]) && isfinite(out[2]) ? WS_OK : WS_ECYCLE;
 }

@@ -490,3 +490,57 @@ int ws_geom_rolling_exit(const ws_wheelset *p, double y0, double psi0, double t_
     out[0] = INFINITY;   /* rolls on up to t_max */
     return WS_OK;
 }
+
+/* ---- the rolling level of a point ---------------------------------------- */
+
+/* int_0^y dr / e over the table (the pieces' Simpson integrals; continuous
+ * across the jumps, where only dr's slope and value jump) */
+static double rolling_integral(const ws_wheelset *p, double y)
+{
+    const size_t last = p->geom_n - 2;
+    const size_t k0 = piece(p, 0, last, 0.0), k = piece(p, 0, last, y);
+    if (k == k0) return piece_integral(p, k0, 0.0, y);
+    const double *G = p->geom;
+    double s = 0.0;
+    if (k > k0) {
+        s += piece_integral(p, k0, 0.0, G[(k0 + 1) * WS_GEOM_ROW]);
+        for (size_t i = k0 + 1; i < k; i++)
+            s += piece_integral(p, i, G[i * WS_GEOM_ROW], G[(i + 1) * WS_GEOM_ROW]);
+        return s + piece_integral(p, k, G[k * WS_GEOM_ROW], y);
+    }
+    s -= piece_integral(p, k0, G[k0 * WS_GEOM_ROW], 0.0);
+    for (size_t i = k0 - 1; i > k; i--)
+        s -= piece_integral(p, i, G[i * WS_GEOM_ROW], G[(i + 1) * WS_GEOM_ROW]);
+    return s - piece_integral(p, k, y, G[(k + 1) * WS_GEOM_ROW]);
+}
+
+int ws_geom_rolling_level(const ws_wheelset *p, double y, double psi, double *level)
+{
+    *level = NAN;
+    if (p->geom_n < 3 || !isfinite(y) || !isfinite(psi)) return WS_EARG;
+    const double *G = p->geom;
+    const double y_end = G[(p->geom_n - 1) * WS_GEOM_ROW];
+    if (!(y >= G[0] && y <= y_end) || !(y_end > 0.0)) return WS_EDOMAIN;
+    /* the orbit's first integral: I(y_hat) = I(y) + r psi^2, I rising for y > 0 */
+    const double target = rolling_integral(p, y) + p->r * psi * psi;
+    if (!(target >= 0.0)) return WS_EDOMAIN;
+    /* the piece where I passes the target (walking up from 0), then bisection in it */
+    const size_t last = p->geom_n - 2;
+    size_t k = piece(p, 0, last, 0.0);
+    double a = 0.0, Ia = 0.0;
+    for (;;) {
+        const double b = G[(k + 1) * WS_GEOM_ROW], Ib = Ia + piece_integral(p, k, a, b);
+        if (Ib >= target) break;
+        if (k == last) return WS_EDOMAIN;
+        a = b;
+        Ia = Ib;
+        k++;
+    }
+    double lo = a, hi = G[(k + 1) * WS_GEOM_ROW];
+    for (int it = 0; it < 200 && hi - lo > 4.0 * DBL_EPSILON * hi; it++) {
+        const double mid = 0.5 * (lo + hi);
+        if (Ia + piece_integral(p, k, a, mid) < target) lo = mid; else hi = mid;
+    }
+    *level = 0.5 * (lo + hi);
+    return WS_OK;
+}

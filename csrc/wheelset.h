@@ -144,6 +144,12 @@ int ws_geom_amax(const ws_wheelset *p, const double *speeds, size_t m, const ws_
 int ws_geom_rolling_exit(const ws_wheelset *p, double y0, double psi0, double t_max,
                          double rtol, double atol, double out[4]);
 
+/* The level of the rolling orbit through (y, psi) on a geometry table: its
+ * turning point y_hat > 0, from the first integral I(y_hat) = I(y) + r psi^2,
+ * I = int_0^y dr / e (the pieces' Simpson rules; continuous across jumps).
+ * WS_EARG, WS_EDOMAIN (y off the table, or the orbit beyond its end). */
+int ws_geom_rolling_level(const ws_wheelset *p, double y, double psi, double *level);
+
 /* Normalised parameters, Table 2. */
 typedef struct {
     double omega;    /* kinematic angular frequency v sqrt(h/(b r)) [rad/s] */
@@ -419,6 +425,26 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
 int ws_geom_simulate(const ws_wheelset *p, const double s0[4], double t_end,
                      const double *t_eval, size_t n_eval, const ws_sim_options *opt,
                      ws_trajectory *tr);
+
+/* The stick-level map on a geometry table: for each of levels[0..n) [m] (a
+ * rolling orbit's turning point y_hat > 0, ws_geom_rolling_level) the
+ * Coulomb model from that rolling start (ws_geom_simulate at rtol 1e-11,
+ * atol 1e-15) up to t_max [s] or its second STICK: out[2 i], out[2 i + 1]
+ * the levels of its first two STICK points (NaN where they do not come, or
+ * for a level not in (0, the table's end)).  WS_EARG, WS_EINTR, WS_ENOMEM. */
+int ws_geom_stick_level_map(const ws_wheelset *p, const double *levels, size_t n,
+                            double t_max, const ws_interrupt *intr, double *out);
+
+/* A slip-roll cycle on a geometry table with one STICK a period: a fixed
+ * point of the map from a rolling start's level to its first STICK's level
+ * (ws_geom_stick_level_map's), by the secant method from level to tol
+ * (relative), at most max_iter steps.  out = (level, the map's derivative
+ * there by central differences (the cycle's nontrivial multiplier), the
+ * period between two STICKs [s], the iterations, the closure |L - l| / l of
+ * the cycle's own run).  WS_ECYCLE where the secant steps fail (no STICK, no
+ * convergence), WS_EARG, WS_EINTR, WS_ENOMEM. */
+int ws_geom_slip_roll_cycle(const ws_wheelset *p, double level, double tol, size_t max_iter,
+                            double t_max, const ws_interrupt *intr, double out[5]);
 
 /* Eq (6) and its variational equations from z1 (off Sigma) until the creep
  * speed falls to u_stop (checked at the step ends; the step that gets there

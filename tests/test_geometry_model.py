@@ -543,14 +543,13 @@ def test_coulomb_on_profiles_against_an_event_loop(case):
         q, _ = ws.examples.cooperrider(v=60.0, n=601)
         s0 = [2e-3, 0.0, 0.0, 0.0]
     ref, s_end = reference_coulomb(q.geometry.geometry, q, c["wheel_load"], mu, s0, t_end)
-    # the layer's slaving error on the profiles: 3e-9 s at the default 1e-6, 5e-10 s at 1e-7
-    tr = ws.simulate_coulomb(q, s0, t_end, rtol=1e-12, atol=1e-15, t_eval=[t_end], layer=1e-7)
+    tr = ws.simulate_coulomb(q, s0, t_end, rtol=1e-12, atol=1e-15, t_eval=[t_end])
     kinds = [int(k) for k in tr.events["kind"]]
     assert kinds == [k for _, k, _, _ in ref], (kinds, ref)
     assert len(kinds) >= 2
-    np.testing.assert_allclose(tr.events["t"], [e[0] for e in ref], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(tr.events["y"], [e[2] for e in ref], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(tr.events["psi"], [e[3] for e in ref], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(tr.events["t"], [e[0] for e in ref], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(tr.events["y"], [e[2] for e in ref], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(tr.events["psi"], [e[3] for e in ref], rtol=0, atol=1e-10)
     err = np.abs(tr.s[-1] - s_end) / np.array([1e-3, 1e-3, 1e-1, 1e-1])
     assert err.max() < 1e-6, err
 

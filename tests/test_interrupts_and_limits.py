@@ -41,7 +41,11 @@ LONG_CALLS = {
     "poincare_section": "ws.poincare_section(P60, [4e-3, 0, 0, 0], 1e6, max_steps=10**9)",
     "stability_chart": "ws.stability_chart(ws.Wheelset.default(), 'h', np.linspace(0.05, 0.4, "
                        "2000), progress=False)",
+    "simulate_coulomb": "ws.simulate_coulomb(QC, [2e-3, 0, 0, 0], 1e6, t_eval=[0, 1e6],"
+                        " max_steps=10**9, max_events=10**9)",
 }
+SETUPS = {"continue_orbits": "ORBIT = ws.periodic_orbit(P60, [0.13, 0, 0, 0])",
+          "simulate_coulomb": "QC = ws.examples.cooperrider(60.0, n=601)[0]"}
 
 SCRIPT = """
 import dataclasses, os, signal, sys, threading, time
@@ -88,9 +92,7 @@ def interrupted():
     """One subprocess interrupts every long call in turn (half a second into
     each): {name: {"LATENCY" and "CPU" or "FINISHED": seconds, "AFTER": the
     short run}}."""
-    calls = {name: ("ORBIT = ws.periodic_orbit(P60, [0.13, 0, 0, 0])"
-                    if name == "continue_orbits" else "", call)
-             for name, call in LONG_CALLS.items()}
+    calls = {name: (SETUPS.get(name, ""), call) for name, call in LONG_CALLS.items()}
     res = subprocess.run([sys.executable, "-c", SCRIPT.format(calls=calls)],
                          capture_output=True, text=True, timeout=120)
     out: dict = {name: {"stderr": res.stderr[-3000:]} for name in LONG_CALLS}

@@ -493,13 +493,19 @@ def simulate_coulomb(p: Any, s0: Any, t_end: float, *, t_eval: Any = None,
     suspension.  Slipping, the layer next to Sigma (the creep angle slaved
     to the invariant direction of the local ``(P, Q)``, to first order in
     ``u``) and rolling (``y' = v psi``, ``psi' = -v dr / (2 e r)``) are
-    integrated by Dormand-Prince 8(5,3) in C; STICK, CROSS and SLIP follow
-    the local slip condition (:func:`rolling_slip` below 1 inside the
-    rolling region), and the contact jumps are switching surfaces: each
-    phase's steps end on them (a JUMP event), the physical state is
-    continuous there, so ``u_x`` jumps with ``dr`` and ``e``, and a rolling
-    orbit slips there (a SLIP event follows the JUMP).  A cone's table gives
-    :func:`~wheelset.simulate`'s events (the tests: 1e-9 s over 71 events).
+    integrated by Dormand-Prince 8(5,3) in C.  The arrival at Sigma from the
+    layer's width is eq (6) itself in polar form with ``ln u`` as the
+    variable (regular to ``u = 0``; the angle is not slaved, since on the
+    profiles it can still be turning there), so STICK and CROSS come at their
+    exact times; departures (SLIP, CROSS) leave along the repelling direction
+    through the slaved layer.  STICK, CROSS and SLIP follow the local slip
+    condition (:func:`rolling_slip` below 1 inside the rolling region), and
+    the contact jumps are switching surfaces: each phase's steps end on them
+    (a JUMP event), the physical state is continuous there, so ``u_x`` jumps
+    with ``dr`` and ``e``, and a rolling orbit slips there (a SLIP event
+    follows the JUMP).  A cone's table gives :func:`~wheelset.simulate`'s
+    events (the tests: 1e-9 s), S1002/UIC60 the tests' event loop around
+    SciPy (1e-10 s).
 
     Parameters
     ----------
@@ -519,10 +525,9 @@ def simulate_coulomb(p: Any, s0: Any, t_end: float, *, t_eval: Any = None,
         Caps; beyond them :class:`~wheelset.SimulationError`.
     layer : float
         The layer's width next to Sigma, relative to the velocity scale
-        ``kappa / max(omega, alpha_x, alpha_y)`` at ``y = 0``.  The slaving
-        error in the event times: on a cone's table of order ``layer^2``, on
-        S1002/UIC60 1:40 about linear in it (3e-9 s at 1e-6, 5e-10 s at 1e-7,
-        against the tests' event loop); the cost hardly depends on it.
+        ``kappa / max(omega, alpha_x, alpha_y)`` at ``y = 0``: departures are
+        slaved below it (an error of order ``layer^2``), arrivals integrated
+        from it.
 
     Returns
     -------

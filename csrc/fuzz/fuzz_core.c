@@ -444,6 +444,18 @@ static void fuzz_geometry(reader *r, int raw)
     const int s4 = ws_geom_rolling_exit(&p, s0[0], 1e-3, 1.0, 1e-9, 1e-12, ex);
     CHECK(s4 == WS_OK || s4 == WS_EDOMAIN || s4 == WS_ESTEP || s4 == WS_EMAXSTEPS);
     if (s4 == WS_OK) CHECK(ex[3] == 0.0 || ex[3] == 1.0 || ex[3] == 2.0);
+    /* the Coulomb model on the table: a bounded run, any of its honest endings */
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.max_steps = 20000;
+    opt.max_events = 2000;
+    ws_trajectory ct;
+    const int s5 = ws_geom_simulate(&p, s0, 0.2, NULL, 0, &opt, &ct);
+    CHECK(s5 == WS_OK || s5 == WS_EDOMAIN || s5 == WS_ESTEP || s5 == WS_EMAXSTEPS ||
+          s5 == WS_EMAXEVENTS);
+    CHECK(ct.status == s5);
+    if (s5 == WS_OK) CHECK(ct.n > 0 && ct.t[ct.n - 1] == 0.2);
+    ws_trajectory_free(&ct);
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

@@ -377,7 +377,93 @@ static PyObject *py_geom_rolling_exit(PyObject *self, PyObject *args)
     return out;
 }
 
+/* geom_rolling_level(p, y, psi) -> (n,) levels (ws_geom_rolling_level; NaN where
+ * the orbit leaves the table); y, psi 1-D of one length. */
+static PyObject *py_geom_rolling_level(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj, *yo, *so;
+    double pv[WS_NPHYS];
+    ws_wheelset p;
+    if (!PyArg_ParseTuple(args, "OOO:geom_rolling_level", &pobj, &yo, &so)) return NULL;
+    if (ws_py_get_wheelset(pobj, pv, &p, "geom_rolling_level") < 0) return NULL;
+    PyArrayObject *y = doubles_1d(yo), *psi = y ? doubles_1d(so) : NULL;
+    PyObject *out = NULL;
+    if (psi != NULL && PyArray_DIM(y, 0) != PyArray_DIM(psi, 0)) {
+        PyErr_SetString(PyExc_ValueError, "geom_rolling_level: y and psi must have one length");
+    } else if (psi != NULL && p.geom_n < 3) {
+        PyErr_SetString(PyExc_ValueError, "geom_rolling_level: p must carry a geometry table");
+    } else if (psi != NULL) {
+        npy_intp dims[1] = {PyArray_DIM(y, 0)};
+        out = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
+        if (out != NULL) {
+            const double *yy = PyArray_DATA(y), *pp = PyArray_DATA(psi);
+            double *o = PyArray_DATA((PyArrayObject *)out);
+            Py_BEGIN_ALLOW_THREADS
+            for (npy_intp i = 0; i < dims[0]; i++) (void)ws_geom_rolling_level(&p, yy[i], pp[i], o + i);
+            Py_END_ALLOW_THREADS
+        }
+    }
+    Py_XDECREF(y);
+    Py_XDECREF(psi);
+    return out;
+}
+
+/* geom_stick_level_map(p, levels, t_max) -> (n, 2) (ws_geom_stick_level_map) */
+static PyObject *py_geom_stick_level_map(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj, *lo;
+    double pv[WS_NPHYS], t_max;
+    ws_wheelset p;
+    if (!PyArg_ParseTuple(args, "OOd:geom_stick_level_map", &pobj, &lo, &t_max)) return NULL;
+    if (ws_py_get_wheelset(pobj, pv, &p, "geom_stick_level_map") < 0) return NULL;
+    PyArrayObject *lv = doubles_1d(lo);
+    if (lv == NULL) return NULL;
+    npy_intp dims[2] = {PyArray_DIM(lv, 0), 2};
+    PyObject *out = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+    int status = WS_OK;
+    if (out != NULL) {
+        const double *l = PyArray_DATA(lv);
+        double *o = PyArray_DATA((PyArrayObject *)out);
+        Py_BEGIN_ALLOW_THREADS
+        status = ws_geom_stick_level_map(&p, l, (size_t)dims[0], t_max, &ws_py_interrupt, o);
+        Py_END_ALLOW_THREADS
+    }
+    Py_DECREF(lv);
+    if (out != NULL && ws_py_raise_status(status, "geom_stick_level_map") < 0) Py_CLEAR(out);
+    return out;
+}
+
+/* geom_slip_roll_cycle(p, level, tol, max_iter, t_max) -> (status, (level, dlevel,
+ * period, iterations, closure)) (ws_geom_slip_roll_cycle) */
+static PyObject *py_geom_slip_roll_cycle(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj;
+    double pv[WS_NPHYS], level, tol, t_max, out[5];
+    unsigned long long max_iter;
+    ws_wheelset p;
+    if (!PyArg_ParseTuple(args, "OddKd:geom_slip_roll_cycle", &pobj, &level, &tol, &max_iter,
+                          &t_max))
+        return NULL;
+    if (ws_py_get_wheelset(pobj, pv, &p, "geom_slip_roll_cycle") < 0) return NULL;
+    int status;
+    Py_BEGIN_ALLOW_THREADS
+    status = ws_geom_slip_roll_cycle(&p, level, tol, (size_t)max_iter, t_max, &ws_py_interrupt,
+                                     out);
+    Py_END_ALLOW_THREADS
+    if (ws_py_raise_status(status, "geom_slip_roll_cycle") < 0) return NULL;
+    return Py_BuildValue("(i(ddddd))", status, out[0], out[1], out[2], out[3], out[4]);
+}
+
 PyMethodDef ws_py_contact_methods[] = {
+    {"geom_rolling_level", py_geom_rolling_level, METH_VARARGS,
+     PyDoc_STR("The rolling orbits' levels on a geometry table (ws_geom_rolling_level).")},
+    {"geom_stick_level_map", py_geom_stick_level_map, METH_VARARGS,
+     PyDoc_STR("The stick-level map on a geometry table (ws_geom_stick_level_map).")},
+    {"geom_slip_roll_cycle", py_geom_slip_roll_cycle, METH_VARARGS,
+     PyDoc_STR("A slip-roll cycle on a geometry table (ws_geom_slip_roll_cycle).")},
     {"geom_rolling_exit", py_geom_rolling_exit, METH_VARARGS,
      PyDoc_STR("The rolling exit on a geometry table (ws_geom_rolling_exit).")},
     {"geom_sigma", py_geom_sigma, METH_VARARGS,
