@@ -785,7 +785,7 @@ static void rolling_start(const ws_wheelset *p, double level, double s0[4])
     s0[3] = -p->v * g.dr / (2.0 * g.e * p->r);
 }
 
-/* From the rolling start of level l: the levels of its first n (1 or 2)
+/* From the rolling start of level l: the levels of its first n (1 to 3)
  * STICKs, their times (NaN where they do not come within t_max). */
 static int stick_levels(const ws_wheelset *p, double level, size_t n, double t_max,
                         const ws_interrupt *intr, double *lv, double *ts)
@@ -829,19 +829,25 @@ int ws_geom_stick_level_map(const ws_wheelset *p, const double *levels, size_t n
     return WS_OK;
 }
 
+/* F(l) = L2 - L1, the first two STICKs' levels from the rolling start of level l */
+static int cycle_residual(const ws_wheelset *p, double l, double t_max,
+                          const ws_interrupt *intr, double *F, double lv[2], double ts[2])
+{
+    const int st = stick_levels(p, l, 2, t_max, intr, lv, ts);
+    *F = lv[1] - lv[0];
+    return st;
+}
+
 int ws_geom_slip_roll_cycle(const ws_wheelset *p, double level, double tol, size_t max_iter,
                             double t_max, const ws_interrupt *intr, double out[5])
 {
     for (int i = 0; i < 5; i++) out[i] = NAN;
     if (p->geom_n < 3 || !(level > 0.0) || !(tol > 0.0) || !(t_max > 0.0)) return WS_EARG;
-    /* secant on F(l) = L(l) - l, L the first STICK's level from the start of level l */
-    double l0 = level, l1 = level * (1.0 + 1e-3), F0, F1, ts[2], L;
-    int st = stick_levels(p, l0, 1, t_max, intr, &L, ts);
-    if (st) return st;
-    F0 = L - l0;
-    st = stick_levels(p, l1, 1, t_max, intr, &L, ts);
-    if (st) return st;
-    F1 = L - l1;
+    /* the secant method on F(l) = L2(l) - L1(l) over the rolling starts' levels l */
+    double l0 = level, l1 = level * (1.0 + 1e-3), F0, F1, lv[2], ts[2];
+    int st = cycle_residual(p, l0, t_max, intr, &F0, lv, ts);
+    if (st == WS_OK) st = cycle_residual(p, l1, t_max, intr, &F1, lv, ts);
+    if (st != WS_OK) return st;
     size_t it = 0;
     while (isfinite(F0) && isfinite(F1) && fabs(l1 - l0) > tol * fabs(l1)) {
         if (++it > max_iter || F1 == F0) return WS_ECYCLE;
@@ -850,22 +856,23 @@ int ws_geom_slip_roll_cycle(const ws_wheelset *p, double level, double tol, size
         l0 = l1;
         F0 = F1;
         l1 = l2;
-        st = stick_levels(p, l1, 1, t_max, intr, &L, ts);
-        if (st) return st;
-        F1 = L - l1;
+        if ((st = cycle_residual(p, l1, t_max, intr, &F1, lv, ts)) != WS_OK) return st;
     }
     if (!isfinite(F1) || !isfinite(F0)) return WS_ECYCLE;
-    /* the map's derivative by central differences, the period between two STICKs */
+    /* the cycle's stick level and period, and the map L1 -> L2's derivative
+     * there by central differences in l */
     const double h = 1e-5 * l1;
-    double Lp, Lm, lv2[2], t2[2];
-    if ((st = stick_levels(p, l1 + h, 1, t_max, intr, &Lp, ts)) != WS_OK ||
-        (st = stick_levels(p, l1 - h, 1, t_max, intr, &Lm, ts)) != WS_OK ||
-        (st = stick_levels(p, l1, 2, t_max, intr, lv2, t2)) != WS_OK)
+    double Fp, Fm, lp[2], lm[2], tp[2], l3[3], t3[3];
+    if ((st = stick_levels(p, l1, 3, t_max, intr, l3, t3)) != WS_OK ||
+        (st = cycle_residual(p, l1 + h, t_max, intr, &Fp, lp, tp)) != WS_OK ||
+        (st = cycle_residual(p, l1 - h, t_max, intr, &Fm, lm, tp)) != WS_OK)
         return st;
-    out[0] = l1;
-    out[1] = (Lp - Lm) / (2.0 * h);
-    out[2] = t2[1] - t2[0];
+    out[0] = l3[1];
+    out[1] = (lp[1] - lm[1]) / (lp[0] - lm[0]);
+    /* the period from the second STICK on: the first one's place on its
+     * orbit is the rolling start's, not the cycle's (only its level is) */
+    out[2] = t3[2] - t3[1];
     out[3] = (double)it;
-    out[4] = fabs(lv2[0] - l1) / l1;
+    out[4] = fmax(fabs(l3[1] - l3[0]), fabs(l3[2] - l3[1])) / l3[1];
     return isfinite(out[1]) && isfinite(out[2]) ? WS_OK : WS_ECYCLE;
 }

@@ -435,14 +435,16 @@ int ws_geom_simulate(const ws_wheelset *p, const double s0[4], double t_end,
 int ws_geom_stick_level_map(const ws_wheelset *p, const double *levels, size_t n,
                             double t_max, const ws_interrupt *intr, double *out);
 
-/* A slip-roll cycle on a geometry table with one STICK a period: a fixed
- * point of the map from a rolling start's level to its first STICK's level
- * (ws_geom_stick_level_map's), by the secant method from level to tol
- * (relative), at most max_iter steps.  out = (level, the map's derivative
- * there by central differences (the cycle's nontrivial multiplier), the
- * period between two STICKs [s], the iterations, the closure |L - l| / l of
- * the cycle's own run).  WS_ECYCLE where the secant steps fail (no STICK, no
- * convergence), WS_EARG, WS_EINTR, WS_ENOMEM. */
+/* A slip-roll cycle on a geometry table: the secant method on F(l) = L2 -
+ * L1, the levels of the first two STICKs from the rolling start of level l
+ * (ws_geom_stick_level_map's), from level to tol (relative in l), at most
+ * max_iter steps.  out = (the cycle's stick level L1, the derivative of the
+ * stick-level map L1 -> L2 there by central differences (the cycle's
+ * nontrivial multiplier over one STICK), the time from the second STICK to
+ * the third [s] (the first one's place on its orbit is the start's), the
+ * iterations, the closure max(|L2 - L1|, |L3 - L2|) / L2).  WS_ECYCLE where the
+ * secant steps fail (no second STICK, no convergence), WS_EARG, WS_EINTR,
+ * WS_ENOMEM. */
 int ws_geom_slip_roll_cycle(const ws_wheelset *p, double level, double tol, size_t max_iter,
                             double t_max, const ws_interrupt *intr, double out[5]);
 

@@ -459,8 +459,8 @@ def reference_coulomb(g, p, W, mu, s0, t_end, eps=1e-8, rtol=1e-12, atol=1e-15):
     j = region(s[0], s[2])
     z = z_of(j, s)
     events = []
-    mode = "slip" if np.hypot(z[0], z[1]) > 0 else \
-        ("roll" if slip(j, z[2], z[3]) < 1 else "cross")
+    mode = "slip" if np.hypot(z[0], z[1]) > eps else \
+        ("roll" if slip(j, z[2], z[3]) < 1 else "cross")   # below eps: on Sigma
     while t < t_end:
         lo, hi = bounds(j)
         jumps = []   # leaving the region (a start on its end, after a jump, is not)
@@ -609,3 +609,76 @@ def test_simulate_coulomb_refuses_bad_input_and_reports_where_it_stopped(s1002):
     tr = ws.simulate_coulomb(q, s0, 0.5)
     assert tr.t[0] == 0.0 and tr.t[-1] == 0.5 and tr.s.shape == (len(tr.t), 4)
     assert tr.count(ws.EventKind.STICK) >= 1 and pickle.loads(pickle.dumps(tr)).steps == tr.steps
+
+
+def physical_cone(q):
+    """A conical wheelset whose normalised parameters are q (b = 0.75 m, r = 0.45 m,
+    m = 1000 kg) and its cone's table."""
+    b, r, m = 0.75, 0.45, 1000.0
+    h = r / (q.lam ** 2 * b)
+    J = m * b * b / q.eta
+    p = ws.Wheelset(m=m, J=J, b=b, r=r, h=h, s_y=q.alpha_y ** 2 * m, s_psi=q.alpha_x ** 2 * J,
+                    C=q.kappa * m / 2, k_x=1e7, k_y=1e7, v=q.omega / np.sqrt(h / (b * r)))
+    return p, ws.with_geometry(p, cone_geometry(h, b, r, np.linspace(-0.6, 0.6, 2401)),
+                               wheel_load=0, creep="constant")
+
+
+def test_stick_level_map_and_slip_roll_cycle_on_a_cone_table_are_the_posters():
+    ex = ws.examples.SLIP_ROLL_EXAMPLE
+    p, q = physical_cone(ex)
+    np.testing.assert_allclose(p.normalized().values(), ex.values(), rtol=1e-12)
+    levels = np.array([0.012, 0.016, 0.02])
+    np.testing.assert_allclose(ws.stick_level_map_on(q, levels, t_max=50.0),
+                               ws.stick_level_map(ex, levels), rtol=1e-9)
+    # the conical slip-roll cycle (Newton with saltation matrices over two STICKs)
+    a = float(ws.amplitude_limits(ex)[2])
+    first = ws.simulate(ex, [0, 0, 0, 1.5 * a], 20.0).events[0]
+    orb = ws.periodic_orbit(ex, [0, 0, first["x"], first["y"]])
+    level = float(ws.rolling_level(ex, orb.state0[2], orb.state0[3]))
+    cyc = ws.slip_roll_cycle_on(q, 1.01 * level, tol=1e-12)
+    assert cyc.level == pytest.approx(level, rel=1e-10)
+    assert 2 * cyc.period == pytest.approx(orb.period, rel=1e-9)
+    nontrivial = orb.multipliers[np.argsort(np.abs(orb.multipliers - 1.0))[1]].real
+    assert cyc.multiplier ** 2 == pytest.approx(nontrivial, rel=1e-5)
+    assert cyc.stable == orb.stable and cyc.closure < 1e-10
+    with pytest.raises(ws.OrbitError):
+        ws.slip_roll_cycle_on(q, 0.5 * a)      # rolls on: no STICK
+    with pytest.raises(ValueError, match="level"):
+        ws.slip_roll_cycle_on(q, -1.0)
+
+
+def test_rolling_level_on_s1002_against_scipy():
+    # 1:20: the orbit through (y, psi) integrated to its turning point psi = 0 (y > 0)
+    c = ws.examples.COOPERRIDER
+    q, _ = ws.examples.cooperrider(v=60.0, inclination=1 / 20, n=1201)
+    kin, _ = reference_rolling(*reference_table(q.geometry.geometry, c["wheel_load"], c["mu"]),
+                               q, q.v)
+    turn = lambda t, s: s[1]
+    turn.terminal, turn.direction = True, -1
+    for y0, psi0 in [(1e-3, 1e-3), (-2e-3, 2e-3), (3e-3, -1e-3)]:
+        sol = solve_ivp(kin, (0, 5.0), [y0, psi0], events=turn, rtol=1e-12, atol=1e-15)
+        y_hat = sol.y_events[0][0][0]
+        assert float(ws.rolling_level_on(q, y0, psi0)) == pytest.approx(y_hat, rel=1e-7)
+    p, qc = physical_cone(ws.examples.SLIP_ROLL_EXAMPLE)
+    x, y = np.array([0.003, -0.01]), np.array([0.004, 0.002])
+    np.testing.assert_allclose(ws.rolling_level_on(qc, y, x / p.b),
+                               ws.rolling_level(p.normalized(), x, y), rtol=1e-9)
+    with pytest.raises(TypeError, match="ProfiledWheelset"):
+        ws.rolling_level_on(p, 0.0, 0.0)
+
+
+def test_stick_level_map_on_s1002_against_the_event_loop():
+    # 1:40 at 20 m/s: every orbit slips at the tread's jump and sticks on a larger one
+    c = ws.examples.COOPERRIDER
+    q, _ = ws.examples.cooperrider(v=20.0, n=601)
+    tab, r0 = reference_table(q.geometry.geometry, c["wheel_load"], c["mu"])
+    level = 2e-3
+    f = tab(level)
+    s0 = [level, 0.0, 0.0, -q.v * (f[1] - f[0]) / (2 * f[2] * r0)]
+    got = ws.stick_level_map_on(q, [level])[0]
+    ref, _ = reference_coulomb(q.geometry.geometry, q, c["wheel_load"], c["mu"], s0, 0.2)
+    sticks = [(y, psi) for _, k, y, psi in ref if k == 1][:2]
+    assert len(sticks) == 2
+    want = ws.rolling_level_on(q, [y for y, _ in sticks], [psi for _, psi in sticks])
+    np.testing.assert_allclose(got, want, rtol=1e-8)
+    assert got[1] > got[0] > level    # the orbits grow

@@ -24,6 +24,7 @@ from .directions import LimitDirections
 from .contact import ContactGeometry, table_pieces
 from .mechanics import STEEL_E, STEEL_NU, hertz_contact, kalker_coefficients
 from .params import Wheelset
+from .orbit_types import OrbitError
 from .simulate import SimulationError, failure_reason
 
 #: The columns of a geometry table's side values (the core's WS_G_* order).
@@ -521,17 +522,21 @@ def simulate_coulomb(p: Any, s0: Any, t_end: float, *, t_eval: Any = None,
         Ascending times in ``[0, t_end]`` at which to sample (dense output).
     rtol, atol : float
         The steps' tolerances (``atol`` absolute, SI units).
-    max_events, max_steps, max_samples : int
+    max_events, max_steps : int
         Caps; beyond them :class:`~wheelset.SimulationError`.
     layer : float
         The layer's width next to Sigma, relative to the velocity scale
         ``kappa / max(omega, alpha_x, alpha_y)`` at ``y = 0``: departures are
         slaved below it (an error of order ``layer^2``), arrivals integrated
         from it.
+    max_samples : int
+        Without ``t_eval``, the most samples kept (beyond it a
+        :class:`~wheelset.SimulationError`).
 
     Returns
     -------
     ProfiledTrajectory
+        The samples and the events.
 
     Raises
     ------
@@ -564,7 +569,148 @@ def simulate_coulomb(p: Any, s0: Any, t_end: float, *, t_eval: Any = None,
     return traj
 
 
+def rolling_level_on(p: Any, y: Any, psi: Any) -> np.ndarray:
+    """The level of the rolling orbit through ``(y, psi)`` on a contact geometry.
+
+    The orbit's turning point ``y_hat > 0`` from the first integral of the
+    rolling kinematics, ``I(y_hat) = I(y) + r psi^2`` with ``I = int_0^y dr /
+    e`` (:func:`rolling_amplitude_limit`'s orbits); a cone's table gives
+    :func:`~wheelset.rolling_level`'s ``sqrt(lam^2 x^2 + y^2)``.  In C
+    (``ws_geom_rolling_level``).
+
+    Parameters
+    ----------
+    p : ProfiledWheelset
+        From :func:`with_geometry`.
+    y, psi : array_like
+        Rolling points [m, rad]; broadcast together.
+
+    Returns
+    -------
+    ndarray
+        ``y_hat`` [m] (``nan`` where the orbit reaches beyond the table).
+    """
+    q = _profiled(p)
+    ys, ps, shape = _points(y, psi)
+    return _core.geom_rolling_level(q.core_args(), ys, ps).reshape(shape)
+
+
+def _roll_periods(q: "ProfiledWheelset", t_max: Any, periods: float = 50.0) -> float:
+    """``t_max`` [s], or ``periods`` periods of the linearised rolling kinematics."""
+    if t_max is not None:
+        return positive_float(t_max, "t_max")
+    c = q.conical()
+    return periods * 2.0 * math.pi / (q.v * math.sqrt(c.h / (c.b * q.r)))
+
+
+def stick_level_map_on(p: Any, levels: Any, *, t_max: Optional[float] = None) -> np.ndarray:
+    """The return map of the stick levels on a contact geometry.
+
+    :func:`~wheelset.stick_level_map` on real profiles: for each level ``l``
+    [m] (a rolling orbit's turning point, :func:`rolling_level_on`), the
+    Coulomb model (:func:`simulate_coulomb` at ``rtol=1e-11``) from the
+    rolling start ``(y, psi) = (l, 0)`` to its second STICK; returns the
+    first and the second STICK's levels.  A slip-roll cycle is where the two
+    agree (:func:`slip_roll_cycle_on`).  In C (``ws_geom_stick_level_map``).
+
+    Parameters
+    ----------
+    p : ProfiledWheelset
+        From :func:`with_geometry`.
+    levels : array_like
+        The rolling starts' levels [m], positive.
+    t_max : float, optional
+        The longest run [s] (default: 50 periods of the linearised rolling
+        kinematics, ``2 pi / (v sqrt(h / (e r)))``).
+
+    Returns
+    -------
+    ndarray, shape ``(n, 2)``
+        The first and second STICK's levels [m]; ``nan`` where they do not
+        come within ``t_max`` (or the level is beyond the table).
+    """
+    q = _profiled(p)
+    lv = positive_array(np.ravel(as_float_array(levels, "levels")), "levels", min_size=0)
+    return _core.geom_stick_level_map(q.core_args(), np.ascontiguousarray(lv, dtype=float),
+                                      _roll_periods(q, t_max))
+
+
+@dataclass(frozen=True)
+class ProfiledCycle:
+    """A slip-roll cycle of the Coulomb model on a contact geometry (:func:`slip_roll_cycle_on`).
+
+    Attributes
+    ----------
+    level : float
+        The level of its STICK points [m] (:func:`rolling_level_on`).
+    multiplier : float
+        The derivative of the stick-level map there: the cycle's nontrivial
+        Floquet multiplier over one STICK.
+    period : float
+        The time from one STICK to the next [s].
+    stable : bool
+        ``|multiplier| < 1``.
+    iterations : int
+        Secant steps taken.
+    closure : float
+        The largest relative change of the level over two STICKs of the cycle's own run.
+    """
+
+    level: float
+    multiplier: float
+    period: float
+    stable: bool
+    iterations: int
+    closure: float
+
+
+def slip_roll_cycle_on(p: Any, level: float, *, tol: float = 1e-10, max_iter: int = 30,
+                       t_max: Optional[float] = None) -> ProfiledCycle:
+    """A slip-roll cycle on a contact geometry, near the rolling level ``level``.
+
+    The secant method in C (``ws_geom_slip_roll_cycle``) on ``F(l) = L2 - L1``,
+    the first two STICK levels of :func:`stick_level_map_on` from the rolling
+    start of level ``l``; the multiplier is the map ``L1 -> L2``'s derivative
+    by central differences.  A cone's table gives the poster's slip-roll cycle
+    of :func:`~wheelset.periodic_orbit` (the tests: its stick level to 1e-13,
+    its multiplier over two STICKs as this one squared).
+
+    Parameters
+    ----------
+    p : ProfiledWheelset
+        From :func:`with_geometry`.
+    level : float
+        A guess of the cycle's level [m].
+    tol : float
+        The secant's tolerance, relative in the level.
+    max_iter : int
+        The most secant steps.
+    t_max : float, optional
+        The longest run for each level [s] (as in :func:`stick_level_map_on`).
+
+    Returns
+    -------
+    ProfiledCycle
+        The cycle's stick level, multiplier and period.
+
+    Raises
+    ------
+    OrbitError
+        Where the secant steps fail (no second STICK, no convergence).
+    """
+    q = _profiled(p)
+    st, out = _core.geom_slip_roll_cycle(q.core_args(), positive_float(level, "level"),
+                                         positive_float(tol, "tol"),
+                                         _args.positive_int(max_iter, "max_iter"),
+                                         _roll_periods(q, t_max))
+    if st != _core.OK:
+        raise OrbitError(f"no slip-roll cycle near the level {level!r} m: {failure_reason(st)}")
+    lv, m, period, it, closure = out
+    return ProfiledCycle(lv, m, period, abs(m) < 1.0, int(it), closure)
+
+
 __all__ = ["GeometryTable", "ProfiledWheelset", "with_geometry", "GEOMETRY_COLUMNS",
            "RollingSlip", "rolling_slip", "rolling_directions", "rolling_amplitude_limit",
            "RollingExit", "rolling_exit_on", "PROFILED_EVENT_DTYPE", "ProfiledTrajectory",
-           "simulate_coulomb"]
+           "simulate_coulomb", "rolling_level_on", "stick_level_map_on", "ProfiledCycle",
+           "slip_roll_cycle_on"]
