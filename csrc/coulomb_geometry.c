@@ -773,18 +773,6 @@ int ws_geom_simulate(const ws_wheelset *p, const double s0[4], double t_end,
 
 /* ---- the stick-level map and slip-roll cycles on a table ----------------- */
 
-/* The rolling start at the turning point y_hat of its orbit: (y_hat, 0, 0, psi'). */
-static void rolling_start(const ws_wheelset *p, double level, double s0[4])
-{
-    gctx c = {p, 0, 0, -INFINITY, INFINITY, 0.0, NULL};
-    set_region(&c, level, -1.0);
-    gparts g;
-    parts(&c, level, &g);
-    s0[0] = level;
-    s0[1] = s0[2] = 0.0;
-    s0[3] = -p->v * g.dr / (2.0 * g.e * p->r);
-}
-
 /* From the rolling start of level l: the levels of its first n (1 to 3)
  * STICKs, their times (NaN where they do not come within t_max). */
 static int stick_levels(const ws_wheelset *p, double level, size_t n, double t_max,
@@ -798,8 +786,8 @@ static int stick_levels(const ws_wheelset *p, double level, size_t n, double t_m
     opt.max_events = 10000;
     opt.max_samples = 1000;
     if (intr) opt.interrupt = *intr;
-    double s0[4];
-    rolling_start(p, level, s0);
+    double s0[4];   /* the rolling start at its orbit's turning point */
+    if (ws_geom_rolling_state(p, level, 0.0, s0) != WS_OK) return WS_OK;
     ws_trajectory tr;
     double te[1] = {t_max};
     const int st = geom_run(p, s0, t_max, te, 1, &opt, n, &tr);

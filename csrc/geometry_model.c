@@ -544,3 +544,20 @@ int ws_geom_rolling_level(const ws_wheelset *p, double y, double psi, double *le
     *level = 0.5 * (lo + hi);
     return WS_OK;
 }
+
+int ws_geom_rolling_state(const ws_wheelset *p, double y, double psi, double s[4])
+{
+    for (int i = 0; i < 4; i++) s[i] = NAN;
+    if (p->geom_n < 3 || !isfinite(y) || !isfinite(psi)) return WS_EARG;
+    const double *G = p->geom;
+    if (!(y >= G[0] && y <= G[(p->geom_n - 1) * WS_GEOM_ROW])) return WS_EDOMAIN;
+    size_t lo, hi;
+    ws__geom_region(p, y, -psi, &lo, &hi);
+    double g[WS_NGEOM];
+    ws__geom_eval(p, lo, hi, y, g, NULL);
+    s[0] = y;
+    s[1] = psi;
+    s[2] = p->v * psi;
+    s[3] = -p->v * (g[WS_G_RHOR] - g[WS_G_RHOL]) / (2.0 * g[WS_G_E] * p->r);
+    return WS_OK;
+}

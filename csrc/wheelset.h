@@ -150,6 +150,11 @@ int ws_geom_rolling_exit(const ws_wheelset *p, double y0, double psi0, double t_
  * WS_EARG, WS_EDOMAIN (y off the table, or the orbit beyond its end). */
 int ws_geom_rolling_level(const ws_wheelset *p, double y, double psi, double *level);
 
+/* The rolling state at (y, psi) on a geometry table: s = (y, psi, v psi,
+ * -v dr / (2 e r)), both creep velocities 0 (at a jump knot, the region the
+ * motion y' = v psi goes into).  WS_EARG, WS_EDOMAIN (y off the table). */
+int ws_geom_rolling_state(const ws_wheelset *p, double y, double psi, double s[4]);
+
 /* Normalised parameters, Table 2. */
 typedef struct {
     double omega;    /* kinematic angular frequency v sqrt(h/(b r)) [rad/s] */

@@ -212,6 +212,21 @@ CALLS = [
     ("geom_simulate bad t_eval", lambda: _core.geom_simulate(
         PG, [0.05, 0.0, 0.0, 0.0], 0.5, np.array([0.3, 0.1]), 1e-9, 1e-12, 1000, 10**6, 1e-6,
         10**6), ValueError),
+    ("geom_rolling_level", lambda: _core.geom_rolling_level(PG, _GY[18:21], _GY[18:21] * 0.01),
+     None),
+    ("geom_rolling_level lengths", lambda: _core.geom_rolling_level(PG, _GY[:3], _GY[:2]),
+     ValueError),
+    ("geom_rolling_state", lambda: _core.geom_rolling_state(PG, _GY[18:21], _GY[18:21]), None),
+    ("geom_rolling_state no table", lambda: _core.geom_rolling_state(P, _GY[:2], _GY[:2]),
+     ValueError),
+    ("geom_stick_level_map", lambda: _core.geom_stick_level_map(PG, np.array([0.01, 0.3]), 2.0),
+     None),
+    ("geom_stick_level_map bad t_max", lambda: _core.geom_stick_level_map(
+        PG, np.array([0.01]), -1.0), ValueError),
+    ("geom_slip_roll_cycle none", lambda: _core.geom_slip_roll_cycle(PG, 0.01, 1e-9, 5, 2.0),
+     None),
+    ("geom_slip_roll_cycle bad level", lambda: _core.geom_slip_roll_cycle(PG, -0.01, 1e-9, 5,
+                                                                          2.0), ValueError),
     ("geom_simulate no table", lambda: _core.geom_simulate(
         P, [0.05, 0.0, 0.0, 0.0], 0.5, None, 1e-9, 1e-12, 1000, 10**6, 1e-6, 10**6), ValueError),
     ("contact_table", lambda: _core.contact_table(*CONTACT, np.array([-0.001, 0.002]), 2e-3,

@@ -106,6 +106,13 @@ def test_report_command(tmp_path):
                                 np.linspace(0, 1e-3, 101), radius=0.425).jumps
     np.testing.assert_allclose(rw["amax"]["1:40"]["profiles"], jumps.min(), rtol=1e-5)
     assert (out / "real_wheelset.png").stat().st_size > 10_000
+    # with Coulomb friction every rolling orbit on the profiles slips at the tread's jump,
+    # while the cone rolls on (its A_max far above the start)
+    rc = s["real_wheelset_coulomb"]
+    assert rc["events"]["JUMP"] == rc["events"]["SLIP"] >= rc["events"]["STICK"] >= 2
+    assert rc["cone_events"] == 0 and rc["amax_cone"] > 2 * 2e-3
+    assert rc["jump"] == pytest.approx(jumps.min(), rel=1e-5)
+    assert (out / "real_wheelset_coulomb.png").stat().st_size > 10_000
     # long-time dynamics at conicity 0.3 with the flange: the doubling that
     # continue_orbits locates lies between the speeds where the plain
     # simulation's section repeats every 3 and every 6 points

@@ -31,7 +31,7 @@ from .contact import (ConicityFunction, ContactGeometry, conicity_function, cont
                       equivalent_conicity)
 from .geometry_model import (GeometryTable, ProfiledCycle, ProfiledTrajectory, ProfiledWheelset,
                              RollingExit, RollingSlip, rolling_amplitude_limit,
-                             rolling_directions, rolling_exit_on, rolling_level_on, rolling_slip,
+                             rolling_directions, rolling_exit_on, rolling_level_on, rolling_slip, rolling_state_on,
                              simulate_coulomb, slip_roll_cycle_on, stick_level_map_on,
                              with_geometry)
 from .study import bifurcation_diagram, stability_chart
@@ -62,7 +62,7 @@ __all__ = [
     "ConicityFunction", "conicity_function", "GeometryTable", "ProfiledWheelset", "with_geometry",
     "RollingSlip", "rolling_slip", "rolling_directions", "rolling_amplitude_limit",
     "RollingExit", "rolling_exit_on", "ProfiledTrajectory", "simulate_coulomb",
-    "rolling_level_on", "stick_level_map_on", "ProfiledCycle", "slip_roll_cycle_on",
+    "rolling_level_on", "rolling_state_on", "stick_level_map_on", "ProfiledCycle", "slip_roll_cycle_on",
     "HertzContact", "hertz_contact", "kalker_coefficients", "kalker_forces", "fastsim", "polach_force",
     "wheelset_from_contact", "CriticalSpeed", "critical_speed", "HuntingBasin", "hunting_basin",
     "Explorer", "explore", "examples", "study",

@@ -135,6 +135,7 @@ def geom_amax(p: Sequence[Any], speeds: Any) -> Any: ...   # (m,) A_max [m]
 def geom_rolling_exit(p: Sequence[Any], y0: Any, psi0: Any, t_max: float, rtol: float,
                       atol: float) -> Any: ...   # (n, 4): t, y, psi, reason
 def geom_rolling_level(p: Sequence[Any], y: Any, psi: Any) -> Any: ...   # (n,) levels [m]
+def geom_rolling_state(p: Sequence[Any], y: Any, psi: Any) -> Any: ...   # (n, 4) states
 def geom_stick_level_map(p: Sequence[Any], levels: Any, t_max: float) -> Any: ...   # (n, 2)
 def geom_slip_roll_cycle(p: Sequence[Any], level: float, tol: float, max_iter: int,
                          t_max: float) -> tuple[int, tuple[float, ...]]: ...

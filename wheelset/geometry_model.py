@@ -118,8 +118,10 @@ class ProfiledWheelset(Wheelset):
 
     def normalized(self) -> Any:
         """Not defined: the normalised Coulomb model is the conical wheelset's."""
-        raise ValueError("p: the Coulomb model and the closed forms take a conical wheelset; "
-                         "this one is on a contact geometry (ProfiledWheelset)")
+        raise ValueError("p: the normalised Coulomb model and the closed forms take a conical "
+                         "wheelset; this one is on a contact geometry (ProfiledWheelset): "
+                         "simulate_coulomb, stick_level_map_on, slip_roll_cycle_on and "
+                         "rolling_amplitude_limit take it")
 
     def conical(self) -> Wheelset:
         """The conical wheelset of the linearisation at ``y = 0``: ``h = dr'(0) / 2``,
@@ -595,6 +597,30 @@ def rolling_level_on(p: Any, y: Any, psi: Any) -> np.ndarray:
     return _core.geom_rolling_level(q.core_args(), ys, ps).reshape(shape)
 
 
+def rolling_state_on(p: Any, y: Any, psi: Any) -> np.ndarray:
+    """The rolling state at ``(y, psi)`` on a contact geometry: both creep velocities zero.
+
+    ``(y, psi, v psi, -v dr(y) / (2 e(y) r))`` [m, rad, m/s, rad/s] from the
+    table (eq 7 with the nonlinear kinematics): a start on Sigma for
+    :func:`simulate_coulomb`.  In C (``ws_geom_rolling_state``).
+
+    Parameters
+    ----------
+    p : ProfiledWheelset
+        From :func:`with_geometry`.
+    y, psi : array_like
+        Rolling points [m, rad]; broadcast together.
+
+    Returns
+    -------
+    ndarray, shape ``(..., 4)``
+        The physical states (``nan`` off the table).
+    """
+    q = _profiled(p)
+    ys, ps, shape = _points(y, psi)
+    return _core.geom_rolling_state(q.core_args(), ys, ps).reshape(shape + (4,))
+
+
 def _roll_periods(q: "ProfiledWheelset", t_max: Any, periods: float = 50.0) -> float:
     """``t_max`` [s], or ``periods`` periods of the linearised rolling kinematics."""
     if t_max is not None:
@@ -712,5 +738,5 @@ def slip_roll_cycle_on(p: Any, level: float, *, tol: float = 1e-10, max_iter: in
 __all__ = ["GeometryTable", "ProfiledWheelset", "with_geometry", "GEOMETRY_COLUMNS",
            "RollingSlip", "rolling_slip", "rolling_directions", "rolling_amplitude_limit",
            "RollingExit", "rolling_exit_on", "PROFILED_EVENT_DTYPE", "ProfiledTrajectory",
-           "simulate_coulomb", "rolling_level_on", "stick_level_map_on", "ProfiledCycle",
+           "simulate_coulomb", "rolling_level_on", "rolling_state_on", "stick_level_map_on", "ProfiledCycle",
            "slip_roll_cycle_on"]

@@ -24,7 +24,8 @@ from .contact import conicity_function, contact_geometry, equivalent_conicity
 from .coulomb_orbits import coulomb_orbit_family, stick_level_map
 from .creep_orbits import continue_orbits, creep_orbit, hunting_branch
 from .critical import critical_speed, hunting_basin
-from .geometry_model import rolling_amplitude_limit
+from .geometry_model import (rolling_amplitude_limit, rolling_level_on, rolling_state_on,
+                             simulate_coulomb, stick_level_map_on)
 from .examples import (COOPERRIDER, LARGE_ETA_EXAMPLE, REGIME_EXAMPLES, SLIP_ROLL_EXAMPLE,
                        cooperrider, example_points)
 from .longtime import lyapunov_exponents, poincare_section
@@ -32,7 +33,7 @@ from .mechanics import (fastsim, hertz_contact, kalker_coefficients, polach_forc
                         wheelset_from_contact)
 from .orbit_types import OrbitError
 from .params import Wheelset
-from .simulate import CONICAL_KINDS, Mode, coulomb_limit, simulate, simulate_creep
+from .simulate import CONICAL_KINDS, EventKind, Mode, coulomb_limit, simulate, simulate_creep
 from .stability import linear_critical_speed
 from .study import chart_data
 
@@ -623,6 +624,74 @@ def critical_stage(say: Any, save: Any) -> dict[str, Any]:
                       "stable_amplitude": basin.stable_amplitude}}
 
 
+def real_wheelset_coulomb_stage(say: Any, save: Any) -> dict[str, Any]:
+    """The report's stage of the Coulomb model on the real wheelset (scenario
+    ``real_wheelset_coulomb``): a run on S1002/UIC60 1:40 against the twin's cone, and
+    the stick-level map on the profiles at several speeds."""
+    sc = SCENARIOS["real_wheelset_coulomb"]
+    q, cone = cooperrider(sc["speed"])
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(14.5, 4.8), constrained_layout=True)
+    ax = axes[0]
+    t_end, level = sc["t_end"], sc["start_level"]
+    t = np.linspace(0.0, t_end, 3001)
+    tc = simulate(cone.normalized(), [0.0, 0.0, 0.0, level], t_end, t_eval=t)
+    g = q.geometry.geometry   # type: ignore[union-attr]
+    jump = float(np.min(g.jumps[g.jumps > 0]))
+    tp = simulate_coulomb(q, rolling_state_on(q, level, 0.0), t_end, t_eval=t)
+    ax.plot(tc.t, tc.z[:, 3] * plot.MM, color="tab:orange", lw=1.0,
+            label=f"the twin's cone (h = {cone.h:.3f}): rolls, {len(tc.events)} events")
+    ax.plot(tp.t, tp.s[:, 0] * plot.MM, color="tab:blue", lw=1.0, label="S1002/UIC60 1:40")
+    for kind, marker in ((EventKind.STICK, "o"), (EventKind.SLIP, "x")):
+        ev = tp.events[tp.events["kind"] == kind]
+        ax.plot(ev["t"], ev["y"] * plot.MM, marker, ms=4, mfc="none", color="k",
+                label=f"{kind.name} on the profiles ({len(ev)})")
+    ax.axhline(jump * plot.MM, color="0.5", lw=0.8, ls=":",
+               label=f"the tread's contact jumps, +-{jump * plot.MM:.3f} mm")
+    ax.axhline(-jump * plot.MM, color="0.5", lw=0.8, ls=":")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("lateral displacement y [mm]")
+    ax.set_title(f"Coulomb friction at {q.v:g} m/s from rolling at {level * plot.MM:g} mm",
+                 fontsize=10)
+    ax.legend(fontsize=7, loc="lower right")
+    ax = axes[1]
+    levels = np.linspace(*sc["map_levels"])
+    out: dict[str, Any] = {"levels": levels, "maps": {}}
+    for v in sc["map_speeds"]:
+        qv = dataclasses.replace(q, v=float(v))
+        m = stick_level_map_on(qv, levels)
+        out["maps"][v] = m
+        ax.plot(m[:, 0] * plot.MM, (m[:, 1] - m[:, 0]) / m[:, 0] * 100.0, ".-", ms=3,
+                label=f"{v:g} m/s")
+    ax.axhline(0.0, color="k", lw=0.6)
+    ax.set_xlabel("level of a STICK, L1 [mm] (its rolling orbit's turning point)")
+    ax.set_ylabel("the next STICK's level, (L2 - L1) / L1 [%]")
+    ax.set_title("the stick-level map on S1002/UIC60 1:40 (a slip-roll cycle where it is 0)",
+                 fontsize=10)
+    ax.legend(fontsize=8)
+    fig.suptitle("The Coulomb model on the Cooperrider wheelset's profiles (each side's "
+                 "friction mu N, the nonlinear rolling kinematics)")
+    save(fig, "real_wheelset_coulomb")
+    counts = {k.name: tp.count(k) for k in EventKind}
+    fin = [m[np.isfinite(m).all(axis=1)] for m in out["maps"].values()]
+    at_1mm = [float(np.interp(1e-3, f[:, 0], (f[:, 1] - f[:, 0]) / f[:, 0])) * 100.0
+              for f in fin]
+    grows = [bool(np.all(f[:, 1] > f[:, 0])) for f in fin]
+    top = [float(np.max(f[:, 0])) for f in fin]
+    out.update(events=counts, cone_events=len(tc.events), jump=jump,
+               amax_cone=float(analysis.amplitude_limits(cone.normalized())[2]),
+               growth_at_1mm_percent=at_1mm, grows_everywhere=grows, top_level=top,
+               rolling_level_end=float(rolling_level_on(q, tp.s[-1, 0], tp.s[-1, 1])))
+    say("real_wheelset_coulomb", speed=q.v, start_mm=level * plot.MM, t_end=t_end,
+        sticks=counts["STICK"], jumps=counts["JUMP"], slips=counts["SLIP"],
+        jump_mm=jump * plot.MM, cone_events=len(tc.events),
+        amax_cone_mm=out["amax_cone"] * plot.MM, growth_pct=at_1mm,
+        map_speeds=sc["map_speeds"], top_mm=[x * plot.MM for x in top],
+        cycles="no slip-roll cycle there" if all(grows) else "a slip-roll cycle where it turns")
+    return out
+
+
 def real_wheelset_stage(say: Any, save: Any) -> dict[str, Any]:
     """The report's real-wheelset stage (scenario ``real_wheelset``): the Cooperrider
     wheelset on S1002/UIC60 1:40 and its constant-conicity twin (EN 15302's conicity at
@@ -1008,6 +1077,9 @@ def run(out: str = "report", speeds: Optional[Sequence[float]] = None,
 
     step("a real wheelset: Cooperrider's on S1002/UIC60 against its cone")
     s["real_wheelset"] = real_wheelset_stage(say, save)
+
+    step("a real wheelset with Coulomb friction: slip, stick and the contact jumps")
+    s["real_wheelset_coulomb"] = real_wheelset_coulomb_stage(say, save)
 
     step("long-time dynamics with the flange: sections, Lyapunov exponents, period doubling")
     lt = long_time_study(pf)

@@ -409,6 +409,37 @@ static PyObject *py_geom_rolling_level(PyObject *self, PyObject *args)
     return out;
 }
 
+/* geom_rolling_state(p, y, psi) -> (n, 4) rolling states (ws_geom_rolling_state; NaN
+ * off the table); y, psi 1-D of one length. */
+static PyObject *py_geom_rolling_state(PyObject *self, PyObject *args)
+{
+    (void)self;
+    PyObject *pobj, *yo, *so;
+    double pv[WS_NPHYS];
+    ws_wheelset p;
+    if (!PyArg_ParseTuple(args, "OOO:geom_rolling_state", &pobj, &yo, &so)) return NULL;
+    if (ws_py_get_wheelset(pobj, pv, &p, "geom_rolling_state") < 0) return NULL;
+    PyArrayObject *y = doubles_1d(yo), *psi = y ? doubles_1d(so) : NULL;
+    PyObject *out = NULL;
+    if (psi != NULL && PyArray_DIM(y, 0) != PyArray_DIM(psi, 0)) {
+        PyErr_SetString(PyExc_ValueError, "geom_rolling_state: y and psi must have one length");
+    } else if (psi != NULL && p.geom_n < 3) {
+        PyErr_SetString(PyExc_ValueError, "geom_rolling_state: p must carry a geometry table");
+    } else if (psi != NULL) {
+        npy_intp dims[2] = {PyArray_DIM(y, 0), 4};
+        out = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+        if (out != NULL) {
+            const double *yy = PyArray_DATA(y), *pp = PyArray_DATA(psi);
+            double *o = PyArray_DATA((PyArrayObject *)out);
+            for (npy_intp i = 0; i < dims[0]; i++)
+                (void)ws_geom_rolling_state(&p, yy[i], pp[i], o + 4 * i);
+        }
+    }
+    Py_XDECREF(y);
+    Py_XDECREF(psi);
+    return out;
+}
+
 /* geom_stick_level_map(p, levels, t_max) -> (n, 2) (ws_geom_stick_level_map) */
 static PyObject *py_geom_stick_level_map(PyObject *self, PyObject *args)
 {
@@ -460,6 +491,8 @@ static PyObject *py_geom_slip_roll_cycle(PyObject *self, PyObject *args)
 PyMethodDef ws_py_contact_methods[] = {
     {"geom_rolling_level", py_geom_rolling_level, METH_VARARGS,
      PyDoc_STR("The rolling orbits' levels on a geometry table (ws_geom_rolling_level).")},
+    {"geom_rolling_state", py_geom_rolling_state, METH_VARARGS,
+     PyDoc_STR("Rolling states on a geometry table (ws_geom_rolling_state).")},
     {"geom_stick_level_map", py_geom_stick_level_map, METH_VARARGS,
      PyDoc_STR("The stick-level map on a geometry table (ws_geom_stick_level_map).")},
     {"geom_slip_roll_cycle", py_geom_slip_roll_cycle, METH_VARARGS,
