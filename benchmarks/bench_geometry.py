@@ -3,8 +3,10 @@
 The default wheelset and the same wheelset on the table of its own cone (``dr = 2 h y``,
 ``e = b``, no angles, no normal-load force: the same motion, to the integrators' tolerance)
 and on S1002/UIC60 1:20 (the profiles' table, each side's Hertz ellipse), side by side in
-one run: a tanh-model simulation of 5 s at 50 m/s and the hunting branch by continuation
-(``ws.hunting_branch``). Prints the times and the ratios (the issue's target: at most 3x).
+one run: a tanh-model simulation of 5 s at 50 m/s, the Coulomb model's event simulation of
+5 s at 30 m/s with low friction (``ws.simulate_coulomb`` against ``ws.simulate``: a slip-roll
+run of 70 events), and the hunting branch by continuation (``ws.hunting_branch``). Prints the
+times and the ratios (the issue's target: at most 3x).
 
     python benchmarks/bench_geometry.py [--repeat R] [--quick]
 """
@@ -47,6 +49,23 @@ def main() -> None:
     print(f"simulate_creep 5 s, tanh: cone {t_p * 1e3:.2f} ms, cone's table {t_q * 1e3:.2f} ms "
           f"({t_q / t_p:.2f}x, the same motion to {err:.1e}), S1002/UIC60 1:20 "
           f"{t_r * 1e3:.2f} ms ({t_r / t_p:.2f}x)")
+    # the Coulomb model: slip, stick and rolling events (C = 2 kN at 40 m/s: 71 events)
+    pc = dataclasses.replace(p, C=2e3, v=40.0)
+    qc = ws.with_geometry(pc, q.geometry.geometry, wheel_load=0, creep="constant")
+    z0 = [0.0, 0.0, 0.0, 0.01]
+    s0c = ws.rolling_state_on(qc, 0.01, 0.0)
+    t_c, ca = best_time(lambda: ws.simulate(pc.normalized(), z0, 5.0), args.repeat)
+    t_g, cb = best_time(lambda: ws.simulate_coulomb(qc, s0c, 5.0), args.repeat)
+    t_g5, cb5 = best_time(lambda: ws.simulate_coulomb(qc, s0c, 5.0, layer=1e-5), args.repeat)
+    ref = ws.simulate(pc.normalized(), z0, 5.0, rtol=1e-12, atol=1e-14, layer=1e-8)
+
+    def worst(tr):
+        n = min(len(ref.events), len(tr.events))
+        return np.abs(ref.events["t"][:n] - tr.events["t"][:n]).max()
+    print(f"Coulomb model 5 s, {len(ca.events)} events: simulate {t_c * 1e3:.2f} ms (events "
+          f"within {worst(ca):.1e} s of its converged run), simulate_coulomb on the cone's table "
+          f"{t_g * 1e3:.2f} ms ({t_g / t_c:.2f}x, within {worst(cb):.1e} s), at layer=1e-5 "
+          f"{t_g5 * 1e3:.2f} ms ({t_g5 / t_c:.2f}x, within {worst(cb5):.1e} s)")
     if args.quick:
         return
     t_bp, b1 = best_time(lambda: ws.hunting_branch(p), args.repeat)

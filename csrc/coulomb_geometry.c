@@ -16,13 +16,14 @@
  * and on Sigma (u = 0) G is the (P, Q) of ws_geom_sigma: the limit directions
  * (10)-(11) and the slip condition hold at each point with the local P, Q,
  * kappa, eta.  Phases:
- *   FULL   slipping: Dormand-Prince 8(5,3) on z, down to the layer's width,
- *          from where the arrival at Sigma is eq (6) in polar form with
- *          tau = ln(u0 / u) as the variable (arrive(); regular to u = 0, the
- *          angle not slaved: on real profiles it can still be turning
- *          there): STICK inside the rolling region, CROSS outside;
- *   LAYER  a departure (SLIP, CROSS) up to twice the width: the creep angle
- *          slaved to the local invariant direction to first order in u
+ *   FULL   slipping: Dormand-Prince 8(5,3) on z, down to a twentieth of the
+ *          velocity scale, from where the arrival at Sigma is eq (6) in polar
+ *          form with tau = ln(u0 / u) as the variable (polar(); regular to
+ *          u = 0 and not stiff, the angle not slaved: on real profiles it can
+ *          still be turning there): STICK inside the rolling region, CROSS
+ *          outside;
+ *   LAYER  a departure (SLIP, CROSS) up to WS_LEAVE layer widths: the creep
+ *          angle slaved to the local repelling direction to first order in u
  *          (Newton's method from the last one), (u, psi, y) integrated; it
  *          sticks again if u does not grow (an orbit that only touches the
  *          rolling region's edge);
@@ -273,6 +274,10 @@ typedef struct {
     int armed;           /* layer: u = 0 counts (off right after a departure) */
     size_t steps;
     size_t n_stick;      /* > 0: the run ends at this STICK */
+    double top;          /* the polar phase below this u (WS_POLAR_TOP of the scale) */
+    double leave;        /* a departure's slaved layer up to this u */
+    int low_width;       /* FULL hands over at the width, not the top (a polar
+                            phase was given back) */
 } gsim;
 
 /* the phase's state w as z */
@@ -357,12 +362,13 @@ static void levels(const gsim *S, const double *w, double L[L_N])
 {
     for (int i = 0; i < L_N; i++) L[i] = INFINITY;
     if (S->ph == G_FULL) {
+        const double thr = S->low_width ? S->width : S->top;
         L[L_JUMP] = 1e3 * region_gap(&S->c, w[3]);
-        L[L_LOW] = (ws__norm2(w[0], w[1]) - S->width) / S->width;
+        L[L_LOW] = (ws__norm2(w[0], w[1]) - thr) / thr;
     } else if (S->ph == G_LAYER) {
         L[L_JUMP] = 1e3 * region_gap(&S->c, w[2]);
         if (S->armed) L[L_LOW] = w[0] / S->width;
-        L[L_HIGH] = (2.0 * S->width - w[0]) / S->width;
+        L[L_HIGH] = (S->leave - w[0]) / S->width;
     } else {
         L[L_JUMP] = 1e3 * region_gap(&S->c, w[1]);
         L[L_SLIP] = 1.0 - slip_of(&S->c, w[0], w[1]);
@@ -451,28 +457,39 @@ static void enter(gsim *S, gphase ph, const double z[4], double phi0, double *w)
     }
 }
 
-/* ---- the arrival at Sigma ------------------------------------------------
- * From u = the layer's width down to Sigma, eq (6) in polar form with
- * tau = ln(u0 / u) as the variable: with f = (cos phi, sin phi), udot =
- * G . f - kappa (eta cos^2 + sin^2) < 0 and u phi' = G . f' + kappa (eta - 1)
- * sin cos (f' = (-sin, cos)),
- *     dphi/dtau = -(u phi') / udot,   d(t, psi, y)/dtau = -u (1, psi', y') / udot,
- * all regular as u -> 0; tau up to WS_ARRIVE_TAU (u / u0 = e^-40), the rest
- * of the way (u0 e^-40 / |udot| in time) is below rounding.  The angle is
- * not slaved: where the invariant direction attracts the angle slowly (|h'|
- * small against |udot|) it is still turning at the arrival's start. */
-#define WS_ARRIVE_TAU 40.0
+/* ---- the polar phase next to Sigma ---------------------------------------
+ * Below the band's top (a twentieth of the velocity scale) the creep angle
+ * relaxes at the rate |h'| / u, which holds explicit steps in t to the size
+ * u / kappa.  There eq (6) is integrated in polar form with tau = |ln(u0 /
+ * u)| as the variable: with f = (cos phi, sin phi), udot = G . f - kappa
+ * (eta cos^2 + sin^2) and u phi' = G . f' + kappa (eta - 1) sin cos
+ * (f' = (-sin, cos)), and d = -1 arriving (udot < 0), +1 leaving,
+ *     dphi/dtau = d (u phi') / udot,   d(t, psi, y)/dtau = d u (1, psi', y') / udot,
+ * regular down to u = 0 and not stiff (the angle's rate per unit tau is
+ * |h' / udot|).  An arrival runs to u = (the width) e^-40 (the rest of the way
+ * is below rounding in time), a departure to twice the top; the phase is
+ * given back to the Cartesian steps where udot changes sign or y leaves the
+ * region (a contact jump: those steps end on it).  Nothing is slaved. */
+#define WS_POLAR_TAU 40.0
+/* A departure's slaved layer reaches WS_LEAVE widths: above it the creep
+ * angle's relaxation (|h'| / u) still holds the Cartesian steps, below it the
+ * slaving's error (measured on a cone's table against the conical simulator,
+ * 71 events: 1e-9 s at 1e-4 of the velocity scale, the tolerance's own;
+ * 9e-9 s at 1e-3, 4e-7 s at 1e-2). */
+#define WS_LEAVE 100.0
+#define WS_POLAR_TOP 0.05
 
 typedef struct {
     const gctx *c;
     double u0;
-} arrive_ctx;
+    int d;   /* -1 arriving, +1 leaving */
+} polar_ctx;
 
-static int arrive_rhs(double tau, const double *a, double *da, void *ctx)
+static int polar_rhs(double tau, const double *a, double *da, void *ctx)
 {
-    const arrive_ctx *ac = (const arrive_ctx *)ctx;
-    const gctx *c = ac->c;
-    const double u = ac->u0 * exp(-tau), cs = cos(a[0]), sn = sin(a[0]);
+    const polar_ctx *pc = (const polar_ctx *)ctx;
+    const gctx *c = pc->c;
+    const double u = pc->u0 * exp(pc->d * tau), cs = cos(a[0]), sn = sin(a[0]);
     gparts g;
     parts(c, a[3], &g);
     const double z[4] = {u * cs, u * sn, a[2], a[3]};
@@ -480,69 +497,123 @@ static int arrive_rhs(double tau, const double *a, double *da, void *ctx)
     field_parts(c->p, &g, z, &dpsi, &dy, G);
     const double udot = G[0] * cs + G[1] * sn - g.kappa * (g.eta * cs * cs + sn * sn);
     const double uphi = -G[0] * sn + G[1] * cs + g.kappa * (g.eta - 1.0) * sn * cs;
-    if (!(udot < 0.0)) return 1;   /* not arriving */
-    da[0] = -uphi / udot;
-    da[1] = -u / udot;
-    da[2] = -u * dpsi / udot;
-    da[3] = -u * dy / udot;
+    if (!(pc->d * udot > 0.0)) return 1;   /* u turns: not this phase */
+    const double k = pc->d * u / udot;
+    da[0] = k * uphi / u;
+    da[1] = k;
+    da[2] = k * dpsi;
+    da[3] = k * dy;
     return !(isfinite(da[0]) && isfinite(da[1]) && isfinite(da[2]) && isfinite(da[3]));
 }
 
-/* The arrival from (t, z) (u > 0): its time *ta, point za = (0, 0, psi, y)
- * and direction *phi; WS_EDOMAIN if it does not arrive (udot >= 0 on the way,
- * or y leaves the region). */
-static int arrive(gsim *S, double t, const double z[4], double *ta, double za[4], double *phi)
+static void polar_z(const polar_ctx *pc, double tau, const double *a, double z[4])
 {
-    const ws_sim_options *opt = S->opt;
-    const arrive_ctx ac = {&S->c, ws__norm2(z[0], z[1])};
-    double a[4] = {atan2(z[1], z[0]), t, z[2], z[3]}, f[4];
-    if (arrive_rhs(0.0, a, f, (void *)&ac)) return WS_EDOMAIN;
-    ws__rk_step st;
-    double tau = 0.0, h = ws__rk_initial_h(arrive_rhs, (void *)&ac, 4, 0.0, a, f, opt->rtol,
-                                           opt->atol, WS_ARRIVE_TAU);
-    for (int steps = 0; tau < WS_ARRIVE_TAU; steps++) {
-        if (steps > 100000) return WS_EDOMAIN;
-        const double hh = fmin(h, WS_ARRIVE_TAU - tau);
-        double err;
-        if (ws__dop853_try(arrive_rhs, (void *)&ac, 4, tau, a, f, hh, opt->rtol, opt->atol, &st,
-                           &err) != WS_OK)
-            err = INFINITY;
-        S->tr->nfev += 12;
-        S->steps++;
-        if (!(err <= 1.0)) {
-            h = isfinite(err) ? ws__rk_next_h(hh, err, 8) : 0.25 * hh;
-            if (!(h > 1e-14)) return WS_EDOMAIN;
-            continue;
-        }
-        tau = hh >= WS_ARRIVE_TAU - tau ? WS_ARRIVE_TAU : tau + hh;
-        memcpy(a, st.y1, sizeof a);
-        memcpy(f, st.k[st.kf], sizeof f);
-        h = ws__rk_next_h(hh, err, 8);
-        if (!(region_gap(&S->c, a[3]) >= 0.0)) return WS_EDOMAIN;
-    }
-    *ta = a[1];
-    *phi = a[0];
-    za[0] = za[1] = 0.0;
-    za[2] = a[2];
-    za[3] = a[3];
-    return WS_OK;
+    const double u = pc->u0 * exp(pc->d * tau);
+    z[0] = u * cos(a[0]);
+    z[1] = u * sin(a[0]);
+    z[2] = a[2];
+    z[3] = a[3];
 }
 
-/* the samples of an arrival (t0, z0) -> (t1, z1) in (t0, t1], linear in t
- * (the stretch lasts about width / kappa: its curvature is below rounding) */
-static int emit_arrival(gsim *S, double t0, const double z0[4], double t1, const double z1[4])
+/* the samples of an accepted polar step (st, from tau0) at t_eval's times in
+ * its span of t, by bisection on the dense output's t (increasing in tau) */
+static int polar_samples(gsim *S, const polar_ctx *pc, const ws__rk_step *st, double tau0)
 {
-    double s0[4], s1[4], s[4];
-    to_physical(&S->c, z0, s0);
-    to_physical(&S->c, z1, s1);
-    if (!S->t_eval) return WS_OK;   /* the STICK or CROSS event samples its end */
+    const double t0 = st->y0[1], t1 = st->y1[1];
     while (S->next_eval < S->n_eval && S->t_eval[S->next_eval] <= t1) {
-        const double te = S->t_eval[S->next_eval], w = t1 > t0 ? (te - t0) / (t1 - t0) : 1.0;
-        for (int i = 0; i < 4; i++) s[i] = s0[i] + w * (s1[i] - s0[i]);
+        const double te = S->t_eval[S->next_eval];
+        double lo = tau0, hi = tau0 + st->h, a[4], z[4], s[4];
+        if (te <= t0) {
+            memcpy(a, st->y0, sizeof a);
+        } else {
+            for (int it = 0; it < 60; it++) {
+                const double mid = 0.5 * (lo + hi);
+                ws__rk_dense(st, mid, a);
+                if (a[1] < te) lo = mid; else hi = mid;
+            }
+            ws__rk_dense(st, 0.5 * (lo + hi), a);
+        }
+        polar_z(pc, 0.5 * (lo + hi), a, z);
+        to_physical(&S->c, z, s);
         const int e = ws__push_sample(S->tr, te, s, WS_MODE_SLIP);
         if (e) return e;
         S->next_eval++;
     }
+    return WS_OK;
+}
+
+/* The polar phase from (t, z) (u > 0) in the direction of udot there, to
+ * u_end (a departure) or to Sigma (an arrival): on return (*t, z) is where it
+ * ended and *arrived says how: 1 on Sigma (z's u = 0, *phi the arrival
+ * direction), 0 at u_end or given back (*given = 1: udot turned, or y left
+ * the region; z the last point reached).  Errors: WS_EMAXSTEPS, WS_EINTR,
+ * sample errors. */
+static int polar(gsim *S, double *t, double z[4], double u_end, int *arrived, int *given,
+                 double *phi)
+{
+    const ws_sim_options *opt = S->opt;
+    *arrived = *given = 0;
+    const double u0 = ws__norm2(z[0], z[1]);
+    gparts g;
+    parts(&S->c, z[3], &g);
+    double dpsi, dy, G[2];
+    field_parts(S->p, &g, z, &dpsi, &dy, G);
+    const double udot0 = (G[0] * z[0] + G[1] * z[1]) / u0 -
+                         g.kappa * (g.eta * z[0] * z[0] + z[1] * z[1]) / (u0 * u0);
+    polar_ctx pc = {&S->c, u0, udot0 < 0.0 ? -1 : 1};
+    if (pc.d > 0) {   /* leaving: in tau the angle is stiff where udot is small (at the
+                         rolling region's edge), so the Cartesian steps go on */
+        *given = 1;
+        return WS_OK;
+    }
+    const double tau_end = pc.d < 0 ? log(u0 / S->width) + WS_POLAR_TAU : log(u_end / u0);
+    if (!(tau_end > 0.0)) {
+        *given = 1;
+        return WS_OK;
+    }
+    double a[4] = {atan2(z[1], z[0]), *t, z[2], z[3]}, f[4];
+    if (polar_rhs(0.0, a, f, &pc)) {
+        *given = 1;
+        return WS_OK;
+    }
+    ws__rk_step st;
+    double tau = 0.0, h = ws__rk_initial_h(polar_rhs, &pc, 4, 0.0, a, f, opt->rtol, opt->atol,
+                                           tau_end);
+    while (tau < tau_end) {
+        if (ws__interrupted(&opt->interrupt, ++S->steps, 255)) return WS_EINTR;
+        if (S->steps > opt->max_steps) return WS_EMAXSTEPS;
+        const double hh = fmin(h, tau_end - tau);
+        double err;
+        if (ws__dop853_try(polar_rhs, &pc, 4, tau, a, f, hh, opt->rtol, opt->atol, &st, &err) !=
+            WS_OK)
+            err = INFINITY;
+        S->tr->nfev += 12;
+        if (!(err <= 1.0)) {
+            h = isfinite(err) ? ws__rk_next_h(hh, err, 8) : 0.25 * hh;
+            if (!(h > 1e-12 * fmax(tau_end, 1.0))) break;   /* cannot go on: given back */
+            continue;
+        }
+        if (!(region_gap(&S->c, st.y1[3]) >= 0.0) || st.y1[1] > S->t_end) break;
+        (void)ws__rk_prepare_dense(polar_rhs, &pc, &st, &S->tr->nfev);
+        int e = S->t_eval ? polar_samples(S, &pc, &st, tau) : WS_OK;
+        tau = hh >= tau_end - tau ? tau_end : tau + hh;
+        memcpy(a, st.y1, sizeof a);
+        memcpy(f, st.k[st.kf], sizeof f);
+        h = ws__rk_next_h(hh, err, 8);
+        if (!e && !S->t_eval) {
+            double zz[4], s[4];
+            polar_z(&pc, tau, a, zz);
+            to_physical(&S->c, zz, s);
+            e = ws__push_sample(S->tr, a[1], s, WS_MODE_SLIP);
+        }
+        if (e) return e;
+    }
+    *t = a[1];
+    polar_z(&pc, tau, a, z);
+    *phi = a[0];
+    if (tau < tau_end) *given = 1;
+    else if (pc.d < 0) *arrived = 1;
+    if (*arrived) z[0] = z[1] = 0.0;
     return WS_OK;
 }
 
@@ -588,6 +659,46 @@ static int cross_jump(gsim *S, double t, double z[4], double *w)
     return WS_OK;
 }
 
+/* u = 0 at (t, z) along phi: STICK inside the rolling region (rolling from
+ * there), CROSS outside (leaving along the repelling direction) */
+static int at_sigma(gsim *S, double t, double z[4], double phi, double *w)
+{
+    z[0] = z[1] = 0.0;
+    S->low_width = 0;
+    int e;
+    if (slip_of(&S->c, z[2], z[3]) < 1.0) {
+        S->ph = G_ROLL;
+        if ((e = event_at(S, t, WS_EVENT_STICK, z, phi)) != WS_OK) return e;
+        enter(S, G_ROLL, z, 0.0, w);
+        if (S->n_stick && --S->n_stick == 0) S->t_end = t;   /* the run ends here */
+    } else {
+        if ((e = event_at(S, t, WS_EVENT_CROSS, z, phi)) != WS_OK) return e;
+        enter(S, G_LAYER, z, departure_angle(&S->c, z[2], z[3]), w);
+        S->armed = 0;
+    }
+    return WS_OK;
+}
+
+/* Into the polar phase from (t, z): arriving (u falls) or leaving (u grows);
+ * then the phase after it, from where it ended (*t, z, w updated). */
+static int polar_handoff(gsim *S, double *t, double z[4], double *w)
+{
+    int arrived, given, e;
+    double phi;
+    if ((e = polar(S, t, z, 2.0 * S->top, &arrived, &given, &phi)) != WS_OK) return e;
+    const double u = ws__norm2(z[0], z[1]);
+    if (arrived) return at_sigma(S, *t, z, phi, w);
+    if (given && (u <= S->width || S->low_width)) {
+        enter(S, G_LAYER, z, 0.0, w);   /* the slaved layer, the last resort */
+        S->armed = 1;
+        S->low_width = 0;
+    } else {
+        enter(S, G_FULL, z, 0.0, w);
+        S->low_width = given;   /* given back: on to the width in Cartesian steps */
+    }
+    return WS_OK;
+}
+
 /* ws_geom_simulate, ending at the n_stick-th STICK (n_stick > 0) */
 static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
                     const double *t_eval, size_t n_eval, const ws_sim_options *opt,
@@ -606,7 +717,7 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
     if (!in_table(p, s0[0])) return tr->status = WS_EDOMAIN;
 
     gsim S = {p, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0,
-              {p, 0, 0, -INFINITY, INFINITY, 0.0, NULL}, G_FULL, 4, 0, 0, n_stick};
+              {p, 0, 0, -INFINITY, INFINITY, 0.0, NULL}, G_FULL, 4, 0, 0, n_stick, 0.0, 0.0, 0};
     ws__rk_step st;
     S.c.st = &st;
     set_region(&S.c, s0[0], s0[2]);
@@ -620,6 +731,8 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
         const double rate = fmax(fmax(om, 1.0 / fmax(t_end, 1e-300)),
                                  fmax(sqrt(p->s_psi / p->J), sqrt(p->s_y / p->m)));
         S.width = opt->layer * g.kappa / rate;
+        S.top = fmax(WS_POLAR_TOP * g.kappa / rate, 4.0 * S.width);
+        S.leave = WS_LEAVE * S.width;
     }
     /* z of the start */
     double z[4], w[WS_RK_NMAX] = {0};
@@ -662,17 +775,24 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
     const level_ctx lv = {&S};
     double t = 0.0, f[WS_RK_NMAX], h = 0.0;
     int fresh = 1;   /* a new phase: a new first step */
-    while (t < t_end) {
+    while (t < S.t_end) {
         if (ws__interrupted(&opt->interrupt, ++S.steps, 255)) return stop(&S, WS_EINTR, t, w);
         if (S.steps > opt->max_steps) return stop(&S, WS_EMAXSTEPS, t, w);
+        if (S.ph == G_FULL && fresh &&
+            ws__norm2(w[0], w[1]) <= (S.low_width ? S.width : S.top)) {   /* already low */
+            memcpy(z, w, sizeof z);
+            const int e = polar_handoff(&S, &t, z, w);
+            if (e) return stop(&S, e, t, NULL);
+            continue;
+        }
         const ws__rhs_fn fn = rhs[S.ph];
         if (fresh) {
             if (fn(t, w, f, &S.c)) return stop(&S, WS_EDOMAIN, t, w);
             tr->nfev++;
-            h = ws__rk_initial_h(fn, &S.c, S.n, t, w, f, opt->rtol, opt->atol, t_end - t);
+            h = ws__rk_initial_h(fn, &S.c, S.n, t, w, f, opt->rtol, opt->atol, S.t_end - t);
             fresh = 0;
         }
-        const double hh = fmin(h, t_end - t);
+        const double hh = fmin(h, S.t_end - t);
         double err;
         if (ws__dop853_try(fn, &S.c, S.n, t, w, f, hh, opt->rtol, opt->atol, &st, &err) != WS_OK)
             err = INFINITY;
@@ -697,7 +817,7 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
         double te = touch ? t + hh
                           : ws__dense_locate(t, hh, dense_fn, &S.c, phase_level, &lv,
                                              phase_level(&lv, st.y1));
-        const double tb = isfinite(te) ? te : (hh >= t_end - t ? t_end : t + hh);
+        const double tb = isfinite(te) ? te : (hh >= S.t_end - t ? S.t_end : t + hh);
         double wb[WS_RK_NMAX];
         if (isfinite(te) && !touch) ws__rk_dense(&st, te, wb);
         else memcpy(wb, st.y1, sizeof wb);
@@ -711,6 +831,8 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
             double phs;
             if (sigma_angle(&S.c, w[1], w[2], S.c.phi, &phs, NULL) == WS_OK) S.c.phi = phs;
         }
+        if (S.ph == G_FULL && S.low_width && ws__norm2(w[0], w[1]) > 2.0 * S.top)
+            S.low_width = 0;   /* well above the top again: the next arrival is polar */
         if (!isfinite(te)) {
             memcpy(f, st.k[st.kf], (size_t)S.n * sizeof(double));
             const double yy = S.ph == G_FULL ? w[3] : (S.ph == G_LAYER ? w[2] : w[1]);
@@ -719,38 +841,16 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
         }
         /* the phase ends at t: which level ended it */
         fresh = 1;
-        double ta = t, za[4], phi_a = 0.0;
         phase_z(&S, w, z);
         const int why = touch ? L_LOW : ended_by(&S, w);
         if (why == L_JUMP) {
             e = cross_jump(&S, t, z, w);
             if (e) return stop(&S, e, t, NULL);
-        } else if (S.ph == G_LAYER && why == L_HIGH) {   /* out of the layer */
-            enter(&S, G_FULL, z, 0.0, w);
-        } else if (S.ph == G_FULL && arrive(&S, t, z, &ta, za, &phi_a) != WS_OK) {
-            enter(&S, G_LAYER, z, 0.0, w);   /* no arrival: the slaved layer */
-            S.armed = 1;
-        } else if (S.ph != G_ROLL) {   /* u = 0: STICK inside, CROSS outside */
+        } else if ((S.ph == G_FULL && why == L_LOW) || (S.ph == G_LAYER && why == L_HIGH)) {
+            if ((e = polar_handoff(&S, &t, z, w)) != WS_OK) return stop(&S, e, t, NULL);
+        } else if (S.ph == G_LAYER) {   /* u = 0 in the layer */
             double phi = S.c.phi;
-            if (S.ph == G_FULL) {   /* the arrival from the width */
-                if ((e = emit_arrival(&S, t, z, ta, za)) != WS_OK) return stop(&S, e, t, w);
-                t = ta;
-                memcpy(z, za, sizeof z);
-                phi = phi_a;
-            }
-            z[0] = z[1] = 0.0;
-            if (slip_of(&S.c, z[2], z[3]) < 1.0) {
-                S.ph = G_ROLL;
-                if ((e = event_at(&S, t, WS_EVENT_STICK, z, phi)) != WS_OK)
-                    return stop(&S, e, t, NULL);
-                enter(&S, G_ROLL, z, 0.0, w);
-                if (S.n_stick && --S.n_stick == 0) break;
-            } else {
-                if ((e = event_at(&S, t, WS_EVENT_CROSS, z, phi)) != WS_OK)
-                    return stop(&S, e, t, NULL);
-                enter(&S, G_LAYER, z, departure_angle(&S.c, z[2], z[3]), w);
-                S.armed = 0;
-            }
+            if ((e = at_sigma(&S, t, z, phi, w)) != WS_OK) return stop(&S, e, t, NULL);
         } else {   /* the rolling orbit reaches the slip condition: SLIP */
             const double phi = departure_angle(&S.c, z[2], z[3]);
             S.ph = G_LAYER;

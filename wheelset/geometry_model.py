@@ -493,17 +493,16 @@ def simulate_coulomb(p: Any, s0: Any, t_end: float, *, t_eval: Any = None,
     nonlinear kinematics (section 12): the creep velocities ``u_x = e(y)
     psi' + v dr(y) / (2 r)``, ``u_y = y' - v psi`` and the sides' friction
     ``C_L(y) + C_R(y)`` on them, the normal loads' lateral force and the
-    suspension.  Slipping, the layer next to Sigma (the creep angle slaved
-    to the invariant direction of the local ``(P, Q)``, to first order in
-    ``u``) and rolling (``y' = v psi``, ``psi' = -v dr / (2 e r)``) are
-    integrated by Dormand-Prince 8(5,3) in C.  The arrival at Sigma from the
-    layer's width is eq (6) itself in polar form with ``ln u`` as the
-    variable (regular to ``u = 0``; the angle is not slaved, since on the
-    profiles it can still be turning there), so STICK and CROSS come at their
-    exact times; departures (SLIP, CROSS) leave along the repelling direction
-    through the slaved layer.  STICK, CROSS and SLIP follow the local slip
-    condition (:func:`rolling_slip` below 1 inside the rolling region), and
-    the contact jumps are switching surfaces: each phase's steps end on them
+    suspension.  Slipping, the departures' layer next to Sigma (the creep
+    angle slaved to the repelling direction of the local ``(P, Q)``, to
+    first order in ``u``) and rolling (``y' = v psi``, ``psi' = -v dr / (2 e
+    r)``) are integrated by Dormand-Prince 8(5,3) in C.  The arrival at Sigma from a
+    twentieth of the velocity scale is eq (6) itself in polar form with
+    ``ln u`` as the variable (regular to ``u = 0`` and not stiff; the angle is
+    not slaved, since on the profiles it can still be turning there), so
+    STICK and CROSS come at their exact times.  STICK, CROSS and SLIP follow
+    the local slip condition (:func:`rolling_slip` below 1 inside the rolling
+    region), and the contact jumps are switching surfaces: each phase's steps end on them
     (a JUMP event), the physical state is continuous there, so ``u_x`` jumps
     with ``dr`` and ``e``, and a rolling orbit slips there (a SLIP event
     follows the JUMP).  A cone's table gives :func:`~wheelset.simulate`'s
@@ -528,9 +527,12 @@ def simulate_coulomb(p: Any, s0: Any, t_end: float, *, t_eval: Any = None,
         Caps; beyond them :class:`~wheelset.SimulationError`.
     layer : float
         The layer's width next to Sigma, relative to the velocity scale
-        ``kappa / max(omega, alpha_x, alpha_y)`` at ``y = 0``: departures are
-        slaved below it (an error of order ``layer^2``), arrivals integrated
-        from it.
+        ``kappa / max(omega, alpha_x, alpha_y)`` at ``y = 0``.  A departure
+        (SLIP, CROSS) is slaved to the repelling direction up to 100 widths
+        (its error: 1e-9 s at the default, the tolerance's own, on a cone's
+        slip-roll run of 71 events; 9e-9 s at ``layer=1e-5``, which runs 3x
+        faster); arrivals are integrated exactly from a twentieth of the
+        velocity scale.
     max_samples : int
         Without ``t_eval``, the most samples kept (beyond it a
         :class:`~wheelset.SimulationError`).

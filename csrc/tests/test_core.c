@@ -1224,6 +1224,68 @@ static void test_contact(void)
     ws_contact_free(&cg);
 }
 
+/* The Coulomb model on a cone's geometry table against the conical simulator,
+ * and the table's rolling level against the ellipse (8). */
+static void test_geom_coulomb(void)
+{
+    ws_wheelset p = default_wheelset();
+    enum { N = 61 };
+    double *rows = calloc((size_t)N * WS_GEOM_ROW, sizeof(double));
+    CHECK(rows != NULL, "alloc");
+    if (rows == NULL) return;
+    for (int i = 0; i < N; i++) {
+        double *r = rows + (size_t)i * WS_GEOM_ROW, y = -0.3 + 0.01 * i;
+        r[0] = y;
+        for (int side = 0; side < 2; side++) {
+            double *v = r + 1 + side * WS_NGEOM;
+            v[WS_G_RHOL] = -p.h * y;
+            v[WS_G_RHOR] = p.h * y;
+            v[WS_G_E] = p.b;
+            v[WS_G_COSL] = v[WS_G_COSR] = 1.0;
+            v[WS_G_KXL] = v[WS_G_KXR] = p.k_x;
+            v[WS_G_KYL] = v[WS_G_KYR] = p.k_y;
+            v[WS_G_CL] = v[WS_G_CR] = p.C;
+        }
+    }
+    CHECK(ws_geometry_spline(rows, N) == WS_OK, "spline");
+    ws_wheelset pg = p;
+    pg.geom_n = N;
+    pg.geom = rows;
+    CHECK(ws_geometry_check(&pg) == WS_OK, "table");
+    ws_normalized q;
+    CHECK(ws_normalize(&p, &q) == WS_OK, "normalize");
+    ws_sim_options opt;
+    ws_sim_options_default(&opt);
+    opt.rtol = 1e-12;
+    opt.atol = 1e-14;
+    opt.layer = 1e-8;
+    const double z0[4] = {0.0, 0.0, 0.0, 0.09};
+    double s0[4];
+    CHECK(ws_geom_rolling_state(&pg, 0.09, 0.0, s0) == WS_OK, "rolling state");
+    ws_trajectory a, b;
+    CHECK(ws_simulate(&q, z0, 2.0, NULL, 0, &opt, &a) == WS_OK, "conical run");
+    opt.atol = 1e-15;
+    CHECK(ws_geom_simulate(&pg, s0, 2.0, NULL, 0, &opt, &b) == WS_OK, "table run");
+    CHECK(a.ne == b.ne && a.ne >= 1, "events %zu %zu", a.ne, b.ne);
+    for (size_t i = 0; i < a.ne && i < b.ne; i++) {
+        CHECK(a.ekind[i] == b.ekind[i], "event %zu kind", i);
+        CHECK(fabs(a.et[i] - b.et[i]) < 1e-9, "event %zu at %.15g, %.15g", i, a.et[i], b.et[i]);
+        CHECK(fabs(a.ex[i] - p.b * b.ex[i]) < 1e-10 && fabs(a.ey[i] - b.ey[i]) < 1e-10,
+              "event %zu point", i);
+    }
+    CHECK(b.n > 0 && b.t[b.n - 1] == 2.0 && b.final_mode == a.final_mode, "end");
+    ws_trajectory_free(&a);
+    ws_trajectory_free(&b);
+    /* the rolling level: the ellipse (8)'s sqrt(lam^2 x^2 + y^2), x = b psi */
+    double level;
+    CHECK(ws_geom_rolling_level(&pg, 0.02, 0.01, &level) == WS_OK, "level");
+    const double x = p.b * 0.01;
+    CHECK(close_rel(level, sqrt(q.lam * q.lam * x * x + 0.02 * 0.02), 1e-9), "level %.15g",
+          level);
+    CHECK(ws_geom_rolling_level(&pg, 0.5, 0.0, &level) == WS_EDOMAIN, "level off the table");
+    free(rows);
+}
+
 int main(void)
 {
     test_contact();
@@ -1249,6 +1311,7 @@ int main(void)
     test_creep_section();
     test_interrupt();
     test_mechanics();
+    test_geom_coulomb();
     if (failures) {
         printf("%d failed\n", failures);
         return 1;
