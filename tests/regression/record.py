@@ -2,8 +2,10 @@
 
     python tests/regression/record.py record FILE   # before the change
     python tests/regression/record.py check FILE    # after: bit for bit
-    python tests/regression/record.py cone FILE     # the smooth models' arrays again on the
-                                                    # table of the default wheelset's own cone
+    python tests/regression/record.py cone FILE     # the smooth models' arrays and the
+                                                    # Coulomb model's stick-level map and
+                                                    # slip-roll cycle again on the table of
+                                                    # the default wheelset's own cone
 
 This is not a test of correctness (the suite's independent references are):
 it only proves that code moved around computes what it computed before.  It
@@ -28,6 +30,7 @@ import wheelset as ws
 # the simulate tests' four cases (runs of 15 time units, >= 10 transitions each)
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1]))
 from test_simulate import CASES, start as _start  # noqa: E402
+from test_geometry_model import physical_cone  # noqa: E402
 
 
 def compute(quick: bool = False) -> dict[str, np.ndarray]:
@@ -179,6 +182,16 @@ def cone(path: str) -> int:
     new["orbit_mu"], new["orbit_amp"] = o.multipliers, np.array(o.amplitude)
     br = ws.continue_orbits(q60, o, [58, 62], step=0.05)
     new["branch_v"], new["branch_amp"], new["branch_mu"] = br.v, br.amplitude, br.multipliers
+    # the Coulomb model on the cone's table: the stick-level map at 50 m/s and the
+    # slip-roll cycle of EXAMPLE (its period over two STICKs)
+    q50 = dataclasses.replace(q, v=50.0)
+    a_max = ws.amplitude_limits(dataclasses.replace(p, v=50.0).normalized())[2]
+    new["stick_map"] = ws.stick_level_map_on(q50, a_max * np.linspace(1.01, 1.2, 4))
+    from wheelset.coulomb_orbits import EXAMPLE
+    pe, qe = physical_cone(EXAMPLE)
+    cyc = ws.slip_roll_cycle_on(qe, float(ws.rolling_level(EXAMPLE, *ref["corbit_state0"][2:])),
+                                tol=1e-12)
+    new["corbit_period"] = np.array(2.0 * cyc.period)
     worst = 0.0
     for key, b in new.items():
         a = np.asarray(ref[key])
