@@ -279,6 +279,13 @@ def _points(y: Any, psi: Any) -> tuple[np.ndarray, np.ndarray, tuple]:
     return np.ascontiguousarray(ys), np.ascontiguousarray(ps), shape
 
 
+def _on_points(fn: Any, p: Any, y: Any, psi: Any, *args: Any) -> tuple[np.ndarray, tuple]:
+    """``fn(p's core arguments, y, psi, *args)`` at the broadcast points, and their shape."""
+    q = _profiled(p)
+    ys, ps, shape = _points(y, psi)
+    return fn(q.core_args(), ys, ps, *args), shape
+
+
 def rolling_slip(p: Any, y: Any, psi: Any) -> RollingSlip:
     """The slip data of rolling states on a contact geometry (docs/model.md section 12).
 
@@ -304,9 +311,7 @@ def rolling_slip(p: Any, y: Any, psi: Any) -> RollingSlip:
     RollingSlip
         Arrays of the broadcast shape.
     """
-    q = _profiled(p)
-    ys, ps, shape = _points(y, psi)
-    out = _core.geom_sigma(q.core_args(), ys, ps)
+    out, shape = _on_points(_core.geom_sigma, p, y, psi)
     return RollingSlip(*(out[:, i].reshape(shape) for i in range(5)))
 
 
@@ -424,10 +429,9 @@ def rolling_exit_on(p: Any, y: Any, psi: Any, *, t_max: float = 10.0, rtol: floa
     RollingExit
         Arrays of the broadcast shape.
     """
-    q = _profiled(p)
-    ys, ps, shape = _points(y, psi)
-    out = _core.geom_rolling_exit(q.core_args(), ys, ps, positive_float(t_max, "t_max"),
-                                  positive_float(rtol, "rtol"), positive_float(atol, "atol"))
+    out, shape = _on_points(_core.geom_rolling_exit, p, y, psi,
+                            positive_float(t_max, "t_max"), positive_float(rtol, "rtol"),
+                            positive_float(atol, "atol"))
     return RollingExit(*(out[:, i].reshape(shape) for i in range(3)),
                        out[:, 3].astype(int).reshape(shape))
 
@@ -594,9 +598,8 @@ def rolling_level_on(p: Any, y: Any, psi: Any) -> np.ndarray:
     ndarray
         ``y_hat`` [m] (``nan`` where the orbit reaches beyond the table).
     """
-    q = _profiled(p)
-    ys, ps, shape = _points(y, psi)
-    return _core.geom_rolling_level(q.core_args(), ys, ps).reshape(shape)
+    out, shape = _on_points(_core.geom_rolling_level, p, y, psi)
+    return out.reshape(shape)
 
 
 def rolling_state_on(p: Any, y: Any, psi: Any) -> np.ndarray:
@@ -618,9 +621,8 @@ def rolling_state_on(p: Any, y: Any, psi: Any) -> np.ndarray:
     ndarray, shape ``(..., 4)``
         The physical states (``nan`` off the table).
     """
-    q = _profiled(p)
-    ys, ps, shape = _points(y, psi)
-    return _core.geom_rolling_state(q.core_args(), ys, ps).reshape(shape + (4,))
+    out, shape = _on_points(_core.geom_rolling_state, p, y, psi)
+    return out.reshape(shape + (4,))
 
 
 def _roll_periods(q: "ProfiledWheelset", t_max: Any, periods: float = 50.0) -> float:

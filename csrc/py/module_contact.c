@@ -277,34 +277,60 @@ static PyArrayObject *doubles_1d(PyObject *obj)
                                             NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED);
 }
 
-/* geom_sigma(p, y, psi) -> (n, 5) rows (P, Q, kappa, eta, S) (ws_geom_sigma); y and
- * psi 1-D of one length. */
-static PyObject *py_geom_sigma(PyObject *self, PyObject *args)
+/* A quantity of the rolling point (y[i], psi[i]) on a geometry table, width
+ * doubles each (ws_geom_sigma, ws_geom_rolling_level, ws_geom_rolling_state:
+ * NaN where the point or its orbit is off the table); args (p, y, psi), y and
+ * psi 1-D of one length; the result (n, width), or (n,) for width 1. */
+typedef int (*point_fn)(const ws_wheelset *p, double y, double psi, double *out);
+
+static PyObject *pointwise(PyObject *args, const char *name, int width, point_fn fn)
 {
-    (void)self;
     PyObject *pobj, *yo, *so;
     double pv[WS_NPHYS];
     ws_wheelset p;
-    if (!PyArg_ParseTuple(args, "OOO:geom_sigma", &pobj, &yo, &so)) return NULL;
-    if (ws_py_get_wheelset(pobj, pv, &p, "geom_sigma") < 0) return NULL;
+    if (!PyArg_UnpackTuple(args, name, 3, 3, &pobj, &yo, &so)) return NULL;
+    if (ws_py_get_wheelset(pobj, pv, &p, name) < 0) return NULL;
     PyArrayObject *y = doubles_1d(yo), *psi = y ? doubles_1d(so) : NULL;
     PyObject *out = NULL;
     if (psi != NULL && PyArray_DIM(y, 0) != PyArray_DIM(psi, 0)) {
-        PyErr_SetString(PyExc_ValueError, "geom_sigma: y and psi must have one length");
+        PyErr_Format(PyExc_ValueError, "%s: y and psi must have one length", name);
+    } else if (psi != NULL && p.geom_n < 3) {
+        PyErr_Format(PyExc_ValueError, "%s: p must carry a geometry table", name);
     } else if (psi != NULL) {
-        npy_intp dims[2] = {PyArray_DIM(y, 0), 5};
-        out = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
+        npy_intp dims[2] = {PyArray_DIM(y, 0), width};
+        out = PyArray_SimpleNew(width > 1 ? 2 : 1, dims, NPY_DOUBLE);
         if (out != NULL) {
             const double *yy = PyArray_DATA(y), *pp = PyArray_DATA(psi);
             double *o = PyArray_DATA((PyArrayObject *)out);
             Py_BEGIN_ALLOW_THREADS
-            for (npy_intp i = 0; i < dims[0]; i++) (void)ws_geom_sigma(&p, yy[i], pp[i], o + 5 * i);
+            for (npy_intp i = 0; i < dims[0]; i++) (void)fn(&p, yy[i], pp[i], o + width * i);
             Py_END_ALLOW_THREADS
         }
     }
     Py_XDECREF(y);
     Py_XDECREF(psi);
     return out;
+}
+
+/* geom_sigma(p, y, psi) -> (n, 5) rows (P, Q, kappa, eta, S) (ws_geom_sigma) */
+static PyObject *py_geom_sigma(PyObject *self, PyObject *args)
+{
+    (void)self;
+    return pointwise(args, "geom_sigma", 5, ws_geom_sigma);
+}
+
+/* geom_rolling_level(p, y, psi) -> (n,) levels (ws_geom_rolling_level) */
+static PyObject *py_geom_rolling_level(PyObject *self, PyObject *args)
+{
+    (void)self;
+    return pointwise(args, "geom_rolling_level", 1, ws_geom_rolling_level);
+}
+
+/* geom_rolling_state(p, y, psi) -> (n, 4) rolling states (ws_geom_rolling_state) */
+static PyObject *py_geom_rolling_state(PyObject *self, PyObject *args)
+{
+    (void)self;
+    return pointwise(args, "geom_rolling_state", 4, ws_geom_rolling_state);
 }
 
 /* geom_amax(p, speeds) -> (m,) A_max [m] (ws_geom_amax). */
@@ -374,69 +400,6 @@ static PyObject *py_geom_rolling_exit(PyObject *self, PyObject *args)
     } else if (out != NULL && ws_py_raise_status(status, "geom_rolling_exit") < 0) {
         Py_CLEAR(out);
     }
-    return out;
-}
-
-/* geom_rolling_level(p, y, psi) -> (n,) levels (ws_geom_rolling_level; NaN where
- * the orbit leaves the table); y, psi 1-D of one length. */
-static PyObject *py_geom_rolling_level(PyObject *self, PyObject *args)
-{
-    (void)self;
-    PyObject *pobj, *yo, *so;
-    double pv[WS_NPHYS];
-    ws_wheelset p;
-    if (!PyArg_ParseTuple(args, "OOO:geom_rolling_level", &pobj, &yo, &so)) return NULL;
-    if (ws_py_get_wheelset(pobj, pv, &p, "geom_rolling_level") < 0) return NULL;
-    PyArrayObject *y = doubles_1d(yo), *psi = y ? doubles_1d(so) : NULL;
-    PyObject *out = NULL;
-    if (psi != NULL && PyArray_DIM(y, 0) != PyArray_DIM(psi, 0)) {
-        PyErr_SetString(PyExc_ValueError, "geom_rolling_level: y and psi must have one length");
-    } else if (psi != NULL && p.geom_n < 3) {
-        PyErr_SetString(PyExc_ValueError, "geom_rolling_level: p must carry a geometry table");
-    } else if (psi != NULL) {
-        npy_intp dims[1] = {PyArray_DIM(y, 0)};
-        out = PyArray_SimpleNew(1, dims, NPY_DOUBLE);
-        if (out != NULL) {
-            const double *yy = PyArray_DATA(y), *pp = PyArray_DATA(psi);
-            double *o = PyArray_DATA((PyArrayObject *)out);
-            Py_BEGIN_ALLOW_THREADS
-            for (npy_intp i = 0; i < dims[0]; i++) (void)ws_geom_rolling_level(&p, yy[i], pp[i], o + i);
-            Py_END_ALLOW_THREADS
-        }
-    }
-    Py_XDECREF(y);
-    Py_XDECREF(psi);
-    return out;
-}
-
-/* geom_rolling_state(p, y, psi) -> (n, 4) rolling states (ws_geom_rolling_state; NaN
- * off the table); y, psi 1-D of one length. */
-static PyObject *py_geom_rolling_state(PyObject *self, PyObject *args)
-{
-    (void)self;
-    PyObject *pobj, *yo, *so;
-    double pv[WS_NPHYS];
-    ws_wheelset p;
-    if (!PyArg_ParseTuple(args, "OOO:geom_rolling_state", &pobj, &yo, &so)) return NULL;
-    if (ws_py_get_wheelset(pobj, pv, &p, "geom_rolling_state") < 0) return NULL;
-    PyArrayObject *y = doubles_1d(yo), *psi = y ? doubles_1d(so) : NULL;
-    PyObject *out = NULL;
-    if (psi != NULL && PyArray_DIM(y, 0) != PyArray_DIM(psi, 0)) {
-        PyErr_SetString(PyExc_ValueError, "geom_rolling_state: y and psi must have one length");
-    } else if (psi != NULL && p.geom_n < 3) {
-        PyErr_SetString(PyExc_ValueError, "geom_rolling_state: p must carry a geometry table");
-    } else if (psi != NULL) {
-        npy_intp dims[2] = {PyArray_DIM(y, 0), 4};
-        out = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
-        if (out != NULL) {
-            const double *yy = PyArray_DATA(y), *pp = PyArray_DATA(psi);
-            double *o = PyArray_DATA((PyArrayObject *)out);
-            for (npy_intp i = 0; i < dims[0]; i++)
-                (void)ws_geom_rolling_state(&p, yy[i], pp[i], o + 4 * i);
-        }
-    }
-    Py_XDECREF(y);
-    Py_XDECREF(psi);
     return out;
 }
 
