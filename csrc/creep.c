@@ -250,7 +250,8 @@ typedef struct {
 static void sys_eval(const creep_sys *sys, const double *y, double *f, double *jac)
 {
     double own[16], dv[4];
-    if (sys->nb > 1 && sys->p->geom_n > 0) {   /* the field, J and df/dv in one pass */
+    if (sys->p->geom_n > 0 && (jac != NULL || sys->nb > 1)) {
+        /* on a geometry table the field, J and df/dv in one pass */
         ws__geom_jacobian(sys->p, sys->model, sys->side, sys->cf->g_lo, sys->cf->g_hi, y,
                           jac ? jac : own, sys->nb == WS_FLOW_NB ? dv : NULL, f);
         if (jac == NULL) jac = own;
