@@ -70,9 +70,15 @@ def main() -> None:
         return
     t_bp, b1 = best_time(lambda: ws.hunting_branch(p), args.repeat)
     t_bq, b2 = best_time(lambda: ws.hunting_branch(q), args.repeat)
-    print(f"hunting_branch (continuation): cone {t_bp:.3f} s, cone's table {t_bq:.3f} s "
-          f"({t_bq / t_bp:.2f}x; nonlinear critical speeds {b1.nonlinear_critical_speed:.6f}, "
-          f"{b2.nonlinear_critical_speed:.6f} m/s)")
+    # the same cone on 601 points: the cycle (137 mm) crosses a third of the knots, whose
+    # rounding-level spline curvature the step control sees at each crossing
+    q601 = ws.with_geometry(p, cone_geometry(p.h, p.b, p.r, np.linspace(-0.3, 0.3, 601)),
+                            wheel_load=0, creep="constant")
+    t_b6, b3 = best_time(lambda: ws.hunting_branch(q601), args.repeat)
+    print(f"hunting_branch (continuation): cone {t_bp:.3f} s, cone's table {t_bq:.3f} s on "
+          f"2001 points ({t_bq / t_bp:.2f}x), {t_b6:.3f} s on 601 points ({t_b6 / t_bp:.2f}x); "
+          f"nonlinear critical speeds {b1.nonlinear_critical_speed:.6f}, "
+          f"{b2.nonlinear_critical_speed:.6f}, {b3.nonlinear_critical_speed:.6f} m/s")
 
 
 if __name__ == "__main__":
