@@ -46,8 +46,6 @@
 
 #include "ws_internal.h"
 
-#define WS_TWO_PI 6.28318530717958647692
-
 typedef enum { G_FULL, G_LAYER, G_ROLL } gphase;
 
 /* the table's region a phase uses, and the quantities of the model at y */
@@ -105,15 +103,10 @@ static void sigma_pq(const gctx *c, const gparts *g, double psi, double y, doubl
     *Q = G[1];
 }
 
-/* the slip function (P / (kappa eta))^2 + (Q / kappa)^2: < 1 inside the rolling region */
+/* the slip function in the region (ws__geom_slip): < 1 inside the rolling region */
 static double slip_of(const gctx *c, double psi, double y)
 {
-    gparts g;
-    parts(c, y, &g);
-    double P, Q;
-    sigma_pq(c, &g, psi, y, &P, &Q);
-    const double a = P / (g.kappa * g.eta), b = Q / g.kappa;
-    return a * a + b * b;
+    return ws__geom_slip(c->p, c->lo, c->hi, y, psi);
 }
 
 /* The physical state (y, psi, y', psi') of z. */
@@ -345,8 +338,9 @@ static void dense_fn(const void *src, double t, double *out)
 
 /* The levels of the phase at its state w, each >= 0 while it goes on (INFINITY
  * where it does not apply): L_JUMP the distance to the region's ends (in mm);
- * L_LOW, L_HIGH u below the width (FULL) or at 0 (LAYER, once armed) and u
- * past twice the width (LAYER), in widths; L_SLIP 1 - the slip function (ROLL). */
+ * L_LOW u down to the band's top (FULL; to the width once a polar arrival was
+ * given back) or to 0 (LAYER, once armed); L_HIGH u up to the departure
+ * layer's top (LAYER); L_SLIP 1 - the slip function (ROLL). */
 enum { L_JUMP, L_LOW, L_HIGH, L_SLIP, L_N };
 
 typedef struct {
@@ -457,19 +451,21 @@ static void enter(gsim *S, gphase ph, const double z[4], double phi0, double *w)
     }
 }
 
-/* ---- the polar phase next to Sigma ---------------------------------------
+/* ---- the arrival at Sigma in polar form -----------------------------------
  * Below the band's top (a twentieth of the velocity scale) the creep angle
  * relaxes at the rate |h'| / u, which holds explicit steps in t to the size
- * u / kappa.  There eq (6) is integrated in polar form with tau = |ln(u0 /
- * u)| as the variable: with f = (cos phi, sin phi), udot = G . f - kappa
- * (eta cos^2 + sin^2) and u phi' = G . f' + kappa (eta - 1) sin cos
- * (f' = (-sin, cos)), and d = -1 arriving (udot < 0), +1 leaving,
- *     dphi/dtau = d (u phi') / udot,   d(t, psi, y)/dtau = d u (1, psi', y') / udot,
+ * u / kappa.  An arrival (udot < 0) is integrated there in polar form with
+ * tau = ln(u0 / u) as the variable: with f = (cos phi, sin phi), udot = G . f
+ * - kappa (eta cos^2 + sin^2) and u phi' = G . f' + kappa (eta - 1) sin cos
+ * (f' = (-sin, cos)),
+ *     dphi/dtau = -(u phi') / udot,   d(t, psi, y)/dtau = -u (1, psi', y') / udot,
  * regular down to u = 0 and not stiff (the angle's rate per unit tau is
- * |h' / udot|).  An arrival runs to u = (the width) e^-40 (the rest of the way
- * is below rounding in time), a departure to twice the top; the phase is
- * given back to the Cartesian steps where udot changes sign or y leaves the
- * region (a contact jump: those steps end on it).  Nothing is slaved. */
+ * |h' / udot|), to u = (the width) e^-40 (the rest of the way is below
+ * rounding in time).  Nothing is slaved.  It is given back to the Cartesian
+ * steps where udot turns positive or y leaves the region (a contact jump:
+ * those steps end on it).  Departures are not taken this way: where they
+ * start (the rolling region's edge) udot is small and the angle stiff in
+ * tau too. */
 #define WS_POLAR_TAU 40.0
 /* A departure's slaved layer reaches WS_LEAVE widths: above it the creep
  * angle's relaxation (|h'| / u) still holds the Cartesian steps, below it the
@@ -482,14 +478,13 @@ static void enter(gsim *S, gphase ph, const double z[4], double phi0, double *w)
 typedef struct {
     const gctx *c;
     double u0;
-    int d;   /* -1 arriving, +1 leaving */
 } polar_ctx;
 
 static int polar_rhs(double tau, const double *a, double *da, void *ctx)
 {
     const polar_ctx *pc = (const polar_ctx *)ctx;
     const gctx *c = pc->c;
-    const double u = pc->u0 * exp(pc->d * tau), cs = cos(a[0]), sn = sin(a[0]);
+    const double u = pc->u0 * exp(-tau), cs = cos(a[0]), sn = sin(a[0]);
     gparts g;
     parts(c, a[3], &g);
     const double z[4] = {u * cs, u * sn, a[2], a[3]};
@@ -497,8 +492,8 @@ static int polar_rhs(double tau, const double *a, double *da, void *ctx)
     field_parts(c->p, &g, z, &dpsi, &dy, G);
     const double udot = G[0] * cs + G[1] * sn - g.kappa * (g.eta * cs * cs + sn * sn);
     const double uphi = -G[0] * sn + G[1] * cs + g.kappa * (g.eta - 1.0) * sn * cs;
-    if (!(pc->d * udot > 0.0)) return 1;   /* u turns: not this phase */
-    const double k = pc->d * u / udot;
+    if (!(udot < 0.0)) return 1;   /* u turns: not an arrival */
+    const double k = -u / udot;
     da[0] = k * uphi / u;
     da[1] = k;
     da[2] = k * dpsi;
@@ -508,7 +503,7 @@ static int polar_rhs(double tau, const double *a, double *da, void *ctx)
 
 static void polar_z(const polar_ctx *pc, double tau, const double *a, double z[4])
 {
-    const double u = pc->u0 * exp(pc->d * tau);
+    const double u = pc->u0 * exp(-tau);
     z[0] = u * cos(a[0]);
     z[1] = u * sin(a[0]);
     z[2] = a[2];
@@ -542,50 +537,30 @@ static int polar_samples(gsim *S, const polar_ctx *pc, const ws__rk_step *st, do
     return WS_OK;
 }
 
-/* The polar phase from (t, z) (u > 0) in the direction of udot there, to
- * u_end (a departure) or to Sigma (an arrival): on return (*t, z) is where it
- * ended and *arrived says how: 1 on Sigma (z's u = 0, *phi the arrival
- * direction), 0 at u_end or given back (*given = 1: udot turned, or y left
- * the region; z the last point reached).  Errors: WS_EMAXSTEPS, WS_EINTR,
- * sample errors. */
-static int polar(gsim *S, double *t, double z[4], double u_end, int *arrived, int *given,
-                 double *phi)
+/* The arrival from (t, z) (u > 0): on return *arrived is 1 when it reached
+ * Sigma ((*t, z) there, z's u = 0, *phi the arrival direction), 0 when it
+ * was given back (udot >= 0 at the start or on the way, y left the region,
+ * or t_end came first; (*t, z) the last point reached).  Errors:
+ * WS_EMAXSTEPS, WS_EINTR, sample errors. */
+static int polar(gsim *S, double *t, double z[4], int *arrived, double *phi)
 {
     const ws_sim_options *opt = S->opt;
-    *arrived = *given = 0;
+    *arrived = 0;
     const double u0 = ws__norm2(z[0], z[1]);
-    gparts g;
-    parts(&S->c, z[3], &g);
-    double dpsi, dy, G[2];
-    field_parts(S->p, &g, z, &dpsi, &dy, G);
-    const double udot0 = (G[0] * z[0] + G[1] * z[1]) / u0 -
-                         g.kappa * (g.eta * z[0] * z[0] + z[1] * z[1]) / (u0 * u0);
-    polar_ctx pc = {&S->c, u0, udot0 < 0.0 ? -1 : 1};
-    if (pc.d > 0) {   /* leaving: in tau the angle is stiff where udot is small (at the
-                         rolling region's edge), so the Cartesian steps go on */
-        *given = 1;
-        return WS_OK;
-    }
-    const double tau_end = pc.d < 0 ? log(u0 / S->width) + WS_POLAR_TAU : log(u_end / u0);
-    if (!(tau_end > 0.0)) {
-        *given = 1;
-        return WS_OK;
-    }
+    const polar_ctx pc = {&S->c, u0};
+    const double tau_end = log(u0 / S->width) + WS_POLAR_TAU;
     double a[4] = {atan2(z[1], z[0]), *t, z[2], z[3]}, f[4];
-    if (polar_rhs(0.0, a, f, &pc)) {
-        *given = 1;
-        return WS_OK;
-    }
+    if (!(tau_end > 0.0) || polar_rhs(0.0, a, f, (void *)&pc)) return WS_OK;
     ws__rk_step st;
-    double tau = 0.0, h = ws__rk_initial_h(polar_rhs, &pc, 4, 0.0, a, f, opt->rtol, opt->atol,
-                                           tau_end);
+    double tau = 0.0, h = ws__rk_initial_h(polar_rhs, (void *)&pc, 4, 0.0, a, f, opt->rtol,
+                                           opt->atol, tau_end);
     while (tau < tau_end) {
         if (ws__interrupted(&opt->interrupt, ++S->steps, 255)) return WS_EINTR;
         if (S->steps > opt->max_steps) return WS_EMAXSTEPS;
         const double hh = fmin(h, tau_end - tau);
         double err;
-        if (ws__dop853_try(polar_rhs, &pc, 4, tau, a, f, hh, opt->rtol, opt->atol, &st, &err) !=
-            WS_OK)
+        if (ws__dop853_try(polar_rhs, (void *)&pc, 4, tau, a, f, hh, opt->rtol, opt->atol, &st,
+                           &err) != WS_OK)
             err = INFINITY;
         S->tr->nfev += 12;
         if (!(err <= 1.0)) {
@@ -594,7 +569,7 @@ static int polar(gsim *S, double *t, double z[4], double u_end, int *arrived, in
             continue;
         }
         if (!(region_gap(&S->c, st.y1[3]) >= 0.0) || st.y1[1] > S->t_end) break;
-        (void)ws__rk_prepare_dense(polar_rhs, &pc, &st, &S->tr->nfev);
+        (void)ws__rk_prepare_dense(polar_rhs, (void *)&pc, &st, &S->tr->nfev);
         int e = S->t_eval ? polar_samples(S, &pc, &st, tau) : WS_OK;
         tau = hh >= tau_end - tau ? tau_end : tau + hh;
         memcpy(a, st.y1, sizeof a);
@@ -611,9 +586,10 @@ static int polar(gsim *S, double *t, double z[4], double u_end, int *arrived, in
     *t = a[1];
     polar_z(&pc, tau, a, z);
     *phi = a[0];
-    if (tau < tau_end) *given = 1;
-    else if (pc.d < 0) *arrived = 1;
-    if (*arrived) z[0] = z[1] = 0.0;
+    if (tau >= tau_end) {
+        *arrived = 1;
+        z[0] = z[1] = 0.0;
+    }
     return WS_OK;
 }
 
@@ -679,22 +655,22 @@ static int at_sigma(gsim *S, double t, double z[4], double phi, double *w)
     return WS_OK;
 }
 
-/* Into the polar phase from (t, z): arriving (u falls) or leaving (u grows);
- * then the phase after it, from where it ended (*t, z, w updated). */
+/* u at the band's top (or below it, u rising or falling): the arrival in
+ * polar form, else the Cartesian steps on down to the width, and below it
+ * the slaved layer as the last resort (*t, z, w updated). */
 static int polar_handoff(gsim *S, double *t, double z[4], double *w)
 {
-    int arrived, given, e;
+    int arrived, e;
     double phi;
-    if ((e = polar(S, t, z, 2.0 * S->top, &arrived, &given, &phi)) != WS_OK) return e;
-    const double u = ws__norm2(z[0], z[1]);
+    if ((e = polar(S, t, z, &arrived, &phi)) != WS_OK) return e;
     if (arrived) return at_sigma(S, *t, z, phi, w);
-    if (given && (u <= S->width || S->low_width)) {
-        enter(S, G_LAYER, z, 0.0, w);   /* the slaved layer, the last resort */
+    if (ws__norm2(z[0], z[1]) <= S->width || S->low_width) {
+        enter(S, G_LAYER, z, 0.0, w);
         S->armed = 1;
         S->low_width = 0;
     } else {
         enter(S, G_FULL, z, 0.0, w);
-        S->low_width = given;   /* given back: on to the width in Cartesian steps */
+        S->low_width = 1;
     }
     return WS_OK;
 }

@@ -281,6 +281,15 @@ int ws_geom_sigma(const ws_wheelset *p, double y, double psi, double out[5])
     return WS_OK;
 }
 
+double ws__geom_slip(const ws_wheelset *p, size_t lo, size_t hi, double y, double psi)
+{
+    double g[WS_NGEOM], dg[WS_NGEOM], cx, Q, kappa, eta;
+    ws__geom_eval(p, lo, hi, y, g, dg);
+    sigma_parts(p, p->v, y, g, dg, &cx, &Q, &kappa, &eta);
+    const double P = cx * psi;
+    return (P / (kappa * eta)) * (P / (kappa * eta)) + (Q / kappa) * (Q / kappa);
+}
+
 /* int_0^y dr / e over the table, Simpson's rule on each piece (4 panels) */
 static double piece_integral(const ws_wheelset *p, size_t k, double a, double b)
 {
@@ -411,11 +420,7 @@ static int roll_rhs(double t, const double *s, double *ds, void *ctx)
 
 static double roll_slip(const roll_ctx *c, const double *s)
 {
-    double g[WS_NGEOM], dg[WS_NGEOM], cx, Q, kappa, eta;
-    ws__geom_eval(c->p, c->lo, c->hi, s[0], g, dg);
-    sigma_parts(c->p, c->p->v, s[0], g, dg, &cx, &Q, &kappa, &eta);
-    const double P = cx * s[1];
-    return (P / (kappa * eta)) * (P / (kappa * eta)) + (Q / kappa) * (Q / kappa);
+    return ws__geom_slip(c->p, c->lo, c->hi, s[0], s[1]);
 }
 
 /* >= 0 while rolling goes on: the slip function below 1 and y inside the region */

@@ -336,6 +336,11 @@ void ws__spline_m(const double *x, const double *y, size_t n, double *m, double 
 void ws__geom_eval(const ws_wheelset *p, size_t lo, size_t hi, double y, double g[WS_NGEOM],
                    double dg[WS_NGEOM]);
 
+/* The slip function (P / (kappa eta))^2 + (Q / kappa)^2 of the rolling
+ * point (y, psi) on the table's pieces lo..hi (ws_geom_sigma's; below 1
+ * inside the rolling region). */
+double ws__geom_slip(const ws_wheelset *p, size_t lo, size_t hi, double y, double psi);
+
 /* The smooth region of a geometry table around y (its pieces lo..hi: between
  * the knots where a contact jumps, left and right values differing): at a
  * jump knot itself, the region that dir (the motion's sign) goes into. */
