@@ -369,6 +369,14 @@ def test_sections_and_exponents_on_a_cone_table(cone):
     la = ws.lyapunov_exponents(p60, s0, 4.0, t_transient=1.0)
     lb = ws.lyapunov_exponents(q60, s0, 4.0, t_transient=1.0)
     np.testing.assert_allclose(lb, la, rtol=1e-6, atol=1e-6)
+    # the brute-force bifurcation diagram (sections over speed) on the table: the cone's
+    da = ws.bifurcation_diagram(p, [58.0, 62.0], s0=s0, t_end=4.0, t_transient=1.0,
+                                progress=False)
+    db = ws.bifurcation_diagram(q, [58.0, 62.0], s0=s0, t_end=4.0, t_transient=1.0,
+                                progress=False)
+    np.testing.assert_array_equal(db["count"].values, da["count"].values)
+    ya, yb = da["section"].values, db["section"].values
+    np.testing.assert_allclose(yb, ya, rtol=0, atol=1e-8 * np.nanmax(np.abs(ya)))
 
 
 def reference_coulomb(g, p, W, mu, s0, t_end, eps=1e-8, rtol=1e-12, atol=1e-15):

@@ -239,7 +239,9 @@ def wheelset(p: Any, name: str = "p", geometry: bool = False) -> Wheelset:
                          "supported here yet; the smooth models' simulate_creep, "
                          "linear_eigenvalues, linear_critical_speed, periodic_orbit, "
                          "continue_orbits, hunting_branch, poincare_section, "
-                         "lyapunov_exponents, critical_speed and hunting_basin take it")
+                         "bifurcation_diagram, lyapunov_exponents, critical_speed and "
+                         "hunting_basin take it, and the Coulomb model's simulate_coulomb, "
+                         "stick_level_map_on and slip_roll_cycle_on")
     return p
 
 

@@ -799,7 +799,9 @@ def bifurcation_diagram(p: Any, speeds: Any, *, s0: Any = (1e-3, 0.0, 0.0, 0.0),
     Parameters
     ----------
     p : Wheelset or Normalized
-        The model's parameters (``Normalized``: the Coulomb model).
+        The model's parameters (``Normalized``: the Coulomb model; a
+        :class:`~wheelset.ProfiledWheelset`: the smooth models on its contact
+        geometry).
     speeds : array_like
         Speeds [m/s] (Coulomb: ``omega`` [rad/s]).
     s0 : array_like, shape ``(4,)``
@@ -822,7 +824,7 @@ def bifurcation_diagram(p: Any, speeds: Any, *, s0: Any = (1e-3, 0.0, 0.0, 0.0),
     xarray.Dataset
         ``section`` and ``count`` over the speeds, as above.
     """
-    model = _args.model_of(p, model)
+    model = _args.model_of(p, model, geometry=True)
     dim, components = (("omega", ["u_x", "u_y", "x", "y"]) if model == "coulomb"
                        else ("v", ["y", "psi", "dy", "dpsi"]))
     s = tuple(float(x) for x in _args.state(s0, "s0"))
