@@ -85,14 +85,101 @@ void ws__geom_eval(const ws_wheelset *p, size_t lo, size_t hi, double y, double 
     }
 }
 
-int ws_geometry_spline(double *rows, size_t n)
+/* ---- smoothing within the values' noise --------------------------------
+ * A natural cubic spline with knot values g and second derivatives M
+ * (M_0 = M_m-1 = 0) satisfies R M = Q^T g: R tridiagonal (h_k-1 / 6,
+ * (h_k-1 + h_k) / 3, h_k / 6), (Q^T g)_k the jump of the secants' slopes at
+ * the interior knot k.  Of the splines with sum (g - v)^2 <= m sigma^2 the
+ * one of least integral g''^2 (Reinsch's smoothing spline) is, for the
+ * multiplier mu that keeps it within sigma,
+ *     (R + mu Q^T Q) M = Q^T v,   g = v - mu Q M,
+ * whose deviation mu^2 |Q M|^2 grows with mu from 0 (the interpolating
+ * spline) to the least-squares line's. */
+typedef struct {
+    const double *x;
+    size_t m;
+    double *a, *b, *c, *d, *r, *M, *qm;   /* m each (7 m doubles) */
+} smoother;
+
+/* The spline of mu: M (interior knots) and Q M, and its deviation. */
+static double smooth_deviation(const smoother *s, double mu)
+{
+    const double *x = s->x;
+    const size_t m = s->m, N = m - 2;
+    double *a = s->a, *b = s->b, *c = s->c, *d = s->d, *M = s->M;
+    for (size_t i = 0; i < N; i++) {   /* row i (knot i + 1) of R + mu Q^T Q */
+        const double i0 = 1.0 / (x[i + 1] - x[i]), i1 = 1.0 / (x[i + 2] - x[i + 1]);
+        const double i2 = i + 3 < m ? 1.0 / (x[i + 3] - x[i + 2]) : 0.0;
+        a[i] = (x[i + 2] - x[i]) / 3.0 + mu * (i0 * i0 + (i0 + i1) * (i0 + i1) + i1 * i1);
+        b[i] = (x[i + 2] - x[i + 1]) / 6.0 - mu * i1 * (i0 + 2.0 * i1 + i2);
+        c[i] = mu * i1 * i2;
+    }
+    /* L D L^T of the pentadiagonal matrix, in place: b, c become L's columns */
+    for (size_t i = 0; i < N; i++) {
+        double di = a[i];
+        if (i >= 1) di -= b[i - 1] * b[i - 1] * d[i - 1];
+        if (i >= 2) di -= c[i - 2] * c[i - 2] * d[i - 2];
+        d[i] = di;
+        if (i + 1 < N) b[i] = (b[i] - (i >= 1 ? b[i - 1] * c[i - 1] * d[i - 1] : 0.0)) / di;
+        if (i + 2 < N) c[i] /= di;
+    }
+    double *z = M + 1;
+    for (size_t i = 0; i < N; i++) {
+        z[i] = s->r[i] - (i >= 1 ? b[i - 1] * z[i - 1] : 0.0) - (i >= 2 ? c[i - 2] * z[i - 2] : 0.0);
+    }
+    for (size_t i = N; i-- > 0;) {
+        z[i] /= d[i];
+        if (i + 1 < N) z[i] -= b[i] * z[i + 1];
+        if (i + 2 < N) z[i] -= c[i] * z[i + 2];
+    }
+    M[0] = M[m - 1] = 0.0;
+    double sum = 0.0;
+    for (size_t j = 0; j < m; j++) {   /* (Q M)_j */
+        double q = 0.0;
+        if (j > 0) q += (M[j - 1] - M[j]) / (x[j] - x[j - 1]);
+        if (j + 1 < m) q += (M[j + 1] - M[j]) / (x[j + 1] - x[j]);
+        s->qm[j] = q;
+        sum += q * q;
+    }
+    return mu * mu * sum;
+}
+
+/* The m >= 3 values v at the knots x replaced by the smoothing spline's
+ * within the rms deviation sigma > 0: the largest multiplier mu (to 5 %, by
+ * bisection in log mu) that keeps within it, or the least-squares line. */
+static void smooth_values(const double *x, double *v, size_t m, double sigma, double *work)
+{
+    smoother s = {x, m, work, work + m, work + 2 * m, work + 3 * m, work + 4 * m,
+                  work + 5 * m, work + 6 * m};
+    for (size_t k = 1; k + 1 < m; k++)   /* Q^T v */
+        s.r[k - 1] = (v[k + 1] - v[k]) / (x[k + 1] - x[k]) - (v[k] - v[k - 1]) / (x[k] - x[k - 1]);
+    const double h = (x[m - 1] - x[0]) / (double)(m - 1), target = (double)m * sigma * sigma;
+    /* mu ~ h^3 balances R and mu Q^T Q; the line is reached near (m)^4 h^3 */
+    double lo = 3.0 * log(h) - 30.0, hi = 3.0 * log(h) + 4.0 * log((double)m) + 30.0;
+    double mu = exp(hi);
+    if (!(smooth_deviation(&s, mu) <= target)) {
+        for (int it = 0; it < 80 && hi - lo > 0.05; it++) {
+            const double mid = 0.5 * (lo + hi);
+            if (smooth_deviation(&s, exp(mid)) <= target) lo = mid;
+            else hi = mid;
+        }
+        mu = exp(lo);
+        if (!(smooth_deviation(&s, mu) <= target)) return;   /* the values as they are */
+    }
+    for (size_t j = 0; j < m; j++) v[j] -= mu * s.qm[j];
+}
+
+int ws_geometry_spline(double *rows, size_t n, const double noise[WS_NGEOM])
 {
     if (rows == NULL || n < 2) return WS_EARG;
     for (size_t i = 1; i < n; i++)
         if (!(rows[i * WS_GEOM_ROW] > rows[(i - 1) * WS_GEOM_ROW])) return WS_EARG;
-    double *buf = malloc(4 * n * sizeof *buf);
+    if (noise)
+        for (int i = 0; i < WS_NGEOM; i++)
+            if (!(noise[i] >= 0.0 && isfinite(noise[i]))) return WS_EARG;
+    double *buf = malloc(11 * n * sizeof *buf);
     if (buf == NULL) return WS_ENOMEM;
-    double *x = buf, *v = buf + n, *m = buf + 2 * n, *c = buf + 3 * n;
+    double *x = buf, *v = buf + n, *m = buf + 2 * n, *c = buf + 3 * n, *work = buf + 4 * n;
     const ws_wheelset view = {.geom_n = n, .geom = rows};
     size_t a = 0;
     while (a + 1 < n) {   /* the region of knots a..b */
@@ -104,6 +191,14 @@ int ws_geometry_spline(double *rows, size_t n)
                 const double *row = rows + (a + k) * WS_GEOM_ROW;
                 x[k] = row[0];
                 v[k] = row[1 + (k == 0 ? WS_NGEOM : 0) + i];   /* the first knot's right value */
+            }
+            if (len >= 3 && noise && noise[i] > 0.0) {
+                smooth_values(x, v, len, noise[i], work);
+                for (size_t k = 0; k < len; k++) {   /* the values, as the splines' */
+                    double *row = rows + (a + k) * WS_GEOM_ROW;
+                    if (k > 0 || a == 0) row[1 + i] = v[k];                  /* left */
+                    if (k + 1 < len || b + 1 == n) row[1 + WS_NGEOM + i] = v[k];   /* right */
+                }
             }
             if (len < 3) m[0] = m[1] = 0.0;
             else ws__spline_m(x, v, len, m, c);

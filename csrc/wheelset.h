@@ -105,9 +105,15 @@ enum { WS_G_RHOL, WS_G_RHOR, WS_G_E, WS_G_COSL, WS_G_COSR, WS_G_FN, WS_G_KXL, WS
  * knots and values filled): for each quantity, the natural cubic spline
  * through the knots of each smooth region (between the jump knots, whose
  * left and right values differ; a region of two knots is linear), written
- * into the rows' last 2 WS_NGEOM places.  WS_EARG for n < 2 or knots not
- * increasing, WS_ENOMEM. */
-int ws_geometry_spline(double *rows, size_t n);
+ * into the rows' last 2 WS_NGEOM places.  With noise (WS_NGEOM values >= 0,
+ * may be NULL) a quantity of noise[i] > 0 is first smoothed in each region
+ * of three knots or more: its values are replaced by those of the smoothing
+ * spline of least curvature whose rms deviation from them is at most
+ * noise[i] (their rounding: a table whose values are a line to their
+ * rounding becomes that line, and its slope no longer wiggles from knot to
+ * knot).  WS_EARG for n < 2, knots not increasing or a noise negative or
+ * not finite, WS_ENOMEM. */
+int ws_geometry_spline(double *rows, size_t n, const double noise[WS_NGEOM]);
 
 /* The Coulomb model's rolling on a geometry table (docs/model.md section 12):
  * on Sigma, y' = v psi and psi' = -v dr(y) / (2 e r) (the nonlinear rolling

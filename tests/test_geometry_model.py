@@ -27,6 +27,65 @@ def cone():
                                wheel_load=0, creep="constant")
 
 
+def _one_column_rows(x, v):
+    """Table rows (no jumps) whose right rolling-radius column is v, the rest constant."""
+    left = np.tile([0.0, 0.0, 0.75, 1.0, 1.0, 0.0, 1e7, 9e6, 1e7, 9e6, 2e4, 2e4], (len(x), 1))
+    left[:, 1] = v
+    return np.column_stack([x, left, left, np.zeros_like(left), np.zeros_like(left)])
+
+
+def test_table_smoothing_is_the_smoothing_spline_of_scipy():
+    # a curve with noise 1e-7 (far above rounding, so SciPy's solve is exact enough):
+    # the values kept within the rms 1e-7 asked, and the smoothing spline of least
+    # curvature that deviates as much, SciPy's make_smoothing_spline at the lam found here
+    from scipy.interpolate import make_smoothing_spline
+    x = np.linspace(-0.02, 0.03, 301)
+    rng = np.random.default_rng(7)
+    v = 1e-3 * np.sin(150 * x) + 2e-3 * x + 1e-7 * rng.standard_normal(len(x))
+    sigma = 1e-7
+    noise = np.zeros(12)
+    noise[1] = sigma
+    g = _core.geometry_spline(_one_column_rows(x, v), noise)[:, 2]
+    dev = np.sqrt(np.mean((g - v) ** 2))
+    assert 0.5 * sigma < dev <= sigma
+
+    def excess(log_lam):
+        f = make_smoothing_spline(x, v, lam=np.exp(log_lam))
+        return np.sqrt(np.mean((f(x) - v) ** 2)) - dev
+    f = make_smoothing_spline(x, v, lam=np.exp(brentq(excess, -60.0, 0.0, xtol=1e-12)))
+    assert np.abs(f(x) - g).max() < 1e-6 * sigma
+    # the other columns (no noise given, or constant) unchanged, bit for bit
+    rows = _one_column_rows(x, v)
+    out = _core.geometry_spline(rows, noise)
+    keep = [c for c in range(25) if c not in (2, 14)]   # the column's left and right values
+    np.testing.assert_array_equal(out[:, keep], rows[:, keep])
+    np.testing.assert_array_equal(out[:, 14], g)
+
+
+def test_table_smoothing_takes_a_cones_rounding_out_of_its_slope():
+    # r_S - r of a cone, rounded through the radius r as tables are: its secants' slopes
+    # wiggle by eps r / dy (1e-13 on 2,001 knots); smoothed within that rounding the
+    # spline is the cone's line, its slope h to 2e-14 (SciPy's natural spline through
+    # the values) where the interpolating spline's is off by 1e-13
+    from scipy.interpolate import CubicSpline
+    h, r = 0.1, 0.43
+    x = np.linspace(-0.3, 0.3, 2001)
+    v = (r + h * x) - r
+    noise = np.zeros(12)
+    noise[1] = 2 * np.finfo(float).eps * r
+    fine = np.linspace(-0.29, 0.29, 100001)
+    slope = {}
+    for name, nz in (("interpolated", None), ("smoothed", noise)):
+        g = _core.geometry_spline(_one_column_rows(x, v), nz)[:, 2]
+        assert np.sqrt(np.mean((g - v) ** 2)) <= noise[1]
+        slope[name] = np.abs(CubicSpline(x, g, bc_type="natural")(fine, 1) - h).max()
+    assert slope["smoothed"] < 2e-14 < 1e-13 < slope["interpolated"], slope
+    with pytest.raises(ValueError, match="geometry_spline"):
+        _core.geometry_spline(_one_column_rows(x, v), -noise)
+    with pytest.raises(ValueError, match="noise"):
+        _core.geometry_spline(_one_column_rows(x, v), noise[:5])
+
+
 @pytest.mark.parametrize("model", ["linear", "tanh", "polach_dry"])
 def test_a_cone_table_gives_the_cone(cone, model):
     p, q = cone

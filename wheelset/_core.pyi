@@ -129,7 +129,7 @@ def creep_lyapunov(p: Sequence[float], s0: Sequence[float], model: int, t_transi
 PHYS_FIELDS: tuple[str, ...]   # the Wheelset fields in the order of the core's vectors
 NORM_FIELDS: tuple[str, ...]   # the Normalized fields likewise
 GRAZING_EPS: tuple[float, float]   # ws_grazing_curve's offsets above A_max
-def geometry_spline(rows: Any) -> Any: ...   # (n, 49) rows with the splines' y'' filled
+def geometry_spline(rows: Any, noise: Any = None) -> Any: ...   # (n, 49) rows, smoothed within noise (12), y'' filled
 def geom_sigma(p: Sequence[Any], y: Any, psi: Any) -> Any: ...   # (n, 5): P, Q, kappa, eta, S
 def geom_amax(p: Sequence[Any], speeds: Any) -> Any: ...   # (m,) A_max [m]
 def geom_rolling_exit(p: Sequence[Any], y0: Any, psi0: Any, t_max: float, rtol: float,

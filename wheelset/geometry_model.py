@@ -50,7 +50,9 @@ class GeometryTable:
     data : ndarray (n, 49)
         The core's rows: ``y``, the left values, the right values and their second
         derivatives in ``y`` (a natural cubic spline in each smooth region between
-        the jumps, ``ws_geometry_spline``).
+        the jumps, ``ws_geometry_spline``; the values there smoothed within their
+        rounding, so they may differ from ``left`` and ``right`` by a few units
+        in the last place).
     wheel_load : float
         The vertical load per wheel [N] (0: no gravitational stiffness).
     creep : str
@@ -153,6 +155,22 @@ def _side_creep(g: ContactGeometry, load: np.ndarray, mu: float, E: float,
     return out
 
 
+def _rounding(cols: np.ndarray, g: ContactGeometry) -> np.ndarray:
+    """Each column's rounding [its unit]: twice the unit roundoff of its largest value.
+
+    The rolling-radius columns are differences of radii, so theirs is the
+    radii's.  The table's spline smooths each column within it
+    (``ws_geometry_spline``): a column that is a line to its rounding (a
+    cone's ``r_S - r``) becomes that line, and its slope, which the
+    variational equations and the step control see, no longer wiggles from
+    knot to knot (by ``eps r / dy``: 2e-13 on a 2,001-point cone table).
+    """
+    scale = np.max(np.abs(cols), axis=0)
+    radii = max(float(np.max(np.abs(g.r_left))), float(np.max(np.abs(g.r_right))))
+    scale[0] = scale[1] = max(radii, scale[0], scale[1])
+    return 2.0 * np.finfo(float).eps * scale
+
+
 def with_geometry(p: Any, geometry: Any, *, wheel_load: Any = None, mu: Any = None,
                   creep: str = "contact", E: float = STEEL_E,
                   nu: float = STEEL_NU) -> ProfiledWheelset:
@@ -226,7 +244,7 @@ def with_geometry(p: Any, geometry: Any, *, wheel_load: Any = None, mu: Any = No
         cols[:, 6:] = [p.k_x, p.k_y, p.k_x, p.k_y, p.C, p.C]
     knots, left, right = table_pieces(g, cols)
     rows = np.column_stack([knots, left, right, np.zeros_like(left), np.zeros_like(right)])
-    data = _core.geometry_spline(rows)
+    data = _core.geometry_spline(rows, _rounding(cols, g))
     for arr in (knots, left, right, data):   # the table is shared by the wheelsets made of it
         arr.flags.writeable = False
     table = GeometryTable(knots, left, right, g, data, W, creep)

@@ -418,7 +418,9 @@ static void fuzz_geometry(reader *r, int raw)
             g[WS_G_CL] = g[WS_G_CR] = raw ? next_double(r) : fold(next_double(r), 1e3, 3e4);
         }
     }
-    const int s1 = ws_geometry_spline(rows, NK);
+    double noise[WS_NGEOM];   /* the smoothing's (any bits raw; up to 1e-3 else) */
+    for (int i = 0; i < WS_NGEOM; i++) noise[i] = raw ? next_double(r) : fold(next_double(r), 0.0, 1e-3);
+    const int s1 = ws_geometry_spline(rows, NK, (jump & 1) ? noise : NULL);
     CHECK(s1 == WS_OK || s1 == WS_EARG);
     if (s1 != WS_OK) return;
     const double v[WS_NPHYS] = {1420.0, 751.0, 0.75, 0.43, 0.1, 1e6, 1e6, 2e4, 1e7, 9e6,

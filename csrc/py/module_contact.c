@@ -241,11 +241,17 @@ static PyObject *py_uic60(PyObject *self, PyObject *arg)
     return Py_BuildValue("(NN)", s, z);
 }
 
-/* geometry_spline(rows) -> a copy of the (n, WS_GEOM_ROW) float64 rows with the
+/* geometry_spline(rows, noise=None) -> a copy of the (n, WS_GEOM_ROW) float64
+ * rows with the values smoothed within noise (WS_NGEOM values) and the
  * second derivatives filled (ws_geometry_spline). */
-static PyObject *py_geometry_spline(PyObject *self, PyObject *arg)
+static PyObject *py_geometry_spline(PyObject *self, PyObject *args)
 {
     (void)self;
+    PyObject *arg, *noise_obj = Py_None;
+    if (!PyArg_ParseTuple(args, "O|O:geometry_spline", &arg, &noise_obj)) return NULL;
+    double noise[WS_NGEOM];
+    const int smooth = noise_obj != Py_None;
+    if (smooth && ws_py_parse_vector(noise_obj, noise, WS_NGEOM, "noise") < 0) return NULL;
     PyArrayObject *in = (PyArrayObject *)PyArray_FROMANY(arg, NPY_DOUBLE, 2, 2,
                                                          NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED);
     if (in == NULL) return NULL;
@@ -261,7 +267,7 @@ static PyObject *py_geometry_spline(PyObject *self, PyObject *arg)
     const size_t n = (size_t)PyArray_DIM(out, 0);
     double *rows = (double *)PyArray_DATA(out);
     Py_BEGIN_ALLOW_THREADS
-    status = ws_geometry_spline(rows, n);
+    status = ws_geometry_spline(rows, n, smooth ? noise : NULL);
     Py_END_ALLOW_THREADS
     if (ws_py_raise_status(status, "geometry_spline") < 0) {
         Py_DECREF(out);
@@ -466,8 +472,9 @@ PyMethodDef ws_py_contact_methods[] = {
      PyDoc_STR("The rolling set's slip data on a geometry table (ws_geom_sigma).")},
     {"geom_amax", py_geom_amax, METH_VARARGS,
      PyDoc_STR("The largest rolling amplitude without slip on a geometry table (ws_geom_amax).")},
-    {"geometry_spline", py_geometry_spline, METH_O,
-     PyDoc_STR("A geometry table's rows with their splines' second derivatives (ws_geometry_spline).")},
+    {"geometry_spline", py_geometry_spline, METH_VARARGS,
+     PyDoc_STR("A geometry table's rows, smoothed within noise, with their splines' second "
+               "derivatives (ws_geometry_spline).")},
     {"s1002", py_s1002, METH_O,
      PyDoc_STR("EN 13715's S1002 wheel profile z(s) and its section boundaries (ws_s1002).")},
     {"uic60", py_uic60, METH_O,

@@ -1247,7 +1247,7 @@ static void test_geom_coulomb(void)
             v[WS_G_CL] = v[WS_G_CR] = p.C;
         }
     }
-    CHECK(ws_geometry_spline(rows, N) == WS_OK, "spline");
+    CHECK(ws_geometry_spline(rows, N, NULL) == WS_OK, "spline");
     ws_wheelset pg = p;
     pg.geom_n = N;
     pg.geom = rows;
