@@ -16,12 +16,15 @@
  * and on Sigma (u = 0) G is the (P, Q) of ws_geom_sigma: the limit directions
  * (10)-(11) and the slip condition hold at each point with the local P, Q,
  * kappa, eta.  Phases:
- *   FULL   slipping: Dormand-Prince 8(5,3) on z, down to a twentieth of the
- *          velocity scale, from where the arrival at Sigma is eq (6) in polar
- *          form with tau = ln(u0 / u) as the variable (polar(); regular to
- *          u = 0 and not stiff, the angle not slaved: on real profiles it can
- *          still be turning there): STICK inside the rolling region, CROSS
- *          outside;
+ *   FULL   slipping: Dormand-Prince 8(5,3) on z, and Radau IIA in the band
+ *          between the layer's width and a twentieth of the velocity scale
+ *          (the top), where the angle's relaxation holds explicit steps;
+ *          down to the top (or to half the phase's peak u, for a short slip
+ *          that stays below it), from where the arrival at Sigma is eq (6)
+ *          in polar form with tau = ln(u0 / u) as the variable (polar();
+ *          regular to u = 0, the angle not slaved: on real profiles it can
+ *          still be turning there; Radau steps in tau where the angle is
+ *          stiff there too): STICK inside the rolling region, CROSS outside;
  *   LAYER  a departure (SLIP, CROSS) up to WS_LEAVE layer widths: the creep
  *          angle slaved to the local repelling direction to first order in u
  *          (Newton's method from the last one), (u, psi, y) integrated; it
@@ -271,7 +274,17 @@ typedef struct {
     double leave;        /* a departure's slaved layer up to this u */
     int low_width;       /* FULL hands over at the width, not the top (a polar
                             phase was given back) */
+    double peak;         /* FULL: the largest u of the phase so far */
 } gsim;
+
+/* FULL's hand-over to the polar arrival: u down to the top, or, for a phase
+ * that stays below it (a short slip from a departure's layer), to half its
+ * peak (u is falling there, udot well below 0, so tau is a good variable);
+ * to the width once a polar arrival was given back */
+static double handover(const gsim *S)
+{
+    return S->low_width ? S->width : fmin(S->top, 0.5 * S->peak);
+}
 
 /* the phase's state w as z */
 static void phase_z(const gsim *S, const double *w, double z[4])
@@ -356,7 +369,7 @@ static void levels(const gsim *S, const double *w, double L[L_N])
 {
     for (int i = 0; i < L_N; i++) L[i] = INFINITY;
     if (S->ph == G_FULL) {
-        const double thr = S->low_width ? S->width : S->top;
+        const double thr = handover(S);
         L[L_JUMP] = 1e3 * region_gap(&S->c, w[3]);
         L[L_LOW] = (ws__norm2(w[0], w[1]) - thr) / thr;
     } else if (S->ph == G_LAYER) {
@@ -430,6 +443,7 @@ static void enter(gsim *S, gphase ph, const double z[4], double phi0, double *w)
     if (ph == G_FULL) {
         S->n = 4;
         memcpy(w, z, 4 * sizeof(double));
+        S->peak = ws__norm2(z[0], z[1]);
     } else if (ph == G_LAYER) {
         S->n = 3;
         const double u = ws__norm2(z[0], z[1]);
@@ -459,13 +473,14 @@ static void enter(gsim *S, gphase ph, const double z[4], double phi0, double *w)
  * - kappa (eta cos^2 + sin^2) and u phi' = G . f' + kappa (eta - 1) sin cos
  * (f' = (-sin, cos)),
  *     dphi/dtau = -(u phi') / udot,   d(t, psi, y)/dtau = -u (1, psi', y') / udot,
- * regular down to u = 0 and not stiff (the angle's rate per unit tau is
- * |h' / udot|), to u = (the width) e^-40 (the rest of the way is below
- * rounding in time).  Nothing is slaved.  It is given back to the Cartesian
+ * regular down to u = 0 (the angle's rate per unit tau is |h' / udot|:
+ * stiff only where udot is small, near the rolling region's edge, where the
+ * steps are Radau's), until what is left of (t, psi, y) is below a
+ * hundredth of the tolerance (it is added then) or at the latest to u =
+ * (the width) e^-40.  Nothing is slaved.  It is given back to the Cartesian
  * steps where udot turns positive or y leaves the region (a contact jump:
- * those steps end on it).  Departures are not taken this way: where they
- * start (the rolling region's edge) udot is small and the angle stiff in
- * tau too. */
+ * those steps end on it).  Departures are not taken this way: tau = ln(u0 /
+ * u) cannot pass the peak of u that a departure reaches. */
 #define WS_POLAR_TAU 40.0
 /* A departure's slaved layer reaches WS_LEAVE widths: above it the creep
  * angle's relaxation (|h'| / u) still holds the Cartesian steps, below it the
@@ -474,6 +489,9 @@ static void enter(gsim *S, gphase ph, const double z[4], double phi0, double *w)
  * 9e-9 s at 1e-3, 4e-7 s at 1e-2). */
 #define WS_LEAVE 100.0
 #define WS_POLAR_TOP 0.05
+/* h |d(dphi/dtau)/dphi| above which the polar steps are Radau's (the 8(5,3)
+ * pair's stability bound on the negative real axis is about 6) */
+#define WS_POLAR_STIFF 3.0
 
 typedef struct {
     const gctx *c;
@@ -510,23 +528,37 @@ static void polar_z(const polar_ctx *pc, double tau, const double *a, double z[4
     z[3] = a[3];
 }
 
-/* the samples of an accepted polar step (st, from tau0) at t_eval's times in
- * its span of t, by bisection on the dense output's t (increasing in tau) */
-static int polar_samples(gsim *S, const polar_ctx *pc, const ws__rk_step *st, double tau0)
+/* the samples of an accepted polar step from (tau0, a0) to (tau0 + h, a1),
+ * its dense output dense(src, tau, a), at t_eval's times in its span of t,
+ * by bisection on the dense output's t (increasing in tau) */
+typedef void (*polar_dense_fn)(const void *src, double tau, double *a);
+
+static void polar_rk_dense(const void *src, double tau, double *a)
 {
-    const double t0 = st->y0[1], t1 = st->y1[1];
+    ws__rk_dense((const ws__rk_step *)src, tau, a);
+}
+
+static void polar_radau_dense(const void *src, double tau, double *a)
+{
+    ws__radau_dense((const ws__radau_step *)src, tau, a);
+}
+
+static int polar_samples(gsim *S, const polar_ctx *pc, polar_dense_fn dense, const void *src,
+                         double tau0, double h, const double *a0, const double *a1)
+{
+    const double t0 = a0[1], t1 = a1[1];
     while (S->next_eval < S->n_eval && S->t_eval[S->next_eval] <= t1) {
         const double te = S->t_eval[S->next_eval];
-        double lo = tau0, hi = tau0 + st->h, a[4], z[4], s[4];
+        double lo = tau0, hi = tau0 + h, a[4], z[4], s[4];
         if (te <= t0) {
-            memcpy(a, st->y0, sizeof a);
+            memcpy(a, a0, sizeof a);
         } else {
             for (int it = 0; it < 60; it++) {
                 const double mid = 0.5 * (lo + hi);
-                ws__rk_dense(st, mid, a);
+                dense(src, mid, a);
                 if (a[1] < te) lo = mid; else hi = mid;
             }
-            ws__rk_dense(st, 0.5 * (lo + hi), a);
+            dense(src, 0.5 * (lo + hi), a);
         }
         polar_z(pc, 0.5 * (lo + hi), a, z);
         to_physical(&S->c, z, s);
@@ -540,8 +572,11 @@ static int polar_samples(gsim *S, const polar_ctx *pc, const ws__rk_step *st, do
 /* The arrival from (t, z) (u > 0): on return *arrived is 1 when it reached
  * Sigma ((*t, z) there, z's u = 0, *phi the arrival direction), 0 when it
  * was given back (udot >= 0 at the start or on the way, y left the region,
- * or t_end came first; (*t, z) the last point reached).  Errors:
- * WS_EMAXSTEPS, WS_EINTR, sample errors. */
+ * or t_end came first; (*t, z) the last point reached).  Dormand-Prince
+ * 8(5,3) steps in tau, and Radau IIA steps (radau.c) from where the angle's
+ * relaxation, -d(dphi/dtau)/dphi, holds the explicit steps by stability (h
+ * times it above WS_POLAR_STIFF: arrivals near the rolling region's edge,
+ * where udot is small).  Errors: WS_EMAXSTEPS, WS_EINTR, sample errors. */
 static int polar(gsim *S, double *t, double z[4], int *arrived, double *phi)
 {
     const ws_sim_options *opt = S->opt;
@@ -551,30 +586,59 @@ static int polar(gsim *S, double *t, double z[4], int *arrived, double *phi)
     const double tau_end = log(u0 / S->width) + WS_POLAR_TAU;
     double a[4] = {atan2(z[1], z[0]), *t, z[2], z[3]}, f[4];
     if (!(tau_end > 0.0) || polar_rhs(0.0, a, f, (void *)&pc)) return WS_OK;
+    /* the Radau steps' tolerances (coulomb.c's band: an error estimate of order 3) */
+    const double rtol_r = pow(opt->rtol, 0.9), atol_r = rtol_r * (opt->atol / opt->rtol);
     ws__rk_step st;
+    ws__radau_step rs, prev;
+    int stiff = 0, have_prev = 0;
     double tau = 0.0, h = ws__rk_initial_h(polar_rhs, (void *)&pc, 4, 0.0, a, f, opt->rtol,
                                            opt->atol, tau_end);
     while (tau < tau_end) {
         if (ws__interrupted(&opt->interrupt, ++S->steps, 255)) return WS_EINTR;
         if (S->steps > opt->max_steps) return WS_EMAXSTEPS;
         const double hh = fmin(h, tau_end - tau);
-        double err;
-        if (ws__dop853_try(polar_rhs, (void *)&pc, 4, tau, a, f, hh, opt->rtol, opt->atol, &st,
-                           &err) != WS_OK)
-            err = INFINITY;
-        S->tr->nfev += 12;
+        double err, a1[4];
+        if (stiff) {
+            double J[16];
+            int rc = ws__fd_jacobian(polar_rhs, (void *)&pc, 4, tau, a, f, J);
+            S->tr->nfev += 4;
+            if (rc == WS_OK)
+                rc = ws__radau_try(polar_rhs, (void *)&pc, 4, tau, a, f, J,
+                                   have_prev ? &prev : NULL, hh, rtol_r, atol_r, &rs, &err,
+                                   &S->tr->nfev);
+            if (rc != WS_OK) err = INFINITY;
+        } else {
+            if (ws__dop853_try(polar_rhs, (void *)&pc, 4, tau, a, f, hh, opt->rtol, opt->atol,
+                               &st, &err) != WS_OK)
+                err = INFINITY;
+            S->tr->nfev += 12;
+        }
         if (!(err <= 1.0)) {
-            h = isfinite(err) ? ws__rk_next_h(hh, err, 8) : 0.25 * hh;
+            h = !isfinite(err) ? 0.25 * hh
+                : stiff ? ws__radau_next_h(hh, err) : ws__rk_next_h(hh, err, 8);
             if (!(h > 1e-12 * fmax(tau_end, 1.0))) break;   /* cannot go on: given back */
             continue;
         }
-        if (!(region_gap(&S->c, st.y1[3]) >= 0.0) || st.y1[1] > S->t_end) break;
-        (void)ws__rk_prepare_dense(polar_rhs, (void *)&pc, &st, &S->tr->nfev);
-        int e = S->t_eval ? polar_samples(S, &pc, &st, tau) : WS_OK;
+        memcpy(a1, stiff ? rs.y1 : st.y1, sizeof a1);
+        if (!(region_gap(&S->c, a1[3]) >= 0.0) || a1[1] > S->t_end) break;
+        int e = WS_OK;
+        double f1[4];
+        if (stiff) {
+            if (polar_rhs(tau + hh, a1, f1, (void *)&pc)) break;
+            S->tr->nfev++;
+            if (S->t_eval) e = polar_samples(S, &pc, polar_radau_dense, &rs, tau, hh, a, a1);
+            h = ws__radau_next_h(hh, err);
+            prev = rs;
+            have_prev = 1;
+        } else {
+            (void)ws__rk_prepare_dense(polar_rhs, (void *)&pc, &st, &S->tr->nfev);
+            if (S->t_eval) e = polar_samples(S, &pc, polar_rk_dense, &st, tau, hh, a, a1);
+            memcpy(f1, st.k[st.kf], sizeof f1);
+            h = ws__rk_next_h(hh, err, 8);
+        }
         tau = hh >= tau_end - tau ? tau_end : tau + hh;
-        memcpy(a, st.y1, sizeof a);
-        memcpy(f, st.k[st.kf], sizeof f);
-        h = ws__rk_next_h(hh, err, 8);
+        memcpy(a, a1, sizeof a);
+        memcpy(f, f1, sizeof f);
         if (!e && !S->t_eval) {
             double zz[4], s[4];
             polar_z(&pc, tau, a, zz);
@@ -582,6 +646,25 @@ static int polar(gsim *S, double *t, double z[4], int *arrived, double *phi)
             e = ws__push_sample(S->tr, a[1], s, WS_MODE_SLIP);
         }
         if (e) return e;
+        if (!stiff && tau < tau_end) {   /* the angle's rate of relaxation, by a difference */
+            const double da = 1e-7 * fmax(1.0, fabs(a[0]));
+            double ap[4] = {a[0] + da, a[1], a[2], a[3]}, fp[4];
+            if (polar_rhs(tau, ap, fp, (void *)&pc) == 0) {
+                S->tr->nfev++;
+                stiff = h * fabs(fp[0] - f[0]) / da > WS_POLAR_STIFF;
+            }
+        }
+        /* the rest of the way: with the angle settled, d(t, psi, y)/dtau
+         * decays as e^-tau, so what is left of them is f itself (to O(u)
+         * relative); below a hundredth of the tolerance it is added and the
+         * arrival is reached (the angle's rate held below sqrt(rtol)) */
+        int rest = fabs(f[0]) <= sqrt(opt->rtol);
+        for (int i = 1; rest && i < 4; i++)
+            rest = fabs(f[i]) <= 1e-2 * (opt->atol + opt->rtol * fabs(a[i]));
+        if (rest) {
+            for (int i = 1; i < 4; i++) a[i] += f[i];
+            tau = tau_end;
+        }
     }
     *t = a[1];
     polar_z(&pc, tau, a, z);
@@ -662,15 +745,135 @@ static int polar_handoff(gsim *S, double *t, double z[4], double *w)
 {
     int arrived, e;
     double phi;
+    const double t_in = *t;
     if ((e = polar(S, t, z, &arrived, &phi)) != WS_OK) return e;
     if (arrived) return at_sigma(S, *t, z, phi, w);
     if (ws__norm2(z[0], z[1]) <= S->width || S->low_width) {
         enter(S, G_LAYER, z, 0.0, w);
         S->armed = 1;
         S->low_width = 0;
+    } else if (*t == t_in) {   /* no step taken (u rising there): on, handing over at half
+                                  the next peak */
+        enter(S, G_FULL, z, 0.0, w);
     } else {
         enter(S, G_FULL, z, 0.0, w);
         S->low_width = 1;
+    }
+    return WS_OK;
+}
+
+/* A phase ended at (t, z) (w its state, replaced by the next phase's): the
+ * level that ended it (touch: a departure's layer that touched Sigma again)
+ * decides what comes next. */
+static int end_phase(gsim *S, double *t, double z[4], double *w, int touch)
+{
+    const int why = touch ? L_LOW : ended_by(S, w);
+    if (why == L_JUMP) return cross_jump(S, *t, z, w);
+    if ((S->ph == G_FULL && why == L_LOW) || (S->ph == G_LAYER && why == L_HIGH))
+        return polar_handoff(S, t, z, w);
+    if (S->ph == G_LAYER) return at_sigma(S, *t, z, S->c.phi, w);   /* u = 0 in the layer */
+    /* the rolling orbit reaches the slip condition: SLIP */
+    const double phi = departure_angle(&S->c, z[2], z[3]);
+    S->ph = G_LAYER;
+    const int e = event_at(S, *t, WS_EVENT_SLIP, z, phi);
+    if (e) return e;
+    enter(S, G_LAYER, z, phi, w);
+    S->armed = 0;
+    return WS_OK;
+}
+
+/* ---- the band: Radau steps next to Sigma ----------------------------------
+ * Between the layer's width and the top a slipping phase's creep angle
+ * relaxes at the rate |h'| / u, which holds the explicit steps to the size
+ * u / kappa (the short slips between a departure and the next arrival lie
+ * there whole).  FULL takes Radau IIA steps there (coulomb.c's band, its
+ * tolerances): a level inside a step is located on the collocation
+ * polynomial and landed on by a step from the step's start; a step that
+ * would pass a t_eval sample ends on it. */
+#define WS_GEOM_BAND_RATIO 4.0   /* the most u may change by within one step */
+
+typedef struct {
+    ws__radau_step prev;
+    int have_prev;
+    double rtol, atol;
+} band_state;
+
+static int in_band(const gsim *S, const double *w)
+{
+    const double u = ws__norm2(w[0], w[1]);
+    return S->ph == G_FULL && u < S->top && u > S->width;
+}
+
+static void band_dense(const void *src, double t, double *out)
+{
+    ws__radau_dense((const ws__radau_step *)src, t, out);
+}
+
+/* One Radau step of FULL from (t, w), f = f(w), of the size *h (cut short
+ * at t_end or the next sample): 0 accepted ((*tb, wb) its end, on the level
+ * that ends the phase when *te is finite; *h the next size), -1 rejected
+ * (*h the next try), or an error status. */
+static int band_step(gsim *S, const level_ctx *lv, band_state *b, double t, double *h,
+                     const double *w, const double *f, double *tb, double *wb, double *te)
+{
+    double hb = fmin(*h, S->t_end - t), t_land = INFINITY;
+    if (S->t_eval && S->next_eval < S->n_eval) {
+        const double ts = S->t_eval[S->next_eval];
+        if (ts > t && ts < t + hb) {
+            hb = ts - t;
+            t_land = ts;
+        }
+    }
+    double J[16], err = INFINITY;
+    ws__radau_step rs;
+    int rc = ws__fd_jacobian(full_rhs, &S->c, 4, t, w, f, J);
+    S->tr->nfev += 4;
+    if (rc == WS_OK)
+        rc = ws__radau_try(full_rhs, &S->c, 4, t, w, f, J, b->have_prev ? &b->prev : NULL, hb,
+                           b->rtol, b->atol, &rs, &err, &S->tr->nfev);
+    if (rc == WS_OK && err <= 1.0) {
+        /* the error estimate is filtered through the Jacobian at the start:
+         * not to be trusted where u, and the stiffness with it, changes much */
+        const double ratio = ws__norm2(rs.y1[0], rs.y1[1]) / ws__norm2(w[0], w[1]);
+        if (!(ratio <= WS_GEOM_BAND_RATIO && ratio >= 1.0 / WS_GEOM_BAND_RATIO)) rc = WS__ECONV;
+    }
+    if (rc != WS_OK || !(err <= 1.0)) {
+        *h = (rc != WS_OK) ? 0.5 * hb : ws__radau_next_h(hb, err);
+        return (*h > 16.0 * DBL_EPSILON * fmax(t, 1.0)) ? -1 : WS_ESTEP;
+    }
+    const double h_next = ws__radau_next_h(hb, err);
+    *te = ws__dense_locate(t, hb, band_dense, &rs, phase_level, lv, phase_level(lv, rs.y1));
+    if (isfinite(*te)) {
+        ws__radau_step r2;
+        double e2;
+        if (*te < t + hb &&
+            ws__radau_try(full_rhs, &S->c, 4, t, w, f, J, &rs, *te - t, b->rtol, b->atol, &r2,
+                          &e2, &S->tr->nfev) == WS_OK)
+            memcpy(wb, r2.y1, 4 * sizeof(double));
+        else
+            ws__radau_dense(&rs, *te, wb);
+        *tb = *te;
+    } else {
+        memcpy(wb, rs.y1, 4 * sizeof(double));
+        *tb = isfinite(t_land) ? t_land : (hb >= S->t_end - t) ? S->t_end : t + hb;
+    }
+    b->prev = rs;
+    b->have_prev = 1;
+    /* after a step cut short, the one proposed before it */
+    *h = (isfinite(t_land) || isfinite(*te)) ? fmax(h_next, *h) : h_next;
+    return 0;
+}
+
+/* the samples at the end (tb, wb) of a band step (it ends on t_eval's next) */
+static int band_emit(gsim *S, double tb, const double *wb)
+{
+    double s[4];
+    phase_physical(S, wb, s);
+    if (!S->t_eval) return ws__push_sample(S->tr, tb, s, WS_MODE_SLIP);
+    while (S->next_eval < S->n_eval && S->t_eval[S->next_eval] <= tb) {
+        const int e = ws__push_sample(S->tr, S->t_eval[S->next_eval], s, WS_MODE_SLIP);
+        if (e) return e;
+        S->next_eval++;
     }
     return WS_OK;
 }
@@ -693,7 +896,7 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
     if (!in_table(p, s0[0])) return tr->status = WS_EDOMAIN;
 
     gsim S = {p, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0,
-              {p, 0, 0, -INFINITY, INFINITY, 0.0, NULL}, G_FULL, 4, 0, 0, n_stick, 0.0, 0.0, 0};
+              {p, 0, 0, -INFINITY, INFINITY, 0.0, NULL}, G_FULL, 4, 0, 0, n_stick, 0.0, 0.0, 0, 0.0};
     ws__rk_step st;
     S.c.st = &st;
     set_region(&S.c, s0[0], s0[2]);
@@ -751,11 +954,13 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
     const level_ctx lv = {&S};
     double t = 0.0, f[WS_RK_NMAX], h = 0.0;
     int fresh = 1;   /* a new phase: a new first step */
+    band_state band = {.have_prev = 0, .rtol = pow(opt->rtol, 0.9)};
+    band.atol = band.rtol * (opt->atol / opt->rtol);
     while (t < S.t_end) {
         if (ws__interrupted(&opt->interrupt, ++S.steps, 255)) return stop(&S, WS_EINTR, t, w);
         if (S.steps > opt->max_steps) return stop(&S, WS_EMAXSTEPS, t, w);
         if (S.ph == G_FULL && fresh &&
-            ws__norm2(w[0], w[1]) <= (S.low_width ? S.width : S.top)) {   /* already low */
+            ws__norm2(w[0], w[1]) <= handover(&S)) {   /* already low */
             memcpy(z, w, sizeof z);
             const int e = polar_handoff(&S, &t, z, w);
             if (e) return stop(&S, e, t, NULL);
@@ -767,7 +972,31 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
             tr->nfev++;
             h = ws__rk_initial_h(fn, &S.c, S.n, t, w, f, opt->rtol, opt->atol, S.t_end - t);
             fresh = 0;
+            band.have_prev = 0;
         }
+        if (in_band(&S, w)) {
+            double tb, wb[4], te = INFINITY;
+            const int r = band_step(&S, &lv, &band, t, &h, w, f, &tb, wb, &te);
+            if (r > 0) return stop(&S, r, t, w);
+            if (r < 0) continue;
+            const int e = band_emit(&S, tb, wb);
+            if (e) return stop(&S, e, tb, wb);
+            t = tb;
+            memcpy(w, wb, 4 * sizeof(double));
+            S.peak = fmax(S.peak, ws__norm2(w[0], w[1]));
+            if (!isfinite(te)) {
+                if (full_rhs(t, w, f, &S.c)) return stop(&S, WS_EDOMAIN, t, w);
+                tr->nfev++;
+                if (!in_table(p, w[3])) return stop(&S, WS_EDOMAIN, t, w);
+                continue;
+            }
+            fresh = 1;
+            phase_z(&S, w, z);
+            const int e2 = end_phase(&S, &t, z, w, 0);
+            if (e2) return stop(&S, e2, t, NULL);
+            continue;
+        }
+        band.have_prev = 0;
         const double hh = fmin(h, S.t_end - t);
         double err;
         if (ws__dop853_try(fn, &S.c, S.n, t, w, f, hh, opt->rtol, opt->atol, &st, &err) != WS_OK)
@@ -807,6 +1036,7 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
             double phs;
             if (sigma_angle(&S.c, w[1], w[2], S.c.phi, &phs, NULL) == WS_OK) S.c.phi = phs;
         }
+        if (S.ph == G_FULL) S.peak = fmax(S.peak, ws__norm2(w[0], w[1]));
         if (S.ph == G_FULL && S.low_width && ws__norm2(w[0], w[1]) > 2.0 * S.top)
             S.low_width = 0;   /* well above the top again: the next arrival is polar */
         if (!isfinite(te)) {
@@ -818,22 +1048,7 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
         /* the phase ends at t: which level ended it */
         fresh = 1;
         phase_z(&S, w, z);
-        const int why = touch ? L_LOW : ended_by(&S, w);
-        if (why == L_JUMP) {
-            e = cross_jump(&S, t, z, w);
-            if (e) return stop(&S, e, t, NULL);
-        } else if ((S.ph == G_FULL && why == L_LOW) || (S.ph == G_LAYER && why == L_HIGH)) {
-            if ((e = polar_handoff(&S, &t, z, w)) != WS_OK) return stop(&S, e, t, NULL);
-        } else if (S.ph == G_LAYER) {   /* u = 0 in the layer */
-            double phi = S.c.phi;
-            if ((e = at_sigma(&S, t, z, phi, w)) != WS_OK) return stop(&S, e, t, NULL);
-        } else {   /* the rolling orbit reaches the slip condition: SLIP */
-            const double phi = departure_angle(&S.c, z[2], z[3]);
-            S.ph = G_LAYER;
-            if ((e = event_at(&S, t, WS_EVENT_SLIP, z, phi)) != WS_OK) return stop(&S, e, t, NULL);
-            enter(&S, G_LAYER, z, phi, w);
-            S.armed = 0;
-        }
+        if ((e = end_phase(&S, &t, z, w, touch)) != WS_OK) return stop(&S, e, t, NULL);
     }
     tr->steps = S.steps;
     tr->final_mode = mode_of(S.ph);
