@@ -57,6 +57,8 @@ typedef struct {
     size_t lo, hi;       /* the smooth region's pieces */
     double ylo, yhi;     /* its ends (contact jumps; +-INFINITY: the table's ends) */
     double phi;          /* the layer's slaved angle at the last accepted point */
+    int side;            /* the dead-band flange's side (ws__flange_side; 0 without
+                            one): its force, continued past |y| = delta */
     const ws__rk_step *st;
 } gctx;
 
@@ -81,6 +83,7 @@ static void parts(const gctx *c, double y, gparts *g)
     g->de = d[WS_G_E];
     g->ddr = d[WS_G_RHOR] - d[WS_G_RHOL];
     g->fn = v[WS_G_FN];
+    if (c->side) g->fn -= c->p->k_f * (y - c->side * c->p->delta);
     g->kappa = (v[WS_G_CL] + v[WS_G_CR]) / c->p->m;
     g->eta = c->p->m * g->e * g->e / c->p->J;
 }
@@ -353,8 +356,10 @@ static void dense_fn(const void *src, double t, double *out)
  * where it does not apply): L_JUMP the distance to the region's ends (in mm);
  * L_LOW u down to the band's top (FULL; to the width once a polar arrival was
  * given back) or to 0 (LAYER, once armed); L_HIGH u up to the departure
- * layer's top (LAYER); L_SLIP 1 - the slip function (ROLL). */
-enum { L_JUMP, L_LOW, L_HIGH, L_SLIP, L_N };
+ * layer's top (LAYER); L_SLIP 1 - the slip function (ROLL); L_FLANGE the
+ * gap to the dead-band flange's surface |y| = delta from the side the phase
+ * is on (in mm; with a finite delta). */
+enum { L_JUMP, L_LOW, L_HIGH, L_SLIP, L_FLANGE, L_N };
 
 typedef struct {
     const gsim *S;
@@ -379,6 +384,10 @@ static void levels(const gsim *S, const double *w, double L[L_N])
     } else {
         L[L_JUMP] = 1e3 * region_gap(&S->c, w[1]);
         L[L_SLIP] = 1.0 - slip_of(&S->c, w[0], w[1]);
+    }
+    if (isfinite(S->p->delta)) {
+        const double y = S->ph == G_FULL ? w[3] : (S->ph == G_LAYER ? w[2] : w[1]);
+        L[L_FLANGE] = 1e3 * ws__flange_gap(S->c.side, S->p->delta, y);
     }
 }
 
@@ -478,8 +487,8 @@ static void enter(gsim *S, gphase ph, const double z[4], double phi0, double *w)
  * steps are Radau's), until what is left of (t, psi, y) is below a
  * hundredth of the tolerance (it is added then) or at the latest to u =
  * (the width) e^-40.  Nothing is slaved.  It is given back to the Cartesian
- * steps where udot turns positive or y leaves the region (a contact jump:
- * those steps end on it).  Departures are not taken this way: tau = ln(u0 /
+ * steps where udot turns positive or y leaves the region or the flange's
+ * side (a contact jump, |y| = delta: those steps end on it).  Departures are not taken this way: tau = ln(u0 /
  * u) cannot pass the peak of u that a departure reaches. */
 #define WS_POLAR_TAU 40.0
 /* A departure's slaved layer reaches WS_LEAVE widths: above it the creep
@@ -620,7 +629,9 @@ static int polar(gsim *S, double *t, double z[4], int *arrived, double *phi)
             continue;
         }
         memcpy(a1, stiff ? rs.y1 : st.y1, sizeof a1);
-        if (!(region_gap(&S->c, a1[3]) >= 0.0) || a1[1] > S->t_end) break;
+        if (!(region_gap(&S->c, a1[3]) >= 0.0) || a1[1] > S->t_end ||
+            (isfinite(S->p->delta) && ws__flange_gap(S->c.side, S->p->delta, a1[3]) < 0.0))
+            break;
         int e = WS_OK;
         double f1[4];
         if (stiff) {
@@ -762,6 +773,18 @@ static int polar_handoff(gsim *S, double *t, double z[4], double *w)
     return WS_OK;
 }
 
+/* A phase ended on the dead-band flange's surface at (t, z): the FLANGE_ON
+ * or FLANGE_OFF event, y set on the surface, and the phase goes on with the
+ * force of the side beyond (the force is continuous there, its slope jumps). */
+static int cross_flange(gsim *S, double t, double z[4], double *w)
+{
+    const int kind = ws__flange_cross(&S->c.side, &z[3], S->p->delta);
+    const double u = ws__norm2(z[0], z[1]);
+    const double phi = S->ph == G_ROLL ? NAN : (u > 0.0 ? atan2(z[1], z[0]) : S->c.phi);
+    w[S->ph == G_FULL ? 3 : (S->ph == G_LAYER ? 2 : 1)] = z[3];
+    return event_at(S, t, kind, z, phi);
+}
+
 /* A phase ended at (t, z) (w its state, replaced by the next phase's): the
  * level that ended it (touch: a departure's layer that touched Sigma again)
  * decides what comes next. */
@@ -769,6 +792,7 @@ static int end_phase(gsim *S, double *t, double z[4], double *w, int touch)
 {
     const int why = touch ? L_LOW : ended_by(S, w);
     if (why == L_JUMP) return cross_jump(S, *t, z, w);
+    if (why == L_FLANGE) return cross_flange(S, *t, z, w);
     if ((S->ph == G_FULL && why == L_LOW) || (S->ph == G_LAYER && why == L_HIGH))
         return polar_handoff(S, t, z, w);
     if (S->ph == G_LAYER) return at_sigma(S, *t, z, S->c.phi, w);   /* u = 0 in the layer */
@@ -896,13 +920,15 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
     if (!in_table(p, s0[0])) return tr->status = WS_EDOMAIN;
 
     gsim S = {p, opt, tr, t_eval, t_eval ? n_eval : 0, 0, t_end, 0.0,
-              {p, 0, 0, -INFINITY, INFINITY, 0.0, NULL}, G_FULL, 4, 0, 0, n_stick, 0.0, 0.0, 0, 0.0};
+              {p, 0, 0, -INFINITY, INFINITY, 0.0, 0, NULL}, G_FULL, 4, 0, 0, n_stick, 0.0, 0.0, 0,
+              0.0};
     ws__rk_step st;
     S.c.st = &st;
     set_region(&S.c, s0[0], s0[2]);
     /* the layer's velocity scale kappa / rate at the centre (ws_layer_width's) */
     {
         gctx c0 = S.c;
+        c0.side = 0;
         set_region(&c0, 0.0, 1.0);
         gparts g;
         parts(&c0, 0.0, &g);
@@ -913,6 +939,8 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
         S.top = fmax(WS_POLAR_TOP * g.kappa / rate, 4.0 * S.width);
         S.leave = WS_LEAVE * S.width;
     }
+    /* the flange's side: that of y, and on its surface the one y' points into */
+    S.c.side = isfinite(p->delta) ? ws__flange_start_side(s0[0], s0[2], p->delta) : 0;
     /* z of the start */
     double z[4], w[WS_RK_NMAX] = {0};
     {

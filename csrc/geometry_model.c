@@ -344,7 +344,7 @@ void ws__geom_linearised(const ws_wheelset *p, ws_wheelset *pe)
 
 /* The slip data at the table's quantities g, dg of y, for psi^2 = psi2 and the
  * speed v: the rolling set's accelerations without friction (P = c_x psi,
- * Q), kappa, eta. */
+ * Q, with the dead-band flange's force where |y| > delta), kappa, eta. */
 static void sigma_parts(const ws_wheelset *p, double v, double y, const double g[WS_NGEOM],
                         const double dg[WS_NGEOM], double *cx, double *Q, double *kappa,
                         double *eta)
@@ -356,6 +356,9 @@ static void sigma_parts(const ws_wheelset *p, double v, double y, const double g
     *cx = -e * p->s_psi / p->J - v2 * dg[WS_G_E] * dr / (2.0 * e * p->r) +
           v2 * ddr / (2.0 * p->r);
     *Q = (-p->s_y * y + g[WS_G_FN]) / p->m + v2 * dr / (2.0 * e * p->r);
+    /* the dead-band flange's force (docs/model.md section 9), where |y| > delta */
+    const int side = ws__flange_side(y, p->delta);
+    if (side) *Q -= p->k_f / p->m * (y - side * p->delta);
     *kappa = (g[WS_G_CL] + g[WS_G_CR]) / p->m;   /* 2 C / m, C the sides' mean */
     *eta = p->m * e * e / p->J;
 }
@@ -398,6 +401,65 @@ static double piece_integral(const ws_wheelset *p, size_t k, double a, double b)
     return s * h / 3.0;
 }
 
+/* The scan of ws_geom_amax at one speed: the points Y[0..N) (increasing;
+ * I, Gx, H there, piece_of their table pieces), the point k0 at or below 0
+ * next to it. */
+typedef struct {
+    const ws_wheelset *p;
+    double v;
+    const double *Y, *I, *Gx, *H;
+    const size_t *piece_of;
+    size_t N, k0;
+} amax_scan;
+
+/* The largest slip function on the rolling orbit turning at y_hat in the
+ * points' piece [Y[hi - 1], Y[hi]] (hi > k0): at the points on the orbit
+ * (refined by the parabola through the largest and its neighbours, where no
+ * flange surface is among them) and at its turning points, where psi = 0. */
+static double orbit_smax(const amax_scan *a, size_t hi, double y_hat, double *S)
+{
+    const ws_wheelset *p = a->p;
+    const double *Y = a->Y, *I = a->I;
+    const size_t k = a->piece_of[hi];
+    double g[WS_NGEOM], dg[WS_NGEOM], cx, Q, kappa, eta;
+    const double Ia = y_hat == Y[hi] ? I[hi] : I[hi - 1] + piece_integral(p, k, Y[hi - 1], y_hat);
+    ws__geom_eval(p, k, k, y_hat, g, dg);
+    sigma_parts(p, a->v, y_hat, g, dg, &cx, &Q, &kappa, &eta);
+    double smax = (Q / kappa) * (Q / kappa);   /* the turning point */
+    size_t lo = a->k0 + 1;
+    while (lo > 0 && I[lo - 1] <= Ia) lo--;
+    const size_t top = y_hat == Y[hi] ? hi : hi - 1;
+    size_t imax = lo;
+    double sbest = -INFINITY;
+    for (size_t i = lo; i <= top; i++) {
+        S[i] = (Ia - I[i]) * a->Gx[i] + a->H[i];
+        if (S[i] > sbest) {
+            sbest = S[i];
+            imax = i;
+        }
+    }
+    if (imax > lo && imax < top && fabs(Y[imax]) != p->delta) {
+        const double x0 = Y[imax - 1], x1 = Y[imax], x2 = Y[imax + 1];
+        const double s0 = S[imax - 1], s1 = S[imax], s2 = S[imax + 1];
+        const double d1 = (s1 - s0) / (x1 - x0), d2 = (s2 - s1) / (x2 - x1);
+        const double c2 = (d2 - d1) / (x2 - x0);
+        if (c2 < 0.0) {
+            const double xm = 0.5 * (x0 + x1) - d1 / (2.0 * c2);
+            if (xm > x0 && xm < x2) sbest = fmax(sbest, s1 + (xm - x1) * (d1 + c2 * (xm - x0)));
+        }
+    }
+    smax = fmax(smax, sbest);
+    if (lo > 0) {   /* the other turning point y_lo, between the points lo - 1 and lo */
+        const double t = (Ia - I[lo]) / (I[lo - 1] - I[lo]);
+        const double y_lo = Y[lo] + t * (Y[lo - 1] - Y[lo]);
+        const size_t kl = a->piece_of[lo];
+        ws__geom_eval(p, kl, kl, y_lo, g, dg);
+        sigma_parts(p, a->v, y_lo, g, dg, &cx, &Q, &kappa, &eta);
+        smax = fmax(smax, (Q / kappa) * (Q / kappa));
+    }
+    return smax;
+}
+
 int ws_geom_amax(const ws_wheelset *p, const double *speeds, size_t m, const ws_interrupt *intr,
                  double *amax)
 {
@@ -407,17 +469,45 @@ int ws_geom_amax(const ws_wheelset *p, const double *speeds, size_t m, const ws_
     const double *G = p->geom;
 #define KNOT(i) G[(i) * WS_GEOM_ROW]
     if (!(KNOT(0) < 0.0 && KNOT(n - 1) > 0.0)) return WS_EARG;
-    double *buf = malloc(4 * n * sizeof *buf);
-    if (buf == NULL) return WS_ENOMEM;
-    double *I = buf, *Gx = buf + n, *H = buf + 2 * n, *S = buf + 3 * n;
+    /* the scan's points: the knots, and the dead-band flange's surfaces
+     * y = -+delta inside the table (the slip function's slope jumps there) */
+    const double delta = p->delta;
+    const size_t np = n + 2;
+    double *buf = malloc(6 * np * sizeof *buf);
+    size_t *piece_of = malloc(np * sizeof *piece_of);
+    if (buf == NULL || piece_of == NULL) {
+        free(buf);
+        free(piece_of);
+        return WS_ENOMEM;
+    }
+    double *Y = buf, *I = buf + np, *Gx = buf + 2 * np, *H = buf + 3 * np, *S = buf + 4 * np;
+    double *Ik = buf + 5 * np;
+    size_t N = 0;
     /* I at the knots: int_0^y dr / e, each piece on its own (the jumps kept) */
-    I[0] = 0.0;
-    for (size_t k = 0; k + 1 < n; k++) I[k + 1] = I[k] + piece_integral(p, k, KNOT(k), KNOT(k + 1));
-    size_t k0 = 0;
-    while (k0 + 2 < n && KNOT(k0 + 1) <= 0.0) k0++;
-    const double I0 = I[k0] + piece_integral(p, k0, KNOT(k0), 0.0);
-    for (size_t k = 0; k < n; k++) I[k] -= I0;
-    /* the rolling orbits' turning points: y_hat > 0 (a knot) and y_lo < 0 with
+    Ik[0] = 0.0;
+    for (size_t k = 0; k + 1 < n; k++)
+        Ik[k + 1] = Ik[k] + piece_integral(p, k, KNOT(k), KNOT(k + 1));
+    for (size_t k = 0; k < n; k++) {   /* each knot, then a surface inside its piece */
+        Y[N] = KNOT(k);
+        I[N] = Ik[k];
+        piece_of[N++] = k > 0 ? k - 1 : 0;   /* a knot's values from its left piece */
+        for (int sg = -1; sg <= 1 && k + 1 < n && isfinite(delta); sg += 2) {
+            const double ys = sg * delta;
+            if (ys > KNOT(k) && ys < KNOT(k + 1)) {
+                Y[N] = ys;
+                I[N] = Ik[k] + piece_integral(p, k, KNOT(k), ys);
+                piece_of[N++] = k;
+            }
+        }
+    }
+    size_t k0 = 0;   /* the point at or below 0 next to it */
+    while (k0 + 2 < N && Y[k0 + 1] <= 0.0) k0++;
+    size_t kp = 0;   /* the knot piece holding 0 */
+    while (kp + 2 < n && KNOT(kp + 1) <= 0.0) kp++;
+    const double I0 = Ik[kp] + piece_integral(p, kp, KNOT(kp), 0.0);
+    for (size_t i = 0; i < N; i++) I[i] -= I0;
+    for (size_t k = 0; k < n; k++) Ik[k] -= I0;
+    /* the rolling orbits' turning points: y_hat > 0 and y_lo < 0 with
      * I(y_lo) = I(y_hat) (I falls to 0 from both sides) */
     int st = WS_OK;
     /* the first jump crossed: on the positive side its y, on the negative side
@@ -428,10 +518,10 @@ int ws_geom_amax(const ws_wheelset *p, const double *speeds, size_t m, const ws_
         const double yk = KNOT(k);
         if (yk > 0.0) a_jump = fmin(a_jump, yk);
         else if (yk < 0.0) {
-            for (size_t i = k0 + 1; i < n; i++)
-                if (I[i] >= I[k]) {   /* between knots i - 1 and i */
-                    const double t = (I[k] - I[i - 1]) / (I[i] - I[i - 1]);
-                    a_jump = fmin(a_jump, KNOT(i - 1) + t * (KNOT(i) - KNOT(i - 1)));
+            for (size_t i = k0 + 1; i < N; i++)
+                if (I[i] >= Ik[k]) {   /* between points i - 1 and i */
+                    const double t = (Ik[k] - I[i - 1]) / (I[i] - I[i - 1]);
+                    a_jump = fmin(a_jump, Y[i - 1] + t * (Y[i] - Y[i - 1]));
                     break;
                 }
         }
@@ -443,52 +533,33 @@ int ws_geom_amax(const ws_wheelset *p, const double *speeds, size_t m, const ws_
         }
         const double v = speeds[j];
         if (!(isfinite(v) && v > 0.0)) continue;
-        for (size_t k = 0; k < n; k++) {   /* S = (I(y_hat) - I(y)) / r Gx + H at the knots */
+        for (size_t i = 0; i < N; i++) {   /* S = (I(y_hat) - I(y)) / r Gx + H at the points */
             double g[WS_NGEOM], dg[WS_NGEOM], cx, Q, kappa, eta;
-            ws__geom_eval(p, k > 0 ? k - 1 : 0, k > 0 ? k - 1 : 0, KNOT(k), g, dg);
-            sigma_parts(p, v, KNOT(k), g, dg, &cx, &Q, &kappa, &eta);
-            Gx[k] = (cx / (kappa * eta)) * (cx / (kappa * eta)) / p->r;
-            H[k] = (Q / kappa) * (Q / kappa);
+            ws__geom_eval(p, piece_of[i], piece_of[i], Y[i], g, dg);
+            sigma_parts(p, v, Y[i], g, dg, &cx, &Q, &kappa, &eta);
+            Gx[i] = (cx / (kappa * eta)) * (cx / (kappa * eta)) / p->r;
+            H[i] = (Q / kappa) * (Q / kappa);
         }
-        /* scan y_hat over the positive knots: the largest S on the orbit */
-        double prev_a = 0.0, prev_s = H[k0], found = INFINITY;
-        size_t lo = k0 + 1;   /* the orbit's knots lo .. hi */
-        for (size_t hi = k0 + 1; hi < n && found == INFINITY; hi++) {
-            const double a = KNOT(hi), Ia = I[hi];
-            if (a > a_jump) break;
-            while (lo > 0 && I[lo - 1] <= Ia) lo--;
-            double smax = 0.0;
-            size_t imax = lo;
-            for (size_t i = lo; i <= hi; i++) {
-                S[i] = (Ia - I[i]) * Gx[i] + H[i];
-                if (S[i] > smax) {
-                    smax = S[i];
-                    imax = i;
-                }
+        /* scan y_hat over the positive points: the largest S on each orbit;
+         * where it first reaches 1, bisection on y_hat between the points */
+        const amax_scan sc = {p, v, Y, I, Gx, H, piece_of, N, k0};
+        double found = INFINITY;
+        for (size_t hi = k0 + 1; hi < N && found == INFINITY; hi++) {
+            if (!(Y[hi] > 0.0)) continue;
+            if (Y[hi] > a_jump) break;
+            if (!(orbit_smax(&sc, hi, Y[hi], S) >= 1.0)) continue;
+            double ya = fmax(Y[hi - 1], 0.0), yb = Y[hi];
+            for (int it = 0; it < 60 && yb - ya > 4.0 * DBL_EPSILON * yb; it++) {
+                const double mid = 0.5 * (ya + yb);
+                if (orbit_smax(&sc, hi, mid, S) >= 1.0) yb = mid; else ya = mid;
             }
-            if (imax > lo && imax < hi) {   /* the parabola through the largest and its neighbours */
-                const double x0 = KNOT(imax - 1), x1 = KNOT(imax), x2 = KNOT(imax + 1);
-                const double s0 = S[imax - 1], s1 = S[imax], s2 = S[imax + 1];
-                const double d1 = (s1 - s0) / (x1 - x0), d2 = (s2 - s1) / (x2 - x1);
-                const double c2 = (d2 - d1) / (x2 - x0);
-                if (c2 < 0.0) {
-                    const double xm = 0.5 * (x0 + x1) - d1 / (2.0 * c2);
-                    if (xm > x0 && xm < x2) smax = fmax(smax, s1 + (xm - x1) * (d1 + c2 * (xm - x0)));
-                }
-            }
-            if (smax >= 1.0) {   /* between the last orbit and this one, linearly in y_hat^2
-                                    (S grows as y_hat^2 on a cone's ellipses) */
-                const double t = (1.0 - prev_s) / (smax - prev_s);
-                const double w = (t > 0.0 && t < 1.0) ? t : 1.0;
-                found = sqrt(prev_a * prev_a + w * (a * a - prev_a * prev_a));
-            }
-            prev_a = a;
-            prev_s = smax;
+            found = yb;
         }
         amax[j] = fmin(found, a_jump);
     }
 #undef KNOT
     free(buf);
+    free(piece_of);
     return st;
 }
 

@@ -119,7 +119,8 @@ int ws_geometry_spline(double *rows, size_t n, const double noise[WS_NGEOM]);
  * on Sigma, y' = v psi and psi' = -v dr(y) / (2 e r) (the nonlinear rolling
  * kinematics), and the creep's accelerations with the friction left out,
  * P = e psi''|_{F=0} + e' y' psi' + v dr' y' / (2 r) and Q = (-s_y y +
- * F_N) / m - v psi', play the poster's P and Q, with kappa = 2 C / m (C the
+ * F_N - F_f) / m - v psi' (F_f the dead-band flange's force of section 9
+ * where |y| > delta), play the poster's P and Q, with kappa = 2 C / m (C the
  * sides' mean friction force) and eta = m e^2 / J at y.  ws_geom_sigma:
  * out = (P, Q, kappa, eta, S), S = (P / (kappa eta))^2 + (Q / kappa)^2 the
  * slip function (rolling holds while S <= 1).  WS_EARG without a table or
@@ -130,8 +131,9 @@ int ws_geom_sigma(const ws_wheelset *p, double y, double psi, double out[5]);
  * rolling orbits psi^2 = (I(y_hat) - I(y)) / r, I = int_0^y dr / e (their
  * shape independent of the speed), turning at y_hat > 0 and y_lo < 0 with
  * I(y_lo) = I(y_hat); amax[j] the y_hat where the largest S on the orbit
- * (at the table's knots, the largest refined by the parabola through it and
- * its neighbours) reaches 1, linear in y_hat^2 between the knots' orbits, and
+ * (at the table's knots and the flange's surfaces |y| = delta, the largest
+ * refined by the parabola through it and its neighbours, and at the turning
+ * points) first reaches 1, by bisection on y_hat between those points, and
  * at most the orbit that reaches the first contact jump (a jump of dr is a
  * jump of u_x: rolling cannot cross it).  NaN for a speed not positive;
  * INFINITY if no orbit in the table slips.  WS_EARG for a table not
@@ -425,9 +427,12 @@ int ws_simulate(const ws_normalized *q, const double z0[4], double t_end,
  * The Coulomb model on a geometry table (p->geom_n >= 3; docs/model.md
  * section 12) from the physical state s0 = (y, psi, y', psi') over [0, t_end]:
  * slipping, the layer next to Sigma and rolling (the nonlinear kinematics) by
- * Dormand-Prince 8(5,3) at opt's tolerances (absolute atol in SI units), the
- * events STICK, SLIP, CROSS and WS_EVENT_JUMP (a contact jump, a switching
- * surface; rolling slips there).  tr's samples are physical states
+ * Dormand-Prince 8(5,3) at opt's tolerances (absolute atol in SI units),
+ * Radau IIA in the band next to Sigma, the events STICK, SLIP, CROSS and
+ * WS_EVENT_JUMP (a contact jump, a switching surface; rolling slips there);
+ * with a finite p->delta the dead-band flange spring k_f of section 9 acts
+ * too, |y| = delta a switching surface (FLANGE_ON, FLANGE_OFF, in slip and in
+ * rolling).  tr's samples are physical states
  * (y, psi, y', psi'), its events' (x, y) are (psi, y).  opt->band and
  * opt->section are not used.  Returns the status (also tr->status):
  * WS_EPARAM, WS_EARG, WS_EDOMAIN (off the table), WS_ESTEP, WS_EMAXSTEPS,

@@ -302,12 +302,37 @@ def test_rolling_amplitude_limit_of_a_cone_is_eq_13(cone):
     p, q = cone
     v = np.array([10.0, 30.0, 45.0, 60.0, 80.0])
     ref = [ws.amplitude_limits(dataclasses.replace(p, v=float(s)).normalized())[2] for s in v]
-    np.testing.assert_allclose(ws.rolling_amplitude_limit(q, v), ref, rtol=2e-6)
+    np.testing.assert_allclose(ws.rolling_amplitude_limit(q, v), ref, rtol=1e-10)
+
+
+@pytest.mark.parametrize("delta, k_f, C", [(5e-3, 2e5, 2e3), (5.2e-3, 2e6, 2e3),
+                                           (0.02, 1e7, 21e3)])
+def test_rolling_amplitude_limit_with_a_dead_band_on_a_cone_table_is_the_conical_one(
+        delta, k_f, C):
+    # the dead-band flange's force in the slip condition: A_max of the cone's table is the
+    # conical model's (its own bisection on the ellipses (8), analysis.amplitude_limits),
+    # with the flange's surfaces on and between the table's points
+    p = dataclasses.replace(ws.Wheelset.default(), C=C, delta=delta, k_f=k_f)
+    q = ws.with_geometry(p, cone_geometry(p.h, p.b, p.r, np.linspace(-0.5, 0.5, 1001)),
+                         wheel_load=0, creep="constant")
+    v = np.array([20.0, 40.0, 60.0, 80.0])
+    ref = [ws.amplitude_limits(dataclasses.replace(p, v=float(s)).normalized())[2] for s in v]
+    free = ws.rolling_amplitude_limit(dataclasses.replace(q, delta=np.inf, k_f=0.0), v)
+    assert np.any(np.abs(free / ref - 1) > 1e-3)   # the flange changes A_max here
+    np.testing.assert_allclose(ws.rolling_amplitude_limit(q, v), ref, rtol=1e-10)
+    # the slip data: the flange's force in Q where |y| > delta, nothing else changed
+    y = np.array([-0.03, -delta, -1e-3, 0.0, 2e-3, delta, 0.012, 0.03])
+    a = ws.rolling_slip(q, y, 1e-3)
+    b = ws.rolling_slip(dataclasses.replace(q, delta=np.inf, k_f=0.0), y, 1e-3)
+    g = np.sign(y) * np.maximum(np.abs(y) - delta, 0.0)
+    np.testing.assert_allclose(a.Q, b.Q - k_f / p.m * g, rtol=1e-14, atol=1e-14)
+    np.testing.assert_array_equal(a.P, b.P)
 
 
 def reference_rolling(table, r0, p, v):
     """The rolling kinematics y' = v psi, psi' = -v dr / (2 e r) and the slip function
-    (P / (kappa eta))^2 + (Q / kappa)^2 of docs/model.md section 12, written here."""
+    (P / (kappa eta))^2 + (Q / kappa)^2 of docs/model.md section 12 (with a dead-band
+    flange's force where p has one), written here."""
     def kin(t, s):
         f = table(s[0])
         return [v * s[1], -v * (f[1] - f[0]) / (2 * f[2] * r0)]
@@ -318,6 +343,8 @@ def reference_rolling(table, r0, p, v):
         P = psi * (-e * p.s_psi / p.J - v * v * d[2] * dr / (2 * e * r0)
                    + v * v * (d[1] - d[0]) / (2 * r0))
         Q = (-p.s_y * y + f[5]) / p.m + v * v * dr / (2 * e * r0)
+        if np.isfinite(p.delta):   # the dead-band flange's force (docs/model.md section 9)
+            Q -= p.k_f / p.m * np.sign(y) * max(abs(y) - p.delta, 0.0)
         kappa, eta = 2 * C / p.m, p.m * e * e / p.J
         return (P / (kappa * eta)) ** 2 + (Q / kappa) ** 2
     return kin, slip
@@ -338,14 +365,17 @@ def brute_force_amax(g, p, W, mu, v):
     return brentq(smax, 1e-3, 5.9e-3, xtol=1e-9)
 
 
-@pytest.mark.parametrize("v", [30.0, 80.0])
-def test_rolling_amplitude_limit_on_s1002_against_a_brute_force_orbit_scan(v):
-    # 1:20: the contact's jumps at +-5.98 mm, beyond the orbits that first slip
+@pytest.mark.parametrize("v, delta", [(30.0, np.inf), (80.0, np.inf), (30.0, 3.05e-3),
+                                      (80.0, 2e-3)])
+def test_rolling_amplitude_limit_on_s1002_against_a_brute_force_orbit_scan(v, delta):
+    # 1:20: the contact's jumps at +-5.98 mm, beyond the orbits that first slip; with a
+    # dead-band flange spring (True's 1.823e7 N/m) inside them, between the table's points
     c = ws.examples.COOPERRIDER
     g = ws.contact_geometry(ws.profiles.s1002(), ws.profiles.uic60(),
                             np.linspace(-0.012, 0.012, 2401), radius=c["r"], inclination=1 / 20)
     base = ws.Wheelset(m=c["m"], J=c["J"], b=c["b"], r=c["r"], h=0.1, s_y=c["s_y"],
-                       s_psi=c["s_psi"], C=c["mu"] * c["wheel_load"], k_x=1e7, k_y=1e7, v=v)
+                       s_psi=c["s_psi"], C=c["mu"] * c["wheel_load"], k_x=1e7, k_y=1e7, v=v,
+                       delta=delta, k_f=1.823e7 if np.isfinite(delta) else 0.0)
     q = ws.with_geometry(base, g, wheel_load=c["wheel_load"], mu=c["mu"])
     a = float(ws.rolling_amplitude_limit(q, [v])[0])
     assert a < 5.9e-3
@@ -621,6 +651,36 @@ def test_coulomb_on_profiles_against_an_event_loop(case):
     assert err.max() < 1e-6, err
 
 
+@pytest.mark.parametrize("C, v, delta, k_f, z0", [
+    (2e3, 40.0, 5e-3, 2e5, [0.0, 0.0, 0.0, 0.01]),
+    (2e3, 40.0, 5e-3, 2e6, [0.0, 0.0, 0.0, 0.01]),
+    (21e3, 60.0, 0.01, 1e6, [0.05, 0.0, 0.0, 0.02])])
+def test_coulomb_with_a_dead_band_on_a_cone_table_is_the_posters_simulation(C, v, delta, k_f,
+                                                                             z0):
+    # the dead-band flange spring beside the table (docs/model.md section 9): the conical
+    # simulator's events, FLANGE_ON and FLANGE_OFF among them, in slip and in rolling
+    p = dataclasses.replace(ws.Wheelset.default(), C=C, v=v, delta=delta, k_f=k_f)
+    q = ws.with_geometry(p, cone_geometry(p.h, p.b, p.r, np.linspace(-0.5, 0.5, 1001)),
+                         wheel_load=0, creep="constant")
+    x, y = z0[2], z0[3]
+    s0 = [y, x / p.b, z0[1] + p.v * x / p.b, (z0[0] - p.v * p.h / p.r * y) / p.b]
+    t = np.linspace(0.0, 5.0, 101)
+    a = ws.simulate(p.normalized(), z0, 5.0, t_eval=t, rtol=1e-12, atol=1e-14, layer=1e-8)
+    b = ws.simulate_coulomb(q, s0, 5.0, t_eval=t, rtol=1e-12, atol=1e-15)
+    kinds = [int(k) for k in b.events["kind"]]
+    assert kinds == [int(k) for k in a.events["kind"]]
+    assert ws.EventKind.FLANGE_ON in kinds and ws.EventKind.FLANGE_OFF in kinds
+    assert ws.EventKind.STICK in kinds
+    np.testing.assert_allclose(b.events["t"], a.events["t"], rtol=0, atol=1e-9)
+    np.testing.assert_allclose(b.events["y"], a.events["y"], rtol=0, atol=1e-10)
+    np.testing.assert_allclose(p.b * b.events["psi"], a.events["x"], rtol=0, atol=1e-10)
+    np.testing.assert_array_equal(b.mode, a.mode)
+    s = np.column_stack([a.z[:, 3], a.z[:, 2] / p.b, a.z[:, 1] + p.v * a.z[:, 2] / p.b,
+                         (a.z[:, 0] - p.v * p.h / p.r * a.z[:, 3]) / p.b])
+    err = np.abs(b.s - s).max(axis=0) / np.abs(s).max(axis=0)
+    assert err.max() < 1e-8, err
+
+
 @pytest.mark.parametrize("C, v, J, z0", [(21e3, 30.0, 751.0, [0.0, 0.0, 0.0, 0.09]),
                                          (2e3, 40.0, 751.0, [0.0, 0.0, 0.0, 0.01]),
                                          (21e3, 60.0, 751.0, [0.05, 0.0, 0.0, 0.02]),
@@ -651,8 +711,6 @@ def test_simulate_coulomb_refuses_bad_input_and_reports_where_it_stopped(s1002):
     g, q = s1002
     with pytest.raises(TypeError, match="ProfiledWheelset"):
         ws.simulate_coulomb(ws.Wheelset.default(), [0.0] * 4, 1.0)
-    with pytest.raises(ValueError, match="delta"):
-        ws.simulate_coulomb(dataclasses.replace(q, delta=5e-3), [0.0] * 4, 1.0)
     with pytest.raises(ValueError, match="s0"):
         ws.simulate_coulomb(q, [0.0] * 3, 1.0)
     with pytest.raises(ValueError, match="s0"):

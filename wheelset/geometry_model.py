@@ -311,7 +311,8 @@ def rolling_slip(p: Any, y: Any, psi: Any) -> RollingSlip:
     ``psi' = -v dr(y) / (2 e r)``; the creep ``u_x = e psi' + v dr / (2 r)``,
     ``u_y = y' - v psi`` then accelerates, with the friction left out, at
     ``P = e psi''|_{F=0} + e' y' psi' + v dr' y' / (2 r)`` and ``Q = (-s_y y
-    + F_N(y)) / m - v psi'``, and the friction enters as ``kappa D f`` with
+    + F_N(y)) / m - v psi'`` (less ``k_f (|y| - delta) sign y / m`` where a
+    dead-band flange acts, ``|y| > delta``), and the friction enters as ``kappa D f`` with
     ``kappa = 2 C / m``, ``D = diag(eta, 1)``, ``eta = m e^2 / J``: the
     poster's eqs (9)-(12) hold pointwise with these numbers.  A cone's table
     gives the poster's ``P``, ``Q`` with ``x = b psi``.  In C
@@ -373,11 +374,16 @@ def rolling_amplitude_limit(p: Any, speeds: Any) -> np.ndarray:
     rolling orbits of the nonlinear kinematics, ``psi^2 = (I(y_hat) - I(y)) /
     r`` with ``I = int_0^y dr / e`` (their shape the same at every speed),
     each turning at ``y_hat > 0``; ``A_max`` is the ``y_hat`` of the first
-    orbit on which the slip function (:func:`rolling_slip`) reaches 1 at the
-    table's points (linear between the points' orbits), and at most the
-    orbit that reaches the first contact jump: there ``dr`` jumps, so does
-    ``u_x``, and rolling cannot go on (rigid contact).  A cone's table gives
-    eq (13).  In C (``ws_geom_amax``).
+    orbit on which the slip function (:func:`rolling_slip`) reaches 1 (on
+    each orbit its largest value at the table's points, refined by a
+    parabola, and at the turning points; the orbit where it first reaches 1
+    found by bisection on ``y_hat``), and at most the orbit that reaches the
+    first contact jump: there ``dr`` jumps, so does ``u_x``, and rolling
+    cannot go on (rigid contact).  With a dead-band flange (finite
+    ``p.delta``) its force is in the slip condition and ``|y| = delta`` among
+    the points.  A cone's table gives eq (13), and with the dead band the
+    conical :func:`~wheelset.amplitude_limits` (the tests: 1e-10).  In C
+    (``ws_geom_amax``).
 
     Parameters
     ----------
@@ -518,23 +524,30 @@ def simulate_coulomb(p: Any, s0: Any, t_end: float, *, t_eval: Any = None,
     suspension.  Slipping, the departures' layer next to Sigma (the creep
     angle slaved to the repelling direction of the local ``(P, Q)``, to
     first order in ``u``) and rolling (``y' = v psi``, ``psi' = -v dr / (2 e
-    r)``) are integrated by Dormand-Prince 8(5,3) in C.  The arrival at Sigma from a
-    twentieth of the velocity scale is eq (6) itself in polar form with
-    ``ln u`` as the variable (regular to ``u = 0`` and not stiff; the angle is
-    not slaved, since on the profiles it can still be turning there), so
-    STICK and CROSS come at their exact times.  STICK, CROSS and SLIP follow
-    the local slip condition (:func:`rolling_slip` below 1 inside the rolling
-    region), and the contact jumps are switching surfaces: each phase's steps end on them
+    r)``) are integrated by Dormand-Prince 8(5,3) in C, with Radau IIA steps
+    in the band next to Sigma where the creep angle's relaxation would hold
+    the explicit steps (as :func:`~wheelset.simulate` does).  The arrival at
+    Sigma from a twentieth of the velocity scale (or from half the peak of a
+    short slip that stays below it) is eq (6) itself in polar form with ``ln
+    u`` as the variable (regular to ``u = 0``; the angle is not slaved, since
+    on the profiles it can still be turning there), so STICK and CROSS come
+    at their exact times.  STICK, CROSS and SLIP follow the local slip
+    condition (:func:`rolling_slip` below 1 inside the rolling region), and
+    the contact jumps are switching surfaces: each phase's steps end on them
     (a JUMP event), the physical state is continuous there, so ``u_x`` jumps
     with ``dr`` and ``e``, and a rolling orbit slips there (a SLIP event
-    follows the JUMP).  A cone's table gives :func:`~wheelset.simulate`'s
-    events (the tests: 1e-9 s), S1002/UIC60 the tests' event loop around
-    SciPy (1e-10 s).
+    follows the JUMP).  With a finite ``p.delta`` the dead-band flange spring
+    of docs/model.md section 9 (``k_f (|y| - delta) sign y``, the idealised
+    flange beside the geometry's own) acts too: ``|y| = delta`` is a
+    switching surface (FLANGE_ON, FLANGE_OFF events) and its force enters the
+    slip condition.  A cone's table gives :func:`~wheelset.simulate`'s
+    events (the tests: 1e-9 s, with and without the dead band), S1002/UIC60
+    the tests' event loop around SciPy (1e-10 s).
 
     Parameters
     ----------
     p : ProfiledWheelset
-        From :func:`with_geometry` (no dead-band flange: the geometry has its own).
+        From :func:`with_geometry`; a finite ``delta`` adds the dead-band flange spring.
     s0 : array_like (4,)
         Initial state ``(y, psi, dy/dt, dpsi/dt)`` [m, rad, m/s, rad/s]; with zero
         creep velocities it starts on Sigma (rolling inside the rolling region,
@@ -552,7 +565,7 @@ def simulate_coulomb(p: Any, s0: Any, t_end: float, *, t_eval: Any = None,
         ``kappa / max(omega, alpha_x, alpha_y)`` at ``y = 0``.  A departure
         (SLIP, CROSS) is slaved to the repelling direction up to 100 widths
         (its error: 1e-9 s at the default, the tolerance's own, on a cone's
-        slip-roll run of 71 events; 9e-9 s at ``layer=1e-5``, which runs 3x
+        slip-roll run of 71 events; 9e-9 s at ``layer=1e-5``, which runs 1.7x
         faster); arrivals are integrated exactly from a twentieth of the
         velocity scale.
     max_samples : int
@@ -573,9 +586,6 @@ def simulate_coulomb(p: Any, s0: Any, t_end: float, *, t_eval: Any = None,
         On Ctrl-C (polled every 256 steps).
     """
     q = _profiled(p)
-    if math.isfinite(q.delta):
-        raise ValueError("p: simulate_coulomb takes the flange from the geometry; "
-                         "a dead-band flange (finite delta) is not supported")
     s = _args.state(s0, "s0")
     t_end_f, te = _args.times(t_end, t_eval)
     rt, at = _args.tolerances(rtol, atol)
