@@ -423,8 +423,11 @@ static void fuzz_geometry(reader *r, int raw)
     const int s1 = ws_geometry_spline(rows, NK, (jump & 1) ? noise : NULL);
     CHECK(s1 == WS_OK || s1 == WS_EARG);
     if (s1 != WS_OK) return;
+    /* a dead-band flange beside the table on every other input */
+    const double delta = (jump & 2) ? fold(next_double(r), 1e-4, 0.02) : INFINITY;
     const double v[WS_NPHYS] = {1420.0, 751.0, 0.75, 0.43, 0.1, 1e6, 1e6, 2e4, 1e7, 9e6,
-                                fold(next_double(r), 1.0, 80.0), INFINITY, 0.0};
+                                fold(next_double(r), 1.0, 80.0), delta,
+                                (jump & 2) ? fold(next_double(r), 0.0, 2e7) : 0.0};
     ws_wheelset p;
     ws_wheelset_load(&p, v);
     p.geom_n = NK;
