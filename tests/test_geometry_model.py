@@ -651,42 +651,17 @@ def test_coulomb_on_profiles_against_an_event_loop(case):
     assert err.max() < 1e-6, err
 
 
-@pytest.mark.parametrize("C, v, delta, k_f, z0", [
-    (2e3, 40.0, 5e-3, 2e5, [0.0, 0.0, 0.0, 0.01]),
-    (2e3, 40.0, 5e-3, 2e6, [0.0, 0.0, 0.0, 0.01]),
-    (21e3, 60.0, 0.01, 1e6, [0.05, 0.0, 0.0, 0.02])])
-def test_coulomb_with_a_dead_band_on_a_cone_table_is_the_posters_simulation(C, v, delta, k_f,
-                                                                             z0):
-    # the dead-band flange spring beside the table (docs/model.md section 9): the conical
-    # simulator's events, FLANGE_ON and FLANGE_OFF among them, in slip and in rolling
-    p = dataclasses.replace(ws.Wheelset.default(), C=C, v=v, delta=delta, k_f=k_f)
-    q = ws.with_geometry(p, cone_geometry(p.h, p.b, p.r, np.linspace(-0.5, 0.5, 1001)),
-                         wheel_load=0, creep="constant")
-    x, y = z0[2], z0[3]
-    s0 = [y, x / p.b, z0[1] + p.v * x / p.b, (z0[0] - p.v * p.h / p.r * y) / p.b]
-    t = np.linspace(0.0, 5.0, 101)
-    a = ws.simulate(p.normalized(), z0, 5.0, t_eval=t, rtol=1e-12, atol=1e-14, layer=1e-8)
-    b = ws.simulate_coulomb(q, s0, 5.0, t_eval=t, rtol=1e-12, atol=1e-15)
-    kinds = [int(k) for k in b.events["kind"]]
-    assert kinds == [int(k) for k in a.events["kind"]]
-    assert ws.EventKind.FLANGE_ON in kinds and ws.EventKind.FLANGE_OFF in kinds
-    assert ws.EventKind.STICK in kinds
-    np.testing.assert_allclose(b.events["t"], a.events["t"], rtol=0, atol=1e-9)
-    np.testing.assert_allclose(b.events["y"], a.events["y"], rtol=0, atol=1e-10)
-    np.testing.assert_allclose(p.b * b.events["psi"], a.events["x"], rtol=0, atol=1e-10)
-    np.testing.assert_array_equal(b.mode, a.mode)
-    s = np.column_stack([a.z[:, 3], a.z[:, 2] / p.b, a.z[:, 1] + p.v * a.z[:, 2] / p.b,
-                         (a.z[:, 0] - p.v * p.h / p.r * a.z[:, 3]) / p.b])
-    err = np.abs(b.s - s).max(axis=0) / np.abs(s).max(axis=0)
-    assert err.max() < 1e-8, err
-
-
-@pytest.mark.parametrize("C, v, J, z0", [(21e3, 30.0, 751.0, [0.0, 0.0, 0.0, 0.09]),
-                                         (2e3, 40.0, 751.0, [0.0, 0.0, 0.0, 0.01]),
-                                         (21e3, 60.0, 751.0, [0.05, 0.0, 0.0, 0.02]),
-                                         (1e3, 50.0, 300.0, [0.1, 0.0, 0.0, 0.003])])
-def test_coulomb_on_a_cone_table_is_the_posters_simulation(C, v, J, z0):
-    p = dataclasses.replace(ws.Wheelset.default(), C=C, v=v, J=J)
+@pytest.mark.parametrize("C, v, J, delta, k_f, z0", [
+    (21e3, 30.0, 751.0, np.inf, 0.0, [0.0, 0.0, 0.0, 0.09]),
+    (2e3, 40.0, 751.0, np.inf, 0.0, [0.0, 0.0, 0.0, 0.01]),
+    (21e3, 60.0, 751.0, np.inf, 0.0, [0.05, 0.0, 0.0, 0.02]),
+    (1e3, 50.0, 300.0, np.inf, 0.0, [0.1, 0.0, 0.0, 0.003]),
+    # the dead-band flange spring beside the table (docs/model.md section 9)
+    (2e3, 40.0, 751.0, 5e-3, 2e5, [0.0, 0.0, 0.0, 0.01]),
+    (2e3, 40.0, 751.0, 5e-3, 2e6, [0.0, 0.0, 0.0, 0.01]),
+    (21e3, 60.0, 751.0, 0.01, 1e6, [0.05, 0.0, 0.0, 0.02])])
+def test_coulomb_on_a_cone_table_is_the_posters_simulation(C, v, J, delta, k_f, z0):
+    p = dataclasses.replace(ws.Wheelset.default(), C=C, v=v, J=J, delta=delta, k_f=k_f)
     q = ws.with_geometry(p, cone_geometry(p.h, p.b, p.r, np.linspace(-0.5, 0.5, 1001)),
                          wheel_load=0, creep="constant")
     x, y = z0[2], z0[3]
@@ -696,7 +671,10 @@ def test_coulomb_on_a_cone_table_is_the_posters_simulation(C, v, J, z0):
     # 0.05 m/s from Sigma): at 1e-8 it is below 1e-14 s
     a = ws.simulate(p.normalized(), z0, 5.0, t_eval=t, rtol=1e-12, atol=1e-14, layer=1e-8)
     b = ws.simulate_coulomb(q, s0, 5.0, t_eval=t, rtol=1e-12, atol=1e-15)
-    assert [int(k) for k in b.events["kind"]] == [int(k) for k in a.events["kind"]]
+    kinds = [int(k) for k in b.events["kind"]]
+    assert kinds == [int(k) for k in a.events["kind"]]
+    if np.isfinite(delta):   # FLANGE_ON and FLANGE_OFF among them, and rolling
+        assert {ws.EventKind.FLANGE_ON, ws.EventKind.FLANGE_OFF, ws.EventKind.STICK} <= set(kinds)
     np.testing.assert_allclose(b.events["t"], a.events["t"], rtol=0, atol=1e-9)
     np.testing.assert_allclose(b.events["y"], a.events["y"], rtol=0, atol=1e-10)
     np.testing.assert_allclose(p.b * b.events["psi"], a.events["x"], rtol=0, atol=1e-10)

@@ -40,6 +40,8 @@ _GY = np.linspace(-0.2, 0.2, 41)
 _GEO = ws.ContactGeometry.knife_edge(_GY, 0.2 * _GY, e=0.7465, radius=0.43)
 PG = ws.with_geometry(ws.Wheelset.default(), _GEO, wheel_load=0, creep="constant").core_args()
 GROWS = PG[-1]
+# ... with a dead-band flange spring beside it (delta 20 mm, k_f 1e7 N/m)
+PGF = PG[:11] + (0.02, 1e7) + PG[13:]
 
 PF = np.array(ws.Wheelset.with_flange().values())
 QF = np.array(ws.Wheelset.with_flange().normalized().values())
@@ -199,6 +201,13 @@ CALLS = [
     ("geom_amax no table", lambda: _core.geom_amax(P, np.array([10.0])), ValueError),
     ("geom_simulate", lambda: _core.geom_simulate(PG, [0.05, 0.0, 0.0, 0.0], 0.5, None, 1e-9,
                                                   1e-12, 1000, 10**6, 1e-6, 10**6), None),
+    ("geom_simulate flange", lambda: _core.geom_simulate(PGF, [0.05, 0.0, 0.0, 0.0], 0.5, None,
+                                                         1e-9, 1e-12, 1000, 10**6, 1e-6, 10**6),
+     None),
+    ("geom_amax flange", lambda: _core.geom_amax(PGF, np.array([10.0, 30.0])), None),
+    ("geometry_spline smoothed", lambda: _core.geometry_spline(GROWS, np.full(12, 1e-16)), None),
+    ("geometry_spline bad noise", lambda: _core.geometry_spline(GROWS, np.full(12, -1.0)),
+     ValueError),
     ("geom_simulate t_eval", lambda: _core.geom_simulate(PG, [0.05, 0.0, 0.0, 0.0], 0.5, TE,
                                                          1e-9, 1e-12, 1000, 10**6, 1e-6,
                                                          10**6), None),
