@@ -811,10 +811,13 @@ static int end_phase(gsim *S, double *t, double z[4], double *w, int touch)
  * relaxes at the rate |h'| / u, which holds the explicit steps to the size
  * u / kappa (the short slips between a departure and the next arrival lie
  * there whole).  FULL takes Radau IIA steps there (coulomb.c's band, its
- * tolerances): a level inside a step is located on the collocation
+ * tolerances) wherever that stiffness would hold the next step: a level inside a step is located on the collocation
  * polynomial and landed on by a step from the step's start; a step that
  * would pass a t_eval sample ends on it. */
 #define WS_GEOM_BAND_RATIO 4.0   /* the most u may change by within one step */
+/* Radau steps where h kappa max(eta, 1) / u exceeds this (the 8(5,3) pair's
+ * stability bound on the negative real axis is about 6) */
+#define WS_GEOM_TO_BAND 4.0
 
 typedef struct {
     ws__radau_step prev;
@@ -822,10 +825,15 @@ typedef struct {
     double rtol, atol;
 } band_state;
 
-static int in_band(const gsim *S, const double *w)
+static int in_band(const gsim *S, const double *w, double h)
 {
     const double u = ws__norm2(w[0], w[1]);
-    return S->ph == G_FULL && u < S->top && u > S->width;
+    if (!(S->ph == G_FULL && u < S->top && u > S->width)) return 0;
+    /* where the friction's stiffness, kappa max(eta, 1) / u, holds the
+     * explicit steps */
+    gparts g;
+    parts(&S->c, w[3], &g);
+    return h * g.kappa * fmax(g.eta, 1.0) / u > WS_GEOM_TO_BAND;
 }
 
 static void band_dense(const void *src, double t, double *out)
@@ -1002,7 +1010,7 @@ static int geom_run(const ws_wheelset *p, const double s0[4], double t_end,
             fresh = 0;
             band.have_prev = 0;
         }
-        if (in_band(&S, w)) {
+        if (in_band(&S, w, h)) {
             double tb, wb[4], te = INFINITY;
             const int r = band_step(&S, &lv, &band, t, &h, w, f, &tb, wb, &te);
             if (r > 0) return stop(&S, r, t, w);
