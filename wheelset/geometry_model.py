@@ -565,7 +565,7 @@ def simulate_coulomb(p: Any, s0: Any, t_end: float, *, t_eval: Any = None,
         ``kappa / max(omega, alpha_x, alpha_y)`` at ``y = 0``.  A departure
         (SLIP, CROSS) is slaved to the repelling direction up to 100 widths
         (its error: 1e-9 s at the default, the tolerance's own, on a cone's
-        slip-roll run of 71 events; 9e-9 s at ``layer=1e-5``, which runs 1.7x
+        slip-roll run of 71 events; 9e-9 s at ``layer=1e-5``, which runs 1.5x
         faster); arrivals are integrated exactly from a twentieth of the
         velocity scale.
     max_samples : int
