@@ -18,7 +18,7 @@
  * kappa, eta.  Phases:
  *   FULL   slipping: Dormand-Prince 8(5,3) on z, and Radau IIA in the band
  *          between the layer's width and a twentieth of the velocity scale
- *          (the top), where the angle's relaxation holds explicit steps;
+ *          (the top) wherever the angle's relaxation holds explicit steps;
  *          down to the top (or to half the phase's peak u, for a short slip
  *          that stays below it), from where the arrival at Sigma is eq (6)
  *          in polar form with tau = ln(u0 / u) as the variable (polar();
