@@ -488,8 +488,9 @@ static void enter(gsim *S, gphase ph, const double z[4], double phi0, double *w)
  * hundredth of the tolerance (it is added then) or at the latest to u =
  * (the width) e^-40.  Nothing is slaved.  It is given back to the Cartesian
  * steps where udot turns positive or y leaves the region or the flange's
- * side (a contact jump, |y| = delta: those steps end on it).  Departures are not taken this way: tau = ln(u0 /
- * u) cannot pass the peak of u that a departure reaches. */
+ * side (a contact jump, |y| = delta: those steps end on it).  Departures
+ * are not taken this way: tau = ln(u0 / u) cannot pass the peak of u that a
+ * departure reaches. */
 #define WS_POLAR_TAU 40.0
 /* A departure's slaved layer reaches WS_LEAVE widths: above it the creep
  * angle's relaxation (|h'| / u) still holds the Cartesian steps, below it the
@@ -811,9 +812,10 @@ static int end_phase(gsim *S, double *t, double z[4], double *w, int touch)
  * relaxes at the rate |h'| / u, which holds the explicit steps to the size
  * u / kappa (the short slips between a departure and the next arrival lie
  * there whole).  FULL takes Radau IIA steps there (coulomb.c's band, its
- * tolerances) wherever that stiffness would hold the next step: a level inside a step is located on the collocation
- * polynomial and landed on by a step from the step's start; a step that
- * would pass a t_eval sample ends on it. */
+ * tolerances) wherever that stiffness would hold the next step: a level
+ * inside a step is located on the collocation polynomial and landed on by a
+ * step from the step's start; a step that would pass a t_eval sample ends
+ * on it. */
 #define WS_GEOM_BAND_RATIO 4.0   /* the most u may change by within one step */
 /* Radau steps where h kappa max(eta, 1) / u exceeds this (the 8(5,3) pair's
  * stability bound on the negative real axis is about 6) */

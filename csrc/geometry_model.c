@@ -125,7 +125,8 @@ static double smooth_deviation(const smoother *s, double mu)
     }
     double *z = M + 1;
     for (size_t i = 0; i < N; i++) {
-        z[i] = s->r[i] - (i >= 1 ? b[i - 1] * z[i - 1] : 0.0) - (i >= 2 ? c[i - 2] * z[i - 2] : 0.0);
+        z[i] = s->r[i] - (i >= 1 ? b[i - 1] * z[i - 1] : 0.0) -
+               (i >= 2 ? c[i - 2] * z[i - 2] : 0.0);
     }
     for (size_t i = N; i-- > 0;) {
         z[i] /= d[i];

@@ -419,7 +419,8 @@ static void fuzz_geometry(reader *r, int raw)
         }
     }
     double noise[WS_NGEOM];   /* the smoothing's (any bits raw; up to 1e-3 else) */
-    for (int i = 0; i < WS_NGEOM; i++) noise[i] = raw ? next_double(r) : fold(next_double(r), 0.0, 1e-3);
+    for (int i = 0; i < WS_NGEOM; i++)
+        noise[i] = raw ? next_double(r) : fold(next_double(r), 0.0, 1e-3);
     const int s1 = ws_geometry_spline(rows, NK, (jump & 1) ? noise : NULL);
     CHECK(s1 == WS_OK || s1 == WS_EARG);
     if (s1 != WS_OK) return;

@@ -1,4 +1,5 @@
 /* test_core.c -- the C core's own test driver (no Python involved). */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -1283,7 +1284,95 @@ static void test_geom_coulomb(void)
     CHECK(close_rel(level, sqrt(q.lam * q.lam * x * x + 0.02 * 0.02), 1e-9), "level %.15g",
           level);
     CHECK(ws_geom_rolling_level(&pg, 0.5, 0.0, &level) == WS_EDOMAIN, "level off the table");
+    /* the dead-band flange spring beside the table: the conical simulator's
+     * events, FLANGE_ON and FLANGE_OFF among them */
+    ws_wheelset pf = pg;
+    pf.delta = 0.02;
+    pf.k_f = 1e6;
+    pf.C = p.C;
+    ws_normalized qf;
+    ws_wheelset pfc = pf;
+    pfc.geom_n = 0;
+    pfc.geom = NULL;
+    CHECK(ws_normalize(&pfc, &qf) == WS_OK, "normalize with the flange");
+    opt.atol = 1e-14;
+    CHECK(ws_simulate(&qf, z0, 2.0, NULL, 0, &opt, &a) == WS_OK, "conical run, flange");
+    opt.atol = 1e-15;
+    CHECK(ws_geom_simulate(&pf, s0, 2.0, NULL, 0, &opt, &b) == WS_OK, "table run, flange");
+    int flange_events = 0;
+    CHECK(a.ne == b.ne && a.ne >= 2, "flange events %zu %zu", a.ne, b.ne);
+    for (size_t i = 0; i < a.ne && i < b.ne; i++) {
+        CHECK(a.ekind[i] == b.ekind[i], "flange event %zu kind", i);
+        CHECK(fabs(a.et[i] - b.et[i]) < 1e-9, "flange event %zu at %.15g, %.15g", i, a.et[i],
+              b.et[i]);
+        flange_events += b.ekind[i] == WS_EVENT_FLANGE_ON || b.ekind[i] == WS_EVENT_FLANGE_OFF;
+    }
+    CHECK(flange_events >= 2, "flange events: %d", flange_events);
+    ws_trajectory_free(&a);
+    ws_trajectory_free(&b);
     free(rows);
+}
+
+/* The smoothing within the values' rounding: a cone's r_S - r rounded
+ * through the radius, as tables are, becomes the cone's line (its spline's
+ * slope h to 3e-14, measured 1.3e-14, where the interpolating spline's is
+ * 2e-13 off), its values within the rms deviation asked; a constant column
+ * unchanged. */
+static void test_geometry_smoothing(void)
+{
+    enum { N = 2001 };
+    const double h = 0.1, r = 0.43;
+    double *rows = calloc((size_t)N * WS_GEOM_ROW, sizeof(double));
+    double *plain = calloc((size_t)N * WS_GEOM_ROW, sizeof(double));
+    CHECK(rows != NULL && plain != NULL, "alloc");
+    if (rows == NULL || plain == NULL) {
+        free(rows);
+        free(plain);
+        return;
+    }
+    for (int i = 0; i < N; i++) {
+        double *row = rows + (size_t)i * WS_GEOM_ROW;
+        const double y = -0.3 + 0.6 * i / (N - 1);
+        row[0] = y;
+        for (int side = 0; side < 2; side++) {
+            double *v = row + 1 + side * WS_NGEOM;
+            v[WS_G_RHOR] = (r + h * y) - r;
+            v[WS_G_RHOL] = (r - h * y) - r;
+            v[WS_G_E] = 0.75;
+            v[WS_G_COSL] = v[WS_G_COSR] = 1.0;
+        }
+    }
+    memcpy(plain, rows, (size_t)N * WS_GEOM_ROW * sizeof(double));
+    double noise[WS_NGEOM] = {0.0};
+    noise[WS_G_RHOL] = noise[WS_G_RHOR] = 2.0 * DBL_EPSILON * r;
+    noise[WS_G_E] = 1e-16;
+    CHECK(ws_geometry_spline(rows, N, noise) == WS_OK, "smoothed spline");
+    CHECK(ws_geometry_spline(plain, N, NULL) == WS_OK, "plain spline");
+    ws_wheelset p = default_wheelset();
+    double worst[2] = {0.0, 0.0}, dev = 0.0;
+    for (int i = 0; i < N; i++) {
+        const double *a = rows + (size_t)i * WS_GEOM_ROW + 1;
+        const double *b = plain + (size_t)i * WS_GEOM_ROW + 1;
+        dev += (a[WS_G_RHOR] - b[WS_G_RHOR]) * (a[WS_G_RHOR] - b[WS_G_RHOR]);
+        CHECK(a[WS_G_E] == 0.75 && a[WS_G_COSL] == 1.0, "constant columns at knot %d", i);
+    }
+    CHECK(sqrt(dev / N) <= noise[WS_G_RHOR], "rms deviation %.3g", sqrt(dev / N));
+    for (int k = 0; k < 2; k++) {   /* the slope d(r_R - r)/dy between the knots */
+        p.geom_n = N;
+        p.geom = k ? plain : rows;
+        for (int j = 0; j < 20000; j++) {
+            const double y = -0.29 + 0.58 * j / 19999.0;
+            double g[WS_NGEOM], dg[WS_NGEOM];
+            ws__geom_eval(&p, 0, N - 2, y, g, dg);
+            worst[k] = fmax(worst[k], fabs(dg[WS_G_RHOR] - h));
+        }
+    }
+    CHECK(worst[0] < 3e-14 && worst[1] > 1e-13, "slopes off by %.3g smoothed, %.3g plain",
+          worst[0], worst[1]);
+    noise[WS_G_E] = -1.0;
+    CHECK(ws_geometry_spline(rows, N, noise) == WS_EARG, "a negative noise");
+    free(rows);
+    free(plain);
 }
 
 int main(void)
@@ -1312,6 +1401,7 @@ int main(void)
     test_interrupt();
     test_mechanics();
     test_geom_coulomb();
+    test_geometry_smoothing();
     if (failures) {
         printf("%d failed\n", failures);
         return 1;
