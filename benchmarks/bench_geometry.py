@@ -70,8 +70,10 @@ def main() -> None:
         return
     t_bp, b1 = best_time(lambda: ws.hunting_branch(p), args.repeat)
     t_bq, b2 = best_time(lambda: ws.hunting_branch(q), args.repeat)
-    # the same cone on 601 points: the cycle (137 mm) crosses a third of the knots, whose
-    # rounding-level spline curvature the step control sees at each crossing
+    # the same cone on 601 points: the table's values are smoothed within their rounding,
+    # so the knots' density no longer shows in the cost (the interpolating spline's slope
+    # wiggled by eps r / dy, which the variational equations' step control saw: 3.1x on
+    # 2,001 points, 1.7x on 601, before the smoothing)
     q601 = ws.with_geometry(p, cone_geometry(p.h, p.b, p.r, np.linspace(-0.3, 0.3, 601)),
                             wheel_load=0, creep="constant")
     t_b6, b3 = best_time(lambda: ws.hunting_branch(q601), args.repeat)
