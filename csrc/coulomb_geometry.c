@@ -670,7 +670,7 @@ static int polar(gsim *S, double *t, double z[4], int *arrived, double *phi)
          * decays as e^-tau, so what is left of them is f itself (to O(u)
          * relative); below a hundredth of the tolerance it is added and the
          * arrival is reached (the angle's rate held below sqrt(rtol)) */
-        int rest = fabs(f[0]) <= sqrt(opt->rtol);
+        int rest = fabs(f[0]) <= sqrt(opt->rtol) && a[1] + f[1] <= S->t_end;
         for (int i = 1; rest && i < 4; i++)
             rest = fabs(f[i]) <= 1e-2 * (opt->atol + opt->rtol * fabs(a[i]));
         if (rest) {
