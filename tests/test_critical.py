@@ -8,6 +8,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import wheelset as ws
+from wheelset.critical import _from_fold
 from reference import creep
 
 P = ws.Wheelset.default()
@@ -95,6 +96,44 @@ def test_hunting_basin_bounds_the_starts_that_hunt():
         # no start of the scan below it hunts (the scan's grid, geometric from a_u / 100)
         grid = np.geomspace(1e-2 * a_u, 4 * a_s, 16)
         assert all(last(g) < level for g in grid[grid < y][-3:])
+
+
+def test_hunting_basin_takes_a_branch_and_reads_its_cycles_from_the_lowest_fold():
+    # a piece that folds again (v up to 2, back to 1.5, up to 3): the first pair from the fold
+    # that brackets each speed, by hand
+    v, a = np.array([0.0, 1.0, 2.0, 1.5, 3.0]), np.array([0.0, 1.0, 2.0, 3.0, 4.0])
+    np.testing.assert_allclose(_from_fold(v, a, np.array([0.5, 1.8, 2.5, 3.5])),
+                               [0.5, 1.8, 3.0 + 1.0 / 1.5, np.nan])
+    br = ws.hunting_branch(P)
+    a1 = ws.hunting_basin(P, [56.2], n_scan=8, t_end=30.0)
+    a2 = ws.hunting_basin(P, [56.2], n_scan=8, t_end=30.0, branch=br)
+    np.testing.assert_array_equal(a1.disturbance, a2.disturbance)
+    with pytest.raises(TypeError, match="branch"):
+        ws.hunting_basin(P, [56.2], branch=[br])
+    with pytest.raises(ValueError, match="branch"):
+        ws.hunting_basin(dataclasses.replace(P, m=1.1 * P.m), [56.2], branch=br)
+    with pytest.raises(ValueError, match="branch"):
+        ws.hunting_basin(P, [56.2], model="polach_dry", branch=br)
+    with pytest.raises(ValueError, match="speeds"):   # beyond the branch's unstable cycles
+        ws.hunting_basin(P, [float(np.max(br.v[:int(np.argmin(br.v)) + 1])) + 1e-6],
+                         branch=br)
+
+
+@pytest.mark.slow
+def test_hunting_basin_on_profiles_against_constant_speed_runs():
+    # the Cooperrider wheelset on S1002/UIC60 1:40: the branch folds three times, its
+    # unstable cycles sit just above the tread's jump; at 90 m/s a start 3 % above the
+    # basin's boundary hunts and one 3 % below dies out (simulate_creep, 40 s)
+    q, _ = ws.examples.cooperrider()
+    br = ws.hunting_branch(q, speeds=[60.0, 118.0])
+    assert len(br.fold_v) == 3
+    b = ws.hunting_basin(q, [90.0], branch=br, t_end=40.0, n_scan=12)
+    y, a_u, a_s = b.disturbance[0], b.unstable_amplitude[0], b.stable_amplitude[0]
+    assert a_u < y < a_s
+    qv = dataclasses.replace(q, v=90.0)
+    last = lambda y0: np.abs(ws.simulate_creep(qv, [y0, 0, 0, 0], 40.0, t_eval=np.linspace(
+        35.0, 40.0, 501), rtol=1e-9, atol=1e-13).s[:, 0]).max()
+    assert last(1.03 * y) > np.sqrt(a_u * a_s) > last(0.97 * y)
 
 
 @pytest.mark.slow

@@ -105,6 +105,11 @@ def test_report_command(tmp_path):
     jumps = ws.contact_geometry(ws.profiles.s1002(), ws.profiles.uic60(),
                                 np.linspace(0, 1e-3, 101), radius=0.425).jumps
     np.testing.assert_allclose(rw["amax"]["1:40"]["profiles"], jumps.min(), rtol=1e-5)
+    # the basin on the profiles: the smallest start that hunts lies between the unstable
+    # and four times the stable cycle (hunting_basin's scan)
+    b = rw["profiles"]["basin"]
+    assert np.all(np.asarray(b["unstable_amplitude"]) < np.asarray(b["disturbance"]))
+    assert np.all(np.asarray(b["disturbance"]) < 4 * np.asarray(b["stable_amplitude"]))
     assert (out / "real_wheelset.png").stat().st_size > 10_000
     # with Coulomb friction every rolling orbit on the profiles slips at the tread's jump,
     # while the cone rolls on (its A_max far above the start)

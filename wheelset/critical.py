@@ -19,6 +19,7 @@ import numpy as np
 
 from . import _args, _core
 from .creep_orbits import hunting_branch
+from .orbit_types import OrbitBranch
 from .params import Wheelset
 from .simulate import (CREEP_EVENT_DTYPE, CreepTrajectory, SimulationError, failure_reason,
                        simulate_creep)
@@ -191,7 +192,24 @@ class HuntingBasin:
     model: str
 
 
-def hunting_basin(p: Any, speeds: Any = None, *, model: str = "tanh", t_end: float = 120.0,
+def _from_fold(v: np.ndarray, a: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """The amplitudes at the speeds ``at`` of a piece of branch that starts at its lowest
+    fold, ``(v, a)`` in order along it: at each speed the first point-pair from the fold
+    that brackets it, linear between them (the cycles continuously connected with the fold,
+    also where the piece folds again); NaN beyond the piece."""
+    out = np.full(len(at), np.nan)
+    for j, x in enumerate(at):
+        for i in range(len(v) - 1):
+            lo, hi = min(v[i], v[i + 1]), max(v[i], v[i + 1])
+            if lo <= x <= hi:
+                w = 0.0 if hi == lo else (x - v[i]) / (v[i + 1] - v[i])
+                out[j] = a[i] + w * (a[i + 1] - a[i])
+                break
+    return out
+
+
+def hunting_basin(p: Any, speeds: Any = None, *, model: str = "tanh",
+                  branch: Optional[OrbitBranch] = None, t_end: float = 120.0,
                   n_scan: int = 24, tol: float = 1e-3, rtol: float = 1e-9, atol: float = 1e-13,
                   max_steps: int = 100_000_000) -> HuntingBasin:
     """The smallest lateral disturbance that starts hunting, over speed.
@@ -212,10 +230,18 @@ def hunting_basin(p: Any, speeds: Any = None, *, model: str = "tanh", t_end: flo
     p : Wheelset
         The physical parameters.
     speeds : array_like, optional
-        Speeds [m/s] strictly between the fold and the Hopf point of the hunting
-        branch; by default 8 of them.
+        Speeds [m/s] strictly between the lowest fold of the hunting branch and
+        the Hopf point, where the branch has both cycles; by default 8 of them.
     model : str
         A saturating smooth creep law.
+    branch : OrbitBranch, optional
+        The hunting branch of ``p`` and ``model`` (from :func:`hunting_branch`
+        or :func:`continue_orbits`, e.g. over a wider speed range than
+        :func:`hunting_branch`'s default, as a wheelset on profiles needs);
+        default ``hunting_branch(p, model=model)``.  Its cycles' amplitudes at
+        each speed are those continuously connected with its lowest fold: the
+        unstable ones towards the Hopf point, the first stable ones beyond the
+        fold (the branch may fold again, as on profiles).
     t_end : float
         The length of each run [s].
     n_scan : int
@@ -236,27 +262,41 @@ def hunting_basin(p: Any, speeds: Any = None, *, model: str = "tanh", t_end: flo
     model = _args.creep_model(model)
     if model == "linear":
         raise ValueError("model: the linear law has no hunting cycles; use a saturating law")
-    br = hunting_branch(p, model=model)
+    if branch is None:
+        br = hunting_branch(p, model=model)
+    elif not isinstance(branch, OrbitBranch):
+        raise TypeError("branch must be an OrbitBranch (from hunting_branch or continue_orbits)")
+    elif (branch.model != model or
+          dataclasses.replace(branch.params, v=p.v).values() != p.values() or
+          type(branch.params) is not type(p)):
+        raise ValueError("branch: not the hunting branch of p with this model (its params or "
+                         "model differ)")
+    else:
+        br = branch
     k = int(np.argmin(br.v))
     v_fold, v_hopf = float(br.v[k]), float(br.linear_critical_speed)
-    if not (k > 0 and v_fold < v_hopf):
-        raise ValueError("p: the hunting branch is supercritical (no fold below the Hopf "
-                         "point): there is no speed range with two attractors")
+    if not (0 < k < len(br.v) - 1 and v_fold < v_hopf):
+        raise ValueError("p: the hunting branch has no fold below the Hopf point within its "
+                         "speeds (supercritical, or continue it over a wider range and pass "
+                         "it as branch): there is no speed range with two attractors")
+    # the cycles from the fold: unstable back towards the Hopf point, stable beyond it
+    v_top = min(v_hopf, float(np.max(br.v[:k + 1])), float(np.max(br.v[k:])))
     if speeds is None:
-        v = v_fold + (v_hopf - v_fold) * np.linspace(0.05, 0.95, 8)
+        v = v_fold + (v_top - v_fold) * np.linspace(0.05, 0.95, 8)
     else:
         v = _args.positive_array(speeds, "speeds")
-        if np.any((v <= v_fold) | (v >= v_hopf)):
-            raise ValueError(f"speeds must lie between the fold ({v_fold!r} m/s) and the Hopf "
-                             f"point ({v_hopf!r} m/s)")
+        if np.any((v <= v_fold) | (v >= v_top)):
+            raise ValueError(f"speeds must lie between the fold ({v_fold!r} m/s) and "
+                             f"{v_top!r} m/s (the Hopf point, or the end of the branch's "
+                             f"cycles on either side of the fold)")
     rtol, atol = _args.tolerances(rtol, atol)
     t_end = _args.positive_float(t_end, "t_end")
     tol = _args.positive_float(tol, "tol")
     n_scan = _args.positive_int(n_scan, "n_scan", maximum=100_000, minimum=2)
     n_max = _args.positive_int(max_steps, "max_steps")
     # the unstable cycles from the Hopf point to the fold, the stable ones beyond it
-    a_u = np.interp(v, br.v[:k + 1][::-1], br.amplitude[:k + 1][::-1])
-    a_s = np.interp(v, br.v[k:], br.amplitude[k:])
+    a_u = _from_fold(br.v[:k + 1][::-1], br.amplitude[:k + 1][::-1], v)
+    a_s = _from_fold(br.v[k:], br.amplitude[k:], v)
     r = _core.creep_basin(_args.core_args(p), _args.CREEP_MODELS[model], v, 1e-2 * a_u, 4.0 * a_s,
                           np.sqrt(a_u * a_s), n_scan, t_end, tol, rtol, atol, n_max)
     bad = (r["status"] != _core.OK) & (r["status"] != _core.EDOMAIN)

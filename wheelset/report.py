@@ -695,7 +695,8 @@ def real_wheelset_coulomb_stage(say: Any, save: Any) -> dict[str, Any]:
 def real_wheelset_stage(say: Any, save: Any) -> dict[str, Any]:
     """The report's real-wheelset stage (scenario ``real_wheelset``): the Cooperrider
     wheelset on S1002/UIC60 1:40 and its constant-conicity twin (EN 15302's conicity at
-    3 mm), their linear critical speeds and the speed ramps from hunting."""
+    3 mm), their linear critical speeds and the speed ramps from hunting, the profiles'
+    hunting branch (the nonlinear critical speed) and basin of hunting."""
     sc = SCENARIOS["real_wheelset"]
     q, cone = cooperrider()
     out: dict[str, Any] = {"parameters": dict(COOPERRIDER), "h_linearised": q.h,
@@ -726,6 +727,14 @@ def real_wheelset_stage(say: Any, save: Any) -> dict[str, Any]:
             ax.semilogy(br.v, br.amplitude * plot.MM, "k-", lw=1.4,
                         label=f"profiles: hunting branch, its lowest fold "
                               f"{br.nonlinear_critical_speed:.1f} m/s")
+            # the basin: the smallest start at rest that hunts, between the fold and Hopf
+            basin = hunting_basin(w, sc["basin_speeds"], branch=br, t_end=sc["basin_t_end"],
+                                  n_scan=sc["basin_scan"])
+            out[name]["basin"] = {"v": basin.speeds, "disturbance": basin.disturbance,
+                                  "unstable_amplitude": basin.unstable_amplitude,
+                                  "stable_amplitude": basin.stable_amplitude}
+            ax.semilogy(basin.speeds, basin.disturbance * plot.MM, "kv", ms=6,
+                        label="profiles: the smallest y0 at rest that hunts")
     ax.axhline(sc["level"] * plot.MM, color="0.5", lw=0.8, ls=":", label="level: hunting gone")
     ax.set_ylim(1e-2 * sc["level"] * plot.MM, 30.0)
     ax.set_xlabel("speed v [m/s] (the ramps run right to left)")
@@ -773,7 +782,10 @@ def real_wheelset_stage(say: Any, save: Any) -> dict[str, Any]:
                    float(np.max(out["amax"]["1:20"]["profiles"])) * plot.MM],
         ramp_profiles=[r["v"] for r in out["profiles"]["ramp"]],
         ramp_cone=[r["v"] for r in out["cone"]["ramp"]], decelerations=sc["decelerations"],
-        h_lin=q.h, h_eq=cone.h)
+        h_lin=q.h, h_eq=cone.h,
+        basin_mm=out["profiles"]["basin"]["disturbance"] * plot.MM,
+        basin_speeds=out["profiles"]["basin"]["v"],
+        basin_unstable_mm=out["profiles"]["basin"]["unstable_amplitude"] * plot.MM)
     return out
 
 
